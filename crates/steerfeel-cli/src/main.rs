@@ -1,0 +1,115 @@
+//! `steerfeel`: the command-line program (thin layer over the steerfeel library).
+//!
+//! Exit codes, mapped in one place ([`exit_code`]): 0 success, 1 the run failed, 2 bad usage or input.
+
+mod output;
+mod paper;
+mod simulate;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use steerfeel::Parameters;
+
+/// Steering feel simulator: column EPS and steer-by-wire (HWA, RWA) models, and the paper's
+/// experiment that finds the HWA motor torque matching the EPS steering wheel motion.
+#[derive(Debug, Parser)]
+#[command(name = "steerfeel", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run the paper's experiment (stages a and b): Table 1, tau_HWA, s_EPS2HWA.
+    Paper(paper::PaperArgs),
+    /// Simulate one system under one input and write its trajectory as CSV.
+    Simulate(simulate::SimulateArgs),
+    /// Print a parameter set as a documented TOML file (default: the embedded set).
+    Params(ParamsArgs),
+}
+
+/// Options of `steerfeel params`.
+#[derive(Debug, clap::Args)]
+struct ParamsArgs {
+    /// Parameter file to load and print in full (default: the embedded params/paper.toml).
+    #[arg(long, value_name = "FILE")]
+    params: Option<PathBuf>,
+}
+
+/// An error in what the user gave (exit code 2), as opposed to a run that failed (exit code 1).
+#[derive(Debug)]
+pub struct BadInput(pub String);
+
+impl std::error::Error for BadInput {}
+
+impl std::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// Loads `--params FILE` or the embedded default set.
+pub fn load_params(path: Option<&PathBuf>) -> anyhow::Result<Parameters> {
+    Ok(match path {
+        Some(p) => Parameters::from_file(p)?,
+        None => Parameters::embedded(),
+    })
+}
+
+/// The exit code for an error: 2 for bad usage or input, 1 for a run that failed.
+fn exit_code(err: &anyhow::Error) -> u8 {
+    for cause in err.chain() {
+        if cause.downcast_ref::<BadInput>().is_some() {
+            return 2;
+        }
+        if let Some(e) = cause.downcast_ref::<steerfeel::Error>() {
+            use steerfeel::Error as E;
+            return match e {
+                E::Diverged { .. } | E::TimeConstant { .. } | E::Optimizer(_) => 1,
+                E::Io { .. }
+                | E::ParamsSyntax { .. }
+                | E::UnknownKey { .. }
+                | E::MissingKey { .. }
+                | E::InvalidValue { .. }
+                | E::UnknownParameter { .. }
+                | E::Signal { .. }
+                | E::InvalidSetting { .. } => 2,
+            };
+        }
+    }
+    1
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Paper(args) => paper::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
+        Command::Params(args) => {
+            match &args.params {
+                None => print!("{}", steerfeel::EMBEDDED_TOML),
+                Some(_) => print!("{}", load_params(args.params.as_ref())?.to_documented_toml()),
+            }
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("steerfeel: error: {err:#}");
+            ExitCode::from(exit_code(&err))
+        }
+    }
+}

@@ -1,0 +1,178 @@
+//! `steerfeel simulate`: one system, one input, its trajectory as CSV.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::ValueEnum;
+use steerfeel::{simulate, Eps, Hwa, Inputs, Rk4, Rwa, Sampling, Signal, Table, Trajectory};
+
+use crate::output::Csv;
+use crate::{load_params, BadInput};
+
+/// The system to simulate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SystemKind {
+    /// Column EPS, 5 DOF (Eqs. 3.1-3.5).
+    Eps,
+    /// SBW hand wheel actuator, 4 DOF (Eqs. 3.6-3.9).
+    Hwa,
+    /// SBW road wheel actuator, 4 DOF (Eqs. 3.10-3.13).
+    Rwa,
+}
+
+/// The shape of the motor torque T_em(t).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InputKind {
+    /// A (1(t - start) - 1(t - start - duration)), the paper's Eq. 4.5.
+    Pulse,
+    /// A 1(t - start).
+    Step,
+    /// rate (t - start), held after start + duration.
+    Ramp,
+    /// A sin(2 pi f (t - start)) for t >= start.
+    Sine,
+    /// Piecewise-linear table from --table FILE.csv (columns t, T_em).
+    Table,
+}
+
+/// Options of `steerfeel simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// Which system.
+    #[arg(long, value_enum)]
+    pub system: SystemKind,
+    /// Parameter file (default: the embedded params/paper.toml).
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Shape of the motor torque T_em(t).
+    #[arg(long, value_enum, default_value = "pulse")]
+    pub input: InputKind,
+    /// Torque amplitude A [N m] (pulse, step, sine).
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: Option<f64>,
+    /// Pulse duration, or ramp length [s] (default: excitation.duration of the parameters).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Time the input starts [s].
+    #[arg(long, default_value_t = 0.0)]
+    pub start: f64,
+    /// Sine frequency [Hz].
+    #[arg(long)]
+    pub frequency: Option<f64>,
+    /// Ramp rate [N m/s].
+    #[arg(long, allow_negative_numbers = true)]
+    pub rate: Option<f64>,
+    /// CSV table (t [s], T_em [N m]) for --input table.
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// CSV table (t [s], T_dr [N m]) of the driver's torque (EPS, HWA); default 0.
+    #[arg(long, value_name = "FILE")]
+    pub driver_torque: Option<PathBuf>,
+    /// CSV table (t [s], F_r [N]) of the rack force (EPS, RWA); default 0.
+    #[arg(long, value_name = "FILE")]
+    pub rack_force: Option<PathBuf>,
+    /// End time [s].
+    #[arg(long, default_value_t = 5.0)]
+    pub t_end: f64,
+    /// RK4 step [s].
+    #[arg(long, default_value_t = 1e-5)]
+    pub dt: f64,
+    /// Interval between CSV rows [s].
+    #[arg(long, default_value_t = 1e-3)]
+    pub sample: f64,
+    /// Also write the velocity states (omega_*, v_r) after the positions.
+    #[arg(long)]
+    pub velocities: bool,
+    /// Output CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub out: PathBuf,
+}
+
+fn need(value: Option<f64>, flag: &str, input: &str) -> Result<f64> {
+    value.ok_or_else(|| BadInput(format!("--input {input} needs {flag}")).into())
+}
+
+/// Builds T_em(t) from the options.
+pub fn motor_signal(args: &SimulateArgs, default_duration: f64) -> Result<Signal> {
+    let duration = args.duration.unwrap_or(default_duration);
+    let signal = match args.input {
+        InputKind::Pulse => Signal::Pulse {
+            amplitude: need(args.amplitude, "--amplitude", "pulse")?,
+            start: args.start,
+            duration,
+        },
+        InputKind::Step => Signal::Step {
+            amplitude: need(args.amplitude, "--amplitude", "step")?,
+            start: args.start,
+        },
+        InputKind::Ramp => Signal::Ramp {
+            rate: need(args.rate, "--rate", "ramp")?,
+            start: args.start,
+            end: args.start + args.duration.unwrap_or(f64::INFINITY),
+        },
+        InputKind::Sine => Signal::Sine {
+            amplitude: need(args.amplitude, "--amplitude", "sine")?,
+            frequency: need(args.frequency, "--frequency", "sine")?,
+            start: args.start,
+        },
+        InputKind::Table => {
+            let path = args
+                .table
+                .as_ref()
+                .ok_or_else(|| BadInput("--input table needs --table FILE.csv".into()))?;
+            Signal::Table(Table::from_csv_path(path)?)
+        }
+    };
+    signal.validate("--input")?;
+    Ok(signal)
+}
+
+fn table_signal(path: Option<&PathBuf>) -> Result<Signal> {
+    Ok(match path {
+        Some(p) => Signal::Table(Table::from_csv_path(p)?),
+        None => Signal::Zero,
+    })
+}
+
+/// Runs `steerfeel simulate`.
+pub fn run(args: &SimulateArgs) -> Result<()> {
+    let params = load_params(args.params.as_ref())?;
+    let inputs = Inputs {
+        motor_torque: motor_signal(args, params.excitation.duration)?,
+        driver_torque: table_signal(args.driver_torque.as_ref())?,
+        rack_force: table_signal(args.rack_force.as_ref())?,
+    };
+    match (args.system, &inputs) {
+        (SystemKind::Hwa, i) if i.rack_force != Signal::Zero => {
+            return Err(BadInput("--rack-force does not act on the HWA (no mechanical link to the rack)".into()).into())
+        }
+        (SystemKind::Rwa, i) if i.driver_torque != Signal::Zero => {
+            return Err(BadInput("--driver-torque does not act on the RWA (it has no steering wheel)".into()).into())
+        }
+        _ => {}
+    }
+    let rk4 = Rk4::new(args.dt)?;
+    let sampling = Sampling {
+        t_end: args.t_end,
+        interval: args.sample,
+    };
+    let trajectory = match args.system {
+        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &rk4, sampling)?,
+        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &rk4, sampling)?,
+        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &rk4, sampling)?,
+    };
+    write_trajectory(&trajectory, args.velocities, &args.out)
+}
+
+/// Writes `t` and the position columns (and the velocities if asked) of a trajectory.
+pub fn write_trajectory(trajectory: &Trajectory, velocities: bool, path: &std::path::Path) -> Result<()> {
+    let n_pos = trajectory.width() / 2;
+    let n_cols = if velocities { trajectory.width() } else { n_pos };
+    let mut header = vec!["t"];
+    header.extend_from_slice(&trajectory.names()[..n_cols]);
+    let mut csv = Csv::new(&header)?;
+    for (k, &t) in trajectory.times().iter().enumerate() {
+        csv.row(std::iter::once(Some(t)).chain(trajectory.row(k)[..n_cols].iter().map(|&v| Some(v))))?;
+    }
+    csv.write_to(path)
+}

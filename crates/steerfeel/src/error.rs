@@ -1,0 +1,140 @@
+//! The library's typed errors: each carries the numbers that explain it.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in steerfeel's library.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("{path}: cannot read: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// A parameter file is not valid TOML.
+    #[error("{file}: not valid TOML: {message}")]
+    ParamsSyntax {
+        /// The file (or `<embedded …>`).
+        file: String,
+        /// The TOML parser's message, with line and column.
+        message: String,
+    },
+    /// A parameter file has a key the schema does not know.
+    #[error("{file}: unknown key `{key}`{hint}")]
+    UnknownKey {
+        /// The file.
+        file: String,
+        /// The full dotted key, e.g. `eps.rack.dampin`.
+        key: String,
+        /// ", did you mean `…`?" or empty.
+        hint: String,
+    },
+    /// A required parameter is missing.
+    #[error("{file}: missing key `{key}` ({expected})")]
+    MissingKey {
+        /// The file.
+        file: String,
+        /// The full dotted key.
+        key: String,
+        /// What the key means and its unit.
+        expected: String,
+    },
+    /// A parameter has a value outside what the physics allows.
+    #[error("{file}: key `{key}` = {value}: expected {expected}")]
+    InvalidValue {
+        /// The file.
+        file: String,
+        /// The full dotted key.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// What was expected, e.g. "a finite number > 0 (kg m^2)".
+        expected: String,
+    },
+    /// A parameter path (as used by `set`) does not exist.
+    #[error("unknown parameter path `{path}`{hint}")]
+    UnknownParameter {
+        /// The dotted path asked for.
+        path: String,
+        /// ", did you mean `…`?" or empty.
+        hint: String,
+    },
+    /// An input signal is ill-formed (bad table, bad numbers).
+    #[error("{source_name}: {message}")]
+    Signal {
+        /// Where the signal came from (a file, or a description).
+        source_name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A run or an experiment was configured with values that cannot work.
+    #[error("invalid setting `{name}` = {value}: expected {expected}")]
+    InvalidSetting {
+        /// The setting, as the user knows it (e.g. `dt`).
+        name: String,
+        /// The value given.
+        value: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// The integration produced a non-finite state.
+    #[error(
+        "simulation diverged at t = {time} s: state `{variable}` became {value} \
+         (step {dt} s); try a smaller step, e.g. --dt {suggested_dt}"
+    )]
+    Diverged {
+        /// Time of the step that produced the non-finite value [s].
+        time: f64,
+        /// The state variable's name, e.g. `omega_wg`.
+        variable: &'static str,
+        /// The value (NaN or ±inf).
+        value: f64,
+        /// The step used [s].
+        dt: f64,
+        /// A step ten times smaller [s].
+        suggested_dt: f64,
+    },
+    /// The time constant of a trajectory could not be found.
+    #[error("time constant not found: {reason}")]
+    TimeConstant {
+        /// Why (e.g. the trajectory never moves).
+        reason: String,
+    },
+    /// The 1-D optimiser failed.
+    #[error("amplitude refinement failed: {0}")]
+    Optimizer(String),
+}
+
+/// Short for `std::result::Result<T, steerfeel::Error>`.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The closest candidate to `word` by edit distance, as ", did you mean `x`?" (empty if none is close).
+pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    let mut best: Option<(usize, &str)> = None;
+    for c in candidates {
+        let d = levenshtein(word, c);
+        if best.is_none_or(|(bd, _)| d < bd) {
+            best = Some((d, c));
+        }
+    }
+    match best {
+        Some((d, c)) if d <= 3.max(word.len() / 3) => format!(", did you mean `{c}`?"),
+        _ => String::new(),
+    }
+}
+
+fn levenshtein(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}

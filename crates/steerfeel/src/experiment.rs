@@ -1,0 +1,477 @@
+//! The paper's experiment (section 4): the HWA motor torque amplitude whose steering wheel angle
+//! best follows the EPS reference, with tau_HWA, the scaling coefficient and the criterion.
+//!
+//! Stage a: the EPS under the reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5).
+//! Stage b: the HWA family of pulses A_j (1(t) - 1(t - tau)) (Eq. 4.6) over a grid of amplitudes,
+//! run in parallel, then a Brent refinement of the minimum of the mean relative error (Eq. 4.4)
+//! over the window [0, 5 tau_HWA]. tau_HWA depends on the best member and the window on tau_HWA,
+//! so both are solved together by fixed-point iteration.
+
+use std::cell::RefCell;
+
+use argmin::core::{CostFunction, Executor};
+use argmin::solver::brent::BrentOpt;
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::metric::{
+    mean_relative_error, momentary_relative_error, samples_up_to, time_constant, TimeConstantFailure,
+    DEFAULT_TAU_FRACTION,
+};
+use crate::models::{Eps, Hwa, Inputs};
+use crate::params::Parameters;
+use crate::rk4::{Rk4, Sampling};
+use crate::signal::Signal;
+use crate::trajectory::{simulate, Trajectory};
+
+/// The amplitudes of the paper's Table 1 [N m], index 0 to 12.
+pub const PAPER_AMPLITUDES: [f64; 13] = [
+    0.0, 0.40704, 0.42965, 1.0176, 1.5151, 2.0126, 2.5101, 3.0075, 3.2769, 3.3026, 3.505, 4.0025, 4.5,
+];
+
+/// How the experiment is run. Defaults reproduce the paper's procedure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentConfig {
+    /// The grid of HWA amplitudes [N m], each in [0, T_max]. Default: the paper's 13.
+    pub amplitudes: Vec<f64>,
+    /// The integrator (default RK4 at 1e-5 s).
+    pub rk4: Rk4,
+    /// Interval between the samples the error is computed on [s]. Default 1e-3 s.
+    pub sample_interval: f64,
+    /// Fraction of the settled angle that defines tau_HWA. Default 1 - 1/e (the paper prints
+    /// 62.31 %, most likely a transposition of 63.21 %).
+    pub tau_fraction: f64,
+    /// Accuracy of the refined best amplitude [N m]. Default 1e-4.
+    pub refine_tolerance: f64,
+    /// Initial length of every simulation [s]; extended automatically when 5 tau needs more.
+    /// Default 6 s.
+    pub horizon: f64,
+    /// The criterion of Eq. 4.1: the best mean relative error must be at most this [%]. Default 5.
+    pub criterion_pct: f64,
+}
+
+impl Default for ExperimentConfig {
+    fn default() -> Self {
+        Self {
+            amplitudes: PAPER_AMPLITUDES.to_vec(),
+            rk4: Rk4::default(),
+            sample_interval: 1e-3,
+            tau_fraction: DEFAULT_TAU_FRACTION,
+            refine_tolerance: 1e-4,
+            horizon: 6.0,
+            criterion_pct: 5.0,
+        }
+    }
+}
+
+/// One member of the HWA family (a row of Table 1).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FamilyMember {
+    /// Index in the grid.
+    pub index: usize,
+    /// Pulse amplitude T^b_em'(j) [N m].
+    pub amplitude: f64,
+    /// Mean relative error of Eq. 4.4 over [0, 5 tau_HWA] [%].
+    pub mean_relative_error_pct: f64,
+    /// The HWA trajectory.
+    pub trajectory: Trajectory,
+}
+
+/// Receives progress of a long experiment (the CLI draws a bar from it).
+pub trait Progress: Sync {
+    /// A family member finished (`done` of `total`).
+    fn member_done(&self, _done: usize, _total: usize) {}
+    /// The refinement evaluated `amplitude` with mean relative error `error_pct`.
+    fn refinement_evaluated(&self, _amplitude: f64, _error_pct: f64) {}
+}
+
+/// A [`Progress`] that reports nothing.
+pub struct NoProgress;
+impl Progress for NoProgress {}
+
+/// Everything the experiment found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentResult {
+    /// The configuration used.
+    pub config: ExperimentConfig,
+    /// Reference amplitude T_max [N m].
+    pub reference_amplitude: f64,
+    /// Pulse duration tau [s].
+    pub pulse_duration: f64,
+    /// Stage a: the EPS trajectory under the reference pulse.
+    pub reference: Trajectory,
+    /// Stage b: the grid family, in grid order.
+    pub family: Vec<FamilyMember>,
+    /// The refined best amplitude and its trajectory (index = `family.len()`).
+    pub best: FamilyMember,
+    /// tau_HWA of the best member [s].
+    pub tau_hwa: f64,
+    /// End of the error window, 5 tau_HWA [s].
+    pub window_end: f64,
+    /// Number of samples in the window (including t = 0).
+    pub window_samples: usize,
+    /// Momentary relative error of the best member (Eq. 4.2) at each sample of the window [%]
+    /// (`None` where the reference is zero).
+    pub momentary_error_pct: Vec<Option<f64>>,
+    /// Mean momentary error of the best member inside the excitation window [0, tau] [%].
+    pub excitation_window_error_pct: f64,
+    /// s_EPS2HWA = best amplitude / T_max (Eq. 5.1).
+    pub scaling_coefficient: f64,
+    /// Whether the best error meets the criterion of Eq. 4.1.
+    pub criterion_met: bool,
+    /// Outer fixed-point iterations of (window, best amplitude, tau_HWA).
+    pub iterations: usize,
+    /// Number of HWA simulations run (grid plus refinement).
+    pub hwa_simulations: usize,
+}
+
+impl ExperimentConfig {
+    fn validate(&self, t_max: f64) -> Result<()> {
+        let bad = |name: &str, value: String, expected: String| {
+            Err(Error::InvalidSetting {
+                name: name.into(),
+                value,
+                expected,
+            })
+        };
+        if self.amplitudes.is_empty() {
+            return bad("amplitudes", "[]".into(), "at least one amplitude".into());
+        }
+        for &a in &self.amplitudes {
+            if !(a.is_finite() && (0.0..=t_max).contains(&a)) {
+                return bad(
+                    "amplitudes",
+                    a.to_string(),
+                    format!("amplitudes in [0, T_max = {t_max}] N m"),
+                );
+            }
+        }
+        if !(self.sample_interval.is_finite() && self.sample_interval > 0.0) {
+            return bad("sample", self.sample_interval.to_string(), "an interval > 0 s".into());
+        }
+        if !(self.tau_fraction > 0.0 && self.tau_fraction < 1.0) {
+            return bad(
+                "tau_fraction",
+                self.tau_fraction.to_string(),
+                "a fraction strictly between 0 and 1".into(),
+            );
+        }
+        if !(self.refine_tolerance.is_finite() && self.refine_tolerance > 0.0) {
+            return bad(
+                "refine_tolerance",
+                self.refine_tolerance.to_string(),
+                "a tolerance > 0 N m".into(),
+            );
+        }
+        if !(self.horizon.is_finite() && self.horizon > self.sample_interval) {
+            return bad(
+                "horizon",
+                self.horizon.to_string(),
+                "a time > the sample interval".into(),
+            );
+        }
+        if !(self.criterion_pct.is_finite() && self.criterion_pct > 0.0) {
+            return bad("criterion", self.criterion_pct.to_string(), "a percentage > 0".into());
+        }
+        Rk4::new(self.rk4.dt)?;
+        Ok(())
+    }
+}
+
+/// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
+pub fn reference_trajectory(params: &Parameters, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+    let e = &params.excitation;
+    let eps = Eps::new(
+        params.eps,
+        Inputs::motor(Signal::pulse(e.reference_amplitude, e.duration)),
+    );
+    simulate(&eps, rk4, sampling)
+}
+
+/// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
+pub fn hwa_trajectory(params: &Parameters, amplitude: f64, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+    let hwa = Hwa::new(
+        params.hwa,
+        Inputs::motor(Signal::pulse(amplitude, params.excitation.duration)),
+    );
+    simulate(&hwa, rk4, sampling)
+}
+
+/// Simulations of the HWA by amplitude, reused across the fixed-point iterations.
+struct Cache<'a> {
+    params: &'a Parameters,
+    rk4: Rk4,
+    sampling: Sampling,
+    runs: Vec<(f64, Trajectory)>,
+}
+
+impl Cache<'_> {
+    fn get(&mut self, amplitude: f64) -> Result<&Trajectory> {
+        if let Some(i) = self.runs.iter().position(|(a, _)| *a == amplitude) {
+            return Ok(&self.runs[i].1);
+        }
+        let t = hwa_trajectory(self.params, amplitude, &self.rk4, self.sampling)?;
+        self.runs.push((amplitude, t));
+        Ok(&self.runs.last().expect("pushed").1)
+    }
+}
+
+struct Objective<'c, 'p> {
+    cache: &'c RefCell<Cache<'p>>,
+    reference: &'c [f64],
+    window: usize,
+    failure: &'c RefCell<Option<Error>>,
+    progress: &'c dyn Progress,
+}
+
+impl CostFunction for Objective<'_, '_> {
+    type Param = f64;
+    type Output = f64;
+
+    fn cost(&self, amplitude: &f64) -> std::result::Result<f64, argmin::core::Error> {
+        let mut cache = self.cache.borrow_mut();
+        match cache.get(*amplitude) {
+            Ok(t) => {
+                let angle = t.column(Hwa::STEERING_WHEEL_ANGLE);
+                let e = mean_relative_error(self.reference, &angle, 0..self.window).unwrap_or(f64::INFINITY);
+                self.progress.refinement_evaluated(*amplitude, e);
+                Ok(e)
+            }
+            Err(err) => {
+                let msg = err.to_string();
+                *self.failure.borrow_mut() = Some(err);
+                Err(argmin::core::Error::msg(msg))
+            }
+        }
+    }
+}
+
+/// Runs the whole experiment of section 4 on `params`.
+pub fn run_experiment(
+    params: &Parameters,
+    config: &ExperimentConfig,
+    progress: &dyn Progress,
+) -> Result<ExperimentResult> {
+    let t_max = params.excitation.reference_amplitude;
+    config.validate(t_max)?;
+    let mut horizon = config.horizon;
+    loop {
+        match run_with_horizon(params, config, horizon, progress)? {
+            Outcome::Done(result) => return Ok(*result),
+            Outcome::NeedHorizon(needed) => {
+                let next = (needed * 1.25).max(horizon * 1.5);
+                if next > 600.0 {
+                    return Err(Error::TimeConstant {
+                        reason: format!("5 tau would need a run longer than {next:.1} s: the system barely settles"),
+                    });
+                }
+                horizon = next;
+            }
+        }
+    }
+}
+
+enum Outcome {
+    Done(Box<ExperimentResult>),
+    NeedHorizon(f64),
+}
+
+fn run_with_horizon(
+    params: &Parameters,
+    config: &ExperimentConfig,
+    horizon: f64,
+    progress: &dyn Progress,
+) -> Result<Outcome> {
+    let sampling = Sampling {
+        t_end: horizon,
+        interval: config.sample_interval,
+    };
+    let rk4 = config.rk4;
+    let interval = config.sample_interval;
+    let reference = reference_trajectory(params, &rk4, sampling)?;
+    let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
+
+    // Stage b: the grid, in parallel.
+    let total = config.amplitudes.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let grid: Vec<Trajectory> = config
+        .amplitudes
+        .par_iter()
+        .map(|&a| {
+            let t = hwa_trajectory(params, a, &rk4, sampling);
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress.member_done(d, total);
+            t
+        })
+        .collect::<Result<_>>()?;
+    let grid_angles: Vec<Vec<f64>> = grid.iter().map(|t| t.column(Hwa::STEERING_WHEEL_ANGLE)).collect();
+    let cache = RefCell::new(Cache {
+        params,
+        rk4,
+        sampling,
+        runs: config.amplitudes.iter().copied().zip(grid.iter().cloned()).collect(),
+    });
+
+    // Start the window from the reference's own time constant.
+    let mut tau = match time_constant(&ref_angle, interval, config.tau_fraction) {
+        Ok(t) => t,
+        Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
+        Err(f) => return Err(f.into()),
+    };
+    let t_last = (ref_angle.len() - 1) as f64 * interval;
+    let mut iterations = 0;
+    let (best_amplitude, best_error) = loop {
+        iterations += 1;
+        let window_end = 5.0 * tau;
+        if window_end > t_last * (1.0 + 1e-12) {
+            return Ok(Outcome::NeedHorizon(window_end));
+        }
+        let window = samples_up_to(window_end, interval);
+        let errors: Vec<f64> = grid_angles
+            .iter()
+            .map(|a| mean_relative_error(&ref_angle, a, 0..window).unwrap_or(f64::INFINITY))
+            .collect();
+        let (amp, err) = refine(config, &cache, &ref_angle, window, &errors, progress)?;
+        let angle = cache.borrow_mut().get(amp)?.column(Hwa::STEERING_WHEEL_ANGLE);
+        let next = match time_constant(&angle, interval, config.tau_fraction) {
+            Ok(t) => t,
+            Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
+            Err(f) => return Err(f.into()),
+        };
+        let converged = (next - tau).abs() <= 1e-9 * tau;
+        tau = next;
+        if converged {
+            break (amp, err);
+        }
+        if iterations >= 50 {
+            return Err(Error::TimeConstant {
+                reason: format!(
+                    "the window / best amplitude / tau_HWA iteration did not settle in 50 rounds (last tau {tau} s)"
+                ),
+            });
+        }
+    };
+
+    let window_end = 5.0 * tau;
+    if window_end > t_last * (1.0 + 1e-12) {
+        return Ok(Outcome::NeedHorizon(window_end));
+    }
+    let window = samples_up_to(window_end, interval);
+    let family = config
+        .amplitudes
+        .iter()
+        .zip(grid)
+        .zip(&grid_angles)
+        .enumerate()
+        .map(|(index, ((&amplitude, trajectory), angle))| FamilyMember {
+            index,
+            amplitude,
+            mean_relative_error_pct: mean_relative_error(&ref_angle, angle, 0..window).unwrap_or(f64::INFINITY),
+            trajectory,
+        })
+        .collect::<Vec<_>>();
+    let mut cache = cache.into_inner();
+    let hwa_simulations = cache.runs.len();
+    let best_trajectory = cache.get(best_amplitude)?.clone();
+    let best_angle = best_trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
+    let momentary = momentary_relative_error(&ref_angle[..window], &best_angle[..window]);
+    let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
+    let excitation_window_error_pct =
+        mean_relative_error(&ref_angle, &best_angle, 0..excitation_samples).unwrap_or(f64::NAN);
+    Ok(Outcome::Done(Box::new(ExperimentResult {
+        config: config.clone(),
+        reference_amplitude: params.excitation.reference_amplitude,
+        pulse_duration: params.excitation.duration,
+        reference,
+        best: FamilyMember {
+            index: family.len(),
+            amplitude: best_amplitude,
+            mean_relative_error_pct: best_error,
+            trajectory: best_trajectory,
+        },
+        family,
+        tau_hwa: tau,
+        window_end,
+        window_samples: window,
+        momentary_error_pct: momentary,
+        excitation_window_error_pct,
+        scaling_coefficient: best_amplitude / params.excitation.reference_amplitude,
+        criterion_met: best_error <= config.criterion_pct,
+        iterations,
+        hwa_simulations,
+    })))
+}
+
+/// Brent refinement of the grid minimum inside its neighbours; returns (amplitude, error).
+fn refine(
+    config: &ExperimentConfig,
+    cache: &RefCell<Cache<'_>>,
+    ref_angle: &[f64],
+    window: usize,
+    errors: &[f64],
+    progress: &dyn Progress,
+) -> Result<(f64, f64)> {
+    // Sort the grid by amplitude so neighbours bracket the minimum.
+    let mut order: Vec<usize> = (0..errors.len()).collect();
+    order.sort_by(|&a, &b| config.amplitudes[a].total_cmp(&config.amplitudes[b]));
+    let pos = (0..order.len())
+        .min_by(|&a, &b| errors[order[a]].total_cmp(&errors[order[b]]))
+        .expect("non-empty grid");
+    let grid_best = (config.amplitudes[order[pos]], errors[order[pos]]);
+    if order.len() < 2 {
+        return Ok(grid_best);
+    }
+    let lo = config.amplitudes[order[pos.saturating_sub(1)]];
+    let hi = config.amplitudes[order[(pos + 1).min(order.len() - 1)]];
+    if hi - lo <= config.refine_tolerance {
+        return Ok(grid_best);
+    }
+    let failure = RefCell::new(None);
+    let objective = Objective {
+        cache,
+        reference: ref_angle,
+        window,
+        failure: &failure,
+        progress,
+    };
+    // Brent's accuracy is 3 (eps |x| + t): t = tolerance / 3 and eps = sqrt(machine epsilon).
+    let solver = BrentOpt::new(lo, hi).set_tolerance(f64::EPSILON.sqrt(), config.refine_tolerance / 3.0);
+    let run = Executor::new(objective, solver).configure(|s| s.max_iters(500)).run();
+    if let Some(err) = failure.borrow_mut().take() {
+        return Err(err);
+    }
+    let run = run.map_err(|e| Error::Optimizer(e.to_string()))?;
+    let state = run.state();
+    let amp = state
+        .best_param
+        .ok_or_else(|| Error::Optimizer("no best amplitude".into()))?;
+    let err = state.best_cost;
+    // Brent finds a local minimum inside the bracket; never return worse than the grid.
+    Ok(if err <= grid_best.1 { (amp, err) } else { grid_best })
+}
+
+/// The figures the paper publishes, for side-by-side comparison.
+pub mod paper_figures {
+    /// Table 1, mean relative error [%] of each of [`super::PAPER_AMPLITUDES`].
+    pub const TABLE1_ERROR_PCT: [f64; 13] = [
+        96.688, 96.688, 92.303, 69.422, 54.543, 39.854, 25.229, 10.648, 4.568, 4.605, 6.718, 18.556, 32.827,
+    ];
+    /// The best amplitude T_em'Amp [N m] (Eq. 4.8).
+    pub const BEST_AMPLITUDE: f64 = 3.2769;
+    /// Its mean relative error [%].
+    pub const BEST_ERROR_PCT: f64 = 4.568;
+    /// tau_HWA [s].
+    pub const TAU_HWA: f64 = 0.983;
+    /// s_EPS2HWA (Eq. 5.1).
+    pub const SCALING_COEFFICIENT: f64 = 0.7282;
+    /// Mean momentary error inside the excitation window [0, 125 ms] [%].
+    pub const EXCITATION_WINDOW_ERROR_PCT: f64 = 21.8;
+
+    /// The paper's Table 1 error for an amplitude of its grid, if it is one.
+    pub fn table1_error(amplitude: f64) -> Option<f64> {
+        super::PAPER_AMPLITUDES
+            .iter()
+            .position(|&a| a == amplitude)
+            .map(|i| TABLE1_ERROR_PCT[i])
+    }
+}

@@ -1,0 +1,52 @@
+//! steerfeel: column EPS and steer-by-wire (HWA, RWA) steering models, and the experiment that
+//! finds the HWA motor torque whose steering wheel motion matches the EPS.
+//!
+//! A short tour:
+//!
+//! * **Parameters** — [`Parameters::embedded`] is the documented default set
+//!   (`params/paper.toml`); [`Parameters::from_file`] reads and validates a TOML file; every key
+//!   has a unit, the paper's symbol and a default ([`FieldSpec`]).
+//! * **Models** — [`Eps`] (Eqs. 3.1 to 3.5), [`Hwa`] (3.6 to 3.9) and [`Rwa`] (3.10 to 3.13), each
+//!   a [`System`] that writes its derivatives; the worm drive contact is [`WormContact`]
+//!   (Eqs. 3.16 to 3.28). Inputs are [`Signal`]s (pulse, step, ramp, sine, CSV table).
+//! * **Integration** — [`Rk4`] steps any [`System`] on a fixed-size `[f64; N]` state, stopping at
+//!   input switch times; [`simulate`] records a [`Trajectory`].
+//! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
+//!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors
+//!   ([`ExperimentResult`]); [`metric`] has Eqs. 4.2 to 4.4 and the time constant.
+//!
+//! ```
+//! use steerfeel::{simulate, Eps, Inputs, Parameters, Rk4, Sampling, Signal};
+//! let p = Parameters::embedded();
+//! let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
+//! let traj = simulate(&eps, &Rk4 { dt: 1e-5 }, Sampling { t_end: 0.2, interval: 1e-3 }).unwrap();
+//! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
+//! ```
+
+mod error;
+mod experiment;
+pub mod metric;
+mod models;
+mod params;
+mod rk4;
+mod signal;
+mod system;
+mod trajectory;
+mod worm;
+
+pub use error::{Error, Result};
+pub use experiment::paper_figures;
+pub use experiment::{
+    hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, FamilyMember, NoProgress,
+    Progress, PAPER_AMPLITUDES,
+};
+pub use models::{Eps, Hwa, Inputs, Rwa};
+pub use params::{
+    Column, Constraint, EpsParams, Excitation, FieldSpec, HwaParams, Motor, Parameters, Rack, RwaParams, Section,
+    SteeringWheel, TorsionBar, Worm, WormDrive, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
+};
+pub use rk4::{Rk4, Sampling};
+pub use signal::{Signal, Table};
+pub use system::{EnergyAudit, System};
+pub use trajectory::{simulate, Trajectory};
+pub use worm::{backward_efficiency, forward_efficiency, ContactTorques, WormContact};

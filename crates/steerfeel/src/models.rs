@@ -1,0 +1,357 @@
+//! The three steering models of the paper's section 3 as [`System`]s: the column EPS (Eqs. 3.1 to
+//! 3.5), the SBW hand wheel actuator (Eqs. 3.6 to 3.9) and road wheel actuator (Eqs. 3.10 to 3.13),
+//! each with the worm drive contact of Eqs. 3.16 to 3.28.
+//!
+//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s).
+
+use crate::params::{EpsParams, HwaParams, RwaParams};
+use crate::signal::Signal;
+use crate::system::{EnergyAudit, System};
+use crate::worm::WormContact;
+
+/// The external inputs of a model. Defaults: all zero (the paper's T_dr = 0, F_r = 0).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Inputs {
+    /// Motor driving torque T_em(t) [N m].
+    pub motor_torque: Signal,
+    /// Driver's torque on the steering wheel T_dr(t) [N m] (EPS, HWA).
+    pub driver_torque: Signal,
+    /// Rack force on the tie rods F_r(t) [N] (EPS, RWA).
+    pub rack_force: Signal,
+}
+
+impl Inputs {
+    /// Only a motor torque; T_dr = 0, F_r = 0.
+    pub fn motor(motor_torque: Signal) -> Self {
+        Self {
+            motor_torque,
+            ..Self::default()
+        }
+    }
+
+    /// All inputs multiplied by `k` (`-1` gives the mirror image).
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            motor_torque: self.motor_torque.scaled(k),
+            driver_torque: self.driver_torque.scaled(k),
+            rack_force: self.rack_force.scaled(k),
+        }
+    }
+
+    fn switch_times(&self) -> Vec<f64> {
+        let mut v: Vec<f64> = [&self.motor_torque, &self.driver_torque, &self.rack_force]
+            .iter()
+            .flat_map(|s| s.breakpoints())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+}
+
+/// The column EPS, 5 degrees of freedom (Eqs. 3.1 to 3.5).
+///
+/// State: `[theta_sw, theta_ww, theta_wg, theta_em, x_r, omega_sw, omega_ww, omega_wg, omega_em, v_r]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Eps {
+    /// The parameters.
+    pub params: EpsParams,
+    /// The worm drive contact derived from `params.worm_drive`.
+    pub contact: WormContact,
+    /// The inputs T_em, T_dr, F_r.
+    pub inputs: Inputs,
+}
+
+impl Eps {
+    /// Number of state variables.
+    pub const N: usize = 10;
+    /// Index of the steering wheel angle theta_sw in the state.
+    pub const STEERING_WHEEL_ANGLE: usize = 0;
+    /// Names of the state variables.
+    pub const STATE_NAMES: [&'static str; 10] = [
+        "theta_sw", "theta_ww", "theta_wg", "theta_em", "x_r", "omega_sw", "omega_ww", "omega_wg", "omega_em", "v_r",
+    ];
+
+    /// The EPS with its parameters and inputs.
+    pub fn new(params: EpsParams, inputs: Inputs) -> Self {
+        Self {
+            contact: WormContact::new(&params.worm_drive),
+            params,
+            inputs,
+        }
+    }
+}
+
+impl System<10> for Eps {
+    fn state_names(&self) -> [&'static str; 10] {
+        Self::STATE_NAMES
+    }
+
+    #[inline(always)]
+    fn rhs(&self, t: f64, s: &[f64; 10], ds: &mut [f64; 10]) {
+        let p = &self.params;
+        let [th_sw, th_ww, th_wg, th_em, x_r, w_sw, w_ww, w_wg, w_em, v_r] = *s;
+        let t_em = self.inputs.motor_torque.value(t);
+        let t_dr = self.inputs.driver_torque.value(t);
+        let f_r = self.inputs.rack_force.value(t);
+        let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
+        let torsion = p.torsion_bar.stiffness * (th_sw - th_ww);
+        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        let rack_stretch = p.rack.c_factor * th_ww - x_r; // C_f theta_ww - x_r
+        ds[0] = w_sw;
+        ds[1] = w_ww;
+        ds[2] = w_wg;
+        ds[3] = w_em;
+        ds[4] = v_r;
+        // Eq. 3.1
+        ds[5] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        // Eq. 3.2: r_p C_f k_r (theta_ww - x_r / C_f) = r_p k_r (C_f theta_ww - x_r)
+        ds[6] = (torsion - p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww
+            + tc.on_wheel)
+            / p.column.inertia;
+        // Eq. 3.3
+        ds[7] = (shaft + tc.on_worm) / p.worm.inertia;
+        // Eq. 3.4
+        ds[8] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        // Eq. 3.5
+        ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+    }
+
+    fn switch_times(&self) -> Vec<f64> {
+        self.inputs.switch_times()
+    }
+}
+
+impl EnergyAudit<10> for Eps {
+    fn stored_energy(&self, s: &[f64; 10]) -> f64 {
+        let p = &self.params;
+        let [th_sw, th_ww, th_wg, th_em, x_r, w_sw, w_ww, w_wg, w_em, v_r] = *s;
+        let kinetic = 0.5
+            * (p.steering_wheel.inertia * w_sw * w_sw
+                + p.column.inertia * w_ww * w_ww
+                + p.worm.inertia * w_wg * w_wg
+                + p.motor.inertia * w_em * w_em
+                + p.rack.mass * v_r * v_r);
+        let stretch = p.rack.c_factor * th_ww - x_r;
+        let potential = 0.5 * p.torsion_bar.stiffness * (th_sw - th_ww).powi(2)
+            + 0.5 * p.motor.shaft_stiffness * (th_em - th_wg).powi(2)
+            + 0.5 * p.rack.stiffness * stretch * stretch
+            + self.contact.stored_energy(th_wg, th_ww);
+        kinetic + potential
+    }
+
+    fn input_power(&self, t: f64, s: &[f64; 10]) -> f64 {
+        self.inputs.motor_torque.value(t) * s[8] + self.inputs.driver_torque.value(t) * s[5]
+            - self.inputs.rack_force.value(t) * s[9]
+    }
+
+    fn dissipated_power(&self, s: &[f64; 10]) -> f64 {
+        let p = &self.params;
+        let [_, th_ww, th_wg, _, _, w_sw, w_ww, w_wg, w_em, v_r] = *s;
+        p.steering_wheel.damping * w_sw * w_sw
+            + p.column.damping * w_ww * w_ww
+            + p.motor.shaft_damping * (w_em - w_wg).powi(2)
+            + p.motor.damping * w_em * w_em
+            + p.rack.damping * v_r * v_r
+            + self.contact.friction_power(th_wg, th_ww, w_wg, w_ww)
+    }
+
+    fn coupling_power(&self, s: &[f64; 10]) -> f64 {
+        // Eq. 3.2 uses r_p where energy conservation needs C_f: the difference does work.
+        let p = &self.params;
+        (p.rack.c_factor - p.rack.pinion_radius) * p.rack.stiffness * (p.rack.c_factor * s[1] - s[4]) * s[6]
+    }
+}
+
+/// The SBW hand wheel actuator, 4 degrees of freedom (Eqs. 3.6 to 3.9).
+///
+/// State: `[theta_sw, theta_ww, theta_wg, theta_em, omega_sw, omega_ww, omega_wg, omega_em]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hwa {
+    /// The parameters.
+    pub params: HwaParams,
+    /// The worm drive contact derived from `params.worm_drive`.
+    pub contact: WormContact,
+    /// The inputs T_em' and T_dr (F_r does not act on the HWA).
+    pub inputs: Inputs,
+}
+
+impl Hwa {
+    /// Number of state variables.
+    pub const N: usize = 8;
+    /// Index of the steering wheel angle theta_sw' in the state.
+    pub const STEERING_WHEEL_ANGLE: usize = 0;
+    /// Names of the state variables.
+    pub const STATE_NAMES: [&'static str; 8] = [
+        "theta_sw", "theta_ww", "theta_wg", "theta_em", "omega_sw", "omega_ww", "omega_wg", "omega_em",
+    ];
+
+    /// The HWA with its parameters and inputs.
+    pub fn new(params: HwaParams, inputs: Inputs) -> Self {
+        Self {
+            contact: WormContact::new(&params.worm_drive),
+            params,
+            inputs,
+        }
+    }
+}
+
+impl System<8> for Hwa {
+    fn state_names(&self) -> [&'static str; 8] {
+        Self::STATE_NAMES
+    }
+
+    #[inline(always)]
+    fn rhs(&self, t: f64, s: &[f64; 8], ds: &mut [f64; 8]) {
+        let p = &self.params;
+        let [th_sw, th_ww, th_wg, th_em, w_sw, w_ww, w_wg, w_em] = *s;
+        let t_em = self.inputs.motor_torque.value(t);
+        let t_dr = self.inputs.driver_torque.value(t);
+        let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
+        let torsion = p.torsion_bar.stiffness * (th_sw - th_ww);
+        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        ds[0] = w_sw;
+        ds[1] = w_ww;
+        ds[2] = w_wg;
+        ds[3] = w_em;
+        // Eq. 3.6
+        ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        // Eq. 3.7 (no rack coupling: no mechanical link to the road)
+        ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) / p.column.inertia;
+        // Eq. 3.8
+        ds[6] = (shaft + tc.on_worm) / p.worm.inertia;
+        // Eq. 3.9
+        ds[7] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+    }
+
+    fn switch_times(&self) -> Vec<f64> {
+        self.inputs.switch_times()
+    }
+}
+
+impl EnergyAudit<8> for Hwa {
+    fn stored_energy(&self, s: &[f64; 8]) -> f64 {
+        let p = &self.params;
+        let [th_sw, th_ww, th_wg, th_em, w_sw, w_ww, w_wg, w_em] = *s;
+        0.5 * (p.steering_wheel.inertia * w_sw * w_sw
+            + p.column.inertia * w_ww * w_ww
+            + p.worm.inertia * w_wg * w_wg
+            + p.motor.inertia * w_em * w_em)
+            + 0.5 * p.torsion_bar.stiffness * (th_sw - th_ww).powi(2)
+            + 0.5 * p.motor.shaft_stiffness * (th_em - th_wg).powi(2)
+            + self.contact.stored_energy(th_wg, th_ww)
+    }
+
+    fn input_power(&self, t: f64, s: &[f64; 8]) -> f64 {
+        self.inputs.motor_torque.value(t) * s[7] + self.inputs.driver_torque.value(t) * s[4]
+    }
+
+    fn dissipated_power(&self, s: &[f64; 8]) -> f64 {
+        let p = &self.params;
+        let [_, th_ww, th_wg, _, w_sw, w_ww, w_wg, w_em] = *s;
+        p.steering_wheel.damping * w_sw * w_sw
+            + p.column.damping * w_ww * w_ww
+            + p.motor.shaft_damping * (w_em - w_wg).powi(2)
+            + p.motor.damping * w_em * w_em
+            + self.contact.friction_power(th_wg, th_ww, w_wg, w_ww)
+    }
+}
+
+/// The SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
+///
+/// State: `[theta_ww, theta_wg, theta_em, x_r, omega_ww, omega_wg, omega_em, v_r]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rwa {
+    /// The parameters.
+    pub params: RwaParams,
+    /// The worm drive contact derived from `params.worm_drive`.
+    pub contact: WormContact,
+    /// The inputs T_em'' and F_r (T_dr does not act on the RWA).
+    pub inputs: Inputs,
+}
+
+impl Rwa {
+    /// Number of state variables.
+    pub const N: usize = 8;
+    /// Names of the state variables.
+    pub const STATE_NAMES: [&'static str; 8] = [
+        "theta_ww", "theta_wg", "theta_em", "x_r", "omega_ww", "omega_wg", "omega_em", "v_r",
+    ];
+
+    /// The RWA with its parameters and inputs.
+    pub fn new(params: RwaParams, inputs: Inputs) -> Self {
+        Self {
+            contact: WormContact::new(&params.worm_drive),
+            params,
+            inputs,
+        }
+    }
+}
+
+impl System<8> for Rwa {
+    fn state_names(&self) -> [&'static str; 8] {
+        Self::STATE_NAMES
+    }
+
+    #[inline(always)]
+    fn rhs(&self, t: f64, s: &[f64; 8], ds: &mut [f64; 8]) {
+        let p = &self.params;
+        let [th_ww, th_wg, th_em, x_r, w_ww, w_wg, w_em, v_r] = *s;
+        let t_em = self.inputs.motor_torque.value(t);
+        let f_r = self.inputs.rack_force.value(t);
+        let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
+        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        let rack_stretch = p.rack.c_factor * th_ww - x_r;
+        ds[0] = w_ww;
+        ds[1] = w_wg;
+        ds[2] = w_em;
+        ds[3] = v_r;
+        // Eq. 3.10
+        ds[4] = (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel)
+            / p.column.inertia;
+        // Eq. 3.11
+        ds[5] = (shaft + tc.on_worm) / p.worm.inertia;
+        // Eq. 3.12
+        ds[6] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        // Eq. 3.13
+        ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+    }
+
+    fn switch_times(&self) -> Vec<f64> {
+        self.inputs.switch_times()
+    }
+}
+
+impl EnergyAudit<8> for Rwa {
+    fn stored_energy(&self, s: &[f64; 8]) -> f64 {
+        let p = &self.params;
+        let [th_ww, th_wg, th_em, x_r, w_ww, w_wg, w_em, v_r] = *s;
+        let stretch = p.rack.c_factor * th_ww - x_r;
+        0.5 * (p.column.inertia * w_ww * w_ww
+            + p.worm.inertia * w_wg * w_wg
+            + p.motor.inertia * w_em * w_em
+            + p.rack.mass * v_r * v_r)
+            + 0.5 * p.motor.shaft_stiffness * (th_em - th_wg).powi(2)
+            + 0.5 * p.rack.stiffness * stretch * stretch
+            + self.contact.stored_energy(th_wg, th_ww)
+    }
+
+    fn input_power(&self, t: f64, s: &[f64; 8]) -> f64 {
+        self.inputs.motor_torque.value(t) * s[6] - self.inputs.rack_force.value(t) * s[7]
+    }
+
+    fn dissipated_power(&self, s: &[f64; 8]) -> f64 {
+        let p = &self.params;
+        let [th_ww, th_wg, _, _, w_ww, w_wg, w_em, v_r] = *s;
+        p.column.damping * w_ww * w_ww
+            + p.motor.shaft_damping * (w_em - w_wg).powi(2)
+            + p.motor.damping * w_em * w_em
+            + p.rack.damping * v_r * v_r
+            + self.contact.friction_power(th_wg, th_ww, w_wg, w_ww)
+    }
+
+    fn coupling_power(&self, s: &[f64; 8]) -> f64 {
+        let p = &self.params;
+        (p.rack.c_factor - p.rack.pinion_radius) * p.rack.stiffness * (p.rack.c_factor * s[0] - s[3]) * s[4]
+    }
+}

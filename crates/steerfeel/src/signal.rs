@@ -1,0 +1,335 @@
+//! Input signals T_em(t), T_dr(t), F_r(t): the paper's pulse (Eqs. 4.5, 4.6), step, ramp, sine,
+//! and a piecewise-linear table read from CSV.
+//!
+//! Signals are right-continuous: at a switch time they take the new value. Each reports its
+//! switch times ([`Signal::breakpoints`]) so the integrator can stop there and keep RK4's order
+//! across the edge.
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+/// A piecewise-linear table: strictly increasing times, values held constant outside.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    times: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Table {
+    /// Builds a table; `source` names it in errors.
+    pub fn new(times: Vec<f64>, values: Vec<f64>, source: &str) -> Result<Self> {
+        let err = |message: String| Error::Signal {
+            source_name: source.to_string(),
+            message,
+        };
+        if times.is_empty() || times.len() != values.len() {
+            return Err(err(format!(
+                "a table needs at least one (t, value) row; got {} times and {} values",
+                times.len(),
+                values.len()
+            )));
+        }
+        for (i, (&t, &v)) in times.iter().zip(&values).enumerate() {
+            if !t.is_finite() || !v.is_finite() {
+                return Err(err(format!(
+                    "row {}: t = {t}, value = {v}: expected finite numbers",
+                    i + 1
+                )));
+            }
+            if i > 0 && t <= times[i - 1] {
+                return Err(err(format!(
+                    "row {}: t = {t} s is not after the previous row's t = {} s: times must increase",
+                    i + 1,
+                    times[i - 1]
+                )));
+            }
+        }
+        Ok(Self { times, values })
+    }
+
+    /// Reads a two-column CSV `t,value` (SI units). A first row that is not numeric is a header.
+    pub fn from_csv_path(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_csv_str(&text, &path.display().to_string())
+    }
+
+    /// Parses a two-column CSV `t,value`; `source` names it in errors.
+    pub fn from_csv_str(text: &str, source: &str) -> Result<Self> {
+        let mut reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_reader(text.as_bytes());
+        let (mut times, mut values) = (Vec::new(), Vec::new());
+        for (i, record) in reader.records().enumerate() {
+            let record = record.map_err(|e| Error::Signal {
+                source_name: source.into(),
+                message: e.to_string(),
+            })?;
+            let line = record.position().map_or(i as u64 + 1, |p| p.line());
+            if record.len() != 2 {
+                return Err(Error::Signal {
+                    source_name: source.into(),
+                    message: format!("line {line}: expected 2 columns (t, value), found {}", record.len()),
+                });
+            }
+            let parsed: Option<(f64, f64)> = record[0].parse().ok().zip(record[1].parse().ok());
+            match parsed {
+                Some((t, v)) => {
+                    times.push(t);
+                    values.push(v);
+                }
+                None if i == 0 => continue, // header row
+                None => {
+                    return Err(Error::Signal {
+                        source_name: source.into(),
+                        message: format!(
+                            "line {line}: `{}`,`{}` is not a pair of numbers",
+                            &record[0], &record[1]
+                        ),
+                    })
+                }
+            }
+        }
+        Self::new(times, values, source)
+    }
+
+    /// The interpolated value at `t` (held constant before the first and after the last row).
+    pub fn value(&self, t: f64) -> f64 {
+        let n = self.times.len();
+        if t <= self.times[0] {
+            return self.values[0];
+        }
+        if t >= self.times[n - 1] {
+            return self.values[n - 1];
+        }
+        let i = self.times.partition_point(|&x| x <= t); // times[i-1] <= t < times[i]
+        let (t0, t1) = (self.times[i - 1], self.times[i]);
+        let (v0, v1) = (self.values[i - 1], self.values[i]);
+        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+    }
+
+    /// The table's times.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// The table's values.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+/// An input signal of time.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Signal {
+    /// Identically zero (the paper's T_dr and F_r).
+    #[default]
+    Zero,
+    /// The paper's pulse `A (1(t - start) - 1(t - start - duration))` (Eqs. 4.5, 4.6; start 0).
+    Pulse {
+        /// Amplitude A.
+        amplitude: f64,
+        /// Start time [s].
+        start: f64,
+        /// Duration tau [s].
+        duration: f64,
+    },
+    /// `A 1(t - start)`.
+    Step {
+        /// Amplitude A.
+        amplitude: f64,
+        /// Start time [s].
+        start: f64,
+    },
+    /// `rate (t - start)` from `start` to `end`, held after `end`.
+    Ramp {
+        /// Slope per second.
+        rate: f64,
+        /// Start time [s].
+        start: f64,
+        /// End time [s] (the value is held afterwards; `f64::INFINITY` for none).
+        end: f64,
+    },
+    /// `A sin(2 pi f (t - start))` for `t >= start`.
+    Sine {
+        /// Amplitude A.
+        amplitude: f64,
+        /// Frequency f [Hz].
+        frequency: f64,
+        /// Start time [s].
+        start: f64,
+    },
+    /// A piecewise-linear table.
+    Table(Table),
+}
+
+impl Signal {
+    /// The paper's pulse of amplitude `amplitude` and duration `duration` starting at t = 0.
+    pub fn pulse(amplitude: f64, duration: f64) -> Self {
+        Signal::Pulse {
+            amplitude,
+            start: 0.0,
+            duration,
+        }
+    }
+
+    /// The value at time `t`.
+    #[inline]
+    pub fn value(&self, t: f64) -> f64 {
+        match self {
+            Signal::Zero => 0.0,
+            Signal::Pulse {
+                amplitude,
+                start,
+                duration,
+            } => {
+                // Eq. 4.5/4.6: A (1(t) - 1(t - tau)), shifted to `start`
+                if t >= *start && t < start + duration {
+                    *amplitude
+                } else {
+                    0.0
+                }
+            }
+            Signal::Step { amplitude, start } => {
+                if t >= *start {
+                    *amplitude
+                } else {
+                    0.0
+                }
+            }
+            Signal::Ramp { rate, start, end } => rate * (t.min(*end) - start).max(0.0),
+            Signal::Sine {
+                amplitude,
+                frequency,
+                start,
+            } => {
+                if t >= *start {
+                    amplitude * (2.0 * std::f64::consts::PI * frequency * (t - start)).sin()
+                } else {
+                    0.0
+                }
+            }
+            Signal::Table(table) => table.value(t),
+        }
+    }
+
+    /// Times where the signal or its slope jumps, sorted; the integrator stops on each.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match self {
+            Signal::Zero => vec![],
+            Signal::Pulse { start, duration, .. } => vec![*start, start + duration],
+            Signal::Step { start, .. } | Signal::Sine { start, .. } => vec![*start],
+            Signal::Ramp { start, end, .. } => {
+                if end.is_finite() {
+                    vec![*start, *end]
+                } else {
+                    vec![*start]
+                }
+            }
+            Signal::Table(t) => t.times.clone(),
+        }
+    }
+
+    /// The signal multiplied by `k` (e.g. `-1` for the mirror image).
+    pub fn scaled(&self, k: f64) -> Self {
+        match self {
+            Signal::Zero => Signal::Zero,
+            Signal::Pulse {
+                amplitude,
+                start,
+                duration,
+            } => Signal::Pulse {
+                amplitude: k * amplitude,
+                start: *start,
+                duration: *duration,
+            },
+            Signal::Step { amplitude, start } => Signal::Step {
+                amplitude: k * amplitude,
+                start: *start,
+            },
+            Signal::Ramp { rate, start, end } => Signal::Ramp {
+                rate: k * rate,
+                start: *start,
+                end: *end,
+            },
+            Signal::Sine {
+                amplitude,
+                frequency,
+                start,
+            } => Signal::Sine {
+                amplitude: k * amplitude,
+                frequency: *frequency,
+                start: *start,
+            },
+            Signal::Table(t) => Signal::Table(Table {
+                times: t.times.clone(),
+                values: t.values.iter().map(|v| k * v).collect(),
+            }),
+        }
+    }
+
+    /// Checks that the signal's numbers are finite and its times sensible.
+    pub fn validate(&self, name: &str) -> Result<()> {
+        let bad = |message: String| {
+            Err(Error::Signal {
+                source_name: name.to_string(),
+                message,
+            })
+        };
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        match self {
+            Signal::Zero | Signal::Table(_) => Ok(()),
+            Signal::Pulse {
+                amplitude,
+                start,
+                duration,
+            } => {
+                if !finite(&[*amplitude, *start, *duration]) || *duration <= 0.0 || *start < 0.0 {
+                    bad(format!(
+                        "pulse amplitude {amplitude}, start {start} s, duration {duration} s: expected finite \
+                         numbers, start >= 0 and duration > 0"
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+            Signal::Step { amplitude, start } => {
+                if !finite(&[*amplitude, *start]) || *start < 0.0 {
+                    bad(format!(
+                        "step amplitude {amplitude}, start {start} s: expected finite numbers, start >= 0"
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+            Signal::Ramp { rate, start, end } => {
+                if !finite(&[*rate, *start]) || *start < 0.0 || end.is_nan() || *end <= *start {
+                    bad(format!(
+                        "ramp rate {rate}, start {start} s, end {end} s: expected 0 <= start < end"
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+            Signal::Sine {
+                amplitude,
+                frequency,
+                start,
+            } => {
+                if !finite(&[*amplitude, *frequency, *start]) || *frequency <= 0.0 || *start < 0.0 {
+                    bad(format!(
+                        "sine amplitude {amplitude}, frequency {frequency} Hz, start {start} s: expected \
+                         finite numbers, frequency > 0, start >= 0"
+                    ))
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+}

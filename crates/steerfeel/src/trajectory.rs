@@ -1,0 +1,75 @@
+//! Sampled trajectories and the `simulate` entry point (zero initial state, RK4, samples).
+
+use crate::error::Result;
+use crate::rk4::{Rk4, Sampling};
+use crate::system::System;
+
+/// A sampled trajectory: a time column and one column per state variable (SI units).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    names: Vec<&'static str>,
+    times: Vec<f64>,
+    /// Row-major: `rows[k * width + i]` is variable `i` at sample `k`.
+    rows: Vec<f64>,
+}
+
+impl Trajectory {
+    /// The state variable names, in column order.
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    /// Sample times [s].
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Number of state variables.
+    pub fn width(&self) -> usize {
+        self.names.len()
+    }
+
+    /// The state at sample `k`.
+    pub fn row(&self, k: usize) -> &[f64] {
+        let w = self.width();
+        &self.rows[k * w..(k + 1) * w]
+    }
+
+    /// Column `i` as a vector.
+    pub fn column(&self, i: usize) -> Vec<f64> {
+        (0..self.len()).map(|k| self.rows[k * self.width() + i]).collect()
+    }
+
+    /// The column of the variable called `name`, if there is one.
+    pub fn column_named(&self, name: &str) -> Option<Vec<f64>> {
+        self.names.iter().position(|n| *n == name).map(|i| self.column(i))
+    }
+}
+
+/// Simulates `system` from rest (zero state, the paper's initial condition) with `rk4`,
+/// recording every sample of `sampling`.
+pub fn simulate<S: System<N>, const N: usize>(system: &S, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+    sampling.validate()?;
+    let n = sampling.count();
+    let mut times = Vec::with_capacity(n);
+    let mut rows = Vec::with_capacity(n * N);
+    rk4.integrate(system, [0.0; N], sampling, |_, t, x| {
+        times.push(t);
+        rows.extend_from_slice(x);
+    })?;
+    Ok(Trajectory {
+        names: system.state_names().to_vec(),
+        times,
+        rows,
+    })
+}

@@ -1,0 +1,164 @@
+//! The worm drive contact (Eqs. 3.16 to 3.28): preload, two one-sided flank contacts, friction.
+//!
+//! Two clarifications of the paper are built in (see the core issue and ARCHITECTURE.md):
+//!
+//! * `dh` of Eq. 3.17 is the *total* relative displacement from the preloaded rest position,
+//!   `dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma)`, not an increment per step (an
+//!   increment would make the contact force vanish whenever the gear stops).
+//! * The sliding velocity of the friction law (Eq. 3.26) is the relative velocity along the
+//!   thread, `v = r_wg omega_wg cos(gamma) + r_ww omega_ww sin(gamma)`. With it the friction power
+//!   is `-mu(v) F_N v <= 0` at every instant: friction only dissipates.
+
+use crate::params::WormDrive;
+
+/// The worm drive contact with its derived constants, ready for the right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WormContact {
+    /// Worm pitch radius r_wg [m].
+    pub worm_radius: f64,
+    /// Wheel pitch radius r_ww [m].
+    pub wheel_radius: f64,
+    sin_gamma: f64,
+    cos_gamma: f64,
+    cos_beta: f64,
+    /// Flank contact stiffness k_c [N/m].
+    pub contact_stiffness: f64,
+    /// Preload compression h0 [m] (Eq. 3.16).
+    pub preload_compression: f64,
+    /// Maximum kinetic friction coefficient mu_kmax [-].
+    pub friction_max: f64,
+    /// tanh sharpness C [s/m].
+    pub friction_sharpness: f64,
+}
+
+/// The contact's reaction torques on the worm and on the wheel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactTorques {
+    /// T_cwg = r_wg F^x_cwg, on the worm [N m] (Eq. 3.27).
+    pub on_worm: f64,
+    /// T_cww = r_ww F^y_cww, on the worm wheel [N m] (Eq. 3.28).
+    pub on_wheel: f64,
+}
+
+impl WormContact {
+    /// Derives the contact constants from the `[*.worm_drive]` parameters.
+    pub fn new(p: &WormDrive) -> Self {
+        let gamma = p.lead_angle_deg.to_radians();
+        let beta = p.pressure_angle_deg.to_radians();
+        Self {
+            worm_radius: p.worm_radius,
+            wheel_radius: p.wheel_radius,
+            sin_gamma: gamma.sin(),
+            cos_gamma: gamma.cos(),
+            cos_beta: beta.cos(),
+            contact_stiffness: p.contact_stiffness,
+            // Eq. 3.16: h0 = F0 / (2 k_c sin beta)
+            preload_compression: p.preload / (2.0 * p.contact_stiffness * beta.sin()),
+            friction_max: p.friction_max,
+            friction_sharpness: p.friction_sharpness,
+        }
+    }
+
+    /// The same contact with friction switched off (mu_kmax = 0), for reference problems.
+    pub fn without_friction(mut self) -> Self {
+        self.friction_max = 0.0;
+        self
+    }
+
+    /// Relative flank displacement from the preloaded rest (Eq. 3.17, total form) [m].
+    #[inline(always)]
+    pub fn displacement(&self, worm_angle: f64, wheel_angle: f64) -> f64 {
+        self.worm_radius * worm_angle * self.sin_gamma - self.wheel_radius * wheel_angle * self.cos_gamma
+    }
+
+    /// Sliding velocity along the thread [m/s] (the velocity of Eq. 3.26, see the module doc).
+    #[inline(always)]
+    pub fn sliding_velocity(&self, worm_rate: f64, wheel_rate: f64) -> f64 {
+        self.worm_radius * worm_rate * self.cos_gamma + self.wheel_radius * wheel_rate * self.sin_gamma
+    }
+
+    /// The normal forces (N1, N2) of the two one-sided contacts [N] (Eqs. 3.18, 3.19).
+    #[inline(always)]
+    pub fn normal_forces(&self, dh: f64) -> (f64, f64) {
+        let h0 = self.preload_compression;
+        let n1 = self.contact_stiffness * (h0 + dh).max(0.0); // Eq. 3.19
+        let n2 = self.contact_stiffness * (h0 - dh).max(0.0); // Eq. 3.18
+        (n1, n2)
+    }
+
+    /// Signed friction coefficient sgn(v) mu_kmax tanh(C |v|) = mu_kmax tanh(C v) (Eq. 3.26).
+    #[inline(always)]
+    pub fn friction_coefficient(&self, v: f64) -> f64 {
+        self.friction_max * (self.friction_sharpness * v).tanh()
+    }
+
+    /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28).
+    #[inline(always)]
+    pub fn torques(&self, worm_angle: f64, wheel_angle: f64, worm_rate: f64, wheel_rate: f64) -> ContactTorques {
+        let dh = self.displacement(worm_angle, wheel_angle);
+        let (n1, n2) = self.normal_forces(dh);
+        let f_c = n1 - n2; // Eq. 3.22
+        let f_n = n1 + n2; // Eq. 3.23
+        let v = self.sliding_velocity(worm_rate, wheel_rate);
+        let mu_f_n = if self.friction_max == 0.0 {
+            0.0
+        } else {
+            self.friction_coefficient(v) * f_n // sgn(v) mu F_N, Eqs. 3.20, 3.21, 3.26
+        };
+        // Eq. 3.24: F^x_cwg = -F_C sin(gamma) cos(beta) - sgn(v) mu F_N cos(gamma)
+        let f_x = -f_c * self.sin_gamma * self.cos_beta - mu_f_n * self.cos_gamma;
+        // Eq. 3.25: F^y_cww = F_C cos(gamma) cos(beta) - sgn(v) mu F_N sin(gamma)
+        let f_y = f_c * self.cos_gamma * self.cos_beta - mu_f_n * self.sin_gamma;
+        ContactTorques {
+            on_worm: self.worm_radius * f_x,   // Eq. 3.27
+            on_wheel: self.wheel_radius * f_y, // Eq. 3.28
+        }
+    }
+
+    /// Elastic energy stored in the flanks relative to the preloaded rest [J]:
+    /// `cos(beta) k_c / 2 (max(h0 + dh, 0)^2 + max(h0 - dh, 0)^2) - cos(beta) k_c h0^2`.
+    ///
+    /// Its negative gradient is the conservative part of Eqs. 3.24 and 3.25 (the `cos(beta)` is
+    /// part of it).
+    pub fn stored_energy(&self, worm_angle: f64, wheel_angle: f64) -> f64 {
+        let dh = self.displacement(worm_angle, wheel_angle);
+        let h0 = self.preload_compression;
+        let a = (h0 + dh).max(0.0);
+        let b = (h0 - dh).max(0.0);
+        0.5 * self.cos_beta * self.contact_stiffness * (a * a + b * b - 2.0 * h0 * h0)
+    }
+
+    /// Power dissipated by flank friction, `mu(v) F_N v >= 0` [W].
+    pub fn friction_power(&self, worm_angle: f64, wheel_angle: f64, worm_rate: f64, wheel_rate: f64) -> f64 {
+        let dh = self.displacement(worm_angle, wheel_angle);
+        let (n1, n2) = self.normal_forces(dh);
+        let v = self.sliding_velocity(worm_rate, wheel_rate);
+        self.friction_coefficient(v) * (n1 + n2) * v
+    }
+
+    /// Static reduction ratio worm turns per wheel turn, r_ww / (r_wg tan gamma).
+    pub fn ratio(&self) -> f64 {
+        self.wheel_radius * self.cos_gamma / (self.worm_radius * self.sin_gamma)
+    }
+
+    /// Linearised torsional stiffness of the preloaded mesh seen at the worm [N m/rad]
+    /// (both flanks in contact): `2 k_c cos(beta) (r_wg sin gamma)^2`.
+    pub fn worm_side_stiffness(&self) -> f64 {
+        let a = self.worm_radius * self.sin_gamma;
+        2.0 * self.contact_stiffness * self.cos_beta * a * a
+    }
+}
+
+/// Closed-form steady sliding efficiency driving from the worm,
+/// `(cos beta - mu tan gamma) / (cos beta + mu cot gamma)`.
+pub fn forward_efficiency(p: &WormDrive, mu: f64) -> f64 {
+    let (b, g) = (p.pressure_angle_deg.to_radians(), p.lead_angle_deg.to_radians());
+    (b.cos() - mu * g.tan()) / (b.cos() + mu / g.tan())
+}
+
+/// Closed-form steady efficiency back-driven from the wheel,
+/// `(cos beta - mu cot gamma) / (cos beta + mu tan gamma)`.
+pub fn backward_efficiency(p: &WormDrive, mu: f64) -> f64 {
+    let (b, g) = (p.pressure_angle_deg.to_radians(), p.lead_angle_deg.to_radians());
+    (b.cos() - mu / g.tan()) / (b.cos() + mu * g.tan())
+}
