@@ -1,0 +1,170 @@
+//! Shared test helpers: one closeness check with a stated tolerance, and an energy-audit wrapper.
+#![allow(dead_code)]
+
+use std::marker::PhantomData;
+
+use steerfeel::{EnergyAudit, System};
+
+/// A reference value with its tolerance and the reason for that tolerance.
+pub struct Expect {
+    /// What is checked.
+    pub name: &'static str,
+    /// The known answer.
+    pub want: f64,
+    /// Allowed absolute deviation.
+    pub tol: f64,
+    /// Why this tolerance.
+    pub why: &'static str,
+}
+
+/// Checks `got` against an expectation; the panic message explains the tolerance.
+pub fn check(got: f64, e: &Expect) {
+    assert!(
+        got.is_finite() && (got - e.want).abs() <= e.tol,
+        "{}: got {got}, want {} ± {} ({}); deviation {}",
+        e.name,
+        e.want,
+        e.tol,
+        e.why,
+        (got - e.want).abs()
+    );
+}
+
+/// Checks a value within a relative tolerance.
+pub fn check_rel(name: &str, got: f64, want: f64, rel: f64, why: &str) {
+    assert!(
+        got.is_finite() && (got - want).abs() <= rel * want.abs(),
+        "{name}: got {got}, want {want} within {rel} relative ({why}); relative deviation {}",
+        ((got - want) / want).abs()
+    );
+}
+
+/// Wraps a model so its state carries three more entries: the work done by the inputs, the
+/// energy dissipated, and the work of non-conservative couplings. `M` must be `N + 3`.
+pub struct Audited<'a, S, const N: usize, const M: usize> {
+    pub inner: &'a S,
+    _m: PhantomData<[f64; M]>,
+}
+
+impl<'a, S, const N: usize, const M: usize> Audited<'a, S, N, M> {
+    pub fn new(inner: &'a S) -> Self {
+        assert_eq!(M, N + 3, "Audited needs M = N + 3");
+        Self { inner, _m: PhantomData }
+    }
+}
+
+impl<S: EnergyAudit<N>, const N: usize, const M: usize> System<M> for Audited<'_, S, N, M> {
+    fn state_names(&self) -> [&'static str; M] {
+        let mut names = ["audit"; M];
+        names[..N].copy_from_slice(&self.inner.state_names());
+        names
+    }
+
+    fn rhs(&self, t: f64, state: &[f64; M], dstate: &mut [f64; M]) {
+        let mut x = [0.0; N];
+        x.copy_from_slice(&state[..N]);
+        let mut dx = [0.0; N];
+        self.inner.rhs(t, &x, &mut dx);
+        dstate[..N].copy_from_slice(&dx);
+        dstate[N] = self.inner.input_power(t, &x);
+        dstate[N + 1] = self.inner.dissipated_power(&x);
+        dstate[N + 2] = self.inner.coupling_power(&x);
+    }
+
+    fn switch_times(&self) -> Vec<f64> {
+        self.inner.switch_times()
+    }
+}
+
+/// Dense square matrix as rows, for reference solutions in tests.
+pub type Mat = Vec<Vec<f64>>;
+
+fn mat_mul(a: &Mat, b: &Mat) -> Mat {
+    let n = a.len();
+    let mut c = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for k in 0..n {
+            let aik = a[i][k];
+            if aik != 0.0 {
+                for j in 0..n {
+                    c[i][j] += aik * b[k][j];
+                }
+            }
+        }
+    }
+    c
+}
+
+/// The matrix exponential by scaling and squaring with a degree-24 Taylor series
+/// (the scaled matrix has 1-norm <= 1/8, so the truncation error is below 1e-40).
+pub fn expm(a: &Mat) -> Mat {
+    let n = a.len();
+    let norm = (0..n)
+        .map(|j| (0..n).map(|i| a[i][j].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut s = 0;
+    while norm / 2f64.powi(s) > 0.125 {
+        s += 1;
+    }
+    let scale = 2f64.powi(-s);
+    let x: Mat = a.iter().map(|r| r.iter().map(|v| v * scale).collect()).collect();
+    let mut result: Mat = (0..n)
+        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+        .collect();
+    let mut term = result.clone();
+    for k in 1..=24 {
+        term = mat_mul(&term, &x);
+        for r in term.iter_mut() {
+            for v in r.iter_mut() {
+                *v /= k as f64;
+            }
+        }
+        for i in 0..n {
+            for j in 0..n {
+                result[i][j] += term[i][j];
+            }
+        }
+    }
+    for _ in 0..s {
+        result = mat_mul(&result, &result);
+    }
+    result
+}
+
+/// For a linear system `x' = A x + b(t)` (b constant on each input piece), returns `A` and the
+/// constant term `b` at time `t`, read off the right-hand side with perturbations of 1e-3
+/// (small enough to stay in a piecewise-linear model's linear piece).
+pub fn linearise<S: System<N>, const N: usize>(system: &S, t: f64) -> (Mat, Vec<f64>) {
+    const EPS: f64 = 1e-3;
+    let zero = [0.0; N];
+    let mut b = [0.0; N];
+    system.rhs(t, &zero, &mut b);
+    let mut a = vec![vec![0.0; N]; N];
+    for j in 0..N {
+        let mut e = [0.0; N];
+        e[j] = EPS;
+        let mut col = [0.0; N];
+        system.rhs(t, &e, &mut col);
+        for i in 0..N {
+            a[i][j] = (col[i] - b[i]) / EPS;
+        }
+    }
+    (a, b.to_vec())
+}
+
+/// Exact solution of `x' = A x + b` over a time `h` from `x0`, via the exponential of the
+/// augmented matrix `[[A, b], [0, 0]]` (works for singular `A`, e.g. a free rotation).
+pub fn linear_step(a: &Mat, b: &[f64], x0: &[f64], h: f64) -> Vec<f64> {
+    let n = a.len();
+    let mut aug = vec![vec![0.0; n + 1]; n + 1];
+    for i in 0..n {
+        for j in 0..n {
+            aug[i][j] = a[i][j] * h;
+        }
+        aug[i][n] = b[i] * h;
+    }
+    let e = expm(&aug);
+    (0..n)
+        .map(|i| (0..n).map(|j| e[i][j] * x0[j]).sum::<f64>() + e[i][n])
+        .collect()
+}
