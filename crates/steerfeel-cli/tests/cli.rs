@@ -1,0 +1,205 @@
+//! The `steerfeel` binary on good and bad input: outputs, formats and exit codes.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn steerfeel(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
+        .args(args)
+        .output()
+        .expect("run steerfeel")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap()
+}
+
+#[test]
+fn params_prints_the_embedded_documented_file() {
+    let o = steerfeel(&["params"]);
+    assert!(o.status.success());
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("[eps.worm_drive]") && text.contains("(mu_kmax)") && text.contains("[N s/m]"));
+    steerfeel::Parameters::from_toml_str(&text, "stdout").unwrap();
+}
+
+#[test]
+fn simulate_writes_the_documented_columns() {
+    let dir = tempfile::tempdir().unwrap();
+    for (system, header) in [
+        ("eps", "t,theta_sw,theta_ww,theta_wg,theta_em,x_r"),
+        ("hwa", "t,theta_sw,theta_ww,theta_wg,theta_em"),
+        ("rwa", "t,theta_ww,theta_wg,theta_em,x_r"),
+    ] {
+        let out = dir.path().join(format!("{system}.csv"));
+        let o = steerfeel(&[
+            "simulate",
+            "--system",
+            system,
+            "--amplitude",
+            "4.5",
+            "--t-end",
+            "0.2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = read(&out);
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some(header));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 201, "one row per 1 ms sample from 0 to 0.2 s");
+        assert_eq!(rows[0][0], 0.0);
+        assert!(rows[0][1..].iter().all(|&v| v == 0.0), "starts from rest");
+        assert!(rows[200][1] > 0.0, "a positive torque turns it positively");
+    }
+}
+
+#[test]
+fn simulate_other_inputs_and_velocities() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("t_em.csv");
+    std::fs::write(&table, "t,T_em\n0,0\n0.05,2\n0.1,0\n").unwrap();
+    let out = dir.path().join("o.csv");
+    for extra in [
+        vec!["--input", "step", "--amplitude", "1"],
+        vec!["--input", "ramp", "--rate", "10", "--duration", "0.05"],
+        vec!["--input", "sine", "--amplitude", "-2", "--frequency", "5"],
+        vec!["--input", "table", "--table", table.to_str().unwrap()],
+    ] {
+        let mut args = vec!["simulate", "--system", "hwa", "--t-end", "0.1", "--velocities", "--out"];
+        args.push(out.to_str().unwrap());
+        args.extend(extra.iter());
+        let o = steerfeel(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        assert!(read(&out).starts_with("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em\n"));
+    }
+}
+
+#[test]
+fn paper_json_has_the_documented_keys() {
+    let o = steerfeel(&["paper", "--json", "--dt", "5e-5"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in [
+        "family",
+        "best",
+        "tau_hwa",
+        "scaling_coefficient",
+        "excitation_window_error_pct",
+        "criterion_met",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    let family = v["family"].as_array().unwrap();
+    assert_eq!(family.len(), 13);
+    assert_eq!(family[8]["amplitude"], 3.2769);
+    assert_eq!(family[0]["mean_relative_error_pct"], 100.0);
+    assert!(v["best"]["amplitude"].as_f64().unwrap() > 0.0);
+    assert!(v["best"]["mean_relative_error_pct"].as_f64().is_some());
+}
+
+#[test]
+fn paper_text_and_out_dir() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let o = steerfeel(&["paper", "--dt", "5e-5", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    assert!(text.contains("Table 1") && text.contains("tau_HWA") && text.contains("s_EPS2HWA"));
+    let table = read(&out.join("table.csv"));
+    assert!(table.starts_with("index,amplitude,mean_relative_error_pct,paper_error_pct\n"));
+    assert_eq!(table.lines().count(), 1 + 13 + 1);
+    let angles = read(&out.join("angles.csv"));
+    assert!(angles.starts_with("t,theta_sw_eps,theta_sw_hwa_j0,"));
+    assert!(angles.lines().next().unwrap().ends_with(",theta_sw_hwa_best"));
+    assert!(read(&out.join("torques.csv")).starts_with("t,t_em_eps,t_em_hwa_j0,"));
+    assert!(read(&out.join("momentary_error.csv")).starts_with("t,delta_pct\n0,\n"));
+    serde_json::from_str::<serde_json::Value>(&read(&out.join("summary.json"))).unwrap();
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left behind");
+}
+
+#[test]
+fn bad_parameter_file_exits_2_naming_the_file_and_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    let text = steerfeel::EMBEDDED_TOML.replace("mass                 = 3.0", "mass                 = -3.0");
+    std::fs::write(&bad, text).unwrap();
+    for cmd in [
+        vec!["paper"],
+        vec!["params"],
+        vec!["simulate", "--system", "eps", "--amplitude", "1", "--out", "x.csv"],
+    ] {
+        let mut args = cmd.clone();
+        args.extend(["--params", bad.to_str().unwrap()]);
+        let o = steerfeel(&args);
+        assert_eq!(o.status.code(), Some(2), "{cmd:?}");
+        let msg = stderr(&o);
+        assert!(
+            msg.contains("bad.toml") && msg.contains("eps.rack.mass") && msg.contains("-3"),
+            "{msg}"
+        );
+    }
+    let o = steerfeel(&["paper", "--params", "/nonexistent/p.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("/nonexistent/p.toml"));
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    let cases: [&[&str]; 6] = [
+        &["frobnicate"],
+        &["paper", "--dt", "-1"],
+        &["paper", "--amplitudes", "1,9"],
+        &["simulate", "--system", "eps", "--out", "x.csv"],
+        &["simulate", "--system", "car", "--amplitude", "1", "--out", "x.csv"],
+        &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--sample",
+            "0",
+            "--out",
+            "x.csv",
+        ],
+    ];
+    for args in cases {
+        let o = steerfeel(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).is_empty());
+    }
+}
+
+#[test]
+fn divergence_exits_1_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.csv");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--amplitude",
+        "4.5",
+        "--dt",
+        "1e-3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let msg = stderr(&o);
+    assert!(msg.contains("diverged") && msg.contains("smaller step"), "{msg}");
+    assert!(!out.exists(), "no partial output");
+}

@@ -1,0 +1,240 @@
+//! The metric (Eqs. 4.2 to 4.4), the time constant and the amplitude search on cases with
+//! known answers, and the experiment against an independent first fit.
+
+mod common;
+
+use common::{check, Expect};
+use steerfeel::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure};
+use steerfeel::{hwa_trajectory, run_experiment, ExperimentConfig, Hwa, NoProgress, Parameters, Rk4, Sampling};
+
+#[test]
+fn metric_known_answers() {
+    let reference = [0.0, 1.0, 2.0, 4.0, -2.0];
+    let candidate = [0.0, 1.1, 1.8, 4.0, -1.0];
+    let momentary = momentary_relative_error(&reference, &candidate);
+    assert_eq!(momentary[0], None, "zero reference: no relative error");
+    let want = [10.0, 10.0, 0.0, 50.0];
+    for (got, want) in momentary[1..].iter().zip(want) {
+        check(
+            got.unwrap(),
+            &Expect {
+                name: "Eq. 4.2",
+                want,
+                tol: 1e-12,
+                why: "rounding",
+            },
+        );
+    }
+    let mean = mean_relative_error(&reference, &candidate, 0..5).unwrap();
+    check(
+        mean,
+        &Expect {
+            name: "Eq. 4.4",
+            want: 17.5,
+            tol: 1e-12,
+            why: "the zero sample is left out: 70/4",
+        },
+    );
+    assert_eq!(mean_relative_error(&reference, &candidate, 0..1), None);
+    // A still candidate against any moving reference is exactly 100 % off.
+    assert_eq!(mean_relative_error(&reference, &[0.0; 5], 0..5), Some(100.0));
+}
+
+/// The exact fixed point of tau = first t with 1 - exp(-t/T) = f (1 - exp(-5 tau / T)).
+fn first_order_tau(time_constant: f64, fraction: f64) -> f64 {
+    let h = |tau: f64| (1.0 - (-tau / time_constant).exp()) - fraction * (1.0 - (-5.0 * tau / time_constant).exp());
+    let (mut lo, mut hi) = (1e-6, 3.0 * time_constant);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if h(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn time_constant_of_a_first_order_response() {
+    let interval = 1e-3;
+    for (t, fraction, gain) in [(0.8, 1.0 - (-1.0f64).exp(), 1.0), (0.5, 0.6231, -3.0), (1.2, 0.5, 0.01)] {
+        let angle: Vec<f64> = (0..=8000)
+            .map(|k| gain * (1.0 - (-(k as f64) * interval / t).exp()))
+            .collect();
+        let got = time_constant(&angle, interval, fraction).unwrap();
+        check(
+            got,
+            &Expect {
+                name: "tau",
+                want: first_order_tau(t, fraction),
+                tol: 1e-6,
+                why: "linear interpolation between 1 ms samples of a smooth curve",
+            },
+        );
+    }
+    // Too short a record for 5 tau: the caller is told how long it must be.
+    let angle: Vec<f64> = (0..=2000).map(|k| 1.0 - (-(k as f64) * 1e-3 / 0.8).exp()).collect();
+    match time_constant(&angle, 1e-3, 0.6321) {
+        Err(TimeConstantFailure::HorizonTooShort { needed }) => assert!(needed > 2.0),
+        other => panic!("expected HorizonTooShort, got {other:?}"),
+    }
+    assert!(matches!(
+        time_constant(&[0.0; 100], 1e-3, 0.6321),
+        Err(TimeConstantFailure::NotFound(_))
+    ));
+}
+
+/// Parameters whose HWA is linear (no friction, preload so large that both flanks stay
+/// loaded), so the HWA angle is exactly proportional to the amplitude.
+fn linear_hwa_params() -> Parameters {
+    let mut p = Parameters::embedded();
+    p.set("hwa.worm_drive.friction_max", 0.0).unwrap();
+    p.set("hwa.worm_drive.preload", 5000.0).unwrap();
+    p
+}
+
+fn coarse() -> ExperimentConfig {
+    ExperimentConfig {
+        rk4: Rk4 { dt: 5e-5 },
+        ..ExperimentConfig::default()
+    }
+}
+
+/// For a linear HWA, theta_b(A) = A g(t), and the mean relative error sum |A g_i - a_i| / |a_i|
+/// is minimised by the weighted median of a_i / g_i with weights |g_i / a_i|: an answer found
+/// without the experiment's grid, Brent search or tau iteration.
+#[test]
+fn search_finds_the_known_minimum_of_a_linear_hwa() {
+    let p = linear_hwa_params();
+    let config = coarse();
+    let result = run_experiment(&p, &config, &NoProgress).unwrap();
+
+    let sampling = Sampling {
+        t_end: config.horizon,
+        interval: config.sample_interval,
+    };
+    let unit = hwa_trajectory(&p, 1.0, &config.rk4, sampling)
+        .unwrap()
+        .column(Hwa::STEERING_WHEEL_ANGLE);
+    let reference = result.reference.column(0);
+    let tau = time_constant(&unit, config.sample_interval, config.tau_fraction).unwrap();
+    check(
+        result.tau_hwa,
+        &Expect {
+            name: "tau_HWA",
+            want: tau,
+            tol: 1e-9,
+            why: "tau is scale-free for a linear HWA",
+        },
+    );
+    let n = result.window_samples;
+    let mut pts: Vec<(f64, f64)> = (1..n)
+        .map(|i| (reference[i] / unit[i], (unit[i] / reference[i]).abs()))
+        .collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let total: f64 = pts.iter().map(|p| p.1).sum();
+    let mut acc = 0.0;
+    let median = pts.iter().find(|p| {
+        acc += p.1;
+        acc >= total / 2.0
+    });
+    let best = median.unwrap().0;
+    check(
+        result.best.amplitude,
+        &Expect {
+            name: "best amplitude",
+            want: best,
+            tol: 1.5e-4,
+            why: "Brent to 1e-4 N m on a convex kinked curve",
+        },
+    );
+    let err_at =
+        |a: f64| mean_relative_error(&reference, &unit.iter().map(|g| a * g).collect::<Vec<_>>(), 0..n).unwrap();
+    check(
+        result.best.mean_relative_error_pct,
+        &Expect {
+            name: "best error",
+            want: err_at(best),
+            tol: 1e-3,
+            why: "the curve is flat at its minimum",
+        },
+    );
+    // Every grid row is the same metric of the same (scaled) trajectory.
+    for m in &result.family {
+        check(
+            m.mean_relative_error_pct,
+            &Expect {
+                name: "Table 1 row",
+                want: err_at(m.amplitude),
+                tol: 1e-9,
+                why: "linearity, rounding only",
+            },
+        );
+    }
+    check(
+        result.scaling_coefficient,
+        &Expect {
+            name: "s_EPS2HWA",
+            want: result.best.amplitude / 4.5,
+            tol: 1e-15,
+            why: "Eq. 5.1",
+        },
+    );
+    assert_eq!(result.criterion_met, result.best.mean_relative_error_pct <= 5.0);
+    let exc = (1..=125)
+        .map(|i| ((result.best.amplitude * unit[i] - reference[i]) / reference[i]).abs())
+        .sum::<f64>()
+        / 125.0
+        * 100.0;
+    check(
+        result.excitation_window_error_pct,
+        &Expect {
+            name: "excitation-window error",
+            want: exc,
+            tol: 1e-6,
+            why: "mean of Eq. 4.2 over t in (0, 0.125]",
+        },
+    );
+}
+
+/// Guards the experiment end to end: Table 1 index 0 (no torque) is exactly 100 % off, and
+/// the other rows of the parameter set of shared/reference/parameters-literature.md land
+/// within 0.5 points of the figures an independent implementation found for it (window 4.915 s,
+/// dt 2e-5 s; ours differ in window and step, which moves the rows by up to ~0.2 points).
+#[test]
+fn literature_parameter_set_reproduces_its_first_fit() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/literature.toml");
+    let p = Parameters::from_file(std::path::Path::new(path)).unwrap();
+    let result = run_experiment(
+        &p,
+        &ExperimentConfig {
+            rk4: Rk4 { dt: 2e-5 },
+            ..ExperimentConfig::default()
+        },
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(result.family[0].mean_relative_error_pct, 100.0);
+    let first_fit = [88.5, 70.9, 56.1, 41.3, 26.6, 11.9, 7.66, 7.75, 9.56, 19.0, 32.1];
+    for (m, want) in result.family[2..].iter().zip(first_fit) {
+        check(
+            m.mean_relative_error_pct,
+            &Expect {
+                name: "Table 1 row",
+                want,
+                tol: 0.5,
+                why: "independent implementation, other window and step",
+            },
+        );
+    }
+    check(
+        result.tau_hwa,
+        &Expect {
+            name: "tau_HWA",
+            want: 0.978,
+            tol: 0.03,
+            why: "same, tau quoted as 'about'",
+        },
+    );
+}
