@@ -2,8 +2,12 @@
 //!
 //! Exit codes, mapped in one place ([`exit_code`]): 0 success, 1 the run failed, 2 bad usage or input.
 
+mod figures;
 mod output;
 mod paper;
+mod plot;
+mod progress;
+mod report;
 mod simulate;
 
 use std::path::PathBuf;
@@ -19,6 +23,8 @@ use steerfeel::Parameters;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    global: progress::GlobalOptions,
 }
 
 #[derive(Debug, Subcommand)]
@@ -85,7 +91,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Paper(args) => paper::run(&args),
+        Command::Paper(args) => paper::run(&args, cli.global),
         Command::Simulate(args) => simulate::run(&args),
         Command::Params(args) => {
             match &args.params {

@@ -1,14 +1,18 @@
-//! `steerfeel paper`: the paper's experiment, its Table 1 and summary as text, JSON and CSV.
+//! `steerfeel paper`: the paper's experiment, its Table 1 and summary as text, JSON and CSV, and
+//! with `--out` its figures (SVG, PNG) and a self-contained `report.html`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde_json::json;
-use steerfeel::{paper_figures, run_experiment, Eps, ExperimentConfig, ExperimentResult, Hwa, NoProgress, Rk4, Signal};
+use steerfeel::{paper_figures, run_experiment, Eps, ExperimentConfig, ExperimentResult, Hwa, Parameters, Rk4, Signal};
 
+use crate::figures::MemberChoice;
 use crate::output::{write_atomic, Csv};
-use crate::{load_params, BadInput};
+use crate::progress::{Bar, GlobalOptions};
+use crate::report::{command_line, report_html, ReportInput};
+use crate::{figures, load_params, plot, BadInput};
 
 /// Options of `steerfeel paper`.
 #[derive(Debug, clap::Args)]
@@ -41,9 +45,14 @@ pub struct PaperArgs {
     /// Print the results as one JSON object on stdout instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Write trajectories, torques, the table and the momentary error as CSV into DIR.
+    /// Write trajectories, torques, the table and the momentary error as CSV, the figures as SVG
+    /// and PNG, and report.html into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Family members (indices into the grid) drawn in Figs. 4a and 4b besides the refined best
+    /// (default: 0,8,11 as in the paper, those the family has).
+    #[arg(long, value_delimiter = ',', value_name = "I,J,...")]
+    pub members: Option<Vec<usize>>,
 }
 
 /// The experiment configuration the options describe.
@@ -76,12 +85,27 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
 }
 
 /// Runs `steerfeel paper`.
-pub fn run(args: &PaperArgs) -> Result<()> {
+pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     let params = load_params(args.params.as_ref())?;
     let config = config(args, params.excitation.reference_amplitude)?;
-    let result = run_experiment(&params, &config, &NoProgress)?;
+    // Checked before the long run, so a bad --members fails at once.
+    let choice = MemberChoice::new(args.members.as_deref(), config.amplitudes.len())?;
+    let bar = Bar::new(global);
+    let result = run_experiment(&params, &config, &bar)?;
+    bar.finish();
     if let Some(dir) = &args.out {
         write_outputs(&result, dir)?;
+        let source = args
+            .params
+            .as_ref()
+            .map_or(steerfeel::EMBEDDED_NAME.to_string(), |p| p.display().to_string());
+        let report = ReportOptions {
+            choice: &choice,
+            params: &params,
+            params_source: &source,
+            command_line: &command_line(std::env::args()),
+        };
+        write_figures_and_report(&result, &report, dir)?;
     }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&to_json(&result))?);
@@ -291,4 +315,34 @@ pub fn write_outputs(r: &ExperimentResult, dir: &Path) -> Result<()> {
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&to_json(r))?.as_bytes(),
     )
+}
+
+/// What the figures and the report need besides the results.
+pub struct ReportOptions<'a> {
+    /// The members drawn in Figs. 4a and 4b.
+    pub choice: &'a MemberChoice,
+    /// The parameter set used.
+    pub params: &'a Parameters,
+    /// Where the parameters came from.
+    pub params_source: &'a str,
+    /// The command line.
+    pub command_line: &'a str,
+}
+
+/// Writes each figure as `STEM.svg` and `STEM.png`, then `report.html`, into `dir`.
+pub fn write_figures_and_report(r: &ExperimentResult, options: &ReportOptions<'_>, dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))?;
+    let mut drawn = Vec::new();
+    for fig in figures::paper_figures(r, options.choice) {
+        let svg = plot::write_figure(&fig, dir)?;
+        drawn.push((fig, svg));
+    }
+    let html = report_html(&ReportInput {
+        result: r,
+        params: options.params,
+        params_source: options.params_source,
+        command_line: options.command_line,
+        figures: &drawn,
+    });
+    write_atomic(&dir.join("report.html"), html.as_bytes())
 }

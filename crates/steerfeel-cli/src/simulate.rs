@@ -1,13 +1,14 @@
-//! `steerfeel simulate`: one system, one input, its trajectory as CSV.
+//! `steerfeel simulate`: one system, one input, its trajectory as CSV (and, with `--plot` or
+//! `--plot-dir`, its positions drawn against time).
 
 use std::path::PathBuf;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::ValueEnum;
 use steerfeel::{simulate, Eps, Hwa, Inputs, Rk4, Rwa, Sampling, Signal, Table, Trajectory};
 
 use crate::output::Csv;
-use crate::{load_params, BadInput};
+use crate::{figures, load_params, plot, BadInput};
 
 /// The system to simulate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -86,6 +87,12 @@ pub struct SimulateArgs {
     /// Output CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
+    /// Also draw the positions against time into FILE (.png or .svg).
+    #[arg(long, value_name = "FILE.png|FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Also draw the positions against time as DIR/trajectory.svg and DIR/trajectory.png.
+    #[arg(long, value_name = "DIR")]
+    pub plot_dir: Option<PathBuf>,
 }
 
 fn need(value: Option<f64>, flag: &str, input: &str) -> Result<f64> {
@@ -151,6 +158,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         _ => {}
     }
+    if let Some(path) = &args.plot {
+        plot::Format::of(path)?; // fail before the run, not after it
+    }
     let rk4 = Rk4::new(args.dt)?;
     let sampling = Sampling {
         t_end: args.t_end,
@@ -161,7 +171,46 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &rk4, sampling)?,
         SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &rk4, sampling)?,
     };
-    write_trajectory(&trajectory, args.velocities, &args.out)
+    write_trajectory(&trajectory, args.velocities, &args.out)?;
+    write_plots(args, &trajectory)
+}
+
+fn write_plots(args: &SimulateArgs, trajectory: &Trajectory) -> Result<()> {
+    if args.plot.is_none() && args.plot_dir.is_none() {
+        return Ok(());
+    }
+    let title = format!(
+        "{} under a {} motor torque",
+        system_name(args.system),
+        input_name(args.input)
+    );
+    let fig = figures::trajectory_figure(trajectory, &title);
+    if let Some(path) = &args.plot {
+        plot::write_figure_to(&fig, path)?;
+    }
+    if let Some(dir) = &args.plot_dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the plot folder", dir.display()))?;
+        plot::write_figure(&fig, dir)?;
+    }
+    Ok(())
+}
+
+fn system_name(system: SystemKind) -> &'static str {
+    match system {
+        SystemKind::Eps => "Column EPS",
+        SystemKind::Hwa => "SBW hand wheel actuator (HWA)",
+        SystemKind::Rwa => "SBW road wheel actuator (RWA)",
+    }
+}
+
+fn input_name(input: InputKind) -> &'static str {
+    match input {
+        InputKind::Pulse => "pulse",
+        InputKind::Step => "step",
+        InputKind::Ramp => "ramp",
+        InputKind::Sine => "sine",
+        InputKind::Table => "tabulated",
+    }
 }
 
 /// Writes `t` and the position columns (and the velocities if asked) of a trajectory.

@@ -1,0 +1,333 @@
+//! Drawing of [`Figure`]s with plotters, as SVG text or PNG bytes rendered in memory and written
+//! atomically, using the DejaVu Sans font compiled into the binary (no system font needed).
+
+use std::path::Path;
+use std::sync::OnceLock;
+
+use anyhow::{anyhow, Context, Result};
+use image::ImageEncoder as _;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle, RGBColor};
+
+use crate::figures::{Figure, Panel, Role};
+use crate::output::write_atomic;
+use crate::BadInput;
+
+/// The bundled font (see `assets/DejaVu-LICENSE.txt`).
+const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Image width [px]: readable at A4 width.
+pub const WIDTH: u32 = 1600;
+/// Height of a one-panel figure [px].
+pub const HEIGHT: u32 = 1000;
+/// Height of each panel of a multi-panel figure [px].
+const PANEL_HEIGHT: u32 = 420;
+const TITLE_PX: u32 = 40;
+const LABEL_PX: u32 = 28;
+const AXIS_DESC_PX: u32 = 32;
+const LEGEND_PX: u32 = 28;
+
+/// Registers the bundled font once; later calls return the first outcome.
+fn ensure_font() -> Result<()> {
+    static REGISTERED: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+    REGISTERED
+        .get_or_init(|| register_font(FAMILY, FontStyle::Normal, FONT).map_err(|_| "invalid font".to_string()))
+        .clone()
+        .map_err(|e| anyhow!("the bundled DejaVu Sans font: {e}"))
+}
+
+/// The pixel size of `fig`.
+pub fn size(fig: &Figure) -> (u32, u32) {
+    match fig.panels.len() {
+        0 | 1 => (WIDTH, HEIGHT),
+        n => (WIDTH, 120 + PANEL_HEIGHT * n as u32),
+    }
+}
+
+/// The paper's colours where it names them (EPS reference green, members magenta, red, blue),
+/// then more distinct ones.
+const MEMBER_COLOURS: [RGBColor; 8] = [
+    RGBColor(200, 0, 200),
+    RGBColor(220, 20, 20),
+    RGBColor(20, 60, 220),
+    RGBColor(230, 130, 0),
+    RGBColor(0, 160, 170),
+    RGBColor(130, 80, 30),
+    RGBColor(120, 40, 180),
+    RGBColor(100, 100, 100),
+];
+const REFERENCE: RGBColor = RGBColor(0, 150, 0);
+
+enum Look {
+    Line(RGBColor, u32),
+    Dashed(RGBColor, u32),
+    LineWithMarkers(RGBColor, u32),
+    Markers(RGBColor, u32),
+    BigMarker(RGBColor, u32),
+}
+
+fn look(role: Role) -> Look {
+    match role {
+        Role::Reference => Look::Line(REFERENCE, 5),
+        Role::Member(n) => Look::Line(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 4),
+        Role::Best => Look::Dashed(BLACK, 3),
+        Role::Error => Look::Line(RGBColor(20, 60, 220), 4),
+        Role::Family => Look::LineWithMarkers(RGBColor(20, 60, 220), 4),
+        Role::Paper => Look::Markers(RGBColor(220, 20, 20), 11),
+        Role::RefinedMinimum => Look::BigMarker(BLACK, 16),
+    }
+}
+
+/// `(min, max)` of the finite values, widened by 5 % (or by 1 when flat).
+fn range<'a>(values: impl Iterator<Item = &'a f64>, from_zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return (0.0, 1.0);
+    }
+    if from_zero {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    let span = hi - lo;
+    if span <= f64::EPSILON * hi.abs().max(1.0) {
+        return (lo - 1.0, hi + 1.0);
+    }
+    let pad = 0.05 * span;
+    (if from_zero && lo == 0.0 { 0.0 } else { lo - pad }, hi + pad)
+}
+
+type DrawResult<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+/// Where a legend covers the fewest data points: the legend box is taken as the right or left
+/// 45 % of the width and a height growing with the number of entries.
+fn legend_position(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+    let height = (0.06 + 0.065 * panel.series.len() as f64).min(0.6);
+    let candidates = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let covered = |right: bool, upper: bool| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().zip(&s.y))
+            .filter(|(&x, &y)| {
+                let fx = (x - x0) / (x1 - x0);
+                let fy = (y - y0) / (y1 - y0);
+                let in_x = if right { fx >= 0.55 } else { fx <= 0.45 };
+                let in_y = if upper { fy >= 1.0 - height } else { fy <= height };
+                in_x && in_y
+            })
+            .count()
+    };
+    // The first candidate wins ties, so an empty upper right is preferred.
+    candidates
+        .into_iter()
+        .min_by_key(|&(_, right, upper)| covered(right, upper))
+        .map_or(SeriesLabelPosition::UpperRight, |(p, _, _)| p)
+}
+
+/// A tick label without trailing zeros (`2500`, `0.5`, `0.12`).
+fn tick(v: &f64) -> String {
+    let r = (v * 1e9).round() / 1e9;
+    if r == 0.0 {
+        "0".to_string()
+    } else {
+        format!("{r}")
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, x_label: &str, panel: &Panel) -> DrawResult<DB> {
+    let sampled = panel.series.iter().all(|s| s.x.len() > 2);
+    let (x0, x1) = if sampled {
+        // Sampled curves (time axes): from 0 (or the first sample) to the last sample, unpadded.
+        let xs = || {
+            panel
+                .series
+                .iter()
+                .flat_map(|s| &s.x)
+                .copied()
+                .filter(|x| x.is_finite())
+        };
+        let first = xs().fold(f64::INFINITY, f64::min).min(0.0);
+        let last = xs().fold(f64::NEG_INFINITY, f64::max);
+        if last > first {
+            (first, last)
+        } else {
+            range(panel.series.iter().flat_map(|s| &s.x), false)
+        }
+    } else {
+        // Markers: padded so none is cut at the edge.
+        range(panel.series.iter().flat_map(|s| &s.x), false)
+    };
+    let (y0, y1) = range(panel.series.iter().flat_map(|s| &s.y), panel.y_from_zero);
+    let mut chart = ChartBuilder::on(area)
+        .margin(20)
+        .margin_right(50)
+        .x_label_area_size(100)
+        .y_label_area_size(150)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(&panel.y_label)
+        .label_style((FAMILY, LABEL_PX))
+        .axis_desc_style((FAMILY, AXIS_DESC_PX))
+        .bold_line_style(BLACK.mix(0.15))
+        .light_line_style(BLACK.mix(0.05))
+        .x_labels(10)
+        .y_labels(8)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .draw()?;
+    for s in &panel.series {
+        let points = || {
+            s.x.iter()
+                .copied()
+                .zip(s.y.iter().copied())
+                .filter(|(x, y)| x.is_finite() && y.is_finite())
+        };
+        match look(s.role) {
+            Look::Line(c, w) => {
+                chart
+                    .draw_series(LineSeries::new(points(), c.stroke_width(w)))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 50, y)], c.stroke_width(w)));
+            }
+            Look::Dashed(c, w) => {
+                chart
+                    .draw_series(DashedLineSeries::new(points(), 14, 10, c.stroke_width(w)))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (18, 0)], c.stroke_width(w))
+                            + PathElement::new(vec![(30, 0), (48, 0)], c.stroke_width(w))
+                    });
+            }
+            Look::LineWithMarkers(c, w) => {
+                chart.draw_series(LineSeries::new(points(), c.stroke_width(w)))?;
+                chart
+                    .draw_series(points().map(|p| Circle::new(p, 2 * w, c.filled())))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (50, 0)], c.stroke_width(w))
+                            + Circle::new((25, 0), 2 * w, c.filled())
+                    });
+            }
+            Look::Markers(c, r) => {
+                let r = r as i32;
+                chart
+                    .draw_series(points().map(|(x, y)| {
+                        EmptyElement::at((x, y)) + Rectangle::new([(-r, -r), (r, r)], c.stroke_width(3))
+                    }))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x + 25, y)) + Rectangle::new([(-r, -r), (r, r)], c.stroke_width(3))
+                    });
+            }
+            Look::BigMarker(c, r) => {
+                chart
+                    .draw_series(points().map(|p| Circle::new(p, r, c.filled())))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| Circle::new((x + 25, y), r, c.filled()));
+            }
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(legend_position(panel, (x0, x1), (y0, y1)))
+        .margin(24)
+        .legend_area_size(70)
+        .border_style(BLACK.mix(0.6))
+        .background_style(WHITE.mix(0.9))
+        .label_font((FAMILY, LEGEND_PX))
+        .draw()?;
+    Ok(())
+}
+
+fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let body = root.margin(18, 0, 0, 0).titled(&fig.title, (FAMILY, TITLE_PX))?;
+    let areas = body.split_evenly((fig.panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(&fig.panels) {
+        draw_panel(area, &fig.x_label, panel)?;
+    }
+    root.present()
+}
+
+/// `fig` as an SVG document.
+pub fn render_svg(fig: &Figure) -> Result<String> {
+    ensure_font()?;
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size(fig)).into_drawing_area();
+        draw(root, fig).map_err(|e| anyhow!("drawing {} as SVG: {e}", fig.stem))?;
+    }
+    Ok(text)
+}
+
+/// `fig` as PNG bytes.
+pub fn render_png(fig: &Figure) -> Result<Vec<u8>> {
+    ensure_font()?;
+    let (w, h) = size(fig);
+    let mut rgb = vec![0u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        draw(root, fig).map_err(|e| anyhow!("drawing {} as PNG: {e}", fig.stem))?;
+    }
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&rgb, w, h, image::ColorType::Rgb8)
+        .with_context(|| format!("encoding {} as PNG", fig.stem))?;
+    Ok(png)
+}
+
+/// An image format, from a file name's extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Scalable vector graphics.
+    Svg,
+    /// Portable network graphics.
+    Png,
+}
+
+impl Format {
+    /// The format `path` names by its extension (`.svg` or `.png`, any case).
+    pub fn of(path: &Path) -> Result<Self> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("svg") => Ok(Format::Svg),
+            Some("png") => Ok(Format::Png),
+            _ => Err(BadInput(format!("{}: the plot file must end in .png or .svg", path.display())).into()),
+        }
+    }
+}
+
+/// Draws `fig` into `path` (format from its extension), whole or not at all.
+pub fn write_figure_to(fig: &Figure, path: &Path) -> Result<()> {
+    match Format::of(path)? {
+        Format::Svg => write_atomic(path, render_svg(fig)?.as_bytes()),
+        Format::Png => write_atomic(path, &render_png(fig)?),
+    }
+}
+
+/// Draws `fig` as `DIR/STEM.svg` and `DIR/STEM.png`; returns the SVG text (for the report).
+pub fn write_figure(fig: &Figure, dir: &Path) -> Result<String> {
+    let svg = render_svg(fig)?;
+    write_atomic(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
+    write_atomic(&dir.join(format!("{}.png", fig.stem)), &render_png(fig)?)?;
+    Ok(svg)
+}

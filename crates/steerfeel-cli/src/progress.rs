@@ -1,0 +1,66 @@
+//! The progress bar of long runs: a [`steerfeel::Progress`] drawn with indicatif on stderr, only
+//! when stderr is a terminal and `--quiet` is not given.
+
+use std::io::IsTerminal as _;
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Options that apply to every subcommand.
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct GlobalOptions {
+    /// Never draw a progress bar (it is drawn only when stderr is a terminal anyway).
+    #[arg(long, short = 'q', global = true)]
+    pub quiet: bool,
+}
+
+/// A progress bar over the family members, with the refinement as its message.
+pub struct Bar {
+    bar: Option<ProgressBar>,
+}
+
+impl Bar {
+    /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
+    pub fn new(options: GlobalOptions) -> Self {
+        let show = !options.quiet && std::io::stderr().is_terminal();
+        Self {
+            bar: show.then(|| {
+                let style = ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:30}] {elapsed} {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar())
+                    .progress_chars("=> ");
+                ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
+            }),
+        }
+    }
+
+    /// Removes the bar from the terminal.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl steerfeel::Progress for Bar {
+    fn member_done(&self, done: usize, total: usize) {
+        if let Some(b) = &self.bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+            if done == total {
+                b.set_message("refining the best amplitude");
+            }
+        }
+    }
+
+    fn refinement_evaluated(&self, amplitude: f64, error_pct: f64) {
+        if let Some(b) = &self.bar {
+            b.set_message(format!("refining: A = {amplitude:.5} N m, error {error_pct:.3} %"));
+            b.tick();
+        }
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
