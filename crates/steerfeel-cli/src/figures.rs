@@ -402,3 +402,215 @@ pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
         panels,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::sync::OnceLock;
+
+    use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4};
+
+    use super::*;
+
+    /// One coarse but stable run of the experiment, shared by the tests of this binary.
+    fn result() -> &'static ExperimentResult {
+        static RESULT: OnceLock<ExperimentResult> = OnceLock::new();
+        RESULT.get_or_init(|| {
+            let config = ExperimentConfig {
+                rk4: Rk4 { dt: 5e-5 },
+                amplitudes: vec![0.0, 1.0, 3.2769, 4.0025, 4.5],
+                ..Default::default()
+            };
+            run_experiment(&Parameters::embedded(), &config, &NoProgress).expect("the experiment runs")
+        })
+    }
+
+    /// Members 0, 2 (3.2769 N m, the paper's j = 8) and 3 (4.0025 N m, the paper's j = 11).
+    fn choice() -> MemberChoice {
+        MemberChoice::new(Some(&[0, 2, 3]), result().family.len()).expect("in range")
+    }
+
+    fn assert_close(a: f64, b: f64, what: &str) {
+        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{what}: {a} != {b}");
+    }
+
+    #[test]
+    fn member_choice_checks_indices_and_defaults_to_the_papers() {
+        assert_eq!(MemberChoice::new(None, 13).unwrap().indices, vec![0, 8, 11]);
+        assert_eq!(MemberChoice::new(None, 9).unwrap().indices, vec![0, 8]);
+        assert_eq!(MemberChoice::new(Some(&[4, 1]), 5).unwrap().indices, vec![4, 1]);
+        let err = MemberChoice::new(Some(&[1, 5]), 5).unwrap_err();
+        assert!(err.downcast_ref::<BadInput>().is_some(), "{err}");
+    }
+
+    #[test]
+    fn fig4a_torques_are_the_pulses() {
+        let r = result();
+        let series = fig4a_series(r, &choice());
+        let n = samples_up_to(4.0 * r.pulse_duration, r.config.sample_interval);
+        let amplitudes: Vec<f64> = std::iter::once(r.reference_amplitude)
+            .chain(choice().indices.iter().map(|&i| r.family[i].amplitude))
+            .chain(std::iter::once(r.best.amplitude))
+            .collect();
+        assert_eq!(series.len(), amplitudes.len());
+        assert_eq!(series[0].role, Role::Reference);
+        assert_eq!(series.last().unwrap().role, Role::Best);
+        for (s, &a) in series.iter().zip(&amplitudes) {
+            assert_eq!(s.x, r.reference.times()[..n].to_vec());
+            for (&t, &y) in s.x.iter().zip(&s.y) {
+                let expected = if t < r.pulse_duration { a } else { 0.0 };
+                assert_eq!(y, expected, "{} at t = {t}", s.label);
+            }
+        }
+        // The pulse is on for the first tau and off for the rest of the span.
+        assert!(series[0].y[0] == r.reference_amplitude && *series[0].y.last().unwrap() == 0.0);
+    }
+
+    #[test]
+    fn fig4b_raw_angles_are_the_trajectories_in_degrees() {
+        let r = result();
+        let series = fig4b_series(r, &choice(), AngleScale::Degrees);
+        let n = r.window_samples;
+        let trajectories: Vec<&Trajectory> = std::iter::once(&r.reference)
+            .chain(choice().indices.iter().map(|&i| &r.family[i].trajectory))
+            .chain(std::iter::once(&r.best.trajectory))
+            .collect();
+        assert_eq!(series.len(), trajectories.len());
+        for (s, t) in series.iter().zip(trajectories) {
+            assert_eq!(s.x, r.reference.times()[..n].to_vec());
+            let expected: Vec<f64> = t.column(0)[..n].iter().map(|a| a.to_degrees()).collect();
+            assert_eq!(s.y, expected, "{}", s.label);
+        }
+        // Member 0 (no torque) does not move.
+        assert!(series[1].y.iter().all(|&y| y == 0.0));
+        // The window ends at 5 tau_HWA.
+        assert!(*series[0].x.last().unwrap() <= r.window_end + 1e-12);
+        assert!(r.window_end - series[0].x.last().unwrap() < r.config.sample_interval);
+    }
+
+    #[test]
+    fn fig4b_normalised_angles_are_divided_by_the_reference_at_5_tau() {
+        let r = result();
+        let norm = normaliser(r);
+        assert_eq!(norm, r.reference.column(0)[r.window_samples - 1]);
+        assert!(norm > 0.0);
+        let raw = fig4b_series(r, &choice(), AngleScale::Degrees);
+        let normalised = fig4b_series(r, &choice(), AngleScale::Normalised);
+        for (a, b) in raw.iter().zip(&normalised) {
+            assert_eq!(a.x, b.x);
+            for (&d, &v) in a.y.iter().zip(&b.y) {
+                assert_close(v, d.to_radians() / norm, &b.label);
+            }
+        }
+        // The reference ends at exactly 1.
+        assert_eq!(*normalised[0].y.last().unwrap(), 1.0);
+        assert_eq!(normalised[2].y[10], r.family[2].trajectory.column(0)[10] / norm);
+    }
+
+    #[test]
+    fn fig5_is_the_momentary_error_over_the_whole_window() {
+        let r = result();
+        let [s] = fig5_series(r).try_into().expect("one series");
+        let expected: Vec<(f64, f64)> = r
+            .momentary_error_pct
+            .iter()
+            .enumerate()
+            .take(r.window_samples)
+            .filter_map(|(k, e)| e.map(|e| (r.reference.times()[k], e)))
+            .collect();
+        assert_eq!(s.x.len(), r.window_samples - 1, "only t = 0 is left out");
+        assert_eq!(s.x, expected.iter().map(|p| p.0).collect::<Vec<_>>());
+        assert_eq!(s.y, expected.iter().map(|p| p.1).collect::<Vec<_>>());
+        // Its mean is the best member's mean relative error (Eq. 4.4).
+        let mean = s.y.iter().sum::<f64>() / s.y.len() as f64;
+        assert!((mean - r.best.mean_relative_error_pct).abs() < 1e-9, "{mean}");
+    }
+
+    #[test]
+    fn fig6_is_the_momentary_error_over_the_excitation_window() {
+        let r = result();
+        let [s] = fig6_series(r).try_into().expect("one series");
+        let n = samples_up_to(r.pulse_duration, r.config.sample_interval);
+        assert_eq!(s.x.len(), n - 1);
+        assert!(s.x.iter().all(|&t| t > 0.0 && t <= r.pulse_duration + 1e-12));
+        for (k, (&t, &y)) in s.x.iter().zip(&s.y).enumerate() {
+            assert_eq!(t, r.reference.times()[k + 1]);
+            assert_eq!(Some(y), r.momentary_error_pct[k + 1]);
+        }
+        let mean = s.y.iter().sum::<f64>() / s.y.len() as f64;
+        assert!((mean - r.excitation_window_error_pct).abs() < 1e-9, "{mean}");
+    }
+
+    #[test]
+    fn error_curve_is_the_family_sorted_by_amplitude_with_the_refined_minimum() {
+        // Shuffle the family to check the sorting.
+        let mut r = result().clone();
+        r.family.reverse();
+        r.family.swap(0, 2);
+        let series = error_vs_amplitude_series(&r);
+        let family = series.iter().find(|s| s.role == Role::Family).expect("family");
+        let mut expected: Vec<(f64, f64)> = r
+            .family
+            .iter()
+            .map(|m| (m.amplitude, m.mean_relative_error_pct))
+            .collect();
+        expected.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(family.x, expected.iter().map(|p| p.0).collect::<Vec<_>>());
+        assert_eq!(family.y, expected.iter().map(|p| p.1).collect::<Vec<_>>());
+        assert!(family.x.windows(2).all(|w| w[0] <= w[1]));
+
+        let min = series.iter().find(|s| s.role == Role::RefinedMinimum).expect("minimum");
+        assert_eq!(min.x, vec![r.best.amplitude]);
+        assert_eq!(min.y, vec![r.best.mean_relative_error_pct]);
+        assert!(family.y.iter().all(|&e| e >= r.best.mean_relative_error_pct));
+
+        let paper = series.iter().find(|s| s.role == Role::Paper).expect("paper");
+        assert_eq!(paper.x, PAPER_AMPLITUDES.to_vec());
+        assert_eq!(paper.y, paper_figures::TABLE1_ERROR_PCT.to_vec());
+    }
+
+    #[test]
+    fn paper_figures_have_units_and_data() {
+        let figs = paper_figures(result(), &choice());
+        let stems: Vec<&str> = figs.iter().map(|f| f.stem.as_str()).collect();
+        assert_eq!(
+            stems,
+            [
+                "fig4a_torques",
+                "fig4b_angles_deg",
+                "fig4b_angles_normalised",
+                "fig5_error_window",
+                "fig6_error_excitation",
+                "table1_error_vs_amplitude"
+            ]
+        );
+        for f in &figs {
+            assert!(f.x_label.contains('['), "{}", f.x_label);
+            for p in &f.panels {
+                assert!(p.y_label.contains('['), "{}", p.y_label);
+                assert!(p.series.iter().all(|s| s.x.len() == s.y.len() && !s.x.is_empty()));
+            }
+        }
+        assert!(figs[2].caption.contains("5 τ_HWA"));
+    }
+
+    #[test]
+    fn trajectory_figure_has_one_panel_per_position() {
+        let r = result();
+        let fig = trajectory_figure(&r.reference, "EPS");
+        assert_eq!(fig.panels.len(), 5);
+        assert_eq!(fig.panels[0].y_label, "theta_sw [deg]");
+        assert_eq!(fig.panels[4].y_label, "x_r [mm]");
+        let rack = &fig.panels[4].series[0];
+        assert_eq!(rack.y[100], r.reference.column(4)[100] * 1000.0);
+        assert_eq!(rack.x, r.reference.times().to_vec());
+    }
+
+    #[test]
+    fn figures_render_as_svg_and_png() {
+        let fig = &paper_figures(result(), &choice())[5];
+        let svg = crate::plot::render_svg(fig).expect("svg");
+        assert!(svg.contains("<svg") && svg.contains("mean relative error"));
+        let png = crate::plot::render_png(fig).expect("png");
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    }
+}

@@ -142,3 +142,31 @@ pub fn report_html(input: &ReportInput<'_>) -> String {
     s.push_str("</table>\n</body>\n</html>\n");
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escapes_html() {
+        assert_eq!(
+            escape(r#"<a href="x">&</a>"#),
+            "&lt;a href=&quot;x&quot;&gt;&amp;&lt;/a&gt;"
+        );
+    }
+
+    #[test]
+    fn quotes_the_command_line() {
+        let args = ["steerfeel", "paper", "--out", "my figs", "--members", "0,8"].map(String::from);
+        assert_eq!(command_line(args), "steerfeel paper --out 'my figs' --members 0,8");
+    }
+
+    #[test]
+    fn inline_svg_drops_the_prolog_and_namespace() {
+        let svg =
+            "<?xml version=\"1.0\"?>\n<svg width=\"10\" height=\"10\" xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>";
+        let s = inline_svg(svg);
+        assert!(s.starts_with("<svg role=\"img\""));
+        assert!(!s.contains("http") && !s.contains("<?xml"));
+    }
+}
