@@ -29,7 +29,8 @@ pub enum Role {
     RefinedMinimum,
 }
 
-/// One curve or set of markers: `y[k]` against `x[k]`, in the plotted units.
+/// One curve or set of markers: `y[k]` against `x[k]`, in the plotted units. A panel whose
+/// series all have empty labels gets no legend.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// Legend text.
@@ -385,7 +386,7 @@ pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
             Panel {
                 y_label: format!("{name} [{unit}]"),
                 series: vec![Series {
-                    label: name.to_string(),
+                    label: String::new(), // the y label names it
                     role: Role::Member(i),
                     x: trajectory.times().to_vec(),
                     y: trajectory.column(i).iter().map(|v| v * factor).collect(),

@@ -145,7 +145,12 @@ fn tick(v: &f64) -> String {
     }
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, x_label: &str, panel: &Panel) -> DrawResult<DB> {
+/// Draws one panel; `x_label` is `None` on panels above the bottom one (they share its x axis).
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    x_label: Option<&str>,
+    panel: &Panel,
+) -> DrawResult<DB> {
     let sampled = panel.series.iter().all(|s| s.x.len() > 2);
     let (x0, x1) = if sampled {
         // Sampled curves (time axes): from 0 (or the first sample) to the last sample, unpadded.
@@ -172,12 +177,12 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, x_label: &str, 
     let mut chart = ChartBuilder::on(area)
         .margin(20)
         .margin_right(50)
-        .x_label_area_size(100)
+        .x_label_area_size(if x_label.is_some() { 100 } else { 50 })
         .y_label_area_size(150)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     chart
         .configure_mesh()
-        .x_desc(x_label)
+        .x_desc(x_label.unwrap_or(""))
         .y_desc(&panel.y_label)
         .label_style((FAMILY, LABEL_PX))
         .axis_desc_style((FAMILY, AXIS_DESC_PX))
@@ -242,6 +247,9 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, x_label: &str, 
             }
         }
     }
+    if panel.series.iter().all(|s| s.label.is_empty()) {
+        return Ok(());
+    }
     chart
         .configure_series_labels()
         .position(legend_position(panel, (x0, x1), (y0, y1)))
@@ -258,8 +266,9 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawR
     root.fill(&WHITE)?;
     let body = root.margin(18, 0, 0, 0).titled(&fig.title, (FAMILY, TITLE_PX))?;
     let areas = body.split_evenly((fig.panels.len().max(1), 1));
-    for (area, panel) in areas.iter().zip(&fig.panels) {
-        draw_panel(area, &fig.x_label, panel)?;
+    let last = fig.panels.len().saturating_sub(1);
+    for (i, (area, panel)) in areas.iter().zip(&fig.panels).enumerate() {
+        draw_panel(area, (i == last).then_some(fig.x_label.as_str()), panel)?;
     }
     root.present()
 }

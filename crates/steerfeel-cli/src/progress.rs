@@ -24,7 +24,7 @@ impl Bar {
         let show = !options.quiet && std::io::stderr().is_terminal();
         Self {
             bar: show.then(|| {
-                let style = ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:30}] {elapsed} {msg}")
+                let style = ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
                     .unwrap_or_else(|_| ProgressStyle::default_bar())
                     .progress_chars("=> ");
                 ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
@@ -53,7 +53,7 @@ impl steerfeel::Progress for Bar {
 
     fn refinement_evaluated(&self, amplitude: f64, error_pct: f64) {
         if let Some(b) = &self.bar {
-            b.set_message(format!("refining: A = {amplitude:.5} N m, error {error_pct:.3} %"));
+            b.set_message(format!("refine: A {amplitude:.5} N m, {error_pct:.3} %"));
             b.tick();
         }
     }
