@@ -24,9 +24,10 @@ impl Bar {
         let show = !options.quiet && std::io::stderr().is_terminal();
         Self {
             bar: show.then(|| {
-                let style = ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar())
-                    .progress_chars("=> ");
+                let style =
+                    ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar())
+                        .progress_chars("=> ");
                 ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
             }),
         }
