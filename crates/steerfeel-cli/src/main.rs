@@ -2,6 +2,7 @@
 //!
 //! Exit codes, mapped in one place ([`exit_code`]): 0 success, 1 the run failed, 2 bad usage or input.
 
+mod calibrate;
 mod figures;
 mod output;
 mod paper;
@@ -33,6 +34,8 @@ enum Command {
     Paper(paper::PaperArgs),
     /// Simulate one system under one input and write its trajectory as CSV.
     Simulate(simulate::SimulateArgs),
+    /// Fit parameters to the paper's published results or to measured trajectories.
+    Calibrate(calibrate::CalibrateArgs),
     /// Print a parameter set as a documented TOML file (default: the embedded set).
     Params(ParamsArgs),
 }
@@ -93,6 +96,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Paper(args) => paper::run(&args, cli.global),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args, cli.global),
         Command::Params(args) => {
             match &args.params {
                 None => print!("{}", steerfeel::EMBEDDED_TOML),

@@ -65,3 +65,41 @@ impl Drop for Bar {
         self.finish();
     }
 }
+
+/// A progress bar over the cost evaluations of a fit, with the current and best cost.
+pub struct FitBar {
+    bar: Option<ProgressBar>,
+}
+
+impl FitBar {
+    /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
+    pub fn new(options: GlobalOptions) -> Self {
+        let show = !options.quiet && std::io::stderr().is_terminal();
+        Self {
+            bar: show.then(|| {
+                let style = ProgressStyle::with_template("fit {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_bar())
+                    .progress_chars("=> ");
+                ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
+            }),
+        }
+    }
+}
+
+impl steerfeel::CalibrationProgress for FitBar {
+    fn evaluated(&self, n: usize, max: usize, cost: f64, best: f64) {
+        if let Some(b) = &self.bar {
+            b.set_length(max as u64);
+            b.set_position(n as u64);
+            b.set_message(format!("cost {cost:.4e}, best {best:.4e}"));
+        }
+    }
+}
+
+impl Drop for FitBar {
+    fn drop(&mut self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}

@@ -14,6 +14,8 @@
 //! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
 //!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors
 //!   ([`ExperimentResult`]); [`metric`] has Eqs. 4.2 to 4.4 and the time constant.
+//! * **Calibration** — [`calibrate`] fits parameters named by their TOML paths, inside bounds,
+//!   to the paper's published results or to measured trajectories ([`CalibrationSpec`]).
 //!
 //! ```
 //! use steerfeel::{simulate, Eps, Inputs, Parameters, Rk4, Sampling, Signal};
@@ -23,6 +25,7 @@
 //! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
 //! ```
 
+mod calibrate;
 mod error;
 mod experiment;
 pub mod metric;
@@ -34,6 +37,10 @@ mod system;
 mod trajectory;
 mod worm;
 
+pub use calibrate::{
+    calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,
+    Scale, TargetFit, TargetSpec,
+};
 pub use error::{Error, Result};
 pub use experiment::paper_figures;
 pub use experiment::{

@@ -1,0 +1,98 @@
+//! `steerfeel calibrate`: fit parameters to the paper's results or to measurements.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::Result;
+use steerfeel::{calibrate, CalibrationResult, CalibrationSpec};
+
+use crate::load_params;
+use crate::output::write_atomic;
+use crate::progress::{FitBar, GlobalOptions};
+
+/// Options of `steerfeel calibrate`.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateArgs {
+    /// The calibration spec: `[settings]`, `[[parameter]]` and `[[target]]` tables (see README).
+    #[arg(long, value_name = "FILE")]
+    pub spec: PathBuf,
+    /// The starting parameter set (default: the embedded params/paper.toml).
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    /// Where to write the fitted parameter set (documented TOML).
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: PathBuf,
+    /// Where to write the fit report (it is printed on stdout as well).
+    #[arg(long, value_name = "FILE")]
+    pub report: Option<PathBuf>,
+}
+
+/// The fit report: each target (value, fit, residual) and each parameter (start, fit, bounds).
+pub fn report_text(r: &CalibrationResult) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "cost {:.6e} -> {:.6e} after {} evaluations ({} failed simulations given a large cost)\n",
+        r.start_cost, r.cost, r.evaluations, r.failed_evaluations
+    );
+    let _ = writeln!(
+        s,
+        "{:<42} {:>12} {:>12} {:>10} {:>7}",
+        "target", "value", "fit", "residual", "weight"
+    );
+    for t in &r.targets {
+        let value = if t.target.is_nan() {
+            "-".to_string()
+        } else {
+            format!("{:.5}", t.target)
+        };
+        let _ = writeln!(
+            s,
+            "{:<42} {:>12} {:>12.5} {:>10.4} {:>7}",
+            t.name, value, t.fitted, t.residual, t.weight
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n{:<36} {:>13} {:>13} {:>13} {:>13}",
+        "parameter", "start", "fit", "lower", "upper"
+    );
+    for p in &r.parameters {
+        let _ = writeln!(
+            s,
+            "{:<36} {:>13.6e} {:>13.6e} {:>13.6e} {:>13.6e}{}",
+            p.path,
+            p.start,
+            p.fitted,
+            p.lower,
+            p.upper,
+            if p.at_bound { "  at a bound" } else { "" }
+        );
+    }
+    s
+}
+
+/// Runs `steerfeel calibrate`.
+pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
+    let base = load_params(args.params.as_ref())?;
+    let spec = CalibrationSpec::from_file(&args.spec)?;
+    let bar = FitBar::new(global);
+    let result = calibrate(&base, &spec, &bar)?;
+    drop(bar);
+    let report = report_text(&result);
+    let header = format!(
+        "# Fitted by `steerfeel calibrate --spec {}`: cost {:.6e} -> {:.6e}.\n",
+        args.spec.display(),
+        result.start_cost,
+        result.cost
+    );
+    write_atomic(
+        &args.out,
+        format!("{header}{}", result.params.to_documented_toml()).as_bytes(),
+    )?;
+    if let Some(path) = &args.report {
+        write_atomic(path, report.as_bytes())?;
+    }
+    print!("{report}");
+    Ok(())
+}
