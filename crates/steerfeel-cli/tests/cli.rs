@@ -203,3 +203,76 @@ fn divergence_exits_1_and_writes_nothing() {
     assert!(msg.contains("diverged") && msg.contains("smaller step"), "{msg}");
     assert!(!out.exists(), "no partial output");
 }
+
+#[test]
+fn calibrate_fits_and_writes_a_parameter_file_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    // A "measurement" made by the model itself with a rack damping of 1000 N s/m.
+    let truth = dir.path().join("truth.toml");
+    std::fs::write(
+        &truth,
+        steerfeel::EMBEDDED_TOML.replace("damping              = 1508.6", "damping              = 1000.0"),
+    )
+    .unwrap();
+    let measured = dir.path().join("measured.csv");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--params",
+        truth.to_str().unwrap(),
+        "--amplitude",
+        "4.5",
+        "--t-end",
+        "0.5",
+        "--dt",
+        "5e-5",
+        "--sample",
+        "5e-3",
+        "--out",
+        measured.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let spec = dir.path().join("spec.toml");
+    std::fs::write(
+        &spec,
+        "[settings]\ndt = 5e-5\nsample = 5e-3\nmax_evaluations = 40\n\
+         [[parameter]]\npath = \"eps.rack.damping\"\nlower = 200.0\nupper = 3900.0\n\
+         [[target]]\nkind = \"trajectory\"\nsystem = \"eps\"\ncsv = \"measured.csv\"\ncolumn = \"theta_sw\"\namplitude = 4.5\n",
+    )
+    .unwrap();
+    let out = dir.path().join("fitted.toml");
+    let report = dir.path().join("fit.txt");
+    let o = steerfeel(&[
+        "calibrate",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fitted = steerfeel::Parameters::from_file(&out).unwrap();
+    assert!(
+        (fitted.eps.rack.damping - 1000.0).abs() < 10.0,
+        "{}",
+        fitted.eps.rack.damping
+    );
+    let text = read(&report);
+    assert!(
+        text.contains("trajectory theta_sw") && text.contains("eps.rack.damping"),
+        "{text}"
+    );
+
+    std::fs::write(&spec, "[[parameter]]\npath = \"eps.rack.dampin\"\nlower = 1.0\nupper = 2.0\n[[target]]\nkind = \"tau_hwa\"\nvalue = 1.0\n").unwrap();
+    let o = steerfeel(&[
+        "calibrate",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("did you mean `eps.rack.damping`"), "{}", stderr(&o));
+}

@@ -56,6 +56,8 @@ pub struct FitSettings {
     pub tolerance: f64,
     /// Initial simplex step in the unconstrained coordinate (pi/2 spans half a range) [0.3].
     pub initial_step: f64,
+    /// Nelder-Mead restarts from the best point while they improve the cost [2].
+    pub restarts: usize,
 }
 
 impl Default for FitSettings {
@@ -68,6 +70,7 @@ impl Default for FitSettings {
             max_evaluations: 300,
             tolerance: 1e-6,
             initial_step: 0.3,
+            restarts: 2,
         }
     }
 }
@@ -747,18 +750,7 @@ pub fn calibrate(
     let x0: Vec<f64> = mapped.iter().map(|m| m.to_coordinate(m.start)).collect();
     let start_params = apply(base, &mapped, &x0)?;
     let start_cost = cost_of(&evaluate(&start_params, &targets, settings)?);
-    let mut simplex = vec![x0.clone()];
-    for i in 0..x0.len() {
-        let mut v = x0.clone();
-        // Step towards the middle of the range so the first moves stay inside it.
-        v[i] += if x0[i] > 0.0 {
-            -settings.initial_step
-        } else {
-            settings.initial_step
-        };
-        simplex.push(v);
-    }
-    let problem = Problem {
+    let mut problem = Problem {
         base,
         mapped: &mapped,
         targets: &targets,
@@ -768,14 +760,36 @@ pub fn calibrate(
         failures: Cell::new(0),
         best: RefCell::new((start_cost, x0.clone())),
     };
-    let solver = NelderMead::new(simplex)
-        .with_sd_tolerance(settings.tolerance)
-        .map_err(|e| Error::Optimizer(e.to_string()))?;
-    let run = Executor::new(problem, solver)
-        .configure(|s| s.max_iters(settings.max_evaluations as u64))
-        .run()
-        .map_err(|e| Error::Optimizer(e.to_string()))?;
-    let problem = run.problem.problem.expect("the problem is returned");
+    // Nelder-Mead, restarted from the best point with a fresh simplex while a round improves the
+    // cost and budget is left (a restart undoes the simplex's collapse in a few directions).
+    for _ in 0..=settings.restarts {
+        let (cost_before, centre) = problem.best.borrow().clone();
+        if problem.evaluations.get() >= settings.max_evaluations {
+            break;
+        }
+        let mut simplex = vec![centre.clone()];
+        for i in 0..centre.len() {
+            let mut v = centre.clone();
+            // Step towards the middle of the range so the first moves stay inside it.
+            v[i] += if centre[i] > 0.0 {
+                -settings.initial_step
+            } else {
+                settings.initial_step
+            };
+            simplex.push(v);
+        }
+        let solver = NelderMead::new(simplex)
+            .with_sd_tolerance(settings.tolerance)
+            .map_err(|e| Error::Optimizer(e.to_string()))?;
+        let run = Executor::new(problem, solver)
+            .configure(|s| s.max_iters(settings.max_evaluations as u64))
+            .run()
+            .map_err(|e| Error::Optimizer(e.to_string()))?;
+        problem = run.problem.problem.expect("the problem is returned");
+        if problem.best.borrow().0 >= cost_before {
+            break;
+        }
+    }
     let (_, best_x) = problem.best.into_inner();
     let params = apply(base, &mapped, &best_x)?;
     let fits = evaluate(&params, &targets, settings)?;
