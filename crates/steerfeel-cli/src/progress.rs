@@ -18,18 +18,22 @@ pub struct Bar {
     bar: Option<ProgressBar>,
 }
 
+/// An indicatif bar on stderr with `template`, or none under `--quiet` or off a terminal.
+fn terminal_bar(options: GlobalOptions, template: &str) -> Option<ProgressBar> {
+    let show = !options.quiet && std::io::stderr().is_terminal();
+    show.then(|| {
+        let style = ProgressStyle::with_template(template)
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> ");
+        ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
+    })
+}
+
 impl Bar {
     /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
     pub fn new(options: GlobalOptions) -> Self {
-        let show = !options.quiet && std::io::stderr().is_terminal();
         Self {
-            bar: show.then(|| {
-                let style =
-                    ProgressStyle::with_template("{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
-                        .unwrap_or_else(|_| ProgressStyle::default_bar())
-                        .progress_chars("=> ");
-                ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
-            }),
+            bar: terminal_bar(options, "{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}"),
         }
     }
 
@@ -74,14 +78,8 @@ pub struct FitBar {
 impl FitBar {
     /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
     pub fn new(options: GlobalOptions) -> Self {
-        let show = !options.quiet && std::io::stderr().is_terminal();
         Self {
-            bar: show.then(|| {
-                let style = ProgressStyle::with_template("fit {pos}/{len} [{bar:20}] {elapsed} {wide_msg}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar())
-                    .progress_chars("=> ");
-                ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr()).with_style(style)
-            }),
+            bar: terminal_bar(options, "fit {pos}/{len} [{bar:20}] {elapsed} {wide_msg}"),
         }
     }
 }

@@ -2,7 +2,10 @@
 //! ranges of shared/reference/parameters-literature.md? Samples parameter sets at random
 //! (seeded, reproducible), runs the paper's experiment on each and prints the distribution.
 //!
-//! `cargo run --release --example range_study -- [SAMPLES] [SEED]`
+//! `cargo run --release --example range_study -- [SAMPLES] [SEED] [focused]`
+//!
+//! `focused` narrows three ranges to where tau_HWA is near the paper's 0.983 s and s_EPS2HWA
+//! near 0.73 (long motor-dominated time constant, strong rack damping); the rest stay full.
 
 use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4};
 
@@ -44,6 +47,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let samples: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(200);
     let seed: u64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let focused = args.get(3).is_some_and(|a| a == "focused");
     let mut rng = SplitMix(seed);
     let config = ExperimentConfig {
         rk4: Rk4 { dt: 5e-5 },
@@ -58,7 +62,15 @@ fn main() {
     for i in 0..samples {
         let mut p = Parameters::embedded();
         let mut values = Vec::new();
-        for &(path, lo, hi, log) in RANGES {
+        for &(path, mut lo, mut hi, log) in RANGES {
+            if focused {
+                (lo, hi) = match path {
+                    "eps.rack.damping" => (800.0, 3900.0),
+                    "eps.motor.inertia" => (2e-4, 4.5e-4),
+                    "eps.motor.damping" => (1e-4, 6e-4),
+                    _ => (lo, hi),
+                };
+            }
             let u = rng.next();
             let v = if log {
                 (lo.ln() + u * (hi.ln() - lo.ln())).exp()

@@ -297,6 +297,34 @@ pub const EMBEDDED_NAME: &str = "<embedded params/paper.toml>";
 /// The embedded default parameter file, as shipped in `params/paper.toml`.
 pub const EMBEDDED_TOML: &str = include_str!("../../../params/paper.toml");
 
+/// `&` (or `&mut` with a trailing `mut`) of the section named `(system, section)`.
+macro_rules! section_of {
+    ($p:expr, $system:expr, $section:expr $(, $m:ident)?) => {
+        Some(match ($system, $section) {
+            ("eps", "steering_wheel") => &$($m)? $p.eps.steering_wheel,
+            ("eps", "torsion_bar") => &$($m)? $p.eps.torsion_bar,
+            ("eps", "column") => &$($m)? $p.eps.column,
+            ("eps", "worm") => &$($m)? $p.eps.worm,
+            ("eps", "motor") => &$($m)? $p.eps.motor,
+            ("eps", "worm_drive") => &$($m)? $p.eps.worm_drive,
+            ("eps", "rack") => &$($m)? $p.eps.rack,
+            ("hwa", "steering_wheel") => &$($m)? $p.hwa.steering_wheel,
+            ("hwa", "torsion_bar") => &$($m)? $p.hwa.torsion_bar,
+            ("hwa", "column") => &$($m)? $p.hwa.column,
+            ("hwa", "worm") => &$($m)? $p.hwa.worm,
+            ("hwa", "motor") => &$($m)? $p.hwa.motor,
+            ("hwa", "worm_drive") => &$($m)? $p.hwa.worm_drive,
+            ("rwa", "column") => &$($m)? $p.rwa.column,
+            ("rwa", "worm") => &$($m)? $p.rwa.worm,
+            ("rwa", "motor") => &$($m)? $p.rwa.motor,
+            ("rwa", "worm_drive") => &$($m)? $p.rwa.worm_drive,
+            ("rwa", "rack") => &$($m)? $p.rwa.rack,
+            ("excitation", "") => &$($m)? $p.excitation,
+            _ => return None,
+        })
+    };
+}
+
 impl Parameters {
     /// The embedded default set (`params/paper.toml`), parsed and validated.
     pub fn embedded() -> Self {
@@ -396,54 +424,12 @@ impl Parameters {
 
     /// The section `system.section` (e.g. `("eps", "rack")`), if it exists.
     pub fn section(&self, system: &str, section: &str) -> Option<&dyn Section> {
-        Some(match (system, section) {
-            ("eps", "steering_wheel") => &self.eps.steering_wheel,
-            ("eps", "torsion_bar") => &self.eps.torsion_bar,
-            ("eps", "column") => &self.eps.column,
-            ("eps", "worm") => &self.eps.worm,
-            ("eps", "motor") => &self.eps.motor,
-            ("eps", "worm_drive") => &self.eps.worm_drive,
-            ("eps", "rack") => &self.eps.rack,
-            ("hwa", "steering_wheel") => &self.hwa.steering_wheel,
-            ("hwa", "torsion_bar") => &self.hwa.torsion_bar,
-            ("hwa", "column") => &self.hwa.column,
-            ("hwa", "worm") => &self.hwa.worm,
-            ("hwa", "motor") => &self.hwa.motor,
-            ("hwa", "worm_drive") => &self.hwa.worm_drive,
-            ("rwa", "column") => &self.rwa.column,
-            ("rwa", "worm") => &self.rwa.worm,
-            ("rwa", "motor") => &self.rwa.motor,
-            ("rwa", "worm_drive") => &self.rwa.worm_drive,
-            ("rwa", "rack") => &self.rwa.rack,
-            ("excitation", "") => &self.excitation,
-            _ => return None,
-        })
+        section_of!(self, system, section)
     }
 
     /// Mutable access to the section `system.section`.
     pub fn section_mut(&mut self, system: &str, section: &str) -> Option<&mut dyn Section> {
-        Some(match (system, section) {
-            ("eps", "steering_wheel") => &mut self.eps.steering_wheel,
-            ("eps", "torsion_bar") => &mut self.eps.torsion_bar,
-            ("eps", "column") => &mut self.eps.column,
-            ("eps", "worm") => &mut self.eps.worm,
-            ("eps", "motor") => &mut self.eps.motor,
-            ("eps", "worm_drive") => &mut self.eps.worm_drive,
-            ("eps", "rack") => &mut self.eps.rack,
-            ("hwa", "steering_wheel") => &mut self.hwa.steering_wheel,
-            ("hwa", "torsion_bar") => &mut self.hwa.torsion_bar,
-            ("hwa", "column") => &mut self.hwa.column,
-            ("hwa", "worm") => &mut self.hwa.worm,
-            ("hwa", "motor") => &mut self.hwa.motor,
-            ("hwa", "worm_drive") => &mut self.hwa.worm_drive,
-            ("rwa", "column") => &mut self.rwa.column,
-            ("rwa", "worm") => &mut self.rwa.worm,
-            ("rwa", "motor") => &mut self.rwa.motor,
-            ("rwa", "worm_drive") => &mut self.rwa.worm_drive,
-            ("rwa", "rack") => &mut self.rwa.rack,
-            ("excitation", "") => &mut self.excitation,
-            _ => return None,
-        })
+        section_of!(self, system, section, mut)
     }
 
     /// Every parameter path (`eps.rack.damping`, `excitation.duration`, …) in file order.
