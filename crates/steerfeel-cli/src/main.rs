@@ -5,6 +5,7 @@
 mod output;
 mod paper;
 mod simulate;
+mod solver;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use serde_json::json;
-use steerfeel::{paper_figures, run_experiment, Eps, ExperimentConfig, ExperimentResult, Hwa, NoProgress, Rk4, Signal};
+use steerfeel::{paper_figures, run_experiment, Eps, ExperimentConfig, ExperimentResult, Hwa, NoProgress, Signal};
 
 use crate::output::{write_atomic, Csv};
 use crate::{load_params, BadInput};
@@ -16,9 +16,9 @@ pub struct PaperArgs {
     /// Parameter file (default: the embedded params/paper.toml).
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
-    /// RK4 step [s].
-    #[arg(long, default_value_t = 1e-5)]
-    pub dt: f64,
+    /// The solver and its step or tolerances.
+    #[command(flatten)]
+    pub solver: crate::solver::SolverArgs,
     /// Interval between the samples the errors are computed on [s].
     #[arg(long, default_value_t = 1e-3)]
     pub sample: f64,
@@ -66,7 +66,7 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
     let defaults = ExperimentConfig::default();
     Ok(ExperimentConfig {
         amplitudes,
-        rk4: Rk4::new(args.dt)?,
+        solver: args.solver.config()?,
         sample_interval: args.sample,
         tau_fraction: args.tau_fraction.unwrap_or(defaults.tau_fraction),
         refine_tolerance: args.refine_tol,
@@ -101,8 +101,8 @@ pub fn report_text(r: &ExperimentResult) -> String {
     let c = &r.config;
     let _ = writeln!(
         s,
-        "steerfeel paper: EPS reference pulse T_max = {} N m for tau = {} s; RK4 dt = {} s; samples every {} s",
-        r.reference_amplitude, r.pulse_duration, c.rk4.dt, c.sample_interval
+        "steerfeel paper: EPS reference pulse T_max = {} N m for tau = {} s; {}; samples every {} s",
+        r.reference_amplitude, r.pulse_duration, c.solver, c.sample_interval
     );
     let _ = writeln!(
         s,
@@ -206,7 +206,10 @@ pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
         "criterion_pct": r.config.criterion_pct,
         "reference_amplitude": r.reference_amplitude,
         "pulse_duration": r.pulse_duration,
-        "dt": r.config.rk4.dt,
+        "solver": r.config.solver.name(),
+        "dt": r.config.solver.dt(),
+        "rtol": r.config.solver.tolerances().map(|t| t.rtol),
+        "atol": r.config.solver.tolerances().map(|t| t.atol),
         "sample_interval": r.config.sample_interval,
         "tau_fraction": r.config.tau_fraction,
         "hwa_simulations": r.hwa_simulations,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::ValueEnum;
-use steerfeel::{simulate, Eps, Hwa, Inputs, Rk4, Rwa, Sampling, Signal, Table, Trajectory};
+use steerfeel::{simulate, Eps, Hwa, Inputs, Rwa, Sampling, Signal, Table, Trajectory};
 
 use crate::output::Csv;
 use crate::{load_params, BadInput};
@@ -74,9 +74,9 @@ pub struct SimulateArgs {
     /// End time [s].
     #[arg(long, default_value_t = 5.0)]
     pub t_end: f64,
-    /// RK4 step [s].
-    #[arg(long, default_value_t = 1e-5)]
-    pub dt: f64,
+    /// The solver and its step or tolerances.
+    #[command(flatten)]
+    pub solver: crate::solver::SolverArgs,
     /// Interval between CSV rows [s].
     #[arg(long, default_value_t = 1e-3)]
     pub sample: f64,
@@ -151,15 +151,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         _ => {}
     }
-    let rk4 = Rk4::new(args.dt)?;
+    let solver = args.solver.config()?;
     let sampling = Sampling {
         t_end: args.t_end,
         interval: args.sample,
     };
     let trajectory = match args.system {
-        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &rk4, sampling)?,
-        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &rk4, sampling)?,
-        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &rk4, sampling)?,
+        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &solver, sampling)?,
+        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &solver, sampling)?,
+        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &solver, sampling)?,
     };
     write_trajectory(&trajectory, args.velocities, &args.out)
 }

@@ -20,8 +20,9 @@ use crate::metric::{
 };
 use crate::models::{Eps, Hwa, Inputs};
 use crate::params::Parameters;
-use crate::rk4::{Rk4, Sampling};
+use crate::rk4::Sampling;
 use crate::signal::Signal;
+use crate::solver::SolverConfig;
 use crate::trajectory::{simulate, Trajectory};
 
 /// The amplitudes of the paper's Table 1 [N m], index 0 to 12.
@@ -34,8 +35,8 @@ pub const PAPER_AMPLITUDES: [f64; 13] = [
 pub struct ExperimentConfig {
     /// The grid of HWA amplitudes [N m], each in [0, T_max]. Default: the paper's 13.
     pub amplitudes: Vec<f64>,
-    /// The integrator (default RK4 at 1e-5 s).
-    pub rk4: Rk4,
+    /// The solver (default [`SolverConfig::DEFAULT`]: Rodas4, rtol 1e-8, atol 1e-10).
+    pub solver: SolverConfig,
     /// Interval between the samples the error is computed on [s]. Default 1e-3 s.
     pub sample_interval: f64,
     /// Fraction of the settled angle that defines tau_HWA. Default 1 - 1/e (the paper prints
@@ -54,7 +55,7 @@ impl Default for ExperimentConfig {
     fn default() -> Self {
         Self {
             amplitudes: PAPER_AMPLITUDES.to_vec(),
-            rk4: Rk4::default(),
+            solver: SolverConfig::default(),
             sample_interval: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             refine_tolerance: 1e-4,
@@ -173,34 +174,39 @@ impl ExperimentConfig {
         if !(self.criterion_pct.is_finite() && self.criterion_pct > 0.0) {
             return bad("criterion", self.criterion_pct.to_string(), "a percentage > 0".into());
         }
-        Rk4::new(self.rk4.dt)?;
+        self.solver.validate()?;
         Ok(())
     }
 }
 
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
-pub fn reference_trajectory(params: &Parameters, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
     let e = &params.excitation;
     let eps = Eps::new(
         params.eps,
         Inputs::motor(Signal::pulse(e.reference_amplitude, e.duration)),
     );
-    simulate(&eps, rk4, sampling)
+    simulate(&eps, solver, sampling)
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
-pub fn hwa_trajectory(params: &Parameters, amplitude: f64, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+pub fn hwa_trajectory(
+    params: &Parameters,
+    amplitude: f64,
+    solver: &SolverConfig,
+    sampling: Sampling,
+) -> Result<Trajectory> {
     let hwa = Hwa::new(
         params.hwa,
         Inputs::motor(Signal::pulse(amplitude, params.excitation.duration)),
     );
-    simulate(&hwa, rk4, sampling)
+    simulate(&hwa, solver, sampling)
 }
 
 /// Simulations of the HWA by amplitude, reused across the fixed-point iterations.
 struct Cache<'a> {
     params: &'a Parameters,
-    rk4: Rk4,
+    solver: SolverConfig,
     sampling: Sampling,
     runs: Vec<(f64, Trajectory)>,
 }
@@ -210,7 +216,7 @@ impl Cache<'_> {
         if let Some(i) = self.runs.iter().position(|(a, _)| *a == amplitude) {
             return Ok(&self.runs[i].1);
         }
-        let t = hwa_trajectory(self.params, amplitude, &self.rk4, self.sampling)?;
+        let t = hwa_trajectory(self.params, amplitude, &self.solver, self.sampling)?;
         self.runs.push((amplitude, t));
         Ok(&self.runs.last().expect("pushed").1)
     }
@@ -286,9 +292,9 @@ fn run_with_horizon(
         t_end: horizon,
         interval: config.sample_interval,
     };
-    let rk4 = config.rk4;
+    let solver = config.solver;
     let interval = config.sample_interval;
-    let reference = reference_trajectory(params, &rk4, sampling)?;
+    let reference = reference_trajectory(params, &solver, sampling)?;
     let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
 
     // Stage b: the grid, in parallel.
@@ -298,7 +304,7 @@ fn run_with_horizon(
         .amplitudes
         .par_iter()
         .map(|&a| {
-            let t = hwa_trajectory(params, a, &rk4, sampling);
+            let t = hwa_trajectory(params, a, &solver, sampling);
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress.member_done(d, total);
             t
@@ -307,7 +313,7 @@ fn run_with_horizon(
     let grid_angles: Vec<Vec<f64>> = grid.iter().map(|t| t.column(Hwa::STEERING_WHEEL_ANGLE)).collect();
     let cache = RefCell::new(Cache {
         params,
-        rk4,
+        solver,
         sampling,
         runs: config.amplitudes.iter().copied().zip(grid.iter().cloned()).collect(),
     });

@@ -9,8 +9,10 @@
 //! * **Models** — [`Eps`] (Eqs. 3.1 to 3.5), [`Hwa`] (3.6 to 3.9) and [`Rwa`] (3.10 to 3.13), each
 //!   a [`System`] that writes its derivatives; the worm drive contact is [`WormContact`]
 //!   (Eqs. 3.16 to 3.28). Inputs are [`Signal`]s (pulse, step, ramp, sine, CSV table).
-//! * **Integration** — [`Rk4`] steps any [`System`] on a fixed-size `[f64; N]` state, stopping at
-//!   input switch times; [`simulate`] records a [`Trajectory`].
+//! * **Integration** — [`Rk4`] (the paper's fixed step), [`Dopri5`] (explicit, error-controlled)
+//!   and [`Rodas4`] (stiff, Rosenbrock, analytic [`Jacobian`]) step any system on a fixed-size
+//!   `[f64; N]` state, stopping at input switch times; [`SolverConfig`] chooses one;
+//!   [`simulate`] records a [`Trajectory`].
 //! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
 //!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors
 //!   ([`ExperimentResult`]); [`metric`] has Eqs. 4.2 to 4.4 and the time constant.
@@ -23,17 +25,23 @@
 //! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
 //! ```
 
+mod adaptive;
+mod dopri5;
 mod error;
 mod experiment;
 pub mod metric;
 mod models;
 mod params;
 mod rk4;
+mod rosenbrock;
 mod signal;
+mod solver;
 mod system;
 mod trajectory;
 mod worm;
 
+pub use adaptive::{SolverStats, Tolerances};
+pub use dopri5::Dopri5;
 pub use error::{Error, Result};
 pub use experiment::paper_figures;
 pub use experiment::{
@@ -46,7 +54,9 @@ pub use params::{
     SteeringWheel, TorsionBar, Worm, WormDrive, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
 };
 pub use rk4::{Rk4, Sampling};
+pub use rosenbrock::{lu_factor, lu_solve, Rodas4};
 pub use signal::{Signal, Table};
-pub use system::{EnergyAudit, System};
+pub use solver::{Integrator, SolverConfig, SOLVER_NAMES};
+pub use system::{EnergyAudit, Jacobian, System};
 pub use trajectory::{simulate, Trajectory};
-pub use worm::{backward_efficiency, forward_efficiency, ContactTorques, WormContact};
+pub use worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};

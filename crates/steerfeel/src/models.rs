@@ -6,7 +6,7 @@
 
 use crate::params::{EpsParams, HwaParams, RwaParams};
 use crate::signal::Signal;
-use crate::system::{EnergyAudit, System};
+use crate::system::{EnergyAudit, Jacobian, System};
 use crate::worm::WormContact;
 
 /// The external inputs of a model. Defaults: all zero (the paper's T_dr = 0, F_r = 0).
@@ -122,6 +122,62 @@ impl System<10> for Eps {
     }
 }
 
+impl Jacobian<10> for Eps {
+    /// The derivatives of Eqs. 3.1 to 3.5 (the contact terms from [`WormContact::torques_with_jacobian`]).
+    fn jacobian(&self, _t: f64, s: &[f64; 10], jac: &mut [[f64; 10]; 10]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[7], s[6]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
+        *jac = [[0.0; 10]; 10];
+        for i in 0..5 {
+            jac[i][i + 5] = 1.0; // d theta / dt = omega
+        }
+        // Eq. 3.1
+        let jsw = p.steering_wheel.inertia;
+        jac[5][0] = -ktb / jsw;
+        jac[5][1] = ktb / jsw;
+        jac[5][5] = -p.steering_wheel.damping / jsw;
+        // Eq. 3.2
+        let jww = p.column.inertia;
+        jac[6][0] = ktb / jww;
+        jac[6][1] = (-ktb - rp * kr * cf + ww_b) / jww;
+        jac[6][2] = wg_b / jww;
+        jac[6][4] = rp * kr / jww;
+        jac[6][6] = (-p.column.damping + ww_s) / jww;
+        jac[6][7] = wg_s / jww;
+        // Eq. 3.3
+        let jwg = p.worm.inertia;
+        jac[7][1] = ww_a / jwg;
+        jac[7][2] = (-kms + wg_a) / jwg;
+        jac[7][3] = kms / jwg;
+        jac[7][6] = ww_r / jwg;
+        jac[7][7] = (-cms + wg_r) / jwg;
+        jac[7][8] = cms / jwg;
+        // Eq. 3.4
+        let jem = p.motor.inertia;
+        jac[8][2] = kms / jem;
+        jac[8][3] = -kms / jem;
+        jac[8][7] = cms / jem;
+        jac[8][8] = (-cms - p.motor.damping) / jem;
+        // Eq. 3.5
+        let m = p.rack.mass;
+        jac[9][1] = kr * cf / m;
+        jac[9][4] = -kr / m;
+        jac[9][9] = -p.rack.damping / m;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 10], dfdt: &mut [f64; 10]) {
+        let p = &self.params;
+        *dfdt = [0.0; 10];
+        dfdt[5] = self.inputs.driver_torque.derivative(t) / p.steering_wheel.inertia; // Eq. 3.1
+        dfdt[8] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.4
+        dfdt[9] = -self.inputs.rack_force.derivative(t) / p.rack.mass; // Eq. 3.5
+    }
+}
+
 impl EnergyAudit<10> for Eps {
     fn stored_energy(&self, s: &[f64; 10]) -> f64 {
         let p = &self.params;
@@ -229,6 +285,54 @@ impl System<8> for Hwa {
     }
 }
 
+impl Jacobian<8> for Hwa {
+    /// The derivatives of Eqs. 3.6 to 3.9.
+    fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[6], s[5]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
+        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        *jac = [[0.0; 8]; 8];
+        for i in 0..4 {
+            jac[i][i + 4] = 1.0;
+        }
+        // Eq. 3.6
+        let jsw = p.steering_wheel.inertia;
+        jac[4][0] = -ktb / jsw;
+        jac[4][1] = ktb / jsw;
+        jac[4][4] = -p.steering_wheel.damping / jsw;
+        // Eq. 3.7
+        let jww = p.column.inertia;
+        jac[5][0] = ktb / jww;
+        jac[5][1] = (-ktb + ww_b) / jww;
+        jac[5][2] = wg_b / jww;
+        jac[5][5] = (-p.column.damping + ww_s) / jww;
+        jac[5][6] = wg_s / jww;
+        // Eq. 3.8
+        let jwg = p.worm.inertia;
+        jac[6][1] = ww_a / jwg;
+        jac[6][2] = (-kms + wg_a) / jwg;
+        jac[6][3] = kms / jwg;
+        jac[6][5] = ww_r / jwg;
+        jac[6][6] = (-cms + wg_r) / jwg;
+        jac[6][7] = cms / jwg;
+        // Eq. 3.9
+        let jem = p.motor.inertia;
+        jac[7][2] = kms / jem;
+        jac[7][3] = -kms / jem;
+        jac[7][6] = cms / jem;
+        jac[7][7] = (-cms - p.motor.damping) / jem;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 8], dfdt: &mut [f64; 8]) {
+        let p = &self.params;
+        *dfdt = [0.0; 8];
+        dfdt[4] = self.inputs.driver_torque.derivative(t) / p.steering_wheel.inertia; // Eq. 3.6
+        dfdt[7] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.9
+    }
+}
+
 impl EnergyAudit<8> for Hwa {
     fn stored_energy(&self, s: &[f64; 8]) -> f64 {
         let p = &self.params;
@@ -319,6 +423,55 @@ impl System<8> for Rwa {
 
     fn switch_times(&self) -> Vec<f64> {
         self.inputs.switch_times()
+    }
+}
+
+impl Jacobian<8> for Rwa {
+    /// The derivatives of Eqs. 3.10 to 3.13.
+    fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[1], s[0], s[5], s[4]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
+        let (kms, cms) = (p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
+        *jac = [[0.0; 8]; 8];
+        for i in 0..4 {
+            jac[i][i + 4] = 1.0;
+        }
+        // Eq. 3.10
+        let jww = p.column.inertia;
+        jac[4][0] = (-rp * kr * cf + ww_b) / jww;
+        jac[4][1] = wg_b / jww;
+        jac[4][3] = rp * kr / jww;
+        jac[4][4] = (-p.column.damping + ww_s) / jww;
+        jac[4][5] = wg_s / jww;
+        // Eq. 3.11
+        let jwg = p.worm.inertia;
+        jac[5][0] = ww_a / jwg;
+        jac[5][1] = (-kms + wg_a) / jwg;
+        jac[5][2] = kms / jwg;
+        jac[5][4] = ww_r / jwg;
+        jac[5][5] = (-cms + wg_r) / jwg;
+        jac[5][6] = cms / jwg;
+        // Eq. 3.12
+        let jem = p.motor.inertia;
+        jac[6][1] = kms / jem;
+        jac[6][2] = -kms / jem;
+        jac[6][5] = cms / jem;
+        jac[6][6] = (-cms - p.motor.damping) / jem;
+        // Eq. 3.13
+        let m = p.rack.mass;
+        jac[7][0] = kr * cf / m;
+        jac[7][3] = -kr / m;
+        jac[7][7] = -p.rack.damping / m;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 8], dfdt: &mut [f64; 8]) {
+        let p = &self.params;
+        *dfdt = [0.0; 8];
+        dfdt[6] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.12
+        dfdt[7] = -self.inputs.rack_force.derivative(t) / p.rack.mass; // Eq. 3.13
     }
 }
 

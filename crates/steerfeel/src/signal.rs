@@ -218,6 +218,41 @@ impl Signal {
         }
     }
 
+    /// The slope d/dt at `t` (right-continuous like the value; zero for the pulse and step).
+    pub fn derivative(&self, t: f64) -> f64 {
+        match self {
+            Signal::Zero | Signal::Pulse { .. } | Signal::Step { .. } => 0.0,
+            Signal::Ramp { rate, start, end } => {
+                if t >= *start && t < *end {
+                    *rate
+                } else {
+                    0.0
+                }
+            }
+            Signal::Sine {
+                amplitude,
+                frequency,
+                start,
+            } => {
+                if t >= *start {
+                    let w = 2.0 * std::f64::consts::PI * frequency;
+                    amplitude * w * (w * (t - start)).cos()
+                } else {
+                    0.0
+                }
+            }
+            Signal::Table(table) => {
+                let (ts, vs) = (&table.times, &table.values);
+                let n = ts.len();
+                if n < 2 || t < ts[0] || t >= ts[n - 1] {
+                    return 0.0;
+                }
+                let i = ts.partition_point(|&x| x <= t);
+                (vs[i] - vs[i - 1]) / (ts[i] - ts[i - 1])
+            }
+        }
+    }
+
     /// Times where the signal or its slope jumps, sorted; the integrator stops on each.
     pub fn breakpoints(&self) -> Vec<f64> {
         match self {

@@ -14,6 +14,25 @@ pub trait System<const N: usize> {
     fn switch_times(&self) -> Vec<f64>;
 }
 
+/// A system that also gives the analytic Jacobian `df/dx` of its right-hand side, for the
+/// Rosenbrock (linearly implicit) solver.
+pub trait Jacobian<const N: usize>: System<N> {
+    /// Writes `J[i][j] = d f_i / d x_j` at `(t, state)` into `jac` (every entry is written).
+    fn jacobian(&self, t: f64, state: &[f64; N], jac: &mut [[f64; N]; N]);
+
+    /// Writes `df/dt` at `(t, state)` (the inputs' slopes). The default is a forward difference;
+    /// the models give it exactly (zero for the paper's pulses).
+    fn time_derivative(&self, t: f64, state: &[f64; N], dfdt: &mut [f64; N]) {
+        let dt = 1e-8 * t.abs().max(1.0);
+        let (mut f0, mut f1) = ([0.0; N], [0.0; N]);
+        self.rhs(t, state, &mut f0);
+        self.rhs(t + dt, state, &mut f1);
+        for i in 0..N {
+            dfdt[i] = (f1[i] - f0[i]) / dt;
+        }
+    }
+}
+
 /// A system whose energy can be audited: stored energy and the powers in and out.
 ///
 /// Energy balance: `d/dt stored_energy = input_power - dissipated_power`, exactly, for the

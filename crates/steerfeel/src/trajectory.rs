@@ -1,7 +1,8 @@
-//! Sampled trajectories and the `simulate` entry point (zero initial state, RK4, samples).
+//! Sampled trajectories and the `simulate` entry point (zero initial state, any solver, samples).
 
 use crate::error::Result;
-use crate::rk4::{Rk4, Sampling};
+use crate::rk4::Sampling;
+use crate::solver::Integrator;
 use crate::system::System;
 
 /// A sampled trajectory: a time column and one column per state variable (SI units).
@@ -56,14 +57,19 @@ impl Trajectory {
     }
 }
 
-/// Simulates `system` from rest (zero state, the paper's initial condition) with `rk4`,
+/// Simulates `system` from rest (zero state, the paper's initial condition) with `solver` (an
+/// [`crate::Rk4`], [`crate::Dopri5`], [`crate::Rodas4`] or a [`crate::SolverConfig`]),
 /// recording every sample of `sampling`.
-pub fn simulate<S: System<N>, const N: usize>(system: &S, rk4: &Rk4, sampling: Sampling) -> Result<Trajectory> {
+pub fn simulate<S: System<N>, I: Integrator<S, N>, const N: usize>(
+    system: &S,
+    solver: &I,
+    sampling: Sampling,
+) -> Result<Trajectory> {
     sampling.validate()?;
     let n = sampling.count();
     let mut times = Vec::with_capacity(n);
     let mut rows = Vec::with_capacity(n * N);
-    rk4.integrate(system, [0.0; N], sampling, |_, t, x| {
+    solver.solve(system, [0.0; N], sampling, |_, t, x| {
         times.push(t);
         rows.extend_from_slice(x);
     })?;

@@ -40,6 +40,16 @@ pub struct ContactTorques {
     pub on_wheel: f64,
 }
 
+/// Partial derivatives of the contact torques, each ordered
+/// `[d/d theta_wg, d/d theta_ww, d/d omega_wg, d/d omega_ww]` (units N m/rad, N m s/rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactJacobian {
+    /// Derivatives of T_cwg (Eq. 3.27).
+    pub on_worm: [f64; 4],
+    /// Derivatives of T_cww (Eq. 3.28).
+    pub on_wheel: [f64; 4],
+}
+
 impl WormContact {
     /// Derives the contact constants from the `[*.worm_drive]` parameters.
     pub fn new(p: &WormDrive) -> Self {
@@ -113,6 +123,66 @@ impl WormContact {
             on_worm: self.worm_radius * f_x,   // Eq. 3.27
             on_wheel: self.wheel_radius * f_y, // Eq. 3.28
         }
+    }
+
+    /// The reaction torques and their partial derivatives with respect to
+    /// `(worm_angle, wheel_angle, worm_rate, wheel_rate)` (the Jacobian of Eqs. 3.17 to 3.28).
+    ///
+    /// The one-sided contacts of Eqs. 3.18 and 3.19 are differentiated as `d max(x, 0)/dx = 1`
+    /// for `x > 0`, else 0 (a flank that has lifted off contributes nothing); the tanh friction
+    /// law of Eq. 3.26 as `mu_kmax C (1 - tanh^2(C v))`.
+    #[inline(always)]
+    pub fn torques_with_jacobian(
+        &self,
+        worm_angle: f64,
+        wheel_angle: f64,
+        worm_rate: f64,
+        wheel_rate: f64,
+    ) -> (ContactTorques, ContactJacobian) {
+        let (sg, cg, cb) = (self.sin_gamma, self.cos_gamma, self.cos_beta);
+        let dh = self.displacement(worm_angle, wheel_angle); // Eq. 3.17
+        let h0 = self.preload_compression;
+        let k = self.contact_stiffness;
+        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
+        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
+        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
+        let f_c = n1 - n2; // Eq. 3.22
+        let f_n = n1 + n2; // Eq. 3.23
+        let dfc = dn1 - dn2;
+        let dfn = dn1 + dn2;
+        let v = self.sliding_velocity(worm_rate, wheel_rate);
+        let (mu, dmu) = if self.friction_max == 0.0 {
+            (0.0, 0.0)
+        } else {
+            let th = (self.friction_sharpness * v).tanh(); // Eq. 3.26
+            (
+                self.friction_max * th,
+                self.friction_max * self.friction_sharpness * (1.0 - th * th),
+            )
+        };
+        let mu_f_n = mu * f_n;
+        // Eqs. 3.24, 3.25 and their derivatives by dh and by v.
+        let f_x = -f_c * sg * cb - mu_f_n * cg;
+        let f_y = f_c * cg * cb - mu_f_n * sg;
+        let dfx_dh = -dfc * sg * cb - mu * dfn * cg;
+        let dfy_dh = dfc * cg * cb - mu * dfn * sg;
+        let dfx_dv = -dmu * f_n * cg;
+        let dfy_dv = -dmu * f_n * sg;
+        // dh = a theta_wg - b theta_ww (Eq. 3.17), v = p omega_wg + q omega_ww.
+        let (a, b) = (self.worm_radius * sg, self.wheel_radius * cg);
+        let (pw, qw) = (self.worm_radius * cg, self.wheel_radius * sg);
+        let (rw, rv) = (self.worm_radius, self.wheel_radius);
+        let jac = ContactJacobian {
+            on_worm: [rw * dfx_dh * a, -rw * dfx_dh * b, rw * dfx_dv * pw, rw * dfx_dv * qw], // Eq. 3.27
+            on_wheel: [rv * dfy_dh * a, -rv * dfy_dh * b, rv * dfy_dv * pw, rv * dfy_dv * qw], // Eq. 3.28
+        };
+        (
+            ContactTorques {
+                on_worm: rw * f_x,
+                on_wheel: rv * f_y,
+            },
+            jac,
+        )
     }
 
     /// Elastic energy stored in the flanks relative to the preloaded rest [J]:

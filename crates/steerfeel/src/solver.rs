@@ -1,0 +1,180 @@
+//! The solver choice: [`SolverConfig`] (RK4, Dopri5, Rodas4) and the [`Integrator`] trait that
+//! [`crate::simulate`] and the experiment are generic over.
+
+use std::fmt;
+
+use crate::adaptive::Tolerances;
+use crate::dopri5::Dopri5;
+use crate::error::{Error, Result};
+use crate::rk4::{Rk4, Sampling};
+use crate::rosenbrock::Rodas4;
+use crate::system::{Jacobian, System};
+
+/// Anything that integrates `S` from `x0` at t = 0 over a [`Sampling`], reporting every sample.
+pub trait Integrator<S: System<N>, const N: usize> {
+    /// Integrates, calling `observe(k, t, x)` at sample `k`; returns the state at `t_end`.
+    fn solve<F: FnMut(usize, f64, &[f64; N])>(
+        &self,
+        system: &S,
+        x0: [f64; N],
+        sampling: Sampling,
+        observe: F,
+    ) -> Result<[f64; N]>;
+}
+
+impl<S: System<N>, const N: usize> Integrator<S, N> for Rk4 {
+    fn solve<F: FnMut(usize, f64, &[f64; N])>(
+        &self,
+        system: &S,
+        x0: [f64; N],
+        sampling: Sampling,
+        observe: F,
+    ) -> Result<[f64; N]> {
+        self.integrate(system, x0, sampling, observe)
+    }
+}
+
+impl<S: System<N>, const N: usize> Integrator<S, N> for Dopri5 {
+    fn solve<F: FnMut(usize, f64, &[f64; N])>(
+        &self,
+        system: &S,
+        x0: [f64; N],
+        sampling: Sampling,
+        observe: F,
+    ) -> Result<[f64; N]> {
+        self.integrate(system, x0, sampling, observe)
+    }
+}
+
+impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for Rodas4 {
+    fn solve<F: FnMut(usize, f64, &[f64; N])>(
+        &self,
+        system: &S,
+        x0: [f64; N],
+        sampling: Sampling,
+        observe: F,
+    ) -> Result<[f64; N]> {
+        self.integrate(system, x0, sampling, observe)
+    }
+}
+
+/// Which solver integrates the models, with its settings.
+///
+/// The default is [`SolverConfig::DEFAULT`]: Rodas4 at rtol 1e-8, atol 1e-10, the fastest of the
+/// three that meets the default accuracy (final steering wheel angle of a 5 s EPS run within
+/// 1e-6 relative of RK4 at 1e-6 s, and `steerfeel paper` printing the same digits as RK4 at
+/// 1e-5 s); see the README's Performance section for the measurements.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SolverConfig {
+    /// The paper's fixed-step classical RK4.
+    Rk4(Rk4),
+    /// Dormand-Prince 5(4), explicit, error-controlled.
+    Dopri5(Dopri5),
+    /// Rodas4, a stiff (Rosenbrock) 4th-order solver with the analytic Jacobian.
+    Rodas4(Rodas4),
+}
+
+/// The solver names accepted by [`SolverConfig::from_name`] (and `--solver`).
+pub const SOLVER_NAMES: [&str; 3] = ["rk4", "dopri5", "rodas4"];
+
+impl SolverConfig {
+    /// The default relative tolerance of the adaptive solvers.
+    pub const DEFAULT_RTOL: f64 = 1e-8;
+    /// The default absolute tolerance of the adaptive solvers (rad, m, rad/s, m/s).
+    pub const DEFAULT_ATOL: f64 = 1e-10;
+    /// The default solver.
+    pub const DEFAULT: SolverConfig = SolverConfig::Rodas4(Rodas4 {
+        tol: Tolerances {
+            rtol: Self::DEFAULT_RTOL,
+            atol: Self::DEFAULT_ATOL,
+        },
+    });
+
+    /// Builds a solver by name (`rk4`, `dopri5`, `rodas4`): `dt` is used by RK4 only, the
+    /// tolerances by the adaptive solvers only.
+    pub fn from_name(name: &str, dt: f64, rtol: f64, atol: f64) -> Result<Self> {
+        match name {
+            "rk4" => Ok(Self::Rk4(Rk4::new(dt)?)),
+            "dopri5" => Ok(Self::Dopri5(Dopri5::new(rtol, atol)?)),
+            "rodas4" => Ok(Self::Rodas4(Rodas4::new(rtol, atol)?)),
+            other => Err(Error::InvalidSetting {
+                name: "solver".into(),
+                value: other.into(),
+                expected: format!("one of {}", SOLVER_NAMES.join(", ")),
+            }),
+        }
+    }
+
+    /// The solver's name as [`SolverConfig::from_name`] takes it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Rk4(_) => "rk4",
+            Self::Dopri5(_) => "dopri5",
+            Self::Rodas4(_) => "rodas4",
+        }
+    }
+
+    /// The fixed step of RK4, if this is RK4.
+    pub fn dt(&self) -> Option<f64> {
+        match self {
+            Self::Rk4(r) => Some(r.dt),
+            _ => None,
+        }
+    }
+
+    /// The tolerances of an adaptive solver.
+    pub fn tolerances(&self) -> Option<Tolerances> {
+        match self {
+            Self::Rk4(_) => None,
+            Self::Dopri5(s) => Some(s.tol),
+            Self::Rodas4(s) => Some(s.tol),
+        }
+    }
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Self::Rk4(r) => Rk4::new(r.dt).map(|_| ()),
+            Self::Dopri5(s) => s.tol.validate(),
+            Self::Rodas4(s) => s.tol.validate(),
+        }
+    }
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl fmt::Display for SolverConfig {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Rk4(r) => write!(f, "RK4 dt = {} s", r.dt),
+            Self::Dopri5(s) => write!(f, "Dopri5 rtol = {}, atol = {}", s.tol.rtol, s.tol.atol),
+            Self::Rodas4(s) => write!(f, "Rodas4 rtol = {}, atol = {}", s.tol.rtol, s.tol.atol),
+        }
+    }
+}
+
+impl From<Rk4> for SolverConfig {
+    fn from(r: Rk4) -> Self {
+        Self::Rk4(r)
+    }
+}
+
+impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for SolverConfig {
+    fn solve<F: FnMut(usize, f64, &[f64; N])>(
+        &self,
+        system: &S,
+        x0: [f64; N],
+        sampling: Sampling,
+        observe: F,
+    ) -> Result<[f64; N]> {
+        match self {
+            Self::Rk4(s) => s.integrate(system, x0, sampling, observe),
+            Self::Dopri5(s) => s.integrate(system, x0, sampling, observe),
+            Self::Rodas4(s) => s.integrate(system, x0, sampling, observe),
+        }
+    }
+}
