@@ -195,7 +195,7 @@ pub(crate) fn integrate<S: System<N>, M: Method<S, N>, const N: usize>(
             return Err(diverged(t, 0.0, &f0, j));
         }
         let mut h = initial_step(sys, t, t_cap, &x, &f0, &tol, M::Q, b - t);
-        let mut err_old = 1e-4f64;
+        let mut ln_err_old = 1e-4f64.ln();
         let mut rejected = false;
         while t < b {
             let mut last = false;
@@ -207,6 +207,12 @@ pub(crate) fn integrate<S: System<N>, M: Method<S, N>, const N: usize>(
             if !(err.is_finite() && first_non_finite(&x1).is_none()) {
                 stats.rejected += 1;
                 if h <= 1e-14 * t.abs().max(1e-3) {
+                    // Name the variable whose slope is not finite, if one is (an implicit solve
+                    // spreads a NaN over the whole state), else the first non-finite one.
+                    sys.rhs((t + h).min(t_cap), &x, &mut out);
+                    if let Some(j) = first_non_finite(&out) {
+                        return Err(diverged(t + h, h, &out, j));
+                    }
                     return Err(diverged(t + h, h, &x1, 0));
                 }
                 h *= 0.1;
@@ -234,13 +240,15 @@ pub(crate) fn integrate<S: System<N>, M: Method<S, N>, const N: usize>(
                     }
                     next_sample += 1;
                 }
-                // PI step-size control (Hairer's DOPRI5 form; BETA = 0 is the I controller).
-                let fac = (err.max(1e-10).powf(expo) / err_old.powf(M::BETA) / 0.9).clamp(1.0 / M::GROW, 5.0);
+                // PI step-size control (Hairer's DOPRI5 form; BETA = 0 is the I controller):
+                // fac = err^expo / err_old^BETA / 0.9, by one ln and one exp.
+                let ln_err = err.max(1e-10).ln();
+                let fac = ((expo * ln_err - M::BETA * ln_err_old).exp() / 0.9).clamp(1.0 / M::GROW, 5.0);
                 let mut h_new = h / fac;
                 if rejected {
                     h_new = h_new.min(h);
                 }
-                err_old = err.max(1e-4);
+                ln_err_old = ln_err.max(1e-4f64.ln());
                 rejected = false;
                 x = x1;
                 f0 = f1;

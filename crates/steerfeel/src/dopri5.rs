@@ -60,13 +60,11 @@ struct Stages<const N: usize> {
     k5: [f64; N],
     k6: [f64; N],
     k7: [f64; N],
-    /// h (D1 k1 + D3 k3 + ... + D7 k7) of the last accepted step, for the dense output.
-    dense5: [f64; N],
 }
 
 impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
     const Q: f64 = 5.0;
-    const BETA: f64 = 0.04;
+    const BETA: f64 = 0.08;
     const GROW: f64 = 10.0;
 
     #[inline(always)]
@@ -117,13 +115,6 @@ impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
                     + E5 * self.k5[i]
                     + E6 * self.k6[i]
                     + E7 * self.k7[i]);
-            self.dense5[i] = h
-                * (D1 * k1[i]
-                    + D3 * self.k3[i]
-                    + D4 * self.k4[i]
-                    + D5 * self.k5[i]
-                    + D6 * self.k6[i]
-                    + D7 * self.k7[i]);
         }
         error_norm(&e, x, x1, tol)
     }
@@ -143,13 +134,16 @@ impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
         f1: &[f64; N],
         out: &mut [f64; N],
     ) {
-        // Hairer's CONTD5: y0 + th (r2 + th1 (r3 + th (r4 + th1 r5))).
+        // Hairer's CONTD5: y0 + th (r2 + th1 (r3 + th (r4 + th1 r5))), r5 = h sum D_i k_i (the
+        // stages of the last accepted step are still held: only computed when a sample needs it).
         let th1 = 1.0 - theta;
         for i in 0..N {
+            let r5 =
+                h * (D1 * f0[i] + D3 * self.k3[i] + D4 * self.k4[i] + D5 * self.k5[i] + D6 * self.k6[i] + D7 * f1[i]);
             let r2 = x1[i] - x0[i];
             let r3 = h * f0[i] - r2;
             let r4 = r2 - h * f1[i] - r3;
-            out[i] = x0[i] + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * self.dense5[i])));
+            out[i] = x0[i] + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)));
         }
     }
 }
@@ -191,7 +185,6 @@ impl Dopri5 {
             k5: [0.0; N],
             k6: [0.0; N],
             k7: [0.0; N],
-            dense5: [0.0; N],
         };
         adaptive::integrate(&mut stages, system, self.tol, x0, sampling, observe)
     }

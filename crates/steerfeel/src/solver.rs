@@ -151,8 +151,8 @@ impl fmt::Display for SolverConfig {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Rk4(r) => write!(f, "RK4 dt = {} s", r.dt),
-            Self::Dopri5(s) => write!(f, "Dopri5 rtol = {}, atol = {}", s.tol.rtol, s.tol.atol),
-            Self::Rodas4(s) => write!(f, "Rodas4 rtol = {}, atol = {}", s.tol.rtol, s.tol.atol),
+            Self::Dopri5(s) => write!(f, "Dopri5 rtol = {:e}, atol = {:e}", s.tol.rtol, s.tol.atol),
+            Self::Rodas4(s) => write!(f, "Rodas4 rtol = {:e}, atol = {:e}", s.tol.rtol, s.tol.atol),
         }
     }
 }

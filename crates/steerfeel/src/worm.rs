@@ -99,7 +99,7 @@ impl WormContact {
     /// Signed friction coefficient sgn(v) mu_kmax tanh(C |v|) = mu_kmax tanh(C v) (Eq. 3.26).
     #[inline(always)]
     pub fn friction_coefficient(&self, v: f64) -> f64 {
-        self.friction_max * (self.friction_sharpness * v).tanh()
+        self.friction_max * saturating_tanh(self.friction_sharpness * v)
     }
 
     /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28).
@@ -154,7 +154,7 @@ impl WormContact {
         let (mu, dmu) = if self.friction_max == 0.0 {
             (0.0, 0.0)
         } else {
-            let th = (self.friction_sharpness * v).tanh(); // Eq. 3.26
+            let th = saturating_tanh(self.friction_sharpness * v); // Eq. 3.26
             (
                 self.friction_max * th,
                 self.friction_max * self.friction_sharpness * (1.0 - th * th),
@@ -216,6 +216,26 @@ impl WormContact {
     pub fn worm_side_stiffness(&self) -> f64 {
         let a = self.worm_radius * self.sin_gamma;
         2.0 * self.contact_stiffness * self.cos_beta * a * a
+    }
+}
+
+/// `tanh(x)` within 2 ulp of `f64::tanh`, faster: exactly +-1 where `tanh` rounds to it, and
+/// `(1 - e) / (1 + e)` with `e = exp(-2 |x|)` (one `exp`, instead of libm's `expm1`) for
+/// `0.55 < |x| <= 19.1`, where `e <= 1/3` keeps the cancellation in `1 - e` below one ulp.
+///
+/// In double precision `tanh(x) = 1 - 2 / (e^(2x) + 1)` rounds to exactly 1 once
+/// `2 e^(-2x) < 2^-53`, i.e. for `x > 18.72`. The friction law (Eq. 3.26) spends most of a run
+/// in `0.55 < C |v| < 19`, where libm's `tanh` was a quarter of a Dopri5 run's time.
+#[inline(always)]
+pub fn saturating_tanh(x: f64) -> f64 {
+    let a = x.abs();
+    if a > 19.1 {
+        1.0f64.copysign(x)
+    } else if a > 0.55 {
+        let e = (-2.0 * a).exp();
+        ((1.0 - e) / (1.0 + e)).copysign(x)
+    } else {
+        x.tanh()
     }
 }
 

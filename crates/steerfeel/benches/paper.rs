@@ -1,0 +1,26 @@
+//! Criterion bench: the whole paper experiment (stage a, the 13-member family, the refinement).
+//!
+//! `cargo bench -p steerfeel --bench paper` (not part of CI; the machine may be shared).
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters};
+
+fn paper(c: &mut Criterion) {
+    let params = Parameters::embedded();
+    let mut g = c.benchmark_group("paper");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    g.bench_function("default_solver", |b| {
+        b.iter(|| {
+            run_experiment(&params, &ExperimentConfig::default(), &NoProgress)
+                .unwrap()
+                .best
+                .amplitude
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, paper);
+criterion_main!(benches);

@@ -1,0 +1,104 @@
+//! Criterion benches: the EPS right-hand side, one RK4 step, and one 5 s EPS run per solver.
+//!
+//! `cargo bench -p steerfeel --bench solvers` (not part of CI; the machine may be shared).
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use steerfeel::{Dopri5, Eps, Inputs, Parameters, Rk4, Rodas4, Sampling, Signal, SolverConfig, System};
+
+fn eps() -> Eps {
+    Eps::new(Parameters::embedded().eps, Inputs::motor(Signal::pulse(4.5, 0.125)))
+}
+
+const FIVE_SECONDS: Sampling = Sampling {
+    t_end: 5.0,
+    interval: 1e-3,
+};
+
+fn kernels(c: &mut Criterion) {
+    let eps = eps();
+    // A state in mid-motion (both flanks loaded differently, sliding).
+    let mut x = [0.0; 10];
+    Rk4 { dt: 1e-5 }
+        .integrate(
+            &eps,
+            [0.0; 10],
+            Sampling {
+                t_end: 0.1,
+                interval: 0.1,
+            },
+            |_, _, _| {},
+        )
+        .map(|v| x = v)
+        .unwrap();
+    c.bench_function("eps_rhs", |b| {
+        let mut dx = [0.0; 10];
+        b.iter(|| {
+            eps.rhs(black_box(0.05), black_box(&x), &mut dx);
+            black_box(dx)
+        })
+    });
+    // The same state with slow sliding (C v ~ 0.5: tanh not saturated, as near reversals).
+    let mut x_slow = x;
+    let v = eps.contact.sliding_velocity(x[7], x[6]);
+    x_slow[7] -= (v - 0.5 / 185.2) / eps.contact.sliding_velocity(1.0, 0.0);
+    c.bench_function("eps_rhs_slow_sliding", |b| {
+        let mut dx = [0.0; 10];
+        b.iter(|| {
+            eps.rhs(black_box(0.05), black_box(&x_slow), &mut dx);
+            black_box(dx)
+        })
+    });
+    c.bench_function("eps_rk4_step", |b| {
+        let mut y = x;
+        b.iter(|| {
+            Rk4::step(&eps, black_box(0.05), 1e-5, 0.05 + 1e-5, &mut y);
+            y = black_box(y);
+        })
+    });
+    // 1000 steps back to back, as in a run (no observer between them).
+    c.bench_function("eps_rk4_1000_steps", |b| {
+        b.iter(|| {
+            let mut y = x;
+            let mut t = 0.05;
+            for _ in 0..1000 {
+                Rk4::step(&eps, t, 1e-5, t + 1e-5, &mut y);
+                t += 1e-5;
+            }
+            black_box(y)
+        })
+    });
+}
+
+fn runs(c: &mut Criterion) {
+    let eps = eps();
+    let mut g = c.benchmark_group("eps_5s_run");
+    g.sample_size(10).measurement_time(Duration::from_secs(8));
+    let solvers: [(&str, SolverConfig); 5] = [
+        ("rk4_dt1e-5", SolverConfig::Rk4(Rk4 { dt: 1e-5 })),
+        (
+            "dopri5_rtol1e-6",
+            SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
+        ),
+        (
+            "dopri5_rtol1e-8",
+            SolverConfig::Dopri5(Dopri5::new(1e-8, 1e-10).unwrap()),
+        ),
+        (
+            "rodas4_rtol1e-6",
+            SolverConfig::Rodas4(Rodas4::new(1e-6, 1e-8).unwrap()),
+        ),
+        ("default", SolverConfig::default()),
+    ];
+    for (name, solver) in solvers {
+        g.bench_function(name, |b| {
+            b.iter(|| steerfeel::simulate(&eps, &solver, FIVE_SECONDS).unwrap().row(5000)[0])
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, kernels, runs);
+criterion_main!(benches);

@@ -1,0 +1,18 @@
+//! Profiling helper: 20 Dopri5 5 s EPS runs (`perf record` target).
+use steerfeel::{Dopri5, Eps, Inputs, Parameters, Sampling, Signal};
+fn main() {
+    let p = Parameters::embedded();
+    let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
+    let s = Sampling {
+        t_end: 5.0,
+        interval: 1e-3,
+    };
+    let mut acc = 0.0;
+    for _ in 0..20 {
+        acc += Dopri5::new(1e-6, 1e-8)
+            .unwrap()
+            .integrate(&eps, [0.0; 10], s, |_, _, _| {})
+            .unwrap()[0];
+    }
+    println!("{acc}");
+}
