@@ -9,9 +9,9 @@ use steerfeel::SolverConfig;
 pub enum SolverKind {
     /// The paper's fixed-step classical RK4 (step --dt).
     Rk4,
-    /// Dormand-Prince 5(4), explicit, error-controlled (--rtol, --atol).
+    /// Dormand-Prince 5(4), explicit, error-controlled (--rtol, --atol); the default.
     Dopri5,
-    /// Rodas4, stiff Rosenbrock with the analytic Jacobian (--rtol, --atol); the default.
+    /// Rodas4, stiff Rosenbrock with the analytic Jacobian (--rtol, --atol).
     Rodas4,
 }
 
@@ -19,7 +19,7 @@ pub enum SolverKind {
 #[derive(Debug, Clone, clap::Args)]
 pub struct SolverArgs {
     /// The integrator.
-    #[arg(long, value_enum, default_value = "rodas4")]
+    #[arg(long, value_enum, default_value = "dopri5")]
     pub solver: SolverKind,
     /// RK4 step [s] (--solver rk4 only).
     #[arg(long, default_value_t = 1e-5)]

@@ -2,6 +2,8 @@
 //!
 //! `cargo bench -p steerfeel --bench paper` (not part of CI; the machine may be shared).
 
+#![allow(missing_docs)] // criterion's macros generate undocumented functions
+
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};

@@ -2,6 +2,8 @@
 //!
 //! `cargo bench -p steerfeel --bench solvers` (not part of CI; the machine may be shared).
 
+#![allow(missing_docs)] // criterion's macros generate undocumented functions
+
 use std::hint::black_box;
 use std::time::Duration;
 

@@ -7,7 +7,7 @@
 //! the sample times: samples inside a step come from the method's dense output.
 
 use crate::error::{Error, Result};
-use crate::rk4::Sampling;
+use crate::rk4::{next_down, Sampling};
 use crate::system::System;
 
 /// Relative and absolute tolerances of an error-controlled solver.
@@ -95,6 +95,7 @@ pub(crate) fn error_norm<const N: usize>(e: &[f64; N], x: &[f64; N], y: &[f64; N
 }
 
 /// Hairer's initial step guess (explicit Euler probe), at most `h_max`.
+#[allow(clippy::too_many_arguments)]
 fn initial_step<S: System<N>, const N: usize>(
     sys: &S,
     t: f64,
@@ -130,7 +131,7 @@ fn initial_step<S: System<N>, const N: usize>(
     }
     let der2 = der2.sqrt() / h;
     let der12 = der2.max(dnf.sqrt());
-    let h1 = if !(der12 > 1e-15) {
+    let h1 = if der12.is_nan() || der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
     } else {
         (0.01 / der12).powf(1.0 / order)
@@ -185,7 +186,7 @@ pub(crate) fn integrate<S: System<N>, M: Method<S, N>, const N: usize>(
     let expo = 1.0 / M::Q - 0.75 * M::BETA;
     for (piece, &b) in ends.iter().enumerate() {
         let is_switch = piece + 1 < ends.len();
-        let t_cap = if is_switch { b.next_down() } else { b };
+        let t_cap = if is_switch { next_down(b) } else { b };
         let slack = 1e-12 * b.abs().max(1.0);
         if b - t <= slack {
             continue; // a switch within round-off of the previous one

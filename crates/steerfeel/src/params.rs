@@ -254,7 +254,7 @@ pub struct RwaParams {
 ///
 /// `hwa` and `rwa` keys not given in the file take the `eps` value (the paper's special case of
 /// equal parameters, section 4); [`Parameters::set`] keeps that link for keys never overridden.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Parameters {
     /// The reference EPS.
     pub eps: EpsParams,
@@ -266,18 +266,6 @@ pub struct Parameters {
     pub excitation: Excitation,
     /// Dotted paths of `hwa`/`rwa` keys given explicitly (not inherited from `eps`).
     overrides: BTreeSet<String>,
-}
-
-impl Default for Parameters {
-    fn default() -> Self {
-        Self {
-            eps: EpsParams::default(),
-            hwa: HwaParams::default(),
-            rwa: RwaParams::default(),
-            excitation: Excitation::default(),
-            overrides: BTreeSet::new(),
-        }
-    }
 }
 
 /// The top-level tables of a parameter file.

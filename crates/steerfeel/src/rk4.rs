@@ -7,6 +7,18 @@
 use crate::error::{Error, Result};
 use crate::system::System;
 
+/// The largest float below `x` (`f64::next_down`, stable only since Rust 1.86; MSRV is 1.80).
+pub(crate) fn next_down(x: f64) -> f64 {
+    if x.is_nan() || x == f64::NEG_INFINITY {
+        return x;
+    }
+    if x == 0.0 {
+        return -f64::from_bits(1);
+    }
+    let bits = x.to_bits();
+    f64::from_bits(if x > 0.0 { bits - 1 } else { bits + 1 })
+}
+
 /// The fixed-step RK4 integrator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rk4 {
@@ -151,7 +163,7 @@ impl Rk4 {
                 for i in 0..n {
                     let t0 = t + i as f64 * h;
                     let last = i + 1 == n;
-                    let t1 = if last { b.next_down() } else { t0 + h };
+                    let t1 = if last { next_down(b) } else { t0 + h };
                     Self::step(system, t0, h, t1, &mut x);
                     if !x.iter().all(|v| v.is_finite()) {
                         let j = x.iter().position(|v| !v.is_finite()).expect("non-finite");

@@ -90,8 +90,8 @@ pub fn lu_factor<const N: usize>(a: &mut [[f64; N]; N], piv: &mut [usize; N]) ->
 /// Solves `A x = b` in place with the factors of [`lu_factor`].
 #[inline(always)]
 pub fn lu_solve<const N: usize>(lu: &[[f64; N]; N], piv: &[usize; N], b: &mut [f64; N]) {
-    for k in 0..N {
-        b.swap(k, piv[k]);
+    for (k, &p) in piv.iter().enumerate() {
+        b.swap(k, p);
     }
     for i in 0..N {
         let mut s = b[i];

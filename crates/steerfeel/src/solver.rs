@@ -60,10 +60,14 @@ impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for Rodas4 {
 
 /// Which solver integrates the models, with its settings.
 ///
-/// The default is [`SolverConfig::DEFAULT`]: Rodas4 at rtol 1e-8, atol 1e-10, the fastest of the
-/// three that meets the default accuracy (final steering wheel angle of a 5 s EPS run within
-/// 1e-6 relative of RK4 at 1e-6 s, and `steerfeel paper` printing the same digits as RK4 at
-/// 1e-5 s); see the README's Performance section for the measurements.
+/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-9, atol 1e-11, the fastest
+/// setting measured that meets the default accuracy: `steerfeel paper` prints the same digits
+/// as RK4 at the paper's 1e-5 s (family errors within 4e-7 % of RK4 at 1e-6 s), which also puts
+/// the final steering wheel angle of a 5 s EPS run within 1e-8 relative of RK4 at 1e-6 s.
+/// Looser Dopri5 tolerances (1e-8) change a printed digit; Rodas4 meets the accuracy only at
+/// 4 to 7 times the time (the flank chatter, not stiffness, sets the step: every solver needs
+/// ~3e4 to 6e4 steps per 5 s, and an explicit step is the cheapest). See the README's
+/// Performance section for the measurements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverConfig {
     /// The paper's fixed-step classical RK4.
@@ -79,11 +83,11 @@ pub const SOLVER_NAMES: [&str; 3] = ["rk4", "dopri5", "rodas4"];
 
 impl SolverConfig {
     /// The default relative tolerance of the adaptive solvers.
-    pub const DEFAULT_RTOL: f64 = 1e-8;
+    pub const DEFAULT_RTOL: f64 = 1e-9;
     /// The default absolute tolerance of the adaptive solvers (rad, m, rad/s, m/s).
-    pub const DEFAULT_ATOL: f64 = 1e-10;
+    pub const DEFAULT_ATOL: f64 = 1e-11;
     /// The default solver.
-    pub const DEFAULT: SolverConfig = SolverConfig::Rodas4(Rodas4 {
+    pub const DEFAULT: SolverConfig = SolverConfig::Dopri5(Dopri5 {
         tol: Tolerances {
             rtol: Self::DEFAULT_RTOL,
             atol: Self::DEFAULT_ATOL,
