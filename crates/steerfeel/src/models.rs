@@ -54,12 +54,16 @@ impl Inputs {
 /// State: `[theta_sw, theta_ww, theta_wg, theta_em, x_r, omega_sw, omega_ww, omega_wg, omega_em, v_r]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eps {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: EpsParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em, T_dr, F_r.
     pub inputs: Inputs,
+    /// 1 / (J_sw, J_ww, J_wg, J_em, m_r), from `params` at construction (multiplying is cheaper
+    /// than dividing in the right-hand side).
+    inv_mass: [f64; 5],
 }
 
 impl Eps {
@@ -74,10 +78,18 @@ impl Eps {
 
     /// The EPS with its parameters and inputs.
     pub fn new(params: EpsParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.steering_wheel.inertia,
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+            1.0 / params.rack.mass,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -103,18 +115,19 @@ impl System<10> for Eps {
         ds[2] = w_wg;
         ds[3] = w_em;
         ds[4] = v_r;
+        let inv = &self.inv_mass;
         // Eq. 3.1
-        ds[5] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        ds[5] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) * inv[0];
         // Eq. 3.2: r_p C_f k_r (theta_ww - x_r / C_f) = r_p k_r (C_f theta_ww - x_r)
         ds[6] = (torsion - p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww
             + tc.on_wheel)
-            / p.column.inertia;
+            * inv[1];
         // Eq. 3.3
-        ds[7] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[7] = (shaft + tc.on_worm) * inv[2];
         // Eq. 3.4
-        ds[8] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[8] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
         // Eq. 3.5
-        ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+        ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[4];
     }
 
     fn switch_times(&self) -> Vec<f64> {
@@ -224,12 +237,15 @@ impl EnergyAudit<10> for Eps {
 /// State: `[theta_sw, theta_ww, theta_wg, theta_em, omega_sw, omega_ww, omega_wg, omega_em]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hwa {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: HwaParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em' and T_dr (F_r does not act on the HWA).
     pub inputs: Inputs,
+    /// 1 / (J_sw, J_ww, J_wg, J_em), from `params` at construction.
+    inv_mass: [f64; 4],
 }
 
 impl Hwa {
@@ -244,10 +260,17 @@ impl Hwa {
 
     /// The HWA with its parameters and inputs.
     pub fn new(params: HwaParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.steering_wheel.inertia,
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -270,14 +293,15 @@ impl System<8> for Hwa {
         ds[1] = w_ww;
         ds[2] = w_wg;
         ds[3] = w_em;
+        let inv = &self.inv_mass;
         // Eq. 3.6
-        ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) * inv[0];
         // Eq. 3.7 (no rack coupling: no mechanical link to the road)
-        ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) / p.column.inertia;
+        ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) * inv[1];
         // Eq. 3.8
-        ds[6] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[6] = (shaft + tc.on_worm) * inv[2];
         // Eq. 3.9
-        ds[7] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[7] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
     }
 
     fn switch_times(&self) -> Vec<f64> {
@@ -366,12 +390,15 @@ impl EnergyAudit<8> for Hwa {
 /// State: `[theta_ww, theta_wg, theta_em, x_r, omega_ww, omega_wg, omega_em, v_r]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rwa {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: RwaParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em'' and F_r (T_dr does not act on the RWA).
     pub inputs: Inputs,
+    /// 1 / (J_ww, J_wg, J_em, m_r), from `params` at construction.
+    inv_mass: [f64; 4],
 }
 
 impl Rwa {
@@ -384,10 +411,17 @@ impl Rwa {
 
     /// The RWA with its parameters and inputs.
     pub fn new(params: RwaParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+            1.0 / params.rack.mass,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -410,15 +444,16 @@ impl System<8> for Rwa {
         ds[1] = w_wg;
         ds[2] = w_em;
         ds[3] = v_r;
+        let inv = &self.inv_mass;
         // Eq. 3.10
         ds[4] = (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel)
-            / p.column.inertia;
+            * inv[0];
         // Eq. 3.11
-        ds[5] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[5] = (shaft + tc.on_worm) * inv[1];
         // Eq. 3.12
-        ds[6] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[6] = (t_em - shaft - p.motor.damping * w_em) * inv[2];
         // Eq. 3.13
-        ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+        ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[3];
     }
 
     fn switch_times(&self) -> Vec<f64> {
