@@ -78,21 +78,26 @@ fn runs(c: &mut Criterion) {
     let eps = eps();
     let mut g = c.benchmark_group("eps_5s_run");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
-    let solvers: [(&str, SolverConfig); 5] = [
+    let solvers: [(&str, SolverConfig); 7] = [
         ("rk4_dt1e-5", SolverConfig::Rk4(Rk4 { dt: 1e-5 })),
+        ("rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
         (
-            "dopri5_rtol1e-6",
+            "dopri5_rtol1e-6_atol1e-8",
             SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
         ),
+        ("dopri5_default_rtol1e-9_atol1e-11", SolverConfig::default()),
         (
-            "dopri5_rtol1e-8",
-            SolverConfig::Dopri5(Dopri5::new(1e-8, 1e-10).unwrap()),
+            "rodas4_rtol1e-4_atol1e-6",
+            SolverConfig::Rodas4(Rodas4::new(1e-4, 1e-6).unwrap()),
         ),
         (
-            "rodas4_rtol1e-6",
+            "rodas4_rtol1e-6_atol1e-8",
             SolverConfig::Rodas4(Rodas4::new(1e-6, 1e-8).unwrap()),
         ),
-        ("default", SolverConfig::default()),
+        (
+            "rodas4_rtol1e-8_atol1e-10",
+            SolverConfig::Rodas4(Rodas4::new(1e-8, 1e-10).unwrap()),
+        ),
     ];
     for (name, solver) in solvers {
         g.bench_function(name, |b| {

@@ -1,5 +1,9 @@
-//! Profiling helper: 20 Dopri5 5 s EPS runs (`perf record` target).
-use steerfeel::{Dopri5, Eps, Inputs, Parameters, Sampling, Signal};
+//! Profiling helper: repeated 5 s EPS runs with Dopri5 and RK4 (a `perf record` target).
+//!
+//! `cargo run --release -p steerfeel --example dp5_loop`
+
+use steerfeel::{Dopri5, Eps, Inputs, Parameters, Rk4, Sampling, Signal};
+
 fn main() {
     let p = Parameters::embedded();
     let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
@@ -14,5 +18,6 @@ fn main() {
             .integrate(&eps, [0.0; 10], s, |_, _, _| {})
             .unwrap()[0];
     }
+    acc += Rk4 { dt: 1e-5 }.integrate(&eps, [0.0; 10], s, |_, _, _| {}).unwrap()[0];
     println!("{acc}");
 }

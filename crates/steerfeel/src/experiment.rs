@@ -294,22 +294,27 @@ fn run_with_horizon(
     };
     let solver = config.solver;
     let interval = config.sample_interval;
-    let reference = reference_trajectory(params, &solver, sampling)?;
-    let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
-
-    // Stage b: the grid, in parallel.
+    // Stage a and the stage b grid together: the reference runs beside the family (rayon).
     let total = config.amplitudes.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
-    let grid: Vec<Trajectory> = config
-        .amplitudes
-        .par_iter()
-        .map(|&a| {
-            let t = hwa_trajectory(params, a, &solver, sampling);
-            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            progress.member_done(d, total);
-            t
-        })
-        .collect::<Result<_>>()?;
+    let (reference, grid) = rayon::join(
+        || reference_trajectory(params, &solver, sampling),
+        || {
+            config
+                .amplitudes
+                .par_iter()
+                .map(|&a| {
+                    let t = hwa_trajectory(params, a, &solver, sampling);
+                    let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                    progress.member_done(d, total);
+                    t
+                })
+                .collect::<Result<Vec<Trajectory>>>()
+        },
+    );
+    let reference = reference?;
+    let grid = grid?;
+    let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
     let grid_angles: Vec<Vec<f64>> = grid.iter().map(|t| t.column(Hwa::STEERING_WHEEL_ANGLE)).collect();
     let cache = RefCell::new(Cache {
         params,

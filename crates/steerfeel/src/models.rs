@@ -446,8 +446,8 @@ impl System<8> for Rwa {
         ds[3] = v_r;
         let inv = &self.inv_mass;
         // Eq. 3.10
-        ds[4] = (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel)
-            * inv[0];
+        ds[4] =
+            (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel) * inv[0];
         // Eq. 3.11
         ds[5] = (shaft + tc.on_worm) * inv[1];
         // Eq. 3.12
