@@ -373,3 +373,37 @@ fn adaptive_samples_are_on_the_grid() {
         }
     }
 }
+
+/// The hand-written LU with partial pivoting solves random 10 x 10 systems (including ones that
+/// need row swaps: a zero leading entry) to a residual of 1e-12 relative, and reports a singular
+/// matrix instead of dividing by zero.
+#[test]
+fn lu_solves_random_systems_and_flags_singular_ones() {
+    let mut rng = Rng(12345);
+    for k in 0..100 {
+        let mut a = [[0.0; 10]; 10];
+        for row in a.iter_mut() {
+            for v in row.iter_mut() {
+                *v = rng.next();
+            }
+        }
+        if k % 2 == 0 {
+            a[0][0] = 0.0; // forces a pivot swap
+        }
+        let b: [f64; 10] = std::array::from_fn(|_| rng.next());
+        let (mut lu, mut piv, mut x) = (a, [0usize; 10], b);
+        assert!(steerfeel::lu_factor(&mut lu, &mut piv));
+        steerfeel::lu_solve(&lu, &piv, &mut x);
+        let scale =
+            a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())) * x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for i in 0..10 {
+            let r: f64 = (0..10).map(|j| a[i][j] * x[j]).sum::<f64>() - b[i];
+            assert!(
+                r.abs() <= 1e-12 * scale.max(1.0),
+                "system {k}: residual {r:e} in row {i}"
+            );
+        }
+    }
+    let mut singular = [[1.0, 2.0], [2.0, 4.0]];
+    assert!(!steerfeel::lu_factor(&mut singular, &mut [0; 2]));
+}
