@@ -62,7 +62,7 @@ impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for Rodas4 {
 ///
 /// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-9, atol 1e-11, the fastest
 /// setting measured that meets the default accuracy: `steerfeel paper` prints the same digits
-/// as RK4 at the paper's 1e-5 s (family errors within 4e-7 % of RK4 at 1e-6 s), which also puts
+/// as RK4 at the paper's 1e-5 s (family errors within 5e-7 %-points of RK4 at 1e-6 s), which puts
 /// the final steering wheel angle of a 5 s EPS run within 1e-8 relative of RK4 at 1e-6 s.
 /// Looser Dopri5 tolerances (1e-8) change a printed digit; Rodas4 meets the accuracy only at
 /// 4 to 7 times the time (the flank chatter, not stiffness, sets the step: every solver needs
