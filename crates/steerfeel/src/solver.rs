@@ -60,14 +60,16 @@ impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for Rodas4 {
 
 /// Which solver integrates the models, with its settings.
 ///
-/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-9, atol 1e-11, the fastest
-/// setting measured that meets the default accuracy: `steerfeel paper` prints the same digits
-/// as RK4 at the paper's 1e-5 s (family errors within 5e-7 %-points of RK4 at 1e-6 s), which puts
-/// the final steering wheel angle of a 5 s EPS run within 1e-8 relative of RK4 at 1e-6 s.
-/// Looser Dopri5 tolerances (1e-8) change a printed digit; Rodas4 meets the accuracy only at
-/// 4 to 7 times the time (the flank chatter, not stiffness, sets the step: every solver needs
-/// ~3e4 to 6e4 steps per 5 s, and an explicit step is the cheapest). See the README's
-/// Performance section for the measurements.
+/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-9, atol 1e-11. The default
+/// accuracy is: `steerfeel paper` prints the same digits as RK4 at the paper's 1e-5 s, with a
+/// margin (its family errors are within 5e-7 %-points of RK4 at 1e-6 s, 7 times closer than
+/// the nearest rounding boundary, 26.5065036 % of member 6); that puts the final steering wheel
+/// angle of a 5 s EPS run within 1e-8 relative of RK4 at 1e-6 s. Of the settings measured, this
+/// is the fastest that meets it: Dopri5 at 3e-9 / 1e-10 also reprints the digits today (0.70 s
+/// instead of 0.98 s) but only 3 times from that boundary, at 1e-8 a digit changes, RK4 at
+/// 1e-4 s (0.37 s) changes two; Rodas4 needs 4 to 7 times the time (the flank chatter, not
+/// stiffness, sets the step: every solver needs ~3e4 to 7e4 steps per 5 s, and an explicit step
+/// is the cheapest). See the README's Performance section for the measurements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverConfig {
     /// The paper's fixed-step classical RK4.
