@@ -408,7 +408,7 @@ pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
 mod tests {
     use std::sync::OnceLock;
 
-    use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4};
+    use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4, SolverConfig};
 
     use super::*;
 
@@ -417,7 +417,7 @@ mod tests {
         static RESULT: OnceLock<ExperimentResult> = OnceLock::new();
         RESULT.get_or_init(|| {
             let config = ExperimentConfig {
-                rk4: Rk4 { dt: 5e-5 },
+                solver: SolverConfig::Rk4(Rk4 { dt: 5e-5 }),
                 amplitudes: vec![0.0, 1.0, 3.2769, 4.0025, 4.5],
                 ..Default::default()
             };

@@ -10,6 +10,7 @@ mod plot;
 mod progress;
 mod report;
 mod simulate;
+mod solver;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -33,7 +33,10 @@ impl Bar {
     /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
     pub fn new(options: GlobalOptions) -> Self {
         Self {
-            bar: terminal_bar(options, "{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}"),
+            bar: terminal_bar(
+                options,
+                "{spinner} HWA family {pos}/{len} [{bar:20}] {elapsed} {wide_msg}",
+            ),
         }
     }
 

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::ValueEnum;
-use steerfeel::{simulate, Eps, Hwa, Inputs, Rk4, Rwa, Sampling, Signal, Table, Trajectory};
+use steerfeel::{simulate, Eps, Hwa, Inputs, Rwa, Sampling, Signal, Table, Trajectory};
 
 use crate::output::Csv;
 use crate::{figures, load_params, plot, BadInput};
@@ -75,9 +75,9 @@ pub struct SimulateArgs {
     /// End time [s].
     #[arg(long, default_value_t = 5.0)]
     pub t_end: f64,
-    /// RK4 step [s].
-    #[arg(long, default_value_t = 1e-5)]
-    pub dt: f64,
+    /// The solver and its step or tolerances.
+    #[command(flatten)]
+    pub solver: crate::solver::SolverArgs,
     /// Interval between CSV rows [s].
     #[arg(long, default_value_t = 1e-3)]
     pub sample: f64,
@@ -161,15 +161,15 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         plot::Format::of(path)?; // fail before the run, not after it
     }
-    let rk4 = Rk4::new(args.dt)?;
+    let solver = args.solver.config()?;
     let sampling = Sampling {
         t_end: args.t_end,
         interval: args.sample,
     };
     let trajectory = match args.system {
-        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &rk4, sampling)?,
-        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &rk4, sampling)?,
-        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &rk4, sampling)?,
+        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &solver, sampling)?,
+        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &solver, sampling)?,
+        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &solver, sampling)?,
     };
     write_trajectory(&trajectory, args.velocities, &args.out)?;
     write_plots(args, &trajectory)

@@ -193,6 +193,8 @@ fn divergence_exits_1_and_writes_nothing() {
         "eps",
         "--amplitude",
         "4.5",
+        "--solver",
+        "rk4",
         "--dt",
         "1e-3",
         "--out",

@@ -1,38 +1,35 @@
-//! Criterion benchmarks: one 5 s EPS run under the reference pulse, and the whole paper experiment.
-#![allow(missing_docs)] // criterion_group! generates undocumented items
-//! Run with `cargo bench -p steerfeel` (not part of CI).
+//! Criterion bench: `simulate` (a recorded trajectory, 1 ms samples) of each model for 1 s with
+//! the default solver.
+//!
+//! `cargo bench -p steerfeel --bench simulate` (not part of CI; the machine may be shared).
+
+#![allow(missing_docs)] // criterion's macros generate undocumented functions
+
+use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use steerfeel::{
-    run_experiment, simulate, Eps, ExperimentConfig, Inputs, NoProgress, Parameters, Rk4, Sampling, Signal,
-};
+use steerfeel::{simulate, Eps, Hwa, Inputs, Parameters, Rwa, Sampling, Signal, SolverConfig};
 
-fn eps_run(c: &mut Criterion) {
+fn models(c: &mut Criterion) {
     let p = Parameters::embedded();
-    let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
-    let sampling = Sampling {
-        t_end: 5.0,
+    let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
+    let (eps, hwa, rwa) = (
+        Eps::new(p.eps, inputs.clone()),
+        Hwa::new(p.hwa, inputs.clone()),
+        Rwa::new(p.rwa, inputs),
+    );
+    let s = Sampling {
+        t_end: 1.0,
         interval: 1e-3,
     };
-    c.bench_function("eps_5s_rk4_dt1e-5", |b| {
-        b.iter(|| simulate(&eps, &Rk4 { dt: 1e-5 }, sampling).unwrap())
-    });
+    let solver = SolverConfig::default();
+    let mut g = c.benchmark_group("simulate_1s_default_solver");
+    g.sample_size(10).measurement_time(Duration::from_secs(5));
+    g.bench_function("eps", |b| b.iter(|| simulate(&eps, &solver, s).unwrap().len()));
+    g.bench_function("hwa", |b| b.iter(|| simulate(&hwa, &solver, s).unwrap().len()));
+    g.bench_function("rwa", |b| b.iter(|| simulate(&rwa, &solver, s).unwrap().len()));
+    g.finish();
 }
 
-fn paper_run(c: &mut Criterion) {
-    let p = Parameters::embedded();
-    let config = ExperimentConfig::default();
-    let mut group = c.benchmark_group("paper");
-    group.sample_size(10);
-    group.bench_function("paper_default", |b| {
-        b.iter(|| run_experiment(&p, &config, &NoProgress).unwrap())
-    });
-    group.finish();
-}
-
-criterion_group! {
-    name = benches;
-    config = Criterion::default();
-    targets = eps_run, paper_run
-}
+criterion_group!(benches, models);
 criterion_main!(benches);

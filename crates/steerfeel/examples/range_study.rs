@@ -7,7 +7,7 @@
 //! `focused` narrows three ranges to where tau_HWA is near the paper's 0.983 s and s_EPS2HWA
 //! near 0.73 (long motor-dominated time constant, strong rack damping); the rest stay full.
 
-use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4};
+use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4, SolverConfig};
 
 /// (path, lower, upper, log scale)
 const RANGES: &[(&str, f64, f64, bool)] = &[
@@ -50,7 +50,7 @@ fn main() {
     let focused = args.get(3).is_some_and(|a| a == "focused");
     let mut rng = SplitMix(seed);
     let config = ExperimentConfig {
-        rk4: Rk4 { dt: 5e-5 },
+        solver: SolverConfig::Rk4(Rk4 { dt: 5e-5 }),
         amplitudes: vec![0.0, 1.0, 2.0, 2.5, 3.0, 3.25, 3.5, 3.75, 4.0, 4.5],
         refine_tolerance: 1e-3,
         ..Default::default()

@@ -19,8 +19,9 @@ use crate::experiment::{run_experiment, ExperimentConfig, NoProgress, PAPER_AMPL
 use crate::metric::DEFAULT_TAU_FRACTION;
 use crate::models::{Eps, Hwa, Inputs, Rwa};
 use crate::params::Parameters;
-use crate::rk4::{Rk4, Sampling};
+use crate::rk4::Sampling;
 use crate::signal::{Signal, Table};
+use crate::solver::SolverConfig;
 use crate::trajectory::{simulate, Trajectory};
 
 /// A calibration: free parameters, targets and settings (the `calibrate` TOML file).
@@ -42,8 +43,14 @@ pub struct CalibrationSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FitSettings {
+    /// Solver during the fit: `rk4`, `dopri5` or `rodas4` [rk4].
+    pub solver: String,
     /// RK4 step during the fit [s] [2e-5].
     pub dt: f64,
+    /// Relative tolerance of an adaptive solver [1e-9].
+    pub rtol: f64,
+    /// Absolute tolerance of an adaptive solver [1e-11].
+    pub atol: f64,
     /// Sample interval of the error metric and of simulated trajectories [s] [1e-3].
     pub sample: f64,
     /// Fraction of the settled angle defining tau_HWA [1 - 1/e].
@@ -60,10 +67,20 @@ pub struct FitSettings {
     pub restarts: usize,
 }
 
+impl FitSettings {
+    /// The solver these settings name.
+    pub fn solver_config(&self) -> Result<SolverConfig> {
+        SolverConfig::from_name(&self.solver, self.dt, self.rtol, self.atol)
+    }
+}
+
 impl Default for FitSettings {
     fn default() -> Self {
         Self {
+            solver: "rk4".into(),
             dt: 2e-5,
+            rtol: 1e-9,
+            atol: 1e-11,
             sample: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             amplitudes: PAPER_AMPLITUDES.to_vec(),
@@ -357,7 +374,7 @@ type Weighted = Vec<(Target, f64)>;
 fn check_spec(base: &Parameters, spec: &CalibrationSpec) -> Result<(Vec<Mapped>, Weighted)> {
     let file = "calibration spec";
     let s = &spec.settings;
-    Rk4::new(s.dt)?;
+    s.solver_config()?;
     if spec.parameters.is_empty() {
         return Err(bad(file, "parameter".into(), "[]".into(), "at least one [[parameter]]"));
     }
@@ -607,7 +624,7 @@ fn evaluate(params: &Parameters, targets: &[(Target, f64)], settings: &FitSettin
         }
         let config = ExperimentConfig {
             amplitudes,
-            rk4: Rk4 { dt: settings.dt },
+            solver: settings.solver_config()?,
             sample_interval: settings.sample,
             tau_fraction: settings.tau_fraction,
             ..ExperimentConfig::default()
@@ -663,7 +680,7 @@ fn evaluate(params: &Parameters, targets: &[(Target, f64)], settings: &FitSettin
                     t_end: t_end + settings.sample,
                     interval: settings.sample,
                 };
-                let rk4 = Rk4 { dt: settings.dt };
+                let rk4 = settings.solver_config()?;
                 let traj = match m.system {
                     SystemKind::Eps => simulate(&Eps::new(params.eps, m.inputs.clone()), &rk4, sampling)?,
                     SystemKind::Hwa => simulate(&Hwa::new(params.hwa, m.inputs.clone()), &rk4, sampling)?,

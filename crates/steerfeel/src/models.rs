@@ -6,7 +6,7 @@
 
 use crate::params::{EpsParams, HwaParams, RwaParams};
 use crate::signal::Signal;
-use crate::system::{EnergyAudit, System};
+use crate::system::{EnergyAudit, Jacobian, System};
 use crate::worm::WormContact;
 
 /// The external inputs of a model. Defaults: all zero (the paper's T_dr = 0, F_r = 0).
@@ -54,12 +54,16 @@ impl Inputs {
 /// State: `[theta_sw, theta_ww, theta_wg, theta_em, x_r, omega_sw, omega_ww, omega_wg, omega_em, v_r]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eps {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: EpsParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em, T_dr, F_r.
     pub inputs: Inputs,
+    /// 1 / (J_sw, J_ww, J_wg, J_em, m_r), from `params` at construction (multiplying is cheaper
+    /// than dividing in the right-hand side).
+    inv_mass: [f64; 5],
 }
 
 impl Eps {
@@ -74,10 +78,18 @@ impl Eps {
 
     /// The EPS with its parameters and inputs.
     pub fn new(params: EpsParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.steering_wheel.inertia,
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+            1.0 / params.rack.mass,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -103,22 +115,79 @@ impl System<10> for Eps {
         ds[2] = w_wg;
         ds[3] = w_em;
         ds[4] = v_r;
+        let inv = &self.inv_mass;
         // Eq. 3.1
-        ds[5] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        ds[5] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) * inv[0];
         // Eq. 3.2: r_p C_f k_r (theta_ww - x_r / C_f) = r_p k_r (C_f theta_ww - x_r)
         ds[6] = (torsion - p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww
             + tc.on_wheel)
-            / p.column.inertia;
+            * inv[1];
         // Eq. 3.3
-        ds[7] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[7] = (shaft + tc.on_worm) * inv[2];
         // Eq. 3.4
-        ds[8] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[8] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
         // Eq. 3.5
-        ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+        ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[4];
     }
 
     fn switch_times(&self) -> Vec<f64> {
         self.inputs.switch_times()
+    }
+}
+
+impl Jacobian<10> for Eps {
+    /// The derivatives of Eqs. 3.1 to 3.5 (the contact terms from [`WormContact::torques_with_jacobian`]).
+    fn jacobian(&self, _t: f64, s: &[f64; 10], jac: &mut [[f64; 10]; 10]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[7], s[6]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
+        *jac = [[0.0; 10]; 10];
+        for i in 0..5 {
+            jac[i][i + 5] = 1.0; // d theta / dt = omega
+        }
+        // Eq. 3.1
+        let jsw = p.steering_wheel.inertia;
+        jac[5][0] = -ktb / jsw;
+        jac[5][1] = ktb / jsw;
+        jac[5][5] = -p.steering_wheel.damping / jsw;
+        // Eq. 3.2
+        let jww = p.column.inertia;
+        jac[6][0] = ktb / jww;
+        jac[6][1] = (-ktb - rp * kr * cf + ww_b) / jww;
+        jac[6][2] = wg_b / jww;
+        jac[6][4] = rp * kr / jww;
+        jac[6][6] = (-p.column.damping + ww_s) / jww;
+        jac[6][7] = wg_s / jww;
+        // Eq. 3.3
+        let jwg = p.worm.inertia;
+        jac[7][1] = ww_a / jwg;
+        jac[7][2] = (-kms + wg_a) / jwg;
+        jac[7][3] = kms / jwg;
+        jac[7][6] = ww_r / jwg;
+        jac[7][7] = (-cms + wg_r) / jwg;
+        jac[7][8] = cms / jwg;
+        // Eq. 3.4
+        let jem = p.motor.inertia;
+        jac[8][2] = kms / jem;
+        jac[8][3] = -kms / jem;
+        jac[8][7] = cms / jem;
+        jac[8][8] = (-cms - p.motor.damping) / jem;
+        // Eq. 3.5
+        let m = p.rack.mass;
+        jac[9][1] = kr * cf / m;
+        jac[9][4] = -kr / m;
+        jac[9][9] = -p.rack.damping / m;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 10], dfdt: &mut [f64; 10]) {
+        let p = &self.params;
+        *dfdt = [0.0; 10];
+        dfdt[5] = self.inputs.driver_torque.derivative(t) / p.steering_wheel.inertia; // Eq. 3.1
+        dfdt[8] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.4
+        dfdt[9] = -self.inputs.rack_force.derivative(t) / p.rack.mass; // Eq. 3.5
     }
 }
 
@@ -168,12 +237,15 @@ impl EnergyAudit<10> for Eps {
 /// State: `[theta_sw, theta_ww, theta_wg, theta_em, omega_sw, omega_ww, omega_wg, omega_em]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hwa {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: HwaParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em' and T_dr (F_r does not act on the HWA).
     pub inputs: Inputs,
+    /// 1 / (J_sw, J_ww, J_wg, J_em), from `params` at construction.
+    inv_mass: [f64; 4],
 }
 
 impl Hwa {
@@ -188,10 +260,17 @@ impl Hwa {
 
     /// The HWA with its parameters and inputs.
     pub fn new(params: HwaParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.steering_wheel.inertia,
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -214,18 +293,67 @@ impl System<8> for Hwa {
         ds[1] = w_ww;
         ds[2] = w_wg;
         ds[3] = w_em;
+        let inv = &self.inv_mass;
         // Eq. 3.6
-        ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) / p.steering_wheel.inertia;
+        ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) * inv[0];
         // Eq. 3.7 (no rack coupling: no mechanical link to the road)
-        ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) / p.column.inertia;
+        ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) * inv[1];
         // Eq. 3.8
-        ds[6] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[6] = (shaft + tc.on_worm) * inv[2];
         // Eq. 3.9
-        ds[7] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[7] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
     }
 
     fn switch_times(&self) -> Vec<f64> {
         self.inputs.switch_times()
+    }
+}
+
+impl Jacobian<8> for Hwa {
+    /// The derivatives of Eqs. 3.6 to 3.9.
+    fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[6], s[5]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
+        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        *jac = [[0.0; 8]; 8];
+        for i in 0..4 {
+            jac[i][i + 4] = 1.0;
+        }
+        // Eq. 3.6
+        let jsw = p.steering_wheel.inertia;
+        jac[4][0] = -ktb / jsw;
+        jac[4][1] = ktb / jsw;
+        jac[4][4] = -p.steering_wheel.damping / jsw;
+        // Eq. 3.7
+        let jww = p.column.inertia;
+        jac[5][0] = ktb / jww;
+        jac[5][1] = (-ktb + ww_b) / jww;
+        jac[5][2] = wg_b / jww;
+        jac[5][5] = (-p.column.damping + ww_s) / jww;
+        jac[5][6] = wg_s / jww;
+        // Eq. 3.8
+        let jwg = p.worm.inertia;
+        jac[6][1] = ww_a / jwg;
+        jac[6][2] = (-kms + wg_a) / jwg;
+        jac[6][3] = kms / jwg;
+        jac[6][5] = ww_r / jwg;
+        jac[6][6] = (-cms + wg_r) / jwg;
+        jac[6][7] = cms / jwg;
+        // Eq. 3.9
+        let jem = p.motor.inertia;
+        jac[7][2] = kms / jem;
+        jac[7][3] = -kms / jem;
+        jac[7][6] = cms / jem;
+        jac[7][7] = (-cms - p.motor.damping) / jem;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 8], dfdt: &mut [f64; 8]) {
+        let p = &self.params;
+        *dfdt = [0.0; 8];
+        dfdt[4] = self.inputs.driver_torque.derivative(t) / p.steering_wheel.inertia; // Eq. 3.6
+        dfdt[7] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.9
     }
 }
 
@@ -262,12 +390,15 @@ impl EnergyAudit<8> for Hwa {
 /// State: `[theta_ww, theta_wg, theta_em, x_r, omega_ww, omega_wg, omega_em, v_r]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rwa {
-    /// The parameters.
+    /// The parameters. Build with `new`: the contact and the cached reciprocals of the
+    /// inertias are derived from them there, so changing them afterwards needs a new model.
     pub params: RwaParams,
     /// The worm drive contact derived from `params.worm_drive`.
     pub contact: WormContact,
     /// The inputs T_em'' and F_r (T_dr does not act on the RWA).
     pub inputs: Inputs,
+    /// 1 / (J_ww, J_wg, J_em, m_r), from `params` at construction.
+    inv_mass: [f64; 4],
 }
 
 impl Rwa {
@@ -280,10 +411,17 @@ impl Rwa {
 
     /// The RWA with its parameters and inputs.
     pub fn new(params: RwaParams, inputs: Inputs) -> Self {
+        let inv_mass = [
+            1.0 / params.column.inertia,
+            1.0 / params.worm.inertia,
+            1.0 / params.motor.inertia,
+            1.0 / params.rack.mass,
+        ];
         Self {
             contact: WormContact::new(&params.worm_drive),
             params,
             inputs,
+            inv_mass,
         }
     }
 }
@@ -306,19 +444,69 @@ impl System<8> for Rwa {
         ds[1] = w_wg;
         ds[2] = w_em;
         ds[3] = v_r;
+        let inv = &self.inv_mass;
         // Eq. 3.10
-        ds[4] = (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel)
-            / p.column.inertia;
+        ds[4] =
+            (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel) * inv[0];
         // Eq. 3.11
-        ds[5] = (shaft + tc.on_worm) / p.worm.inertia;
+        ds[5] = (shaft + tc.on_worm) * inv[1];
         // Eq. 3.12
-        ds[6] = (t_em - shaft - p.motor.damping * w_em) / p.motor.inertia;
+        ds[6] = (t_em - shaft - p.motor.damping * w_em) * inv[2];
         // Eq. 3.13
-        ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) / p.rack.mass;
+        ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[3];
     }
 
     fn switch_times(&self) -> Vec<f64> {
         self.inputs.switch_times()
+    }
+}
+
+impl Jacobian<8> for Rwa {
+    /// The derivatives of Eqs. 3.10 to 3.13.
+    fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
+        let p = &self.params;
+        let (_, cj) = self.contact.torques_with_jacobian(s[1], s[0], s[5], s[4]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
+        let (kms, cms) = (p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
+        *jac = [[0.0; 8]; 8];
+        for i in 0..4 {
+            jac[i][i + 4] = 1.0;
+        }
+        // Eq. 3.10
+        let jww = p.column.inertia;
+        jac[4][0] = (-rp * kr * cf + ww_b) / jww;
+        jac[4][1] = wg_b / jww;
+        jac[4][3] = rp * kr / jww;
+        jac[4][4] = (-p.column.damping + ww_s) / jww;
+        jac[4][5] = wg_s / jww;
+        // Eq. 3.11
+        let jwg = p.worm.inertia;
+        jac[5][0] = ww_a / jwg;
+        jac[5][1] = (-kms + wg_a) / jwg;
+        jac[5][2] = kms / jwg;
+        jac[5][4] = ww_r / jwg;
+        jac[5][5] = (-cms + wg_r) / jwg;
+        jac[5][6] = cms / jwg;
+        // Eq. 3.12
+        let jem = p.motor.inertia;
+        jac[6][1] = kms / jem;
+        jac[6][2] = -kms / jem;
+        jac[6][5] = cms / jem;
+        jac[6][6] = (-cms - p.motor.damping) / jem;
+        // Eq. 3.13
+        let m = p.rack.mass;
+        jac[7][0] = kr * cf / m;
+        jac[7][3] = -kr / m;
+        jac[7][7] = -p.rack.damping / m;
+    }
+
+    fn time_derivative(&self, t: f64, _s: &[f64; 8], dfdt: &mut [f64; 8]) {
+        let p = &self.params;
+        *dfdt = [0.0; 8];
+        dfdt[6] = self.inputs.motor_torque.derivative(t) / p.motor.inertia; // Eq. 3.12
+        dfdt[7] = -self.inputs.rack_force.derivative(t) / p.rack.mass; // Eq. 3.13
     }
 }
 

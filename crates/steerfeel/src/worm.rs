@@ -40,6 +40,16 @@ pub struct ContactTorques {
     pub on_wheel: f64,
 }
 
+/// Partial derivatives of the contact torques, each ordered
+/// `[d/d theta_wg, d/d theta_ww, d/d omega_wg, d/d omega_ww]` (units N m/rad, N m s/rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactJacobian {
+    /// Derivatives of T_cwg (Eq. 3.27).
+    pub on_worm: [f64; 4],
+    /// Derivatives of T_cww (Eq. 3.28).
+    pub on_wheel: [f64; 4],
+}
+
 impl WormContact {
     /// Derives the contact constants from the `[*.worm_drive]` parameters.
     pub fn new(p: &WormDrive) -> Self {
@@ -89,7 +99,7 @@ impl WormContact {
     /// Signed friction coefficient sgn(v) mu_kmax tanh(C |v|) = mu_kmax tanh(C v) (Eq. 3.26).
     #[inline(always)]
     pub fn friction_coefficient(&self, v: f64) -> f64 {
-        self.friction_max * (self.friction_sharpness * v).tanh()
+        self.friction_max * saturating_tanh(self.friction_sharpness * v)
     }
 
     /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28).
@@ -113,6 +123,66 @@ impl WormContact {
             on_worm: self.worm_radius * f_x,   // Eq. 3.27
             on_wheel: self.wheel_radius * f_y, // Eq. 3.28
         }
+    }
+
+    /// The reaction torques and their partial derivatives with respect to
+    /// `(worm_angle, wheel_angle, worm_rate, wheel_rate)` (the Jacobian of Eqs. 3.17 to 3.28).
+    ///
+    /// The one-sided contacts of Eqs. 3.18 and 3.19 are differentiated as `d max(x, 0)/dx = 1`
+    /// for `x > 0`, else 0 (a flank that has lifted off contributes nothing); the tanh friction
+    /// law of Eq. 3.26 as `mu_kmax C (1 - tanh^2(C v))`.
+    #[inline(always)]
+    pub fn torques_with_jacobian(
+        &self,
+        worm_angle: f64,
+        wheel_angle: f64,
+        worm_rate: f64,
+        wheel_rate: f64,
+    ) -> (ContactTorques, ContactJacobian) {
+        let (sg, cg, cb) = (self.sin_gamma, self.cos_gamma, self.cos_beta);
+        let dh = self.displacement(worm_angle, wheel_angle); // Eq. 3.17
+        let h0 = self.preload_compression;
+        let k = self.contact_stiffness;
+        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
+        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
+        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
+        let f_c = n1 - n2; // Eq. 3.22
+        let f_n = n1 + n2; // Eq. 3.23
+        let dfc = dn1 - dn2;
+        let dfn = dn1 + dn2;
+        let v = self.sliding_velocity(worm_rate, wheel_rate);
+        let (mu, dmu) = if self.friction_max == 0.0 {
+            (0.0, 0.0)
+        } else {
+            let th = saturating_tanh(self.friction_sharpness * v); // Eq. 3.26
+            (
+                self.friction_max * th,
+                self.friction_max * self.friction_sharpness * (1.0 - th * th),
+            )
+        };
+        let mu_f_n = mu * f_n;
+        // Eqs. 3.24, 3.25 and their derivatives by dh and by v.
+        let f_x = -f_c * sg * cb - mu_f_n * cg;
+        let f_y = f_c * cg * cb - mu_f_n * sg;
+        let dfx_dh = -dfc * sg * cb - mu * dfn * cg;
+        let dfy_dh = dfc * cg * cb - mu * dfn * sg;
+        let dfx_dv = -dmu * f_n * cg;
+        let dfy_dv = -dmu * f_n * sg;
+        // dh = a theta_wg - b theta_ww (Eq. 3.17), v = p omega_wg + q omega_ww.
+        let (a, b) = (self.worm_radius * sg, self.wheel_radius * cg);
+        let (pw, qw) = (self.worm_radius * cg, self.wheel_radius * sg);
+        let (rw, rv) = (self.worm_radius, self.wheel_radius);
+        let jac = ContactJacobian {
+            on_worm: [rw * dfx_dh * a, -rw * dfx_dh * b, rw * dfx_dv * pw, rw * dfx_dv * qw], // Eq. 3.27
+            on_wheel: [rv * dfy_dh * a, -rv * dfy_dh * b, rv * dfy_dv * pw, rv * dfy_dv * qw], // Eq. 3.28
+        };
+        (
+            ContactTorques {
+                on_worm: rw * f_x,
+                on_wheel: rv * f_y,
+            },
+            jac,
+        )
     }
 
     /// Elastic energy stored in the flanks relative to the preloaded rest [J]:
@@ -146,6 +216,26 @@ impl WormContact {
     pub fn worm_side_stiffness(&self) -> f64 {
         let a = self.worm_radius * self.sin_gamma;
         2.0 * self.contact_stiffness * self.cos_beta * a * a
+    }
+}
+
+/// `tanh(x)` within 2 ulp of `f64::tanh`, faster: exactly +-1 where `tanh` rounds to it, and
+/// `(1 - e) / (1 + e)` with `e = exp(-2 |x|)` (one `exp`, instead of libm's `expm1`) for
+/// `0.55 < |x| <= 19.1`, where `e <= 1/3` keeps the cancellation in `1 - e` below one ulp.
+///
+/// In double precision `tanh(x) = 1 - 2 / (e^(2x) + 1)` rounds to exactly 1 once
+/// `2 e^(-2x) < 2^-53`, i.e. for `x > 18.72`. The friction law (Eq. 3.26) spends most of a run
+/// in `0.55 < C |v| < 19`, where libm's `tanh` was a quarter of a Dopri5 run's time.
+#[inline(always)]
+pub fn saturating_tanh(x: f64) -> f64 {
+    let a = x.abs();
+    if a > 19.1 {
+        1.0f64.copysign(x)
+    } else if a > 0.55 {
+        let e = (-2.0 * a).exp();
+        ((1.0 - e) / (1.0 + e)).copysign(x)
+    } else {
+        x.tanh()
     }
 }
 

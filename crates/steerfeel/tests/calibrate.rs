@@ -5,7 +5,7 @@ mod common;
 use common::check_rel;
 use steerfeel::{
     calibrate, run_experiment, simulate, CalibrationSpec, Eps, Error, ExperimentConfig, Hwa, Inputs, NoProgress,
-    Parameters, Rk4, Sampling, Signal,
+    Parameters, Rk4, Sampling, Signal, SolverConfig,
 };
 
 /// Writes a "measured" steering wheel angle of the given system as CSV (t, theta_sw).
@@ -107,7 +107,7 @@ fn recovers_a_parameter_from_experiment_targets() {
     truth.set("eps.column.damping", 0.04).unwrap();
     let amplitudes = vec![0.0, 2.0, 3.2769, 4.5];
     let config = ExperimentConfig {
-        rk4: Rk4 { dt: 1e-4 },
+        solver: SolverConfig::Rk4(Rk4 { dt: 1e-4 }),
         amplitudes: amplitudes.clone(),
         ..Default::default()
     };

@@ -5,7 +5,9 @@ mod common;
 
 use common::{check, Expect};
 use steerfeel::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure};
-use steerfeel::{hwa_trajectory, run_experiment, ExperimentConfig, Hwa, NoProgress, Parameters, Rk4, Sampling};
+use steerfeel::{
+    hwa_trajectory, run_experiment, ExperimentConfig, Hwa, NoProgress, Parameters, Rk4, Sampling, SolverConfig,
+};
 
 #[test]
 fn metric_known_answers() {
@@ -96,7 +98,7 @@ fn linear_hwa_params() -> Parameters {
 
 fn coarse() -> ExperimentConfig {
     ExperimentConfig {
-        rk4: Rk4 { dt: 5e-5 },
+        solver: SolverConfig::Rk4(Rk4 { dt: 5e-5 }),
         ..ExperimentConfig::default()
     }
 }
@@ -114,7 +116,7 @@ fn search_finds_the_known_minimum_of_a_linear_hwa() {
         t_end: config.horizon,
         interval: config.sample_interval,
     };
-    let unit = hwa_trajectory(&p, 1.0, &config.rk4, sampling)
+    let unit = hwa_trajectory(&p, 1.0, &config.solver, sampling)
         .unwrap()
         .column(Hwa::STEERING_WHEEL_ANGLE);
     let reference = result.reference.column(0);
@@ -209,7 +211,7 @@ fn literature_parameter_set_reproduces_its_first_fit() {
     let result = run_experiment(
         &p,
         &ExperimentConfig {
-            rk4: Rk4 { dt: 2e-5 },
+            solver: SolverConfig::Rk4(Rk4 { dt: 2e-5 }),
             ..ExperimentConfig::default()
         },
         &NoProgress,
