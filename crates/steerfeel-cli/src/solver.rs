@@ -4,6 +4,8 @@ use anyhow::Result;
 use clap::ValueEnum;
 use steerfeel::SolverConfig;
 
+use crate::BadInput;
+
 /// The solver names of `--solver`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SolverKind {
@@ -15,31 +17,51 @@ pub enum SolverKind {
     Rodas4,
 }
 
-/// The solver options.
+/// The solver options. Without `--solver`, `--dt` alone selects RK4 and otherwise the default
+/// is Dopri5; a step given to an adaptive solver, or tolerances given to RK4, are input errors.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SolverArgs {
-    /// The integrator.
-    #[arg(long, value_enum, default_value = "dopri5")]
-    pub solver: SolverKind,
-    /// RK4 step [s] (--solver rk4 only).
-    #[arg(long, default_value_t = 1e-5)]
-    pub dt: f64,
-    /// Relative tolerance of the adaptive solvers (dopri5, rodas4).
-    #[arg(long, default_value_t = SolverConfig::DEFAULT_RTOL)]
-    pub rtol: f64,
-    /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s].
-    #[arg(long, default_value_t = SolverConfig::DEFAULT_ATOL)]
-    pub atol: f64,
+    /// The integrator [default: dopri5, or rk4 when only --dt is given].
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverKind>,
+    /// RK4 step [s] (--solver rk4 only) [default: 1e-5].
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Relative tolerance of the adaptive solvers (dopri5, rodas4) [default: 1e-9].
+    #[arg(long)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s] [default: 1e-11].
+    #[arg(long)]
+    pub atol: Option<f64>,
 }
 
 impl SolverArgs {
     /// The library's solver configuration.
     pub fn config(&self) -> Result<SolverConfig> {
-        let name = match self.solver {
+        let tolerances_given = self.rtol.is_some() || self.atol.is_some();
+        let kind = match (self.solver, self.dt) {
+            (Some(k), _) => k,
+            (None, Some(_)) => SolverKind::Rk4,
+            (None, None) => SolverKind::Dopri5,
+        };
+        let name = match kind {
             SolverKind::Rk4 => "rk4",
             SolverKind::Dopri5 => "dopri5",
             SolverKind::Rodas4 => "rodas4",
         };
-        Ok(SolverConfig::from_name(name, self.dt, self.rtol, self.atol)?)
+        if kind == SolverKind::Rk4 && tolerances_given {
+            return Err(
+                BadInput("--rtol/--atol apply to --solver dopri5 or rodas4, not rk4 (it takes --dt)".into()).into(),
+            );
+        }
+        if kind != SolverKind::Rk4 && self.dt.is_some() {
+            return Err(BadInput(format!("--dt applies to --solver rk4 only; {name} takes --rtol/--atol")).into());
+        }
+        Ok(SolverConfig::from_name(
+            name,
+            self.dt.unwrap_or(1e-5),
+            self.rtol.unwrap_or(SolverConfig::DEFAULT_RTOL),
+            self.atol.unwrap_or(SolverConfig::DEFAULT_ATOL),
+        )?)
     }
 }
