@@ -134,7 +134,16 @@ fn paper_text_and_out_dir() {
 fn bad_parameter_file_exits_2_naming_the_file_and_key() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.toml");
-    let text = steerfeel::EMBEDDED_TOML.replace("mass                 = 3.0", "mass                 = -3.0");
+    let text: String = steerfeel::EMBEDDED_TOML
+        .lines()
+        .map(|l| {
+            if l.starts_with("mass ") {
+                "mass = -3.0\n".to_string()
+            } else {
+                format!("{l}\n")
+            }
+        })
+        .collect();
     std::fs::write(&bad, text).unwrap();
     for cmd in [
         vec!["paper"],
@@ -211,11 +220,9 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
     let dir = tempfile::tempdir().unwrap();
     // A "measurement" made by the model itself with a rack damping of 1000 N s/m.
     let truth = dir.path().join("truth.toml");
-    std::fs::write(
-        &truth,
-        steerfeel::EMBEDDED_TOML.replace("damping              = 1508.6", "damping              = 1000.0"),
-    )
-    .unwrap();
+    let mut p = steerfeel::Parameters::embedded();
+    p.set("eps.rack.damping", 1000.0).unwrap();
+    std::fs::write(&truth, p.to_documented_toml()).unwrap();
     let measured = dir.path().join("measured.csv");
     let o = steerfeel(&[
         "simulate",

@@ -47,7 +47,10 @@ fn every_key_has_unit_symbol_and_meaning() {
 
 #[test]
 fn hwa_and_rwa_inherit_eps_values_when_not_given() {
-    let text = EMBEDDED_TOML.replace("inertia              = 0.04 ", "inertia              = 0.05 ");
+    let mut text = EMBEDDED_TOML.to_string();
+    let at = text.find("[eps.steering_wheel]\ninertia").expect("the section") + "[eps.steering_wheel]\n".len();
+    let end = at + text[at..].find('\n').unwrap();
+    text.replace_range(at..end, "inertia = 0.05");
     let p = Parameters::from_toml_str(&text, "t").unwrap();
     assert_eq!(p.eps.steering_wheel.inertia, 0.05);
     assert_eq!(p.hwa.steering_wheel.inertia, 0.05, "hwa inherits eps");

@@ -361,7 +361,10 @@ fn steady_efficiency_matches_closed_form() {
 /// RK4's error at small steps).
 #[test]
 fn rk4_converges_at_order_four_across_the_pulse_edge() {
-    let mut p = params();
+    // A fixed parameter set, so that a recalibration of the defaults does not move the steps
+    // out of the asymptotic range this test was set up for.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/literature.toml");
+    let mut p = Parameters::from_file(std::path::Path::new(path)).unwrap();
     p.eps.worm_drive.friction_max = 0.0;
     p.eps.worm_drive.preload = 5000.0;
     p.eps.worm.inertia = 1e-4;
