@@ -40,7 +40,7 @@ pub struct PaperArgs {
     #[arg(long, default_value_t = 1e-4)]
     pub refine_tol: f64,
     /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = 5.5)]
     pub horizon: f64,
     /// Print the results as one JSON object on stdout instead of text.
     #[arg(long)]

@@ -45,7 +45,7 @@ pub struct ExperimentConfig {
     /// Accuracy of the refined best amplitude [N m]. Default 1e-4.
     pub refine_tolerance: f64,
     /// Initial length of every simulation [s]; extended automatically when 5 tau needs more.
-    /// Default 6 s.
+    /// Default 5.5 s (5 tau_HWA of the paper is 4.915 s).
     pub horizon: f64,
     /// The criterion of Eq. 4.1: the best mean relative error must be at most this [%]. Default 5.
     pub criterion_pct: f64,
@@ -59,7 +59,7 @@ impl Default for ExperimentConfig {
             sample_interval: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             refine_tolerance: 1e-4,
-            horizon: 6.0,
+            horizon: 5.5,
             criterion_pct: 5.0,
         }
     }
@@ -323,13 +323,29 @@ fn run_with_horizon(
         runs: config.amplitudes.iter().copied().zip(grid.iter().cloned()).collect(),
     });
 
-    // Start the window from the reference's own time constant.
-    let mut tau = match time_constant(&ref_angle, interval, config.tau_fraction) {
+    // Start the window from the time constant of the grid's best member under the reference's
+    // own window: close to the answer, so the first refinement is nearly the last (the later
+    // rounds then mostly hit the cache).
+    let ref_tau = match time_constant(&ref_angle, interval, config.tau_fraction) {
         Ok(t) => t,
         Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
         Err(f) => return Err(f.into()),
     };
     let t_last = (ref_angle.len() - 1) as f64 * interval;
+    let first_window = samples_up_to((5.0 * ref_tau).min(t_last), interval);
+    let grid_best = grid_angles
+        .iter()
+        .map(|a| mean_relative_error(&ref_angle, a, 0..first_window).unwrap_or(f64::INFINITY))
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+        .expect("non-empty grid");
+    let mut tau = match time_constant(&grid_angles[grid_best], interval, config.tau_fraction) {
+        Ok(t) => t,
+        Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
+        // The grid's best does not move (e.g. a grid of zeros): start from the reference.
+        Err(TimeConstantFailure::NotFound(_)) => ref_tau,
+    };
     let mut iterations = 0;
     let (best_amplitude, best_error) = loop {
         iterations += 1;
