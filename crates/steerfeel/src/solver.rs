@@ -22,41 +22,27 @@ pub trait Integrator<S: System<N>, const N: usize> {
     ) -> Result<[f64; N]>;
 }
 
-impl<S: System<N>, const N: usize> Integrator<S, N> for Rk4 {
-    fn solve<F: FnMut(usize, f64, &[f64; N])>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: F,
-    ) -> Result<[f64; N]> {
-        self.integrate(system, x0, sampling, observe)
-    }
+/// Implements [`Integrator`] for a solver type with an inherent `integrate` of the same shape;
+/// `$bound` is what the solver needs of the system (`System` or `Jacobian`).
+macro_rules! integrator_via_integrate {
+    ($solver:ty, $bound:ident) => {
+        impl<S: $bound<N>, const N: usize> Integrator<S, N> for $solver {
+            fn solve<F: FnMut(usize, f64, &[f64; N])>(
+                &self,
+                system: &S,
+                x0: [f64; N],
+                sampling: Sampling,
+                observe: F,
+            ) -> Result<[f64; N]> {
+                self.integrate(system, x0, sampling, observe)
+            }
+        }
+    };
 }
 
-impl<S: System<N>, const N: usize> Integrator<S, N> for Dopri5 {
-    fn solve<F: FnMut(usize, f64, &[f64; N])>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: F,
-    ) -> Result<[f64; N]> {
-        self.integrate(system, x0, sampling, observe)
-    }
-}
-
-impl<S: Jacobian<N>, const N: usize> Integrator<S, N> for Rodas4 {
-    fn solve<F: FnMut(usize, f64, &[f64; N])>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: F,
-    ) -> Result<[f64; N]> {
-        self.integrate(system, x0, sampling, observe)
-    }
-}
+integrator_via_integrate!(Rk4, System);
+integrator_via_integrate!(Dopri5, System);
+integrator_via_integrate!(Rodas4, Jacobian);
 
 /// Which solver integrates the models, with its settings.
 ///
