@@ -733,6 +733,14 @@ impl CostFunction for Problem<'_> {
     type Output = f64;
 
     fn cost(&self, x: &Vec<f64>) -> std::result::Result<f64, argmin::core::Error> {
+        // The start, and each restart's centre, is the best point so far and already costed:
+        // evaluations are deterministic, so its cost is reused instead of simulated again.
+        {
+            let best = self.best.borrow();
+            if best.1 == *x {
+                return Ok(best.0);
+            }
+        }
         let n = self.evaluations.get() + 1;
         if n > self.settings.max_evaluations {
             // Past the budget every point costs the same and nothing is simulated: the simplex
