@@ -115,6 +115,11 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     Ok(())
 }
 
+/// Decimals of an amplitude refined to `tolerance` [N m]: those the tolerance fixes, 0 to 5.
+fn refined_digits(tolerance: f64) -> usize {
+    ((-tolerance.log10() - 1e-9).ceil().max(0.0) as usize).min(5)
+}
+
 fn pct(x: f64) -> String {
     format!("{x:.3}")
 }
@@ -150,13 +155,19 @@ pub fn report_text(r: &ExperimentResult) -> String {
             paper
         );
     }
+    // The refined amplitude is known to the refinement's tolerance: print the digits it fixes
+    // (4 at the default 1e-4 N m), with the decimal point under the column's.
+    let digits = refined_digits(c.refine_tolerance);
     let _ = writeln!(
         s,
-        "{:>7}  {:>15.5}  {:>15}  {:>10}",
+        "{:>7}  {:>w$.digits$}{:pad$}  {:>15}  {:>10}",
         "refined",
         r.best.amplitude,
+        "",
         pct(r.best.mean_relative_error_pct),
-        "-"
+        "-",
+        w = 15 - (5 - digits),
+        pad = 5 - digits,
     );
     let _ = writeln!(s, "\nSummary{:>44}{:>12}", "steerfeel", "paper");
     let rows: [(&str, String, String); 6] = [

@@ -78,14 +78,18 @@ fn runs(c: &mut Criterion) {
     let eps = eps();
     let mut g = c.benchmark_group("eps_5s_run");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
-    let solvers: [(&str, SolverConfig); 7] = [
+    let solvers: [(&str, SolverConfig); 8] = [
         ("rk4_dt1e-5", SolverConfig::Rk4(Rk4 { dt: 1e-5 })),
         ("rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
         (
             "dopri5_rtol1e-6_atol1e-8",
             SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
         ),
-        ("dopri5_default_rtol1e-9_atol1e-11", SolverConfig::default()),
+        ("dopri5_default_rtol1e-7_atol1e-9", SolverConfig::default()),
+        (
+            "dopri5_rtol1e-9_atol1e-11",
+            SolverConfig::Dopri5(Dopri5::new(1e-9, 1e-11).unwrap()),
+        ),
         (
             "rodas4_rtol1e-4_atol1e-6",
             SolverConfig::Rodas4(Rodas4::new(1e-4, 1e-6).unwrap()),

@@ -5,7 +5,10 @@
 use steerfeel::{Dopri5, Eps, Inputs, Parameters, Rk4, Sampling, Signal};
 
 fn main() {
-    let p = Parameters::embedded();
+    let p = match std::env::args().nth(1) {
+        Some(path) => Parameters::from_file(std::path::Path::new(&path)).unwrap(),
+        None => Parameters::embedded(),
+    };
     let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
     let s = Sampling {
         t_end: 5.0,
@@ -13,7 +16,7 @@ fn main() {
     };
     let mut acc = 0.0;
     for _ in 0..20 {
-        acc += Dopri5::new(1e-6, 1e-8)
+        acc += Dopri5::new(1e-7, 1e-9)
             .unwrap()
             .integrate(&eps, [0.0; 10], s, |_, _, _| {})
             .unwrap()[0];

@@ -8,7 +8,10 @@ use std::time::Instant;
 use steerfeel::{Dopri5, Eps, Inputs, Integrator, Parameters, Rk4, Rodas4, Sampling, Signal, SolverConfig};
 
 fn main() {
-    let p = Parameters::embedded();
+    let p = match std::env::args().nth(1) {
+        Some(path) => Parameters::from_file(std::path::Path::new(&path)).unwrap(),
+        None => Parameters::embedded(),
+    };
     let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
     let sampling = Sampling {
         t_end: 5.0,

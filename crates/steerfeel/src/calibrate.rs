@@ -47,9 +47,9 @@ pub struct FitSettings {
     pub solver: String,
     /// RK4 step during the fit [s] [2e-5].
     pub dt: f64,
-    /// Relative tolerance of an adaptive solver [1e-9].
+    /// Relative tolerance of an adaptive solver [1e-7, the library default].
     pub rtol: f64,
-    /// Absolute tolerance of an adaptive solver [1e-11].
+    /// Absolute tolerance of an adaptive solver [1e-9, the library default].
     pub atol: f64,
     /// Sample interval of the error metric and of simulated trajectories [s] [1e-3].
     pub sample: f64,
@@ -79,8 +79,8 @@ impl Default for FitSettings {
         Self {
             solver: "rk4".into(),
             dt: 2e-5,
-            rtol: 1e-9,
-            atol: 1e-11,
+            rtol: SolverConfig::DEFAULT_RTOL,
+            atol: SolverConfig::DEFAULT_ATOL,
             sample: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             amplitudes: PAPER_AMPLITUDES.to_vec(),

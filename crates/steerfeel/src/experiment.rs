@@ -3,11 +3,11 @@
 //!
 //! Stage a: the EPS under the reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5).
 //! Stage b: the HWA family of pulses A_j (1(t) - 1(t - tau)) (Eq. 4.6) over a grid of amplitudes,
-//! run in parallel, then a Brent refinement of the minimum of the mean relative error (Eq. 4.4)
-//! over the window [0, 5 tau_HWA]. tau_HWA depends on the best member and the window on tau_HWA,
-//! so both are solved together by fixed-point iteration.
-
-use std::cell::RefCell;
+//! run in parallel, then a refinement of the minimum of the mean relative error (Eq. 4.4) over the
+//! window [0, 5 tau_HWA]: Brent on a surrogate that interpolates the simulated angles in the
+//! amplitude, each minimiser simulated and added to it until one lies within half the tolerance.
+//! tau_HWA depends on the best member and the window on tau_HWA, so both are solved together by
+//! fixed-point iteration.
 
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::brent::BrentOpt;
@@ -35,7 +35,7 @@ pub const PAPER_AMPLITUDES: [f64; 13] = [
 pub struct ExperimentConfig {
     /// The grid of HWA amplitudes [N m], each in [0, T_max]. Default: the paper's 13.
     pub amplitudes: Vec<f64>,
-    /// The solver (default [`SolverConfig::DEFAULT`]: Dopri5, rtol 1e-9, atol 1e-11).
+    /// The solver (default [`SolverConfig::DEFAULT`]: Dopri5, rtol 1e-7, atol 1e-9).
     pub solver: SolverConfig,
     /// Interval between the samples the error is computed on [s]. Default 1e-3 s.
     pub sample_interval: f64,
@@ -203,52 +203,89 @@ pub fn hwa_trajectory(
     simulate(&hwa, solver, sampling)
 }
 
-/// Simulations of the HWA by amplitude, reused across the fixed-point iterations.
+/// Simulations of the HWA by amplitude, reused across the fixed-point iterations: each run is
+/// kept with its steering wheel angle column (the surrogate's node values).
 struct Cache<'a> {
     params: &'a Parameters,
     solver: SolverConfig,
     sampling: Sampling,
-    runs: Vec<(f64, Trajectory)>,
+    runs: Vec<Run>,
 }
 
-impl Cache<'_> {
-    fn get(&mut self, amplitude: f64) -> Result<&Trajectory> {
-        if let Some(i) = self.runs.iter().position(|(a, _)| *a == amplitude) {
-            return Ok(&self.runs[i].1);
+struct Run {
+    amplitude: f64,
+    trajectory: Trajectory,
+    angle: Vec<f64>,
+}
+
+impl Run {
+    fn new(amplitude: f64, trajectory: Trajectory) -> Self {
+        let angle = trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
+        Self {
+            amplitude,
+            trajectory,
+            angle,
         }
-        let t = hwa_trajectory(self.params, amplitude, &self.solver, self.sampling)?;
-        self.runs.push((amplitude, t));
-        Ok(&self.runs.last().expect("pushed").1)
     }
 }
 
-struct Objective<'c, 'p> {
-    cache: &'c RefCell<Cache<'p>>,
-    reference: &'c [f64],
-    window: usize,
-    failure: &'c RefCell<Option<Error>>,
-    progress: &'c dyn Progress,
+impl Cache<'_> {
+    fn get(&mut self, amplitude: f64) -> Result<&Run> {
+        if let Some(i) = self.runs.iter().position(|r| r.amplitude == amplitude) {
+            return Ok(&self.runs[i]);
+        }
+        let t = hwa_trajectory(self.params, amplitude, &self.solver, self.sampling)?;
+        self.runs.push(Run::new(amplitude, t));
+        Ok(self.runs.last().expect("pushed"))
+    }
 }
 
-impl CostFunction for Objective<'_, '_> {
+/// The surrogate of the refinement: the HWA steering wheel angle at every sample interpolated
+/// in the amplitude (Lagrange, through a few simulated nodes), and its mean relative error.
+struct Surrogate<'a> {
+    nodes: Vec<(f64, &'a [f64])>,
+    reference: &'a [f64],
+    window: usize,
+}
+
+impl Surrogate<'_> {
+    /// Eq. 4.4 of the interpolated angle at `amplitude` [%].
+    fn error(&self, amplitude: f64) -> f64 {
+        let weights: Vec<f64> = (0..self.nodes.len())
+            .map(|i| {
+                let ai = self.nodes[i].0;
+                self.nodes
+                    .iter()
+                    .enumerate()
+                    .filter(|&(j, _)| j != i)
+                    .map(|(_, &(aj, _))| (amplitude - aj) / (ai - aj))
+                    .product()
+            })
+            .collect();
+        let mut sum = 0.0;
+        let mut n = 0usize;
+        for k in 0..self.window {
+            let r = self.reference[k];
+            if r != 0.0 {
+                let c: f64 = self.nodes.iter().zip(&weights).map(|(&(_, a), w)| w * a[k]).sum();
+                sum += ((c - r) / r).abs(); // Eq. 4.2 without the 100 %
+                n += 1;
+            }
+        }
+        if n == 0 {
+            f64::INFINITY
+        } else {
+            sum / n as f64 * 100.0 // Eq. 4.4
+        }
+    }
+}
+
+impl CostFunction for Surrogate<'_> {
     type Param = f64;
     type Output = f64;
 
     fn cost(&self, amplitude: &f64) -> std::result::Result<f64, argmin::core::Error> {
-        let mut cache = self.cache.borrow_mut();
-        match cache.get(*amplitude) {
-            Ok(t) => {
-                let angle = t.column(Hwa::STEERING_WHEEL_ANGLE);
-                let e = mean_relative_error(self.reference, &angle, 0..self.window).unwrap_or(f64::INFINITY);
-                self.progress.refinement_evaluated(*amplitude, e);
-                Ok(e)
-            }
-            Err(err) => {
-                let msg = err.to_string();
-                *self.failure.borrow_mut() = Some(err);
-                Err(argmin::core::Error::msg(msg))
-            }
-        }
+        Ok(self.error(*amplitude))
     }
 }
 
@@ -316,12 +353,17 @@ fn run_with_horizon(
     let grid = grid?;
     let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
     let grid_angles: Vec<Vec<f64>> = grid.iter().map(|t| t.column(Hwa::STEERING_WHEEL_ANGLE)).collect();
-    let cache = RefCell::new(Cache {
+    let mut cache = Cache {
         params,
         solver,
         sampling,
-        runs: config.amplitudes.iter().copied().zip(grid.iter().cloned()).collect(),
-    });
+        runs: config
+            .amplitudes
+            .iter()
+            .zip(&grid)
+            .map(|(&a, t)| Run::new(a, t.clone()))
+            .collect(),
+    };
 
     // Start the window from the time constant of the grid's best member under the reference's
     // own window: close to the answer, so the first refinement is nearly the last (the later
@@ -358,9 +400,8 @@ fn run_with_horizon(
             .iter()
             .map(|a| mean_relative_error(&ref_angle, a, 0..window).unwrap_or(f64::INFINITY))
             .collect();
-        let (amp, err) = refine(config, &cache, &ref_angle, window, &errors, progress)?;
-        let angle = cache.borrow_mut().get(amp)?.column(Hwa::STEERING_WHEEL_ANGLE);
-        let next = match time_constant(&angle, interval, config.tau_fraction) {
+        let (amp, err) = refine(config, &mut cache, &ref_angle, window, &errors, progress)?;
+        let next = match time_constant(&cache.get(amp)?.angle, interval, config.tau_fraction) {
             Ok(t) => t,
             Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
             Err(f) => return Err(f.into()),
@@ -397,9 +438,8 @@ fn run_with_horizon(
             trajectory,
         })
         .collect::<Vec<_>>();
-    let mut cache = cache.into_inner();
     let hwa_simulations = cache.runs.len();
-    let best_trajectory = cache.get(best_amplitude)?.clone();
+    let best_trajectory = cache.get(best_amplitude)?.trajectory.clone();
     let best_angle = best_trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
     let momentary = momentary_relative_error(&ref_angle[..window], &best_angle[..window]);
     let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
@@ -429,10 +469,23 @@ fn run_with_horizon(
     })))
 }
 
-/// Brent refinement of the grid minimum inside its neighbours; returns (amplitude, error).
+/// Most refinement rounds (one HWA simulation each) before the refinement gives up converging.
+const MAX_REFINEMENT_ROUNDS: usize = 30;
+
+/// Refinement of the grid minimum inside its neighbours; returns (amplitude, error), the
+/// amplitude one that was simulated and the error that of its simulation.
+///
+/// Each round interpolates the simulated angles in the amplitude (the surrogate: Lagrange
+/// through at most four simulated nodes around the current estimate, at least
+/// `(hi - lo) / 64` apart so that the solver's round-off is not differentiated), minimises the
+/// surrogate's Eq. 4.4 with Brent (argmin) to a twentieth of the tolerance, and simulates the
+/// minimiser, which becomes a node. It ends when a simulated node lies within half the tolerance
+/// of the surrogate's minimiser. The surrogate is smooth in the amplitude where the adaptive
+/// solver's error is not, so the answer does not jitter with the step sequence; and every
+/// simulation lands near the answer, so three or four rounds usually do.
 fn refine(
     config: &ExperimentConfig,
-    cache: &RefCell<Cache<'_>>,
+    cache: &mut Cache<'_>,
     ref_angle: &[f64],
     window: usize,
     errors: &[f64],
@@ -450,31 +503,96 @@ fn refine(
     }
     let lo = config.amplitudes[order[pos.saturating_sub(1)]];
     let hi = config.amplitudes[order[(pos + 1).min(order.len() - 1)]];
-    if hi - lo <= config.refine_tolerance {
+    let tol = config.refine_tolerance;
+    if hi - lo <= tol {
         return Ok(grid_best);
     }
-    let failure = RefCell::new(None);
-    let objective = Objective {
-        cache,
-        reference: ref_angle,
-        window,
-        failure: &failure,
-        progress,
-    };
-    // Brent's accuracy is 3 (eps |x| + t): t = tolerance / 3 and eps = sqrt(machine epsilon).
-    let solver = BrentOpt::new(lo, hi).set_tolerance(f64::EPSILON.sqrt(), config.refine_tolerance / 3.0);
-    let run = Executor::new(objective, solver).configure(|s| s.max_iters(500)).run();
-    if let Some(err) = failure.borrow_mut().take() {
-        return Err(err);
+    let spacing = ((hi - lo) / 64.0).max(2.0 * tol);
+    let real_error = |angle: &[f64]| mean_relative_error(ref_angle, angle, 0..window).unwrap_or(f64::INFINITY);
+    let mut estimate = grid_best.0;
+    for _ in 0..MAX_REFINEMENT_ROUNDS {
+        let minimiser = {
+            let nodes = surrogate_nodes(&cache.runs, lo, hi, estimate, spacing);
+            let (a, b) = nodes
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| (a.min(n.0), b.max(n.0)));
+            if b - a <= tol {
+                estimate
+            } else {
+                let surrogate = Surrogate {
+                    nodes,
+                    reference: ref_angle,
+                    window,
+                };
+                // Brent's accuracy is 3 (eps |x| + t): eps = sqrt(machine epsilon).
+                let brent = BrentOpt::new(a, b).set_tolerance(f64::EPSILON.sqrt(), tol / 60.0);
+                let run = Executor::new(surrogate, brent)
+                    .configure(|s| s.max_iters(500))
+                    .run()
+                    .map_err(|e| Error::Optimizer(e.to_string()))?;
+                run.state()
+                    .best_param
+                    .ok_or_else(|| Error::Optimizer("no best amplitude".into()))?
+            }
+        };
+        let nearest = cache
+            .runs
+            .iter()
+            .filter(|r| (lo..=hi).contains(&r.amplitude))
+            .min_by(|x, y| {
+                (x.amplitude - minimiser)
+                    .abs()
+                    .total_cmp(&(y.amplitude - minimiser).abs())
+            })
+            .expect("the bracket's ends are simulated");
+        if (nearest.amplitude - minimiser).abs() <= tol / 2.0 {
+            let found = (nearest.amplitude, real_error(&nearest.angle));
+            // Never return worse than the grid.
+            return Ok(if found.1 <= grid_best.1 { found } else { grid_best });
+        }
+        let run = cache.get(minimiser)?;
+        progress.refinement_evaluated(minimiser, real_error(&run.angle));
+        estimate = minimiser;
     }
-    let run = run.map_err(|e| Error::Optimizer(e.to_string()))?;
-    let state = run.state();
-    let amp = state
-        .best_param
-        .ok_or_else(|| Error::Optimizer("no best amplitude".into()))?;
-    let err = state.best_cost;
-    // Brent finds a local minimum inside the bracket; never return worse than the grid.
-    Ok(if err <= grid_best.1 { (amp, err) } else { grid_best })
+    Err(Error::Optimizer(format!(
+        "the amplitude refinement did not settle in {MAX_REFINEMENT_ROUNDS} rounds in [{lo}, {hi}] N m (last estimate {estimate} N m)"
+    )))
+}
+
+/// The surrogate's nodes: the simulated run nearest `estimate` in `[lo, hi]`, then the nearest
+/// ones on alternate sides, each at least `spacing` from those taken, four at most.
+fn surrogate_nodes(runs: &[Run], lo: f64, hi: f64, estimate: f64, spacing: f64) -> Vec<(f64, &[f64])> {
+    let mut inside: Vec<&Run> = runs.iter().filter(|r| (lo..=hi).contains(&r.amplitude)).collect();
+    inside.sort_by(|x, y| {
+        (x.amplitude - estimate)
+            .abs()
+            .total_cmp(&(y.amplitude - estimate).abs())
+    });
+    let mut taken: Vec<&Run> = Vec::with_capacity(4);
+    let far_enough = |taken: &[&Run], r: &Run| taken.iter().all(|t| (t.amplitude - r.amplitude).abs() >= spacing);
+    if let Some(first) = inside.first() {
+        taken.push(first);
+    }
+    let centre = taken.first().map_or(estimate, |r| r.amplitude);
+    let (mut left, mut right): (Vec<&Run>, Vec<&Run>) = inside.iter().skip(1).partition(|r| r.amplitude < centre);
+    left.reverse();
+    right.reverse();
+    // Alternate sides, nearest first; a side that runs out leaves the places to the other.
+    let mut side_left = true;
+    while taken.len() < 4 && !(left.is_empty() && right.is_empty()) {
+        let side = if (side_left && !left.is_empty()) || right.is_empty() {
+            &mut left
+        } else {
+            &mut right
+        };
+        if let Some(r) = side.pop() {
+            if far_enough(&taken, r) {
+                taken.push(r);
+                side_left = !side_left;
+            }
+        }
+    }
+    taken.iter().map(|r| (r.amplitude, r.angle.as_slice())).collect()
 }
 
 /// The figures the paper publishes, for side-by-side comparison.

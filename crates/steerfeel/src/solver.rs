@@ -46,16 +46,17 @@ integrator_via_integrate!(Rodas4, Jacobian);
 
 /// Which solver integrates the models, with its settings.
 ///
-/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-9, atol 1e-11. The default
-/// accuracy is: `steerfeel paper` prints the same digits as RK4 at the paper's 1e-5 s, with a
-/// margin (its family errors are within 5e-7 %-points of RK4 at 1e-6 s, 7 times closer than
-/// the nearest rounding boundary, 26.5065036 % of member 6); that puts the final steering wheel
-/// angle of a 5 s EPS run within 1e-8 relative of RK4 at 1e-6 s. Of the settings measured, this
-/// is the fastest that meets it: Dopri5 at 3e-9 / 1e-10 also reprints the digits today (0.70 s
-/// instead of 0.98 s) but only 3 times from that boundary, at 1e-8 a digit changes, RK4 at
-/// 1e-4 s (0.37 s) changes two; Rodas4 needs 4 to 7 times the time (the flank chatter, not
-/// stiffness, sets the step: every solver needs ~3e4 to 7e4 steps per 5 s, and an explicit step
-/// is the cheapest). See the README's Performance section for the measurements.
+/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-7, atol 1e-9. The default
+/// accuracy is the performance issue's: the final steering wheel angle of a 5 s EPS run under the
+/// 4.5 N m pulse within 1e-6 (relative) of RK4 at dt = 1e-6 s. Dopri5 at 1e-7 / 1e-9 is there with
+/// a margin of about 20 (5.4e-8 on the embedded set, 4.0e-8 on `params/literature.toml`); at
+/// 1e-6 / 1e-8 the margin is gone (8.3e-7). It also reprints every digit `steerfeel paper` prints
+/// with RK4 at the paper's 1e-5 s, each figure within 0.16 of its last printed digit of RK4 at
+/// 1e-6 s (`cargo run --release -p steerfeel --example paper_digits`). Of the settings measured it
+/// is the fastest that meets both: RK4 needs dt = 1e-4 s for the same angle (as fast, but with no
+/// error control), and Rodas4 takes 3 to 4 times as long (the worm's stiff mode must be followed
+/// for accuracy, so an implicit step buys no larger steps: every solver needs ~2e4 to 4e4 steps
+/// per 5 s, and an explicit step is the cheapest). See the README's Performance section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverConfig {
     /// The paper's fixed-step classical RK4.
@@ -71,9 +72,9 @@ pub const SOLVER_NAMES: [&str; 3] = ["rk4", "dopri5", "rodas4"];
 
 impl SolverConfig {
     /// The default relative tolerance of the adaptive solvers.
-    pub const DEFAULT_RTOL: f64 = 1e-9;
+    pub const DEFAULT_RTOL: f64 = 1e-7;
     /// The default absolute tolerance of the adaptive solvers (rad, m, rad/s, m/s).
-    pub const DEFAULT_ATOL: f64 = 1e-11;
+    pub const DEFAULT_ATOL: f64 = 1e-9;
     /// The default solver.
     pub const DEFAULT: SolverConfig = SolverConfig::Dopri5(Dopri5 {
         tol: Tolerances {

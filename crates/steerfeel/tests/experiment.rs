@@ -240,3 +240,99 @@ fn literature_parameter_set_reproduces_its_first_fit() {
         },
     );
 }
+
+/// The refinement lands on the minimum of Eq. 4.4 that a fine scan of real simulations finds:
+/// five RK4 runs 2e-4 N m apart around the answer, a parabola through them, its vertex. The
+/// curve is flat there (about 37 %/(N m)^2), so this checks the surrogate's minimiser, not the
+/// printed error.
+#[test]
+fn refinement_lands_on_the_minimum_of_a_fine_scan() {
+    let p = Parameters::embedded();
+    let config = ExperimentConfig {
+        solver: SolverConfig::Rk4(Rk4 { dt: 1e-5 }),
+        ..ExperimentConfig::default()
+    };
+    let result = run_experiment(&p, &config, &NoProgress).unwrap();
+    let sampling = Sampling {
+        t_end: config.horizon,
+        interval: config.sample_interval,
+    };
+    let reference = result.reference.column(0);
+    let n = result.window_samples;
+    let h = 2e-4;
+    let centre = (result.best.amplitude / h).round() * h;
+    let scan: Vec<(f64, f64)> = (-2..=2)
+        .map(|i| {
+            let a = centre + i as f64 * h;
+            let angle = hwa_trajectory(&p, a, &config.solver, sampling)
+                .unwrap()
+                .column(Hwa::STEERING_WHEEL_ANGLE);
+            (a, mean_relative_error(&reference, &angle, 0..n).unwrap())
+        })
+        .collect();
+    // Least-squares parabola e = c0 + c1 u + c2 u^2 in u = (a - centre) / h (symmetric nodes).
+    let s = |f: &dyn Fn(f64, f64) -> f64| scan.iter().map(|&(a, e)| f((a - centre) / h, e)).sum::<f64>();
+    let (s_e, s_ue, s_uue) = (s(&|_, e| e), s(&|u, e| u * e), s(&|u, e| u * u * e));
+    let (s_uu, s_u4) = (10.0, 34.0); // sums of u^2 and u^4 over u = -2..2
+    let c1 = s_ue / s_uu;
+    let c2 = (5.0 * s_uue - s_uu * s_e) / (5.0 * s_u4 - s_uu * s_uu);
+    assert!(c2 > 0.0, "the scan is not convex: {scan:?}");
+    let vertex = centre - c1 / (2.0 * c2) * h;
+    check(
+        result.best.amplitude,
+        &Expect {
+            name: "refined amplitude",
+            want: vertex,
+            tol: config.refine_tolerance / 2.0,
+            why: "the refinement's contract is 1e-4 N m; measured 2e-5",
+        },
+    );
+    let lowest = scan.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+    assert!(
+        result.best.mean_relative_error_pct <= lowest + 1e-6,
+        "refined error {} above the scan's lowest {lowest}",
+        result.best.mean_relative_error_pct
+    );
+}
+
+/// Regression guard for the refinement's surrogate: the refined amplitude must not follow the
+/// adaptive solver's step sequence. Before the surrogate, Brent on real runs returned amplitudes
+/// 2.4e-4 N m apart for Dopri5 at 1e-6 and RK4 (the curve is so flat that solver noise of 4e-6
+/// %-points moves its minimum by that much); now they agree to 3e-7.
+#[test]
+fn refined_amplitude_does_not_depend_on_the_solver() {
+    let p = Parameters::embedded();
+    let run = |solver| {
+        run_experiment(
+            &p,
+            &ExperimentConfig {
+                solver,
+                ..ExperimentConfig::default()
+            },
+            &NoProgress,
+        )
+        .unwrap()
+    };
+    let rk4 = run(SolverConfig::Rk4(Rk4 { dt: 1e-5 }));
+    for (rtol, atol) in [(1e-6, 1e-8), (1e-7, 1e-9), (1e-9, 1e-11)] {
+        let dp = run(SolverConfig::Dopri5(steerfeel::Dopri5::new(rtol, atol).unwrap()));
+        check(
+            dp.best.amplitude,
+            &Expect {
+                name: "refined amplitude, Dopri5 against RK4",
+                want: rk4.best.amplitude,
+                tol: 1e-5,
+                why: "a tenth of the refinement tolerance; measured 3e-7",
+            },
+        );
+        check(
+            dp.tau_hwa,
+            &Expect {
+                name: "tau_HWA, Dopri5 against RK4",
+                want: rk4.tau_hwa,
+                tol: 1e-6,
+                why: "same best member, solver error only; measured 1.4e-8 s",
+            },
+        );
+    }
+}
