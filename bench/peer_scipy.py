@@ -9,11 +9,14 @@ the run is cut at the pulse end (two solve_ivp calls), so no solver steps across
 
 Prints, per method, the wall time of the whole 5 s run (best of --repeat), the step counts and
 the final steering wheel angle theta_sw(5 s), and its relative deviation from steerfeel's RK4 at
-dt = 1e-6 s (35.545613100580 rad; `cargo run --release -p steerfeel --example solver_stats`).
+dt = 1e-6 s (`--reference`; `cargo run --release -p steerfeel --example solver_stats [-- FILE]`
+prints it for any parameter file: 35.046611442115 rad for params/paper.toml, 35.545613100559 rad
+for params/literature.toml).
 
     pip install -r bench/requirements.txt
     python3 bench/peer_scipy.py                    # LSODA and Radau at rtol 1e-6, atol 1e-8
     python3 bench/peer_scipy.py --rtol 1e-9 --atol 1e-11 --methods LSODA
+    python3 bench/peer_scipy.py --params params/literature.toml --reference 35.545613100559
 """
 
 import argparse
@@ -25,7 +28,8 @@ import tomllib
 import numpy as np
 from scipy.integrate import solve_ivp
 
-RK4_1E6_FINAL_ANGLE = 35.545613100580  # steerfeel RK4, dt = 1e-6 s, theta_sw(5 s) [rad]
+# steerfeel RK4, dt = 1e-6 s, theta_sw(5 s) [rad] on params/paper.toml (the default --params)
+RK4_1E6_FINAL_ANGLE = 35.046611442115
 
 
 def load_params(path):
@@ -103,6 +107,8 @@ def main():
     ap.add_argument("--atol", type=float, default=1e-8)
     ap.add_argument("--t-end", type=float, default=5.0)
     ap.add_argument("--repeat", type=int, default=1, help="report the best of this many runs")
+    ap.add_argument("--reference", type=float, default=RK4_1E6_FINAL_ANGLE,
+                    help="theta_sw(5 s) of steerfeel's RK4 at dt 1e-6 s on these parameters [rad]")
     args = ap.parse_args()
     eps, excitation = load_params(args.params)
     rhs, tau = make_rhs(eps, excitation, excitation["reference_amplitude"])
@@ -114,7 +120,7 @@ def main():
             t0 = time.perf_counter()
             x, steps, nfev, njev = run(method, rhs, tau, args.t_end, args.rtol, args.atol)
             best = min(best, time.perf_counter() - t0)
-        rel = abs(x[0] - RK4_1E6_FINAL_ANGLE) / abs(RK4_1E6_FINAL_ANGLE)
+        rel = abs(x[0] - args.reference) / abs(args.reference)
         print(f"{method:6s} time {best * 1e3:9.1f} ms  steps {steps:7d}  rhs evals {nfev:8d}  "
               f"jacobians {njev:5d}  theta_sw({args.t_end:g} s) = {x[0]:.12f} rad  "
               f"rel. to RK4 dt 1e-6: {rel:.2e}")

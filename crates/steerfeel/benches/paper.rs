@@ -7,7 +7,7 @@
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters};
+use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4, SolverConfig};
 
 fn paper(c: &mut Criterion) {
     let params = Parameters::embedded();
@@ -20,6 +20,13 @@ fn paper(c: &mut Criterion) {
                 .best
                 .amplitude
         })
+    });
+    g.bench_function("rk4_dt1e-5", |b| {
+        let config = ExperimentConfig {
+            solver: SolverConfig::Rk4(Rk4 { dt: 1e-5 }),
+            ..ExperimentConfig::default()
+        };
+        b.iter(|| run_experiment(&params, &config, &NoProgress).unwrap().best.amplitude)
     });
     g.finish();
 }

@@ -108,6 +108,27 @@ fn runs(c: &mut Criterion) {
             b.iter(|| steerfeel::simulate(&eps, &solver, FIVE_SECONDS).unwrap().row(5000)[0])
         });
     }
+    // The literature set (the default when the performance issue was written): a stiffer worm
+    // mode holds the explicit solvers nearer their stability limit.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/literature.toml");
+    let literature = Parameters::from_file(std::path::Path::new(path)).unwrap();
+    let eps_literature = Eps::new(literature.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
+    for (name, solver) in [
+        ("literature_rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
+        (
+            "literature_dopri5_rtol1e-6_atol1e-8",
+            SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
+        ),
+        ("literature_dopri5_default_rtol1e-7_atol1e-9", SolverConfig::default()),
+    ] {
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                steerfeel::simulate(&eps_literature, &solver, FIVE_SECONDS)
+                    .unwrap()
+                    .row(5000)[0]
+            })
+        });
+    }
     g.finish();
 }
 
