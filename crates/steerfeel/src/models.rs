@@ -4,10 +4,10 @@
 //!
 //! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s).
 
-use crate::params::{EpsParams, HwaParams, RwaParams};
+use crate::params::{EpsParams, HwaParams, Motor, RwaParams};
 use crate::signal::Signal;
 use crate::system::{EnergyAudit, Jacobian, System};
-use crate::worm::WormContact;
+use crate::worm::{ContactJacobian, WormContact};
 
 /// The external inputs of a model. Defaults: all zero (the paper's T_dr = 0, F_r = 0).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -49,6 +49,86 @@ impl Inputs {
     }
 }
 
+/// The worm gear and motor rows that the three models share (Eqs. 3.3-3.4 of the EPS, 3.8-3.9 of
+/// the HWA, 3.11-3.12 of the RWA), written once for any state layout.
+///
+/// `wheel`, `worm` and `motor` are the indices of theta_ww, theta_wg and theta_em in the state;
+/// each velocity sits `velocity_offset` after its angle.
+#[derive(Debug, Clone, Copy)]
+struct DriveLayout {
+    wheel: usize,
+    worm: usize,
+    motor: usize,
+    velocity_offset: usize,
+}
+
+impl DriveLayout {
+    /// The motor shaft torque `k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)`.
+    #[inline(always)]
+    fn shaft_torque<const N: usize>(&self, motor: &Motor, s: &[f64; N]) -> f64 {
+        let v = self.velocity_offset;
+        motor.shaft_stiffness * (s[self.motor] - s[self.worm])
+            + motor.shaft_damping * (s[self.motor + v] - s[self.worm + v])
+    }
+
+    /// The worm gear and motor accelerations: `(shaft + T_cwg) / J_wg` (Eq. 3.3, 3.8, 3.11) and
+    /// `(T_em - shaft - c_em omega_em) / J_em` (Eq. 3.4, 3.9, 3.12), with `inv_*` the reciprocal
+    /// inertias.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn accelerations<const N: usize>(
+        &self,
+        motor: &Motor,
+        s: &[f64; N],
+        shaft: f64,
+        contact_on_worm: f64,
+        motor_torque: f64,
+        inv_worm: f64,
+        inv_motor: f64,
+        ds: &mut [f64; N],
+    ) {
+        let v = self.velocity_offset;
+        ds[self.worm + v] = (shaft + contact_on_worm) * inv_worm;
+        ds[self.motor + v] = (motor_torque - shaft - motor.damping * s[self.motor + v]) * inv_motor;
+    }
+
+    /// The Jacobian of those two rows, and the contact's terms of the wheel's row (the rest of
+    /// that row is the model's). `cj` is the contact's Jacobian at the state.
+    fn jacobian_rows<const N: usize>(
+        &self,
+        motor: &Motor,
+        (wheel_inertia, worm_inertia): (f64, f64),
+        cj: &ContactJacobian,
+        jac: &mut [[f64; N]; N],
+    ) {
+        let v = self.velocity_offset;
+        let (ww, wg, em) = (self.wheel, self.worm, self.motor);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+        let (kms, cms) = (motor.shaft_stiffness, motor.shaft_damping);
+        // The contact torque on the wheel (Eqs. 3.2, 3.7, 3.10).
+        let jww = wheel_inertia;
+        jac[ww + v][ww] += ww_b / jww;
+        jac[ww + v][wg] += wg_b / jww;
+        jac[ww + v][ww + v] += ww_s / jww;
+        jac[ww + v][wg + v] += wg_s / jww;
+        // Eqs. 3.3, 3.8, 3.11
+        let jwg = worm_inertia;
+        jac[wg + v][ww] = ww_a / jwg;
+        jac[wg + v][wg] = (-kms + wg_a) / jwg;
+        jac[wg + v][em] = kms / jwg;
+        jac[wg + v][ww + v] = ww_r / jwg;
+        jac[wg + v][wg + v] = (-cms + wg_r) / jwg;
+        jac[wg + v][em + v] = cms / jwg;
+        // Eqs. 3.4, 3.9, 3.12
+        let jem = motor.inertia;
+        jac[em + v][wg] = kms / jem;
+        jac[em + v][em] = -kms / jem;
+        jac[em + v][wg + v] = cms / jem;
+        jac[em + v][em + v] = (-cms - motor.damping) / jem;
+    }
+}
+
 /// The column EPS, 5 degrees of freedom (Eqs. 3.1 to 3.5).
 ///
 /// State: `[theta_sw, theta_ww, theta_wg, theta_em, x_r, omega_sw, omega_ww, omega_wg, omega_em, v_r]`.
@@ -67,6 +147,12 @@ pub struct Eps {
 }
 
 impl Eps {
+    const DRIVE: DriveLayout = DriveLayout {
+        wheel: 1,
+        worm: 2,
+        motor: 3,
+        velocity_offset: 5,
+    };
     /// Number of state variables.
     pub const N: usize = 10;
     /// Index of the steering wheel angle theta_sw in the state.
@@ -102,13 +188,13 @@ impl System<10> for Eps {
     #[inline(always)]
     fn rhs(&self, t: f64, s: &[f64; 10], ds: &mut [f64; 10]) {
         let p = &self.params;
-        let [th_sw, th_ww, th_wg, th_em, x_r, w_sw, w_ww, w_wg, w_em, v_r] = *s;
+        let [th_sw, th_ww, th_wg, _, x_r, w_sw, w_ww, w_wg, w_em, v_r] = *s;
         let t_em = self.inputs.motor_torque.value(t);
         let t_dr = self.inputs.driver_torque.value(t);
         let f_r = self.inputs.rack_force.value(t);
         let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
         let torsion = p.torsion_bar.stiffness * (th_sw - th_ww);
-        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        let shaft = Self::DRIVE.shaft_torque(&p.motor, s);
         let rack_stretch = p.rack.c_factor * th_ww - x_r; // C_f theta_ww - x_r
         ds[0] = w_sw;
         ds[1] = w_ww;
@@ -122,10 +208,8 @@ impl System<10> for Eps {
         ds[6] = (torsion - p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww
             + tc.on_wheel)
             * inv[1];
-        // Eq. 3.3
-        ds[7] = (shaft + tc.on_worm) * inv[2];
-        // Eq. 3.4
-        ds[8] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
+        // Eqs. 3.3, 3.4
+        Self::DRIVE.accelerations(&p.motor, s, shaft, tc.on_worm, t_em, inv[2], inv[3], ds);
         // Eq. 3.5
         ds[9] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[4];
     }
@@ -140,9 +224,7 @@ impl Jacobian<10> for Eps {
     fn jacobian(&self, _t: f64, s: &[f64; 10], jac: &mut [[f64; 10]; 10]) {
         let p = &self.params;
         let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[7], s[6]);
-        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
-        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
-        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let ktb = p.torsion_bar.stiffness;
         let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
         *jac = [[0.0; 10]; 10];
         for i in 0..5 {
@@ -153,28 +235,14 @@ impl Jacobian<10> for Eps {
         jac[5][0] = -ktb / jsw;
         jac[5][1] = ktb / jsw;
         jac[5][5] = -p.steering_wheel.damping / jsw;
-        // Eq. 3.2
+        // Eq. 3.2 (the contact's terms are added below)
         let jww = p.column.inertia;
         jac[6][0] = ktb / jww;
-        jac[6][1] = (-ktb - rp * kr * cf + ww_b) / jww;
-        jac[6][2] = wg_b / jww;
+        jac[6][1] = (-ktb - rp * kr * cf) / jww;
         jac[6][4] = rp * kr / jww;
-        jac[6][6] = (-p.column.damping + ww_s) / jww;
-        jac[6][7] = wg_s / jww;
-        // Eq. 3.3
-        let jwg = p.worm.inertia;
-        jac[7][1] = ww_a / jwg;
-        jac[7][2] = (-kms + wg_a) / jwg;
-        jac[7][3] = kms / jwg;
-        jac[7][6] = ww_r / jwg;
-        jac[7][7] = (-cms + wg_r) / jwg;
-        jac[7][8] = cms / jwg;
-        // Eq. 3.4
-        let jem = p.motor.inertia;
-        jac[8][2] = kms / jem;
-        jac[8][3] = -kms / jem;
-        jac[8][7] = cms / jem;
-        jac[8][8] = (-cms - p.motor.damping) / jem;
+        jac[6][6] = -p.column.damping / jww;
+        // Eqs. 3.3, 3.4 and the contact's terms of Eq. 3.2
+        Self::DRIVE.jacobian_rows(&p.motor, (jww, p.worm.inertia), &cj, jac);
         // Eq. 3.5
         let m = p.rack.mass;
         jac[9][1] = kr * cf / m;
@@ -249,6 +317,12 @@ pub struct Hwa {
 }
 
 impl Hwa {
+    const DRIVE: DriveLayout = DriveLayout {
+        wheel: 1,
+        worm: 2,
+        motor: 3,
+        velocity_offset: 4,
+    };
     /// Number of state variables.
     pub const N: usize = 8;
     /// Index of the steering wheel angle theta_sw' in the state.
@@ -283,12 +357,12 @@ impl System<8> for Hwa {
     #[inline(always)]
     fn rhs(&self, t: f64, s: &[f64; 8], ds: &mut [f64; 8]) {
         let p = &self.params;
-        let [th_sw, th_ww, th_wg, th_em, w_sw, w_ww, w_wg, w_em] = *s;
+        let [th_sw, th_ww, th_wg, _, w_sw, w_ww, w_wg, w_em] = *s;
         let t_em = self.inputs.motor_torque.value(t);
         let t_dr = self.inputs.driver_torque.value(t);
         let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
         let torsion = p.torsion_bar.stiffness * (th_sw - th_ww);
-        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        let shaft = Self::DRIVE.shaft_torque(&p.motor, s);
         ds[0] = w_sw;
         ds[1] = w_ww;
         ds[2] = w_wg;
@@ -298,10 +372,8 @@ impl System<8> for Hwa {
         ds[4] = (-torsion - p.steering_wheel.damping * w_sw + t_dr) * inv[0];
         // Eq. 3.7 (no rack coupling: no mechanical link to the road)
         ds[5] = (torsion - p.column.damping * w_ww + tc.on_wheel) * inv[1];
-        // Eq. 3.8
-        ds[6] = (shaft + tc.on_worm) * inv[2];
-        // Eq. 3.9
-        ds[7] = (t_em - shaft - p.motor.damping * w_em) * inv[3];
+        // Eqs. 3.8, 3.9
+        Self::DRIVE.accelerations(&p.motor, s, shaft, tc.on_worm, t_em, inv[2], inv[3], ds);
     }
 
     fn switch_times(&self) -> Vec<f64> {
@@ -314,9 +386,7 @@ impl Jacobian<8> for Hwa {
     fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
         let p = &self.params;
         let (_, cj) = self.contact.torques_with_jacobian(s[2], s[1], s[6], s[5]);
-        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
-        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
-        let (ktb, kms, cms) = (p.torsion_bar.stiffness, p.motor.shaft_stiffness, p.motor.shaft_damping);
+        let ktb = p.torsion_bar.stiffness;
         *jac = [[0.0; 8]; 8];
         for i in 0..4 {
             jac[i][i + 4] = 1.0;
@@ -326,27 +396,13 @@ impl Jacobian<8> for Hwa {
         jac[4][0] = -ktb / jsw;
         jac[4][1] = ktb / jsw;
         jac[4][4] = -p.steering_wheel.damping / jsw;
-        // Eq. 3.7
+        // Eq. 3.7 (the contact's terms are added below)
         let jww = p.column.inertia;
         jac[5][0] = ktb / jww;
-        jac[5][1] = (-ktb + ww_b) / jww;
-        jac[5][2] = wg_b / jww;
-        jac[5][5] = (-p.column.damping + ww_s) / jww;
-        jac[5][6] = wg_s / jww;
-        // Eq. 3.8
-        let jwg = p.worm.inertia;
-        jac[6][1] = ww_a / jwg;
-        jac[6][2] = (-kms + wg_a) / jwg;
-        jac[6][3] = kms / jwg;
-        jac[6][5] = ww_r / jwg;
-        jac[6][6] = (-cms + wg_r) / jwg;
-        jac[6][7] = cms / jwg;
-        // Eq. 3.9
-        let jem = p.motor.inertia;
-        jac[7][2] = kms / jem;
-        jac[7][3] = -kms / jem;
-        jac[7][6] = cms / jem;
-        jac[7][7] = (-cms - p.motor.damping) / jem;
+        jac[5][1] = -ktb / jww;
+        jac[5][5] = -p.column.damping / jww;
+        // Eqs. 3.8, 3.9 and the contact's terms of Eq. 3.7
+        Self::DRIVE.jacobian_rows(&p.motor, (jww, p.worm.inertia), &cj, jac);
     }
 
     fn time_derivative(&self, t: f64, _s: &[f64; 8], dfdt: &mut [f64; 8]) {
@@ -402,6 +458,12 @@ pub struct Rwa {
 }
 
 impl Rwa {
+    const DRIVE: DriveLayout = DriveLayout {
+        wheel: 0,
+        worm: 1,
+        motor: 2,
+        velocity_offset: 4,
+    };
     /// Number of state variables.
     pub const N: usize = 8;
     /// Names of the state variables.
@@ -434,11 +496,11 @@ impl System<8> for Rwa {
     #[inline(always)]
     fn rhs(&self, t: f64, s: &[f64; 8], ds: &mut [f64; 8]) {
         let p = &self.params;
-        let [th_ww, th_wg, th_em, x_r, w_ww, w_wg, w_em, v_r] = *s;
+        let [th_ww, th_wg, _, x_r, w_ww, w_wg, w_em, v_r] = *s;
         let t_em = self.inputs.motor_torque.value(t);
         let f_r = self.inputs.rack_force.value(t);
         let tc = self.contact.torques(th_wg, th_ww, w_wg, w_ww);
-        let shaft = p.motor.shaft_stiffness * (th_em - th_wg) + p.motor.shaft_damping * (w_em - w_wg);
+        let shaft = Self::DRIVE.shaft_torque(&p.motor, s);
         let rack_stretch = p.rack.c_factor * th_ww - x_r;
         ds[0] = w_ww;
         ds[1] = w_wg;
@@ -448,10 +510,8 @@ impl System<8> for Rwa {
         // Eq. 3.10
         ds[4] =
             (-p.rack.pinion_radius * p.rack.stiffness * rack_stretch - p.column.damping * w_ww + tc.on_wheel) * inv[0];
-        // Eq. 3.11
-        ds[5] = (shaft + tc.on_worm) * inv[1];
-        // Eq. 3.12
-        ds[6] = (t_em - shaft - p.motor.damping * w_em) * inv[2];
+        // Eqs. 3.11, 3.12
+        Self::DRIVE.accelerations(&p.motor, s, shaft, tc.on_worm, t_em, inv[1], inv[2], ds);
         // Eq. 3.13
         ds[7] = (p.rack.stiffness * rack_stretch - p.rack.damping * v_r - f_r) * inv[3];
     }
@@ -466,35 +526,18 @@ impl Jacobian<8> for Rwa {
     fn jacobian(&self, _t: f64, s: &[f64; 8], jac: &mut [[f64; 8]; 8]) {
         let p = &self.params;
         let (_, cj) = self.contact.torques_with_jacobian(s[1], s[0], s[5], s[4]);
-        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm;
-        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel;
-        let (kms, cms) = (p.motor.shaft_stiffness, p.motor.shaft_damping);
         let (kr, cf, rp) = (p.rack.stiffness, p.rack.c_factor, p.rack.pinion_radius);
         *jac = [[0.0; 8]; 8];
         for i in 0..4 {
             jac[i][i + 4] = 1.0;
         }
-        // Eq. 3.10
+        // Eq. 3.10 (the contact's terms are added below)
         let jww = p.column.inertia;
-        jac[4][0] = (-rp * kr * cf + ww_b) / jww;
-        jac[4][1] = wg_b / jww;
+        jac[4][0] = -rp * kr * cf / jww;
         jac[4][3] = rp * kr / jww;
-        jac[4][4] = (-p.column.damping + ww_s) / jww;
-        jac[4][5] = wg_s / jww;
-        // Eq. 3.11
-        let jwg = p.worm.inertia;
-        jac[5][0] = ww_a / jwg;
-        jac[5][1] = (-kms + wg_a) / jwg;
-        jac[5][2] = kms / jwg;
-        jac[5][4] = ww_r / jwg;
-        jac[5][5] = (-cms + wg_r) / jwg;
-        jac[5][6] = cms / jwg;
-        // Eq. 3.12
-        let jem = p.motor.inertia;
-        jac[6][1] = kms / jem;
-        jac[6][2] = -kms / jem;
-        jac[6][5] = cms / jem;
-        jac[6][6] = (-cms - p.motor.damping) / jem;
+        jac[4][4] = -p.column.damping / jww;
+        // Eqs. 3.11, 3.12 and the contact's terms of Eq. 3.10
+        Self::DRIVE.jacobian_rows(&p.motor, (jww, p.worm.inertia), &cj, jac);
         // Eq. 3.13
         let m = p.rack.mass;
         jac[7][0] = kr * cf / m;
