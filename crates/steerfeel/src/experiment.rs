@@ -251,17 +251,7 @@ struct Surrogate<'a> {
 impl Surrogate<'_> {
     /// Eq. 4.4 of the interpolated angle at `amplitude` [%].
     fn error(&self, amplitude: f64) -> f64 {
-        let weights: Vec<f64> = (0..self.nodes.len())
-            .map(|i| {
-                let ai = self.nodes[i].0;
-                self.nodes
-                    .iter()
-                    .enumerate()
-                    .filter(|&(j, _)| j != i)
-                    .map(|(_, &(aj, _))| (amplitude - aj) / (ai - aj))
-                    .product()
-            })
-            .collect();
+        let weights = lagrange_weights(&self.nodes, amplitude);
         let mut sum = 0.0;
         let mut n = 0usize;
         for k in 0..self.window {
@@ -382,12 +372,14 @@ fn run_with_horizon(
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
         .expect("non-empty grid");
-    let mut tau = match time_constant(&grid_angles[grid_best], interval, config.tau_fraction) {
+    let grid_tau = match time_constant(&grid_angles[grid_best], interval, config.tau_fraction) {
         Ok(t) => t,
         Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
         // The grid's best does not move (e.g. a grid of zeros): start from the reference.
         Err(TimeConstantFailure::NotFound(_)) => ref_tau,
     };
+    // Closer still: the fixed point the surrogate of the grid predicts (no simulation).
+    let mut tau = surrogate_time_constant(config, &cache.runs, &ref_angle, grid_tau);
     let mut iterations = 0;
     let (best_amplitude, best_error) = loop {
         iterations += 1;
@@ -472,6 +464,103 @@ fn run_with_horizon(
 /// Most refinement rounds (one HWA simulation each) before the refinement gives up converging.
 const MAX_REFINEMENT_ROUNDS: usize = 30;
 
+/// The grid's best member and its neighbours, which bracket the minimum: `(lo, hi, best)`, with
+/// `best = (amplitude, error)`. `None` when there is nothing to refine (a single amplitude, or
+/// neighbours within `tolerance`).
+fn bracket(amplitudes: &[f64], errors: &[f64], tolerance: f64) -> (Option<(f64, f64)>, (f64, f64)) {
+    // Sort the grid by amplitude so neighbours bracket the minimum.
+    let mut order: Vec<usize> = (0..errors.len()).collect();
+    order.sort_by(|&a, &b| amplitudes[a].total_cmp(&amplitudes[b]));
+    let pos = (0..order.len())
+        .min_by(|&a, &b| errors[order[a]].total_cmp(&errors[order[b]]))
+        .expect("non-empty grid");
+    let grid_best = (amplitudes[order[pos]], errors[order[pos]]);
+    let lo = amplitudes[order[pos.saturating_sub(1)]];
+    let hi = amplitudes[order[(pos + 1).min(order.len() - 1)]];
+    let range = (order.len() >= 2 && hi - lo > tolerance).then_some((lo, hi));
+    (range, grid_best)
+}
+
+/// Least node spacing of the surrogate in the bracket `[lo, hi]`.
+fn node_spacing(lo: f64, hi: f64, tolerance: f64) -> f64 {
+    ((hi - lo) / 64.0).max(2.0 * tolerance)
+}
+
+/// Where the surrogate through the runs around `estimate` in `[lo, hi]` has its minimum of
+/// Eq. 4.4 over samples `0..window`, to a twentieth of `tolerance` (Brent, argmin).
+fn surrogate_minimiser(
+    runs: &[Run],
+    (lo, hi): (f64, f64),
+    estimate: f64,
+    tolerance: f64,
+    reference: &[f64],
+    window: usize,
+) -> Result<f64> {
+    let nodes = surrogate_nodes(runs, lo, hi, estimate, node_spacing(lo, hi, tolerance));
+    let (a, b) = nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| (a.min(n.0), b.max(n.0)));
+    if b - a <= tolerance {
+        return Ok(estimate);
+    }
+    let surrogate = Surrogate {
+        nodes,
+        reference,
+        window,
+    };
+    // Brent's accuracy is 3 (eps |x| + t): eps = sqrt(machine epsilon).
+    let brent = BrentOpt::new(a, b).set_tolerance(f64::EPSILON.sqrt(), tolerance / 60.0);
+    let run = Executor::new(surrogate, brent)
+        .configure(|s| s.max_iters(500))
+        .run()
+        .map_err(|e| Error::Optimizer(e.to_string()))?;
+    run.state()
+        .best_param
+        .ok_or_else(|| Error::Optimizer("no best amplitude".into()))
+}
+
+/// The fixed point of (window, best amplitude, tau_HWA) found on the surrogate of the grid alone,
+/// from `tau`: the window the refinement should start from, so that its first simulation is
+/// already near the answer. No simulation is run; where the surrogate cannot say (no bracket, a
+/// trajectory without a time constant, no convergence), `tau` is returned unchanged.
+fn surrogate_time_constant(config: &ExperimentConfig, runs: &[Run], reference: &[f64], tau: f64) -> f64 {
+    let interval = config.sample_interval;
+    let t_last = (reference.len() - 1) as f64 * interval;
+    let mut current = tau;
+    for _ in 0..50 {
+        if 5.0 * current > t_last {
+            return tau;
+        }
+        let window = samples_up_to(5.0 * current, interval);
+        let errors: Vec<f64> = runs[..config.amplitudes.len()]
+            .iter()
+            .map(|r| mean_relative_error(reference, &r.angle, 0..window).unwrap_or(f64::INFINITY))
+            .collect();
+        let (Some(range), grid_best) = bracket(&config.amplitudes, &errors, config.refine_tolerance) else {
+            return tau;
+        };
+        let Ok(a) = surrogate_minimiser(runs, range, grid_best.0, config.refine_tolerance, reference, window) else {
+            return tau;
+        };
+        let nodes = surrogate_nodes(
+            runs,
+            range.0,
+            range.1,
+            a,
+            node_spacing(range.0, range.1, config.refine_tolerance),
+        );
+        let angle = interpolate_angle(&nodes, a, reference.len());
+        let Ok(next) = time_constant(&angle, interval, config.tau_fraction) else {
+            return tau;
+        };
+        if (next - current).abs() <= 1e-9 * current {
+            return next;
+        }
+        current = next;
+    }
+    tau
+}
+
 /// Refinement of the grid minimum inside its neighbours; returns (amplitude, error), the
 /// amplitude one that was simulated and the error that of its simulation.
 ///
@@ -482,7 +571,7 @@ const MAX_REFINEMENT_ROUNDS: usize = 30;
 /// minimiser, which becomes a node. It ends when a simulated node lies within half the tolerance
 /// of the surrogate's minimiser. The surrogate is smooth in the amplitude where the adaptive
 /// solver's error is not, so the answer does not jitter with the step sequence; and every
-/// simulation lands near the answer, so three or four rounds usually do.
+/// simulation lands near the answer, so one or two rounds usually do.
 fn refine(
     config: &ExperimentConfig,
     cache: &mut Cache<'_>,
@@ -491,50 +580,15 @@ fn refine(
     errors: &[f64],
     progress: &dyn Progress,
 ) -> Result<(f64, f64)> {
-    // Sort the grid by amplitude so neighbours bracket the minimum.
-    let mut order: Vec<usize> = (0..errors.len()).collect();
-    order.sort_by(|&a, &b| config.amplitudes[a].total_cmp(&config.amplitudes[b]));
-    let pos = (0..order.len())
-        .min_by(|&a, &b| errors[order[a]].total_cmp(&errors[order[b]]))
-        .expect("non-empty grid");
-    let grid_best = (config.amplitudes[order[pos]], errors[order[pos]]);
-    if order.len() < 2 {
-        return Ok(grid_best);
-    }
-    let lo = config.amplitudes[order[pos.saturating_sub(1)]];
-    let hi = config.amplitudes[order[(pos + 1).min(order.len() - 1)]];
     let tol = config.refine_tolerance;
-    if hi - lo <= tol {
+    let (range, grid_best) = bracket(&config.amplitudes, errors, tol);
+    let Some((lo, hi)) = range else {
         return Ok(grid_best);
-    }
-    let spacing = ((hi - lo) / 64.0).max(2.0 * tol);
+    };
     let real_error = |angle: &[f64]| mean_relative_error(ref_angle, angle, 0..window).unwrap_or(f64::INFINITY);
     let mut estimate = grid_best.0;
     for _ in 0..MAX_REFINEMENT_ROUNDS {
-        let minimiser = {
-            let nodes = surrogate_nodes(&cache.runs, lo, hi, estimate, spacing);
-            let (a, b) = nodes
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| (a.min(n.0), b.max(n.0)));
-            if b - a <= tol {
-                estimate
-            } else {
-                let surrogate = Surrogate {
-                    nodes,
-                    reference: ref_angle,
-                    window,
-                };
-                // Brent's accuracy is 3 (eps |x| + t): eps = sqrt(machine epsilon).
-                let brent = BrentOpt::new(a, b).set_tolerance(f64::EPSILON.sqrt(), tol / 60.0);
-                let run = Executor::new(surrogate, brent)
-                    .configure(|s| s.max_iters(500))
-                    .run()
-                    .map_err(|e| Error::Optimizer(e.to_string()))?;
-                run.state()
-                    .best_param
-                    .ok_or_else(|| Error::Optimizer("no best amplitude".into()))?
-            }
-        };
+        let minimiser = surrogate_minimiser(&cache.runs, (lo, hi), estimate, tol, ref_angle, window)?;
         let nearest = cache
             .runs
             .iter()
@@ -557,6 +611,29 @@ fn refine(
     Err(Error::Optimizer(format!(
         "the amplitude refinement did not settle in {MAX_REFINEMENT_ROUNDS} rounds in [{lo}, {hi}] N m (last estimate {estimate} N m)"
     )))
+}
+
+/// The surrogate's angle at `amplitude` at every one of the first `len` samples.
+fn interpolate_angle(nodes: &[(f64, &[f64])], amplitude: f64, len: usize) -> Vec<f64> {
+    let weights = lagrange_weights(nodes, amplitude);
+    (0..len)
+        .map(|k| nodes.iter().zip(&weights).map(|(&(_, a), w)| w * a[k]).sum())
+        .collect()
+}
+
+/// The Lagrange basis of `nodes` at `amplitude`.
+fn lagrange_weights(nodes: &[(f64, &[f64])], amplitude: f64) -> Vec<f64> {
+    (0..nodes.len())
+        .map(|i| {
+            let ai = nodes[i].0;
+            nodes
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(_, &(aj, _))| (amplitude - aj) / (ai - aj))
+                .product()
+        })
+        .collect()
 }
 
 /// The surrogate's nodes: the simulated run nearest `estimate` in `[lo, hi]`, then the nearest
