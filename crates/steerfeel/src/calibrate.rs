@@ -43,14 +43,15 @@ pub struct CalibrationSpec {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FitSettings {
-    /// Solver during the fit: `rk4`, `dopri5` or `rodas4` [rk4].
-    pub solver: String,
-    /// RK4 step during the fit [s] [2e-5].
-    pub dt: f64,
+    /// Solver during the fit: `rk4`, `dopri5` or `rodas4` [the library default, Dopri5; rk4 when
+    /// only `dt` is given].
+    pub solver: Option<String>,
+    /// RK4 step during the fit [s] (rk4 only) [1e-5].
+    pub dt: Option<f64>,
     /// Relative tolerance of an adaptive solver [1e-7, the library default].
-    pub rtol: f64,
+    pub rtol: Option<f64>,
     /// Absolute tolerance of an adaptive solver [1e-9, the library default].
-    pub atol: f64,
+    pub atol: Option<f64>,
     /// Sample interval of the error metric and of simulated trajectories [s] [1e-3].
     pub sample: f64,
     /// Fraction of the settled angle defining tau_HWA [1 - 1/e].
@@ -68,19 +69,53 @@ pub struct FitSettings {
 }
 
 impl FitSettings {
-    /// The solver these settings name.
+    /// The solver these settings name: as on the command line, `dt` alone selects RK4, nothing
+    /// selects the library default; a step given to an adaptive solver, or tolerances to RK4,
+    /// are errors.
     pub fn solver_config(&self) -> Result<SolverConfig> {
-        SolverConfig::from_name(&self.solver, self.dt, self.rtol, self.atol)
+        let tolerances_given = self.rtol.is_some() || self.atol.is_some();
+        let name = match (&self.solver, self.dt) {
+            (Some(name), _) => name.as_str(),
+            (None, Some(_)) => "rk4",
+            (None, None) => SolverConfig::DEFAULT.name(),
+        };
+        let mismatch = |key: &str, value: f64, expected: String| {
+            Err(Error::InvalidSetting {
+                name: format!("settings.{key}"),
+                value: value.to_string(),
+                expected,
+            })
+        };
+        if name == "rk4" && tolerances_given {
+            let (key, value) = match (self.rtol, self.atol) {
+                (Some(r), _) => ("rtol", r),
+                (None, a) => ("atol", a.unwrap_or(f64::NAN)),
+            };
+            return mismatch(key, value, "no rtol/atol with solver = \"rk4\" (it takes dt)".into());
+        }
+        if let (true, Some(dt)) = (name != "rk4", self.dt) {
+            return mismatch(
+                "dt",
+                dt,
+                format!("no dt with solver = \"{name}\" (it takes rtol/atol; dt is rk4's step)"),
+            );
+        }
+        SolverConfig::from_name(
+            name,
+            self.dt.unwrap_or(1e-5),
+            self.rtol.unwrap_or(SolverConfig::DEFAULT_RTOL),
+            self.atol.unwrap_or(SolverConfig::DEFAULT_ATOL),
+        )
     }
 }
 
 impl Default for FitSettings {
     fn default() -> Self {
         Self {
-            solver: "rk4".into(),
-            dt: 2e-5,
-            rtol: SolverConfig::DEFAULT_RTOL,
-            atol: SolverConfig::DEFAULT_ATOL,
+            solver: None,
+            dt: None,
+            rtol: None,
+            atol: None,
             sample: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             amplitudes: PAPER_AMPLITUDES.to_vec(),

@@ -178,3 +178,31 @@ fn bad_specs_are_clear_errors() {
     let err = CalibrationSpec::from_toml_str("[[target]]\nkind = \"tau\"\nvalue = 1.0\n", "spec.toml").unwrap_err();
     assert!(err.to_string().contains("tau"), "{err}");
 }
+
+/// The fit's solver is chosen as on the command line: nothing gives the library default, `dt`
+/// alone gives RK4, and a step for an adaptive solver (or tolerances for RK4) is an error that
+/// names the setting.
+#[test]
+fn fit_solver_follows_the_command_line_rules() {
+    let settings = |text: &str| CalibrationSpec::from_toml_str(text, "spec.toml").unwrap().settings;
+    assert_eq!(settings("").solver_config().unwrap(), SolverConfig::default());
+    assert_eq!(
+        settings("[settings]\ndt = 5e-5\n").solver_config().unwrap(),
+        SolverConfig::Rk4(Rk4 { dt: 5e-5 })
+    );
+    assert_eq!(
+        settings("[settings]\nsolver = \"dopri5\"\nrtol = 1e-6\n")
+            .solver_config()
+            .unwrap(),
+        SolverConfig::Dopri5(steerfeel::Dopri5::new(1e-6, SolverConfig::DEFAULT_ATOL).unwrap())
+    );
+    for (text, words) in [
+        ("[settings]\nsolver = \"dopri5\"\ndt = 5e-5\n", "settings.dt"),
+        ("[settings]\nsolver = \"rk4\"\nrtol = 1e-6\n", "settings.rtol"),
+        ("[settings]\ndt = 5e-5\natol = 1e-9\n", "settings.atol"),
+        ("[settings]\nsolver = \"euler\"\n", "euler"),
+    ] {
+        let err = settings(text).solver_config().unwrap_err();
+        assert!(err.to_string().contains(words), "`{err}` lacks `{words}`");
+    }
+}
