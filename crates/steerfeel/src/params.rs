@@ -125,23 +125,23 @@ macro_rules! section {
 section! {
     /// The steering wheel (Eqs. 3.1, 3.6).
     SteeringWheel {
-        inertia = 0.0459, "kg m^2", "J_sw", Positive, "Moment of inertia of the steering wheel";
-        damping = 0.05882, "N m s/rad", "c_sw", NonNegative, "Viscous damping of the steering wheel";
+        inertia = 0.0401, "kg m^2", "J_sw", Positive, "Moment of inertia of the steering wheel";
+        damping = 0.02926, "N m s/rad", "c_sw", NonNegative, "Viscous damping of the steering wheel";
     }
 }
 
 section! {
     /// The torsion bar between steering wheel and column (Eqs. 3.1, 3.2, 3.6, 3.7).
     TorsionBar {
-        stiffness = 115.2, "N m/rad", "k_tb", Positive, "Torsional stiffness of the torsion bar";
+        stiffness = 121.7, "N m/rad", "k_tb", Positive, "Torsional stiffness of the torsion bar";
     }
 }
 
 section! {
     /// The column with the worm wheel (Eqs. 3.2, 3.7, 3.10).
     Column {
-        inertia = 0.003965, "kg m^2", "J_ww", Positive, "Moment of inertia of the column and worm wheel assembly";
-        damping = 0.01734, "N m s/rad", "c_ww", NonNegative,
+        inertia = 0.002838, "kg m^2", "J_ww", Positive, "Moment of inertia of the column and worm wheel assembly";
+        damping = 0.01547, "N m s/rad", "c_ww", NonNegative,
             "Viscous damping of the column (used in Eqs. 3.2, 3.7, 3.10; absent from the paper's nomenclature)";
     }
 }
@@ -156,10 +156,10 @@ section! {
 section! {
     /// The electric motor and its shaft coupling to the worm (Eqs. 3.3, 3.4, 3.8, 3.9, 3.11, 3.12).
     Motor {
-        inertia = 3.801e-4, "kg m^2", "J_em", Positive, "Moment of inertia of the motor rotor";
-        damping = 3.129e-4, "N m s/rad", "c_em", NonNegative, "Viscous damping of the motor";
-        shaft_stiffness = 616.5, "N m/rad", "k_ms", Positive, "Stiffness of the motor shaft / worm engagement";
-        shaft_damping = 0.009986, "N m s/rad", "c_ms", NonNegative, "Damping of the motor shaft / worm engagement";
+        inertia = 3.063e-4, "kg m^2", "J_em", Positive, "Moment of inertia of the motor rotor";
+        damping = 2.297e-4, "N m s/rad", "c_em", NonNegative, "Viscous damping of the motor";
+        shaft_stiffness = 274.0, "N m/rad", "k_ms", Positive, "Stiffness of the motor shaft / worm engagement";
+        shaft_damping = 0.001081, "N m s/rad", "c_ms", NonNegative, "Damping of the motor shaft / worm engagement";
     }
 }
 
@@ -169,12 +169,12 @@ section! {
         worm_radius = 0.009, "m", "r_wg", Positive, "Pitch radius of the worm";
         wheel_radius = 0.041, "m", "r_ww", Positive, "Pitch radius of the worm wheel";
         lead_angle_deg = 12.5, "deg", "gamma", AngleDeg, "Lead angle of the worm thread";
-        pressure_angle_deg = 19.52, "deg", "beta", AngleDeg, "Normal pressure angle of the flanks";
+        pressure_angle_deg = 19.54, "deg", "beta", AngleDeg, "Normal pressure angle of the flanks";
         contact_stiffness = 1e7, "N/m", "k_c", Positive, "Stiffness of each flank contact (points 1 and 2)";
-        preload = 15.08, "N", "F_0", NonNegative, "Anti-rattle preload pressing the worm into the wheel";
-        friction_max = 0.01053, "-", "mu_kmax", NonNegative,
+        preload = 10.11, "N", "F_0", NonNegative, "Anti-rattle preload pressing the worm into the wheel";
+        friction_max = 0.01306, "-", "mu_kmax", NonNegative,
             "Maximum kinetic friction coefficient of the Rooney-Deravi law (Eq. 3.26)";
-        friction_sharpness = 384.3, "s/m", "C", Positive,
+        friction_sharpness = 100.7, "s/m", "C", Positive,
             "Sharpness of the tanh friction law (Eq. 3.26): about 1 / saturation sliding speed";
     }
 }
@@ -182,9 +182,9 @@ section! {
 section! {
     /// The rack and pinion (Eqs. 3.2, 3.5, 3.10, 3.13).
     Rack {
-        mass = 31.99, "kg", "m_r", Positive, "Mass of the steering rack (with what moves with it: the default lumps the wheels, 32 kg)";
-        stiffness = 7.967e4, "N/m", "k_r", Positive, "Stiffness between pinion and rack";
-        damping = 1505.4, "N s/m", "c_r", NonNegative, "Damping of the rack";
+        mass = 200.0, "kg", "m_r", Positive, "Mass of the steering rack with what moves with it (the default lumps the tie rods and both wheels about their steering axes, reflected to the rack)";
+        stiffness = 8.59e5, "N/m", "k_r", Positive, "Stiffness between pinion and rack";
+        damping = 1385.0, "N s/m", "c_r", NonNegative, "Damping of the rack";
         pinion_radius = 0.008, "m", "r_p", Positive,
             "Pinion radius in the rack coupling torque of Eq. 3.2 (energy-conserving when equal to C_f)";
         c_factor = 0.008, "m/rad", "C_f", Positive, "C-factor: rack travel per pinion radian (Eqs. 3.2, 3.5)";

@@ -112,8 +112,9 @@ fn search_finds_the_known_minimum_of_a_linear_hwa() {
     let config = coarse();
     let result = run_experiment(&p, &config, &NoProgress).unwrap();
 
+    // The horizon the experiment ended with (it grows when 5 tau needs more).
     let sampling = Sampling {
-        t_end: config.horizon,
+        t_end: *result.reference.times().last().unwrap(),
         interval: config.sample_interval,
     };
     let unit = hwa_trajectory(&p, 1.0, &config.solver, sampling)
@@ -242,9 +243,9 @@ fn literature_parameter_set_reproduces_its_first_fit() {
 }
 
 /// The refinement lands on the minimum of Eq. 4.4 that a fine scan of real simulations finds:
-/// five RK4 runs 2e-4 N m apart around the answer, a parabola through them, its vertex. The
-/// curve is flat there (about 37 %/(N m)^2), so this checks the surrogate's minimiser, not the
-/// printed error.
+/// nine RK4 runs 1e-4 N m apart around the answer. The curve is flat and kinked there (on the
+/// default set it rises ten times faster to the right of its minimum than to the left), so no
+/// parabola fits it: the scan's lowest point is the reference.
 #[test]
 fn refinement_lands_on_the_minimum_of_a_fine_scan() {
     let p = Parameters::embedded();
@@ -254,14 +255,14 @@ fn refinement_lands_on_the_minimum_of_a_fine_scan() {
     };
     let result = run_experiment(&p, &config, &NoProgress).unwrap();
     let sampling = Sampling {
-        t_end: config.horizon,
+        t_end: *result.reference.times().last().unwrap(),
         interval: config.sample_interval,
     };
     let reference = result.reference.column(0);
     let n = result.window_samples;
-    let h = 2e-4;
+    let h = 1e-4;
     let centre = (result.best.amplitude / h).round() * h;
-    let scan: Vec<(f64, f64)> = (-2..=2)
+    let scan: Vec<(f64, f64)> = (-4..=4)
         .map(|i| {
             let a = centre + i as f64 * h;
             let angle = hwa_trajectory(&p, a, &config.solver, sampling)
@@ -270,27 +271,23 @@ fn refinement_lands_on_the_minimum_of_a_fine_scan() {
             (a, mean_relative_error(&reference, &angle, 0..n).unwrap())
         })
         .collect();
-    // Least-squares parabola e = c0 + c1 u + c2 u^2 in u = (a - centre) / h (symmetric nodes).
-    let s = |f: &dyn Fn(f64, f64) -> f64| scan.iter().map(|&(a, e)| f((a - centre) / h, e)).sum::<f64>();
-    let (s_e, s_ue, s_uue) = (s(&|_, e| e), s(&|u, e| u * e), s(&|u, e| u * u * e));
-    let (s_uu, s_u4) = (10.0, 34.0); // sums of u^2 and u^4 over u = -2..2
-    let c1 = s_ue / s_uu;
-    let c2 = (5.0 * s_uue - s_uu * s_e) / (5.0 * s_u4 - s_uu * s_uu);
-    assert!(c2 > 0.0, "the scan is not convex: {scan:?}");
-    let vertex = centre - c1 / (2.0 * c2) * h;
+    let lowest = scan.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
+    assert!(
+        lowest.0 > scan[0].0 && lowest.0 < scan[8].0,
+        "the scan does not bracket the minimum: {scan:?}"
+    );
     check(
         result.best.amplitude,
         &Expect {
             name: "refined amplitude",
-            want: vertex,
-            tol: config.refine_tolerance / 2.0,
-            why: "the refinement's contract is 1e-4 N m; measured 2e-5",
+            want: lowest.0,
+            tol: config.refine_tolerance + h / 2.0,
+            why: "the refinement's 1e-4 N m plus half the scan's step",
         },
     );
-    let lowest = scan.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
     assert!(
-        result.best.mean_relative_error_pct <= lowest + 1e-6,
-        "refined error {} above the scan's lowest {lowest}",
+        result.best.mean_relative_error_pct <= lowest.1 + 1e-6,
+        "refined error {} above the scan's lowest {lowest:?}",
         result.best.mean_relative_error_pct
     );
 }
@@ -298,7 +295,7 @@ fn refinement_lands_on_the_minimum_of_a_fine_scan() {
 /// Regression guard for the refinement's surrogate: the refined amplitude must not follow the
 /// adaptive solver's step sequence. Before the surrogate, Brent on real runs returned amplitudes
 /// 2.4e-4 N m apart for Dopri5 at 1e-6 and RK4 (the curve is so flat that solver noise of 4e-6
-/// %-points moves its minimum by that much); now they agree to 3e-7.
+/// %-points moves its minimum by that much); now they agree to 1.3e-6.
 #[test]
 fn refined_amplitude_does_not_depend_on_the_solver() {
     let p = Parameters::embedded();
@@ -322,7 +319,7 @@ fn refined_amplitude_does_not_depend_on_the_solver() {
                 name: "refined amplitude, Dopri5 against RK4",
                 want: rk4.best.amplitude,
                 tol: 1e-5,
-                why: "a tenth of the refinement tolerance; measured 3e-7",
+                why: "a tenth of the refinement tolerance; measured 1.3e-6",
             },
         );
         check(
@@ -331,7 +328,7 @@ fn refined_amplitude_does_not_depend_on_the_solver() {
                 name: "tau_HWA, Dopri5 against RK4",
                 want: rk4.tau_hwa,
                 tol: 1e-6,
-                why: "same best member, solver error only; measured 1.4e-8 s",
+                why: "same best member, solver error only; measured 4e-8 s",
             },
         );
     }

@@ -1,35 +1,36 @@
 //! The calibrated default parameter set (params/paper.toml) against the paper's published
-//! results, within the tolerances the calibration met (README, "Reproducing the paper").
-//! A change of the models, the metric or the defaults that loses the match fails here.
+//! results, within the issue's tolerances, which the calibration meets for every figure but
+//! Table 1 rows 0 to 2 (README, "Reproducing the paper"). A change of the models, the metric or
+//! the defaults that loses the match fails here.
 
 mod common;
 
 use common::{check, Expect};
 use steerfeel::{paper_figures as paper, run_experiment, ExperimentConfig, NoProgress, Parameters, PAPER_AMPLITUDES};
 
-/// Tolerance of each Table 1 row from index 2 on [percentage points]: what the calibration met,
-/// rounded up. Rows 8 to 10 (near the optimum) and row 2 (just above a breakaway the paper's
-/// model seems to have) are out of reach of the model within the literature ranges (README).
+/// Tolerance of each Table 1 row from index 2 on [percentage points]: the issue's 1 point, met by
+/// rows 3 to 12 (the largest residual is row 5's +0.92). Row 2 sits just above a breakaway the
+/// paper's model seems to have and the tanh friction law has not (README): 4.62 points low.
 const ROW_TOLERANCE: [(usize, f64, &str); 11] = [
     (
         2,
-        3.8,
+        4.7,
         "below a breakaway threshold the paper shows and the tanh law has not",
     ),
-    (3, 1.6, "linear part of the curve, 1.4-1.6 points above the paper"),
-    (4, 1.6, "linear part"),
-    (5, 1.6, "linear part"),
-    (6, 1.6, "linear part"),
-    (7, 1.6, "linear part"),
-    (8, 3.1, "near the optimum: bounded by the EPS/HWA inertia ratio"),
-    (9, 3.1, "near the optimum"),
-    (10, 3.1, "near the optimum"),
-    (11, 0.3, "right branch"),
-    (12, 1.0, "right branch"),
+    (3, 1.0, "the issue's tolerance"),
+    (4, 1.0, "the issue's tolerance"),
+    (5, 1.0, "the issue's tolerance"),
+    (6, 1.0, "the issue's tolerance"),
+    (7, 1.0, "the issue's tolerance"),
+    (8, 1.0, "the issue's tolerance"),
+    (9, 1.0, "the issue's tolerance"),
+    (10, 1.0, "the issue's tolerance"),
+    (11, 1.0, "the issue's tolerance"),
+    (12, 1.0, "the issue's tolerance"),
 ];
 
 #[test]
-fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
+fn calibrated_default_reproduces_the_paper_within_the_issue_tolerances() {
     let r = run_experiment(&Parameters::embedded(), &ExperimentConfig::default(), &NoProgress).unwrap();
     assert_eq!(r.family.len(), PAPER_AMPLITUDES.len());
     assert_eq!(
@@ -52,8 +53,8 @@ fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
         &Expect {
             name: "tau_HWA",
             want: paper::TAU_HWA,
-            tol: 0.001 * paper::TAU_HWA,
-            why: "fitted to 0.1 %",
+            tol: 0.01 * paper::TAU_HWA,
+            why: "the issue's 1 %; met by 0.02 %",
         },
     );
     check(
@@ -61,8 +62,8 @@ fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
         &Expect {
             name: "best amplitude",
             want: paper::BEST_AMPLITUDE,
-            tol: 0.009 * paper::BEST_AMPLITUDE,
-            why: "0.84 % below the paper, traded against the rows",
+            tol: 0.005 * paper::BEST_AMPLITUDE,
+            why: "the issue's 0.5 %; met by 0.43 %",
         },
     );
     check(
@@ -70,7 +71,7 @@ fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
         &Expect {
             name: "s_EPS2HWA",
             want: paper::SCALING_COEFFICIENT,
-            tol: 0.009 * paper::SCALING_COEFFICIENT,
+            tol: 0.005 * paper::SCALING_COEFFICIENT,
             why: "Eq. 5.1, follows the best amplitude",
         },
     );
@@ -79,8 +80,8 @@ fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
         &Expect {
             name: "best error",
             want: paper::BEST_ERROR_PCT,
-            tol: 3.1,
-            why: "bounded like rows 8-10",
+            tol: 0.5,
+            why: "the issue's 0.5 points; met by 0.11",
         },
     );
     check(
@@ -88,8 +89,9 @@ fn calibrated_default_reproduces_the_paper_within_the_tolerances_met() {
         &Expect {
             name: "excitation-window error",
             want: paper::EXCITATION_WINDOW_ERROR_PCT,
-            tol: 5.5,
-            why: "bounded by 1 - s (m_r C_f r_p / J_HWA) during the pulse",
+            tol: 2.0,
+            why: "the issue's 2 points; met by 1.92",
         },
     );
+    assert!(r.criterion_met, "Q <= 5 % (Eq. 4.1), as in the paper");
 }
