@@ -10,7 +10,7 @@ the run is cut at the pulse end (two solve_ivp calls), so no solver steps across
 Prints, per method, the wall time of the whole 5 s run (best of --repeat), the step counts and
 the final steering wheel angle theta_sw(5 s), and its relative deviation from steerfeel's RK4 at
 dt = 1e-6 s (`--reference`; `cargo run --release -p steerfeel --example solver_stats [-- FILE]`
-prints it for any parameter file: 35.046611442115 rad for params/paper.toml, 35.545613100559 rad
+prints it for any parameter file: 45.781216375046 rad for params/paper.toml, 35.545613100559 rad
 for params/literature.toml).
 
     pip install -r bench/requirements.txt
@@ -29,7 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 # steerfeel RK4, dt = 1e-6 s, theta_sw(5 s) [rad] on params/paper.toml (the default --params)
-RK4_1E6_FINAL_ANGLE = 35.046611442115
+RK4_1E6_FINAL_ANGLE = 45.781216375046
 
 
 def load_params(path):

@@ -49,14 +49,16 @@ integrator_via_integrate!(Rodas4, Jacobian);
 /// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-7, atol 1e-9. The default
 /// accuracy is the performance issue's: the final steering wheel angle of a 5 s EPS run under the
 /// 4.5 N m pulse within 1e-6 (relative) of RK4 at dt = 1e-6 s. Dopri5 at 1e-7 / 1e-9 is there with
-/// a margin of about 20 (5.4e-8 on the embedded set, 4.0e-8 on `params/literature.toml`); at
-/// 1e-6 / 1e-8 the margin is gone (8.3e-7). It also reprints every digit `steerfeel paper` prints
-/// with RK4 at the paper's 1e-5 s, each figure within 0.16 of its last printed digit of RK4 at
-/// 1e-6 s (`cargo run --release -p steerfeel --example paper_digits`). Of the settings measured it
-/// is the fastest that meets both: RK4 needs dt = 1e-4 s for the same angle (as fast, but with no
-/// error control), and Rodas4 takes 3 to 4 times as long (the worm's stiff mode must be followed
-/// for accuracy, so an implicit step buys no larger steps: every solver needs ~2e4 to 4e4 steps
-/// per 5 s, and an explicit step is the cheapest). See the README's Performance section.
+/// a margin of 18 or more on the three parameter sets that come with steerfeel (2.8e-10 on the
+/// default, 5.4e-8 on `params/in-range.toml`, 4.0e-8 on `params/literature.toml`); at 1e-6 / 1e-8
+/// the margin is gone (8.3e-7 on `params/in-range.toml`). It also prints every digit
+/// `steerfeel paper` prints with RK4 at the paper's 1e-5 s, each figure within 0.04 of its last
+/// printed digit of RK4 at 1e-6 s (`cargo run --release -p steerfeel --example paper_digits`). Of
+/// the settings measured it is the fastest error-controlled one that meets both: RK4 at
+/// dt = 1e-4 s is as fast on these sets but only by luck of their stiffness (no error control),
+/// and Rodas4 takes 3 to 4 times as long (the worm's lightly damped stiff mode must be followed
+/// for accuracy, so an implicit step buys no larger steps, and an explicit step is the cheapest).
+/// See the README's Performance section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverConfig {
     /// The paper's fixed-step classical RK4.
