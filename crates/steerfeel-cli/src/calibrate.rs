@@ -25,6 +25,10 @@ pub struct CalibrateArgs {
     /// Where to write the fit report (it is printed on stdout as well).
     #[arg(long, value_name = "FILE")]
     pub report: Option<PathBuf>,
+    /// The solver during the fit; any of these options replaces the spec's `[settings]` solver,
+    /// `dt`, `rtol` and `atol` together.
+    #[command(flatten)]
+    pub solver: crate::solver::SolverArgs,
 }
 
 /// The fit report: each target (value, fit, residual) and each parameter (start, fit, bounds).
@@ -75,7 +79,15 @@ pub fn report_text(r: &CalibrationResult) -> String {
 /// Runs `steerfeel calibrate`.
 pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     let base = load_params(args.params.as_ref())?;
-    let spec = CalibrationSpec::from_file(&args.spec)?;
+    let mut spec = CalibrationSpec::from_file(&args.spec)?;
+    if args.solver.any_given() {
+        let config = args.solver.config()?;
+        let settings = &mut spec.settings;
+        settings.solver = Some(config.name().to_string());
+        settings.dt = config.dt();
+        settings.rtol = config.tolerances().map(|t| t.rtol);
+        settings.atol = config.tolerances().map(|t| t.atol);
+    }
     let bar = FitBar::new(global);
     let result = calibrate(&base, &spec, &bar)?;
     drop(bar);

@@ -36,6 +36,11 @@ pub struct SolverArgs {
 }
 
 impl SolverArgs {
+    /// Whether any solver option was given.
+    pub fn any_given(&self) -> bool {
+        self.solver.is_some() || self.dt.is_some() || self.rtol.is_some() || self.atol.is_some()
+    }
+
     /// The library's solver configuration.
     pub fn config(&self) -> Result<SolverConfig> {
         let tolerances_given = self.rtol.is_some() || self.atol.is_some();

@@ -273,6 +273,35 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
         text.contains("trajectory theta_sw") && text.contains("eps.rack.damping"),
         "{text}"
     );
+    // The solver options replace the spec's (here its dt, which would clash with dopri5).
+    let o = steerfeel(&[
+        "calibrate",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--solver",
+        "dopri5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let fitted = steerfeel::Parameters::from_file(&out).unwrap();
+    assert!(
+        (fitted.eps.rack.damping - 1000.0).abs() < 10.0,
+        "{}",
+        fitted.eps.rack.damping
+    );
+    let o = steerfeel(&[
+        "calibrate",
+        "--spec",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--solver",
+        "dopri5",
+        "--dt",
+        "1e-5",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 
     std::fs::write(&spec, "[[parameter]]\npath = \"eps.rack.dampin\"\nlower = 1.0\nupper = 2.0\n[[target]]\nkind = \"tau_hwa\"\nvalue = 1.0\n").unwrap();
     let o = steerfeel(&[
