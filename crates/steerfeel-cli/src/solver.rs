@@ -27,10 +27,10 @@ pub struct SolverArgs {
     /// RK4 step [s] (--solver rk4 only) [default: 1e-5].
     #[arg(long)]
     pub dt: Option<f64>,
-    /// Relative tolerance of the adaptive solvers (dopri5, rodas4) [default: 1e-7].
+    /// Relative tolerance of the adaptive solvers (dopri5, rodas4) [default: 1e-6].
     #[arg(long)]
     pub rtol: Option<f64>,
-    /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s] [default: 1e-9].
+    /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s] [default: 1e-8].
     #[arg(long)]
     pub atol: Option<f64>,
 }

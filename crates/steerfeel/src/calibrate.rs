@@ -48,9 +48,9 @@ pub struct FitSettings {
     pub solver: Option<String>,
     /// RK4 step during the fit [s] (rk4 only) [1e-5].
     pub dt: Option<f64>,
-    /// Relative tolerance of an adaptive solver [1e-7, the library default].
+    /// Relative tolerance of an adaptive solver [1e-6, the library default].
     pub rtol: Option<f64>,
-    /// Absolute tolerance of an adaptive solver [1e-9, the library default].
+    /// Absolute tolerance of an adaptive solver [1e-8, the library default].
     pub atol: Option<f64>,
     /// Sample interval of the error metric and of simulated trajectories [s] [1e-3].
     pub sample: f64,

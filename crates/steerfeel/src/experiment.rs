@@ -35,7 +35,7 @@ pub const PAPER_AMPLITUDES: [f64; 13] = [
 pub struct ExperimentConfig {
     /// The grid of HWA amplitudes [N m], each in [0, T_max]. Default: the paper's 13.
     pub amplitudes: Vec<f64>,
-    /// The solver (default [`SolverConfig::DEFAULT`]: Dopri5, rtol 1e-7, atol 1e-9).
+    /// The solver (default [`SolverConfig::DEFAULT`]: Dopri5, rtol 1e-6, atol 1e-8).
     pub solver: SolverConfig,
     /// Interval between the samples the error is computed on [s]. Default 1e-3 s.
     pub sample_interval: f64,

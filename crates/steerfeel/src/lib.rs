@@ -12,7 +12,7 @@
 //! * **Integration** — [`Rk4`] (the paper's fixed step), [`Dopri5`] (explicit, error-controlled)
 //!   and [`Rodas4`] (stiff, Rosenbrock, analytic [`Jacobian`]) step any system on a fixed-size
 //!   `[f64; N]` state, stopping at input switch times; [`SolverConfig`] chooses one (default
-//!   Dopri5 at rtol 1e-7, atol 1e-9: see [`SolverConfig`] for why); [`simulate`] records a
+//!   Dopri5 at rtol 1e-6, atol 1e-8: see [`SolverConfig`] for why); [`simulate`] records a
 //!   [`Trajectory`] with any of them.
 //! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
 //!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors

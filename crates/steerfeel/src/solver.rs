@@ -46,19 +46,23 @@ integrator_via_integrate!(Rodas4, Jacobian);
 
 /// Which solver integrates the models, with its settings.
 ///
-/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-7, atol 1e-9. The default
-/// accuracy is the performance issue's: the final steering wheel angle of a 5 s EPS run under the
-/// 4.5 N m pulse within 1e-6 (relative) of RK4 at dt = 1e-6 s. Dopri5 at 1e-7 / 1e-9 is there with
-/// a margin of 18 or more on the three parameter sets that come with steerfeel (2.8e-10 on the
-/// default, 5.4e-8 on `params/in-range.toml`, 4.0e-8 on `params/literature.toml`); at 1e-6 / 1e-8
-/// the margin is gone (8.3e-7 on `params/in-range.toml`). It also prints every digit
-/// `steerfeel paper` prints with RK4 at the paper's 1e-5 s, each figure within 0.04 of its last
-/// printed digit of RK4 at 1e-6 s (`cargo run --release -p steerfeel --example paper_digits`). Of
-/// the settings measured it is the fastest error-controlled one that meets both: RK4 at
-/// dt = 1e-4 s is as fast on these sets but only by luck of their stiffness (no error control),
-/// and Rodas4 takes 3 to 4 times as long (the worm's lightly damped stiff mode must be followed
-/// for accuracy, so an implicit step buys no larger steps, and an explicit step is the cheapest).
-/// See the README's Performance section.
+/// The default is [`SolverConfig::DEFAULT`]: Dopri5 at rtol 1e-6, atol 1e-8, the fastest setting
+/// measured that meets the default accuracy, which is:
+///
+/// * the performance issue's: the final steering wheel angle of a 5 s EPS run under the 4.5 N m
+///   pulse within 1e-6 (relative) of RK4 at dt = 1e-6 s. Measured on the three parameter sets
+///   that come with steerfeel: 5.6e-8 on the default, 1.7e-7 on `params/literature.toml`, 8.3e-7
+///   on `params/in-range.toml` (the thinnest margin; at 1e-7 / 1e-9 it is 5.4e-8);
+/// * `steerfeel paper` printing the digits it prints with RK4 at the paper's 1e-5 s: every figure
+///   within 0.1 of its last printed digit of RK4 at 1e-6 s on the default set
+///   (`cargo run --release -p steerfeel --example paper_digits`).
+///
+/// Tighter settings cost time where it counts: the default set's HWA has a lightly damped mode
+/// (about -4 +- 2150i rad/s) that the solver follows to its tolerance, 29 000 steps per 5.5 s run
+/// at 1e-6 and 45 000 at 1e-7, so the whole paper run takes 80 ms against 120 ms. RK4 at dt = 1e-4
+/// s meets the accuracy on these sets as fast, but only by luck of their stiffness (it has no
+/// error control); Rodas4 takes 3 to 4 times as long (the stiff modes must be followed for
+/// accuracy, so an implicit step buys no larger steps). See the README's Performance section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SolverConfig {
     /// The paper's fixed-step classical RK4.
@@ -74,9 +78,9 @@ pub const SOLVER_NAMES: [&str; 3] = ["rk4", "dopri5", "rodas4"];
 
 impl SolverConfig {
     /// The default relative tolerance of the adaptive solvers.
-    pub const DEFAULT_RTOL: f64 = 1e-7;
+    pub const DEFAULT_RTOL: f64 = 1e-6;
     /// The default absolute tolerance of the adaptive solvers (rad, m, rad/s, m/s).
-    pub const DEFAULT_ATOL: f64 = 1e-9;
+    pub const DEFAULT_ATOL: f64 = 1e-8;
     /// The default solver.
     pub const DEFAULT: SolverConfig = SolverConfig::Dopri5(Dopri5 {
         tol: Tolerances {
