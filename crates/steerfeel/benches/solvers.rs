@@ -81,11 +81,11 @@ fn runs(c: &mut Criterion) {
     let solvers: [(&str, SolverConfig); 8] = [
         ("rk4_dt1e-5", SolverConfig::Rk4(Rk4 { dt: 1e-5 })),
         ("rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
+        ("dopri5_default_rtol1e-6_atol1e-8", SolverConfig::default()),
         (
-            "dopri5_rtol1e-6_atol1e-8",
-            SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
+            "dopri5_rtol1e-7_atol1e-9",
+            SolverConfig::Dopri5(Dopri5::new(1e-7, 1e-9).unwrap()),
         ),
-        ("dopri5_default_rtol1e-7_atol1e-9", SolverConfig::default()),
         (
             "dopri5_rtol1e-9_atol1e-11",
             SolverConfig::Dopri5(Dopri5::new(1e-9, 1e-11).unwrap()),
@@ -115,11 +115,11 @@ fn runs(c: &mut Criterion) {
     let eps_literature = Eps::new(literature.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
     for (name, solver) in [
         ("literature_rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
+        ("literature_dopri5_default_rtol1e-6_atol1e-8", SolverConfig::default()),
         (
-            "literature_dopri5_rtol1e-6_atol1e-8",
-            SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
+            "literature_dopri5_rtol1e-7_atol1e-9",
+            SolverConfig::Dopri5(Dopri5::new(1e-7, 1e-9).unwrap()),
         ),
-        ("literature_dopri5_default_rtol1e-7_atol1e-9", SolverConfig::default()),
     ] {
         g.bench_function(name, |b| {
             b.iter(|| {
