@@ -1,4 +1,4 @@
-//! Seeded multi-start global search on the fit spec `calibration/paper.toml` (issue 3):
+//! Seeded multi-start global search on the in-range fit spec `calibration/in-range.toml` (issue 3):
 //! `cargo run --release -p steerfeel --example multistart -- K SEED MAX_EVALUATIONS`
 //! (or `-- eval FILE.toml` to cost one parameter set on the same spec and solver).
 //!
@@ -6,8 +6,8 @@
 //! a start drawn with a seeded SplitMix64 inside the bounds of the spec's free parameters:
 //! log-uniformly, or uniformly for `scale = "linear"` (the spec's `start =` entries are ignored).
 //! The parameters that are not free come from `params/literature.toml`. The spec's settings are
-//! kept except the solver, which is Dopri5 at the library's default tolerances
-//! (`SolverConfig::DEFAULT_RTOL/ATOL`), and `max_evaluations` (per fit, from the command line).
+//! kept except the solver, which is Dopri5 at rtol 1e-7, atol 1e-9 (the library default when the
+//! search was run), and `max_evaluations` (per fit, from the command line).
 //!
 //! Prints one line per start (cost and the residuals of rows 2 to 7, 11, 12, tau_HWA and the best
 //! amplitude), writes `calibration/multistart-seed<SEED>.csv` (every target's residual and every
@@ -19,8 +19,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use steerfeel::{
-    calibrate, CalibrationResult, CalibrationSpec, NoProgress, Parameters, Scale, SolverConfig, TargetSpec,
-    PAPER_AMPLITUDES,
+    calibrate, CalibrationResult, CalibrationSpec, NoProgress, Parameters, Scale, TargetSpec, PAPER_AMPLITUDES,
 };
 
 /// A small deterministic generator (SplitMix64, as in the range study), so a run is reproducible.
@@ -86,14 +85,21 @@ fn line(label: &str, r: &CalibrationResult, labels: &[String]) -> String {
     s
 }
 
+/// The tolerances of the search (the library default when it was run).
+const RTOL: f64 = 1e-7;
+/// See [`RTOL`].
+const ATOL: f64 = 1e-9;
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let root = root();
-    let spec_path = root.join("calibration/paper.toml");
-    let mut spec = CalibrationSpec::from_file(&spec_path).expect("calibration/paper.toml");
-    spec.settings.solver = "dopri5".into();
-    spec.settings.rtol = SolverConfig::DEFAULT_RTOL;
-    spec.settings.atol = SolverConfig::DEFAULT_ATOL;
+    let spec_path = root.join("calibration/in-range.toml");
+    let mut spec = CalibrationSpec::from_file(&spec_path).expect("calibration/in-range.toml");
+    let (rtol, atol) = (RTOL, ATOL);
+    spec.settings.solver = Some("dopri5".into());
+    spec.settings.dt = None;
+    spec.settings.rtol = Some(rtol);
+    spec.settings.atol = Some(atol);
     let labels = target_labels(&spec);
 
     if args.first().is_some_and(|a| a == "eval") {
@@ -113,10 +119,7 @@ fn main() {
                 t.name, t.fitted, t.residual, t.weight
             );
         }
-        println!(
-            "cost {:.6e} ({file}, dopri5 rtol {:e} atol {:e})",
-            r.cost, spec.settings.rtol, spec.settings.atol
-        );
+        println!("cost {:.6e} ({file}, dopri5 rtol {:e} atol {:e})", r.cost, rtol, atol);
         return;
     }
 
@@ -143,8 +146,8 @@ fn main() {
         "multistart: {k} starts, seed {seed}, at most {max_evaluations} evaluations per fit, {} free parameters, \
          dopri5 rtol {:e} atol {:e}",
         spec.parameters.len(),
-        spec.settings.rtol,
-        spec.settings.atol
+        rtol,
+        atol
     );
     let mut best: Option<(usize, CalibrationResult)> = None;
     let total = Instant::now();
@@ -205,10 +208,10 @@ fn main() {
     if let Some((i, r)) = best {
         let toml = format!(
             "# Best of `cargo run --release -p steerfeel --example multistart -- {k} {seed} {max_evaluations}`: \
-             start {i}, cost {:.6e}\n# on calibration/paper.toml with dopri5 (rtol {:e}, atol {:e}).\n{}",
+             start {i}, cost {:.6e}\n# on calibration/in-range.toml with dopri5 (rtol {:e}, atol {:e}).\n{}",
             r.cost,
-            spec.settings.rtol,
-            spec.settings.atol,
+            rtol,
+            atol,
             r.params.to_documented_toml()
         );
         let path = root.join("calibration/multistart-best.toml");

@@ -809,7 +809,11 @@ pub fn calibrate(
     let settings = &spec.settings;
     let x0: Vec<f64> = mapped.iter().map(|m| m.to_coordinate(m.start)).collect();
     let start_params = apply(base, &mapped, &x0)?;
-    let start_cost = cost_of(&evaluate(&start_params, &targets, settings)?);
+    // A start whose simulation fails is costed like any failed point: the fit moves away from it.
+    let (start_cost, start_failed) = match evaluate(&start_params, &targets, settings) {
+        Ok(fits) => (cost_of(&fits), 0),
+        Err(_) => (FAILED_COST, 1),
+    };
     let mut problem = Problem {
         base,
         mapped: &mapped,
@@ -817,7 +821,7 @@ pub fn calibrate(
         settings,
         progress,
         evaluations: Cell::new(0),
-        failures: Cell::new(0),
+        failures: Cell::new(start_failed),
         best: RefCell::new((start_cost, x0.clone())),
     };
     // Nelder-Mead, restarted from the best point with a fresh simplex while a round improves the
