@@ -274,15 +274,18 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
         "{text}"
     );
     // The solver options replace the spec's (here its dt, which would clash with dopri5).
-    let o = steerfeel(&[
-        "calibrate",
-        "--spec",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--solver",
-        "dopri5",
-    ]);
+    let calibrate_with = |solver: &[&str]| {
+        let mut args = vec![
+            "calibrate",
+            "--spec",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(solver);
+        steerfeel(&args)
+    };
+    let o = calibrate_with(&["--solver", "dopri5"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let fitted = steerfeel::Parameters::from_file(&out).unwrap();
     assert!(
@@ -290,17 +293,7 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
         "{}",
         fitted.eps.rack.damping
     );
-    let o = steerfeel(&[
-        "calibrate",
-        "--spec",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--solver",
-        "dopri5",
-        "--dt",
-        "1e-5",
-    ]);
+    let o = calibrate_with(&["--solver", "dopri5", "--dt", "1e-5"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
 
     std::fs::write(&spec, "[[parameter]]\npath = \"eps.rack.dampin\"\nlower = 1.0\nupper = 2.0\n[[target]]\nkind = \"tau_hwa\"\nvalue = 1.0\n").unwrap();

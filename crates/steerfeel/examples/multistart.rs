@@ -22,19 +22,9 @@ use steerfeel::{
     calibrate, CalibrationResult, CalibrationSpec, NoProgress, Parameters, Scale, TargetSpec, PAPER_AMPLITUDES,
 };
 
-/// A small deterministic generator (SplitMix64, as in the range study), so a run is reproducible.
-struct SplitMix(u64);
-
-impl SplitMix {
-    /// A uniform number in [0, 1).
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+#[path = "shared/splitmix.rs"]
+mod splitmix;
+use splitmix::SplitMix;
 
 /// The workspace root (the example's paths are relative to it, wherever it is run from).
 fn root() -> PathBuf {

@@ -31,17 +31,9 @@ const RANGES: &[(&str, f64, f64, bool)] = &[
     ("eps.worm_drive.friction_sharpness", 100.0, 1e4, true),
 ];
 
-/// A small deterministic generator (SplitMix64), so the study is reproducible without a crate.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+#[path = "shared/splitmix.rs"]
+mod splitmix;
+use splitmix::SplitMix;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

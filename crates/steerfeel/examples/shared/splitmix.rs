@@ -1,0 +1,16 @@
+//! SplitMix64, the small deterministic generator of the seeded examples (range study,
+//! multi-start search), so their runs are reproducible without a crate.
+
+/// SplitMix64 with its state.
+pub struct SplitMix(pub u64);
+
+impl SplitMix {
+    /// A uniform number in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
