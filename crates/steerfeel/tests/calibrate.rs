@@ -206,3 +206,38 @@ fn fit_solver_follows_the_command_line_rules() {
         assert!(err.to_string().contains(words), "`{err}` lacks `{words}`");
     }
 }
+
+/// Regression guard: a start whose simulation fails is costed like every failed point (the fit
+/// goes on from it), not an error that ends the fit. A worm inertia of 1e-7 kg m^2 puts the worm's
+/// stiff mode ten times higher than the default's 1e-5, beyond RK4's stability at dt = 1e-4 s, so
+/// the start diverges; the first simplex reaches the stable end of the range.
+#[test]
+fn a_failing_start_is_costed_not_fatal() {
+    let dir = tempfile::tempdir().unwrap();
+    write_measurement(&dir.path().join("eps.csv"), &Parameters::embedded(), "eps");
+    let spec_text = r#"
+        [settings]
+        dt = 1e-4
+        sample = 5e-3
+        max_evaluations = 8
+        initial_step = 3.0
+        [[parameter]]
+        path = "eps.worm.inertia"
+        lower = 1e-7
+        upper = 1e-5
+        start = 1e-7
+        [[target]]
+        kind = "trajectory"
+        system = "eps"
+        csv = "eps.csv"
+        column = "theta_sw"
+        amplitude = 4.5
+    "#;
+    let spec_path = dir.path().join("spec.toml");
+    std::fs::write(&spec_path, spec_text).unwrap();
+    let spec = CalibrationSpec::from_file(&spec_path).unwrap();
+    let result = calibrate(&Parameters::embedded(), &spec, &NoProgress).unwrap();
+    assert!(result.start_cost >= 1e12, "start cost {}", result.start_cost);
+    assert!(result.failed_evaluations >= 1, "the start failed");
+    assert!(result.cost < 1.0, "a stable point was found: cost {}", result.cost);
+}
