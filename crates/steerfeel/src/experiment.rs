@@ -340,9 +340,8 @@ fn run_with_horizon(
         },
     );
     let reference = reference?;
-    let grid = grid?;
     let ref_angle = reference.column(Eps::STEERING_WHEEL_ANGLE);
-    let grid_angles: Vec<Vec<f64>> = grid.iter().map(|t| t.column(Hwa::STEERING_WHEEL_ANGLE)).collect();
+    // The grid's runs are the cache's first `total`, in grid order.
     let mut cache = Cache {
         params,
         solver,
@@ -350,8 +349,8 @@ fn run_with_horizon(
         runs: config
             .amplitudes
             .iter()
-            .zip(&grid)
-            .map(|(&a, t)| Run::new(a, t.clone()))
+            .zip(grid?)
+            .map(|(&a, t)| Run::new(a, t))
             .collect(),
     };
 
@@ -365,14 +364,13 @@ fn run_with_horizon(
     };
     let t_last = (ref_angle.len() - 1) as f64 * interval;
     let first_window = samples_up_to((5.0 * ref_tau).min(t_last), interval);
-    let grid_best = grid_angles
-        .iter()
-        .map(|a| mean_relative_error(&ref_angle, a, 0..first_window).unwrap_or(f64::INFINITY))
+    let grid_best = grid_errors(&cache.runs[..total], &ref_angle, first_window)
+        .into_iter()
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map(|(i, _)| i)
         .expect("non-empty grid");
-    let grid_tau = match time_constant(&grid_angles[grid_best], interval, config.tau_fraction) {
+    let grid_tau = match time_constant(&cache.runs[grid_best].angle, interval, config.tau_fraction) {
         Ok(t) => t,
         Err(TimeConstantFailure::HorizonTooShort { needed }) => return Ok(Outcome::NeedHorizon(needed)),
         // The grid's best does not move (e.g. a grid of zeros): start from the reference.
@@ -388,10 +386,7 @@ fn run_with_horizon(
             return Ok(Outcome::NeedHorizon(window_end));
         }
         let window = samples_up_to(window_end, interval);
-        let errors: Vec<f64> = grid_angles
-            .iter()
-            .map(|a| mean_relative_error(&ref_angle, a, 0..window).unwrap_or(f64::INFINITY))
-            .collect();
+        let errors = grid_errors(&cache.runs[..total], &ref_angle, window);
         let (amp, err) = refine(config, &mut cache, &ref_angle, window, &errors, progress)?;
         let next = match time_constant(&cache.get(amp)?.angle, interval, config.tau_fraction) {
             Ok(t) => t,
@@ -417,26 +412,27 @@ fn run_with_horizon(
         return Ok(Outcome::NeedHorizon(window_end));
     }
     let window = samples_up_to(window_end, interval);
-    let family = config
-        .amplitudes
-        .iter()
-        .zip(grid)
-        .zip(&grid_angles)
-        .enumerate()
-        .map(|(index, ((&amplitude, trajectory), angle))| FamilyMember {
-            index,
-            amplitude,
-            mean_relative_error_pct: mean_relative_error(&ref_angle, angle, 0..window).unwrap_or(f64::INFINITY),
-            trajectory,
-        })
-        .collect::<Vec<_>>();
     let hwa_simulations = cache.runs.len();
-    let best_trajectory = cache.get(best_amplitude)?.trajectory.clone();
-    let best_angle = best_trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
-    let momentary = momentary_relative_error(&ref_angle[..window], &best_angle[..window]);
+    let best = cache.get(best_amplitude)?;
+    let momentary = momentary_relative_error(&ref_angle[..window], &best.angle[..window]);
     let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
     let excitation_window_error_pct =
-        mean_relative_error(&ref_angle, &best_angle, 0..excitation_samples).unwrap_or(f64::NAN);
+        mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples).unwrap_or(f64::NAN);
+    let best_trajectory = best.trajectory.clone();
+    let errors = grid_errors(&cache.runs[..total], &ref_angle, window);
+    let family = cache
+        .runs
+        .into_iter()
+        .take(total)
+        .zip(errors)
+        .enumerate()
+        .map(|(index, (run, mean_relative_error_pct))| FamilyMember {
+            index,
+            amplitude: run.amplitude,
+            mean_relative_error_pct,
+            trajectory: run.trajectory,
+        })
+        .collect::<Vec<_>>();
     Ok(Outcome::Done(Box::new(ExperimentResult {
         config: config.clone(),
         reference_amplitude: params.excitation.reference_amplitude,
@@ -463,6 +459,13 @@ fn run_with_horizon(
 
 /// Most refinement rounds (one HWA simulation each) before the refinement gives up converging.
 const MAX_REFINEMENT_ROUNDS: usize = 30;
+
+/// Eq. 4.4 of each of `runs` over samples `0..window` [%] (infinite where no sample counts).
+fn grid_errors(runs: &[Run], reference: &[f64], window: usize) -> Vec<f64> {
+    runs.iter()
+        .map(|r| mean_relative_error(reference, &r.angle, 0..window).unwrap_or(f64::INFINITY))
+        .collect()
+}
 
 /// The grid's best member and its neighbours, which bracket the minimum: `(lo, hi, best)`, with
 /// `best = (amplitude, error)`. `None` when there is nothing to refine (a single amplitude, or
@@ -532,10 +535,7 @@ fn surrogate_time_constant(config: &ExperimentConfig, runs: &[Run], reference: &
             return tau;
         }
         let window = samples_up_to(5.0 * current, interval);
-        let errors: Vec<f64> = runs[..config.amplitudes.len()]
-            .iter()
-            .map(|r| mean_relative_error(reference, &r.angle, 0..window).unwrap_or(f64::INFINITY))
-            .collect();
+        let errors = grid_errors(&runs[..config.amplitudes.len()], reference, window);
         let (Some(range), grid_best) = bracket(&config.amplitudes, &errors, config.refine_tolerance) else {
             return tau;
         };
