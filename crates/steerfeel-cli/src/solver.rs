@@ -4,8 +4,6 @@ use anyhow::Result;
 use clap::ValueEnum;
 use steerfeel::SolverConfig;
 
-use crate::BadInput;
-
 /// The solver names of `--solver`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum SolverKind {
@@ -41,32 +39,14 @@ impl SolverArgs {
         self.solver.is_some() || self.dt.is_some() || self.rtol.is_some() || self.atol.is_some()
     }
 
-    /// The library's solver configuration.
+    /// The library's solver configuration ([`SolverConfig::from_options`]: `--dt` alone selects
+    /// RK4; mismatched options are input errors).
     pub fn config(&self) -> Result<SolverConfig> {
-        let tolerances_given = self.rtol.is_some() || self.atol.is_some();
-        let kind = match (self.solver, self.dt) {
-            (Some(k), _) => k,
-            (None, Some(_)) => SolverKind::Rk4,
-            (None, None) => SolverKind::Dopri5,
-        };
-        let name = match kind {
+        let name = self.solver.map(|kind| match kind {
             SolverKind::Rk4 => "rk4",
             SolverKind::Dopri5 => "dopri5",
             SolverKind::Rodas4 => "rodas4",
-        };
-        if kind == SolverKind::Rk4 && tolerances_given {
-            return Err(
-                BadInput("--rtol/--atol apply to --solver dopri5 or rodas4, not rk4 (it takes --dt)".into()).into(),
-            );
-        }
-        if kind != SolverKind::Rk4 && self.dt.is_some() {
-            return Err(BadInput(format!("--dt applies to --solver rk4 only; {name} takes --rtol/--atol")).into());
-        }
-        Ok(SolverConfig::from_name(
-            name,
-            self.dt.unwrap_or(1e-5),
-            self.rtol.unwrap_or(SolverConfig::DEFAULT_RTOL),
-            self.atol.unwrap_or(SolverConfig::DEFAULT_ATOL),
-        )?)
+        });
+        Ok(SolverConfig::from_options(name, self.dt, self.rtol, self.atol, "--")?)
     }
 }

@@ -73,39 +73,7 @@ impl FitSettings {
     /// selects the library default; a step given to an adaptive solver, or tolerances to RK4,
     /// are errors.
     pub fn solver_config(&self) -> Result<SolverConfig> {
-        let tolerances_given = self.rtol.is_some() || self.atol.is_some();
-        let name = match (&self.solver, self.dt) {
-            (Some(name), _) => name.as_str(),
-            (None, Some(_)) => "rk4",
-            (None, None) => SolverConfig::DEFAULT.name(),
-        };
-        let mismatch = |key: &str, value: f64, expected: String| {
-            Err(Error::InvalidSetting {
-                name: format!("settings.{key}"),
-                value: value.to_string(),
-                expected,
-            })
-        };
-        if name == "rk4" && tolerances_given {
-            let (key, value) = match (self.rtol, self.atol) {
-                (Some(r), _) => ("rtol", r),
-                (None, a) => ("atol", a.unwrap_or(f64::NAN)),
-            };
-            return mismatch(key, value, "no rtol/atol with solver = \"rk4\" (it takes dt)".into());
-        }
-        if let (true, Some(dt)) = (name != "rk4", self.dt) {
-            return mismatch(
-                "dt",
-                dt,
-                format!("no dt with solver = \"{name}\" (it takes rtol/atol; dt is rk4's step)"),
-            );
-        }
-        SolverConfig::from_name(
-            name,
-            self.dt.unwrap_or(1e-5),
-            self.rtol.unwrap_or(SolverConfig::DEFAULT_RTOL),
-            self.atol.unwrap_or(SolverConfig::DEFAULT_ATOL),
-        )
+        SolverConfig::from_options(self.solver.as_deref(), self.dt, self.rtol, self.atol, "settings.")
     }
 }
 

@@ -104,6 +104,50 @@ impl SolverConfig {
         }
     }
 
+    /// Builds a solver from optional settings, by the rule of the command line and of fit specs:
+    /// a `name` selects the solver; without one, `dt` alone selects RK4 and nothing selects
+    /// [`SolverConfig::DEFAULT`]; unset values take their defaults (RK4's dt 1e-5 s,
+    /// [`SolverConfig::DEFAULT_RTOL`], [`SolverConfig::DEFAULT_ATOL`]). A step given to an adaptive
+    /// solver, or tolerances to RK4, are [`Error::InvalidSetting`]s named `{key_prefix}dt`,
+    /// `{key_prefix}rtol` or `{key_prefix}atol` (`--` on the command line, `settings.` in a spec).
+    pub fn from_options(
+        name: Option<&str>,
+        dt: Option<f64>,
+        rtol: Option<f64>,
+        atol: Option<f64>,
+        key_prefix: &str,
+    ) -> Result<Self> {
+        let name = match (name, dt) {
+            (Some(name), _) => name,
+            (None, Some(_)) => "rk4",
+            (None, None) => Self::DEFAULT.name(),
+        };
+        let mismatch = |key: &str, value: f64, expected: String| {
+            Err(Error::InvalidSetting {
+                name: format!("{key_prefix}{key}"),
+                value: value.to_string(),
+                expected,
+            })
+        };
+        if name == "rk4" {
+            if let Some((key, value)) = rtol.map(|r| ("rtol", r)).or(atol.map(|a| ("atol", a))) {
+                return mismatch(key, value, "no rtol/atol with the rk4 solver (it takes dt)".into());
+            }
+        } else if let Some(dt) = dt {
+            return mismatch(
+                "dt",
+                dt,
+                format!("no dt with the {name} solver (it takes rtol/atol; dt is rk4's step)"),
+            );
+        }
+        Self::from_name(
+            name,
+            dt.unwrap_or(1e-5),
+            rtol.unwrap_or(Self::DEFAULT_RTOL),
+            atol.unwrap_or(Self::DEFAULT_ATOL),
+        )
+    }
+
     /// The solver's name as [`SolverConfig::from_name`] takes it.
     pub fn name(&self) -> &'static str {
         match self {
