@@ -86,7 +86,8 @@ fn exit_code(err: &anyhow::Error) -> u8 {
                 | E::InvalidValue { .. }
                 | E::UnknownParameter { .. }
                 | E::Signal { .. }
-                | E::InvalidSetting { .. } => 2,
+                | E::InvalidSetting { .. }
+                | E::Stepping(_) => 2,
             };
         }
     }

@@ -167,9 +167,9 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         interval: args.sample,
     };
     let trajectory = match args.system {
-        SystemKind::Eps => simulate(&Eps::new(params.eps, inputs), &solver, sampling)?,
-        SystemKind::Hwa => simulate(&Hwa::new(params.hwa, inputs), &solver, sampling)?,
-        SystemKind::Rwa => simulate(&Rwa::new(params.rwa, inputs), &solver, sampling)?,
+        SystemKind::Eps => simulate(&Eps::new(params.eps), &inputs, solver, sampling)?,
+        SystemKind::Hwa => simulate(&Hwa::new(params.hwa), &inputs, solver, sampling)?,
+        SystemKind::Rwa => simulate(&Rwa::new(params.rwa), &inputs, solver, sampling)?,
     };
     write_trajectory(&trajectory, args.velocities, &args.out)?;
     write_plots(args, &trajectory)

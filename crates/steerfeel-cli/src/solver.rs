@@ -39,7 +39,7 @@ impl SolverArgs {
         self.solver.is_some() || self.dt.is_some() || self.rtol.is_some() || self.atol.is_some()
     }
 
-    /// The library's solver configuration ([`SolverConfig::from_options`]: `--dt` alone selects
+    /// The library's solver configuration ([`steerfeel::solver_from_options`]: `--dt` alone selects
     /// RK4; mismatched options are input errors).
     pub fn config(&self) -> Result<SolverConfig> {
         let name = self.solver.map(|kind| match kind {
@@ -47,6 +47,6 @@ impl SolverArgs {
             SolverKind::Dopri5 => "dopri5",
             SolverKind::Rodas4 => "rodas4",
         });
-        Ok(SolverConfig::from_options(name, self.dt, self.rtol, self.atol, "--")?)
+        Ok(steerfeel::solver_from_options(name, self.dt, self.rtol, self.atol, "--")?)
     }
 }

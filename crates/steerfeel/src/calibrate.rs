@@ -17,11 +17,11 @@ use serde::Deserialize;
 use crate::error::{Error, Result};
 use crate::experiment::{run_experiment, ExperimentConfig, NoProgress, PAPER_AMPLITUDES};
 use crate::metric::DEFAULT_TAU_FRACTION;
-use crate::models::{Eps, Hwa, Inputs, Rwa};
+use steerfeel_core::{Eps, Hwa, Rwa, Sampling, SolverConfig, SystemKind};
+
 use crate::params::Parameters;
-use crate::rk4::Sampling;
-use crate::signal::{Signal, Table};
-use crate::solver::SolverConfig;
+use crate::signal::{Inputs, Signal, Table};
+use crate::solver_options::solver_from_options;
 use crate::trajectory::{simulate, Trajectory};
 
 /// A calibration: free parameters, targets and settings (the `calibrate` TOML file).
@@ -73,7 +73,7 @@ impl FitSettings {
     /// selects the library default; a step given to an adaptive solver, or tolerances to RK4,
     /// are errors.
     pub fn solver_config(&self) -> Result<SolverConfig> {
-        SolverConfig::from_options(self.solver.as_deref(), self.dt, self.rtol, self.atol, "settings.")
+        solver_from_options(self.solver.as_deref(), self.dt, self.rtol, self.atol, "settings.")
     }
 }
 
@@ -213,13 +213,6 @@ struct Measured {
     times: Vec<f64>,
     values: Vec<f64>,
     rms: f64,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum SystemKind {
-    Eps,
-    Hwa,
-    Rwa,
 }
 
 /// A target, checked and loaded.
@@ -501,12 +494,10 @@ fn check_spec(base: &Parameters, spec: &CalibrationSpec) -> Result<(Vec<Mapped>,
                 input_table,
                 weight,
             } => {
-                let (kind, names): (SystemKind, &[&str]) = match system.as_str() {
-                    "eps" => (SystemKind::Eps, &Eps::STATE_NAMES),
-                    "hwa" => (SystemKind::Hwa, &Hwa::STATE_NAMES),
-                    "rwa" => (SystemKind::Rwa, &Rwa::STATE_NAMES),
-                    other => return Err(bad(file, key("system"), other.into(), "eps, hwa or rwa")),
-                };
+                let kind: SystemKind = system
+                    .parse()
+                    .map_err(|_| bad(file, key("system"), system.clone(), "eps, hwa or rwa"))?;
+                let names = kind.state_names();
                 let col = names.iter().position(|n| n == column).ok_or_else(|| {
                     bad(
                         file,
@@ -683,11 +674,11 @@ fn evaluate(params: &Parameters, targets: &[(Target, f64)], settings: &FitSettin
                     t_end: t_end + settings.sample,
                     interval: settings.sample,
                 };
-                let rk4 = settings.solver_config()?;
+                let solver = settings.solver_config()?;
                 let traj = match m.system {
-                    SystemKind::Eps => simulate(&Eps::new(params.eps, m.inputs.clone()), &rk4, sampling)?,
-                    SystemKind::Hwa => simulate(&Hwa::new(params.hwa, m.inputs.clone()), &rk4, sampling)?,
-                    SystemKind::Rwa => simulate(&Rwa::new(params.rwa, m.inputs.clone()), &rk4, sampling)?,
+                    SystemKind::Eps => simulate(&Eps::new(params.eps), &m.inputs, solver, sampling)?,
+                    SystemKind::Hwa => simulate(&Hwa::new(params.hwa), &m.inputs, solver, sampling)?,
+                    SystemKind::Rwa => simulate(&Rwa::new(params.rwa), &m.inputs, solver, sampling)?,
                 };
                 let sq: f64 = m
                     .times

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use steerfeel_core::CoreError;
+
 /// Everything that can go wrong in steerfeel's library.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
@@ -80,10 +82,7 @@ pub enum Error {
         expected: String,
     },
     /// The integration produced a non-finite state.
-    #[error(
-        "simulation diverged at t = {time} s: state `{variable}` became {value} \
-         (step {dt} s); try a smaller step, e.g. --dt {suggested_dt}"
-    )]
+    #[error("simulation diverged at t = {time} s: state `{variable}` became {value} (step {step} s)")]
     Diverged {
         /// Time of the step that produced the non-finite value [s].
         time: f64,
@@ -91,11 +90,13 @@ pub enum Error {
         variable: &'static str,
         /// The value (NaN or ±inf).
         value: f64,
-        /// The step used [s].
-        dt: f64,
-        /// A step ten times smaller [s].
-        suggested_dt: f64,
+        /// The step in use [s].
+        step: f64,
     },
+    /// An input for a port the system does not have, a slice of the wrong length, or a step
+    /// backwards in time (the core's stepping errors).
+    #[error(transparent)]
+    Stepping(CoreError),
     /// The time constant of a trajectory could not be found.
     #[error("time constant not found: {reason}")]
     TimeConstant {
@@ -105,6 +106,30 @@ pub enum Error {
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),
+}
+
+impl From<CoreError> for Error {
+    fn from(e: CoreError) -> Self {
+        match e {
+            CoreError::Diverged {
+                time,
+                variable,
+                value,
+                step,
+            } => Error::Diverged {
+                time,
+                variable,
+                value,
+                step,
+            },
+            CoreError::InvalidSetting { name, value, expected } => Error::InvalidSetting {
+                name: name.into(),
+                value: value.to_string(),
+                expected: expected.into(),
+            },
+            other => Error::Stepping(other),
+        }
+    }
 }
 
 /// Short for `std::result::Result<T, steerfeel::Error>`.

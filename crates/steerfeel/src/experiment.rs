@@ -14,15 +14,11 @@ use argmin::solver::brent::BrentOpt;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::metric::{
-    mean_relative_error, momentary_relative_error, samples_up_to, time_constant, TimeConstantFailure,
-    DEFAULT_TAU_FRACTION,
-};
-use crate::models::{Eps, Hwa, Inputs};
+use steerfeel_core::{samples_up_to, Eps, Hwa, Sampling, SolverConfig};
+
+use crate::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION};
 use crate::params::Parameters;
-use crate::rk4::Sampling;
-use crate::signal::Signal;
-use crate::solver::SolverConfig;
+use crate::signal::{Inputs, Signal};
 use crate::trajectory::{simulate, Trajectory};
 
 /// The amplitudes of the paper's Table 1 [N m], index 0 to 12.
@@ -182,11 +178,8 @@ impl ExperimentConfig {
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
     let e = &params.excitation;
-    let eps = Eps::new(
-        params.eps,
-        Inputs::motor(Signal::pulse(e.reference_amplitude, e.duration)),
-    );
-    simulate(&eps, solver, sampling)
+    let pulse = Inputs::motor(Signal::pulse(e.reference_amplitude, e.duration));
+    simulate(&Eps::new(params.eps), &pulse, *solver, sampling)
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
@@ -196,11 +189,8 @@ pub fn hwa_trajectory(
     solver: &SolverConfig,
     sampling: Sampling,
 ) -> Result<Trajectory> {
-    let hwa = Hwa::new(
-        params.hwa,
-        Inputs::motor(Signal::pulse(amplitude, params.excitation.duration)),
-    );
-    simulate(&hwa, solver, sampling)
+    let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation.duration));
+    simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling)
 }
 
 /// Simulations of the HWA by amplitude, reused across the fixed-point iterations: each run is

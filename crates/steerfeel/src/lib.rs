@@ -28,43 +28,27 @@
 //! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
 //! ```
 
-mod adaptive;
 mod calibrate;
-mod dopri5;
 mod error;
 mod experiment;
 pub mod metric;
-mod models;
 mod params;
-mod rk4;
-mod rosenbrock;
 mod signal;
-mod solver;
-mod system;
+mod solver_options;
 mod trajectory;
-mod worm;
 
-pub use adaptive::{SolverStats, Tolerances};
 pub use calibrate::{
     calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,
     Scale, TargetFit, TargetSpec,
 };
-pub use dopri5::Dopri5;
 pub use error::{Error, Result};
 pub use experiment::paper_figures;
 pub use experiment::{
     hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, FamilyMember, NoProgress,
     Progress, PAPER_AMPLITUDES,
 };
-pub use models::{Eps, Hwa, Inputs, Rwa};
-pub use params::{
-    Column, Constraint, EpsParams, Excitation, FieldSpec, HwaParams, Motor, Parameters, Rack, RwaParams, Section,
-    SteeringWheel, TorsionBar, Worm, WormDrive, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
-};
-pub use rk4::{Rk4, Sampling};
-pub use rosenbrock::{lu_factor, lu_solve, Rodas4};
-pub use signal::{Signal, Table};
-pub use solver::{Integrator, SolverConfig, SOLVER_NAMES};
-pub use system::{EnergyAudit, Jacobian, System};
-pub use trajectory::{simulate, Trajectory};
-pub use worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
+pub use params::{Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
+pub use signal::{Inputs, Signal, Table};
+pub use solver_options::{solver_from_name, solver_from_options};
+pub use steerfeel_core::*;
+pub use trajectory::{simulate, simulate_from, Trajectory};

@@ -31,10 +31,7 @@ pub fn mean_relative_error(reference: &[f64], candidate: &[f64], range: std::ops
     (n > 0).then(|| sum / n as f64 * 100.0) // Eq. 4.3 / 4.4
 }
 
-/// Number of samples `k` with `k * interval <= t` (t >= 0), with a tiny allowance for round-off.
-pub fn samples_up_to(t: f64, interval: f64) -> usize {
-    (t / interval * (1.0 + 1e-12) + 1e-9).floor() as usize + 1
-}
+pub use steerfeel_core::samples_up_to;
 
 /// The value of a uniformly sampled signal at time `t` by linear interpolation.
 fn interpolate(values: &[f64], interval: f64, t: f64) -> f64 {

@@ -1,11 +1,14 @@
-//! Input signals T_em(t), T_dr(t), F_r(t): the paper's pulse (Eqs. 4.5, 4.6), step, ramp, sine,
-//! and a piecewise-linear table read from CSV.
+//! Open-loop input signals T_em(t), T_dr(t), F_r(t): the paper's pulse (Eqs. 4.5, 4.6), step,
+//! ramp, sine, and a piecewise-linear table read from CSV; [`Inputs`] fills a model's ports with
+//! them (one [`InputSource`]).
 //!
 //! Signals are right-continuous: at a switch time they take the new value. Each reports its
-//! switch times ([`Signal::breakpoints`]) so the integrator can stop there and keep RK4's order
+//! breakpoints ([`Signal::next_breakpoint`]) so the integrator can stop there and keep RK4's order
 //! across the edge.
 
 use std::path::Path;
+
+use steerfeel_core::{InputSource, Port, PortValues};
 
 use crate::error::{Error, Result};
 
@@ -253,20 +256,15 @@ impl Signal {
         }
     }
 
-    /// Times where the signal or its slope jumps, sorted; the integrator stops on each.
-    pub fn breakpoints(&self) -> Vec<f64> {
+    /// The first time after `after` where the signal or its slope jumps; integrators stop there.
+    pub fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        let first_after = |times: &[f64]| times.iter().copied().find(|&b| b > after);
         match self {
-            Signal::Zero => vec![],
-            Signal::Pulse { start, duration, .. } => vec![*start, start + duration],
-            Signal::Step { start, .. } | Signal::Sine { start, .. } => vec![*start],
-            Signal::Ramp { start, end, .. } => {
-                if end.is_finite() {
-                    vec![*start, *end]
-                } else {
-                    vec![*start]
-                }
-            }
-            Signal::Table(t) => t.times.clone(),
+            Signal::Zero => None,
+            Signal::Pulse { start, duration, .. } => first_after(&[*start, start + duration]),
+            Signal::Step { start, .. } | Signal::Sine { start, .. } => first_after(&[*start]),
+            Signal::Ramp { start, end, .. } => first_after(&[*start, *end]).filter(|b| b.is_finite()),
+            Signal::Table(t) => t.times.get(t.times.partition_point(|&x| x <= after)).copied(),
         }
     }
 
@@ -366,5 +364,69 @@ impl Signal {
                 }
             }
         }
+    }
+}
+
+/// The open-loop inputs of a model: one signal per port. Defaults: all zero (the paper's
+/// T_dr = 0, F_r = 0).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Inputs {
+    /// Motor driving torque T_em(t) [N m].
+    pub motor_torque: Signal,
+    /// Driver's torque on the steering wheel T_dr(t) [N m] (EPS, HWA).
+    pub driver_torque: Signal,
+    /// Rack force on the tie rods F_r(t) [N] (EPS, RWA).
+    pub rack_force: Signal,
+}
+
+impl Inputs {
+    /// Only a motor torque; T_dr = 0, F_r = 0.
+    pub fn motor(motor_torque: Signal) -> Self {
+        Self {
+            motor_torque,
+            ..Self::default()
+        }
+    }
+
+    /// All inputs multiplied by `k` (`-1` gives the mirror image).
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            motor_torque: self.motor_torque.scaled(k),
+            driver_torque: self.driver_torque.scaled(k),
+            rack_force: self.rack_force.scaled(k),
+        }
+    }
+
+    /// The signal at `port`.
+    pub fn signal(&self, port: Port) -> &Signal {
+        match port {
+            Port::MotorTorque => &self.motor_torque,
+            Port::DriverTorque => &self.driver_torque,
+            Port::RackForce => &self.rack_force,
+        }
+    }
+}
+
+impl<U: PortValues> InputSource<U> for Inputs {
+    #[inline(always)]
+    fn value(&self, t: f64) -> U {
+        U::from_fn(|p| self.signal(p).value(t))
+    }
+
+    fn slope(&self, t: f64) -> U {
+        U::from_fn(|p| self.signal(p).derivative(t))
+    }
+
+    fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        Port::ALL
+            .into_iter()
+            .filter_map(|p| self.signal(p).next_breakpoint(after))
+            .min_by(f64::total_cmp)
+    }
+
+    fn foreign_port(&self, ports: &[Port]) -> Option<Port> {
+        Port::ALL
+            .into_iter()
+            .find(|p| !ports.contains(p) && *self.signal(*p) != Signal::Zero)
     }
 }

@@ -1,9 +1,9 @@
-//! Sampled trajectories and the `simulate` entry point (zero initial state, any solver, samples).
+//! Sampled trajectories and the `simulate` entry point: any system, any input source, any solver,
+//! from rest or a given state.
+
+use steerfeel_core::{integrate, InputSource, Sampling, SolverConfig, System};
 
 use crate::error::Result;
-use crate::rk4::Sampling;
-use crate::solver::Integrator;
-use crate::system::System;
 
 /// A sampled trajectory: a time column and one column per state variable (SI units).
 #[derive(Debug, Clone, PartialEq)]
@@ -57,19 +57,38 @@ impl Trajectory {
     }
 }
 
-/// Simulates `system` from rest (zero state, the paper's initial condition) with `solver` (an
-/// [`crate::Rk4`], [`crate::Dopri5`], [`crate::Rodas4`] or a [`crate::SolverConfig`]),
-/// recording every sample of `sampling`.
-pub fn simulate<S: System<N>, I: Integrator<S, N>, const N: usize>(
+/// Simulates `system` under `inputs` from rest (the zero state, the paper's initial condition)
+/// with `solver`, recording every sample of `sampling`. See [`simulate_from`].
+pub fn simulate<S: System<N>, I: InputSource<S::Input>, const N: usize>(
     system: &S,
-    solver: &I,
+    inputs: &I,
+    solver: impl Into<SolverConfig>,
+    sampling: Sampling,
+) -> Result<Trajectory> {
+    simulate_from(system, inputs, solver, [0.0; N], sampling)
+}
+
+/// Simulates `system` under `inputs` from the state `x0` at t = 0 with `solver`, recording every
+/// sample of `sampling`: [`steerfeel_core::integrate`] on the solver's stepper (the same stepper
+/// a stepwise caller advances), with the samples kept.
+///
+/// Inputs for a port the system does not have are an error ([`crate::Error::Stepping`]); a state that
+/// turns non-finite stops the run with [`crate::Error::Diverged`].
+pub fn simulate_from<S: System<N>, I: InputSource<S::Input>, const N: usize>(
+    system: &S,
+    inputs: &I,
+    solver: impl Into<SolverConfig>,
+    x0: [f64; N],
     sampling: Sampling,
 ) -> Result<Trajectory> {
     sampling.validate()?;
+    let solver = solver.into();
+    solver.validate()?;
     let n = sampling.count();
     let mut times = Vec::with_capacity(n);
     let mut rows = Vec::with_capacity(n * N);
-    solver.solve(system, [0.0; N], sampling, |_, t, x| {
+    let mut stepper = solver.stepper::<N>();
+    integrate(&mut stepper, system, inputs, x0, sampling, |_, t, x| {
         times.push(t);
         rows.extend_from_slice(x);
     })?;

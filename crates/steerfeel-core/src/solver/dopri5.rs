@@ -5,16 +5,42 @@
 //! on the stiff worm/shaft modes (~1.4e4 rad/s) the step is capped near 2e-4 s whatever the
 //! tolerance. See [`crate::Rodas4`] for the stiff alternative.
 
-use crate::adaptive::{self, error_norm, Method, SolverStats, Tolerances};
-use crate::error::Result;
-use crate::rk4::Sampling;
+use crate::error::CoreError;
+use crate::input::InputSource;
+use crate::solver::adaptive::{error_norm, AdaptiveStepper, Method, Tolerances};
 use crate::system::System;
 
-/// The Dormand-Prince 5(4) solver with its tolerances.
+/// The Dormand-Prince 5(4) solver's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Dopri5 {
     /// Relative and absolute tolerances.
     pub tol: Tolerances,
+}
+
+/// Dopri5 holding a state.
+pub type Dopri5Stepper<const N: usize> = AdaptiveStepper<Stages<N>, N>;
+
+impl Dopri5 {
+    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
+    pub fn new(rtol: f64, atol: f64) -> Result<Self, CoreError> {
+        let tol = Tolerances { rtol, atol };
+        tol.validate()?;
+        Ok(Self { tol })
+    }
+
+    /// A stepper with these settings, at rest at t = 0.
+    pub fn stepper<const N: usize>(&self) -> Dopri5Stepper<N> {
+        AdaptiveStepper::new(
+            Stages {
+                k3: [0.0; N],
+                k4: [0.0; N],
+                k5: [0.0; N],
+                k6: [0.0; N],
+                k7: [0.0; N],
+            },
+            self.tol,
+        )
+    }
 }
 
 const C2: f64 = 1.0 / 5.0;
@@ -54,7 +80,9 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-struct Stages<const N: usize> {
+/// The stages of the last step (kept for the dense output).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stages<const N: usize> {
     k3: [f64; N],
     k4: [f64; N],
     k5: [f64; N],
@@ -62,15 +90,16 @@ struct Stages<const N: usize> {
     k7: [f64; N],
 }
 
-impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
+impl<const N: usize> Method<N> for Stages<N> {
     const Q: f64 = 5.0;
     const BETA: f64 = 0.08;
     const GROW: f64 = 10.0;
 
     #[inline(always)]
-    fn attempt(
+    fn attempt<S: System<N>, I: InputSource<S::Input>>(
         &mut self,
         sys: &S,
+        input: &I,
         t: f64,
         h: f64,
         t_cap: f64,
@@ -84,28 +113,46 @@ impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + h * A21 * k1[i];
         }
-        sys.rhs(t + C2 * h, &y, &mut k2);
+        {
+            let ts = t + C2 * h;
+            sys.rhs(ts, &y, &input.value(ts), &mut k2);
+        }
         for i in 0..N {
             y[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
         }
-        sys.rhs(t + C3 * h, &y, &mut self.k3);
+        {
+            let ts = t + C3 * h;
+            sys.rhs(ts, &y, &input.value(ts), &mut self.k3);
+        }
         for i in 0..N {
             y[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * self.k3[i]);
         }
-        sys.rhs(t + C4 * h, &y, &mut self.k4);
+        {
+            let ts = t + C4 * h;
+            sys.rhs(ts, &y, &input.value(ts), &mut self.k4);
+        }
         for i in 0..N {
             y[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * self.k3[i] + A54 * self.k4[i]);
         }
-        sys.rhs((t + C5 * h).min(t_cap), &y, &mut self.k5);
+        {
+            let ts = (t + C5 * h).min(t_cap);
+            sys.rhs(ts, &y, &input.value(ts), &mut self.k5);
+        }
         for i in 0..N {
             y[i] = x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * self.k3[i] + A64 * self.k4[i] + A65 * self.k5[i]);
         }
-        sys.rhs((t + h).min(t_cap), &y, &mut self.k6);
+        {
+            let ts = (t + h).min(t_cap);
+            sys.rhs(ts, &y, &input.value(ts), &mut self.k6);
+        }
         for i in 0..N {
             x1[i] =
                 x[i] + h * (A71 * k1[i] + A73 * self.k3[i] + A74 * self.k4[i] + A75 * self.k5[i] + A76 * self.k6[i]);
         }
-        sys.rhs((t + h).min(t_cap), x1, &mut self.k7);
+        {
+            let ts = (t + h).min(t_cap);
+            sys.rhs(ts, x1, &input.value(ts), &mut self.k7);
+        }
         let mut e = [0.0; N];
         for i in 0..N {
             e[i] = h
@@ -120,7 +167,14 @@ impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
     }
 
     #[inline(always)]
-    fn accept(&mut self, _sys: &S, _t1: f64, _x1: &[f64; N], f1: &mut [f64; N]) {
+    fn accept<S: System<N>, I: InputSource<S::Input>>(
+        &mut self,
+        _sys: &S,
+        _input: &I,
+        _t1: f64,
+        _x1: &[f64; N],
+        f1: &mut [f64; N],
+    ) {
         *f1 = self.k7; // FSAL: the last stage is f(t1, x1)
     }
 
@@ -145,47 +199,5 @@ impl<S: System<N>, const N: usize> Method<S, N> for Stages<N> {
             let r4 = r2 - h * f1[i] - r3;
             out[i] = x0[i] + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)));
         }
-    }
-}
-
-impl Dopri5 {
-    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
-    pub fn new(rtol: f64, atol: f64) -> Result<Self> {
-        let tol = Tolerances { rtol, atol };
-        tol.validate()?;
-        Ok(Self { tol })
-    }
-
-    /// Integrates `system` from `x0` at t = 0 to `sampling.t_end`, calling `observe(k, t, x)` at
-    /// every sample time; stops exactly on each input switch time. Returns the final state.
-    ///
-    /// Stops with [`crate::Error::Diverged`] when the state turns non-finite and the step cannot
-    /// shrink further; the observer never sees a non-finite state.
-    pub fn integrate<S: System<N>, const N: usize>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: impl FnMut(usize, f64, &[f64; N]),
-    ) -> Result<[f64; N]> {
-        self.integrate_with_stats(system, x0, sampling, observe).map(|r| r.0)
-    }
-
-    /// As [`Dopri5::integrate`], also returning the step counts.
-    pub fn integrate_with_stats<S: System<N>, const N: usize>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: impl FnMut(usize, f64, &[f64; N]),
-    ) -> Result<([f64; N], SolverStats)> {
-        let mut stages = Stages {
-            k3: [0.0; N],
-            k4: [0.0; N],
-            k5: [0.0; N],
-            k6: [0.0; N],
-            k7: [0.0; N],
-        };
-        adaptive::integrate(&mut stages, system, self.tol, x0, sampling, observe)
     }
 }

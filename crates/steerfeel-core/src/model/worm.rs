@@ -1,6 +1,6 @@
 //! The worm drive contact (Eqs. 3.16 to 3.28): preload, two one-sided flank contacts, friction.
 //!
-//! Two clarifications of the paper are built in (see the core issue and ARCHITECTURE.md):
+//! Two clarifications of the paper are built in (see ARCHITECTURE.md):
 //!
 //! * `dh` of Eq. 3.17 is the *total* relative displacement from the preloaded rest position,
 //!   `dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma)`, not an increment per step (an
@@ -9,6 +9,7 @@
 //!   thread, `v = r_wg omega_wg cos(gamma) + r_ww omega_ww sin(gamma)`. With it the friction power
 //!   is `-mu(v) F_N v <= 0` at every instant: friction only dissipates.
 
+use crate::math;
 use crate::params::WormDrive;
 
 /// The worm drive contact with its derived constants, ready for the right-hand side.
@@ -58,12 +59,12 @@ impl WormContact {
         Self {
             worm_radius: p.worm_radius,
             wheel_radius: p.wheel_radius,
-            sin_gamma: gamma.sin(),
-            cos_gamma: gamma.cos(),
-            cos_beta: beta.cos(),
+            sin_gamma: math::sin(gamma),
+            cos_gamma: math::cos(gamma),
+            cos_beta: math::cos(beta),
             contact_stiffness: p.contact_stiffness,
             // Eq. 3.16: h0 = F0 / (2 k_c sin beta)
-            preload_compression: p.preload / (2.0 * p.contact_stiffness * beta.sin()),
+            preload_compression: p.preload / (2.0 * p.contact_stiffness * math::sin(beta)),
             friction_max: p.friction_max,
             friction_sharpness: p.friction_sharpness,
         }
@@ -232,23 +233,31 @@ pub fn saturating_tanh(x: f64) -> f64 {
     if a > 19.1 {
         1.0f64.copysign(x)
     } else if a > 0.55 {
-        let e = (-2.0 * a).exp();
+        let e = math::exp(-2.0 * a);
         ((1.0 - e) / (1.0 + e)).copysign(x)
     } else {
-        x.tanh()
+        math::tanh(x)
     }
 }
 
 /// Closed-form steady sliding efficiency driving from the worm,
 /// `(cos beta - mu tan gamma) / (cos beta + mu cot gamma)`.
 pub fn forward_efficiency(p: &WormDrive, mu: f64) -> f64 {
-    let (b, g) = (p.pressure_angle_deg.to_radians(), p.lead_angle_deg.to_radians());
-    (b.cos() - mu * g.tan()) / (b.cos() + mu / g.tan())
+    let (cos_b, tan_g) = flank_angles(p);
+    (cos_b - mu * tan_g) / (cos_b + mu / tan_g)
 }
 
 /// Closed-form steady efficiency back-driven from the wheel,
 /// `(cos beta - mu cot gamma) / (cos beta + mu tan gamma)`.
 pub fn backward_efficiency(p: &WormDrive, mu: f64) -> f64 {
-    let (b, g) = (p.pressure_angle_deg.to_radians(), p.lead_angle_deg.to_radians());
-    (b.cos() - mu / g.tan()) / (b.cos() + mu * g.tan())
+    let (cos_b, tan_g) = flank_angles(p);
+    (cos_b - mu / tan_g) / (cos_b + mu * tan_g)
+}
+
+/// `(cos beta, tan gamma)` of the `_deg` keys (the one other place degrees become radians).
+fn flank_angles(p: &WormDrive) -> (f64, f64) {
+    (
+        math::cos(p.pressure_angle_deg.to_radians()),
+        math::tan(p.lead_angle_deg.to_radians()),
+    )
 }

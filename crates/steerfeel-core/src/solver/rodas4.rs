@@ -1,21 +1,46 @@
 //! Rodas4 (Hairer and Wanner), a stiffly accurate, L-stable 4th-order Rosenbrock method with an
-//! embedded 3rd-order error estimate, on `[f64; N]` with the models' analytic Jacobian.
+//! embedded 3rd-order error estimate, on `[f64; N]` with the system's Jacobian (analytic for the
+//! steering models, a finite difference for any other [`System`]).
 //!
-//! Each step evaluates `J = df/dx` (and `df/dt`) once, factors `I / (h gamma) - J` by a
-//! hand-written dense LU with partial pivoting (no allocation; N <= 10 here) and solves six
-//! stages with it. Samples come from the cubic Hermite interpolant of the step's end values and
-//! derivatives (the end derivative is reused as the next step's first stage).
+//! Each step evaluates `J = df/dx` (and `df/dt` along the inputs) once, factors
+//! `I / (h gamma) - J` by dense LU with partial pivoting and solves six stages with it. Samples
+//! come from the cubic Hermite interpolant of the step's end values and derivatives.
 
-use crate::adaptive::{self, error_norm, Method, SolverStats, Tolerances};
-use crate::error::Result;
-use crate::rk4::Sampling;
-use crate::system::Jacobian;
+use crate::error::CoreError;
+use crate::input::InputSource;
+use crate::solver::adaptive::{error_norm, AdaptiveStepper, Method, Tolerances};
+use crate::solver::linalg::{lu_factor, lu_solve};
+use crate::system::System;
 
-/// The Rodas4 solver with its tolerances.
+/// The Rodas4 solver's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rodas4 {
     /// Relative and absolute tolerances.
     pub tol: Tolerances,
+}
+
+/// Rodas4 holding a state.
+pub type Rodas4Stepper<const N: usize> = AdaptiveStepper<Stages<N>, N>;
+
+impl Rodas4 {
+    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
+    pub fn new(rtol: f64, atol: f64) -> Result<Self, CoreError> {
+        let tol = Tolerances { rtol, atol };
+        tol.validate()?;
+        Ok(Self { tol })
+    }
+
+    /// A stepper with these settings, at rest at t = 0.
+    pub fn stepper<const N: usize>(&self) -> Rodas4Stepper<N> {
+        AdaptiveStepper::new(
+            Stages {
+                jac: [[0.0; N]; N],
+                piv: [0; N],
+                dfdt: [0.0; N],
+            },
+            self.tol,
+        )
+    }
 }
 
 // Hairer's RODAS coefficients (METH = 1), in the transformed form
@@ -54,76 +79,24 @@ const C63: f64 = -31.52159432874371;
 const C64: f64 = 16.31930543123136;
 const C65: f64 = -6.058818238834054;
 
-/// LU factorisation with partial pivoting in place: `a` becomes L (unit, below) and U; `piv[k]`
-/// is the row swapped into row k. Returns false if a pivot is zero or not finite.
-#[inline(always)]
-pub fn lu_factor<const N: usize>(a: &mut [[f64; N]; N], piv: &mut [usize; N]) -> bool {
-    for k in 0..N {
-        let mut p = k;
-        let mut best = a[k][k].abs();
-        for (i, row) in a.iter().enumerate().skip(k + 1) {
-            if row[k].abs() > best {
-                best = row[k].abs();
-                p = i;
-            }
-        }
-        if !(best > 0.0 && best.is_finite()) {
-            return false;
-        }
-        piv[k] = p;
-        a.swap(k, p);
-        let pivot_row = a[k];
-        let inv = 1.0 / pivot_row[k];
-        for row in a.iter_mut().skip(k + 1) {
-            let l = row[k] * inv;
-            row[k] = l;
-            if l != 0.0 {
-                for j in k + 1..N {
-                    row[j] -= l * pivot_row[j];
-                }
-            }
-        }
-    }
-    true
-}
-
-/// Solves `A x = b` in place with the factors of [`lu_factor`].
-#[inline(always)]
-pub fn lu_solve<const N: usize>(lu: &[[f64; N]; N], piv: &[usize; N], b: &mut [f64; N]) {
-    for (k, &p) in piv.iter().enumerate() {
-        b.swap(k, p);
-    }
-    for i in 0..N {
-        let mut s = b[i];
-        for j in 0..i {
-            s -= lu[i][j] * b[j];
-        }
-        b[i] = s;
-    }
-    for i in (0..N).rev() {
-        let mut s = b[i];
-        for j in i + 1..N {
-            s -= lu[i][j] * b[j];
-        }
-        b[i] = s / lu[i][i];
-    }
-}
-
-struct Stages<const N: usize> {
+/// The Jacobian, its LU pivots and df/dt of the step in progress.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stages<const N: usize> {
     jac: [[f64; N]; N],
     piv: [usize; N],
     dfdt: [f64; N],
 }
 
-impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
+impl<const N: usize> Method<N> for Stages<N> {
     const Q: f64 = 4.0;
     const BETA: f64 = 0.0;
     const GROW: f64 = 6.0;
 
     #[inline(always)]
-    fn attempt(
+    fn attempt<S: System<N>, I: InputSource<S::Input>>(
         &mut self,
         sys: &S,
+        input: &I,
         t: f64,
         h: f64,
         t_cap: f64,
@@ -132,8 +105,9 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         tol: &Tolerances,
         x1: &mut [f64; N],
     ) -> f64 {
-        sys.jacobian(t, x, &mut self.jac);
-        sys.time_derivative(t, x, &mut self.dfdt);
+        let u0 = input.value(t);
+        sys.jacobian(t, x, &u0, &mut self.jac);
+        sys.input_rate(t, x, &u0, &input.slope(t), &mut self.dfdt);
         let fac = 1.0 / (h * GAMMA);
         for i in 0..N {
             for j in 0..N {
@@ -157,7 +131,7 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A21 * k1[i];
         }
-        sys.rhs(t + C2 * h, &y, &mut dy);
+        sys.rhs(t + C2 * h, &y, &input.value(t + C2 * h), &mut dy);
         for i in 0..N {
             k2[i] = dy[i] + inv_h * C21 * k1[i] + h * D2 * ft[i];
         }
@@ -165,7 +139,7 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A31 * k1[i] + A32 * k2[i];
         }
-        sys.rhs(t + C3 * h, &y, &mut dy);
+        sys.rhs(t + C3 * h, &y, &input.value(t + C3 * h), &mut dy);
         for i in 0..N {
             k3[i] = dy[i] + inv_h * (C31 * k1[i] + C32 * k2[i]) + h * D3 * ft[i];
         }
@@ -173,7 +147,7 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
         }
-        sys.rhs(t + C4 * h, &y, &mut dy);
+        sys.rhs(t + C4 * h, &y, &input.value(t + C4 * h), &mut dy);
         for i in 0..N {
             k4[i] = dy[i] + inv_h * (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) + h * D4 * ft[i];
         }
@@ -182,7 +156,7 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
             y[i] = x[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
         }
         let t1 = (t + h).min(t_cap);
-        sys.rhs(t1, &y, &mut dy);
+        sys.rhs(t1, &y, &input.value(t1), &mut dy);
         for i in 0..N {
             k5[i] = dy[i] + inv_h * (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]);
         }
@@ -190,7 +164,7 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             y[i] += k5[i];
         }
-        sys.rhs(t1, &y, &mut dy);
+        sys.rhs(t1, &y, &input.value(t1), &mut dy);
         for i in 0..N {
             k6[i] = dy[i] + inv_h * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
         }
@@ -203,8 +177,15 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
     }
 
     #[inline(always)]
-    fn accept(&mut self, sys: &S, t1: f64, x1: &[f64; N], f1: &mut [f64; N]) {
-        sys.rhs(t1, x1, f1);
+    fn accept<S: System<N>, I: InputSource<S::Input>>(
+        &mut self,
+        sys: &S,
+        input: &I,
+        t1: f64,
+        x1: &[f64; N],
+        f1: &mut [f64; N],
+    ) {
+        sys.rhs(t1, x1, &input.value(t1), f1);
     }
 
     fn dense(
@@ -227,45 +208,5 @@ impl<S: Jacobian<N>, const N: usize> Method<S, N> for Stages<N> {
         for i in 0..N {
             out[i] = h00 * x0[i] + h10 * h * f0[i] + h01 * x1[i] + h11 * h * f1[i];
         }
-    }
-}
-
-impl Rodas4 {
-    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
-    pub fn new(rtol: f64, atol: f64) -> Result<Self> {
-        let tol = Tolerances { rtol, atol };
-        tol.validate()?;
-        Ok(Self { tol })
-    }
-
-    /// Integrates `system` from `x0` at t = 0 to `sampling.t_end`, calling `observe(k, t, x)` at
-    /// every sample time; stops exactly on each input switch time. Returns the final state.
-    ///
-    /// Stops with [`crate::Error::Diverged`] when the state turns non-finite and the step cannot
-    /// shrink further; the observer never sees a non-finite state.
-    pub fn integrate<S: Jacobian<N>, const N: usize>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: impl FnMut(usize, f64, &[f64; N]),
-    ) -> Result<[f64; N]> {
-        self.integrate_with_stats(system, x0, sampling, observe).map(|r| r.0)
-    }
-
-    /// As [`Rodas4::integrate`], also returning the step counts.
-    pub fn integrate_with_stats<S: Jacobian<N>, const N: usize>(
-        &self,
-        system: &S,
-        x0: [f64; N],
-        sampling: Sampling,
-        observe: impl FnMut(usize, f64, &[f64; N]),
-    ) -> Result<([f64; N], SolverStats)> {
-        let mut stages = Stages {
-            jac: [[0.0; N]; N],
-            piv: [0; N],
-            dfdt: [0.0; N],
-        };
-        adaptive::integrate(&mut stages, system, self.tol, x0, sampling, observe)
     }
 }

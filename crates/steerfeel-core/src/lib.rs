@@ -1,0 +1,65 @@
+//! steerfeel-core: the `no_std` heart of steerfeel — the EPS, HWA and RWA steering models of
+//! "Driving torque for a steer-by-wire system hand wheel actuator based on the reference driving
+//! torque from an electric power steering system", their parameters as plain data, and the
+//! steppers, with no allocation in a step. It runs on an ECU as it runs on the host; the
+//! `steerfeel` crate adds TOML, CSV, signals from files, the experiment and calibration.
+//!
+//! A short tour:
+//!
+//! * **Parameters** — one plain struct per physical part ([`SteeringWheel`], [`Motor`],
+//!   [`WormDrive`], [`Rack`], ...), grouped per system ([`EpsParams`], [`HwaParams`],
+//!   [`RwaParams`]); every key has a unit, the paper's symbol and a default ([`FieldSpec`]).
+//! * **Models** — [`Eps`] (Eqs. 3.1 to 3.5), [`Hwa`] (3.6 to 3.9) and [`Rwa`] (3.10 to 3.13),
+//!   each a [`System`] whose right-hand side takes its inputs explicitly:
+//!   `rhs(t, &x, &u, &mut dx)` with `u` the values at its ports ([`EpsPorts`], [`HwaPorts`],
+//!   [`RwaPorts`]). The worm drive contact is [`WormContact`] (Eqs. 3.16 to 3.28).
+//! * **Inputs** — an [`InputSource`] fills the ports over time: [`Held`] values, a [`Linear`]
+//!   ramp, any closure ([`FromFn`]), or the `steerfeel` crate's signals.
+//! * **Steppers** — [`Rk4`] (the paper's fixed step), [`Dopri5`] and [`Rodas4`] (error
+//!   controlled) behind one [`Stepper`] trait: hold a state, advance it exactly to `t_next`, read
+//!   or set it. [`SolverConfig`] picks one; [`integrate`] runs a whole [`Sampling`] on it.
+//! * **Run-time layer** — [`DynSimulator`] (object safe: slices in, slices out) over a
+//!   [`Simulator`], with the model chosen at run time in [`AnySimulator`].
+//!
+//! ```
+//! use steerfeel_core::{EpsParams, Eps, EpsPorts, Held, SolverConfig, Stepper};
+//! let eps = Eps::new(EpsParams::default());
+//! let mut stepper = SolverConfig::default().stepper::<10>();
+//! // 125 ms of 4.5 N m at the motor, then 100 ms of nothing, one millisecond at a time.
+//! for k in 1..=225 {
+//!     let torque = if k <= 125 { 4.5 } else { 0.0 };
+//!     let u = EpsPorts { motor_torque: torque, ..EpsPorts::default() };
+//!     stepper.advance_to(&eps, &Held(u), k as f64 * 1e-3).unwrap();
+//! }
+//! assert!(stepper.state()[Eps::STEERING_WHEEL_ANGLE] > 0.0);
+//! ```
+
+#![no_std]
+
+#[cfg(any(feature = "std", test))]
+extern crate std;
+
+mod error;
+mod input;
+mod math;
+mod model;
+mod params;
+mod ports;
+mod solver;
+mod system;
+
+pub use error::CoreError;
+pub use input::{FromFn, Held, InputSource, Linear};
+pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
+pub use model::{Eps, Hwa, Rwa, SystemKind};
+pub use params::{
+    Column, Constraint, EpsParams, Excitation, FieldSpec, HwaParams, Motor, Rack, RwaParams, Section, SteeringWheel,
+    TorsionBar, Worm, WormDrive,
+};
+pub use ports::{EpsPorts, HwaPorts, Port, PortValues, RwaPorts};
+pub use solver::{
+    integrate, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5, Dopri5Stepper, DynSimulator, Rk4,
+    Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator, SolverConfig, SolverStats, Stepper,
+    Tolerances, SOLVER_NAMES,
+};
+pub use system::{EnergyAudit, System};

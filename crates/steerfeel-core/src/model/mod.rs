@@ -1,0 +1,79 @@
+//! The three steering models of the paper's section 3, composed from the physical parts of
+//! [`parts`]: the column EPS (Eqs. 3.1 to 3.5), the SBW hand wheel actuator (Eqs. 3.6 to 3.9) and
+//! road wheel actuator (Eqs. 3.10 to 3.13), each with the worm drive contact of Eqs. 3.16 to 3.28.
+//!
+//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s).
+
+mod eps;
+mod hwa;
+mod kind;
+pub(crate) mod parts;
+mod rwa;
+pub(crate) mod worm;
+
+pub use eps::Eps;
+pub use hwa::Hwa;
+pub use kind::SystemKind;
+pub use rwa::Rwa;
+
+/// Implements [`crate::System`] and [`crate::EnergyAudit`] for a model struct with fields
+/// `inertia` and `inv_inertia` (one entry per degree of freedom) and the listed part fields,
+/// whose rows are summed in the order given.
+macro_rules! steering_model {
+    ($model:ident, $n:literal, $ports:ty, $name:literal, [$($part:ident),+ $(,)?]) => {
+        impl $crate::System<$n> for $model {
+            type Input = $ports;
+
+            fn name(&self) -> &'static str {
+                $name
+            }
+
+            fn state_names(&self) -> [&'static str; $n] {
+                Self::STATE_NAMES
+            }
+
+            #[inline(always)]
+            fn rhs(&self, _t: f64, x: &[f64; $n], u: &$ports, dx: &mut [f64; $n]) {
+                let mut f = [0.0; $n];
+                $( $crate::model::parts::Part::<$n, $ports>::forces(&self.$part, x, u, &mut f); )+
+                $crate::model::parts::accelerations(x, &f, &self.inv_inertia, dx);
+            }
+
+            fn jacobian(&self, _t: f64, x: &[f64; $n], _u: &$ports, jac: &mut [[f64; $n]; $n]) {
+                let mut jf = [[0.0; $n]; $n];
+                $( $crate::model::parts::Part::<$n, $ports>::force_jacobian(&self.$part, x, &mut jf); )+
+                $crate::model::parts::jacobian_from_forces(&jf, &self.inv_inertia, jac);
+            }
+
+            fn input_rate(&self, _t: f64, _x: &[f64; $n], _u: &$ports, du: &$ports, dfdt: &mut [f64; $n]) {
+                let mut f = [0.0; $n];
+                $( $crate::model::parts::Part::<$n, $ports>::input_rate(&self.$part, du, &mut f); )+
+                // The inputs act on the rates only; the kinematic rows do not depend on them.
+                let zero = [0.0; $n];
+                let mut out = [0.0; $n];
+                $crate::model::parts::accelerations(&zero, &f, &self.inv_inertia, &mut out);
+                *dfdt = out;
+            }
+        }
+
+        impl $crate::EnergyAudit<$n> for $model {
+            fn stored_energy(&self, x: &[f64; $n]) -> f64 {
+                $crate::model::parts::kinetic_energy(x, &self.inertia)
+                    $( + $crate::model::parts::Part::<$n, $ports>::potential_energy(&self.$part, x) )+
+            }
+
+            fn input_power(&self, x: &[f64; $n], u: &$ports) -> f64 {
+                0.0 $( + $crate::model::parts::Part::<$n, $ports>::input_power(&self.$part, x, u) )+
+            }
+
+            fn dissipated_power(&self, x: &[f64; $n]) -> f64 {
+                0.0 $( + $crate::model::parts::Part::<$n, $ports>::dissipated_power(&self.$part, x) )+
+            }
+
+            fn coupling_power(&self, x: &[f64; $n]) -> f64 {
+                0.0 $( + $crate::model::parts::Part::<$n, $ports>::coupling_power(&self.$part, x) )+
+            }
+        }
+    };
+}
+pub(crate) use steering_model;

@@ -1,0 +1,311 @@
+//! The physical parts the three models are made of, each with its rows written once: the
+//! generalised forces it puts on its degrees of freedom, their Jacobian, its stored energy, the
+//! power it dissipates and the power its input port delivers.
+//!
+//! A model (see [`super`]) adds its parts' forces into one array `f` indexed by degree of freedom
+//! (the index of its angle or position in the state), then divides by the inertias:
+//! `d(rate_i)/dt = f_i / J_i`. Parts are added in a fixed order (hand wheel, rack, column damping,
+//! drive), so each sum is formed as the paper writes it.
+
+use crate::model::worm::WormContact;
+use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar};
+use crate::ports::{Port, PortValues};
+
+/// One physical part: its rows of a model of `N` states with inputs `U`.
+pub(crate) trait Part<const N: usize, U: PortValues> {
+    /// Adds the part's generalised forces [N m or N] into `f` (indexed by degree of freedom).
+    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]);
+    /// Adds `d f_i / d x_j` of those forces into `jf` (row: degree of freedom, column: state).
+    fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]);
+    /// Adds `d f_i / du du/dt` for the inputs' slopes `du` into `f`.
+    fn input_rate(&self, _du: &U, _f: &mut [f64; N]) {}
+    /// Potential energy stored in the part's springs and contacts [J] (0 at the preloaded rest).
+    fn potential_energy(&self, x: &[f64; N]) -> f64;
+    /// Power dissipated by the part's dampers and friction (>= 0) [W].
+    fn dissipated_power(&self, x: &[f64; N]) -> f64;
+    /// Power delivered by the part's input port [W].
+    fn input_power(&self, _x: &[f64; N], _u: &U) -> f64 {
+        0.0
+    }
+    /// Power of its non-conservative couplings that are not dissipation [W].
+    fn coupling_power(&self, _x: &[f64; N]) -> f64 {
+        0.0
+    }
+}
+
+/// The value at `port` (0 where a model has no such port; a part is only built into models that
+/// have the ports it reads).
+#[inline(always)]
+fn port<U: PortValues>(u: &U, port: Port) -> f64 {
+    u.get(port).unwrap_or(0.0)
+}
+
+/// The steering wheel and the torsion bar: Eq. 3.1 / 3.6, and the torsion bar torque
+/// `k_tb (theta_sw - theta_ww)` on the column in Eqs. 3.2 / 3.7.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HandWheel {
+    /// Index of theta_sw.
+    pub steering_wheel: usize,
+    /// Index of theta_ww.
+    pub column: usize,
+    /// Offset from an angle to its rate.
+    pub rate: usize,
+    pub wheel: SteeringWheel,
+    pub bar: TorsionBar,
+}
+
+impl<const N: usize, U: PortValues> Part<N, U> for HandWheel {
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
+        let (sw, ww) = (self.steering_wheel, self.column);
+        let torsion = self.bar.stiffness * (x[sw] - x[ww]);
+        // Eq. 3.1 / 3.6: -k_tb (theta_sw - theta_ww) - c_sw omega_sw + T_dr
+        f[sw] = -torsion - self.wheel.damping * x[sw + self.rate] + port(u, Port::DriverTorque);
+        // Eq. 3.2 / 3.7: + k_tb (theta_sw - theta_ww)
+        f[ww] += torsion;
+    }
+
+    fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (sw, ww, k) = (self.steering_wheel, self.column, self.bar.stiffness);
+        jf[sw][sw] -= k;
+        jf[sw][ww] += k;
+        jf[sw][sw + self.rate] -= self.wheel.damping;
+        jf[ww][sw] += k;
+        jf[ww][ww] -= k;
+    }
+
+    fn input_rate(&self, du: &U, f: &mut [f64; N]) {
+        f[self.steering_wheel] += port(du, Port::DriverTorque);
+    }
+
+    fn potential_energy(&self, x: &[f64; N]) -> f64 {
+        let twist = x[self.steering_wheel] - x[self.column];
+        0.5 * self.bar.stiffness * twist * twist
+    }
+
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let w = x[self.steering_wheel + self.rate];
+        self.wheel.damping * w * w
+    }
+
+    fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
+        port(u, Port::DriverTorque) * x[self.steering_wheel + self.rate]
+    }
+}
+
+/// The rack and pinion: Eq. 3.5 / 3.13 on the rack, and the rack's torque
+/// `r_p C_f k_r (theta_ww - x_r / C_f) = r_p k_r (C_f theta_ww - x_r)` on the column in
+/// Eqs. 3.2 / 3.10.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RackLink {
+    /// Index of theta_ww.
+    pub column: usize,
+    /// Index of x_r.
+    pub position: usize,
+    /// Offset from a position to its rate.
+    pub rate: usize,
+    pub rack: Rack,
+}
+
+impl RackLink {
+    /// The rack's stretch `C_f theta_ww - x_r` [m].
+    #[inline(always)]
+    fn stretch<const N: usize>(&self, x: &[f64; N]) -> f64 {
+        self.rack.c_factor * x[self.column] - x[self.position]
+    }
+}
+
+impl<const N: usize, U: PortValues> Part<N, U> for RackLink {
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
+        let r = &self.rack;
+        let stretch = self.stretch(x);
+        // Eq. 3.2 / 3.10: - r_p k_r (C_f theta_ww - x_r)
+        f[self.column] -= r.pinion_radius * r.stiffness * stretch;
+        // Eq. 3.5 / 3.13: k_r (C_f theta_ww - x_r) - c_r v_r - F_r
+        f[self.position] = r.stiffness * stretch - r.damping * x[self.position + self.rate] - port(u, Port::RackForce);
+    }
+
+    fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (ww, xr, r) = (self.column, self.position, &self.rack);
+        jf[ww][ww] -= r.pinion_radius * r.stiffness * r.c_factor;
+        jf[ww][xr] += r.pinion_radius * r.stiffness;
+        jf[xr][ww] += r.stiffness * r.c_factor;
+        jf[xr][xr] -= r.stiffness;
+        jf[xr][xr + self.rate] -= r.damping;
+    }
+
+    fn input_rate(&self, du: &U, f: &mut [f64; N]) {
+        f[self.position] -= port(du, Port::RackForce);
+    }
+
+    fn potential_energy(&self, x: &[f64; N]) -> f64 {
+        let s = self.stretch(x);
+        0.5 * self.rack.stiffness * s * s
+    }
+
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let v = x[self.position + self.rate];
+        self.rack.damping * v * v
+    }
+
+    fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
+        -port(u, Port::RackForce) * x[self.position + self.rate]
+    }
+
+    fn coupling_power(&self, x: &[f64; N]) -> f64 {
+        // Eq. 3.2 uses r_p where energy conservation needs C_f: the difference does work.
+        let r = &self.rack;
+        (r.c_factor - r.pinion_radius) * r.stiffness * self.stretch(x) * x[self.column + self.rate]
+    }
+}
+
+/// The column's viscous damping `- c_ww omega_ww` in Eqs. 3.2, 3.7 and 3.10.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ColumnDamping {
+    /// Index of theta_ww.
+    pub column: usize,
+    /// Offset from an angle to its rate.
+    pub rate: usize,
+    pub params: Column,
+}
+
+impl<const N: usize, U: PortValues> Part<N, U> for ColumnDamping {
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
+        f[self.column] -= self.params.damping * x[self.column + self.rate];
+    }
+
+    fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        jf[self.column][self.column + self.rate] -= self.params.damping;
+    }
+
+    fn potential_energy(&self, _x: &[f64; N]) -> f64 {
+        0.0
+    }
+
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let w = x[self.column + self.rate];
+        self.params.damping * w * w
+    }
+}
+
+/// The motor, its shaft, the worm and the worm drive contact: Eqs. 3.3-3.4 (3.8-3.9,
+/// 3.11-3.12), and the contact torque T_cww on the column in Eqs. 3.2 / 3.7 / 3.10.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Drive {
+    /// Index of theta_ww.
+    pub column: usize,
+    /// Index of theta_wg.
+    pub worm: usize,
+    /// Index of theta_em.
+    pub motor_angle: usize,
+    /// Offset from an angle to its rate.
+    pub rate: usize,
+    pub motor: Motor,
+    pub contact: WormContact,
+}
+
+impl<const N: usize, U: PortValues> Part<N, U> for Drive {
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
+        let (ww, wg, em, v) = (self.column, self.worm, self.motor_angle, self.rate);
+        let m = &self.motor;
+        let tc = self.contact.torques(x[wg], x[ww], x[wg + v], x[ww + v]);
+        // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
+        let shaft = m.shaft_stiffness * (x[em] - x[wg]) + m.shaft_damping * (x[em + v] - x[wg + v]);
+        // Eq. 3.2 / 3.7 / 3.10: + T_cww
+        f[ww] += tc.on_wheel;
+        // Eq. 3.3 / 3.8 / 3.11: shaft + T_cwg
+        f[wg] = shaft + tc.on_worm;
+        // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
+        f[em] = port(u, Port::MotorTorque) - shaft - m.damping * x[em + v];
+    }
+
+    fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (ww, wg, em, v) = (self.column, self.worm, self.motor_angle, self.rate);
+        let (_, cj) = self.contact.torques_with_jacobian(x[wg], x[ww], x[wg + v], x[ww + v]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+        let (kms, cms) = (self.motor.shaft_stiffness, self.motor.shaft_damping);
+        // T_cww on the column (Eqs. 3.2, 3.7, 3.10)
+        jf[ww][ww] += ww_b;
+        jf[ww][wg] += wg_b;
+        jf[ww][ww + v] += ww_s;
+        jf[ww][wg + v] += wg_s;
+        // Eqs. 3.3, 3.8, 3.11
+        jf[wg][ww] += ww_a;
+        jf[wg][wg] += -kms + wg_a;
+        jf[wg][em] += kms;
+        jf[wg][ww + v] += ww_r;
+        jf[wg][wg + v] += -cms + wg_r;
+        jf[wg][em + v] += cms;
+        // Eqs. 3.4, 3.9, 3.12
+        jf[em][wg] += kms;
+        jf[em][em] -= kms;
+        jf[em][wg + v] += cms;
+        jf[em][em + v] += -cms - self.motor.damping;
+    }
+
+    fn input_rate(&self, du: &U, f: &mut [f64; N]) {
+        f[self.motor_angle] += port(du, Port::MotorTorque);
+    }
+
+    fn potential_energy(&self, x: &[f64; N]) -> f64 {
+        let twist = x[self.motor_angle] - x[self.worm];
+        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[self.worm], x[self.column])
+    }
+
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let v = self.rate;
+        let (w_ww, w_wg, w_em) = (x[self.column + v], x[self.worm + v], x[self.motor_angle + v]);
+        let slip = w_em - w_wg;
+        self.motor.shaft_damping * slip * slip
+            + self.motor.damping * w_em * w_em
+            + self.contact.friction_power(x[self.worm], x[self.column], w_wg, w_ww)
+    }
+
+    fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
+        port(u, Port::MotorTorque) * x[self.motor_angle + self.rate]
+    }
+}
+
+/// `dx/dt` from the summed forces: each angle or position moves with its rate, each rate with
+/// its force over its inertia (`inv_inertia[i] = 1 / J_i`, one entry per degree of freedom).
+#[inline(always)]
+pub(crate) fn accelerations<const N: usize>(x: &[f64; N], f: &[f64; N], inv_inertia: &[f64], dx: &mut [f64; N]) {
+    let dofs = inv_inertia.len();
+    for i in 0..dofs {
+        dx[i] = x[i + dofs];
+        dx[i + dofs] = f[i] * inv_inertia[i];
+    }
+}
+
+/// The state Jacobian from the forces' Jacobian `jf`: identity blocks for the kinematic rows,
+/// `jf / J` for the dynamic ones.
+pub(crate) fn jacobian_from_forces<const N: usize>(
+    jf: &[[f64; N]; N],
+    inv_inertia: &[f64],
+    jac: &mut [[f64; N]; N],
+) {
+    let dofs = inv_inertia.len();
+    *jac = [[0.0; N]; N];
+    for i in 0..dofs {
+        jac[i][i + dofs] = 1.0; // d theta / dt = omega
+        for j in 0..N {
+            jac[i + dofs][j] = jf[i][j] * inv_inertia[i];
+        }
+    }
+}
+
+/// Kinetic energy `sum J_i rate_i^2 / 2` [J].
+pub(crate) fn kinetic_energy<const N: usize>(x: &[f64; N], inertia: &[f64]) -> f64 {
+    let dofs = inertia.len();
+    0.5 * (0..dofs).map(|i| inertia[i] * x[i + dofs] * x[i + dofs]).sum::<f64>()
+}
+
+/// `1 / J_i` of each inertia.
+pub(crate) fn reciprocals<const D: usize>(inertia: [f64; D]) -> [f64; D] {
+    inertia.map(|j| 1.0 / j)
+}
+

@@ -1,0 +1,81 @@
+//! The SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13): rack, column, drive;
+//! no steering wheel.
+
+use crate::model::parts::{reciprocals, ColumnDamping, Drive, RackLink};
+use crate::model::steering_model;
+use crate::model::worm::WormContact;
+use crate::params::RwaParams;
+use crate::ports::RwaPorts;
+
+/// The SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
+///
+/// State: `[theta_ww, theta_wg, theta_em, x_r, omega_ww, omega_wg, omega_em, v_r]`;
+/// inputs: [`RwaPorts`] (T_em'', F_r).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rwa {
+    params: RwaParams,
+    rack: RackLink,
+    column: ColumnDamping,
+    drive: Drive,
+    /// (J_ww'', J_wg'', J_em'', m_r'').
+    inertia: [f64; 4],
+    inv_inertia: [f64; 4],
+}
+
+impl Rwa {
+    /// Number of state variables.
+    pub const N: usize = 8;
+    /// Index of the rack position x_r'' in the state.
+    pub const RACK_POSITION: usize = 3;
+    /// Names of the state variables.
+    pub const STATE_NAMES: [&'static str; 8] = [
+        "theta_ww", "theta_wg", "theta_em", "x_r", "omega_ww", "omega_wg", "omega_em", "v_r",
+    ];
+
+    /// The RWA with its parameters.
+    pub fn new(params: RwaParams) -> Self {
+        let rate = 4;
+        let inertia = [
+            params.column.inertia,
+            params.worm.inertia,
+            params.motor.inertia,
+            params.rack.mass,
+        ];
+        Self {
+            rack: RackLink {
+                column: 0,
+                position: 3,
+                rate,
+                rack: params.rack,
+            },
+            column: ColumnDamping {
+                column: 0,
+                rate,
+                params: params.column,
+            },
+            drive: Drive {
+                column: 0,
+                worm: 1,
+                motor_angle: 2,
+                rate,
+                motor: params.motor,
+                contact: WormContact::new(&params.worm_drive),
+            },
+            inertia,
+            inv_inertia: reciprocals(inertia),
+            params,
+        }
+    }
+
+    /// The parameters the model was built with.
+    pub fn params(&self) -> &RwaParams {
+        &self.params
+    }
+
+    /// The worm drive contact derived from `params().worm_drive`.
+    pub fn contact(&self) -> &WormContact {
+        &self.drive.contact
+    }
+}
+
+steering_model!(Rwa, 8, RwaPorts, "RWA", [rack, column, drive]);

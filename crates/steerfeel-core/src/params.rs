@@ -1,0 +1,249 @@
+//! The parameters of the EPS, HWA and RWA models as plain data: one struct per physical part,
+//! each key with its meaning, SI unit, the paper's symbol, its constraint and its default,
+//! declared once in the `section!` tables below. Reading and writing TOML is the `steerfeel`
+//! crate's; the schema here is what every front end (TOML, FMU, Python) documents.
+//!
+//! Angles are in degrees only where the key ends in `_deg`; they are converted to radians once,
+//! in [`crate::WormContact::new`] (and the closed-form efficiencies).
+
+/// The physical constraint a parameter value must satisfy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Constraint {
+    /// A finite number > 0 (inertias, stiffnesses, radii).
+    Positive,
+    /// A finite number >= 0 (dampings, preload, friction).
+    NonNegative,
+    /// An angle in degrees strictly between 0 and 90.
+    AngleDeg,
+}
+
+impl Constraint {
+    /// Whether `v` satisfies the constraint.
+    pub fn admits(self, v: f64) -> bool {
+        v.is_finite()
+            && match self {
+                Constraint::Positive => v > 0.0,
+                Constraint::NonNegative => v >= 0.0,
+                Constraint::AngleDeg => v > 0.0 && v < 90.0,
+            }
+    }
+
+    /// What the constraint admits, in words (the unit is added by the caller where it helps).
+    pub fn expected(self) -> &'static str {
+        match self {
+            Constraint::Positive => "a finite number > 0",
+            Constraint::NonNegative => "a finite number >= 0",
+            Constraint::AngleDeg => "an angle in degrees strictly between 0 and 90",
+        }
+    }
+}
+
+/// The schema entry of one parameter key.
+#[derive(Debug, Clone, Copy)]
+pub struct FieldSpec {
+    /// The TOML key within its section, e.g. `inertia`.
+    pub key: &'static str,
+    /// SI unit (degrees for `_deg` keys).
+    pub unit: &'static str,
+    /// The paper's symbol, e.g. `J_sw`.
+    pub symbol: &'static str,
+    /// What the parameter means.
+    pub meaning: &'static str,
+    /// What values are admissible.
+    pub constraint: Constraint,
+}
+
+/// Uniform access to one parameter section (a TOML table such as `[eps.rack]`).
+pub trait Section {
+    /// The schema: one entry per key, in file order.
+    fn fields(&self) -> &'static [FieldSpec];
+    /// The value of `key`, if the section has it.
+    fn get(&self, key: &str) -> Option<f64>;
+    /// A mutable reference to the value of `key`, if the section has it.
+    fn get_mut(&mut self, key: &str) -> Option<&mut f64>;
+}
+
+macro_rules! section {
+    (
+        $(#[doc = $sdoc:literal])*
+        $name:ident {
+            $( $field:ident = $default:literal, $unit:literal, $symbol:literal, $cons:ident, $meaning:literal; )*
+        }
+    ) => {
+        $(#[doc = $sdoc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name {
+            $(
+                #[doc = concat!($meaning, ".\n\nUnit: ", $unit, ". Paper symbol: `", $symbol,
+                                "`. Default: `", stringify!($default), "`.")]
+                pub $field: f64,
+            )*
+        }
+
+        impl Default for $name {
+            fn default() -> Self {
+                Self { $($field: $default),* }
+            }
+        }
+
+        impl $name {
+            /// The schema of this section: one entry per key, in file order.
+            pub const FIELDS: &'static [FieldSpec] = &[
+                $( FieldSpec {
+                    key: stringify!($field),
+                    unit: $unit,
+                    symbol: $symbol,
+                    meaning: $meaning,
+                    constraint: Constraint::$cons,
+                } ),*
+            ];
+        }
+
+        impl Section for $name {
+            fn fields(&self) -> &'static [FieldSpec] {
+                Self::FIELDS
+            }
+            fn get(&self, key: &str) -> Option<f64> {
+                match key {
+                    $( stringify!($field) => Some(self.$field), )*
+                    _ => None,
+                }
+            }
+            fn get_mut(&mut self, key: &str) -> Option<&mut f64> {
+                match key {
+                    $( stringify!($field) => Some(&mut self.$field), )*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+section! {
+    /// The steering wheel (Eqs. 3.1, 3.6).
+    SteeringWheel {
+        inertia = 0.0401, "kg m^2", "J_sw", Positive, "Moment of inertia of the steering wheel";
+        damping = 0.02926, "N m s/rad", "c_sw", NonNegative, "Viscous damping of the steering wheel";
+    }
+}
+
+section! {
+    /// The torsion bar between steering wheel and column (Eqs. 3.1, 3.2, 3.6, 3.7).
+    TorsionBar {
+        stiffness = 121.7, "N m/rad", "k_tb", Positive, "Torsional stiffness of the torsion bar";
+    }
+}
+
+section! {
+    /// The column with the worm wheel (Eqs. 3.2, 3.7, 3.10).
+    Column {
+        inertia = 0.002838, "kg m^2", "J_ww", Positive, "Moment of inertia of the column and worm wheel assembly";
+        damping = 0.01547, "N m s/rad", "c_ww", NonNegative,
+            "Viscous damping of the column (used in Eqs. 3.2, 3.7, 3.10; absent from the paper's nomenclature)";
+    }
+}
+
+section! {
+    /// The worm (Eqs. 3.3, 3.8, 3.11).
+    Worm {
+        inertia = 1e-5, "kg m^2", "J_wg", Positive, "Moment of inertia of the worm";
+    }
+}
+
+section! {
+    /// The electric motor and its shaft coupling to the worm (Eqs. 3.3, 3.4, 3.8, 3.9, 3.11, 3.12).
+    Motor {
+        inertia = 3.063e-4, "kg m^2", "J_em", Positive, "Moment of inertia of the motor rotor";
+        damping = 2.297e-4, "N m s/rad", "c_em", NonNegative, "Viscous damping of the motor";
+        shaft_stiffness = 274.0, "N m/rad", "k_ms", Positive, "Stiffness of the motor shaft / worm engagement";
+        shaft_damping = 0.001081, "N m s/rad", "c_ms", NonNegative, "Damping of the motor shaft / worm engagement";
+    }
+}
+
+section! {
+    /// The worm drive contact (Eqs. 3.16 to 3.28).
+    WormDrive {
+        worm_radius = 0.009, "m", "r_wg", Positive, "Pitch radius of the worm";
+        wheel_radius = 0.041, "m", "r_ww", Positive, "Pitch radius of the worm wheel";
+        lead_angle_deg = 12.5, "deg", "gamma", AngleDeg, "Lead angle of the worm thread";
+        pressure_angle_deg = 19.54, "deg", "beta", AngleDeg, "Normal pressure angle of the flanks";
+        contact_stiffness = 1e7, "N/m", "k_c", Positive, "Stiffness of each flank contact (points 1 and 2)";
+        preload = 10.11, "N", "F_0", NonNegative, "Anti-rattle preload pressing the worm into the wheel";
+        friction_max = 0.01306, "-", "mu_kmax", NonNegative,
+            "Maximum kinetic friction coefficient of the Rooney-Deravi law (Eq. 3.26)";
+        friction_sharpness = 100.7, "s/m", "C", Positive,
+            "Sharpness of the tanh friction law (Eq. 3.26): about 1 / saturation sliding speed";
+    }
+}
+
+section! {
+    /// The rack and pinion (Eqs. 3.2, 3.5, 3.10, 3.13).
+    Rack {
+        mass = 200.0, "kg", "m_r", Positive, "Mass of the steering rack with what moves with it (the default lumps the tie rods and both wheels about their steering axes, reflected to the rack)";
+        stiffness = 8.59e5, "N/m", "k_r", Positive, "Stiffness between pinion and rack";
+        damping = 1385.0, "N s/m", "c_r", NonNegative, "Damping of the rack";
+        pinion_radius = 0.008, "m", "r_p", Positive,
+            "Pinion radius in the rack coupling torque of Eq. 3.2 (energy-conserving when equal to C_f)";
+        c_factor = 0.008, "m/rad", "C_f", Positive, "C-factor: rack travel per pinion radian (Eqs. 3.2, 3.5)";
+    }
+}
+
+section! {
+    /// The pulse excitation of the experiment (Eqs. 4.5, 4.6).
+    Excitation {
+        reference_amplitude = 4.5, "N m", "T_max", Positive, "Amplitude of the reference EPS motor torque pulse";
+        duration = 0.125, "s", "tau", Positive, "Duration of the torque pulse";
+    }
+}
+
+/// Parameters of the column EPS, 5 degrees of freedom (Eqs. 3.1 to 3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EpsParams {
+    /// `[eps.steering_wheel]`
+    pub steering_wheel: SteeringWheel,
+    /// `[eps.torsion_bar]`
+    pub torsion_bar: TorsionBar,
+    /// `[eps.column]`
+    pub column: Column,
+    /// `[eps.worm]`
+    pub worm: Worm,
+    /// `[eps.motor]`
+    pub motor: Motor,
+    /// `[eps.worm_drive]`
+    pub worm_drive: WormDrive,
+    /// `[eps.rack]`
+    pub rack: Rack,
+}
+
+/// Parameters of the SBW hand wheel actuator, 4 degrees of freedom (Eqs. 3.6 to 3.9).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HwaParams {
+    /// `[hwa.steering_wheel]`
+    pub steering_wheel: SteeringWheel,
+    /// `[hwa.torsion_bar]`
+    pub torsion_bar: TorsionBar,
+    /// `[hwa.column]`
+    pub column: Column,
+    /// `[hwa.worm]`
+    pub worm: Worm,
+    /// `[hwa.motor]`
+    pub motor: Motor,
+    /// `[hwa.worm_drive]`
+    pub worm_drive: WormDrive,
+}
+
+/// Parameters of the SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RwaParams {
+    /// `[rwa.column]`
+    pub column: Column,
+    /// `[rwa.worm]`
+    pub worm: Worm,
+    /// `[rwa.motor]`
+    pub motor: Motor,
+    /// `[rwa.worm_drive]`
+    pub worm_drive: WormDrive,
+    /// `[rwa.rack]`
+    pub rack: Rack,
+}
+

@@ -1,0 +1,303 @@
+//! The shared stepper of the error-controlled methods: step-size control, samples by dense
+//! output, divergence detection, over one smooth piece of the inputs per advance.
+//!
+//! Each advance `[t, t_next)` restarts with a fresh derivative and initial step (the inputs may
+//! jump at `t`), shortens its last step to end exactly on `t_next`, and evaluates every stage
+//! below `t_next`. Steps are not clipped to the sample times: samples inside a step come from
+//! the method's dense output.
+
+use crate::error::CoreError;
+use crate::input::InputSource;
+use crate::math;
+use crate::solver::sampling::slack;
+use crate::solver::{check_forward, first_non_finite, SampleCursor, SolverStats, Stepper};
+use crate::system::System;
+
+/// Relative and absolute tolerances of an error-controlled solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance (per state variable, of its magnitude).
+    pub rtol: f64,
+    /// Absolute tolerance (SI units of each state variable).
+    pub atol: f64,
+}
+
+impl Tolerances {
+    /// Checks the tolerances are usable.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if !(self.rtol.is_finite() && self.rtol >= 1e-14 && self.rtol < 1.0) {
+            return Err(CoreError::InvalidSetting {
+                name: "rtol",
+                value: self.rtol,
+                expected: "a relative tolerance in [1e-14, 1)",
+            });
+        }
+        if !(self.atol.is_finite() && self.atol > 0.0) {
+            return Err(CoreError::InvalidSetting {
+                name: "atol",
+                value: self.atol,
+                expected: "an absolute tolerance > 0",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One error-controlled method, as seen by the stepper.
+pub trait Method<const N: usize> {
+    /// Order used in the step-size exponent (the lower order of the embedded pair, plus one).
+    const Q: f64;
+    /// PI controller weight of the previous error (0: plain I controller).
+    const BETA: f64;
+    /// Largest step growth factor.
+    const GROW: f64;
+
+    /// Attempts a step of size `h` from `(t, x)` with `f0 = f(t, x, u(t))`; stages are evaluated
+    /// at times clamped to `t_cap`. Writes the new state into `x1` and returns the weighted RMS
+    /// error estimate (non-finite if the trial blew up).
+    #[allow(clippy::too_many_arguments)]
+    fn attempt<S: System<N>, I: InputSource<S::Input>>(
+        &mut self,
+        sys: &S,
+        input: &I,
+        t: f64,
+        h: f64,
+        t_cap: f64,
+        x: &[f64; N],
+        f0: &[f64; N],
+        tol: &Tolerances,
+        x1: &mut [f64; N],
+    ) -> f64;
+
+    /// The step was accepted: write `f(t1, x1)` into `f1` (FSAL methods copy their last stage).
+    fn accept<S: System<N>, I: InputSource<S::Input>>(
+        &mut self,
+        sys: &S,
+        input: &I,
+        t1: f64,
+        x1: &[f64; N],
+        f1: &mut [f64; N],
+    );
+
+    /// Dense output at `theta` in `(0, 1)` of the last accepted step from `(x0, f0)` to `(x1, f1)`.
+    #[allow(clippy::too_many_arguments)]
+    fn dense(&self, theta: f64, h: f64, x0: &[f64; N], x1: &[f64; N], f0: &[f64; N], f1: &[f64; N], out: &mut [f64; N]);
+}
+
+/// Weighted RMS norm of an error vector: `sqrt(mean((e_i / (atol + rtol max(|x_i|, |y_i|)))^2))`.
+#[inline(always)]
+pub(crate) fn error_norm<const N: usize>(e: &[f64; N], x: &[f64; N], y: &[f64; N], tol: &Tolerances) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let sc = tol.atol + tol.rtol * x[i].abs().max(y[i].abs());
+        let r = e[i] / sc;
+        s += r * r;
+    }
+    math::sqrt(s / N as f64)
+}
+
+/// Hairer's initial step guess (explicit Euler probe), at most `h_max`.
+#[allow(clippy::too_many_arguments)]
+fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
+    sys: &S,
+    input: &I,
+    t: f64,
+    t_cap: f64,
+    x: &[f64; N],
+    f0: &[f64; N],
+    tol: &Tolerances,
+    order: f64,
+    h_max: f64,
+) -> f64 {
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..N {
+        let sk = tol.atol + tol.rtol * x[i].abs();
+        let (a, b) = (f0[i] / sk, x[i] / sk);
+        dnf += a * a;
+        dny += b * b;
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        math::sqrt(dny / dnf) * 0.01
+    };
+    h = h.min(h_max);
+    let mut y = [0.0; N];
+    for i in 0..N {
+        y[i] = x[i] + h * f0[i];
+    }
+    let mut f1 = [0.0; N];
+    let t1 = (t + h).min(t_cap);
+    sys.rhs(t1, &y, &input.value(t1), &mut f1);
+    let mut der2 = 0.0;
+    for i in 0..N {
+        let sk = tol.atol + tol.rtol * x[i].abs();
+        let d = (f1[i] - f0[i]) / sk;
+        der2 += d * d;
+    }
+    let der2 = math::sqrt(der2) / h;
+    let der12 = der2.max(math::sqrt(dnf));
+    let h1 = if der12.is_nan() || der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        math::powf(0.01 / der12, 1.0 / order)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// An error-controlled method holding a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveStepper<M, const N: usize> {
+    method: M,
+    tol: Tolerances,
+    t: f64,
+    x: [f64; N],
+    stats: SolverStats,
+}
+
+impl<M, const N: usize> AdaptiveStepper<M, N> {
+    pub(crate) fn new(method: M, tol: Tolerances) -> Self {
+        Self {
+            method,
+            tol,
+            t: 0.0,
+            x: [0.0; N],
+            stats: SolverStats::default(),
+        }
+    }
+}
+
+/// A divergence at `time` with step `h`: the first non-finite entry of `x`, or `fallback`.
+fn diverged<const N: usize>(names: &[&'static str; N], time: f64, h: f64, x: &[f64; N], fallback: usize) -> CoreError {
+    let j = first_non_finite(x).unwrap_or(fallback);
+    CoreError::Diverged {
+        time,
+        variable: names[j],
+        value: if x[j].is_finite() { f64::NAN } else { x[j] },
+        step: h,
+    }
+}
+
+impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
+    fn time(&self) -> f64 {
+        self.t
+    }
+
+    fn state(&self) -> &[f64; N] {
+        &self.x
+    }
+
+    fn set_state(&mut self, t: f64, x: [f64; N]) {
+        self.t = t;
+        self.x = x;
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+
+    fn advance_sampled<S, I, F>(
+        &mut self,
+        sys: &S,
+        input: &I,
+        b: f64,
+        samples: &mut SampleCursor,
+        mut observe: F,
+    ) -> Result<(), CoreError>
+    where
+        S: System<N>,
+        I: InputSource<S::Input>,
+        F: FnMut(usize, f64, &[f64; N]),
+    {
+        check_forward(self.t, b)?;
+        let slack_b = slack(b);
+        if b - self.t <= slack_b {
+            self.t = b; // within round-off of where it is
+            return Ok(());
+        }
+        let names = sys.state_names();
+        let tol = self.tol;
+        let t_cap = b.next_down();
+        let (mut t, mut x) = (self.t, self.x);
+        let (mut f0, mut f1, mut x1, mut out) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        sys.rhs(t, &x, &input.value(t), &mut f0);
+        if let Some(j) = first_non_finite(&f0) {
+            return Err(diverged(&names, t, 0.0, &f0, j));
+        }
+        let expo = 1.0 / M::Q - 0.75 * M::BETA;
+        let mut h = initial_step(sys, input, t, t_cap, &x, &f0, &tol, M::Q, b - t);
+        let mut ln_err_old = math::ln(1e-4);
+        let mut rejected = false;
+        while t < b {
+            let mut last = false;
+            if t + 1.01 * h >= b - slack_b {
+                h = b - t;
+                last = true;
+            }
+            let err = self.method.attempt(sys, input, t, h, t_cap, &x, &f0, &tol, &mut x1);
+            if !(err.is_finite() && first_non_finite(&x1).is_none()) {
+                self.stats.rejected += 1;
+                if h <= 1e-14 * t.abs().max(1e-3) {
+                    // Name the variable whose slope is not finite, if one is (an implicit solve
+                    // spreads a NaN over the whole state), else the first non-finite one.
+                    let ts = (t + h).min(t_cap);
+                    sys.rhs(ts, &x, &input.value(ts), &mut out);
+                    self.set_state(t, x);
+                    if let Some(j) = first_non_finite(&out) {
+                        return Err(diverged(&names, t + h, h, &out, j));
+                    }
+                    return Err(diverged(&names, t + h, h, &x1, 0));
+                }
+                h *= 0.1;
+                rejected = true;
+                continue;
+            }
+            if err <= 1.0 {
+                self.stats.accepted += 1;
+                let t1 = if last { b } else { t + h };
+                self.method.accept(sys, input, t1.min(t_cap), &x1, &mut f1);
+                if let Some(j) = first_non_finite(&f1) {
+                    self.set_state(t, x);
+                    return Err(diverged(&names, t1, h, &f1, j));
+                }
+                let tiny = slack(t1);
+                while let Some((k, ts)) = samples.peek() {
+                    if ts > t1 + tiny {
+                        break;
+                    }
+                    if ts >= t1 - tiny {
+                        observe(k, ts, &x1);
+                    } else {
+                        self.method.dense((ts - t) / h, h, &x, &x1, &f0, &f1, &mut out);
+                        observe(k, ts, &out);
+                    }
+                    samples.advance();
+                }
+                // PI step-size control (Hairer's DOPRI5 form; BETA = 0 is the I controller):
+                // fac = err^expo / err_old^BETA / 0.9, by one ln and one exp.
+                let ln_err = math::ln(err.max(1e-10));
+                let fac = (math::exp(expo * ln_err - M::BETA * ln_err_old) / 0.9).clamp(1.0 / M::GROW, 5.0);
+                let mut h_new = h / fac;
+                if rejected {
+                    h_new = h_new.min(h);
+                }
+                ln_err_old = ln_err.max(math::ln(1e-4));
+                rejected = false;
+                x = x1;
+                f0 = f1;
+                t = t1;
+                h = h_new;
+            } else {
+                self.stats.rejected += 1;
+                if h <= 1e-14 * t.abs().max(1e-3) {
+                    self.set_state(t, x);
+                    return Err(diverged(&names, t + h, h, &x1, 0));
+                }
+                h /= (math::powf(err, 1.0 / M::Q) / 0.9).min(5.0);
+                rejected = true;
+            }
+        }
+        self.set_state(b, x);
+        Ok(())
+    }
+}

@@ -1,0 +1,282 @@
+//! The object-safe layer over the steppers, for FMUs, bindings and hardware in the loop: states
+//! and inputs as slices, inputs held (or ramped) over each communication step, the model chosen
+//! at run time ([`AnySimulator`]). No allocation.
+
+use crate::error::CoreError;
+use crate::input::{Held, Linear};
+use crate::model::{Eps, Hwa, Rwa, SystemKind};
+use crate::params::{EpsParams, HwaParams, RwaParams};
+use crate::ports::{Port, PortValues};
+use crate::solver::{AnyStepper, SolverConfig, SolverStats, Stepper};
+use crate::system::System;
+
+/// A model with its stepper and its current inputs, driven step by step through slices.
+pub trait DynSimulator {
+    /// The model's name, e.g. `EPS`.
+    fn name(&self) -> &'static str;
+    /// The names of the state variables, in state order.
+    fn state_names(&self) -> &[&'static str];
+    /// The input ports, in the order of [`DynSimulator::set_inputs`].
+    fn ports(&self) -> &'static [Port];
+    /// The time of the state [s].
+    fn time(&self) -> f64;
+    /// The state (SI units).
+    fn state(&self) -> &[f64];
+    /// Replaces the state and its time; `x` must have one value per state variable.
+    fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), CoreError>;
+    /// Back to rest at t = 0 with zero inputs.
+    fn reset(&mut self);
+    /// The value held at `port`.
+    fn input(&self, port: Port) -> Result<f64, CoreError>;
+    /// Sets the value at one port (held over the following steps); an error if the model has no
+    /// such port (a rack force on the HWA).
+    fn set_input(&mut self, port: Port, value: f64) -> Result<(), CoreError>;
+    /// Sets every port at once, in [`DynSimulator::ports`] order.
+    fn set_inputs(&mut self, values: &[f64]) -> Result<(), CoreError>;
+    /// Advances to `t_next` with the inputs held.
+    fn advance(&mut self, t_next: f64) -> Result<(), CoreError>;
+    /// Advances to `t_next` with the inputs ramped linearly from the held values to `end` (in
+    /// [`DynSimulator::ports`] order), which are held afterwards.
+    fn advance_interpolated(&mut self, t_next: f64, end: &[f64]) -> Result<(), CoreError>;
+    /// The steps taken so far.
+    fn stats(&self) -> SolverStats;
+}
+
+/// A system, its stepper and the values held at its ports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulator<S: System<N>, const N: usize> {
+    system: S,
+    stepper: AnyStepper<N>,
+    input: S::Input,
+    names: [&'static str; N],
+}
+
+impl<S: System<N>, const N: usize> Simulator<S, N> {
+    /// The system at rest at t = 0 with zero inputs, stepped by `solver`.
+    pub fn new(system: S, solver: SolverConfig) -> Self {
+        let names = system.state_names();
+        Self {
+            system,
+            stepper: solver.stepper(),
+            input: S::Input::default(),
+            names,
+        }
+    }
+
+    /// The system.
+    pub fn system(&self) -> &S {
+        &self.system
+    }
+
+    /// The stepper.
+    pub fn stepper(&self) -> &AnyStepper<N> {
+        &self.stepper
+    }
+
+    /// The state as an array.
+    pub fn state_array(&self) -> &[f64; N] {
+        self.stepper.state()
+    }
+
+    /// The values held at the ports.
+    pub fn inputs(&self) -> &S::Input {
+        &self.input
+    }
+
+    /// Holds `input` at the ports from now on.
+    pub fn hold(&mut self, input: S::Input) {
+        self.input = input;
+    }
+
+    fn values_from(&self, values: &[f64]) -> Result<S::Input, CoreError> {
+        let ports = S::Input::PORTS;
+        if values.len() != ports.len() {
+            return Err(CoreError::Length {
+                what: "inputs",
+                expected: ports.len(),
+                got: values.len(),
+            });
+        }
+        let mut k = 0;
+        Ok(S::Input::from_fn(|_| {
+            k += 1;
+            values[k - 1]
+        }))
+    }
+}
+
+impl<S: System<N>, const N: usize> DynSimulator for Simulator<S, N> {
+    fn name(&self) -> &'static str {
+        self.system.name()
+    }
+
+    fn state_names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    fn ports(&self) -> &'static [Port] {
+        S::Input::PORTS
+    }
+
+    fn time(&self) -> f64 {
+        self.stepper.time()
+    }
+
+    fn state(&self) -> &[f64] {
+        self.stepper.state()
+    }
+
+    fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), CoreError> {
+        let x: [f64; N] = x.try_into().map_err(|_| CoreError::Length {
+            what: "state",
+            expected: N,
+            got: x.len(),
+        })?;
+        self.stepper.set_state(t, x);
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.stepper.reset();
+        self.input = S::Input::default();
+    }
+
+    fn input(&self, port: Port) -> Result<f64, CoreError> {
+        self.input.get(port).ok_or(CoreError::NoSuchPort {
+            system: self.system.name(),
+            port,
+            ports: S::Input::PORTS,
+        })
+    }
+
+    fn set_input(&mut self, port: Port, value: f64) -> Result<(), CoreError> {
+        if self.input.set(port, value) {
+            Ok(())
+        } else {
+            Err(CoreError::NoSuchPort {
+                system: self.system.name(),
+                port,
+                ports: S::Input::PORTS,
+            })
+        }
+    }
+
+    fn set_inputs(&mut self, values: &[f64]) -> Result<(), CoreError> {
+        self.input = self.values_from(values)?;
+        Ok(())
+    }
+
+    fn advance(&mut self, t_next: f64) -> Result<(), CoreError> {
+        self.stepper.advance_to(&self.system, &Held(self.input), t_next)
+    }
+
+    fn advance_interpolated(&mut self, t_next: f64, end: &[f64]) -> Result<(), CoreError> {
+        let end = self.values_from(end)?;
+        let t0 = self.stepper.time();
+        if t_next > t0 {
+            let ramp = Linear {
+                t0,
+                start: self.input,
+                t1: t_next,
+                end,
+            };
+            self.stepper.advance_to(&self.system, &ramp, t_next)?;
+        }
+        self.input = end;
+        Ok(())
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stepper.stats()
+    }
+}
+
+/// One of the three steering models with its stepper, chosen at run time.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnySimulator {
+    /// The EPS.
+    Eps(Simulator<Eps, 10>),
+    /// The HWA.
+    Hwa(Simulator<Hwa, 8>),
+    /// The RWA.
+    Rwa(Simulator<Rwa, 8>),
+}
+
+impl AnySimulator {
+    /// The model of `kind` built from its parameters (only the kind's own set is used), stepped
+    /// by `solver`.
+    pub fn new(kind: SystemKind, eps: &EpsParams, hwa: &HwaParams, rwa: &RwaParams, solver: SolverConfig) -> Self {
+        match kind {
+            SystemKind::Eps => Self::Eps(Simulator::new(Eps::new(*eps), solver)),
+            SystemKind::Hwa => Self::Hwa(Simulator::new(Hwa::new(*hwa), solver)),
+            SystemKind::Rwa => Self::Rwa(Simulator::new(Rwa::new(*rwa), solver)),
+        }
+    }
+
+    /// Which model this is.
+    pub fn kind(&self) -> SystemKind {
+        match self {
+            Self::Eps(_) => SystemKind::Eps,
+            Self::Hwa(_) => SystemKind::Hwa,
+            Self::Rwa(_) => SystemKind::Rwa,
+        }
+    }
+
+    fn inner(&self) -> &dyn DynSimulator {
+        match self {
+            Self::Eps(s) => s,
+            Self::Hwa(s) => s,
+            Self::Rwa(s) => s,
+        }
+    }
+
+    fn inner_mut(&mut self) -> &mut dyn DynSimulator {
+        match self {
+            Self::Eps(s) => s,
+            Self::Hwa(s) => s,
+            Self::Rwa(s) => s,
+        }
+    }
+}
+
+impl DynSimulator for AnySimulator {
+    fn name(&self) -> &'static str {
+        self.inner().name()
+    }
+    fn state_names(&self) -> &[&'static str] {
+        self.inner().state_names()
+    }
+    fn ports(&self) -> &'static [Port] {
+        self.inner().ports()
+    }
+    fn time(&self) -> f64 {
+        self.inner().time()
+    }
+    fn state(&self) -> &[f64] {
+        self.inner().state()
+    }
+    fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), CoreError> {
+        self.inner_mut().set_state(t, x)
+    }
+    fn reset(&mut self) {
+        self.inner_mut().reset()
+    }
+    fn input(&self, port: Port) -> Result<f64, CoreError> {
+        self.inner().input(port)
+    }
+    fn set_input(&mut self, port: Port, value: f64) -> Result<(), CoreError> {
+        self.inner_mut().set_input(port, value)
+    }
+    fn set_inputs(&mut self, values: &[f64]) -> Result<(), CoreError> {
+        self.inner_mut().set_inputs(values)
+    }
+    fn advance(&mut self, t_next: f64) -> Result<(), CoreError> {
+        self.inner_mut().advance(t_next)
+    }
+    fn advance_interpolated(&mut self, t_next: f64, end: &[f64]) -> Result<(), CoreError> {
+        self.inner_mut().advance_interpolated(t_next, end)
+    }
+    fn stats(&self) -> SolverStats {
+        self.inner().stats()
+    }
+}

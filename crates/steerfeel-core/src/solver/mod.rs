@@ -1,0 +1,105 @@
+//! The steppers: fixed-step RK4 and the error-controlled Dopri5 and Rodas4 behind one
+//! [`Stepper`] trait (hold a state, advance it to `t_next` under an input, read it, set it), the
+//! whole-run driver over a [`Sampling`] built on it, and the object-safe layer for FMUs and
+//! bindings. No allocation anywhere in a step.
+
+mod adaptive;
+mod config;
+mod dopri5;
+mod driver;
+mod dynamic;
+mod linalg;
+mod rk4;
+mod rodas4;
+mod sampling;
+
+pub use adaptive::{AdaptiveStepper, Tolerances};
+pub use config::{AnyStepper, SolverConfig, SOLVER_NAMES};
+pub use dopri5::{Dopri5, Dopri5Stepper};
+pub use driver::integrate;
+pub use dynamic::{AnySimulator, DynSimulator, Simulator};
+pub use rk4::{Rk4, Rk4Stepper};
+pub use rodas4::{Rodas4, Rodas4Stepper};
+pub use sampling::{samples_up_to, SampleCursor, Sampling};
+
+use crate::error::CoreError;
+use crate::input::InputSource;
+use crate::system::System;
+
+/// Counts of the steps a stepper took.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolverStats {
+    /// Accepted steps (every step, for RK4).
+    pub accepted: usize,
+    /// Rejected steps (error too large, or a non-finite trial state).
+    pub rejected: usize,
+}
+
+/// A solver holding a state `x(t)` that it advances under a system's inputs.
+///
+/// Every advance treats `[time(), t_next)` as one smooth piece of the inputs: the inputs may
+/// jump at its start (an error-controlled stepper restarts there: fresh derivative, fresh first
+/// step), the state lands exactly on `t_next`, and every stage is evaluated below `t_next`
+/// (right-continuous inputs). A non-finite state stops the advance with
+/// [`CoreError::Diverged`]; the stepper then keeps the last finite state.
+pub trait Stepper<const N: usize> {
+    /// The time of the held state [s].
+    fn time(&self) -> f64;
+
+    /// The held state.
+    fn state(&self) -> &[f64; N];
+
+    /// Replaces the held state and its time.
+    fn set_state(&mut self, t: f64, x: [f64; N]);
+
+    /// Back to rest: the zero state at t = 0.
+    fn reset(&mut self) {
+        self.set_state(0.0, [0.0; N]);
+    }
+
+    /// The steps taken so far.
+    fn stats(&self) -> SolverStats;
+
+    /// Advances to `t_next` under `input`, reporting every sample of `samples` whose time falls
+    /// in `(time(), t_next]` to `observe(k, t_k, x(t_k))` (from the method's dense output, or the
+    /// end state for a sample at `t_next`).
+    fn advance_sampled<S, I, F>(
+        &mut self,
+        system: &S,
+        input: &I,
+        t_next: f64,
+        samples: &mut SampleCursor,
+        observe: F,
+    ) -> Result<(), CoreError>
+    where
+        S: System<N>,
+        I: InputSource<S::Input>,
+        F: FnMut(usize, f64, &[f64; N]);
+
+    /// Advances to `t_next` under `input`.
+    fn advance_to<S, I>(&mut self, system: &S, input: &I, t_next: f64) -> Result<(), CoreError>
+    where
+        S: System<N>,
+        I: InputSource<S::Input>,
+    {
+        self.advance_sampled(system, input, t_next, &mut SampleCursor::none(), |_, _, _| {})
+    }
+}
+
+/// `Err(Backwards)` unless `t_next >= t`.
+pub(crate) fn check_forward(t: f64, t_next: f64) -> Result<(), CoreError> {
+    if t_next >= t {
+        Ok(())
+    } else {
+        Err(CoreError::Backwards {
+            time: t,
+            requested: t_next,
+        })
+    }
+}
+
+/// The index of the first non-finite entry.
+#[inline(always)]
+pub(crate) fn first_non_finite<const N: usize>(x: &[f64; N]) -> Option<usize> {
+    x.iter().position(|v| !v.is_finite())
+}
