@@ -81,12 +81,7 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     let base = load_params(args.params.as_ref())?;
     let mut spec = CalibrationSpec::from_file(&args.spec)?;
     if args.solver.any_given() {
-        let config = args.solver.config()?;
-        let settings = &mut spec.settings;
-        settings.solver = Some(config.name().to_string());
-        settings.dt = config.dt();
-        settings.rtol = config.tolerances().map(|t| t.rtol);
-        settings.atol = config.tolerances().map(|t| t.atol);
+        spec.settings.solver = args.solver.config()?;
     }
     let bar = FitBar::new(global);
     let result = calibrate(&base, &spec, &bar)?;

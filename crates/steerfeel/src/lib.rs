@@ -28,27 +28,24 @@
 //! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
 //! ```
 
-mod calibrate;
 mod error;
-mod experiment;
-pub mod metric;
-mod params;
-mod signal;
-mod solver_options;
-mod trajectory;
+mod input;
+mod io;
+mod run;
+mod study;
 
-pub use calibrate::{
+pub use error::{Error, Result};
+pub use input::{Inputs, Signal, Table};
+pub use io::{Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
+pub use run::{simulate, simulate_from, solver_from_name, solver_from_options, Trajectory};
+pub use steerfeel_core::*;
+pub use study::calibrate::{
     calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,
     Scale, TargetFit, TargetSpec,
 };
-pub use error::{Error, Result};
-pub use experiment::paper_figures;
-pub use experiment::{
-    hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, FamilyMember, NoProgress,
+pub use study::experiment::paper_figures;
+pub use study::experiment::{
+    hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, Member, NoProgress,
     Progress, PAPER_AMPLITUDES,
 };
-pub use params::{Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
-pub use signal::{Inputs, Signal, Table};
-pub use solver_options::{solver_from_name, solver_from_options};
-pub use steerfeel_core::*;
-pub use trajectory::{simulate, simulate_from, Trajectory};
+pub use study::metric;

@@ -15,14 +15,14 @@ use argmin::solver::neldermead::NelderMead;
 use serde::Deserialize;
 
 use crate::error::{Error, Result};
-use crate::experiment::{run_experiment, ExperimentConfig, NoProgress, PAPER_AMPLITUDES};
-use crate::metric::DEFAULT_TAU_FRACTION;
+use crate::study::experiment::{run_experiment, ExperimentConfig, NoProgress, PAPER_AMPLITUDES};
+use crate::study::metric::DEFAULT_TAU_FRACTION;
 use steerfeel_core::{Eps, Hwa, Rwa, Sampling, SolverConfig, SystemKind};
 
-use crate::params::Parameters;
-use crate::signal::{Inputs, Signal, Table};
-use crate::solver_options::solver_from_options;
-use crate::trajectory::{simulate, Trajectory};
+use crate::io::Parameters;
+use crate::input::{Inputs, Signal, Table};
+use crate::run::solver_from_options;
+use crate::run::{simulate, Trajectory};
 
 /// A calibration: free parameters, targets and settings (the `calibrate` TOML file).
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -41,17 +41,13 @@ pub struct CalibrationSpec {
 
 /// Settings of a fit. Defaults in brackets.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(try_from = "FitSettingsFile")]
 pub struct FitSettings {
-    /// Solver during the fit: `rk4`, `dopri5` or `rodas4` [the library default, Dopri5; rk4 when
-    /// only `dt` is given].
-    pub solver: Option<String>,
-    /// RK4 step during the fit [s] (rk4 only) [1e-5].
-    pub dt: Option<f64>,
-    /// Relative tolerance of an adaptive solver [1e-6, the library default].
-    pub rtol: Option<f64>,
-    /// Absolute tolerance of an adaptive solver [1e-8, the library default].
-    pub atol: Option<f64>,
+    /// Solver during the fit [the library default, Dopri5 at rtol 1e-6, atol 1e-8]. In the spec
+    /// file: `solver` (`rk4`, `dopri5`, `rodas4`), `dt` (rk4 only; alone it selects rk4), `rtol`
+    /// and `atol` (adaptive solvers only), by the command line's rule
+    /// ([`crate::solver_from_options`]).
+    pub solver: SolverConfig,
     /// Sample interval of the error metric and of simulated trajectories [s] [1e-3].
     pub sample: f64,
     /// Fraction of the settled angle defining tau_HWA [1 - 1/e].
@@ -68,22 +64,63 @@ pub struct FitSettings {
     pub restarts: usize,
 }
 
-impl FitSettings {
-    /// The solver these settings name: as on the command line, `dt` alone selects RK4, nothing
-    /// selects the library default; a step given to an adaptive solver, or tolerances to RK4,
-    /// are errors.
-    pub fn solver_config(&self) -> Result<SolverConfig> {
-        solver_from_options(self.solver.as_deref(), self.dt, self.rtol, self.atol, "settings.")
+/// `[settings]` as the spec file writes it: the solver by name and optional settings.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+struct FitSettingsFile {
+    solver: Option<String>,
+    dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    sample: f64,
+    tau_fraction: f64,
+    amplitudes: Vec<f64>,
+    max_evaluations: usize,
+    tolerance: f64,
+    initial_step: f64,
+    restarts: usize,
+}
+
+impl Default for FitSettingsFile {
+    fn default() -> Self {
+        let d = FitSettings::default();
+        Self {
+            solver: None,
+            dt: None,
+            rtol: None,
+            atol: None,
+            sample: d.sample,
+            tau_fraction: d.tau_fraction,
+            amplitudes: d.amplitudes,
+            max_evaluations: d.max_evaluations,
+            tolerance: d.tolerance,
+            initial_step: d.initial_step,
+            restarts: d.restarts,
+        }
+    }
+}
+
+impl TryFrom<FitSettingsFile> for FitSettings {
+    type Error = Error;
+
+    fn try_from(f: FitSettingsFile) -> Result<Self> {
+        Ok(Self {
+            solver: solver_from_options(f.solver.as_deref(), f.dt, f.rtol, f.atol, "settings.")?,
+            sample: f.sample,
+            tau_fraction: f.tau_fraction,
+            amplitudes: f.amplitudes,
+            max_evaluations: f.max_evaluations,
+            tolerance: f.tolerance,
+            initial_step: f.initial_step,
+            restarts: f.restarts,
+        })
     }
 }
 
 impl Default for FitSettings {
     fn default() -> Self {
         Self {
-            solver: None,
-            dt: None,
-            rtol: None,
-            atol: None,
+            solver: SolverConfig::DEFAULT,
             sample: 1e-3,
             tau_fraction: DEFAULT_TAU_FRACTION,
             amplitudes: PAPER_AMPLITUDES.to_vec(),
@@ -370,7 +407,6 @@ type Weighted = Vec<(Target, f64)>;
 fn check_spec(base: &Parameters, spec: &CalibrationSpec) -> Result<(Vec<Mapped>, Weighted)> {
     let file = "calibration spec";
     let s = &spec.settings;
-    s.solver_config()?;
     if spec.parameters.is_empty() {
         return Err(bad(file, "parameter".into(), "[]".into(), "at least one [[parameter]]"));
     }
@@ -618,7 +654,7 @@ fn evaluate(params: &Parameters, targets: &[(Target, f64)], settings: &FitSettin
         }
         let config = ExperimentConfig {
             amplitudes,
-            solver: settings.solver_config()?,
+            solver: settings.solver,
             sample_interval: settings.sample,
             tau_fraction: settings.tau_fraction,
             ..ExperimentConfig::default()
@@ -674,7 +710,7 @@ fn evaluate(params: &Parameters, targets: &[(Target, f64)], settings: &FitSettin
                     t_end: t_end + settings.sample,
                     interval: settings.sample,
                 };
-                let solver = settings.solver_config()?;
+                let solver = settings.solver;
                 let traj = match m.system {
                     SystemKind::Eps => simulate(&Eps::new(params.eps), &m.inputs, solver, sampling)?,
                     SystemKind::Hwa => simulate(&Hwa::new(params.hwa), &m.inputs, solver, sampling)?,

@@ -16,10 +16,10 @@ use rayon::prelude::*;
 use crate::error::{Error, Result};
 use steerfeel_core::{samples_up_to, Eps, Hwa, Sampling, SolverConfig};
 
-use crate::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION};
-use crate::params::Parameters;
-use crate::signal::{Inputs, Signal};
-use crate::trajectory::{simulate, Trajectory};
+use crate::study::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION};
+use crate::io::Parameters;
+use crate::input::{Inputs, Signal};
+use crate::run::{simulate, Trajectory};
 
 /// The amplitudes of the paper's Table 1 [N m], index 0 to 12.
 pub const PAPER_AMPLITUDES: [f64; 13] = [
@@ -61,13 +61,14 @@ impl Default for ExperimentConfig {
     }
 }
 
-/// One member of the HWA family (a row of Table 1).
+/// One simulated HWA run of the experiment: a member of the family (a row of Table 1) or the
+/// refined best.
 #[derive(Debug, Clone, PartialEq)]
-pub struct FamilyMember {
-    /// Index in the grid.
-    pub index: usize,
+pub struct Member {
     /// Pulse amplitude T^b_em'(j) [N m].
     pub amplitude: f64,
+    /// The HWA motor torque it was run with, T^b_em'(t)(j) (Eq. 4.6).
+    pub motor_torque: Signal,
     /// Mean relative error of Eq. 4.4 over [0, 5 tau_HWA] [%].
     pub mean_relative_error_pct: f64,
     /// The HWA trajectory.
@@ -97,10 +98,13 @@ pub struct ExperimentResult {
     pub pulse_duration: f64,
     /// Stage a: the EPS trajectory under the reference pulse.
     pub reference: Trajectory,
-    /// Stage b: the grid family, in grid order.
-    pub family: Vec<FamilyMember>,
-    /// The refined best amplitude and its trajectory (index = `family.len()`).
-    pub best: FamilyMember,
+    /// The EPS reference motor torque T^a_em(t) (Eq. 4.5).
+    pub reference_torque: Signal,
+    /// Stage b: the grid family, in grid order (`family[j]` is grid index j).
+    pub family: Vec<Member>,
+    /// The refined best amplitude, its torque and its trajectory (a simulated run, not an
+    /// interpolation; it may coincide with a grid member).
+    pub best: Member,
     /// tau_HWA of the best member [s].
     pub tau_hwa: f64,
     /// End of the error window, 5 tau_HWA [s].
@@ -175,11 +179,14 @@ impl ExperimentConfig {
     }
 }
 
+/// The reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5) of `params.excitation`.
+fn reference_pulse(params: &Parameters) -> Signal {
+    Signal::pulse(params.excitation.reference_amplitude, params.excitation.duration)
+}
+
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
-    let e = &params.excitation;
-    let pulse = Inputs::motor(Signal::pulse(e.reference_amplitude, e.duration));
-    simulate(&Eps::new(params.eps), &pulse, *solver, sampling)
+    simulate(&Eps::new(params.eps), &Inputs::motor(reference_pulse(params)), *solver, sampling)
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
@@ -406,19 +413,22 @@ fn run_with_horizon(
     let best = cache.get(best_amplitude)?;
     let momentary = momentary_relative_error(&ref_angle[..window], &best.angle[..window]);
     let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
-    let excitation_window_error_pct =
-        mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples).unwrap_or(f64::NAN);
+    let excitation_window_error_pct = mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples)
+        .ok_or_else(|| Error::TimeConstant {
+            reason: "the EPS reference stays at 0 over the excitation window [0, tau]: its relative error is undefined"
+                .into(),
+        })?;
     let best_trajectory = best.trajectory.clone();
     let errors = grid_errors(&cache.runs[..total], &ref_angle, window);
+    let duration = params.excitation.duration;
     let family = cache
         .runs
         .into_iter()
         .take(total)
         .zip(errors)
-        .enumerate()
-        .map(|(index, (run, mean_relative_error_pct))| FamilyMember {
-            index,
+        .map(|(run, mean_relative_error_pct)| Member {
             amplitude: run.amplitude,
+            motor_torque: Signal::pulse(run.amplitude, duration),
             mean_relative_error_pct,
             trajectory: run.trajectory,
         })
@@ -426,11 +436,12 @@ fn run_with_horizon(
     Ok(Outcome::Done(Box::new(ExperimentResult {
         config: config.clone(),
         reference_amplitude: params.excitation.reference_amplitude,
-        pulse_duration: params.excitation.duration,
+        pulse_duration: duration,
+        reference_torque: reference_pulse(params),
         reference,
-        best: FamilyMember {
-            index: family.len(),
+        best: Member {
             amplitude: best_amplitude,
+            motor_torque: Signal::pulse(best_amplitude, duration),
             mean_relative_error_pct: best_error,
             trajectory: best_trajectory,
         },

@@ -67,7 +67,7 @@ fn section_names(system: &str) -> &'static [&'static str] {
 pub const EMBEDDED_NAME: &str = "<embedded params/paper.toml>";
 
 /// The embedded default parameter file, as shipped in `params/paper.toml`.
-pub const EMBEDDED_TOML: &str = include_str!("../../../params/paper.toml");
+pub const EMBEDDED_TOML: &str = include_str!("../../../../params/paper.toml");
 
 /// `&` (or `&mut` with a trailing `mut`) of the section named `(system, section)`.
 macro_rules! section_of {

@@ -1,0 +1,5 @@
+//! Studies built on runs: the paper's error measures, its experiment, and calibration.
+
+pub(crate) mod calibrate;
+pub(crate) mod experiment;
+pub mod metric;
