@@ -41,6 +41,7 @@ extern crate std;
 
 mod error;
 mod input;
+pub mod interp;
 mod math;
 mod model;
 mod params;

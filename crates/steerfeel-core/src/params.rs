@@ -246,4 +246,3 @@ pub struct RwaParams {
     /// `[rwa.rack]`
     pub rack: Rack,
 }
-

@@ -72,10 +72,7 @@ pub trait PortValues: Copy + Default + PartialEq + Debug {
     /// `self + k (other - self)` at every port: linear interpolation with `k` in [0, 1].
     #[inline(always)]
     fn lerp(&self, other: &Self, k: f64) -> Self {
-        Self::from_fn(|p| {
-            let (a, b) = (self.get(p).unwrap_or(0.0), other.get(p).unwrap_or(0.0));
-            a + k * (b - a)
-        })
+        Self::from_fn(|p| crate::interp::lerp(self.get(p).unwrap_or(0.0), other.get(p).unwrap_or(0.0), k))
     }
 }
 

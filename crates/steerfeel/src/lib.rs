@@ -1,5 +1,10 @@
-//! steerfeel: column EPS and steer-by-wire (HWA, RWA) steering models, and the experiment that
-//! finds the HWA motor torque whose steering wheel motion matches the EPS.
+//! steerfeel: column EPS and steer-by-wire (HWA, RWA) steering models, and the experiment of
+//! "Driving torque for a steer-by-wire system hand wheel actuator based on the reference driving
+//! torque from an electric power steering system" that finds the HWA motor torque whose steering
+//! wheel motion matches the EPS.
+//!
+//! The models, their parameters and the steppers live in the `no_std` crate `steerfeel-core`,
+//! re-exported here whole; this crate adds what allocates or touches files.
 //!
 //! A short tour:
 //!
@@ -7,25 +12,62 @@
 //!   (`params/paper.toml`); [`Parameters::from_file`] reads and validates a TOML file; every key
 //!   has a unit, the paper's symbol and a default ([`FieldSpec`]).
 //! * **Models** — [`Eps`] (Eqs. 3.1 to 3.5), [`Hwa`] (3.6 to 3.9) and [`Rwa`] (3.10 to 3.13), each
-//!   a [`System`] that writes its derivatives; the worm drive contact is [`WormContact`]
-//!   (Eqs. 3.16 to 3.28). Inputs are [`Signal`]s (pulse, step, ramp, sine, CSV table).
-//! * **Integration** — [`Rk4`] (the paper's fixed step), [`Dopri5`] (explicit, error-controlled)
-//!   and [`Rodas4`] (stiff, Rosenbrock, analytic [`Jacobian`]) step any system on a fixed-size
-//!   `[f64; N]` state, stopping at input switch times; [`SolverConfig`] chooses one (default
-//!   Dopri5 at rtol 1e-6, atol 1e-8: see [`SolverConfig`] for why); [`simulate`] records a
-//!   [`Trajectory`] with any of them.
+//!   a [`System`] whose right-hand side takes its inputs at explicit ports
+//!   ([`EpsPorts`], [`HwaPorts`], [`RwaPorts`]); the worm drive contact is [`WormContact`]
+//!   (Eqs. 3.16 to 3.28).
+//! * **Inputs** — any [`InputSource`]: the open-loop [`Inputs`] of [`Signal`]s (pulse, step, ramp,
+//!   sine, CSV table), [`Held`] values, a [`Linear`] ramp, or a closure ([`FromFn`]).
+//! * **Running** — [`simulate`] records a [`Trajectory`] with any [`SolverConfig`] ([`Rk4`], the
+//!   paper's fixed step; [`Dopri5`], the default; [`Rodas4`] for stiff sets); step by step, a
+//!   [`Stepper`] (from [`SolverConfig::stepper`]) or the object-safe [`DynSimulator`] advances a
+//!   state to any `t_next` — `simulate` is a loop over the same stepper.
 //! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
 //!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors
 //!   ([`ExperimentResult`]); [`metric`] has Eqs. 4.2 to 4.4 and the time constant.
 //! * **Calibration** — [`calibrate`] fits parameters named by their TOML paths, inside bounds,
 //!   to the paper's published results or to measured trajectories ([`CalibrationSpec`]).
 //!
+//! Simulate a model under the paper's pulse, and under an input of your own (a closure):
+//!
 //! ```
-//! use steerfeel::{simulate, Eps, Inputs, Parameters, Rk4, Sampling, Signal};
+//! use steerfeel::{simulate, Eps, EpsPorts, FromFn, Inputs, Parameters, Sampling, Signal, SolverConfig};
 //! let p = Parameters::embedded();
-//! let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
-//! let traj = simulate(&eps, &Rk4 { dt: 1e-5 }, Sampling { t_end: 0.2, interval: 1e-3 }).unwrap();
+//! let eps = Eps::new(p.eps);
+//! let sampling = Sampling { t_end: 0.2, interval: 1e-3 };
+//! let pulse = Inputs::motor(Signal::pulse(4.5, 0.125));
+//! let traj = simulate(&eps, &pulse, SolverConfig::default(), sampling).unwrap();
 //! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
+//!
+//! // A driver torque that grows as t^2 while the motor holds 1 N m: any function of time.
+//! let custom = FromFn(|t: f64| EpsPorts { motor_torque: 1.0, driver_torque: 20.0 * t * t, rack_force: 0.0 });
+//! let traj = simulate(&eps, &custom, SolverConfig::default(), sampling).unwrap();
+//! assert!(traj.row(200)[Eps::STEERING_WHEEL_ANGLE] > 0.0);
+//! ```
+//!
+//! Step a model in a loop, as a controller or a co-simulation master would, with the model
+//! chosen at run time:
+//!
+//! ```
+//! use steerfeel::{AnySimulator, DynSimulator, Parameters, Port, SolverConfig, SystemKind};
+//! let p = Parameters::embedded();
+//! let mut hwa = AnySimulator::new(SystemKind::Hwa, &p.eps, &p.hwa, &p.rwa, SolverConfig::default());
+//! for k in 1..=200 {
+//!     let torque = if k <= 125 { 3.26 } else { 0.0 }; // held over each 1 ms step
+//!     hwa.set_input(Port::MotorTorque, torque).unwrap();
+//!     hwa.advance(k as f64 * 1e-3).unwrap();
+//! }
+//! assert!(hwa.state()[0] > 0.0);
+//! // The HWA has no rack: a rack force is refused, not ignored.
+//! assert!(hwa.set_input(Port::RackForce, 100.0).is_err());
+//! ```
+//!
+//! Run the paper's experiment (stages a and b, the refinement, tau_HWA):
+//!
+//! ```
+//! use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters};
+//! let r = run_experiment(&Parameters::embedded(), &ExperimentConfig::default(), &NoProgress).unwrap();
+//! assert!(r.criterion_met);
+//! println!("s_EPS2HWA = {:.4}, tau_HWA = {:.4} s", r.scaling_coefficient, r.tau_hwa);
 //! ```
 
 mod error;

@@ -283,11 +283,7 @@ pub(crate) fn accelerations<const N: usize>(x: &[f64; N], f: &[f64; N], inv_iner
 
 /// The state Jacobian from the forces' Jacobian `jf`: identity blocks for the kinematic rows,
 /// `jf / J` for the dynamic ones.
-pub(crate) fn jacobian_from_forces<const N: usize>(
-    jf: &[[f64; N]; N],
-    inv_inertia: &[f64],
-    jac: &mut [[f64; N]; N],
-) {
+pub(crate) fn jacobian_from_forces<const N: usize>(jf: &[[f64; N]; N], inv_inertia: &[f64], jac: &mut [[f64; N]; N]) {
     let dofs = inv_inertia.len();
     *jac = [[0.0; N]; N];
     for i in 0..dofs {
@@ -308,4 +304,3 @@ pub(crate) fn kinetic_energy<const N: usize>(x: &[f64; N], inertia: &[f64]) -> f
 pub(crate) fn reciprocals<const D: usize>(inertia: [f64; D]) -> [f64; D] {
     inertia.map(|j| 1.0 / j)
 }
-

@@ -6,7 +6,9 @@ use core::fmt;
 use crate::error::CoreError;
 use crate::input::InputSource;
 use crate::solver::adaptive::Tolerances;
-use crate::solver::{Dopri5, Dopri5Stepper, Rk4, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, SolverStats, Stepper};
+use crate::solver::{
+    Dopri5, Dopri5Stepper, Rk4, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, SolverStats, Stepper,
+};
 use crate::system::System;
 
 /// Which solver integrates the models, with its settings.

@@ -8,9 +8,10 @@
 
 use std::path::Path;
 
-use steerfeel_core::{InputSource, Port, PortValues};
+use steerfeel_core::{interp, InputSource, Port, PortValues};
 
 use crate::error::{Error, Result};
+use crate::io::csv::{csv_error, NumericCsv};
 
 /// A piecewise-linear table: strictly increasing times, values held constant outside.
 #[derive(Debug, Clone, PartialEq)]
@@ -53,67 +54,36 @@ impl Table {
 
     /// Reads a two-column CSV `t,value` (SI units). A first row that is not numeric is a header.
     pub fn from_csv_path(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_csv_str(&text, &path.display().to_string())
+        Self::from_csv(NumericCsv::from_path(path)?, &path.display().to_string())
     }
 
     /// Parses a two-column CSV `t,value`; `source` names it in errors.
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self> {
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .from_reader(text.as_bytes());
+        Self::from_csv(NumericCsv::parse(text, source)?, source)
+    }
+
+    fn from_csv(table: NumericCsv, source: &str) -> Result<Self> {
         let (mut times, mut values) = (Vec::new(), Vec::new());
-        for (i, record) in reader.records().enumerate() {
-            let record = record.map_err(|e| Error::Signal {
-                source_name: source.into(),
-                message: e.to_string(),
-            })?;
-            let line = record.position().map_or(i as u64 + 1, |p| p.line());
-            if record.len() != 2 {
-                return Err(Error::Signal {
-                    source_name: source.into(),
-                    message: format!("line {line}: expected 2 columns (t, value), found {}", record.len()),
-                });
-            }
-            let parsed: Option<(f64, f64)> = record[0].parse().ok().zip(record[1].parse().ok());
-            match parsed {
-                Some((t, v)) => {
-                    times.push(t);
-                    values.push(v);
-                }
-                None if i == 0 => continue, // header row
-                None => {
-                    return Err(Error::Signal {
-                        source_name: source.into(),
-                        message: format!(
-                            "line {line}: `{}`,`{}` is not a pair of numbers",
-                            &record[0], &record[1]
-                        ),
-                    })
-                }
-            }
+        for row in &table.rows {
+            let [t, v] = row.values[..] else {
+                return Err(csv_error(
+                    source,
+                    format!(
+                        "line {}: expected 2 columns (t, value), found {}",
+                        row.line,
+                        row.values.len()
+                    ),
+                ));
+            };
+            times.push(t);
+            values.push(v);
         }
         Self::new(times, values, source)
     }
 
     /// The interpolated value at `t` (held constant before the first and after the last row).
     pub fn value(&self, t: f64) -> f64 {
-        let n = self.times.len();
-        if t <= self.times[0] {
-            return self.values[0];
-        }
-        if t >= self.times[n - 1] {
-            return self.values[n - 1];
-        }
-        let i = self.times.partition_point(|&x| x <= t); // times[i-1] <= t < times[i]
-        let (t0, t1) = (self.times[i - 1], self.times[i]);
-        let (v0, v1) = (self.values[i - 1], self.values[i]);
-        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+        interp::piecewise_linear(&self.times, |i| self.values[i], t)
     }
 
     /// The table's times.

@@ -3,7 +3,7 @@
 
 use steerfeel_core::{integrate, InputSource, Sampling, SolverConfig, System};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 
 /// A sampled trajectory: a time column and one column per state variable (SI units).
 #[derive(Debug, Clone, PartialEq)]
@@ -15,6 +15,24 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
+    /// A trajectory from its parts: `rows` holds `times.len()` rows of `names.len()` values
+    /// (row-major), e.g. a measurement to compare a run with.
+    pub fn new(names: Vec<&'static str>, times: Vec<f64>, rows: Vec<f64>) -> Result<Self> {
+        if rows.len() != times.len() * names.len() {
+            return Err(Error::InvalidSetting {
+                name: "trajectory rows".into(),
+                value: rows.len().to_string(),
+                expected: format!(
+                    "{} times x {} variables = {} values",
+                    times.len(),
+                    names.len(),
+                    times.len() * names.len()
+                ),
+            });
+        }
+        Ok(Self { names, times, rows })
+    }
+
     /// The state variable names, in column order.
     pub fn names(&self) -> &[&'static str] {
         &self.names

@@ -4,6 +4,8 @@
 //! default). A sample where the reference angle is exactly zero (t = 0, from rest) has no
 //! relative error and is left out of every mean; so is nothing else.
 
+use steerfeel_core::interp;
+
 use crate::error::Error;
 
 /// The momentary relative error of Eq. 4.2 in percent, `|cand - ref| / |ref| * 100`;
@@ -32,14 +34,6 @@ pub fn mean_relative_error(reference: &[f64], candidate: &[f64], range: std::ops
 }
 
 pub use steerfeel_core::samples_up_to;
-
-/// The value of a uniformly sampled signal at time `t` by linear interpolation.
-fn interpolate(values: &[f64], interval: f64, t: f64) -> f64 {
-    let x = t / interval;
-    let k = (x.floor() as usize).min(values.len() - 2);
-    let f = x - k as f64;
-    values[k] + f * (values[k + 1] - values[k])
-}
 
 /// The first time the sampled signal reaches `target` (with the signal's sign), interpolated
 /// linearly between samples.
@@ -94,7 +88,7 @@ pub fn time_constant(angle: &[f64], interval: f64, fraction: f64) -> std::result
         if end > t_last * (1.0 + 1e-12) {
             return Err(TimeConstantFailure::HorizonTooShort { needed: end });
         }
-        let settled = interpolate(angle, interval, end);
+        let settled = interp::uniform(angle, interval, end);
         if settled == 0.0 || !settled.is_finite() {
             return Err(TimeConstantFailure::NotFound(format!(
                 "the angle at t = 5 tau = {end:.4} s is {settled}: the system does not move"

@@ -9,17 +9,23 @@
 //! tau_HWA depends on the best member and the window on tau_HWA, so both are solved together by
 //! fixed-point iteration.
 
-use argmin::core::{CostFunction, Executor};
-use argmin::solver::brent::BrentOpt;
+mod cache;
+pub mod paper_figures;
+mod refine;
+
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use steerfeel_core::{samples_up_to, Eps, Hwa, Sampling, SolverConfig};
 
-use crate::study::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION};
-use crate::io::Parameters;
 use crate::input::{Inputs, Signal};
+use crate::io::Parameters;
 use crate::run::{simulate, Trajectory};
+use crate::study::metric::{
+    mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION,
+};
+use cache::{Cache, Run};
+use refine::{refine, surrogate_time_constant};
 
 /// The amplitudes of the paper's Table 1 [N m], index 0 to 12.
 pub const PAPER_AMPLITUDES: [f64; 13] = [
@@ -186,7 +192,12 @@ fn reference_pulse(params: &Parameters) -> Signal {
 
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
-    simulate(&Eps::new(params.eps), &Inputs::motor(reference_pulse(params)), *solver, sampling)
+    simulate(
+        &Eps::new(params.eps),
+        &Inputs::motor(reference_pulse(params)),
+        *solver,
+        sampling,
+    )
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
@@ -198,82 +209,6 @@ pub fn hwa_trajectory(
 ) -> Result<Trajectory> {
     let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation.duration));
     simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling)
-}
-
-/// Simulations of the HWA by amplitude, reused across the fixed-point iterations: each run is
-/// kept with its steering wheel angle column (the surrogate's node values).
-struct Cache<'a> {
-    params: &'a Parameters,
-    solver: SolverConfig,
-    sampling: Sampling,
-    runs: Vec<Run>,
-}
-
-struct Run {
-    amplitude: f64,
-    trajectory: Trajectory,
-    angle: Vec<f64>,
-}
-
-impl Run {
-    fn new(amplitude: f64, trajectory: Trajectory) -> Self {
-        let angle = trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
-        Self {
-            amplitude,
-            trajectory,
-            angle,
-        }
-    }
-}
-
-impl Cache<'_> {
-    fn get(&mut self, amplitude: f64) -> Result<&Run> {
-        if let Some(i) = self.runs.iter().position(|r| r.amplitude == amplitude) {
-            return Ok(&self.runs[i]);
-        }
-        let t = hwa_trajectory(self.params, amplitude, &self.solver, self.sampling)?;
-        self.runs.push(Run::new(amplitude, t));
-        Ok(self.runs.last().expect("pushed"))
-    }
-}
-
-/// The surrogate of the refinement: the HWA steering wheel angle at every sample interpolated
-/// in the amplitude (Lagrange, through a few simulated nodes), and its mean relative error.
-struct Surrogate<'a> {
-    nodes: Vec<(f64, &'a [f64])>,
-    reference: &'a [f64],
-    window: usize,
-}
-
-impl Surrogate<'_> {
-    /// Eq. 4.4 of the interpolated angle at `amplitude` [%].
-    fn error(&self, amplitude: f64) -> f64 {
-        let weights = lagrange_weights(&self.nodes, amplitude);
-        let mut sum = 0.0;
-        let mut n = 0usize;
-        for k in 0..self.window {
-            let r = self.reference[k];
-            if r != 0.0 {
-                let c: f64 = self.nodes.iter().zip(&weights).map(|(&(_, a), w)| w * a[k]).sum();
-                sum += ((c - r) / r).abs(); // Eq. 4.2 without the 100 %
-                n += 1;
-            }
-        }
-        if n == 0 {
-            f64::INFINITY
-        } else {
-            sum / n as f64 * 100.0 // Eq. 4.4
-        }
-    }
-}
-
-impl CostFunction for Surrogate<'_> {
-    type Param = f64;
-    type Output = f64;
-
-    fn cost(&self, amplitude: &f64) -> std::result::Result<f64, argmin::core::Error> {
-        Ok(self.error(*amplitude))
-    }
 }
 
 /// Runs the whole experiment of section 4 on `params`.
@@ -413,8 +348,8 @@ fn run_with_horizon(
     let best = cache.get(best_amplitude)?;
     let momentary = momentary_relative_error(&ref_angle[..window], &best.angle[..window]);
     let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
-    let excitation_window_error_pct = mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples)
-        .ok_or_else(|| Error::TimeConstant {
+    let excitation_window_error_pct =
+        mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples).ok_or_else(|| Error::TimeConstant {
             reason: "the EPS reference stays at 0 over the excitation window [0, tau]: its relative error is undefined"
                 .into(),
         })?;
@@ -458,243 +393,9 @@ fn run_with_horizon(
     })))
 }
 
-/// Most refinement rounds (one HWA simulation each) before the refinement gives up converging.
-const MAX_REFINEMENT_ROUNDS: usize = 30;
-
 /// Eq. 4.4 of each of `runs` over samples `0..window` [%] (infinite where no sample counts).
 fn grid_errors(runs: &[Run], reference: &[f64], window: usize) -> Vec<f64> {
     runs.iter()
         .map(|r| mean_relative_error(reference, &r.angle, 0..window).unwrap_or(f64::INFINITY))
         .collect()
-}
-
-/// The grid's best member and its neighbours, which bracket the minimum: `(lo, hi, best)`, with
-/// `best = (amplitude, error)`. `None` when there is nothing to refine (a single amplitude, or
-/// neighbours within `tolerance`).
-fn bracket(amplitudes: &[f64], errors: &[f64], tolerance: f64) -> (Option<(f64, f64)>, (f64, f64)) {
-    // Sort the grid by amplitude so neighbours bracket the minimum.
-    let mut order: Vec<usize> = (0..errors.len()).collect();
-    order.sort_by(|&a, &b| amplitudes[a].total_cmp(&amplitudes[b]));
-    let pos = (0..order.len())
-        .min_by(|&a, &b| errors[order[a]].total_cmp(&errors[order[b]]))
-        .expect("non-empty grid");
-    let grid_best = (amplitudes[order[pos]], errors[order[pos]]);
-    let lo = amplitudes[order[pos.saturating_sub(1)]];
-    let hi = amplitudes[order[(pos + 1).min(order.len() - 1)]];
-    let range = (order.len() >= 2 && hi - lo > tolerance).then_some((lo, hi));
-    (range, grid_best)
-}
-
-/// Least node spacing of the surrogate in the bracket `[lo, hi]`.
-fn node_spacing(lo: f64, hi: f64, tolerance: f64) -> f64 {
-    ((hi - lo) / 64.0).max(2.0 * tolerance)
-}
-
-/// Where the surrogate through the runs around `estimate` in `[lo, hi]` has its minimum of
-/// Eq. 4.4 over samples `0..window`, to a twentieth of `tolerance` (Brent, argmin).
-fn surrogate_minimiser(
-    runs: &[Run],
-    (lo, hi): (f64, f64),
-    estimate: f64,
-    tolerance: f64,
-    reference: &[f64],
-    window: usize,
-) -> Result<f64> {
-    let nodes = surrogate_nodes(runs, lo, hi, estimate, node_spacing(lo, hi, tolerance));
-    let (a, b) = nodes
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), n| (a.min(n.0), b.max(n.0)));
-    if b - a <= tolerance {
-        return Ok(estimate);
-    }
-    let surrogate = Surrogate {
-        nodes,
-        reference,
-        window,
-    };
-    // Brent's accuracy is 3 (eps |x| + t): eps = sqrt(machine epsilon).
-    let brent = BrentOpt::new(a, b).set_tolerance(f64::EPSILON.sqrt(), tolerance / 60.0);
-    let run = Executor::new(surrogate, brent)
-        .configure(|s| s.max_iters(500))
-        .run()
-        .map_err(|e| Error::Optimizer(e.to_string()))?;
-    run.state()
-        .best_param
-        .ok_or_else(|| Error::Optimizer("no best amplitude".into()))
-}
-
-/// The fixed point of (window, best amplitude, tau_HWA) found on the surrogate of the grid alone,
-/// from `tau`: the window the refinement should start from, so that its first simulation is
-/// already near the answer. No simulation is run; where the surrogate cannot say (no bracket, a
-/// trajectory without a time constant, no convergence), `tau` is returned unchanged.
-fn surrogate_time_constant(config: &ExperimentConfig, runs: &[Run], reference: &[f64], tau: f64) -> f64 {
-    let interval = config.sample_interval;
-    let t_last = (reference.len() - 1) as f64 * interval;
-    let mut current = tau;
-    for _ in 0..50 {
-        if 5.0 * current > t_last {
-            return tau;
-        }
-        let window = samples_up_to(5.0 * current, interval);
-        let errors = grid_errors(&runs[..config.amplitudes.len()], reference, window);
-        let (Some(range), grid_best) = bracket(&config.amplitudes, &errors, config.refine_tolerance) else {
-            return tau;
-        };
-        let Ok(a) = surrogate_minimiser(runs, range, grid_best.0, config.refine_tolerance, reference, window) else {
-            return tau;
-        };
-        let nodes = surrogate_nodes(
-            runs,
-            range.0,
-            range.1,
-            a,
-            node_spacing(range.0, range.1, config.refine_tolerance),
-        );
-        let angle = interpolate_angle(&nodes, a, reference.len());
-        let Ok(next) = time_constant(&angle, interval, config.tau_fraction) else {
-            return tau;
-        };
-        if (next - current).abs() <= 1e-9 * current {
-            return next;
-        }
-        current = next;
-    }
-    tau
-}
-
-/// Refinement of the grid minimum inside its neighbours; returns (amplitude, error), the
-/// amplitude one that was simulated and the error that of its simulation.
-///
-/// Each round interpolates the simulated angles in the amplitude (the surrogate: Lagrange
-/// through at most four simulated nodes around the current estimate, at least
-/// `(hi - lo) / 64` apart so that the solver's round-off is not differentiated), minimises the
-/// surrogate's Eq. 4.4 with Brent (argmin) to a twentieth of the tolerance, and simulates the
-/// minimiser, which becomes a node. It ends when a simulated node lies within half the tolerance
-/// of the surrogate's minimiser. The surrogate is smooth in the amplitude where the adaptive
-/// solver's error is not, so the answer does not jitter with the step sequence; and every
-/// simulation lands near the answer, so one or two rounds usually do.
-fn refine(
-    config: &ExperimentConfig,
-    cache: &mut Cache<'_>,
-    ref_angle: &[f64],
-    window: usize,
-    errors: &[f64],
-    progress: &dyn Progress,
-) -> Result<(f64, f64)> {
-    let tol = config.refine_tolerance;
-    let (range, grid_best) = bracket(&config.amplitudes, errors, tol);
-    let Some((lo, hi)) = range else {
-        return Ok(grid_best);
-    };
-    let real_error = |angle: &[f64]| mean_relative_error(ref_angle, angle, 0..window).unwrap_or(f64::INFINITY);
-    let mut estimate = grid_best.0;
-    for _ in 0..MAX_REFINEMENT_ROUNDS {
-        let minimiser = surrogate_minimiser(&cache.runs, (lo, hi), estimate, tol, ref_angle, window)?;
-        let nearest = cache
-            .runs
-            .iter()
-            .filter(|r| (lo..=hi).contains(&r.amplitude))
-            .min_by(|x, y| {
-                (x.amplitude - minimiser)
-                    .abs()
-                    .total_cmp(&(y.amplitude - minimiser).abs())
-            })
-            .expect("the bracket's ends are simulated");
-        if (nearest.amplitude - minimiser).abs() <= tol / 2.0 {
-            let found = (nearest.amplitude, real_error(&nearest.angle));
-            // Never return worse than the grid.
-            return Ok(if found.1 <= grid_best.1 { found } else { grid_best });
-        }
-        let run = cache.get(minimiser)?;
-        progress.refinement_evaluated(minimiser, real_error(&run.angle));
-        estimate = minimiser;
-    }
-    Err(Error::Optimizer(format!(
-        "the amplitude refinement did not settle in {MAX_REFINEMENT_ROUNDS} rounds in [{lo}, {hi}] N m (last estimate {estimate} N m)"
-    )))
-}
-
-/// The surrogate's angle at `amplitude` at every one of the first `len` samples.
-fn interpolate_angle(nodes: &[(f64, &[f64])], amplitude: f64, len: usize) -> Vec<f64> {
-    let weights = lagrange_weights(nodes, amplitude);
-    (0..len)
-        .map(|k| nodes.iter().zip(&weights).map(|(&(_, a), w)| w * a[k]).sum())
-        .collect()
-}
-
-/// The Lagrange basis of `nodes` at `amplitude`.
-fn lagrange_weights(nodes: &[(f64, &[f64])], amplitude: f64) -> Vec<f64> {
-    (0..nodes.len())
-        .map(|i| {
-            let ai = nodes[i].0;
-            nodes
-                .iter()
-                .enumerate()
-                .filter(|&(j, _)| j != i)
-                .map(|(_, &(aj, _))| (amplitude - aj) / (ai - aj))
-                .product()
-        })
-        .collect()
-}
-
-/// The surrogate's nodes: the simulated run nearest `estimate` in `[lo, hi]`, then the nearest
-/// ones on alternate sides, each at least `spacing` from those taken, four at most.
-fn surrogate_nodes(runs: &[Run], lo: f64, hi: f64, estimate: f64, spacing: f64) -> Vec<(f64, &[f64])> {
-    let mut inside: Vec<&Run> = runs.iter().filter(|r| (lo..=hi).contains(&r.amplitude)).collect();
-    inside.sort_by(|x, y| {
-        (x.amplitude - estimate)
-            .abs()
-            .total_cmp(&(y.amplitude - estimate).abs())
-    });
-    let mut taken: Vec<&Run> = Vec::with_capacity(4);
-    let far_enough = |taken: &[&Run], r: &Run| taken.iter().all(|t| (t.amplitude - r.amplitude).abs() >= spacing);
-    if let Some(first) = inside.first() {
-        taken.push(first);
-    }
-    let centre = taken.first().map_or(estimate, |r| r.amplitude);
-    let (mut left, mut right): (Vec<&Run>, Vec<&Run>) = inside.iter().skip(1).partition(|r| r.amplitude < centre);
-    left.reverse();
-    right.reverse();
-    // Alternate sides, nearest first; a side that runs out leaves the places to the other.
-    let mut side_left = true;
-    while taken.len() < 4 && !(left.is_empty() && right.is_empty()) {
-        let side = if (side_left && !left.is_empty()) || right.is_empty() {
-            &mut left
-        } else {
-            &mut right
-        };
-        if let Some(r) = side.pop() {
-            if far_enough(&taken, r) {
-                taken.push(r);
-                side_left = !side_left;
-            }
-        }
-    }
-    taken.iter().map(|r| (r.amplitude, r.angle.as_slice())).collect()
-}
-
-/// The figures the paper publishes, for side-by-side comparison.
-pub mod paper_figures {
-    /// Table 1, mean relative error [%] of each of [`super::PAPER_AMPLITUDES`].
-    pub const TABLE1_ERROR_PCT: [f64; 13] = [
-        96.688, 96.688, 92.303, 69.422, 54.543, 39.854, 25.229, 10.648, 4.568, 4.605, 6.718, 18.556, 32.827,
-    ];
-    /// The best amplitude T_em'Amp [N m] (Eq. 4.8).
-    pub const BEST_AMPLITUDE: f64 = 3.2769;
-    /// Its mean relative error [%].
-    pub const BEST_ERROR_PCT: f64 = 4.568;
-    /// tau_HWA [s].
-    pub const TAU_HWA: f64 = 0.983;
-    /// s_EPS2HWA (Eq. 5.1).
-    pub const SCALING_COEFFICIENT: f64 = 0.7282;
-    /// Mean momentary error inside the excitation window [0, 125 ms] [%].
-    pub const EXCITATION_WINDOW_ERROR_PCT: f64 = 21.8;
-
-    /// The paper's Table 1 error for an amplitude of its grid, if it is one.
-    pub fn table1_error(amplitude: f64) -> Option<f64> {
-        super::PAPER_AMPLITUDES
-            .iter()
-            .position(|&a| a == amplitude)
-            .map(|i| TABLE1_ERROR_PCT[i])
-    }
 }

@@ -1,0 +1,193 @@
+//! Reading a parameter file: TOML parsed, every key checked against the schema (unknown keys
+//! with a suggestion, missing keys, values outside their constraint), hwa/rwa inherited from eps.
+
+
+use steerfeel_core::Section;
+
+use super::{describe, section_names, Parameters, EPS_SECTIONS, SYSTEMS};
+use crate::error::{did_you_mean, Error, Result};
+
+impl Parameters {
+    /// Parses and validates parameter TOML; `file` names the source in error messages.
+    pub fn from_toml_str(text: &str, file: &str) -> Result<Self> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| Error::ParamsSyntax {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let mut params = Parameters::default();
+        for (name, value) in &table {
+            if !SYSTEMS.contains(&name.as_str()) {
+                return Err(unknown(file, name, SYSTEMS.iter().copied()));
+            }
+            if value.as_table().is_none() {
+                return Err(Error::InvalidValue {
+                    file: file.into(),
+                    key: name.clone(),
+                    value: value.to_string(),
+                    expected: "a table".into(),
+                });
+            }
+        }
+        let empty = toml::Table::new();
+        let get_table = |name: &str| table.get(name).and_then(|v| v.as_table()).unwrap_or(&empty);
+
+        // eps and excitation: every key required.
+        let eps = get_table("eps");
+        check_section_names(file, "eps", eps)?;
+        for section in EPS_SECTIONS {
+            let sub = sub_table(file, "eps", section, eps)?;
+            let target = params.section_mut("eps", section).expect("eps section");
+            read_section(file, &format!("eps.{section}"), sub, target, true)?;
+        }
+        let exc = get_table("excitation");
+        read_section(file, "excitation", Some(exc), &mut params.excitation, true)?;
+        if !table.contains_key("excitation") {
+            return Err(Error::MissingKey {
+                file: file.into(),
+                key: "excitation".into(),
+                expected: "the [excitation] table".into(),
+            });
+        }
+
+        // hwa and rwa: inherit from eps, then override.
+        params.inherit_from_eps();
+        for system in ["hwa", "rwa"] {
+            let t = get_table(system);
+            check_section_names(file, system, t)?;
+            for &section in section_names(system) {
+                let sub = sub_table(file, system, section, t)?;
+                if let Some(sub) = sub {
+                    let prefix = format!("{system}.{section}");
+                    let target = params.section_mut(system, section).expect("section");
+                    read_section(file, &prefix, Some(sub), target, false)?;
+                    for key in sub.keys() {
+                        params.overrides.insert(format!("{prefix}.{key}"));
+                    }
+                }
+            }
+        }
+        Ok(params)
+    }
+
+    /// Copies every `eps` value into the `hwa`/`rwa` keys that are not overridden.
+    fn inherit_from_eps(&mut self) {
+        for system in ["hwa", "rwa"] {
+            for &section in section_names(system) {
+                let fields = self.section("eps", section).expect("eps").fields();
+                for f in fields {
+                    let path = format!("{system}.{section}.{}", f.key);
+                    if self.overrides.contains(&path) {
+                        continue;
+                    }
+                    let v = self.section("eps", section).and_then(|s| s.get(f.key)).expect("key");
+                    *self
+                        .section_mut(system, section)
+                        .and_then(|s| s.get_mut(f.key))
+                        .expect("key") = v;
+                }
+            }
+        }
+    }
+
+}
+
+fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<Item = &'a str>) -> Error {
+    Error::UnknownKey {
+        file: file.into(),
+        key: key.into(),
+        hint: did_you_mean(key.rsplit('.').next().unwrap_or(key), candidates),
+    }
+}
+
+fn check_section_names(file: &str, system: &str, t: &toml::Table) -> Result<()> {
+    let names = section_names(system);
+    for (name, v) in t {
+        if !names.contains(&name.as_str()) {
+            return Err(unknown(file, &format!("{system}.{name}"), names.iter().copied()));
+        }
+        if v.as_table().is_none() {
+            return Err(Error::InvalidValue {
+                file: file.into(),
+                key: format!("{system}.{name}"),
+                value: v.to_string(),
+                expected: "a table".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn sub_table<'t>(file: &str, system: &str, section: &str, t: &'t toml::Table) -> Result<Option<&'t toml::Table>> {
+    match t.get(section) {
+        None => Ok(None),
+        Some(v) => v.as_table().map(Some).ok_or_else(|| Error::InvalidValue {
+            file: file.into(),
+            key: format!("{system}.{section}"),
+            value: v.to_string(),
+            expected: "a table".into(),
+        }),
+    }
+}
+
+fn read_section(
+    file: &str,
+    prefix: &str,
+    table: Option<&toml::Table>,
+    target: &mut dyn Section,
+    required: bool,
+) -> Result<()> {
+    let fields = target.fields();
+    let empty = toml::Table::new();
+    let table = match table {
+        Some(t) => t,
+        None if required => {
+            return Err(Error::MissingKey {
+                file: file.into(),
+                key: prefix.into(),
+                expected: format!("the [{prefix}] table"),
+            })
+        }
+        None => &empty,
+    };
+    for (key, value) in table {
+        let Some(spec) = fields.iter().find(|f| f.key == key) else {
+            return Err(unknown(file, &format!("{prefix}.{key}"), fields.iter().map(|f| f.key)));
+        };
+        let full = format!("{prefix}.{key}");
+        let expected = describe(spec.constraint, spec.unit);
+        let v = match value {
+            toml::Value::Float(f) => *f,
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(Error::InvalidValue {
+                    file: file.into(),
+                    key: full,
+                    value: other.to_string(),
+                    expected,
+                })
+            }
+        };
+        if !spec.constraint.admits(v) {
+            return Err(Error::InvalidValue {
+                file: file.into(),
+                key: full,
+                value: value.to_string(),
+                expected,
+            });
+        }
+        *target.get_mut(key).expect("key in schema") = v;
+    }
+    if required {
+        for f in fields {
+            if !table.contains_key(f.key) {
+                return Err(Error::MissingKey {
+                    file: file.into(),
+                    key: format!("{prefix}.{}", f.key),
+                    expected: format!("{} [{}] ({})", f.meaning, f.unit, f.symbol),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
