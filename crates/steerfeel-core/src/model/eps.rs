@@ -2,7 +2,6 @@
 
 use crate::model::parts::{reciprocals, ColumnDamping, Drive, HandWheel, RackLink};
 use crate::model::steering_model;
-use crate::model::worm::WormContact;
 use crate::params::EpsParams;
 use crate::ports::EpsPorts;
 
@@ -45,47 +44,15 @@ impl Eps {
             params.rack.mass,
         ];
         Self {
-            hand_wheel: HandWheel {
-                steering_wheel: 0,
-                column: 1,
-                rate,
-                wheel: params.steering_wheel,
-                bar: params.torsion_bar,
-            },
-            rack: RackLink {
-                column: 1,
-                position: 4,
-                rate,
-                rack: params.rack,
-            },
-            column: ColumnDamping {
-                column: 1,
-                rate,
-                params: params.column,
-            },
-            drive: Drive {
-                column: 1,
-                worm: 2,
-                motor_angle: 3,
-                rate,
-                motor: params.motor,
-                contact: WormContact::new(&params.worm_drive),
-            },
+            hand_wheel: HandWheel::new(0, 1, rate, params.steering_wheel, params.torsion_bar),
+            rack: RackLink::new(1, 4, rate, params.rack),
+            column: ColumnDamping::new(1, rate, params.column),
+            drive: Drive::new(1, 2, 3, rate, params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,
         }
     }
-
-    /// The parameters the model was built with.
-    pub fn params(&self) -> &EpsParams {
-        &self.params
-    }
-
-    /// The worm drive contact derived from `params().worm_drive`.
-    pub fn contact(&self) -> &WormContact {
-        &self.drive.contact
-    }
 }
 
-steering_model!(Eps, 10, EpsPorts, "EPS", [hand_wheel, rack, column, drive]);
+steering_model!(Eps, 10, EpsParams, EpsPorts, "EPS", [hand_wheel, rack, column, drive]);

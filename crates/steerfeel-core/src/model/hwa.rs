@@ -3,7 +3,6 @@
 
 use crate::model::parts::{reciprocals, ColumnDamping, Drive, HandWheel};
 use crate::model::steering_model;
-use crate::model::worm::WormContact;
 use crate::params::HwaParams;
 use crate::ports::HwaPorts;
 
@@ -42,42 +41,15 @@ impl Hwa {
             params.motor.inertia,
         ];
         Self {
-            hand_wheel: HandWheel {
-                steering_wheel: 0,
-                column: 1,
-                rate,
-                wheel: params.steering_wheel,
-                bar: params.torsion_bar,
-            },
+            hand_wheel: HandWheel::new(0, 1, rate, params.steering_wheel, params.torsion_bar),
             // Eq. 3.7 has no rack term: nothing but the damping and the contact joins the column.
-            column: ColumnDamping {
-                column: 1,
-                rate,
-                params: params.column,
-            },
-            drive: Drive {
-                column: 1,
-                worm: 2,
-                motor_angle: 3,
-                rate,
-                motor: params.motor,
-                contact: WormContact::new(&params.worm_drive),
-            },
+            column: ColumnDamping::new(1, rate, params.column),
+            drive: Drive::new(1, 2, 3, rate, params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,
         }
     }
-
-    /// The parameters the model was built with.
-    pub fn params(&self) -> &HwaParams {
-        &self.params
-    }
-
-    /// The worm drive contact derived from `params().worm_drive`.
-    pub fn contact(&self) -> &WormContact {
-        &self.drive.contact
-    }
 }
 
-steering_model!(Hwa, 8, HwaPorts, "HWA", [hand_wheel, column, drive]);
+steering_model!(Hwa, 8, HwaParams, HwaPorts, "HWA", [hand_wheel, column, drive]);

@@ -17,10 +17,23 @@ pub use kind::SystemKind;
 pub use rwa::Rwa;
 
 /// Implements [`crate::System`] and [`crate::EnergyAudit`] for a model struct with fields
-/// `inertia` and `inv_inertia` (one entry per degree of freedom) and the listed part fields,
-/// whose rows are summed in the order given.
+/// `params`, `inertia` and `inv_inertia` (one entry per degree of freedom), a `drive`, and the
+/// listed part fields, whose rows are summed in the order given; and its `params()` and
+/// `contact()` accessors.
 macro_rules! steering_model {
-    ($model:ident, $n:literal, $ports:ty, $name:literal, [$($part:ident),+ $(,)?]) => {
+    ($model:ident, $n:literal, $params:ty, $ports:ty, $name:literal, [$($part:ident),+ $(,)?]) => {
+        impl $model {
+            /// The parameters the model was built with.
+            pub fn params(&self) -> &$params {
+                &self.params
+            }
+
+            /// The worm drive contact derived from `params().worm_drive`.
+            pub fn contact(&self) -> &$crate::WormContact {
+                &self.drive.contact
+            }
+        }
+
         impl $crate::System<$n> for $model {
             type Input = $ports;
 

@@ -8,7 +8,7 @@
 //! drive), so each sum is formed as the paper writes it.
 
 use crate::model::worm::WormContact;
-use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar};
+use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar, WormDrive};
 use crate::ports::{Port, PortValues};
 
 /// One physical part: its rows of a model of `N` states with inputs `U`.
@@ -52,6 +52,19 @@ pub(crate) struct HandWheel {
     pub rate: usize,
     pub wheel: SteeringWheel,
     pub bar: TorsionBar,
+}
+
+impl HandWheel {
+    /// The part on theta_sw at `steering_wheel` and theta_ww at `column`, rates `rate` later.
+    pub fn new(steering_wheel: usize, column: usize, rate: usize, wheel: SteeringWheel, bar: TorsionBar) -> Self {
+        Self {
+            steering_wheel,
+            column,
+            rate,
+            wheel,
+            bar,
+        }
+    }
 }
 
 impl<const N: usize, U: PortValues> Part<N, U> for HandWheel {
@@ -108,6 +121,16 @@ pub(crate) struct RackLink {
 }
 
 impl RackLink {
+    /// The part on theta_ww at `column` and x_r at `position`, rates `rate` later.
+    pub fn new(column: usize, position: usize, rate: usize, rack: Rack) -> Self {
+        Self {
+            column,
+            position,
+            rate,
+            rack,
+        }
+    }
+
     /// The rack's stretch `C_f theta_ww - x_r` [m].
     #[inline(always)]
     fn stretch<const N: usize>(&self, x: &[f64; N]) -> f64 {
@@ -170,6 +193,13 @@ pub(crate) struct ColumnDamping {
     pub params: Column,
 }
 
+impl ColumnDamping {
+    /// The damping of theta_ww at `column`, its rate `rate` later.
+    pub fn new(column: usize, rate: usize, params: Column) -> Self {
+        Self { column, rate, params }
+    }
+}
+
 impl<const N: usize, U: PortValues> Part<N, U> for ColumnDamping {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
@@ -204,6 +234,28 @@ pub(crate) struct Drive {
     pub rate: usize,
     pub motor: Motor,
     pub contact: WormContact,
+}
+
+impl Drive {
+    /// The drive on theta_ww at `column`, theta_wg at `worm`, theta_em at `motor_angle`, rates
+    /// `rate` later; the contact is derived from `worm_drive` here, once.
+    pub fn new(
+        column: usize,
+        worm: usize,
+        motor_angle: usize,
+        rate: usize,
+        motor: Motor,
+        worm_drive: &WormDrive,
+    ) -> Self {
+        Self {
+            column,
+            worm,
+            motor_angle,
+            rate,
+            motor,
+            contact: WormContact::new(worm_drive),
+        }
+    }
 }
 
 impl<const N: usize, U: PortValues> Part<N, U> for Drive {

@@ -3,7 +3,6 @@
 
 use crate::model::parts::{reciprocals, ColumnDamping, Drive, RackLink};
 use crate::model::steering_model;
-use crate::model::worm::WormContact;
 use crate::params::RwaParams;
 use crate::ports::RwaPorts;
 
@@ -42,40 +41,14 @@ impl Rwa {
             params.rack.mass,
         ];
         Self {
-            rack: RackLink {
-                column: 0,
-                position: 3,
-                rate,
-                rack: params.rack,
-            },
-            column: ColumnDamping {
-                column: 0,
-                rate,
-                params: params.column,
-            },
-            drive: Drive {
-                column: 0,
-                worm: 1,
-                motor_angle: 2,
-                rate,
-                motor: params.motor,
-                contact: WormContact::new(&params.worm_drive),
-            },
+            rack: RackLink::new(0, 3, rate, params.rack),
+            column: ColumnDamping::new(0, rate, params.column),
+            drive: Drive::new(0, 1, 2, rate, params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,
         }
     }
-
-    /// The parameters the model was built with.
-    pub fn params(&self) -> &RwaParams {
-        &self.params
-    }
-
-    /// The worm drive contact derived from `params().worm_drive`.
-    pub fn contact(&self) -> &WormContact {
-        &self.drive.contact
-    }
 }
 
-steering_model!(Rwa, 8, RwaPorts, "RWA", [rack, column, drive]);
+steering_model!(Rwa, 8, RwaParams, RwaPorts, "RWA", [rack, column, drive]);

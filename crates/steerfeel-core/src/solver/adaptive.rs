@@ -10,7 +10,7 @@ use crate::error::CoreError;
 use crate::input::InputSource;
 use crate::math;
 use crate::solver::sampling::slack;
-use crate::solver::{check_forward, first_non_finite, SampleCursor, SolverStats, Stepper};
+use crate::solver::{check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper};
 use crate::system::System;
 
 /// Relative and absolute tolerances of an error-controlled solver.
@@ -42,6 +42,38 @@ impl Tolerances {
         Ok(())
     }
 }
+
+/// Declares an error-controlled solver's settings type (its tolerances, checked by `new`) and
+/// the stepper type it builds, for the method whose stages are the module's `Stages<N>`
+/// (`Stages::<N>::default()` is their start).
+macro_rules! adaptive_solver {
+    ($(#[$doc:meta])* $name:ident, $stepper:ident) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name {
+            /// Relative and absolute tolerances.
+            pub tol: Tolerances,
+        }
+
+        #[doc = concat!("[`", stringify!($name), "`] holding a state.")]
+        pub type $stepper<const N: usize> = AdaptiveStepper<Stages<N>, N>;
+
+        impl $name {
+            /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
+            pub fn new(rtol: f64, atol: f64) -> Result<Self, CoreError> {
+                let tol = Tolerances { rtol, atol };
+                tol.validate()?;
+                Ok(Self { tol })
+            }
+
+            /// A stepper with these settings, at rest at t = 0.
+            pub fn stepper<const N: usize>(&self) -> $stepper<N> {
+                AdaptiveStepper::new(Stages::<N>::default(), self.tol)
+            }
+        }
+    };
+}
+pub(crate) use adaptive_solver;
 
 /// One error-controlled method, as seen by the stepper.
 pub trait Method<const N: usize> {
@@ -179,22 +211,7 @@ fn diverged<const N: usize>(names: &[&'static str; N], time: f64, h: f64, x: &[f
 }
 
 impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
-    fn time(&self) -> f64 {
-        self.t
-    }
-
-    fn state(&self) -> &[f64; N] {
-        &self.x
-    }
-
-    fn set_state(&mut self, t: f64, x: [f64; N]) {
-        self.t = t;
-        self.x = x;
-    }
-
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
+    held_state_accessors!();
 
     fn advance_sampled<S, I, F>(
         &mut self,

@@ -7,41 +7,14 @@
 
 use crate::error::CoreError;
 use crate::input::InputSource;
-use crate::solver::adaptive::{error_norm, AdaptiveStepper, Method, Tolerances};
+use crate::solver::adaptive::{adaptive_solver, error_norm, AdaptiveStepper, Method, Tolerances};
 use crate::system::System;
 
-/// The Dormand-Prince 5(4) solver's settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Dopri5 {
-    /// Relative and absolute tolerances.
-    pub tol: Tolerances,
-}
-
-/// Dopri5 holding a state.
-pub type Dopri5Stepper<const N: usize> = AdaptiveStepper<Stages<N>, N>;
-
-impl Dopri5 {
-    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
-    pub fn new(rtol: f64, atol: f64) -> Result<Self, CoreError> {
-        let tol = Tolerances { rtol, atol };
-        tol.validate()?;
-        Ok(Self { tol })
-    }
-
-    /// A stepper with these settings, at rest at t = 0.
-    pub fn stepper<const N: usize>(&self) -> Dopri5Stepper<N> {
-        AdaptiveStepper::new(
-            Stages {
-                k3: [0.0; N],
-                k4: [0.0; N],
-                k5: [0.0; N],
-                k6: [0.0; N],
-                k7: [0.0; N],
-            },
-            self.tol,
-        )
-    }
-}
+adaptive_solver!(
+    /// The Dormand-Prince 5(4) solver's settings.
+    Dopri5,
+    Dopri5Stepper
+);
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -88,6 +61,18 @@ pub struct Stages<const N: usize> {
     k5: [f64; N],
     k6: [f64; N],
     k7: [f64; N],
+}
+
+impl<const N: usize> Default for Stages<N> {
+    fn default() -> Self {
+        Self {
+            k3: [0.0; N],
+            k4: [0.0; N],
+            k5: [0.0; N],
+            k6: [0.0; N],
+            k7: [0.0; N],
+        }
+    }
 }
 
 impl<const N: usize> Method<N> for Stages<N> {

@@ -86,6 +86,30 @@ pub trait Stepper<const N: usize> {
     }
 }
 
+/// The four accessors of a stepper that keeps its time, state and counts in fields `t`, `x`
+/// and `stats`, for inside its `impl Stepper` block.
+macro_rules! held_state_accessors {
+    () => {
+        fn time(&self) -> f64 {
+            self.t
+        }
+
+        fn state(&self) -> &[f64; N] {
+            &self.x
+        }
+
+        fn set_state(&mut self, t: f64, x: [f64; N]) {
+            self.t = t;
+            self.x = x;
+        }
+
+        fn stats(&self) -> SolverStats {
+            self.stats
+        }
+    };
+}
+pub(crate) use held_state_accessors;
+
 /// `Err(Backwards)` unless `t_next >= t`.
 pub(crate) fn check_forward(t: f64, t_next: f64) -> Result<(), CoreError> {
     if t_next >= t {

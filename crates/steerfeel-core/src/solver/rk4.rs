@@ -8,7 +8,7 @@ use crate::error::CoreError;
 use crate::input::InputSource;
 use crate::math;
 use crate::solver::sampling::slack;
-use crate::solver::{check_forward, first_non_finite, SampleCursor, SolverStats, Stepper};
+use crate::solver::{check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper};
 use crate::system::System;
 
 /// The fixed-step RK4 solver's settings.
@@ -129,22 +129,7 @@ impl<const N: usize> Rk4Stepper<N> {
 }
 
 impl<const N: usize> Stepper<N> for Rk4Stepper<N> {
-    fn time(&self) -> f64 {
-        self.t
-    }
-
-    fn state(&self) -> &[f64; N] {
-        &self.x
-    }
-
-    fn set_state(&mut self, t: f64, x: [f64; N]) {
-        self.t = t;
-        self.x = x;
-    }
-
-    fn stats(&self) -> SolverStats {
-        self.stats
-    }
+    held_state_accessors!();
 
     fn advance_sampled<S, I, F>(
         &mut self,

@@ -8,40 +8,15 @@
 
 use crate::error::CoreError;
 use crate::input::InputSource;
-use crate::solver::adaptive::{error_norm, AdaptiveStepper, Method, Tolerances};
+use crate::solver::adaptive::{adaptive_solver, error_norm, AdaptiveStepper, Method, Tolerances};
 use crate::solver::linalg::{lu_factor, lu_solve};
 use crate::system::System;
 
-/// The Rodas4 solver's settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rodas4 {
-    /// Relative and absolute tolerances.
-    pub tol: Tolerances,
-}
-
-/// Rodas4 holding a state.
-pub type Rodas4Stepper<const N: usize> = AdaptiveStepper<Stages<N>, N>;
-
-impl Rodas4 {
-    /// The solver with relative tolerance `rtol` and absolute tolerance `atol`, checked.
-    pub fn new(rtol: f64, atol: f64) -> Result<Self, CoreError> {
-        let tol = Tolerances { rtol, atol };
-        tol.validate()?;
-        Ok(Self { tol })
-    }
-
-    /// A stepper with these settings, at rest at t = 0.
-    pub fn stepper<const N: usize>(&self) -> Rodas4Stepper<N> {
-        AdaptiveStepper::new(
-            Stages {
-                jac: [[0.0; N]; N],
-                piv: [0; N],
-                dfdt: [0.0; N],
-            },
-            self.tol,
-        )
-    }
-}
+adaptive_solver!(
+    /// The Rodas4 solver's settings.
+    Rodas4,
+    Rodas4Stepper
+);
 
 // Hairer's RODAS coefficients (METH = 1), in the transformed form
 // (I/(h gamma) - J) k_i = f(t + c_i h, x + sum a_ij k_j) + sum (c_ij / h) k_j + h d_i f_t.
@@ -85,6 +60,16 @@ pub struct Stages<const N: usize> {
     jac: [[f64; N]; N],
     piv: [usize; N],
     dfdt: [f64; N],
+}
+
+impl<const N: usize> Default for Stages<N> {
+    fn default() -> Self {
+        Self {
+            jac: [[0.0; N]; N],
+            piv: [0; N],
+            dfdt: [0.0; N],
+        }
+    }
 }
 
 impl<const N: usize> Method<N> for Stages<N> {
