@@ -6,9 +6,10 @@ use std::path::PathBuf;
 use anyhow::Result;
 use steerfeel::{calibrate, CalibrationResult, CalibrationSpec};
 
-use crate::load_params;
 use crate::output::write_atomic;
+use crate::params::ParamsArg;
 use crate::progress::{FitBar, GlobalOptions};
+use crate::solver::{HintDivergence as _, SolverArgs};
 
 /// Options of `steerfeel calibrate`.
 #[derive(Debug, clap::Args)]
@@ -16,9 +17,9 @@ pub struct CalibrateArgs {
     /// The calibration spec: `[settings]`, `[[parameter]]` and `[[target]]` tables (see README).
     #[arg(long, value_name = "FILE")]
     pub spec: PathBuf,
-    /// The starting parameter set (default: the embedded params/paper.toml).
-    #[arg(long, value_name = "FILE")]
-    pub params: Option<PathBuf>,
+    /// The starting parameter set.
+    #[command(flatten)]
+    pub params: ParamsArg,
     /// Where to write the fitted parameter set (documented TOML).
     #[arg(long, value_name = "FILE.toml")]
     pub out: PathBuf,
@@ -28,7 +29,7 @@ pub struct CalibrateArgs {
     /// The solver during the fit; any of these options replaces the spec's `[settings]` solver,
     /// `dt`, `rtol` and `atol` together.
     #[command(flatten)]
-    pub solver: crate::solver::SolverArgs,
+    pub solver: SolverArgs,
 }
 
 /// The fit report: each target (value, fit, residual) and each parameter (start, fit, bounds).
@@ -78,13 +79,13 @@ pub fn report_text(r: &CalibrationResult) -> String {
 
 /// Runs `steerfeel calibrate`.
 pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
-    let base = load_params(args.params.as_ref())?;
+    let base = args.params.load()?;
     let mut spec = CalibrationSpec::from_file(&args.spec)?;
     if args.solver.any_given() {
         spec.settings.solver = args.solver.config()?;
     }
     let bar = FitBar::new(global);
-    let result = calibrate(&base, &spec, &bar)?;
+    let result = calibrate(&base, &spec, &bar).hint_divergence(&spec.settings.solver)?;
     drop(bar);
     let report = report_text(&result);
     let header = format!(

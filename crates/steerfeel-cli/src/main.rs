@@ -6,17 +6,17 @@ mod calibrate;
 mod figures;
 mod output;
 mod paper;
+mod params;
 mod plot;
 mod progress;
-mod report;
 mod simulate;
 mod solver;
+#[cfg(test)]
+mod testing;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use steerfeel::Parameters;
 
 /// Steering feel simulator: column EPS and steer-by-wire (HWA, RWA) models, and the paper's
 /// experiment that finds the HWA motor torque matching the EPS steering wheel motion.
@@ -38,15 +38,7 @@ enum Command {
     /// Fit parameters to the paper's published results or to measured trajectories.
     Calibrate(calibrate::CalibrateArgs),
     /// Print a parameter set as a documented TOML file (default: the embedded set).
-    Params(ParamsArgs),
-}
-
-/// Options of `steerfeel params`.
-#[derive(Debug, clap::Args)]
-struct ParamsArgs {
-    /// Parameter file to load and print in full (default: the embedded params/paper.toml).
-    #[arg(long, value_name = "FILE")]
-    params: Option<PathBuf>,
+    Params(params::ParamsArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a run that failed (exit code 1).
@@ -61,21 +53,16 @@ impl std::fmt::Display for BadInput {
     }
 }
 
-/// Loads `--params FILE` or the embedded default set.
-pub fn load_params(path: Option<&PathBuf>) -> anyhow::Result<Parameters> {
-    Ok(match path {
-        Some(p) => Parameters::from_file(p)?,
-        None => Parameters::embedded(),
-    })
-}
-
 /// The exit code for an error: 2 for bad usage or input, 1 for a run that failed.
 fn exit_code(err: &anyhow::Error) -> u8 {
     for cause in err.chain() {
         if cause.downcast_ref::<BadInput>().is_some() {
             return 2;
         }
-        if let Some(e) = cause.downcast_ref::<steerfeel::Error>() {
+        let library = cause
+            .downcast_ref::<steerfeel::Error>()
+            .or_else(|| cause.downcast_ref::<solver::DivergedRun>().map(|d| &d.error));
+        if let Some(e) = library {
             use steerfeel::Error as E;
             return match e {
                 E::Diverged { .. } | E::TimeConstant { .. } | E::Optimizer(_) => 1,
@@ -99,13 +86,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper(args) => paper::run(&args, cli.global),
         Command::Simulate(args) => simulate::run(&args),
         Command::Calibrate(args) => calibrate::run(&args, cli.global),
-        Command::Params(args) => {
-            match &args.params {
-                None => print!("{}", steerfeel::EMBEDDED_TOML),
-                Some(_) => print!("{}", load_params(args.params.as_ref())?.to_documented_toml()),
-            }
-            Ok(())
-        }
+        Command::Params(args) => params::run(&args),
     }
 }
 

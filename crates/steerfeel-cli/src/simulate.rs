@@ -4,21 +4,22 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
-use steerfeel::{simulate, Eps, Hwa, Inputs, Rwa, Sampling, Signal, Table, Trajectory};
+use steerfeel::{simulate_kind, CoreError, Inputs, Port, Sampling, Signal, SystemKind, Table, Trajectory};
 
 use crate::output::Csv;
-use crate::{figures, load_params, plot, BadInput};
+use crate::params::ParamsArg;
+use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::{figures, plot, BadInput};
 
-/// The system to simulate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum SystemKind {
-    /// Column EPS, 5 DOF (Eqs. 3.1-3.5).
-    Eps,
-    /// SBW hand wheel actuator, 4 DOF (Eqs. 3.6-3.9).
-    Hwa,
-    /// SBW road wheel actuator, 4 DOF (Eqs. 3.10-3.13).
-    Rwa,
+/// `--system eps|hwa|rwa`: the library's [`SystemKind`] by name, each value with its title.
+fn system_parser() -> impl TypedValueParser<Value = SystemKind> {
+    PossibleValuesParser::new(
+        SystemKind::ALL
+            .map(|k| PossibleValue::new(k.name()).help(format!("{}, {} DOF", k.title(), k.state_names().len() / 2))),
+    )
+    .map(|name| name.parse::<SystemKind>().expect("one of the possible values"))
 }
 
 /// The shape of the motor torque T_em(t).
@@ -40,11 +41,11 @@ pub enum InputKind {
 #[derive(Debug, clap::Args)]
 pub struct SimulateArgs {
     /// Which system.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = system_parser())]
     pub system: SystemKind,
-    /// Parameter file (default: the embedded params/paper.toml).
-    #[arg(long, value_name = "FILE")]
-    pub params: Option<PathBuf>,
+    /// The parameter set.
+    #[command(flatten)]
+    pub params: ParamsArg,
     /// Shape of the motor torque T_em(t).
     #[arg(long, value_enum, default_value = "pulse")]
     pub input: InputKind,
@@ -77,7 +78,7 @@ pub struct SimulateArgs {
     pub t_end: f64,
     /// The solver and its step or tolerances.
     #[command(flatten)]
-    pub solver: crate::solver::SolverArgs,
+    pub solver: SolverArgs,
     /// Interval between CSV rows [s].
     #[arg(long, default_value_t = 1e-3)]
     pub sample: f64,
@@ -141,23 +142,23 @@ fn table_signal(path: Option<&PathBuf>) -> Result<Signal> {
     })
 }
 
+/// The option that feeds `port`.
+fn port_option(port: Port) -> &'static str {
+    match port {
+        Port::MotorTorque => "--input",
+        Port::DriverTorque => "--driver-torque",
+        Port::RackForce => "--rack-force",
+    }
+}
+
 /// Runs `steerfeel simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
-    let params = load_params(args.params.as_ref())?;
+    let params = args.params.load()?;
     let inputs = Inputs {
         motor_torque: motor_signal(args, params.excitation.duration)?,
         driver_torque: table_signal(args.driver_torque.as_ref())?,
         rack_force: table_signal(args.rack_force.as_ref())?,
     };
-    match (args.system, &inputs) {
-        (SystemKind::Hwa, i) if i.rack_force != Signal::Zero => {
-            return Err(BadInput("--rack-force does not act on the HWA (no mechanical link to the rack)".into()).into())
-        }
-        (SystemKind::Rwa, i) if i.driver_torque != Signal::Zero => {
-            return Err(BadInput("--driver-torque does not act on the RWA (it has no steering wheel)".into()).into())
-        }
-        _ => {}
-    }
     if let Some(path) = &args.plot {
         plot::Format::of(path)?; // fail before the run, not after it
     }
@@ -166,10 +167,12 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         t_end: args.t_end,
         interval: args.sample,
     };
-    let trajectory = match args.system {
-        SystemKind::Eps => simulate(&Eps::new(params.eps), &inputs, solver, sampling)?,
-        SystemKind::Hwa => simulate(&Hwa::new(params.hwa), &inputs, solver, sampling)?,
-        SystemKind::Rwa => simulate(&Rwa::new(params.rwa), &inputs, solver, sampling)?,
+    let trajectory = match simulate_kind(args.system, &params, &inputs, solver, sampling) {
+        // An input the system has no port for (a rack force on the HWA): name the option too.
+        Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) => {
+            return Err(anyhow::Error::new(e).context(port_option(port)))
+        }
+        other => other.hint_divergence(&solver)?,
     };
     write_trajectory(&trajectory, args.velocities, &args.out)?;
     write_plots(args, &trajectory)
@@ -181,7 +184,7 @@ fn write_plots(args: &SimulateArgs, trajectory: &Trajectory) -> Result<()> {
     }
     let title = format!(
         "{} under a {} motor torque",
-        system_name(args.system),
+        args.system.title(),
         input_name(args.input)
     );
     let fig = figures::trajectory_figure(trajectory, &title);
@@ -193,14 +196,6 @@ fn write_plots(args: &SimulateArgs, trajectory: &Trajectory) -> Result<()> {
         plot::write_figure(&fig, dir)?;
     }
     Ok(())
-}
-
-fn system_name(system: SystemKind) -> &'static str {
-    match system {
-        SystemKind::Eps => "Column EPS",
-        SystemKind::Hwa => "SBW hand wheel actuator (HWA)",
-        SystemKind::Rwa => "SBW road wheel actuator (RWA)",
-    }
 }
 
 fn input_name(input: InputKind) -> &'static str {

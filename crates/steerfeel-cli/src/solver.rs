@@ -1,4 +1,5 @@
-//! `--solver`, `--dt`, `--rtol`, `--atol`: the solver options shared by every command that integrates.
+//! `--solver`, `--dt`, `--rtol`, `--atol`: the solver options shared by every command that
+//! integrates, and the hint a diverged run gets in terms of those options.
 
 use anyhow::Result;
 use clap::ValueEnum;
@@ -47,6 +48,119 @@ impl SolverArgs {
             SolverKind::Dopri5 => "dopri5",
             SolverKind::Rodas4 => "rodas4",
         });
-        Ok(steerfeel::solver_from_options(name, self.dt, self.rtol, self.atol, "--")?)
+        Ok(steerfeel::solver_from_options(
+            name, self.dt, self.rtol, self.atol, "--",
+        )?)
+    }
+}
+
+/// A number as a short option value: two significant digits, shortest form (`1e-4`, `2.5e-5`).
+pub fn compact(x: f64) -> String {
+    let rounded: f64 = format!("{x:.1e}").parse().unwrap_or(x);
+    format!("{rounded:e}")
+}
+
+/// What to try after a run with `solver` diverged, in the command line's options: a smaller step
+/// for RK4, the stiff solver or tighter tolerances for Dopri5, tighter tolerances for Rodas4.
+pub fn divergence_hint(solver: &SolverConfig) -> String {
+    match solver {
+        SolverConfig::Rk4(rk4) => format!("try a smaller step, e.g. --dt {}", compact(rk4.dt / 10.0)),
+        SolverConfig::Dopri5(_) => "the model may be stiff there: try --solver rodas4, or tighter --rtol/--atol".into(),
+        SolverConfig::Rodas4(r) => format!(
+            "try tighter --rtol/--atol, e.g. --rtol {} --atol {}",
+            compact(r.tol.rtol / 100.0),
+            compact(r.tol.atol / 100.0)
+        ),
+    }
+}
+
+/// A diverged run with the hint that fits its solver: the library's message, then the hint.
+/// It stands for the library's error (the exit code is that of [`steerfeel::Error::Diverged`]).
+#[derive(Debug)]
+pub struct DivergedRun {
+    /// The library's [`steerfeel::Error::Diverged`].
+    pub error: steerfeel::Error,
+    /// What to try, from [`divergence_hint`].
+    pub hint: String,
+}
+
+impl std::error::Error for DivergedRun {}
+
+impl std::fmt::Display for DivergedRun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}; {}", self.error, self.hint)
+    }
+}
+
+/// Adds the divergence hint to a library result run with a given solver (other errors pass as
+/// they are).
+pub trait HintDivergence<T> {
+    /// The result, a [`steerfeel::Error::Diverged`] turned into a [`DivergedRun`] for `solver`.
+    fn hint_divergence(self, solver: &SolverConfig) -> Result<T>;
+}
+
+impl<T> HintDivergence<T> for steerfeel::Result<T> {
+    fn hint_divergence(self, solver: &SolverConfig) -> Result<T> {
+        self.map_err(|error| match error {
+            steerfeel::Error::Diverged { .. } => DivergedRun {
+                error,
+                hint: divergence_hint(solver),
+            }
+            .into(),
+            other => other.into(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use steerfeel::{Dopri5, Rk4, Rodas4};
+
+    use super::*;
+
+    #[test]
+    fn compact_numbers_have_two_significant_digits_at_most() {
+        assert_eq!(compact(1e-3 / 10.0), "1e-4");
+        assert_eq!(compact(1e-5 / 10.0), "1e-6");
+        assert_eq!(compact(2.5e-4 / 10.0), "2.5e-5");
+        assert_eq!(compact(1.0 / 3.0 * 1e-4), "3.3e-5");
+        assert_eq!(compact(0.1), "1e-1");
+    }
+
+    #[test]
+    fn each_solver_gets_its_own_hint() {
+        let rk4 = divergence_hint(&SolverConfig::Rk4(Rk4 { dt: 1e-5 }));
+        assert_eq!(rk4, "try a smaller step, e.g. --dt 1e-6");
+        let dopri5 = divergence_hint(&SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()));
+        assert!(
+            dopri5.contains("--solver rodas4") && dopri5.contains("--rtol/--atol"),
+            "{dopri5}"
+        );
+        let rodas4 = divergence_hint(&SolverConfig::Rodas4(Rodas4::new(1e-6, 1e-8).unwrap()));
+        assert_eq!(rodas4, "try tighter --rtol/--atol, e.g. --rtol 1e-8 --atol 1e-10");
+        for adaptive in [dopri5, rodas4] {
+            assert!(!adaptive.contains("--dt"), "no step for an adaptive solver: {adaptive}");
+        }
+    }
+
+    #[test]
+    fn only_a_divergence_gets_the_hint() {
+        let solver = SolverConfig::Rk4(Rk4 { dt: 2.5e-4 });
+        let diverged: steerfeel::Result<()> = Err(steerfeel::Error::Diverged {
+            time: 0.25,
+            variable: "omega_wg",
+            value: f64::NAN,
+            step: 2.5e-4,
+        });
+        let err = diverged.hint_divergence(&solver).unwrap_err();
+        assert_eq!(
+            format!("{err:#}"),
+            "simulation diverged at t = 0.25 s: state `omega_wg` became NaN (step 2.5e-4 s); \
+             try a smaller step, e.g. --dt 2.5e-5"
+        );
+        assert!(err.downcast_ref::<DivergedRun>().is_some());
+        let other: steerfeel::Result<()> = Err(steerfeel::Error::Optimizer("no".into()));
+        let err = other.hint_divergence(&solver).unwrap_err();
+        assert!(err.downcast_ref::<steerfeel::Error>().is_some() && !format!("{err}").contains("try"));
     }
 }

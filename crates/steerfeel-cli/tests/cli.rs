@@ -66,20 +66,95 @@ fn simulate_other_inputs_and_velocities() {
     let dir = tempfile::tempdir().unwrap();
     let table = dir.path().join("t_em.csv");
     std::fs::write(&table, "t,T_em\n0,0\n0.05,2\n0.1,0\n").unwrap();
-    let out = dir.path().join("o.csv");
-    for extra in [
-        vec!["--input", "step", "--amplitude", "1"],
-        vec!["--input", "ramp", "--rate", "10", "--duration", "0.05"],
-        vec!["--input", "sine", "--amplitude", "-2", "--frequency", "5"],
-        vec!["--input", "table", "--table", table.to_str().unwrap()],
-    ] {
+    // Each input turns the steering wheel its own way: (name, options, sign of theta_sw at 0.1 s).
+    let cases = [
+        ("step", vec!["--input", "step", "--amplitude", "1"], 1.0),
+        (
+            "ramp",
+            vec!["--input", "ramp", "--rate", "10", "--duration", "0.05"],
+            1.0,
+        ),
+        (
+            "sine",
+            vec!["--input", "sine", "--amplitude", "-2", "--frequency", "5"],
+            -1.0,
+        ),
+        (
+            "table",
+            vec!["--input", "table", "--table", table.to_str().unwrap()],
+            1.0,
+        ),
+    ];
+    let mut finals = Vec::new();
+    for (name, extra, sign) in cases {
+        let out = dir.path().join(format!("{name}.csv"));
         let mut args = vec!["simulate", "--system", "hwa", "--t-end", "0.1", "--velocities", "--out"];
         args.push(out.to_str().unwrap());
         args.extend(extra.iter());
         let o = steerfeel(&args);
         assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
-        assert!(read(&out).starts_with("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em\n"));
+        let text = read(&out);
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em")
+        );
+        let last: Vec<f64> = lines.last().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        assert_eq!(last.len(), 9);
+        assert_eq!(last[0], 0.1);
+        assert!(last[1] * sign > 0.0, "{name}: theta_sw(0.1 s) = {}", last[1]);
+        finals.push(last[1]);
     }
+    finals.dedup();
+    assert_eq!(finals.len(), 4, "each input gives its own motion: {finals:?}");
+}
+
+#[test]
+fn inputs_the_system_has_no_port_for_exit_2_naming_the_option_and_port() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("load.csv");
+    std::fs::write(&table, "t,value\n0,0\n0.1,50\n").unwrap();
+    let out = dir.path().join("o.csv");
+    for (system, option, port, name) in [
+        ("hwa", "--rack-force", "rack_force", "HWA"),
+        ("rwa", "--driver-torque", "driver_torque", "RWA"),
+    ] {
+        let o = steerfeel(&[
+            "simulate",
+            "--system",
+            system,
+            "--amplitude",
+            "1",
+            option,
+            table.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{system}: {}", stderr(&o));
+        let msg = stderr(&o);
+        assert!(
+            msg.contains(option) && msg.contains(name) && msg.contains(&format!("`{port}`")),
+            "{msg}"
+        );
+        assert!(!out.exists(), "nothing written");
+    }
+    // The EPS has both ports.
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--amplitude",
+        "1",
+        "--t-end",
+        "0.1",
+        "--rack-force",
+        table.to_str().unwrap(),
+        "--driver-torque",
+        table.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 #[test]
@@ -99,6 +174,10 @@ fn paper_json_has_the_documented_keys() {
     }
     let family = v["family"].as_array().unwrap();
     assert_eq!(family.len(), 13);
+    for (j, m) in family.iter().enumerate() {
+        assert_eq!(m["index"], j, "grid order");
+        assert_eq!(m["amplitude"], steerfeel::PAPER_AMPLITUDES[j]);
+    }
     assert_eq!(family[8]["amplitude"], 3.2769);
     assert_eq!(family[0]["mean_relative_error_pct"], 100.0);
     assert!(v["best"]["amplitude"].as_f64().unwrap() > 0.0);
@@ -149,6 +228,7 @@ fn bad_parameter_file_exits_2_naming_the_file_and_key() {
         vec!["paper"],
         vec!["params"],
         vec!["simulate", "--system", "eps", "--amplitude", "1", "--out", "x.csv"],
+        vec!["calibrate", "--spec", "spec.toml", "--out", "fitted.toml"],
     ] {
         let mut args = cmd.clone();
         args.extend(["--params", bad.to_str().unwrap()]);
@@ -167,28 +247,36 @@ fn bad_parameter_file_exits_2_naming_the_file_and_key() {
 
 #[test]
 fn bad_usage_exits_2() {
-    let cases: [&[&str]; 6] = [
-        &["frobnicate"],
-        &["paper", "--dt", "-1"],
-        &["paper", "--amplitudes", "1,9"],
-        &["simulate", "--system", "eps", "--out", "x.csv"],
-        &["simulate", "--system", "car", "--amplitude", "1", "--out", "x.csv"],
-        &[
-            "simulate",
-            "--system",
-            "eps",
-            "--amplitude",
-            "1",
-            "--sample",
-            "0",
-            "--out",
-            "x.csv",
-        ],
+    // Each case with a piece of the message that says what is wrong.
+    let cases: [(&[&str], &str); 7] = [
+        (&["frobnicate"], "unrecognized subcommand 'frobnicate'"),
+        (&["paper", "--dt=-1"], "`--dt` = -1"),
+        (&["paper", "--amplitudes", "1,9"], "`amplitudes` = 9"),
+        (&["simulate", "--system", "eps", "--out", "x.csv"], "needs --amplitude"),
+        (
+            &["simulate", "--system", "car", "--amplitude", "1", "--out", "x.csv"],
+            "[possible values: eps, hwa, rwa]",
+        ),
+        (
+            &[
+                "simulate",
+                "--system",
+                "eps",
+                "--amplitude",
+                "1",
+                "--sample",
+                "0",
+                "--out",
+                "x.csv",
+            ],
+            "`sample` = 0",
+        ),
+        (&["paper", "--solver", "dopri5", "--dt", "1e-5"], "`--dt` = 0.00001"),
     ];
-    for args in cases {
+    for (args, expected) in cases {
         let o = steerfeel(args);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
-        assert!(!stderr(&o).is_empty());
+        assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
     }
 }
 
@@ -209,9 +297,14 @@ fn divergence_exits_1_and_writes_nothing() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let msg = stderr(&o);
-    assert!(msg.contains("diverged") && msg.contains("smaller step"), "{msg}");
+    assert!(msg.contains("diverged") && msg.contains("became"), "{msg}");
+    // The hint fits the solver: a step ten times smaller, written short.
+    assert!(
+        msg.trim_end().ends_with("; try a smaller step, e.g. --dt 1e-4"),
+        "{msg}"
+    );
     assert!(!out.exists(), "no partial output");
 }
 

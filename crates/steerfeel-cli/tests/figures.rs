@@ -23,6 +23,14 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// `s` as HTML text: `&`, `<`, `>` and `"` escaped.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 fn check_png(path: &Path) {
     let bytes = read(path);
     assert!(bytes.len() > 1000, "{}: {} bytes", path.display(), bytes.len());
@@ -47,32 +55,66 @@ fn paper_out_writes_figures_and_a_self_contained_report() {
     assert!(run.status.success(), "stderr: {}", String::from_utf8_lossy(&run.stderr));
     assert!(run.stderr.is_empty(), "--quiet and no terminal: no progress bar");
 
+    let mut svgs = Vec::new();
     for stem in FIGURES {
         check_png(&out.join(format!("{stem}.png")));
-        check_svg(&out.join(format!("{stem}.svg")));
+        svgs.push(check_svg(&out.join(format!("{stem}.svg"))));
     }
     let html = String::from_utf8(read(&out.join("report.html"))).expect("UTF-8");
     assert!(html.starts_with("<!DOCTYPE html>"));
-    // The table, with steerfeel's and the paper's values.
+    // Table 1: one row per family member with its grid index, amplitude, error and the paper's
+    // error, as summary.json has them, then the refined best.
     assert!(html.contains("<h2 id=\"table1\">Table 1</h2>"));
     assert!(html.contains("<th>paper error [%]</th>"));
+    let summary: serde_json::Value = serde_json::from_slice(&read(&out.join("summary.json"))).expect("summary.json");
+    let family = summary["family"].as_array().expect("family");
+    assert_eq!(family.len(), 13);
+    for (j, m) in family.iter().enumerate() {
+        let paper = m["paper_error_pct"].as_f64().expect("the paper's grid");
+        let row = format!(
+            "<tr><td class=\"n\">{j}</td><td class=\"n\">{:.5}</td><td class=\"n\">{:.3}</td><td class=\"n\">{paper:.3}</td></tr>",
+            m["amplitude"].as_f64().unwrap(),
+            m["mean_relative_error_pct"].as_f64().unwrap(),
+        );
+        assert!(html.contains(&row), "Table 1 row {row}");
+    }
+    let best = format!(
+        "<tr><td>refined</td><td class=\"n\">{:.5}</td><td class=\"n\">{:.3}</td>",
+        summary["best"]["amplitude"].as_f64().unwrap(),
+        summary["best"]["mean_relative_error_pct"].as_f64().unwrap(),
+    );
+    assert!(html.contains(&best), "refined row {best}");
     assert!(html.contains("<td class=\"n\">32.827</td>"), "paper's error at 4.5 N m");
     // The summary, as in the text report.
     assert!(html.contains("<h2 id=\"summary\">Summary</h2>"));
     assert!(html.contains("s_EPS2HWA (Eq. 5.1)"));
     assert!(html.contains("tau_HWA [s]"));
-    // Every figure inline.
+    // Every figure inline: its SVG file's drawing (all after the opening tag, which the page
+    // rewrites), inside the figure of its name, once.
     assert_eq!(html.matches("<svg").count(), FIGURES.len());
-    for stem in FIGURES {
-        assert!(html.contains(&format!("<figure id=\"{stem}\">")), "{stem}");
+    for (stem, svg) in FIGURES.iter().zip(&svgs) {
+        let start = html
+            .find(&format!("<figure id=\"{stem}\">"))
+            .unwrap_or_else(|| panic!("no figure {stem}"));
+        let figure = &html[start..start + html[start..].find("</figure>").expect("closed")];
+        let open = svg.find("<svg").expect("an svg element");
+        let body = &svg[open + svg[open..].find('>').expect("tag ends") + 1..];
+        assert!(body.len() > 1000, "{stem}: an empty drawing");
+        assert!(figure.contains(body.trim_end()), "{stem}: the SVG file is not inlined");
+        assert!(figure.contains(&format!("<code>{stem}.png</code>")), "{stem}");
     }
-    // The parameters and the command line.
+    // The parameter table: every parameter path with its value, unit, symbol and meaning.
     let entries = steerfeel::Parameters::embedded().entries();
-    assert!(!entries.is_empty());
+    assert!(entries.len() > 40, "{} parameters", entries.len());
     for (path, value, spec) in entries {
-        let row = format!("<tr><td><code>{path}</code></td><td class=\"n\">{value:?}</td>");
+        let row = format!(
+            "<tr><td><code>{}</code></td><td class=\"n\">{value:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&path),
+            escape(spec.unit),
+            escape(spec.symbol),
+            escape(spec.meaning)
+        );
         assert!(html.contains(&row), "parameter row {row}");
-        assert!(html.contains(spec.symbol), "{path}: symbol {}", spec.symbol);
     }
     assert!(html.contains("--dt 5e-5"));
     // Nothing from outside: no addresses, no external style, script or font.
@@ -183,4 +225,5 @@ fn simulate_rejects_an_unknown_plot_format() {
         .expect("runs");
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains(".png or .svg"));
+    assert!(!dir.path().join("hwa.csv").exists(), "checked before the run");
 }

@@ -1,7 +1,7 @@
 //! The core's typed errors: no allocation, each with the numbers that explain it. They name no
 //! command-line flag; a front end adds the hint that fits its own options.
 
-use core::fmt;
+use core::fmt::{self, Write as _};
 
 use crate::ports::Port;
 
@@ -9,7 +9,11 @@ use crate::ports::Port;
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum CoreError {
     /// The integration produced a non-finite state.
-    #[error("simulation diverged at t = {time} s: state `{variable}` became {value} (step {step} s)")]
+    #[error(
+        "simulation diverged at t = {} s: state `{variable}` became {value} (step {} s)",
+        Num(*time),
+        Num(*step)
+    )]
     Diverged {
         /// Time of the step that produced the non-finite value [s].
         time: f64,
@@ -21,7 +25,7 @@ pub enum CoreError {
         step: f64,
     },
     /// A solver or run setting that cannot work.
-    #[error("invalid setting `{name}` = {value}: expected {expected}")]
+    #[error("invalid setting `{name}` = {}: expected {expected}", Num(*value))]
     InvalidSetting {
         /// The setting, e.g. `dt`, `rtol`, `t_end`.
         name: &'static str,
@@ -51,7 +55,7 @@ pub enum CoreError {
         got: usize,
     },
     /// A step was asked to end before the stepper's time.
-    #[error("cannot step backwards: asked for t = {requested} s from t = {time} s")]
+    #[error("cannot step backwards: asked for t = {} s from t = {} s", Num(*requested), Num(*time))]
     Backwards {
         /// The stepper's time [s].
         time: f64,
@@ -72,5 +76,106 @@ impl fmt::Display for PortList {
             f.write_str(p.name())?;
         }
         Ok(())
+    }
+}
+
+/// A number as messages show it: four significant digits, in fixed notation from 1e-3 to 1e6
+/// and with an exponent outside (never the 17 digits of round-off `{}` can print).
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if !x.is_finite() || x == 0.0 {
+            return write!(f, "{x}");
+        }
+        let mut buf = Buf::default();
+        let a = x.abs();
+        if (1e-3..1e6).contains(&a) {
+            let mut exponent = 0i32;
+            let mut m = a;
+            while m >= 10.0 {
+                m /= 10.0;
+                exponent += 1;
+            }
+            while m < 1.0 {
+                m *= 10.0;
+                exponent -= 1;
+            }
+            let decimals = (3 - exponent).max(0) as usize;
+            write!(buf, "{x:.decimals$}")?;
+            f.write_str(trim_zeros(buf.as_str()))
+        } else {
+            write!(buf, "{x:.3e}")?;
+            let text = buf.as_str();
+            let (mantissa, exponent) = text.split_at(text.find('e').unwrap_or(text.len()));
+            f.write_str(trim_zeros(mantissa))?;
+            f.write_str(exponent)
+        }
+    }
+}
+
+/// `1.2500` -> `1.25`, `3.000` -> `3`; numbers without a point are left alone.
+fn trim_zeros(s: &str) -> &str {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
+}
+
+/// A small stack buffer to format one number into (no allocation).
+struct Buf {
+    bytes: [u8; 48],
+    len: usize,
+}
+
+impl Default for Buf {
+    fn default() -> Self {
+        Self { bytes: [0; 48], len: 0 }
+    }
+}
+
+impl Buf {
+    fn as_str(&self) -> &str {
+        core::str::from_utf8(&self.bytes[..self.len]).unwrap_or("?")
+    }
+}
+
+impl fmt::Write for Buf {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let end = self.len + s.len();
+        if end > self.bytes.len() {
+            return Err(fmt::Error);
+        }
+        self.bytes[self.len..end].copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::format;
+
+    use super::Num;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        let cases = [
+            (0.0010000000000000009, "0.001"),
+            (0.125, "0.125"),
+            (1.0 / 3.0, "0.3333"),
+            (12345.678, "12346"),
+            (5.5, "5.5"),
+            (-2.0, "-2"),
+            (1e-12, "1e-12"),
+            (2.5e-5, "2.5e-5"),
+            (1e300, "1e300"),
+            (f64::NAN, "NaN"),
+        ];
+        for (x, want) in cases {
+            assert_eq!(format!("{}", Num(x)), want, "{x}");
+        }
     }
 }

@@ -49,7 +49,7 @@ mod ports;
 mod solver;
 mod system;
 
-pub use error::CoreError;
+pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
 pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
 pub use model::{Eps, Hwa, Rwa, SystemKind};

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use steerfeel_core::CoreError;
+use steerfeel_core::{CoreError, Num};
 
 /// Everything that can go wrong in steerfeel's library.
 #[derive(Debug, thiserror::Error)]
@@ -82,7 +82,11 @@ pub enum Error {
         expected: String,
     },
     /// The integration produced a non-finite state.
-    #[error("simulation diverged at t = {time} s: state `{variable}` became {value} (step {step} s)")]
+    #[error(
+        "simulation diverged at t = {} s: state `{variable}` became {value} (step {} s)",
+        Num(*time),
+        Num(*step)
+    )]
     Diverged {
         /// Time of the step that produced the non-finite value [s].
         time: f64,

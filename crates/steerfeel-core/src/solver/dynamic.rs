@@ -192,6 +192,10 @@ impl<S: System<N>, const N: usize> DynSimulator for Simulator<S, N> {
 }
 
 /// One of the three steering models with its stepper, chosen at run time.
+///
+/// The variants differ in size (the EPS's 10-state stepper holds a 10 x 10 Jacobian for Rodas4);
+/// they are not boxed, so the enum needs no allocator.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum AnySimulator {
     /// The EPS.

@@ -4,4 +4,4 @@ mod solver_options;
 mod trajectory;
 
 pub use solver_options::{solver_from_name, solver_from_options};
-pub use trajectory::{simulate, simulate_from, Trajectory};
+pub use trajectory::{simulate, simulate_from, simulate_kind, Trajectory};

@@ -64,4 +64,13 @@ pub fn solver_from_options(
         rtol.unwrap_or(SolverConfig::DEFAULT_RTOL),
         atol.unwrap_or(SolverConfig::DEFAULT_ATOL),
     )
+    .map_err(|e| match e {
+        // A value out of range is named as the caller knows it (`--dt`, `settings.dt`).
+        Error::InvalidSetting { name, value, expected } => Error::InvalidSetting {
+            name: format!("{key_prefix}{name}"),
+            value,
+            expected,
+        },
+        other => other,
+    })
 }

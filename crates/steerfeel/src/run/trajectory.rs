@@ -1,7 +1,10 @@
 //! Sampled trajectories and the `simulate` entry point: any system, any input source, any solver,
 //! from rest or a given state.
 
-use steerfeel_core::{integrate, InputSource, Sampling, SolverConfig, System};
+use steerfeel_core::{integrate, AnySimulator, Eps, Hwa, InputSource, Rwa, Sampling, SolverConfig, System, SystemKind};
+
+use crate::input::Inputs;
+use crate::io::Parameters;
 
 use crate::error::{Error, Result};
 
@@ -115,4 +118,28 @@ pub fn simulate_from<S: System<N>, I: InputSource<S::Input>, const N: usize>(
         times,
         rows,
     })
+}
+
+/// Simulates the model of `kind` built from `params` under `inputs` from rest: the run-time
+/// choice of [`simulate`] (inputs for a port the model lacks are an error).
+pub fn simulate_kind(
+    kind: SystemKind,
+    params: &Parameters,
+    inputs: &Inputs,
+    solver: impl Into<SolverConfig>,
+    sampling: Sampling,
+) -> Result<Trajectory> {
+    match kind {
+        SystemKind::Eps => simulate(&Eps::new(params.eps), inputs, solver, sampling),
+        SystemKind::Hwa => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
+        SystemKind::Rwa => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
+    }
+}
+
+impl Parameters {
+    /// The model of `kind` built from these parameters, at rest at t = 0 with zero inputs, for
+    /// stepping through [`steerfeel_core::DynSimulator`].
+    pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
+        AnySimulator::new(kind, &self.eps, &self.hwa, &self.rwa, solver)
+    }
 }

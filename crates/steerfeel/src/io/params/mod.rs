@@ -267,7 +267,10 @@ mod tests {
     #[test]
     fn an_unknown_path_is_an_error_with_the_nearest_path() {
         let e = Parameters::embedded().get("eps.rack.dampin").unwrap_err().to_string();
-        assert!(e.contains("eps.rack.dampin") && e.contains("did you mean `eps.rack.damping`"), "{e}");
+        assert!(
+            e.contains("eps.rack.dampin") && e.contains("did you mean `eps.rack.damping`"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -280,6 +283,10 @@ mod tests {
         assert!(p.is_overridden("hwa.motor.inertia") && !p.is_overridden("rwa.motor.inertia"));
         let e = p.set("eps.motor.inertia", -1.0).unwrap_err().to_string();
         assert!(e.contains("> 0"), "{e}");
-        assert_eq!(p.get("eps.motor.inertia").unwrap(), 2e-3, "a rejected value changes nothing");
+        assert_eq!(
+            p.get("eps.motor.inertia").unwrap(),
+            2e-3,
+            "a rejected value changes nothing"
+        );
     }
 }

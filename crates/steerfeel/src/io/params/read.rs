@@ -1,7 +1,6 @@
 //! Reading a parameter file: TOML parsed, every key checked against the schema (unknown keys
 //! with a suggestion, missing keys, values outside their constraint), hwa/rwa inherited from eps.
 
-
 use steerfeel_core::Section;
 
 use super::{describe, section_names, Parameters, EPS_SECTIONS, SYSTEMS};
@@ -88,7 +87,6 @@ impl Parameters {
             }
         }
     }
-
 }
 
 fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<Item = &'a str>) -> Error {
@@ -190,4 +188,3 @@ fn read_section(
     }
     Ok(())
 }
-

@@ -51,7 +51,6 @@ impl Parameters {
         }
         s
     }
-
 }
 
 fn write_key(s: &mut String, f: &FieldSpec, value: f64) {
@@ -62,4 +61,3 @@ fn write_key(s: &mut String, f: &FieldSpec, value: f64) {
         f.key, v, f.meaning, f.unit, f.symbol
     );
 }
-

@@ -3,14 +3,14 @@
 
 use std::path::Path;
 
-use steerfeel_core::{interp, Eps, Hwa, Rwa, Sampling, SystemKind};
+use steerfeel_core::{interp, Sampling, SystemKind};
 
 use super::spec::{CalibrationSpec, FitSettings, TargetSpec};
 use crate::error::{Error, Result};
 use crate::input::{Inputs, Signal, Table};
 use crate::io::csv::{csv_error, NumericCsv};
 use crate::io::Parameters;
-use crate::run::simulate;
+use crate::run::simulate_kind;
 use crate::study::experiment::{run_experiment, ExperimentConfig, NoProgress};
 
 /// A measured trajectory, loaded.
@@ -281,11 +281,7 @@ pub(super) fn evaluate(
                     interval: settings.sample,
                 };
                 let solver = settings.solver;
-                let traj = match m.system {
-                    SystemKind::Eps => simulate(&Eps::new(params.eps), &m.inputs, solver, sampling)?,
-                    SystemKind::Hwa => simulate(&Hwa::new(params.hwa), &m.inputs, solver, sampling)?,
-                    SystemKind::Rwa => simulate(&Rwa::new(params.rwa), &m.inputs, solver, sampling)?,
-                };
+                let traj = simulate_kind(m.system, params, &m.inputs, solver, sampling)?;
                 let sq: f64 = m
                     .times
                     .iter()

@@ -1,118 +1,10 @@
-//! The data behind each figure (paper Figs. 4a, 4b, 5, 6, Table 1 as a curve, `simulate --plot`),
-//! as plain series computed from the results, kept apart from the drawing in [`crate::plot`].
+//! The figures of `steerfeel paper --out`: the data of the paper's Figs. 4a, 4b (raw and
+//! normalised), 5 and 6, and Table 1 as a curve, computed from an [`ExperimentResult`].
 
-use anyhow::Result;
 use steerfeel::metric::samples_up_to;
-use steerfeel::{paper_figures, Eps, ExperimentResult, FamilyMember, Hwa, Signal, Trajectory, PAPER_AMPLITUDES};
+use steerfeel::{paper_figures, Eps, ExperimentResult, Hwa, Member, Signal, PAPER_AMPLITUDES};
 
-use crate::BadInput;
-
-/// The family members drawn in Figs. 4a and 4b when `--members` is not given (as in the paper).
-pub const DEFAULT_MEMBERS: [usize; 3] = [0, 8, 11];
-
-/// What a series stands for; the drawing picks its colour and line or marker from it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// The EPS reference (stage a).
-    Reference,
-    /// The `n`-th chosen family member (0 = first of `--members`).
-    Member(usize),
-    /// The refined best member.
-    Best,
-    /// A momentary error trace.
-    Error,
-    /// steerfeel's family errors against amplitude (line with markers).
-    Family,
-    /// The paper's published values (markers only).
-    Paper,
-    /// The refined minimum (one large marker).
-    RefinedMinimum,
-}
-
-/// One curve or set of markers: `y[k]` against `x[k]`, in the plotted units. A panel whose
-/// series all have empty labels gets no legend.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Series {
-    /// Legend text.
-    pub label: String,
-    /// What it stands for.
-    pub role: Role,
-    /// Abscissae.
-    pub x: Vec<f64>,
-    /// Ordinates.
-    pub y: Vec<f64>,
-}
-
-/// One set of axes (the legend goes in the corner where it hides the fewest points).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Panel {
-    /// Y axis label, with its unit.
-    pub y_label: String,
-    /// The series, drawn in order.
-    pub series: Vec<Series>,
-    /// Force the y axis to include 0.
-    pub y_from_zero: bool,
-}
-
-/// A figure: a title, one shared x axis label and one or more panels stacked vertically.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Figure {
-    /// File name without extension, e.g. `fig4a_torques`.
-    pub stem: String,
-    /// Title drawn above the plot.
-    pub title: String,
-    /// Caption for the report (what is drawn, units, normalisation).
-    pub caption: String,
-    /// X axis label, with its unit.
-    pub x_label: String,
-    /// The panels, top to bottom.
-    pub panels: Vec<Panel>,
-}
-
-/// The family members to draw in Figs. 4a and 4b, by index into the family.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct MemberChoice {
-    /// Indices into [`ExperimentResult::family`], in legend order.
-    pub indices: Vec<usize>,
-}
-
-impl MemberChoice {
-    /// The choice from `--members` (checked against the family size), or the paper's 0, 8, 11,
-    /// keeping only those the family has.
-    pub fn new(requested: Option<&[usize]>, family_size: usize) -> Result<Self> {
-        let indices = match requested {
-            Some(r) => {
-                if let Some(bad) = r.iter().find(|&&i| i >= family_size) {
-                    return Err(BadInput(format!(
-                        "--members {bad}: the family has {family_size} members (indices 0 to {})",
-                        family_size.saturating_sub(1)
-                    ))
-                    .into());
-                }
-                r.to_vec()
-            }
-            None => DEFAULT_MEMBERS.iter().copied().filter(|&i| i < family_size).collect(),
-        };
-        Ok(Self { indices })
-    }
-
-    /// The chosen members followed by the refined best.
-    fn members<'r>(&self, r: &'r ExperimentResult) -> Vec<(Role, &'r FamilyMember)> {
-        self.indices
-            .iter()
-            .enumerate()
-            .map(|(n, &i)| (Role::Member(n), &r.family[i]))
-            .chain(std::iter::once((Role::Best, &r.best)))
-            .collect()
-    }
-}
-
-fn member_label(m: &FamilyMember, role: Role) -> String {
-    match role {
-        Role::Best => format!("HWA, refined best, A = {:.4} N m", m.amplitude),
-        _ => format!("HWA, j = {}, A = {:.4} N m", m.index, m.amplitude),
-    }
-}
+use super::{Figure, MemberChoice, Panel, Role, Series};
 
 /// Number of samples of `r` from t = 0 up to `t_end` (inclusive), at most the whole trajectory.
 fn samples(r: &ExperimentResult, t_end: f64) -> usize {
@@ -125,25 +17,22 @@ pub fn fig4a_t_end(r: &ExperimentResult) -> f64 {
 }
 
 /// Fig. 4a: the EPS reference torque T_em(t) and the HWA torques T_em'(t) of the chosen members
-/// and the refined best [N m], over [0, [`fig4a_t_end`]].
+/// and the refined best [N m], over [0, [`fig4a_t_end`]]: the inputs the experiment ran with.
 pub fn fig4a_series(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Series> {
     let n = samples(r, fig4a_t_end(r));
     let t = &r.reference.times()[..n];
-    let pulse = |amplitude: f64| {
-        let s = Signal::pulse(amplitude, r.pulse_duration);
-        t.iter().map(|&t| s.value(t)).collect::<Vec<_>>()
-    };
+    let sampled = |s: &Signal| t.iter().map(|&t| s.value(t)).collect::<Vec<_>>();
     std::iter::once(Series {
         label: format!("EPS reference T_em, T_max = {:.4} N m", r.reference_amplitude),
         role: Role::Reference,
         x: t.to_vec(),
-        y: pulse(r.reference_amplitude),
+        y: sampled(&r.reference_torque),
     })
-    .chain(choice.members(r).into_iter().map(|(role, m)| Series {
-        label: member_label(m, role),
-        role,
+    .chain(choice.drawn(r).into_iter().map(|d| Series {
+        label: d.label(),
+        role: d.role,
         x: t.to_vec(),
-        y: pulse(m.amplitude),
+        y: sampled(&d.member.motor_torque),
     }))
     .collect()
 }
@@ -184,11 +73,11 @@ pub fn fig4b_series(r: &ExperimentResult, choice: &MemberChoice, scale: AngleSca
         x: t.to_vec(),
         y: convert(r.reference.column(Eps::STEERING_WHEEL_ANGLE)),
     })
-    .chain(choice.members(r).into_iter().map(|(role, m)| Series {
-        label: member_label(m, role),
-        role,
+    .chain(choice.drawn(r).into_iter().map(|d| Series {
+        label: d.label(),
+        role: d.role,
         x: t.to_vec(),
-        y: convert(m.trajectory.column(Hwa::STEERING_WHEEL_ANGLE)),
+        y: convert(d.member.trajectory.column(Hwa::STEERING_WHEEL_ANGLE)),
     }))
     .collect()
 }
@@ -223,7 +112,7 @@ pub fn fig6_series(r: &ExperimentResult) -> Vec<Series> {
 /// Table 1 as a curve: steerfeel's family errors sorted by amplitude, the paper's Table 1 as
 /// markers, and the refined minimum as one marker. Amplitudes [N m], errors [%].
 pub fn error_vs_amplitude_series(r: &ExperimentResult) -> Vec<Series> {
-    let mut family: Vec<&FamilyMember> = r.family.iter().collect();
+    let mut family: Vec<&Member> = r.family.iter().collect();
     family.sort_by(|a, b| a.amplitude.total_cmp(&b.amplitude));
     vec![
         Series {
@@ -255,17 +144,17 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
     let time = "t [s]".to_string();
     let window = format!("[0, 5 τ_HWA] = [0, {:.3} s]", r.window_end);
     let norm = normaliser(r);
+    let members = choice.describe();
     vec![
         Figure {
             stem: "fig4a_torques".into(),
             title: "Fig. 4a  Driving torques T_em (EPS) and T_em′ (HWA)".into(),
             caption: format!(
                 "Fig. 4a. The EPS reference driving torque T_em(t) (pulse of {:.4} N m for τ = {} s, Eq. 4.5) \
-                 and the HWA driving torques T_em′(t) of family members {} and of the refined best (Eq. 4.6), \
-                 over [0, 4 τ] = [0, {:.3} s]; all are zero afterwards.",
+                 and the HWA driving torques T_em′(t) of family members {members} and of the refined best \
+                 (Eq. 4.6), over [0, 4 τ] = [0, {:.3} s]; all are zero afterwards.",
                 r.reference_amplitude,
                 r.pulse_duration,
-                join(&choice.indices),
                 fig4a_t_end(r)
             ),
             x_label: time.clone(),
@@ -280,8 +169,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             title: "Fig. 4b  Steering wheel angles θ_sw (EPS) and θ_sw′ (HWA)".into(),
             caption: format!(
                 "Fig. 4b (raw). Steering wheel angle of the EPS under the reference torque and of the HWA \
-                 members {} and the refined best, in degrees, over {window}.",
-                join(&choice.indices)
+                 members {members} and the refined best, in degrees, over {window}."
             ),
             x_label: time.clone(),
             panels: vec![Panel {
@@ -358,89 +246,15 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
     ]
 }
 
-fn join(indices: &[usize]) -> String {
-    let v: Vec<String> = indices.iter().map(|i| i.to_string()).collect();
-    if v.is_empty() {
-        "(none)".to_string()
-    } else {
-        v.join(", ")
-    }
-}
-
-/// The plotted unit of a position variable: angles (`theta_*`) in degrees, the rack (`x_r`) in mm.
-pub fn position_unit(name: &str) -> (&'static str, f64) {
-    if name.starts_with("theta") {
-        ("deg", 180.0 / std::f64::consts::PI)
-    } else {
-        ("mm", 1000.0)
-    }
-}
-
-/// `simulate --plot`: one panel per position variable (the first half of the state) against time.
-pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
-    let n_pos = trajectory.width() / 2;
-    let panels = (0..n_pos)
-        .map(|i| {
-            let name = trajectory.names()[i];
-            let (unit, factor) = position_unit(name);
-            Panel {
-                y_label: format!("{name} [{unit}]"),
-                series: vec![Series {
-                    label: String::new(), // the y label names it
-                    role: Role::Member(i),
-                    x: trajectory.times().to_vec(),
-                    y: trajectory.column(i).iter().map(|v| v * factor).collect(),
-                }],
-                y_from_zero: false,
-            }
-        })
-        .collect();
-    Figure {
-        stem: "trajectory".into(),
-        title: title.to_string(),
-        caption: format!("Positions of {title} against time."),
-        x_label: "t [s]".into(),
-        panels,
-    }
-}
-
 #[cfg(test)]
 mod tests {
-    use std::sync::OnceLock;
-
-    use steerfeel::{run_experiment, ExperimentConfig, NoProgress, Parameters, Rk4, SolverConfig};
+    use steerfeel::Trajectory;
 
     use super::*;
-
-    /// One coarse but stable run of the experiment, shared by the tests of this binary.
-    fn result() -> &'static ExperimentResult {
-        static RESULT: OnceLock<ExperimentResult> = OnceLock::new();
-        RESULT.get_or_init(|| {
-            let config = ExperimentConfig {
-                solver: SolverConfig::Rk4(Rk4 { dt: 5e-5 }),
-                amplitudes: vec![0.0, 1.0, 3.2769, 4.0025, 4.5],
-                ..Default::default()
-            };
-            run_experiment(&Parameters::embedded(), &config, &NoProgress).expect("the experiment runs")
-        })
-    }
-
-    /// Members 0, 2 (3.2769 N m, the paper's j = 8) and 3 (4.0025 N m, the paper's j = 11).
-    fn choice() -> MemberChoice {
-        MemberChoice::new(Some(&[0, 2, 3]), result().family.len()).expect("in range")
-    }
+    use crate::testing::{choice, experiment as result};
 
     fn assert_close(a: f64, b: f64, what: &str) {
         assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{what}: {a} != {b}");
-    }
-
-    #[test]
-    fn member_choice_checks_indices_and_defaults_to_the_papers() {
-        assert_eq!(MemberChoice::new(None, 13).unwrap().indices, vec![0, 8, 11]);
-        assert_eq!(MemberChoice::new(None, 9).unwrap().indices, vec![0, 8]);
-        assert_eq!(MemberChoice::new(Some(&[4, 1]), 5).unwrap().indices, vec![4, 1]);
-        let err = MemberChoice::new(Some(&[1, 5]), 5).unwrap_err();
-        assert!(err.downcast_ref::<BadInput>().is_some(), "{err}");
     }
 
     #[test]
@@ -464,6 +278,28 @@ mod tests {
         }
         // The pulse is on for the first tau and off for the rest of the span.
         assert!(series[0].y[0] == r.reference_amplitude && *series[0].y.last().unwrap() == 0.0);
+        // The member with no torque draws a flat zero, the others their amplitude.
+        assert!(series[1].y.iter().all(|&y| y == 0.0));
+        assert_eq!(series[2].y[0], r.family[2].amplitude);
+    }
+
+    #[test]
+    fn fig4a_draws_the_torques_the_experiment_ran_with() {
+        // A result whose member torques are not the pulses the amplitudes would give: the figure
+        // draws the recorded signals, not a rebuilt pulse.
+        let mut r = result().clone();
+        r.reference_torque = Signal::Step {
+            amplitude: 1.5,
+            start: 0.0,
+        };
+        r.best.motor_torque = Signal::Zero;
+        r.family[2].motor_torque = Signal::pulse(2.0, 0.25);
+        let series = fig4a_series(&r, &choice());
+        assert!(series[0].y.iter().all(|&y| y == 1.5));
+        assert!(series.last().unwrap().y.iter().all(|&y| y == 0.0));
+        for (&t, &y) in series[2].x.iter().zip(&series[2].y) {
+            assert_eq!(y, if t < 0.25 { 2.0 } else { 0.0 }, "t = {t}");
+        }
     }
 
     #[test]
@@ -496,6 +332,7 @@ mod tests {
         assert!(norm > 0.0);
         let raw = fig4b_series(r, &choice(), AngleScale::Degrees);
         let normalised = fig4b_series(r, &choice(), AngleScale::Normalised);
+        assert_eq!(raw.len(), normalised.len());
         for (a, b) in raw.iter().zip(&normalised) {
             assert_eq!(a.x, b.x);
             for (&d, &v) in a.y.iter().zip(&b.y) {
@@ -504,6 +341,7 @@ mod tests {
         }
         // The reference ends at exactly 1.
         assert_eq!(*normalised[0].y.last().unwrap(), 1.0);
+        // Series 2 is the second chosen member, grid index 2.
         assert_eq!(normalised[2].y[10], r.family[2].trajectory.column(0)[10] / norm);
     }
 
@@ -591,19 +429,12 @@ mod tests {
                 assert!(p.series.iter().all(|s| s.x.len() == s.y.len() && !s.x.is_empty()));
             }
         }
+        assert!(
+            figs[0].caption.contains("family members 0, 2, 3 "),
+            "{}",
+            figs[0].caption
+        );
         assert!(figs[2].caption.contains("5 τ_HWA"));
-    }
-
-    #[test]
-    fn trajectory_figure_has_one_panel_per_position() {
-        let r = result();
-        let fig = trajectory_figure(&r.reference, "EPS");
-        assert_eq!(fig.panels.len(), 5);
-        assert_eq!(fig.panels[0].y_label, "theta_sw [deg]");
-        assert_eq!(fig.panels[4].y_label, "x_r [mm]");
-        let rack = &fig.panels[4].series[0];
-        assert_eq!(rack.y[100], r.reference.column(4)[100] * 1000.0);
-        assert_eq!(rack.x, r.reference.times().to_vec());
     }
 
     #[test]

@@ -5,8 +5,8 @@ use std::fmt::Write as _;
 
 use steerfeel::{paper_figures, ExperimentResult, Parameters};
 
+use super::text::report_text;
 use crate::figures::Figure;
-use crate::paper::report_text;
 
 /// What the report is made of.
 pub struct ReportInput<'a> {
@@ -89,12 +89,12 @@ pub fn report_html(input: &ReportInput<'_>) -> String {
          <table>\n<tr><th>index</th><th>amplitude [N m]</th><th>steerfeel error [%]</th><th>paper error [%]</th></tr>\n",
         r.window_end, r.window_samples
     );
-    for m in &r.family {
+    for (j, m) in r.family.iter().enumerate() {
         let paper = paper_figures::table1_error(m.amplitude).map_or("–".to_string(), |e| format!("{e:.3}"));
         let _ = writeln!(
             s,
-            "<tr><td class=\"n\">{}</td><td class=\"n\">{:.5}</td><td class=\"n\">{:.3}</td><td class=\"n\">{paper}</td></tr>",
-            m.index, m.amplitude, m.mean_relative_error_pct
+            "<tr><td class=\"n\">{j}</td><td class=\"n\">{:.5}</td><td class=\"n\">{:.3}</td><td class=\"n\">{paper}</td></tr>",
+            m.amplitude, m.mean_relative_error_pct
         );
     }
     let _ = writeln!(
@@ -159,6 +159,42 @@ mod tests {
     fn quotes_the_command_line() {
         let args = ["steerfeel", "paper", "--out", "my figs", "--members", "0,8"].map(String::from);
         assert_eq!(command_line(args), "steerfeel paper --out 'my figs' --members 0,8");
+    }
+
+    #[test]
+    fn the_page_holds_the_text_report_the_figures_and_every_parameter() {
+        let r = crate::testing::experiment();
+        let params = Parameters::embedded();
+        let fig = Figure {
+            stem: "fig_x".into(),
+            title: "X".into(),
+            caption: "A <caption> & more".into(),
+            x_label: "t [s]".into(),
+            panels: Vec::new(),
+        };
+        let svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"><path d=\"M0 0\"/></svg>";
+        let html = report_html(&ReportInput {
+            result: r,
+            params: &params,
+            params_source: "<embedded>",
+            command_line: "steerfeel paper --out 'my figs'",
+            figures: &[(fig, svg.to_string())],
+        });
+        assert!(html.contains(&format!("<pre>{}</pre>", escape(&report_text(r)))));
+        assert!(html.contains("<code>steerfeel paper --out 'my figs'</code>"));
+        assert!(html.contains("parameters: &lt;embedded&gt;."));
+        assert!(html.contains(
+            "<figure id=\"fig_x\">\n<svg role=\"img\" style=\"max-width:100%;height:auto\"><path d=\"M0 0\"/></svg>\n\
+             <figcaption>A &lt;caption&gt; &amp; more (Files"
+        ));
+        let rows = html.matches("<tr><td class=\"n\">").count();
+        assert_eq!(rows, r.family.len(), "one Table 1 row per member");
+        for (j, m) in r.family.iter().enumerate() {
+            let row = format!("<tr><td class=\"n\">{j}</td><td class=\"n\">{:.5}</td>", m.amplitude);
+            assert!(html.contains(&row), "{row}");
+        }
+        assert_eq!(html.matches("<tr><td><code>").count(), params.entries().len());
+        assert!(!html.contains("http"));
     }
 
     #[test]

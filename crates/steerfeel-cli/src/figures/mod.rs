@@ -1,0 +1,70 @@
+//! The data behind each figure, as plain series computed from the results and kept apart from
+//! the drawing in [`crate::plot`]: the figure types here, the paper's figures in [`paper`] (with
+//! the members they draw, [`members`]) and `simulate --plot` in [`trajectory`].
+
+pub mod members;
+pub mod paper;
+pub mod trajectory;
+
+pub use members::MemberChoice;
+pub use paper::paper_figures;
+pub use trajectory::trajectory_figure;
+
+/// What a series stands for; the drawing picks its colour and line or marker from it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The EPS reference (stage a).
+    Reference,
+    /// The `n`-th chosen family member (0 = first of `--members`), or the `n`-th panel's curve.
+    Member(usize),
+    /// The refined best member.
+    Best,
+    /// A momentary error trace.
+    Error,
+    /// steerfeel's family errors against amplitude (line with markers).
+    Family,
+    /// The paper's published values (markers only).
+    Paper,
+    /// The refined minimum (one large marker).
+    RefinedMinimum,
+}
+
+/// One curve or set of markers: `y[k]` against `x[k]`, in the plotted units. A panel whose
+/// series all have empty labels gets no legend.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// What it stands for.
+    pub role: Role,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates.
+    pub y: Vec<f64>,
+}
+
+/// One set of axes (the legend goes in the corner where it hides the fewest points).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Y axis label, with its unit.
+    pub y_label: String,
+    /// The series, drawn in order.
+    pub series: Vec<Series>,
+    /// Force the y axis to include 0.
+    pub y_from_zero: bool,
+}
+
+/// A figure: a title, one shared x axis label and one or more panels stacked vertically.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// File name without extension, e.g. `fig4a_torques`.
+    pub stem: String,
+    /// Title drawn above the plot.
+    pub title: String,
+    /// Caption for the report (what is drawn, units, normalisation).
+    pub caption: String,
+    /// X axis label, with its unit.
+    pub x_label: String,
+    /// The panels, top to bottom.
+    pub panels: Vec<Panel>,
+}

@@ -1,0 +1,164 @@
+//! `steerfeel paper`: the paper's experiment — its options, the experiment configuration they
+//! describe, the run, and where each output goes: the text report ([`text`]) or JSON ([`json`])
+//! on stdout, and with `--out` the CSV files ([`csv`]), `summary.json`, the figures and
+//! `report.html` ([`report`]).
+
+mod csv;
+mod json;
+mod report;
+mod text;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use steerfeel::{run_experiment, ExperimentConfig, ExperimentResult, Parameters};
+
+use crate::figures::MemberChoice;
+use crate::output::write_atomic;
+use crate::params::ParamsArg;
+use crate::progress::{Bar, GlobalOptions};
+use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::{figures, plot, BadInput};
+use report::{command_line, report_html, ReportInput};
+
+/// Options of `steerfeel paper`.
+#[derive(Debug, clap::Args)]
+pub struct PaperArgs {
+    /// The parameter set.
+    #[command(flatten)]
+    pub params: ParamsArg,
+    /// The solver and its step or tolerances.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Interval between the samples the errors are computed on [s].
+    #[arg(long, default_value_t = 1e-3)]
+    pub sample: f64,
+    /// Fraction of the settled angle defining tau_HWA (default 1 - 1/e = 0.6321; the paper
+    /// prints 62.31 %, most likely a transposition).
+    #[arg(long)]
+    pub tau_fraction: Option<f64>,
+    /// HWA amplitudes of the family [N m], comma separated (default: the paper's 13 of Table 1).
+    #[arg(long, value_delimiter = ',', value_name = "A,B,...")]
+    pub amplitudes: Option<Vec<f64>>,
+    /// Add N evenly spaced amplitudes over [0, T_max] to the family.
+    #[arg(long, value_name = "N")]
+    pub grid_points: Option<usize>,
+    /// Accuracy of the refined best amplitude [N m].
+    #[arg(long, default_value_t = 1e-4)]
+    pub refine_tol: f64,
+    /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
+    #[arg(long, default_value_t = 5.5)]
+    pub horizon: f64,
+    /// Print the results as one JSON object on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Write trajectories, torques, the table and the momentary error as CSV, the figures as SVG
+    /// and PNG, and report.html into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Family members (indices into the grid) drawn in Figs. 4a and 4b besides the refined best
+    /// (default: 0,8,11 as in the paper, those the family has).
+    #[arg(long, value_delimiter = ',', value_name = "I,J,...")]
+    pub members: Option<Vec<usize>>,
+}
+
+/// The experiment configuration the options describe.
+pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
+    let mut amplitudes = args
+        .amplitudes
+        .clone()
+        .unwrap_or_else(|| steerfeel::PAPER_AMPLITUDES.to_vec());
+    if let Some(n) = args.grid_points {
+        if n < 2 {
+            return Err(BadInput(format!("--grid-points {n}: expected at least 2")).into());
+        }
+        for i in 0..n {
+            let a = t_max * i as f64 / (n - 1) as f64;
+            if !amplitudes.contains(&a) {
+                amplitudes.push(a);
+            }
+        }
+    }
+    let defaults = ExperimentConfig::default();
+    Ok(ExperimentConfig {
+        amplitudes,
+        solver: args.solver.config()?,
+        sample_interval: args.sample,
+        tau_fraction: args.tau_fraction.unwrap_or(defaults.tau_fraction),
+        refine_tolerance: args.refine_tol,
+        horizon: args.horizon,
+        criterion_pct: defaults.criterion_pct,
+    })
+}
+
+/// Runs `steerfeel paper`.
+pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
+    let params = args.params.load()?;
+    let config = config(args, params.excitation.reference_amplitude)?;
+    // Checked before the long run, so a bad --members fails at once.
+    let choice = MemberChoice::new(args.members.as_deref(), config.amplitudes.len())?;
+    let bar = Bar::new(global);
+    let result = run_experiment(&params, &config, &bar).hint_divergence(&config.solver)?;
+    bar.finish();
+    if let Some(dir) = &args.out {
+        write_outputs(&result, dir)?;
+        let report = ReportOptions {
+            choice: &choice,
+            params: &params,
+            params_source: &args.params.source(),
+            command_line: &command_line(std::env::args()),
+        };
+        write_figures_and_report(&result, &report, dir)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&json::to_json(&result))?);
+    } else {
+        print!("{}", text::report_text(&result));
+    }
+    Ok(())
+}
+
+/// Creates `dir` if needed.
+fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))
+}
+
+/// Writes `angles.csv`, `torques.csv`, `table.csv`, `momentary_error.csv` and `summary.json`.
+pub fn write_outputs(r: &ExperimentResult, dir: &Path) -> Result<()> {
+    create_dir(dir)?;
+    csv::write_all(r, dir)?;
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&json::to_json(r))?.as_bytes(),
+    )
+}
+
+/// What the figures and the report need besides the results.
+pub struct ReportOptions<'a> {
+    /// The members drawn in Figs. 4a and 4b.
+    pub choice: &'a MemberChoice,
+    /// The parameter set used.
+    pub params: &'a Parameters,
+    /// Where the parameters came from.
+    pub params_source: &'a str,
+    /// The command line.
+    pub command_line: &'a str,
+}
+
+/// Writes each figure as `STEM.svg` and `STEM.png`, then `report.html`, into `dir`.
+pub fn write_figures_and_report(r: &ExperimentResult, options: &ReportOptions<'_>, dir: &Path) -> Result<()> {
+    create_dir(dir)?;
+    let mut drawn = Vec::new();
+    for fig in figures::paper_figures(r, options.choice) {
+        let svg = plot::write_figure(&fig, dir)?;
+        drawn.push((fig, svg));
+    }
+    let html = report_html(&ReportInput {
+        result: r,
+        params: options.params,
+        params_source: options.params_source,
+        command_line: options.command_line,
+        figures: &drawn,
+    });
+    write_atomic(&dir.join("report.html"), html.as_bytes())
+}
