@@ -70,6 +70,11 @@
 //! println!("s_EPS2HWA = {:.4}, tau_HWA = {:.4} s", r.scaling_coefficient, r.tau_hwa);
 //! ```
 
+/// The README's Rust example, compiled and run by `cargo test --doc`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeExamples;
+
 mod error;
 mod input;
 mod io;
