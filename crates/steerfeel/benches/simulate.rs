@@ -13,11 +13,7 @@ use steerfeel::{simulate, Eps, Hwa, Inputs, Parameters, Rwa, Sampling, Signal, S
 fn models(c: &mut Criterion) {
     let p = Parameters::embedded();
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
-    let (eps, hwa, rwa) = (
-        Eps::new(p.eps, inputs.clone()),
-        Hwa::new(p.hwa, inputs.clone()),
-        Rwa::new(p.rwa, inputs),
-    );
+    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
     let s = Sampling {
         t_end: 1.0,
         interval: 1e-3,
@@ -25,9 +21,9 @@ fn models(c: &mut Criterion) {
     let solver = SolverConfig::default();
     let mut g = c.benchmark_group("simulate_1s_default_solver");
     g.sample_size(10).measurement_time(Duration::from_secs(5));
-    g.bench_function("eps", |b| b.iter(|| simulate(&eps, &solver, s).unwrap().len()));
-    g.bench_function("hwa", |b| b.iter(|| simulate(&hwa, &solver, s).unwrap().len()));
-    g.bench_function("rwa", |b| b.iter(|| simulate(&rwa, &solver, s).unwrap().len()));
+    g.bench_function("eps", |b| b.iter(|| simulate(&eps, &inputs, solver, s).unwrap().len()));
+    g.bench_function("hwa", |b| b.iter(|| simulate(&hwa, &inputs, solver, s).unwrap().len()));
+    g.bench_function("rwa", |b| b.iter(|| simulate(&rwa, &inputs, solver, s).unwrap().len()));
     g.finish();
 }
 

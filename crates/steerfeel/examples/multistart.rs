@@ -19,7 +19,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use steerfeel::{
-    calibrate, CalibrationResult, CalibrationSpec, NoProgress, Parameters, Scale, TargetSpec, PAPER_AMPLITUDES,
+    calibrate, CalibrationResult, CalibrationSpec, Dopri5, NoProgress, Parameters, Scale, SolverConfig, TargetSpec,
+    PAPER_AMPLITUDES,
 };
 
 #[path = "shared/splitmix.rs"]
@@ -86,10 +87,7 @@ fn main() {
     let spec_path = root.join("calibration/in-range.toml");
     let mut spec = CalibrationSpec::from_file(&spec_path).expect("calibration/in-range.toml");
     let (rtol, atol) = (RTOL, ATOL);
-    spec.settings.solver = Some("dopri5".into());
-    spec.settings.dt = None;
-    spec.settings.rtol = Some(rtol);
-    spec.settings.atol = Some(atol);
+    spec.settings.solver = SolverConfig::Dopri5(Dopri5::new(rtol, atol).expect("valid tolerances"));
     let labels = target_labels(&spec);
 
     if args.first().is_some_and(|a| a == "eval") {

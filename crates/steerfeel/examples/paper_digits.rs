@@ -15,9 +15,10 @@ fn printed(r: &ExperimentResult) -> Vec<(String, f64, i32)> {
     let mut v: Vec<(String, f64, i32)> = r
         .family
         .iter()
-        .map(|m| {
+        .enumerate()
+        .map(|(index, m)| {
             (
-                format!("row {:2} ({:.5} N m) [%]", m.index, m.amplitude),
+                format!("row {index:2} ({:.5} N m) [%]", m.amplitude),
                 m.mean_relative_error_pct,
                 3,
             )

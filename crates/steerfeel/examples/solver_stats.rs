@@ -5,21 +5,28 @@
 
 use std::time::Instant;
 
-use steerfeel::{Dopri5, Eps, Inputs, Integrator, Parameters, Rk4, Rodas4, Sampling, Signal, SolverConfig};
+use steerfeel::{
+    integrate, Dopri5, Eps, Inputs, Parameters, Rk4, Rodas4, Sampling, Signal, SolverConfig, SolverStats, Stepper,
+};
+
+/// One whole run on a fresh `stepper`: the final theta_sw and the steps it took.
+fn run<St: Stepper<10>>(mut stepper: St, eps: &Eps, inputs: &Inputs, sampling: Sampling) -> (f64, SolverStats) {
+    let x = integrate(&mut stepper, eps, inputs, [0.0; 10], sampling, |_, _, _| {}).unwrap();
+    (x[0], stepper.stats())
+}
 
 fn main() {
     let p = match std::env::args().nth(1) {
         Some(path) => Parameters::from_file(std::path::Path::new(&path)).unwrap(),
         None => Parameters::embedded(),
     };
-    let eps = Eps::new(p.eps, Inputs::motor(Signal::pulse(4.5, 0.125)));
+    let eps = Eps::new(p.eps);
+    let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
     let sampling = Sampling {
         t_end: 5.0,
         interval: 1e-3,
     };
-    let reference = Rk4 { dt: 1e-6 }
-        .integrate(&eps, [0.0; 10], sampling, |_, _, _| {})
-        .unwrap()[0];
+    let reference = run(Rk4 { dt: 1e-6 }.stepper(), &eps, &inputs, sampling).0;
     println!("RK4 dt 1e-6: theta_sw(5 s) = {reference:.12} rad (the reference)");
     println!(
         "{:<34} {:>8} {:>8} {:>10} {:>12}",
@@ -36,34 +43,23 @@ fn main() {
     }
     for c in configs {
         let mut best = f64::INFINITY;
-        let mut out = (0.0, None);
+        let mut out = (0.0, SolverStats::default());
         for _ in 0..5 {
             let t0 = Instant::now();
-            let (x, stats) = match c {
-                SolverConfig::Rk4(r) => (r.integrate(&eps, [0.0; 10], sampling, |_, _, _| {}).unwrap(), None),
-                SolverConfig::Dopri5(s) => {
-                    let (x, st) = s.integrate_with_stats(&eps, [0.0; 10], sampling, |_, _, _| {}).unwrap();
-                    (x, Some(st))
-                }
-                SolverConfig::Rodas4(s) => {
-                    let (x, st) = s.integrate_with_stats(&eps, [0.0; 10], sampling, |_, _, _| {}).unwrap();
-                    (x, Some(st))
-                }
+            // The typed stepper of each solver.
+            out = match c {
+                SolverConfig::Rk4(r) => run(r.stepper(), &eps, &inputs, sampling),
+                SolverConfig::Dopri5(s) => run(s.stepper(), &eps, &inputs, sampling),
+                SolverConfig::Rodas4(s) => run(s.stepper(), &eps, &inputs, sampling),
             };
             best = best.min(t0.elapsed().as_secs_f64() * 1e3);
-            out = (x[0], stats);
         }
-        let _ = c.solve(&eps, [0.0; 10], sampling, |_, _, _| {}); // the enum path as well
-        let steps = match (out.1, c.dt()) {
-            (Some(s), _) => (s.accepted, s.rejected),
-            (None, Some(dt)) => ((5.0 / dt).round() as usize, 0),
-            (None, None) => (0, 0),
-        };
+        let _ = run(c.stepper(), &eps, &inputs, sampling); // the enum path (AnyStepper) as well
         println!(
             "{:<34} {:>8} {:>8} {:>10.2} {:>12.2e}",
             c.to_string(),
-            steps.0,
-            steps.1,
+            out.1.accepted,
+            out.1.rejected,
             best,
             (out.0 - reference).abs() / reference.abs()
         );

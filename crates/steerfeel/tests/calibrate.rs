@@ -17,8 +17,8 @@ fn write_measurement(path: &std::path::Path, params: &Parameters, system: &str) 
     };
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
     let traj = match system {
-        "eps" => simulate(&Eps::new(params.eps, inputs), &rk4, sampling).unwrap(),
-        _ => simulate(&Hwa::new(params.hwa, inputs), &rk4, sampling).unwrap(),
+        "eps" => simulate(&Eps::new(params.eps), &inputs, rk4, sampling).unwrap(),
+        _ => simulate(&Hwa::new(params.hwa), &inputs, rk4, sampling).unwrap(),
     };
     let mut text = String::from("t,theta_sw\n");
     for k in 0..traj.len() {
@@ -95,9 +95,36 @@ fn recovers_known_dampings_from_trajectories() {
         result.params.hwa.steering_wheel.damping, result.params.eps.steering_wheel.damping,
         "inherited"
     );
-    // Same spec, same answer, bit for bit.
-    let again = calibrate(&Parameters::embedded(), &spec, &NoProgress).unwrap();
-    assert_eq!(again.params, result.params);
+    // Same spec, same answer, bit for bit, also on another thread (other thread-locals, other
+    // hash seeds): the fit reuses costs on the premise that evaluations are deterministic.
+    let again = on_one_thread_pool(|| calibrate(&Parameters::embedded(), &spec, &NoProgress).unwrap());
+    same_fit(&again, &result);
+}
+
+/// `f` run inside a fresh one-thread rayon pool (on the pool's thread, not the caller's).
+fn on_one_thread_pool<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+/// Two fits are the same, bit for bit: parameters, costs, evaluation counts, residuals.
+fn same_fit(a: &steerfeel::CalibrationResult, b: &steerfeel::CalibrationResult) {
+    assert_eq!(a.params, b.params);
+    assert_eq!(a.cost.to_bits(), b.cost.to_bits(), "cost {} vs {}", a.cost, b.cost);
+    assert_eq!(a.start_cost.to_bits(), b.start_cost.to_bits());
+    assert_eq!(
+        (a.evaluations, a.failed_evaluations),
+        (b.evaluations, b.failed_evaluations)
+    );
+    for (x, y) in a.parameters.iter().zip(&b.parameters) {
+        assert_eq!(x.fitted.to_bits(), y.fitted.to_bits(), "{}", x.path);
+    }
+    for (x, y) in a.targets.iter().zip(&b.targets) {
+        assert_eq!(x.residual.to_bits(), y.residual.to_bits(), "{}", x.name);
+    }
 }
 
 /// A parameter is recovered from the experiment's own outputs (tau_HWA and Table 1 rows).
@@ -144,6 +171,10 @@ fn recovers_a_parameter_from_experiment_targets() {
         "noise-free targets, 60 evaluations",
     );
     assert!(result.parameters[0].fitted > 0.01 && !result.parameters[0].at_bound);
+    // Each cost runs the experiment, whose family is parallel (rayon): on one thread the fit
+    // must be the same, bit for bit.
+    let serial = on_one_thread_pool(|| calibrate(&Parameters::embedded(), &spec, &NoProgress).unwrap());
+    same_fit(&serial, &result);
 }
 
 #[test]
@@ -181,20 +212,27 @@ fn bad_specs_are_clear_errors() {
 
 /// The fit's solver is chosen as on the command line: nothing gives the library default, `dt`
 /// alone gives RK4, and a step for an adaptive solver (or tolerances for RK4) is an error that
-/// names the setting.
+/// names the setting. The spec file writes solver/dt/rtol/atol; parsing builds the
+/// [`SolverConfig`], so a bad combination is an error of reading the spec.
 #[test]
 fn fit_solver_follows_the_command_line_rules() {
-    let settings = |text: &str| CalibrationSpec::from_toml_str(text, "spec.toml").unwrap().settings;
-    assert_eq!(settings("").solver_config().unwrap(), SolverConfig::default());
+    let settings = |text: &str| CalibrationSpec::from_toml_str(text, "spec.toml").map(|s| s.settings);
+    assert_eq!(settings("").unwrap().solver, SolverConfig::default());
     assert_eq!(
-        settings("[settings]\ndt = 5e-5\n").solver_config().unwrap(),
+        settings("[settings]\ndt = 5e-5\n").unwrap().solver,
         SolverConfig::Rk4(Rk4 { dt: 5e-5 })
     );
     assert_eq!(
         settings("[settings]\nsolver = \"dopri5\"\nrtol = 1e-6\n")
-            .solver_config()
-            .unwrap(),
+            .unwrap()
+            .solver,
         SolverConfig::Dopri5(steerfeel::Dopri5::new(1e-6, SolverConfig::DEFAULT_ATOL).unwrap())
+    );
+    assert_eq!(
+        settings("[settings]\nsolver = \"rodas4\"\natol = 1e-9\n")
+            .unwrap()
+            .solver,
+        SolverConfig::Rodas4(steerfeel::Rodas4::new(SolverConfig::DEFAULT_RTOL, 1e-9).unwrap())
     );
     for (text, words) in [
         ("[settings]\nsolver = \"dopri5\"\ndt = 5e-5\n", "settings.dt"),
@@ -202,7 +240,7 @@ fn fit_solver_follows_the_command_line_rules() {
         ("[settings]\ndt = 5e-5\natol = 1e-9\n", "settings.atol"),
         ("[settings]\nsolver = \"euler\"\n", "euler"),
     ] {
-        let err = settings(text).solver_config().unwrap_err();
+        let err = settings(text).unwrap_err();
         assert!(err.to_string().contains(words), "`{err}` lacks `{words}`");
     }
 }

@@ -6,7 +6,8 @@ mod common;
 use common::{check, Expect};
 use steerfeel::metric::{mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure};
 use steerfeel::{
-    hwa_trajectory, run_experiment, ExperimentConfig, Hwa, NoProgress, Parameters, Rk4, Sampling, SolverConfig,
+    hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, Hwa, NoProgress, Parameters, Rk4, Sampling,
+    Signal, SolverConfig,
 };
 
 #[test]
@@ -332,4 +333,85 @@ fn refined_amplitude_does_not_depend_on_the_solver() {
             },
         );
     }
+}
+
+/// Every member of the result is what it says: `family[j]` is grid index j (the grid is not
+/// sorted here, and runs finish in any order), run with the pulse of its amplitude (Eq. 4.6) and
+/// carrying that run's trajectory, bit for bit as `hwa_trajectory` gives it, and its Eq. 4.4
+/// error over the window; the refined best is a simulated run of its own amplitude (not an
+/// interpolation of the grid), and the reference is stage a under its torque (Eq. 4.5).
+#[test]
+fn members_carry_their_grid_index_torque_trajectory_and_error() {
+    let p = Parameters::embedded();
+    let config = ExperimentConfig {
+        amplitudes: vec![4.5, 0.0, 3.3, 2.0, 3.0, 1.0],
+        ..ExperimentConfig::default()
+    };
+    let r = run_experiment(&p, &config, &NoProgress).unwrap();
+    let duration = p.excitation.duration;
+    let sampling = Sampling {
+        t_end: *r.reference.times().last().unwrap(),
+        interval: config.sample_interval,
+    };
+    assert_eq!(
+        r.reference_torque,
+        Signal::pulse(p.excitation.reference_amplitude, duration)
+    );
+    assert_eq!(r.reference, reference_trajectory(&p, &config.solver, sampling).unwrap());
+    let reference = r.reference.column(0);
+    let window = 0..r.window_samples;
+    assert_eq!(r.family.len(), config.amplitudes.len());
+    for (j, (m, &a)) in r.family.iter().zip(&config.amplitudes).enumerate() {
+        assert_eq!(m.amplitude.to_bits(), a.to_bits(), "family[{j}] is grid index {j}");
+        assert_eq!(m.motor_torque, Signal::pulse(a, duration), "family[{j}]");
+        assert_eq!(
+            m.trajectory,
+            hwa_trajectory(&p, a, &config.solver, sampling).unwrap(),
+            "family[{j}]"
+        );
+        let angle = m.trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
+        check(
+            m.mean_relative_error_pct,
+            &Expect {
+                name: "Table 1 row",
+                want: mean_relative_error(&reference, &angle, window.clone()).unwrap(),
+                tol: 1e-12 * m.mean_relative_error_pct,
+                why: "Eq. 4.4 of the member's own trajectory, rounding only",
+            },
+        );
+    }
+    let best = &r.best;
+    assert!(
+        !config.amplitudes.contains(&best.amplitude),
+        "the refined best {} should lie between grid points here",
+        best.amplitude
+    );
+    assert_eq!(best.motor_torque, Signal::pulse(best.amplitude, duration));
+    assert_eq!(
+        best.trajectory,
+        hwa_trajectory(&p, best.amplitude, &config.solver, sampling).unwrap()
+    );
+    let angle = best.trajectory.column(Hwa::STEERING_WHEEL_ANGLE);
+    check(
+        best.mean_relative_error_pct,
+        &Expect {
+            name: "best error",
+            want: mean_relative_error(&reference, &angle, window).unwrap(),
+            tol: 1e-12 * best.mean_relative_error_pct,
+            why: "Eq. 4.4 of the best run's own trajectory, rounding only",
+        },
+    );
+    check(
+        r.window_end,
+        &Expect {
+            name: "window end",
+            want: 5.0 * r.tau_hwa,
+            tol: 1e-15 * r.window_end,
+            why: "5 tau_HWA",
+        },
+    );
+    assert_eq!(
+        r.window_samples,
+        steerfeel::samples_up_to(r.window_end, config.sample_interval)
+    );
 }

@@ -6,8 +6,8 @@ mod common;
 use common::{check, check_rel, linear_step, linearise, Audited, Expect};
 use proptest::prelude::*;
 use steerfeel::{
-    backward_efficiency, forward_efficiency, simulate, EnergyAudit, Eps, Error, Hwa, Inputs, Parameters, Rk4, Rwa,
-    Sampling, Signal, System, WormContact,
+    backward_efficiency, forward_efficiency, integrate, simulate, CoreError, EnergyAudit, Eps, Error, Hwa, InputSource,
+    Inputs, Parameters, Rk4, Rwa, Sampling, Signal, System, WormContact,
 };
 
 fn params() -> Parameters {
@@ -30,9 +30,9 @@ fn zero_torque_gives_exactly_zero_motion() {
     let rk4 = Rk4::default();
     let none = Inputs::motor(Signal::pulse(0.0, 0.125));
     let trajectories = [
-        simulate(&Eps::new(p.eps, none.clone()), &rk4, SHORT).unwrap(),
-        simulate(&Hwa::new(p.hwa, none.clone()), &rk4, SHORT).unwrap(),
-        simulate(&Rwa::new(p.rwa, none), &rk4, SHORT).unwrap(),
+        simulate(&Eps::new(p.eps), &none, rk4, SHORT).unwrap(),
+        simulate(&Hwa::new(p.hwa), &none, rk4, SHORT).unwrap(),
+        simulate(&Rwa::new(p.rwa), &none, rk4, SHORT).unwrap(),
     ];
     for t in &trajectories {
         for k in 0..t.len() {
@@ -64,62 +64,27 @@ fn mirror_image_torque_gives_mirror_image_trajectory() {
         },
     };
     let mirrored = inputs.scaled(-1.0);
+    let hwa_inputs = |i: &Inputs| Inputs {
+        rack_force: Signal::Zero,
+        ..i.clone()
+    };
+    let rwa_inputs = |i: &Inputs| Inputs {
+        driver_torque: Signal::Zero,
+        ..i.clone()
+    };
+    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
     let pairs = [
         (
-            simulate(&Eps::new(p.eps, inputs.clone()), &rk4, SHORT).unwrap(),
-            simulate(&Eps::new(p.eps, mirrored.clone()), &rk4, SHORT).unwrap(),
+            simulate(&eps, &inputs, rk4, SHORT).unwrap(),
+            simulate(&eps, &mirrored, rk4, SHORT).unwrap(),
         ),
         (
-            simulate(
-                &Hwa::new(
-                    p.hwa,
-                    Inputs {
-                        rack_force: Signal::Zero,
-                        ..inputs.clone()
-                    },
-                ),
-                &rk4,
-                SHORT,
-            )
-            .unwrap(),
-            simulate(
-                &Hwa::new(
-                    p.hwa,
-                    Inputs {
-                        rack_force: Signal::Zero,
-                        ..mirrored.clone()
-                    },
-                ),
-                &rk4,
-                SHORT,
-            )
-            .unwrap(),
+            simulate(&hwa, &hwa_inputs(&inputs), rk4, SHORT).unwrap(),
+            simulate(&hwa, &hwa_inputs(&mirrored), rk4, SHORT).unwrap(),
         ),
         (
-            simulate(
-                &Rwa::new(
-                    p.rwa,
-                    Inputs {
-                        driver_torque: Signal::Zero,
-                        ..inputs.clone()
-                    },
-                ),
-                &rk4,
-                SHORT,
-            )
-            .unwrap(),
-            simulate(
-                &Rwa::new(
-                    p.rwa,
-                    Inputs {
-                        driver_torque: Signal::Zero,
-                        ..mirrored
-                    },
-                ),
-                &rk4,
-                SHORT,
-            )
-            .unwrap(),
+            simulate(&rwa, &rwa_inputs(&inputs), rk4, SHORT).unwrap(),
+            simulate(&rwa, &rwa_inputs(&mirrored), rk4, SHORT).unwrap(),
         ),
     ];
     for (a, b) in &pairs {
@@ -136,11 +101,13 @@ fn mirror_image_torque_gives_mirror_image_trajectory() {
 }
 
 /// Runs a model with the energy audit and checks E(T) - E(0) = W_in - W_diss + W_coupling.
-fn energy_residual<S: EnergyAudit<N>, const N: usize, const M: usize>(system: &S, t_end: f64) -> (f64, f64) {
-    let audited: Audited<'_, S, N, M> = Audited::new(system);
-    let x = Rk4 { dt: 5e-6 }
-        .integrate(&audited, [0.0; M], Sampling { t_end, interval: t_end }, |_, _, _| {})
-        .unwrap();
+fn energy_residual<S: EnergyAudit<N>, I: InputSource<S::Input>, const N: usize, const M: usize>(
+    system: &S,
+    inputs: &I,
+    t_end: f64,
+) -> (f64, f64) {
+    let audited: Audited<'_, S, I, N, M> = Audited::new(system, inputs);
+    let x = audited.run(Rk4 { dt: 5e-6 }, t_end);
     let mut state = [0.0; N];
     state.copy_from_slice(&x[..N]);
     let stored = system.stored_energy(&state);
@@ -169,29 +136,26 @@ fn energy_in_equals_stored_plus_dissipated() {
             end: 0.2,
         },
     };
-    let eps = Eps::new(p.eps, inputs.clone());
-    let hwa = Hwa::new(
-        p.hwa,
-        Inputs {
-            rack_force: Signal::Zero,
-            ..inputs.clone()
-        },
-    );
-    let rwa = Rwa::new(
-        p.rwa,
-        Inputs {
-            driver_torque: Signal::Zero,
-            ..inputs.clone()
-        },
-    );
+    let hwa_inputs = Inputs {
+        rack_force: Signal::Zero,
+        ..inputs.clone()
+    };
+    let rwa_inputs = Inputs {
+        driver_torque: Signal::Zero,
+        ..inputs.clone()
+    };
+    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
     let mut unequal = p.eps;
     unequal.rack.pinion_radius = 1.3 * unequal.rack.c_factor; // Eq. 3.2 as printed, r_p != C_f
-    let eps_unequal = Eps::new(unequal, inputs);
+    let eps_unequal = Eps::new(unequal);
     let results = [
-        ("eps", energy_residual::<_, 10, 13>(&eps, 0.4)),
-        ("hwa", energy_residual::<_, 8, 11>(&hwa, 0.4)),
-        ("rwa", energy_residual::<_, 8, 11>(&rwa, 0.4)),
-        ("eps r_p != C_f", energy_residual::<_, 10, 13>(&eps_unequal, 0.4)),
+        ("eps", energy_residual::<_, _, 10, 13>(&eps, &inputs, 0.4)),
+        ("hwa", energy_residual::<_, _, 8, 11>(&hwa, &hwa_inputs, 0.4)),
+        ("rwa", energy_residual::<_, _, 8, 11>(&rwa, &rwa_inputs, 0.4)),
+        (
+            "eps r_p != C_f",
+            energy_residual::<_, _, 10, 13>(&eps_unequal, &inputs, 0.4),
+        ),
     ];
     for (name, (residual, work)) in results {
         assert!(work > 0.1, "{name}: inputs must do work");
@@ -258,31 +222,30 @@ fn steady_hwa(motor: f64, driver: f64, motor_damping: f64) -> ([f64; 8], Hwa) {
     let mut p = params().hwa;
     p.steering_wheel.damping = 2.0; // settles the speed within a fraction of a second
     p.motor.damping = motor_damping; // the load when back-driven
-    let hwa = Hwa::new(
-        p,
-        Inputs {
-            motor_torque: Signal::Step {
-                amplitude: motor,
-                start: 0.0,
-            },
-            driver_torque: Signal::Step {
-                amplitude: driver,
-                start: 0.0,
-            },
-            rack_force: Signal::Zero,
+    let hwa = Hwa::new(p);
+    let inputs = Inputs {
+        motor_torque: Signal::Step {
+            amplitude: motor,
+            start: 0.0,
         },
-    );
-    let x = Rk4 { dt: 1e-5 }
-        .integrate(
-            &hwa,
-            [0.0; 8],
-            Sampling {
-                t_end: 4.0,
-                interval: 4.0,
-            },
-            |_, _, _| {},
-        )
-        .unwrap();
+        driver_torque: Signal::Step {
+            amplitude: driver,
+            start: 0.0,
+        },
+        rack_force: Signal::Zero,
+    };
+    let x = integrate(
+        &mut Rk4 { dt: 1e-5 }.stepper(),
+        &hwa,
+        &inputs,
+        [0.0; 8],
+        Sampling {
+            t_end: 4.0,
+            interval: 4.0,
+        },
+        |_, _, _| {},
+    )
+    .unwrap();
     (x, hwa)
 }
 
@@ -290,11 +253,11 @@ fn steady_hwa(motor: f64, driver: f64, motor_damping: f64) -> ([f64; 8], Hwa) {
 #[test]
 fn worm_ratio_matches_closed_form() {
     let (x, hwa) = steady_hwa(2.0, 0.0, params().hwa.motor.damping);
-    let wd = &hwa.params.worm_drive;
+    let wd = &hwa.params().worm_drive;
     let closed_form = wd.wheel_radius / (wd.worm_radius * wd.lead_angle_deg.to_radians().tan());
     check_rel(
         "contact.ratio()",
-        hwa.contact.ratio(),
+        hwa.contact().ratio(),
         closed_form,
         1e-14,
         "same formula, rounding only",
@@ -316,12 +279,12 @@ fn worm_ratio_matches_closed_form() {
 fn steady_efficiency_matches_closed_form() {
     for (motor, driver, motor_damping, forward) in [(2.0, 0.0, 2.908e-4, true), (0.0, 8.0, 0.05, false)] {
         let (x, hwa) = steady_hwa(motor, driver, motor_damping);
-        let c = &hwa.contact;
+        let c = hwa.contact();
         let dh = c.displacement(x[2], x[1]);
         assert!(dh.abs() > c.preload_compression, "one flank must lift off");
         let t = c.torques(x[2], x[1], x[6], x[5]);
         let mu = c.friction_coefficient(c.sliding_velocity(x[6], x[5])).abs();
-        let wd = &hwa.params.worm_drive;
+        let wd = &hwa.params().worm_drive;
         let (got, want) = if forward {
             (t.on_wheel * x[5] / (-t.on_worm * x[6]), forward_efficiency(wd, mu))
         } else {
@@ -373,32 +336,42 @@ fn rk4_converges_at_order_four_across_the_pulse_edge() {
     p.hwa.worm_drive = p.eps.worm_drive;
     for duration in [0.125, 0.123_457] {
         let inputs = Inputs::motor(Signal::pulse(0.5, duration));
-        let eps = Eps::new(p.eps, inputs.clone());
-        let hwa = Hwa::new(p.hwa, inputs);
+        let (eps, hwa) = (Eps::new(p.eps), Hwa::new(p.hwa));
         // Both flanks loaded at the end (the motion is monotone, so throughout): linear model.
-        let h0 = eps.contact.preload_compression;
-        order_against_expm::<_, 10>(&eps, duration, |x| {
-            assert!(eps.contact.displacement(x[2], x[1]).abs() < h0)
+        let h0 = eps.contact().preload_compression;
+        order_against_expm::<_, 10>(&eps, &inputs, duration, |x| {
+            assert!(eps.contact().displacement(x[2], x[1]).abs() < h0)
         });
-        order_against_expm::<_, 8>(&hwa, duration, |x| {
-            assert!(hwa.contact.displacement(x[2], x[1]).abs() < h0)
+        order_against_expm::<_, 8>(&hwa, &inputs, duration, |x| {
+            assert!(hwa.contact().displacement(x[2], x[1]).abs() < h0)
         });
     }
 }
 
-fn order_against_expm<S: System<N>, const N: usize>(system: &S, duration: f64, check_linear: impl Fn(&[f64; N])) {
+fn order_against_expm<S: System<N>, const N: usize>(
+    system: &S,
+    inputs: &Inputs,
+    duration: f64,
+    check_linear: impl Fn(&[f64; N]),
+) {
     let t_end = 0.25;
     // A from the input-free piece (exact); b of the pulse piece from the rhs at rest.
-    let (a_off, b_off) = linearise(system, 0.5 * (duration + t_end));
-    let (_, b_on) = linearise(system, 0.5 * duration);
+    let (a_off, b_off) = linearise(system, &inputs.value(0.5 * (duration + t_end)));
+    let (_, b_on) = linearise(system, &inputs.value(0.5 * duration));
     let x_edge = linear_step(&a_off, &b_on, &[0.0; N], duration);
     let exact = linear_step(&a_off, &b_off, &x_edge, t_end - duration);
     let errors: Vec<f64> = [2e-4, 1e-4, 5e-5]
         .iter()
         .map(|&dt| {
-            let x = Rk4 { dt }
-                .integrate(system, [0.0; N], Sampling { t_end, interval: t_end }, |_, _, _| {})
-                .unwrap();
+            let x = integrate(
+                &mut Rk4 { dt }.stepper(),
+                system,
+                inputs,
+                [0.0; N],
+                Sampling { t_end, interval: t_end },
+                |_, _, _| {},
+            )
+            .unwrap();
             check_linear(&x);
             (0..N)
                 .map(|i| ((x[i] - exact[i]) / exact[i].abs().max(1e-3)).abs())
@@ -414,35 +387,124 @@ fn order_against_expm<S: System<N>, const N: usize>(system: &S, duration: f64, c
     }
 }
 
-/// Same input, same output, bit for bit.
+/// The state of the EPS under the 4.5 N m, 125 ms pulse after 0.5 s with RK4 at 1e-5 s, as the
+/// code before the no_std core (commit 224190e, std floats) printed it.
+const EPS_RK4_AT_HALF_A_SECOND: [f64; 10] = [
+    19.989451319583306,
+    19.948349044555968,
+    409.92001531826645,
+    409.92088097890314,
+    0.15819953338185394,
+    35.20518252400106,
+    33.16444558149449,
+    679.5218573099118,
+    679.2242396476645,
+    0.3168539111900903,
+];
+
+/// A run depends on its inputs only: not on what ran before it on the same thread, nor on runs
+/// beside it on other threads (no hidden shared state, e.g. a cache in the models or the
+/// signals), and it reproduces the numbers of the code before the reshape. The threaded runs
+/// must equal the first bit for bit; the golden numbers are held to 1e-12 relative, which is
+/// ulp-level drift of the platform's sin/exp/tanh accumulated over 50 000 steps, and far below
+/// any change of the equations or the step (a change of one step's size moves theta_sw by
+/// ~1e-9).
 #[test]
-fn runs_are_bit_for_bit_reproducible() {
+fn runs_depend_on_their_inputs_only_and_match_the_golden_numbers() {
     let p = params();
-    let a = simulate(&Eps::new(p.eps, pulse()), &Rk4::default(), SHORT).unwrap();
-    let b = simulate(&Eps::new(p.eps, pulse()), &Rk4::default(), SHORT).unwrap();
-    assert_eq!(a, b);
+    let eps = Eps::new(p.eps);
+    let alone = simulate(&eps, &pulse(), Rk4::default(), SHORT).unwrap();
+    let last = alone.row(alone.len() - 1);
+    for (i, (&got, want)) in last.iter().zip(EPS_RK4_AT_HALF_A_SECOND).enumerate() {
+        check_rel(
+            Eps::STATE_NAMES[i],
+            got,
+            want,
+            1e-12,
+            "golden value of the pre-reshape code",
+        );
+    }
+    let threaded: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..4)
+            .map(|k| {
+                scope.spawn(move || {
+                    // Something else first, different on each thread.
+                    let hwa = Hwa::new(params().hwa);
+                    let other = Inputs::motor(Signal::pulse(1.0 + k as f64, 0.05));
+                    simulate(&hwa, &other, Rk4::default(), SHORT).unwrap();
+                    simulate(&Eps::new(params().eps), &pulse(), Rk4::default(), SHORT).unwrap()
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for t in &threaded {
+        assert_eq!(t.times(), alone.times());
+        for k in 0..t.len() {
+            for (a, b) in t.row(k).iter().zip(alone.row(k)) {
+                assert_eq!(a.to_bits(), b.to_bits(), "sample {k}: {a} vs {b}");
+            }
+        }
+    }
 }
 
-/// A step far beyond RK4's stability limit stops the run with the time and the variable that
-/// went non-finite, and a hint; the observer never sees a non-finite state.
+/// A step far beyond RK4's stability limit stops the run with the time, the variable that went
+/// non-finite and the step in use; the observer never sees a non-finite state. The core's error
+/// names no command-line flag (a front end adds its own hint), and `simulate` reports the same
+/// divergence as the library's `Error::Diverged`.
 #[test]
-fn divergence_stops_with_time_variable_and_hint() {
+fn divergence_stops_with_time_variable_and_step() {
     let p = params();
+    let eps = Eps::new(p.eps);
     let mut seen_non_finite = false;
-    let err = Rk4 { dt: 1e-3 }
-        .integrate(&Eps::new(p.eps, pulse()), [0.0; 10], SHORT, |_, _, x| {
+    let mut last_seen = 0.0;
+    let err = integrate(
+        &mut Rk4 { dt: 1e-3 }.stepper(),
+        &eps,
+        &pulse(),
+        [0.0; 10],
+        SHORT,
+        |_, t, x| {
             seen_non_finite |= x.iter().any(|v| !v.is_finite());
-        })
-        .unwrap_err();
+            last_seen = t;
+        },
+    )
+    .unwrap_err();
     assert!(!seen_non_finite);
-    match &err {
-        Error::Diverged { time, variable, dt, .. } => {
-            assert!(*time > 0.0 && *time <= 0.5);
-            assert!(Eps::STATE_NAMES.contains(variable));
-            assert_eq!(*dt, 1e-3);
-        }
-        other => panic!("expected Diverged, got {other:?}"),
-    }
+    let CoreError::Diverged {
+        time,
+        variable,
+        value,
+        step,
+    } = err
+    else {
+        panic!("expected Diverged, got {err:?}");
+    };
+    assert!(time > 0.0 && time <= 0.5);
+    assert!(Eps::STATE_NAMES.contains(&variable));
+    assert!(!value.is_finite(), "the reported value is the non-finite one: {value}");
+    // One RK4 step per 1 ms sample interval: the step is the interval up to round-off.
+    assert!((step - 1e-3).abs() <= 1e-15, "step {step}");
+    assert!(
+        last_seen < time && time - last_seen <= 1e-3 + 1e-15,
+        "the last sample seen ({last_seen} s) is the one before the divergence ({time} s)"
+    );
     let msg = err.to_string();
-    assert!(msg.contains("smaller step") && msg.contains("--dt"), "{msg}");
+    assert!(
+        msg.contains(variable) && msg.contains(&format!("t = {time} s")) && msg.contains("diverged"),
+        "{msg}"
+    );
+    assert!(
+        !msg.contains("--"),
+        "the core's message names no command-line flag: {msg}"
+    );
+    match simulate(&eps, &pulse(), Rk4 { dt: 1e-3 }, SHORT) {
+        Err(Error::Diverged {
+            time: t,
+            variable: v,
+            step: h,
+            ..
+        }) => assert_eq!((t, v, h), (time, variable, step)),
+        other => panic!("expected Error::Diverged, got {other:?}"),
+    }
 }

@@ -1,9 +1,9 @@
 //! The solvers against RK4 at a small step, their tolerance response, the analytic Jacobians
-//! against finite differences, divergence and determinism.
+//! against finite differences, divergence, determinism and the sample grid.
 
 use steerfeel::{
-    simulate, Dopri5, Eps, Error, Hwa, Inputs, Jacobian, Parameters, Rk4, Rodas4, Rwa, Sampling, Signal, SolverConfig,
-    System,
+    integrate, simulate, CoreError, Dopri5, Eps, Held, Hwa, HwaPorts, InputSource, Inputs, Parameters, Rk4, Rodas4,
+    Rwa, Sampling, Signal, SolverConfig, Stepper, System,
 };
 
 /// A small deterministic generator (xorshift64*), so the random states are reproducible.
@@ -22,17 +22,17 @@ impl Rng {
 /// its row: central differences are O(delta^2) accurate on smooth pieces (delta ~ 1e-6 relative,
 /// round-off ~ 1e-16 |f| / delta), and the states keep |h0 +- dh| > 0.2 h0, far more than a
 /// perturbation moves dh (< 0.01 h0), so no difference straddles a kink of max().
-fn check_jacobian<S: Jacobian<N>, const N: usize>(sys: &S, x: &[f64; N], what: &str) {
+fn check_jacobian<S: System<N>, const N: usize>(sys: &S, u: &S::Input, x: &[f64; N], what: &str) {
     let mut jac = [[0.0; N]; N];
-    sys.jacobian(0.05, x, &mut jac);
+    sys.jacobian(0.05, x, u, &mut jac);
     for j in 0..N {
         let d = 1e-6 * x[j].abs().max(1e-3);
         let (mut xp, mut xm) = (*x, *x);
         xp[j] += d;
         xm[j] -= d;
         let (mut fp, mut fm) = ([0.0; N], [0.0; N]);
-        sys.rhs(0.05, &xp, &mut fp);
-        sys.rhs(0.05, &xm, &mut fm);
+        sys.rhs(0.05, &xp, u, &mut fp);
+        sys.rhs(0.05, &xm, u, &mut fm);
         for i in 0..N {
             let fd = (fp[i] - fm[i]) / (2.0 * d);
             let scale = jac[i].iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -93,9 +93,10 @@ fn random_state<const N: usize>(rng: &mut Rng, lifted: bool, l: &Layout) -> [f64
 fn analytic_jacobians_match_finite_differences() {
     let p = Parameters::embedded();
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
-    let eps = Eps::new(p.eps, inputs.clone());
-    let hwa = Hwa::new(p.hwa, inputs.clone());
-    let rwa = Rwa::new(p.rwa, inputs);
+    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
+    // The inputs at t = 0.05 s, inside the pulse (the Jacobian does not depend on them: the
+    // models are linear in their inputs).
+    let (u_eps, u_hwa, u_rwa) = (inputs.value(0.05), inputs.value(0.05), inputs.value(0.05));
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     for k in 0..200 {
         let lifted = k % 2 == 1;
@@ -107,7 +108,7 @@ fn analytic_jacobians_match_finite_differences() {
             xr: Some(4),
         };
         let x: [f64; 10] = random_state(&mut rng, lifted, &eps_layout);
-        check_jacobian(&eps, &x, "eps");
+        check_jacobian(&eps, &u_eps, &x, "eps");
         let hwa_layout = Layout {
             sw: Some(0),
             ww: 1,
@@ -116,7 +117,7 @@ fn analytic_jacobians_match_finite_differences() {
             xr: None,
         };
         let x: [f64; 8] = random_state(&mut rng, lifted, &hwa_layout);
-        check_jacobian(&hwa, &x, "hwa");
+        check_jacobian(&hwa, &u_hwa, &x, "hwa");
         let rwa_layout = Layout {
             sw: None,
             ww: 0,
@@ -125,13 +126,18 @@ fn analytic_jacobians_match_finite_differences() {
             xr: Some(3),
         };
         let x: [f64; 8] = random_state(&mut rng, lifted, &rwa_layout);
-        check_jacobian(&rwa, &x, "rwa");
+        check_jacobian(&rwa, &u_rwa, &x, "rwa");
     }
 }
 
 /// All samples of a run, row-major.
-fn run<I: steerfeel::Integrator<S, N>, S: System<N>, const N: usize>(sys: &S, solver: &I, t_end: f64) -> Vec<f64> {
-    let traj = simulate(sys, solver, Sampling { t_end, interval: 1e-3 }).unwrap();
+fn run<S: System<N>, I: InputSource<S::Input>, const N: usize>(
+    sys: &S,
+    inputs: &I,
+    solver: impl Into<SolverConfig>,
+    t_end: f64,
+) -> Vec<f64> {
+    let traj = simulate(sys, inputs, solver, Sampling { t_end, interval: 1e-3 }).unwrap();
     (0..traj.len()).flat_map(|k| traj.row(k).to_vec()).collect()
 }
 
@@ -177,12 +183,12 @@ fn adaptive_solvers(rtol: f64) -> [(&'static str, SolverConfig); 2] {
 /// the velocities carry the flank chatter (modes of 2.7e3 to 1.4e4 rad/s) and samples inside a
 /// step come from the dense output (4th order for Dopri5, cubic Hermite for Rodas4), whose error
 /// on those oscillations dominates.
-fn check_against_rk4<S: Jacobian<N>, const N: usize>(sys: &S, what: &str) {
-    let reference = run(sys, &Rk4 { dt: 1e-6 }, 1.0);
+fn check_against_rk4<S: System<N>, const N: usize>(sys: &S, inputs: &Inputs, what: &str) {
+    let reference = run(sys, inputs, Rk4 { dt: 1e-6 }, 1.0);
     let mut solvers = vec![("rk4 dt 1e-5", SolverConfig::Rk4(Rk4 { dt: 1e-5 }))];
     solvers.extend(adaptive_solvers(1e-8));
     for (name, solver) in solvers {
-        let errs = scaled_errors(&reference, &run(sys, &solver, 1.0), N);
+        let errs = scaled_errors(&reference, &run(sys, inputs, solver, 1.0), N);
         eprintln!(
             "{what}: {name}: {:?}",
             errs.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>()
@@ -205,27 +211,32 @@ fn check_against_rk4<S: Jacobian<N>, const N: usize>(sys: &S, what: &str) {
 
 fn models() -> (Eps, Hwa, Rwa) {
     let p = Parameters::embedded();
-    let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
-    (
-        Eps::new(p.eps, inputs.clone()),
-        Hwa::new(p.hwa, Inputs::motor(Signal::pulse(3.2769, 0.125))),
-        Rwa::new(p.rwa, inputs),
-    )
+    (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa))
+}
+
+/// The paper's reference pulse (EPS, RWA).
+fn pulse() -> Inputs {
+    Inputs::motor(Signal::pulse(4.5, 0.125))
+}
+
+/// The HWA's pulse near the best amplitude.
+fn hwa_pulse() -> Inputs {
+    Inputs::motor(Signal::pulse(3.2769, 0.125))
 }
 
 #[test]
 fn eps_solvers_match_small_step_rk4() {
-    check_against_rk4(&models().0, "eps");
+    check_against_rk4(&models().0, &pulse(), "eps");
 }
 
 #[test]
 fn hwa_solvers_match_small_step_rk4() {
-    check_against_rk4(&models().1, "hwa");
+    check_against_rk4(&models().1, &hwa_pulse(), "hwa");
 }
 
 #[test]
 fn rwa_solvers_match_small_step_rk4() {
-    check_against_rk4(&models().2, "rwa");
+    check_against_rk4(&models().2, &pulse(), "rwa");
 }
 
 /// The benchmark's accuracy target, as a test: a whole 5 s EPS run (through the stop of the
@@ -237,8 +248,17 @@ fn default_solver_final_angle_within_1e_6_of_small_step_rk4() {
         t_end: 5.0,
         interval: 1e-3,
     };
-    let reference = Rk4 { dt: 1e-6 }.integrate(&eps, [0.0; 10], s, |_, _, _| {}).unwrap()[0];
-    let x = steerfeel::Integrator::solve(&SolverConfig::default(), &eps, [0.0; 10], s, |_, _, _| {}).unwrap();
+    let reference = integrate(
+        &mut Rk4 { dt: 1e-6 }.stepper(),
+        &eps,
+        &pulse(),
+        [0.0; 10],
+        s,
+        |_, _, _| {},
+    )
+    .unwrap()[0];
+    let mut stepper = SolverConfig::default().stepper();
+    let x = integrate(&mut stepper, &eps, &pulse(), [0.0; 10], s, |_, _, _| {}).unwrap();
     let rel = (x[0] - reference).abs() / reference.abs();
     assert!(rel < 1e-6, "default solver: final theta_sw off by {rel:e} relative");
 }
@@ -250,13 +270,13 @@ fn default_solver_final_angle_within_1e_6_of_small_step_rk4() {
 #[test]
 fn error_falls_with_tolerance() {
     let eps = models().0;
-    let reference = run(&eps, &Rk4 { dt: 1e-6 }, 1.0);
+    let reference = run(&eps, &pulse(), Rk4 { dt: 1e-6 }, 1.0);
     for k in 0..2 {
         let errors: Vec<f64> = [1e-4, 1e-6, 1e-8]
             .iter()
             .map(|&rtol| {
                 let (_, solver) = adaptive_solvers(rtol)[k];
-                max_scaled_error(&reference, &run(&eps, &solver, 1.0), 10)
+                max_scaled_error(&reference, &run(&eps, &pulse(), solver, 1.0), 10)
             })
             .collect();
         let name = adaptive_solvers(1e-6)[k].0;
@@ -274,24 +294,24 @@ struct BlowUp {
     nan_after: bool,
 }
 
+/// It has no inputs of its own; it borrows the HWA's port struct (all zero).
 impl System<2> for BlowUp {
+    type Input = HwaPorts;
+
+    fn name(&self) -> &'static str {
+        "blow-up"
+    }
     fn state_names(&self) -> [&'static str; 2] {
         ["x", "y"]
     }
-    fn rhs(&self, t: f64, s: &[f64; 2], ds: &mut [f64; 2]) {
+    fn rhs(&self, t: f64, s: &[f64; 2], _u: &HwaPorts, ds: &mut [f64; 2]) {
         ds[0] = if self.nan_after { 0.0 } else { s[0] * s[0] };
         ds[1] = if self.nan_after && t > 0.5 { f64::NAN } else { 1.0 };
     }
-    fn switch_times(&self) -> Vec<f64> {
-        vec![]
-    }
-}
-
-impl Jacobian<2> for BlowUp {
-    fn jacobian(&self, _t: f64, s: &[f64; 2], jac: &mut [[f64; 2]; 2]) {
+    fn jacobian(&self, _t: f64, s: &[f64; 2], _u: &HwaPorts, jac: &mut [[f64; 2]; 2]) {
         *jac = [[if self.nan_after { 0.0 } else { 2.0 * s[0] }, 0.0], [0.0, 0.0]];
     }
-    fn time_derivative(&self, _t: f64, _s: &[f64; 2], dfdt: &mut [f64; 2]) {
+    fn input_rate(&self, _t: f64, _s: &[f64; 2], _u: &HwaPorts, _du: &HwaPorts, dfdt: &mut [f64; 2]) {
         *dfdt = [0.0; 2]; // piecewise constant in t
     }
 }
@@ -311,11 +331,18 @@ fn non_finite_state_stops_with_diverged() {
         for (nan_after, variable, near) in [(false, "x", 1.0), (true, "y", 0.5)] {
             let sys = BlowUp { nan_after };
             let mut seen_non_finite = false;
-            let r = steerfeel::Integrator::solve(&solver, &sys, [1.0, 0.0], s, |_, _, x| {
-                seen_non_finite |= x.iter().any(|v| !v.is_finite());
-            });
+            let r = integrate(
+                &mut solver.stepper(),
+                &sys,
+                &Held(HwaPorts::default()),
+                [1.0, 0.0],
+                s,
+                |_, _, x| {
+                    seen_non_finite |= x.iter().any(|v| !v.is_finite());
+                },
+            );
             match r {
-                Err(Error::Diverged { time, variable: v, .. }) => {
+                Err(CoreError::Diverged { time, variable: v, .. }) => {
                     assert_eq!(v, variable, "{solver}");
                     assert!(
                         (time - near).abs() < 0.02,
@@ -329,81 +356,162 @@ fn non_finite_state_stops_with_diverged() {
     }
 }
 
-#[test]
-fn same_input_gives_bit_identical_output() {
-    let (eps, hwa, _) = models();
+/// The three solvers at the settings the accuracy tests use.
+fn all_solvers() -> Vec<SolverConfig> {
     let mut solvers = vec![SolverConfig::Rk4(Rk4 { dt: 1e-5 })];
     solvers.extend(adaptive_solvers(1e-8).map(|s| s.1));
-    for solver in solvers {
-        let a = run(&eps, &solver, 0.5);
-        let b = run(&eps, &solver, 0.5);
-        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()), "{solver}");
+    solvers
+}
+
+/// A stepper carries nothing from one run to the next: a run on a stepper that has just
+/// integrated something else (another input, a longer horizon, a state far from rest) equals, bit
+/// for bit, the run on a fresh stepper. This fails if a stepper kept its last step size, its
+/// FSAL stage, its Jacobian or its time past `integrate`'s restart.
+#[test]
+fn a_used_stepper_gives_the_same_run_as_a_fresh_one() {
+    let eps = models().0;
+    let s = Sampling {
+        t_end: 0.5,
+        interval: 1e-3,
+    };
+    let other = Inputs {
+        motor_torque: Signal::Step {
+            amplitude: -2.0,
+            start: 0.01,
+        },
+        driver_torque: Signal::Sine {
+            amplitude: 1.0,
+            frequency: 5.0,
+            start: 0.0,
+        },
+        rack_force: Signal::Zero,
+    };
+    for solver in all_solvers() {
+        let record = |stepper: &mut steerfeel::AnyStepper<10>| {
+            let mut rows = Vec::new();
+            let end = integrate(stepper, &eps, &pulse(), [0.0; 10], s, |_, t, x| {
+                rows.push(t.to_bits());
+                rows.extend(x.iter().map(|v| v.to_bits()));
+            })
+            .unwrap();
+            (rows, end.map(f64::to_bits))
+        };
+        let fresh = record(&mut solver.stepper());
+        let mut used = solver.stepper();
+        integrate(
+            &mut used,
+            &eps,
+            &other,
+            [0.3; 10],
+            Sampling {
+                t_end: 0.7,
+                interval: 0.1,
+            },
+            |_, _, _| {},
+        )
+        .unwrap();
+        assert!(used.stats().accepted > 0);
+        assert!(
+            record(&mut used) == fresh,
+            "{solver}: a used stepper's run differs from a fresh one's"
+        );
     }
-    // The parallel family and the refinement, twice.
+}
+
+/// The experiment's parallel family (rayon) and its refinement give the same result, bit for
+/// bit, on one thread and on many: the family is collected in grid order and nothing depends on
+/// which member finishes first.
+#[test]
+fn experiment_on_one_thread_equals_experiment_on_many() {
     let config = steerfeel::ExperimentConfig {
         amplitudes: vec![2.5, 3.0, 3.3, 3.6],
         ..Default::default()
     };
     let p = Parameters::embedded();
-    let r1 = steerfeel::run_experiment(&p, &config, &steerfeel::NoProgress).unwrap();
-    let r2 = steerfeel::run_experiment(&p, &config, &steerfeel::NoProgress).unwrap();
-    assert_eq!(r1.best.amplitude.to_bits(), r2.best.amplitude.to_bits());
-    assert_eq!(r1, r2);
-    let _ = hwa;
-}
-
-/// Samples fall exactly on the grid, the pulse edge is a sample, and the state there is the
-/// left piece's end: the adaptive solvers stop on the switch time.
-#[test]
-fn adaptive_samples_are_on_the_grid() {
-    let eps = models().0;
-    for (name, solver) in adaptive_solvers(1e-6) {
-        let traj = simulate(
-            &eps,
-            &solver,
-            Sampling {
-                t_end: 0.3,
-                interval: 1e-3,
-            },
-        )
-        .unwrap();
-        assert_eq!(traj.len(), 301, "{name}");
-        for (k, &t) in traj.times().iter().enumerate() {
-            assert_eq!(t, k as f64 * 1e-3, "{name}");
-        }
-    }
-}
-
-/// The hand-written LU with partial pivoting solves random 10 x 10 systems (including ones that
-/// need row swaps: a zero leading entry) to a residual of 1e-12 relative, and reports a singular
-/// matrix instead of dividing by zero.
-#[test]
-fn lu_solves_random_systems_and_flags_singular_ones() {
-    let mut rng = Rng(12345);
-    for k in 0..100 {
-        let mut a = [[0.0; 10]; 10];
-        for row in a.iter_mut() {
-            for v in row.iter_mut() {
-                *v = rng.next();
-            }
-        }
-        if k % 2 == 0 {
-            a[0][0] = 0.0; // forces a pivot swap
-        }
-        let b: [f64; 10] = std::array::from_fn(|_| rng.next());
-        let (mut lu, mut piv, mut x) = (a, [0usize; 10], b);
-        assert!(steerfeel::lu_factor(&mut lu, &mut piv));
-        steerfeel::lu_solve(&lu, &piv, &mut x);
-        let scale =
-            a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())) * x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        for i in 0..10 {
-            let r: f64 = (0..10).map(|j| a[i][j] * x[j]).sum::<f64>() - b[i];
-            assert!(
-                r.abs() <= 1e-12 * scale.max(1.0),
-                "system {k}: residual {r:e} in row {i}"
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| steerfeel::run_experiment(&p, &config, &steerfeel::NoProgress).unwrap())
+    };
+    let one = on(1);
+    let default_pool = steerfeel::run_experiment(&p, &config, &steerfeel::NoProgress).unwrap();
+    let many = on(8);
+    for (name, r) in [("default pool", &default_pool), ("8 threads", &many)] {
+        assert_eq!(r.best.amplitude.to_bits(), one.best.amplitude.to_bits(), "{name}");
+        assert_eq!(r.tau_hwa.to_bits(), one.tau_hwa.to_bits(), "{name}");
+        for (a, b) in r.family.iter().zip(&one.family) {
+            assert_eq!(a.amplitude.to_bits(), b.amplitude.to_bits(), "{name}: grid order");
+            assert_eq!(
+                a.mean_relative_error_pct.to_bits(),
+                b.mean_relative_error_pct.to_bits(),
+                "{name}: A = {}",
+                a.amplitude
             );
         }
+        assert!(*r == one, "{name}: the result differs from the one-thread run");
     }
-    let mut singular = [[1.0, 2.0], [2.0, 4.0]];
-    assert!(!steerfeel::lu_factor(&mut singular, &mut [0; 2]));
+}
+
+/// Each sample is the state at its time, checked against runs that end there: with RK4 (which
+/// cuts its steps at every sample) the state at sample k is, bit for bit, the final state of a
+/// separate run whose t_end is k * 1 ms. With the adaptive solvers the sample at the pulse edge
+/// (0.125 s) is, bit for bit, the end state of a run that ends there: they stop on the switch
+/// time instead of stepping across it and interpolating. Their other samples come from the
+/// dense output; they must lie within a fraction of each variable's range over the run of a run
+/// that ends there (both are solutions to rtol 1e-6, with other last steps): positions 1e-7
+/// (measured up to 1.1e-8), velocities 1e-4 (measured up to 2.5e-5, Dopri5's omega_ww: the
+/// velocities carry the flank chatter, whose dense output is the least accurate, see
+/// `check_against_rk4`).
+#[test]
+fn samples_are_the_states_at_their_times() {
+    let eps = models().0;
+    let interval = 1e-3;
+    let mut solvers = vec![("rk4", SolverConfig::Rk4(Rk4 { dt: 1e-5 }))];
+    solvers.extend(adaptive_solvers(1e-6));
+    for (name, solver) in solvers {
+        let traj = simulate(&eps, &pulse(), solver, Sampling { t_end: 0.3, interval }).unwrap();
+        assert_eq!(traj.len(), 301, "{name}");
+        let range: Vec<f64> = (0..10)
+            .map(|i| traj.column(i).iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect();
+        for (k, &t) in traj.times().iter().enumerate() {
+            assert_eq!(t, k as f64 * interval, "{name}: sample {k}");
+        }
+        for k in [1usize, 7, 60, 124, 125, 126, 200, 299] {
+            let t_k = k as f64 * interval;
+            let end = integrate(
+                &mut solver.stepper(),
+                &eps,
+                &pulse(),
+                [0.0; 10],
+                Sampling { t_end: t_k, interval },
+                |_, _, _| {},
+            )
+            .unwrap();
+            let row = traj.row(k);
+            if name == "rk4" || k == 125 {
+                for i in 0..10 {
+                    assert_eq!(
+                        row[i].to_bits(),
+                        end[i].to_bits(),
+                        "{name}: sample {k}, {}: {} vs a run ending at {t_k} s: {}",
+                        Eps::STATE_NAMES[i],
+                        row[i],
+                        end[i]
+                    );
+                }
+            } else {
+                for i in 0..10 {
+                    let dev = (row[i] - end[i]).abs() / range[i];
+                    let tol = if i < 5 { 1e-7 } else { 1e-4 };
+                    assert!(
+                        dev <= tol,
+                        "{name}: sample {k}, {}: {} vs a run ending at {t_k} s: {} ({dev:e} of its range)",
+                        Eps::STATE_NAMES[i],
+                        row[i],
+                        end[i]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -3,7 +3,7 @@
 
 use std::marker::PhantomData;
 
-use steerfeel::{EnergyAudit, System};
+use steerfeel::{integrate, EnergyAudit, InputSource, Sampling, SolverConfig, System};
 
 /// A reference value with its tolerance and the reason for that tolerance.
 pub struct Expect {
@@ -39,40 +39,64 @@ pub fn check_rel(name: &str, got: f64, want: f64, rel: f64, why: &str) {
     );
 }
 
-/// Wraps a model so its state carries three more entries: the work done by the inputs, the
-/// energy dissipated, and the work of non-conservative couplings. `M` must be `N + 3`.
-pub struct Audited<'a, S, const N: usize, const M: usize> {
+/// Wraps a model and the input source that drives it, so that the state carries three more
+/// entries: the work done by the inputs, the energy dissipated, and the work of
+/// non-conservative couplings. `M` must be `N + 3`. The wrapper's ports are the model's: the
+/// integrator evaluates `input` and hands the values to both the model and its audit.
+pub struct Audited<'a, S, I, const N: usize, const M: usize> {
     pub inner: &'a S,
+    pub input: &'a I,
     _m: PhantomData<[f64; M]>,
 }
 
-impl<'a, S, const N: usize, const M: usize> Audited<'a, S, N, M> {
-    pub fn new(inner: &'a S) -> Self {
+impl<'a, S: EnergyAudit<N>, I: InputSource<S::Input>, const N: usize, const M: usize> Audited<'a, S, I, N, M> {
+    pub fn new(inner: &'a S, input: &'a I) -> Self {
         assert_eq!(M, N + 3, "Audited needs M = N + 3");
-        Self { inner, _m: PhantomData }
+        Self {
+            inner,
+            input,
+            _m: PhantomData,
+        }
+    }
+
+    /// Integrates the audited model from rest to `t_end` under its own input with `solver`;
+    /// returns the final augmented state.
+    pub fn run(&self, solver: impl Into<SolverConfig>, t_end: f64) -> [f64; M] {
+        let mut stepper = solver.into().stepper::<M>();
+        integrate(
+            &mut stepper,
+            self,
+            self.input,
+            [0.0; M],
+            Sampling { t_end, interval: t_end },
+            |_, _, _| {},
+        )
+        .unwrap()
     }
 }
 
-impl<S: EnergyAudit<N>, const N: usize, const M: usize> System<M> for Audited<'_, S, N, M> {
+impl<S: EnergyAudit<N>, I, const N: usize, const M: usize> System<M> for Audited<'_, S, I, N, M> {
+    type Input = S::Input;
+
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+
     fn state_names(&self) -> [&'static str; M] {
         let mut names = ["audit"; M];
         names[..N].copy_from_slice(&self.inner.state_names());
         names
     }
 
-    fn rhs(&self, t: f64, state: &[f64; M], dstate: &mut [f64; M]) {
+    fn rhs(&self, t: f64, state: &[f64; M], u: &S::Input, dstate: &mut [f64; M]) {
         let mut x = [0.0; N];
         x.copy_from_slice(&state[..N]);
         let mut dx = [0.0; N];
-        self.inner.rhs(t, &x, &mut dx);
+        self.inner.rhs(t, &x, u, &mut dx);
         dstate[..N].copy_from_slice(&dx);
-        dstate[N] = self.inner.input_power(t, &x);
+        dstate[N] = self.inner.input_power(&x, u);
         dstate[N + 1] = self.inner.dissipated_power(&x);
         dstate[N + 2] = self.inner.coupling_power(&x);
-    }
-
-    fn switch_times(&self) -> Vec<f64> {
-        self.inner.switch_times()
     }
 }
 
@@ -131,20 +155,20 @@ pub fn expm(a: &Mat) -> Mat {
     result
 }
 
-/// For a linear system `x' = A x + b(t)` (b constant on each input piece), returns `A` and the
-/// constant term `b` at time `t`, read off the right-hand side with perturbations of 1e-3
-/// (small enough to stay in a piecewise-linear model's linear piece).
-pub fn linearise<S: System<N>, const N: usize>(system: &S, t: f64) -> (Mat, Vec<f64>) {
+/// For a linear system `x' = A x + b(u)`, returns `A` and the constant term `b` under the input
+/// values `u`, read off the right-hand side with perturbations of 1e-3 (small enough to stay in
+/// a piecewise-linear model's linear piece).
+pub fn linearise<S: System<N>, const N: usize>(system: &S, u: &S::Input) -> (Mat, Vec<f64>) {
     const EPS: f64 = 1e-3;
     let zero = [0.0; N];
     let mut b = [0.0; N];
-    system.rhs(t, &zero, &mut b);
+    system.rhs(0.0, &zero, u, &mut b);
     let mut a = vec![vec![0.0; N]; N];
     for j in 0..N {
         let mut e = [0.0; N];
         e[j] = EPS;
         let mut col = [0.0; N];
-        system.rhs(t, &e, &mut col);
+        system.rhs(0.0, &e, u, &mut col);
         for i in 0..N {
             a[i][j] = (col[i] - b[i]) / EPS;
         }
