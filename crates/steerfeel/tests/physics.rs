@@ -192,9 +192,9 @@ proptest! {
 #[test]
 fn contact_forces_derive_from_the_stored_energy() {
     let c = WormContact::new(&params().eps.worm_drive).without_friction();
-    let h0 = c.preload_compression;
+    let h0 = c.preload_compression();
     for &dh in &[0.3 * h0, -0.7 * h0, 3.0 * h0, -5.0 * h0] {
-        let worm = dh / (c.worm_radius * 12.5f64.to_radians().sin());
+        let worm = dh / (c.worm_radius() * 12.5f64.to_radians().sin());
         let (d_worm, d_wheel) = (1e-7 * worm.abs().max(1e-6), 1e-9);
         let e = |a: f64, b: f64| c.stored_energy(a, b);
         let dwg = -(e(worm + d_worm, 0.0) - e(worm - d_worm, 0.0)) / (2.0 * d_worm);
@@ -281,7 +281,7 @@ fn steady_efficiency_matches_closed_form() {
         let (x, hwa) = steady_hwa(motor, driver, motor_damping);
         let c = hwa.contact();
         let dh = c.displacement(x[2], x[1]);
-        assert!(dh.abs() > c.preload_compression, "one flank must lift off");
+        assert!(dh.abs() > c.preload_compression(), "one flank must lift off");
         let t = c.torques(x[2], x[1], x[6], x[5]);
         let mu = c.friction_coefficient(c.sliding_velocity(x[6], x[5])).abs();
         let wd = &hwa.params().worm_drive;
@@ -338,7 +338,7 @@ fn rk4_converges_at_order_four_across_the_pulse_edge() {
         let inputs = Inputs::motor(Signal::pulse(0.5, duration));
         let (eps, hwa) = (Eps::new(p.eps), Hwa::new(p.hwa));
         // Both flanks loaded at the end (the motion is monotone, so throughout): linear model.
-        let h0 = eps.contact().preload_compression;
+        let h0 = eps.contact().preload_compression();
         order_against_expm::<_, 10>(&eps, &inputs, duration, |x| {
             assert!(eps.contact().displacement(x[2], x[1]).abs() < h0)
         });

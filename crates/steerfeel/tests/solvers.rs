@@ -59,7 +59,7 @@ struct Layout {
 /// the steep (|C v| < 1) or in the saturated part of the tanh.
 fn random_state<const N: usize>(rng: &mut Rng, lifted: bool, l: &Layout) -> [f64; N] {
     let c = steerfeel::WormContact::new(&Parameters::embedded().eps.worm_drive);
-    let h0 = c.preload_compression;
+    let h0 = c.preload_compression();
     let mut x = [0.0; N];
     let th_ww = 0.5 * rng.next();
     x[l.ww] = th_ww;

@@ -12,24 +12,25 @@
 use crate::math;
 use crate::params::WormDrive;
 
-/// The worm drive contact with its derived constants, ready for the right-hand side.
+/// The worm drive contact with its derived constants, ready for the right-hand side (built by
+/// [`WormContact::new`]; its constants are read through accessors, so they stay consistent).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WormContact {
     /// Worm pitch radius r_wg [m].
-    pub worm_radius: f64,
+    worm_radius: f64,
     /// Wheel pitch radius r_ww [m].
-    pub wheel_radius: f64,
+    wheel_radius: f64,
     sin_gamma: f64,
     cos_gamma: f64,
     cos_beta: f64,
     /// Flank contact stiffness k_c [N/m].
-    pub contact_stiffness: f64,
+    contact_stiffness: f64,
     /// Preload compression h0 [m] (Eq. 3.16).
-    pub preload_compression: f64,
+    preload_compression: f64,
     /// Maximum kinetic friction coefficient mu_kmax [-].
-    pub friction_max: f64,
+    friction_max: f64,
     /// tanh sharpness C [s/m].
-    pub friction_sharpness: f64,
+    friction_sharpness: f64,
 }
 
 /// The contact's reaction torques on the worm and on the wheel.
@@ -68,6 +69,36 @@ impl WormContact {
             friction_max: p.friction_max,
             friction_sharpness: p.friction_sharpness,
         }
+    }
+
+    /// Worm pitch radius r_wg [m].
+    pub fn worm_radius(&self) -> f64 {
+        self.worm_radius
+    }
+
+    /// Wheel pitch radius r_ww [m].
+    pub fn wheel_radius(&self) -> f64 {
+        self.wheel_radius
+    }
+
+    /// Flank contact stiffness k_c [N/m].
+    pub fn contact_stiffness(&self) -> f64 {
+        self.contact_stiffness
+    }
+
+    /// Preload compression h0 [m] (Eq. 3.16).
+    pub fn preload_compression(&self) -> f64 {
+        self.preload_compression
+    }
+
+    /// Maximum kinetic friction coefficient mu_kmax [-].
+    pub fn friction_max(&self) -> f64 {
+        self.friction_max
+    }
+
+    /// tanh sharpness C [s/m].
+    pub fn friction_sharpness(&self) -> f64 {
+        self.friction_sharpness
     }
 
     /// The same contact with friction switched off (mu_kmax = 0), for reference problems.

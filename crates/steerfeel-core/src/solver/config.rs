@@ -176,6 +176,10 @@ impl<const N: usize> Stepper<N> for AnyStepper<N> {
         each_stepper!(self, s => s.stats())
     }
 
+    fn reset(&mut self) {
+        each_stepper!(self, s => s.reset())
+    }
+
     #[inline]
     fn advance_sampled<S, I, F>(
         &mut self,

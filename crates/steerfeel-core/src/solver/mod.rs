@@ -52,12 +52,11 @@ pub trait Stepper<const N: usize> {
     /// Replaces the held state and its time.
     fn set_state(&mut self, t: f64, x: [f64; N]);
 
-    /// Back to rest: the zero state at t = 0.
-    fn reset(&mut self) {
-        self.set_state(0.0, [0.0; N]);
-    }
+    /// Back to rest and to new: the zero state at t = 0, the step counts cleared.
+    fn reset(&mut self);
 
-    /// The steps taken so far.
+    /// The steps taken since the stepper was built or last [`Stepper::reset`] (they add up over
+    /// runs: `set_state` and [`integrate`] leave them).
     fn stats(&self) -> SolverStats;
 
     /// Advances to `t_next` under `input`, reporting every sample of `samples` whose time falls
@@ -86,7 +85,7 @@ pub trait Stepper<const N: usize> {
     }
 }
 
-/// The four accessors of a stepper that keeps its time, state and counts in fields `t`, `x`
+/// The accessors and `reset` of a stepper that keeps its time, state and counts in fields `t`, `x`
 /// and `stats`, for inside its `impl Stepper` block.
 macro_rules! held_state_accessors {
     () => {
@@ -105,6 +104,12 @@ macro_rules! held_state_accessors {
 
         fn stats(&self) -> SolverStats {
             self.stats
+        }
+
+        fn reset(&mut self) {
+            self.t = 0.0;
+            self.x = [0.0; N];
+            self.stats = SolverStats::default();
         }
     };
 }

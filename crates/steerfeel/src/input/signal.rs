@@ -367,6 +367,14 @@ impl Inputs {
         }
     }
 
+    /// The first time after `after` where one of the signals jumps or kinks.
+    pub fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        Port::ALL
+            .into_iter()
+            .filter_map(|p| self.signal(p).next_breakpoint(after))
+            .min_by(f64::total_cmp)
+    }
+
     /// The signal at `port`.
     pub fn signal(&self, port: Port) -> &Signal {
         match port {
@@ -388,10 +396,7 @@ impl<U: PortValues> InputSource<U> for Inputs {
     }
 
     fn next_breakpoint(&self, after: f64) -> Option<f64> {
-        Port::ALL
-            .into_iter()
-            .filter_map(|p| self.signal(p).next_breakpoint(after))
-            .min_by(f64::total_cmp)
+        Inputs::next_breakpoint(self, after)
     }
 
     fn foreign_port(&self, ports: &[Port]) -> Option<Port> {
