@@ -1,5 +1,5 @@
 //! Range study: how low can the best mean relative error go with every parameter inside the
-//! ranges of shared/reference/parameters-literature.md? Samples parameter sets at random
+//! ranges of params/literature.md? Samples parameter sets at random
 //! (seeded, reproducible), runs the paper's experiment on each and prints the distribution.
 //!
 //! `cargo run --release --example range_study -- [SAMPLES] [SEED] [focused]`

@@ -203,7 +203,7 @@ fn search_finds_the_known_minimum_of_a_linear_hwa() {
 }
 
 /// Guards the experiment end to end: Table 1 index 0 (no torque) is exactly 100 % off, and
-/// the other rows of the parameter set of shared/reference/parameters-literature.md land
+/// the other rows of the parameter set of params/literature.md land
 /// within 0.5 points of the figures an independent implementation found for it (window 4.915 s,
 /// dt 2e-5 s; ours differ in window and step, which moves the rows by up to ~0.2 points).
 #[test]

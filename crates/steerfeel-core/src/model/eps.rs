@@ -12,10 +12,10 @@ use crate::ports::EpsPorts;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eps {
     params: EpsParams,
-    hand_wheel: HandWheel,
-    rack: RackLink,
-    column: ColumnDamping,
-    drive: Drive,
+    hand_wheel: HandWheel<0, 1, 5>,
+    rack: RackLink<1, 4, 5>,
+    column: ColumnDamping<1, 5>,
+    drive: Drive<1, 2, 3, 5>,
     /// (J_sw, J_ww, J_wg, J_em, m_r).
     inertia: [f64; 5],
     /// Their reciprocals (multiplying is cheaper than dividing in the right-hand side).
@@ -35,7 +35,6 @@ impl Eps {
     /// The EPS with its parameters (the worm contact and the inertias' reciprocals are derived
     /// here, once).
     pub fn new(params: EpsParams) -> Self {
-        let rate = 5;
         let inertia = [
             params.steering_wheel.inertia,
             params.column.inertia,
@@ -44,10 +43,10 @@ impl Eps {
             params.rack.mass,
         ];
         Self {
-            hand_wheel: HandWheel::new(0, 1, rate, params.steering_wheel, params.torsion_bar),
-            rack: RackLink::new(1, 4, rate, params.rack),
-            column: ColumnDamping::new(1, rate, params.column),
-            drive: Drive::new(1, 2, 3, rate, params.motor, &params.worm_drive),
+            hand_wheel: HandWheel::new(params.steering_wheel, params.torsion_bar),
+            rack: RackLink::new(params.rack),
+            column: ColumnDamping::new(params.column),
+            drive: Drive::new(params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,

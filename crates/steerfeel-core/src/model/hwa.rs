@@ -13,9 +13,9 @@ use crate::ports::HwaPorts;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Hwa {
     params: HwaParams,
-    hand_wheel: HandWheel,
-    column: ColumnDamping,
-    drive: Drive,
+    hand_wheel: HandWheel<0, 1, 4>,
+    column: ColumnDamping<1, 4>,
+    drive: Drive<1, 2, 3, 4>,
     /// (J_sw', J_ww', J_wg', J_em').
     inertia: [f64; 4],
     inv_inertia: [f64; 4],
@@ -33,7 +33,6 @@ impl Hwa {
 
     /// The HWA with its parameters.
     pub fn new(params: HwaParams) -> Self {
-        let rate = 4;
         let inertia = [
             params.steering_wheel.inertia,
             params.column.inertia,
@@ -41,10 +40,10 @@ impl Hwa {
             params.motor.inertia,
         ];
         Self {
-            hand_wheel: HandWheel::new(0, 1, rate, params.steering_wheel, params.torsion_bar),
+            hand_wheel: HandWheel::new(params.steering_wheel, params.torsion_bar),
             // Eq. 3.7 has no rack term: nothing but the damping and the contact joins the column.
-            column: ColumnDamping::new(1, rate, params.column),
-            drive: Drive::new(1, 2, 3, rate, params.motor, &params.worm_drive),
+            column: ColumnDamping::new(params.column),
+            drive: Drive::new(params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,

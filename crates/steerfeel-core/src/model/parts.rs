@@ -42,124 +42,119 @@ fn port<U: PortValues>(u: &U, port: Port) -> f64 {
 
 /// The steering wheel and the torsion bar: Eq. 3.1 / 3.6, and the torsion bar torque
 /// `k_tb (theta_sw - theta_ww)` on the column in Eqs. 3.2 / 3.7.
+///
+/// `SW` and `WW` are the state indices of theta_sw and theta_ww, `V` the offset from an angle to
+/// its rate: constants, so every index is known when the model is compiled.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct HandWheel {
-    /// Index of theta_sw.
-    pub steering_wheel: usize,
-    /// Index of theta_ww.
-    pub column: usize,
-    /// Offset from an angle to its rate.
-    pub rate: usize,
+pub(crate) struct HandWheel<const SW: usize, const WW: usize, const V: usize> {
     pub wheel: SteeringWheel,
     pub bar: TorsionBar,
 }
 
-impl HandWheel {
-    /// The part on theta_sw at `steering_wheel` and theta_ww at `column`, rates `rate` later.
-    pub fn new(steering_wheel: usize, column: usize, rate: usize, wheel: SteeringWheel, bar: TorsionBar) -> Self {
-        Self {
-            steering_wheel,
-            column,
-            rate,
-            wheel,
-            bar,
-        }
+impl<const SW: usize, const WW: usize, const V: usize> HandWheel<SW, WW, V> {
+    const STEERING_WHEEL: usize = SW;
+    const COLUMN: usize = WW;
+    const RATE: usize = V;
+
+    /// The part with its parameters.
+    pub fn new(wheel: SteeringWheel, bar: TorsionBar) -> Self {
+        Self { wheel, bar }
     }
 }
 
-impl<const N: usize, U: PortValues> Part<N, U> for HandWheel {
+impl<const N: usize, U: PortValues, const SW: usize, const WW: usize, const V: usize> Part<N, U>
+    for HandWheel<SW, WW, V>
+{
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (sw, ww) = (self.steering_wheel, self.column);
+        let (sw, ww) = (Self::STEERING_WHEEL, Self::COLUMN);
         let torsion = self.bar.stiffness * (x[sw] - x[ww]);
         // Eq. 3.1 / 3.6: -k_tb (theta_sw - theta_ww) - c_sw omega_sw + T_dr
-        f[sw] = -torsion - self.wheel.damping * x[sw + self.rate] + port(u, Port::DriverTorque);
+        f[sw] = -torsion - self.wheel.damping * x[sw + Self::RATE] + port(u, Port::DriverTorque);
         // Eq. 3.2 / 3.7: + k_tb (theta_sw - theta_ww)
         f[ww] += torsion;
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (sw, ww, k) = (self.steering_wheel, self.column, self.bar.stiffness);
+        let (sw, ww, k) = (Self::STEERING_WHEEL, Self::COLUMN, self.bar.stiffness);
         jf[sw][sw] -= k;
         jf[sw][ww] += k;
-        jf[sw][sw + self.rate] -= self.wheel.damping;
+        jf[sw][sw + Self::RATE] -= self.wheel.damping;
         jf[ww][sw] += k;
         jf[ww][ww] -= k;
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[self.steering_wheel] += port(du, Port::DriverTorque);
+        f[Self::STEERING_WHEEL] += port(du, Port::DriverTorque);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let twist = x[self.steering_wheel] - x[self.column];
+        let twist = x[Self::STEERING_WHEEL] - x[Self::COLUMN];
         0.5 * self.bar.stiffness * twist * twist
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let w = x[self.steering_wheel + self.rate];
+        let w = x[Self::STEERING_WHEEL + Self::RATE];
         self.wheel.damping * w * w
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        port(u, Port::DriverTorque) * x[self.steering_wheel + self.rate]
+        port(u, Port::DriverTorque) * x[Self::STEERING_WHEEL + Self::RATE]
     }
 }
 
 /// The rack and pinion: Eq. 3.5 / 3.13 on the rack, and the rack's torque
 /// `r_p C_f k_r (theta_ww - x_r / C_f) = r_p k_r (C_f theta_ww - x_r)` on the column in
 /// Eqs. 3.2 / 3.10.
+///
+/// `WW` and `XR` are the state indices of theta_ww and x_r, `V` the offset to their rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct RackLink {
-    /// Index of theta_ww.
-    pub column: usize,
-    /// Index of x_r.
-    pub position: usize,
-    /// Offset from a position to its rate.
-    pub rate: usize,
+pub(crate) struct RackLink<const WW: usize, const XR: usize, const V: usize> {
     pub rack: Rack,
 }
 
-impl RackLink {
-    /// The part on theta_ww at `column` and x_r at `position`, rates `rate` later.
-    pub fn new(column: usize, position: usize, rate: usize, rack: Rack) -> Self {
-        Self {
-            column,
-            position,
-            rate,
-            rack,
-        }
+impl<const WW: usize, const XR: usize, const V: usize> RackLink<WW, XR, V> {
+    const COLUMN: usize = WW;
+    const POSITION: usize = XR;
+    const RATE: usize = V;
+
+    /// The part with its parameters.
+    pub fn new(rack: Rack) -> Self {
+        Self { rack }
     }
 
     /// The rack's stretch `C_f theta_ww - x_r` [m].
     #[inline(always)]
     fn stretch<const N: usize>(&self, x: &[f64; N]) -> f64 {
-        self.rack.c_factor * x[self.column] - x[self.position]
+        self.rack.c_factor * x[Self::COLUMN] - x[Self::POSITION]
     }
 }
 
-impl<const N: usize, U: PortValues> Part<N, U> for RackLink {
+impl<const N: usize, U: PortValues, const WW: usize, const XR: usize, const V: usize> Part<N, U>
+    for RackLink<WW, XR, V>
+{
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
         let r = &self.rack;
         let stretch = self.stretch(x);
         // Eq. 3.2 / 3.10: - r_p k_r (C_f theta_ww - x_r)
-        f[self.column] -= r.pinion_radius * r.stiffness * stretch;
+        f[Self::COLUMN] -= r.pinion_radius * r.stiffness * stretch;
         // Eq. 3.5 / 3.13: k_r (C_f theta_ww - x_r) - c_r v_r - F_r
-        f[self.position] = r.stiffness * stretch - r.damping * x[self.position + self.rate] - port(u, Port::RackForce);
+        f[Self::POSITION] =
+            r.stiffness * stretch - r.damping * x[Self::POSITION + Self::RATE] - port(u, Port::RackForce);
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, xr, r) = (self.column, self.position, &self.rack);
+        let (ww, xr, r) = (Self::COLUMN, Self::POSITION, &self.rack);
         jf[ww][ww] -= r.pinion_radius * r.stiffness * r.c_factor;
         jf[ww][xr] += r.pinion_radius * r.stiffness;
         jf[xr][ww] += r.stiffness * r.c_factor;
         jf[xr][xr] -= r.stiffness;
-        jf[xr][xr + self.rate] -= r.damping;
+        jf[xr][xr + Self::RATE] -= r.damping;
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[self.position] -= port(du, Port::RackForce);
+        f[Self::POSITION] -= port(du, Port::RackForce);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
@@ -168,46 +163,47 @@ impl<const N: usize, U: PortValues> Part<N, U> for RackLink {
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = x[self.position + self.rate];
+        let v = x[Self::POSITION + Self::RATE];
         self.rack.damping * v * v
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        -port(u, Port::RackForce) * x[self.position + self.rate]
+        -port(u, Port::RackForce) * x[Self::POSITION + Self::RATE]
     }
 
     fn coupling_power(&self, x: &[f64; N]) -> f64 {
         // Eq. 3.2 uses r_p where energy conservation needs C_f: the difference does work.
         let r = &self.rack;
-        (r.c_factor - r.pinion_radius) * r.stiffness * self.stretch(x) * x[self.column + self.rate]
+        (r.c_factor - r.pinion_radius) * r.stiffness * self.stretch(x) * x[Self::COLUMN + Self::RATE]
     }
 }
 
 /// The column's viscous damping `- c_ww omega_ww` in Eqs. 3.2, 3.7 and 3.10.
+///
+/// `WW` is the state index of theta_ww, `V` the offset to its rate.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct ColumnDamping {
-    /// Index of theta_ww.
-    pub column: usize,
-    /// Offset from an angle to its rate.
-    pub rate: usize,
+pub(crate) struct ColumnDamping<const WW: usize, const V: usize> {
     pub params: Column,
 }
 
-impl ColumnDamping {
-    /// The damping of theta_ww at `column`, its rate `rate` later.
-    pub fn new(column: usize, rate: usize, params: Column) -> Self {
-        Self { column, rate, params }
+impl<const WW: usize, const V: usize> ColumnDamping<WW, V> {
+    const COLUMN: usize = WW;
+    const RATE: usize = V;
+
+    /// The part with its parameters.
+    pub fn new(params: Column) -> Self {
+        Self { params }
     }
 }
 
-impl<const N: usize, U: PortValues> Part<N, U> for ColumnDamping {
+impl<const N: usize, U: PortValues, const WW: usize, const V: usize> Part<N, U> for ColumnDamping<WW, V> {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
-        f[self.column] -= self.params.damping * x[self.column + self.rate];
+        f[Self::COLUMN] -= self.params.damping * x[Self::COLUMN + Self::RATE];
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        jf[self.column][self.column + self.rate] -= self.params.damping;
+        jf[Self::COLUMN][Self::COLUMN + Self::RATE] -= self.params.damping;
     }
 
     fn potential_energy(&self, _x: &[f64; N]) -> f64 {
@@ -215,53 +211,43 @@ impl<const N: usize, U: PortValues> Part<N, U> for ColumnDamping {
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let w = x[self.column + self.rate];
+        let w = x[Self::COLUMN + Self::RATE];
         self.params.damping * w * w
     }
 }
 
 /// The motor, its shaft, the worm and the worm drive contact: Eqs. 3.3-3.4 (3.8-3.9,
 /// 3.11-3.12), and the contact torque T_cww on the column in Eqs. 3.2 / 3.7 / 3.10.
+///
+/// `WW`, `WG` and `EM` are the state indices of theta_ww, theta_wg and theta_em, `V` the offset
+/// to their rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Drive {
-    /// Index of theta_ww.
-    pub column: usize,
-    /// Index of theta_wg.
-    pub worm: usize,
-    /// Index of theta_em.
-    pub motor_angle: usize,
-    /// Offset from an angle to its rate.
-    pub rate: usize,
+pub(crate) struct Drive<const WW: usize, const WG: usize, const EM: usize, const V: usize> {
     pub motor: Motor,
     pub contact: WormContact,
 }
 
-impl Drive {
-    /// The drive on theta_ww at `column`, theta_wg at `worm`, theta_em at `motor_angle`, rates
-    /// `rate` later; the contact is derived from `worm_drive` here, once.
-    pub fn new(
-        column: usize,
-        worm: usize,
-        motor_angle: usize,
-        rate: usize,
-        motor: Motor,
-        worm_drive: &WormDrive,
-    ) -> Self {
+impl<const WW: usize, const WG: usize, const EM: usize, const V: usize> Drive<WW, WG, EM, V> {
+    const COLUMN: usize = WW;
+    const WORM: usize = WG;
+    const MOTOR_ANGLE: usize = EM;
+    const RATE: usize = V;
+
+    /// The part with its parameters; the contact is derived from `worm_drive` here, once.
+    pub fn new(motor: Motor, worm_drive: &WormDrive) -> Self {
         Self {
-            column,
-            worm,
-            motor_angle,
-            rate,
             motor,
             contact: WormContact::new(worm_drive),
         }
     }
 }
 
-impl<const N: usize, U: PortValues> Part<N, U> for Drive {
+impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const EM: usize, const V: usize> Part<N, U>
+    for Drive<WW, WG, EM, V>
+{
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (ww, wg, em, v) = (self.column, self.worm, self.motor_angle, self.rate);
+        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
         let m = &self.motor;
         let tc = self.contact.torques(x[wg], x[ww], x[wg + v], x[ww + v]);
         // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
@@ -275,7 +261,7 @@ impl<const N: usize, U: PortValues> Part<N, U> for Drive {
     }
 
     fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, wg, em, v) = (self.column, self.worm, self.motor_angle, self.rate);
+        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
         let (_, cj) = self.contact.torques_with_jacobian(x[wg], x[ww], x[wg + v], x[ww + v]);
         let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
         let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
@@ -300,25 +286,25 @@ impl<const N: usize, U: PortValues> Part<N, U> for Drive {
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[self.motor_angle] += port(du, Port::MotorTorque);
+        f[Self::MOTOR_ANGLE] += port(du, Port::MotorTorque);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let twist = x[self.motor_angle] - x[self.worm];
-        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[self.worm], x[self.column])
+        let twist = x[Self::MOTOR_ANGLE] - x[Self::WORM];
+        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = self.rate;
-        let (w_ww, w_wg, w_em) = (x[self.column + v], x[self.worm + v], x[self.motor_angle + v]);
+        let v = Self::RATE;
+        let (w_ww, w_wg, w_em) = (x[Self::COLUMN + v], x[Self::WORM + v], x[Self::MOTOR_ANGLE + v]);
         let slip = w_em - w_wg;
         self.motor.shaft_damping * slip * slip
             + self.motor.damping * w_em * w_em
-            + self.contact.friction_power(x[self.worm], x[self.column], w_wg, w_ww)
+            + self.contact.friction_power(x[Self::WORM], x[Self::COLUMN], w_wg, w_ww)
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        port(u, Port::MotorTorque) * x[self.motor_angle + self.rate]
+        port(u, Port::MotorTorque) * x[Self::MOTOR_ANGLE + Self::RATE]
     }
 }
 

@@ -13,9 +13,9 @@ use crate::ports::RwaPorts;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Rwa {
     params: RwaParams,
-    rack: RackLink,
-    column: ColumnDamping,
-    drive: Drive,
+    rack: RackLink<0, 3, 4>,
+    column: ColumnDamping<0, 4>,
+    drive: Drive<0, 1, 2, 4>,
     /// (J_ww'', J_wg'', J_em'', m_r'').
     inertia: [f64; 4],
     inv_inertia: [f64; 4],
@@ -33,7 +33,6 @@ impl Rwa {
 
     /// The RWA with its parameters.
     pub fn new(params: RwaParams) -> Self {
-        let rate = 4;
         let inertia = [
             params.column.inertia,
             params.worm.inertia,
@@ -41,9 +40,9 @@ impl Rwa {
             params.rack.mass,
         ];
         Self {
-            rack: RackLink::new(0, 3, rate, params.rack),
-            column: ColumnDamping::new(0, rate, params.column),
-            drive: Drive::new(0, 1, 2, rate, params.motor, &params.worm_drive),
+            rack: RackLink::new(params.rack),
+            column: ColumnDamping::new(params.column),
+            drive: Drive::new(params.motor, &params.worm_drive),
             inertia,
             inv_inertia: reciprocals(inertia),
             params,
