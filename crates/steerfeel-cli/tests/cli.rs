@@ -251,7 +251,7 @@ fn bad_usage_exits_2() {
     let cases: [(&[&str], &str); 7] = [
         (&["frobnicate"], "unrecognized subcommand 'frobnicate'"),
         (&["paper", "--dt=-1"], "`--dt` = -1"),
-        (&["paper", "--amplitudes", "1,9"], "`amplitudes` = 9"),
+        (&["paper", "--amplitudes=1,-2"], "`amplitudes` = -2"),
         (&["simulate", "--system", "eps", "--out", "x.csv"], "needs --amplitude"),
         (
             &["simulate", "--system", "car", "--amplitude", "1", "--out", "x.csv"],

@@ -96,3 +96,4 @@ pub use study::experiment::{
     Progress, PAPER_AMPLITUDES,
 };
 pub use study::metric;
+pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};

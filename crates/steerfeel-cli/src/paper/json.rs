@@ -29,6 +29,7 @@ pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
         "scaling_coefficient": r.scaling_coefficient,
         "excitation_window_error_pct": r.excitation_window_error_pct,
         "criterion_met": r.criterion_met,
+        "best_outside_family": r.best_outside_family,
         "criterion_pct": r.config.criterion_pct,
         "reference_amplitude": r.reference_amplitude,
         "pulse_duration": r.pulse_duration,

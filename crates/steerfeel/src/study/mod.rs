@@ -3,3 +3,4 @@
 pub(crate) mod calibrate;
 pub(crate) mod experiment;
 pub mod metric;
+pub(crate) mod scaling;

@@ -11,7 +11,7 @@
 
 mod cache;
 pub mod paper_figures;
-mod refine;
+pub(crate) mod refine;
 
 use rayon::prelude::*;
 
@@ -122,6 +122,9 @@ pub struct ExperimentResult {
     pub momentary_error_pct: Vec<Option<f64>>,
     /// Mean momentary error of the best member inside the excitation window [0, tau] [%].
     pub excitation_window_error_pct: f64,
+    /// Whether the refined best lies outside the range of the family's amplitudes (the search
+    /// is not bounded by the grid: beyond it, it steps on until the error rises).
+    pub best_outside_family: bool,
     /// s_EPS2HWA = best amplitude / T_max (Eq. 5.1).
     pub scaling_coefficient: f64,
     /// Whether the best error meets the criterion of Eq. 4.1.
@@ -133,7 +136,7 @@ pub struct ExperimentResult {
 }
 
 impl ExperimentConfig {
-    fn validate(&self, t_max: f64) -> Result<()> {
+    fn validate(&self) -> Result<()> {
         let bad = |name: &str, value: String, expected: String| {
             Err(Error::InvalidSetting {
                 name: name.into(),
@@ -145,12 +148,8 @@ impl ExperimentConfig {
             return bad("amplitudes", "[]".into(), "at least one amplitude".into());
         }
         for &a in &self.amplitudes {
-            if !(a.is_finite() && (0.0..=t_max).contains(&a)) {
-                return bad(
-                    "amplitudes",
-                    a.to_string(),
-                    format!("amplitudes in [0, T_max = {t_max}] N m"),
-                );
+            if !(a.is_finite() && a >= 0.0) {
+                return bad("amplitudes", a.to_string(), "finite amplitudes >= 0 N m".into());
             }
         }
         if !(self.sample_interval.is_finite() && self.sample_interval > 0.0) {
@@ -217,8 +216,7 @@ pub fn run_experiment(
     config: &ExperimentConfig,
     progress: &dyn Progress,
 ) -> Result<ExperimentResult> {
-    let t_max = params.excitation.reference_amplitude;
-    config.validate(t_max)?;
+    config.validate()?;
     let mut horizon = config.horizon;
     loop {
         match run_with_horizon(params, config, horizon, progress)? {
@@ -386,6 +384,13 @@ fn run_with_horizon(
         window_samples: window,
         momentary_error_pct: momentary,
         excitation_window_error_pct,
+        best_outside_family: {
+            let (lo, hi) = config
+                .amplitudes
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+            best_amplitude < lo || best_amplitude > hi
+        },
         scaling_coefficient: best_amplitude / params.excitation.reference_amplitude,
         criterion_met: best_error <= config.criterion_pct,
         iterations,

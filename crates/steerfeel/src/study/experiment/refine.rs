@@ -152,11 +152,12 @@ pub(super) fn refine(
     progress: &dyn Progress,
 ) -> Result<(f64, f64)> {
     let tol = config.refine_tolerance;
+    let real_error = |angle: &[f64]| mean_relative_error(ref_angle, angle, 0..window).unwrap_or(f64::INFINITY);
     let (range, grid_best) = bracket(&config.amplitudes, errors, tol);
+    let (range, grid_best) = beyond_the_grid(config, cache, range, grid_best, &real_error)?;
     let Some((lo, hi)) = range else {
         return Ok(grid_best);
     };
-    let real_error = |angle: &[f64]| mean_relative_error(ref_angle, angle, 0..window).unwrap_or(f64::INFINITY);
     let mut estimate = grid_best.0;
     for _ in 0..MAX_REFINEMENT_ROUNDS {
         let minimiser = surrogate_minimiser(&cache.runs, (lo, hi), estimate, tol, ref_angle, window)?;
@@ -184,8 +185,45 @@ pub(super) fn refine(
     )))
 }
 
+/// The search is not bounded by the grid: while the best member is the largest amplitude of the
+/// grid (or the smallest, above 0), amplitudes beyond it are simulated, each a quarter further,
+/// until the error rises again; that run closes the bracket. Returns the bracket and the best
+/// simulated point.
+fn beyond_the_grid(
+    config: &ExperimentConfig,
+    cache: &mut Cache<'_>,
+    range: Option<(f64, f64)>,
+    best: (f64, f64),
+    real_error: &dyn Fn(&[f64]) -> f64,
+) -> Result<(Option<(f64, f64)>, (f64, f64))> {
+    let top = config.amplitudes.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let bottom = config.amplitudes.iter().copied().fold(f64::INFINITY, f64::min);
+    let factor = if best.0 == top && top > 0.0 {
+        1.25
+    } else if best.0 == bottom && bottom > 0.0 && config.amplitudes.len() >= 2 {
+        0.8
+    } else {
+        return Ok((range, best));
+    };
+    let (mut previous, mut best) = (range.map_or(best.0, |(lo, hi)| if factor > 1.0 { lo } else { hi }), best);
+    for _ in 0..MAX_REFINEMENT_ROUNDS {
+        let next = best.0 * factor;
+        let error = real_error(&cache.get(next)?.angle);
+        if error >= best.1 {
+            let (a, b) = (previous.min(next), previous.max(next));
+            return Ok((Some((a, b)), best));
+        }
+        previous = best.0;
+        best = (next, error);
+    }
+    Err(Error::Optimizer(format!(
+        "the error still falls at {} N m, {MAX_REFINEMENT_ROUNDS} steps beyond the grid's range [{bottom}, {top}] N m",
+        best.0
+    )))
+}
+
 /// The surrogate's angle at `amplitude` at every one of the first `len` samples.
-fn interpolate_angle(nodes: &[(f64, &[f64])], amplitude: f64, len: usize) -> Vec<f64> {
+pub(crate) fn interpolate_angle(nodes: &[(f64, &[f64])], amplitude: f64, len: usize) -> Vec<f64> {
     let weights = lagrange_weights(nodes, amplitude);
     (0..len)
         .map(|k| nodes.iter().zip(&weights).map(|(&(_, a), w)| w * a[k]).sum())
@@ -193,7 +231,7 @@ fn interpolate_angle(nodes: &[(f64, &[f64])], amplitude: f64, len: usize) -> Vec
 }
 
 /// The Lagrange basis of `nodes` at `amplitude`.
-fn lagrange_weights(nodes: &[(f64, &[f64])], amplitude: f64) -> Vec<f64> {
+pub(crate) fn lagrange_weights(nodes: &[(f64, &[f64])], amplitude: f64) -> Vec<f64> {
     (0..nodes.len())
         .map(|i| {
             let ai = nodes[i].0;
