@@ -35,7 +35,9 @@ fn main() {
     }
     let only = std::env::args().nth(1);
     for (name, p) in &sets {
-        if only.as_deref().is_some_and(|o| !name.contains(o)) { continue; }
+        if only.as_deref().is_some_and(|o| !name.contains(o)) {
+            continue;
+        }
         let t0 = Instant::now();
         let fast = scaling_coefficient(p, &ScalingConfig::default());
         let t_fast = t0.elapsed();
