@@ -388,7 +388,9 @@ fn run_with_horizon(
             let (lo, hi) = config
                 .amplitudes
                 .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| {
+                    (lo.min(a), hi.max(a))
+                });
             best_amplitude < lo || best_amplitude > hi
         },
         scaling_coefficient: best_amplitude / params.excitation.reference_amplitude,

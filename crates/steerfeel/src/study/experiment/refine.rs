@@ -205,7 +205,10 @@ fn beyond_the_grid(
     } else {
         return Ok((range, best));
     };
-    let (mut previous, mut best) = (range.map_or(best.0, |(lo, hi)| if factor > 1.0 { lo } else { hi }), best);
+    let (mut previous, mut best) = (
+        range.map_or(best.0, |(lo, hi)| if factor > 1.0 { lo } else { hi }),
+        best,
+    );
     for _ in 0..MAX_REFINEMENT_ROUNDS {
         let next = best.0 * factor;
         let error = real_error(&cache.get(next)?.angle);

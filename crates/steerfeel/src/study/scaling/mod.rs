@@ -142,7 +142,11 @@ pub fn scaling_coefficient(params: &Parameters, config: &ScalingConfig) -> Resul
 }
 
 /// The search with runs of length `horizon`: the result, or the horizon 5 tau_HWA needs.
-fn search(params: &Parameters, config: &ScalingConfig, horizon: f64) -> Result<std::result::Result<ScalingResult, f64>> {
+fn search(
+    params: &Parameters,
+    config: &ScalingConfig,
+    horizon: f64,
+) -> Result<std::result::Result<ScalingResult, f64>> {
     let interval = config.sample_interval;
     let sampling = Sampling {
         t_end: horizon,
@@ -156,10 +160,7 @@ fn search(params: &Parameters, config: &ScalingConfig, horizon: f64) -> Result<s
             angle: t.column(Hwa::STEERING_WHEEL_ANGLE),
         })
     };
-    let (reference, first) = rayon::join(
-        || reference_trajectory(params, &config.solver, sampling),
-        || run(t_max),
-    );
+    let (reference, first) = rayon::join(|| reference_trajectory(params, &config.solver, sampling), || run(t_max));
     let reference = reference?.column(steerfeel_core::Eps::STEERING_WHEEL_ANGLE);
     let mut runs = vec![first?];
     let tau_of = |angle: &[f64]| time_constant(angle, interval, config.tau_fraction);
@@ -188,9 +189,11 @@ fn search(params: &Parameters, config: &ScalingConfig, horizon: f64) -> Result<s
         };
         let minimum = model
             .minimiser(&reference[..window], estimate, config.tolerance)
-            .ok_or_else(|| Error::Optimizer(
-            "the HWA angle does not depend on the pulse amplitude: no amplitude follows the EPS".into(),
-        ))?;
+            .ok_or_else(|| {
+                Error::Optimizer(
+                    "the HWA angle does not depend on the pulse amplitude: no amplitude follows the EPS".into(),
+                )
+            })?;
         let nearest = runs
             .iter()
             .min_by(|x, y| (x.amplitude - minimum).abs().total_cmp(&(y.amplitude - minimum).abs()))
@@ -250,7 +253,11 @@ impl<'a> Model<'a> {
 
     fn through(runs: &'a [Run], estimate: f64, tolerance: f64) -> Self {
         let mut order: Vec<&Run> = runs.iter().collect();
-        order.sort_by(|x, y| (x.amplitude - estimate).abs().total_cmp(&(y.amplitude - estimate).abs()));
+        order.sort_by(|x, y| {
+            (x.amplitude - estimate)
+                .abs()
+                .total_cmp(&(y.amplitude - estimate).abs())
+        });
         let spacing = Self::spacing(estimate, tolerance);
         let mut nodes: Vec<(f64, &[f64])> = Vec::with_capacity(3);
         for r in order {
