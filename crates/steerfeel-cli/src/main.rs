@@ -9,6 +9,7 @@ mod paper;
 mod params;
 mod plot;
 mod progress;
+mod scaling;
 mod simulate;
 mod solver;
 #[cfg(test)]
@@ -39,6 +40,9 @@ enum Command {
     Calibrate(calibrate::CalibrateArgs),
     /// Print a parameter set as a documented TOML file (default: the embedded set).
     Params(params::ParamsArgs),
+    /// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios, one at a time or over
+    /// a Sobol' design with its sensitivity indices.
+    Scaling(scaling::ScalingArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a run that failed (exit code 1).
@@ -87,6 +91,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(args) => simulate::run(&args),
         Command::Calibrate(args) => calibrate::run(&args, cli.global),
         Command::Params(args) => params::run(&args),
+        Command::Scaling(args) => scaling::run(&args, cli.global),
     }
 }
 

@@ -50,6 +50,13 @@ impl Csv {
         Ok(())
     }
 
+    /// Appends a row of text fields (quoted where CSV needs it).
+    pub fn record<S: AsRef<str>>(&mut self, fields: impl IntoIterator<Item = S>) -> Result<()> {
+        let fields: Vec<S> = fields.into_iter().collect();
+        self.writer.write_record(fields.iter().map(|f| f.as_ref()))?;
+        Ok(())
+    }
+
     /// The document's bytes.
     pub fn into_bytes(self) -> Result<Vec<u8>> {
         self.writer.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))

@@ -10,7 +10,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle, RGBColor};
 
-use crate::figures::{Figure, Panel, Role};
+use crate::figures::{Figure, Panel, Role, XAxis};
 use crate::output::write_atomic;
 use crate::BadInput;
 
@@ -66,6 +66,8 @@ enum Look {
     LineWithMarkers(RGBColor, u32),
     Markers(RGBColor, u32),
     BigMarker(RGBColor, u32),
+    Dots(RGBColor, u32),
+    Whiskers(RGBColor, u32),
 }
 
 fn look(role: Role) -> Look {
@@ -77,6 +79,8 @@ fn look(role: Role) -> Look {
         Role::Family => Look::LineWithMarkers(RGBColor(20, 60, 220), 4),
         Role::Paper => Look::Markers(RGBColor(220, 20, 20), 11),
         Role::RefinedMinimum => Look::BigMarker(BLACK, 16),
+        Role::Points(n) => Look::Dots(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 10),
+        Role::Interval(n) => Look::Whiskers(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 3),
     }
 }
 
@@ -106,7 +110,7 @@ type DrawResult<DB> = std::result::Result<(), DrawingAreaErrorKind<<DB as Drawin
 
 /// Where a legend covers the fewest data points: the legend box is taken as the right or left
 /// 45 % of the width and a height growing with the number of entries.
-fn legend_position(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+fn legend_position(panel: &Panel, xs: &[Vec<f64>], (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
     let height = (0.06 + 0.065 * panel.series.len() as f64).min(0.6);
     let candidates = [
         (SeriesLabelPosition::UpperRight, true, true),
@@ -118,7 +122,8 @@ fn legend_position(panel: &Panel, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) ->
         panel
             .series
             .iter()
-            .flat_map(|s| s.x.iter().zip(&s.y))
+            .zip(xs)
+            .flat_map(|(s, x)| x.iter().zip(&s.y))
             .filter(|(&x, &y)| {
                 let fx = (x - x0) / (x1 - x0);
                 let fy = (y - y0) / (y1 - y0);
@@ -145,34 +150,73 @@ fn tick(v: &f64) -> String {
     }
 }
 
+/// `v` with `digits` significant digits, without trailing zeros (`0.354`, `1.41`, `4`).
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return tick(&v);
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let text = format!("{v:.decimals$}");
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        text
+    }
+}
+
+/// The tick label of `v` on `axis` (in plotting coordinates: log2 of the value on a log axis).
+fn x_tick(axis: &XAxis, v: f64) -> String {
+    match axis {
+        XAxis::Linear => tick(&v),
+        XAxis::Log2 => significant(v.exp2(), 3),
+        XAxis::Categories(names) => {
+            let i = v.round();
+            match names.get(i.max(0.0) as usize) {
+                Some(name) if (v - i).abs() < 1e-6 && i >= 0.0 => name.clone(),
+                _ => String::new(),
+            }
+        }
+    }
+}
+
 /// Draws one panel; `x_label` is `None` on panels above the bottom one (they share its x axis).
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     x_label: Option<&str>,
+    axis: &XAxis,
     panel: &Panel,
 ) -> DrawResult<DB> {
-    let sampled = panel.series.iter().all(|s| s.x.len() > 2);
-    let (x0, x1) = if sampled {
+    // Each series' abscissae in plotting coordinates (log2 of the values on a log axis).
+    let xs: Vec<Vec<f64>> = panel
+        .series
+        .iter()
+        .map(|s| match axis {
+            XAxis::Log2 => s.x.iter().map(|x| x.log2()).collect(),
+            _ => s.x.clone(),
+        })
+        .collect();
+    let sampled = *axis == XAxis::Linear && panel.series.iter().all(|s| s.x.len() > 2);
+    let (x0, x1) = if let XAxis::Categories(names) = axis {
+        (-0.5, names.len() as f64 - 0.5)
+    } else if sampled {
         // Sampled curves (time axes): from 0 (or the first sample) to the last sample, unpadded.
-        let xs = || {
-            panel
-                .series
-                .iter()
-                .flat_map(|s| &s.x)
-                .copied()
-                .filter(|x| x.is_finite())
-        };
-        let first = xs().fold(f64::INFINITY, f64::min).min(0.0);
-        let last = xs().fold(f64::NEG_INFINITY, f64::max);
+        let finite = || xs.iter().flatten().copied().filter(|x| x.is_finite());
+        let first = finite().fold(f64::INFINITY, f64::min).min(0.0);
+        let last = finite().fold(f64::NEG_INFINITY, f64::max);
         if last > first {
             (first, last)
         } else {
-            range(panel.series.iter().flat_map(|s| &s.x), false)
+            range(xs.iter().flatten(), false)
         }
     } else {
         // Markers: padded so none is cut at the edge.
-        range(panel.series.iter().flat_map(|s| &s.x), false)
+        range(xs.iter().flatten(), false)
     };
+    let x_labels = match axis {
+        XAxis::Categories(names) => names.len() + 1,
+        _ => 10,
+    };
+    let x_format = |v: &f64| x_tick(axis, *v);
     let (y0, y1) = range(panel.series.iter().flat_map(|s| &s.y), panel.y_from_zero);
     let mut chart = ChartBuilder::on(area)
         .margin(20)
@@ -188,14 +232,14 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style((FAMILY, AXIS_DESC_PX))
         .bold_line_style(BLACK.mix(0.15))
         .light_line_style(BLACK.mix(0.05))
-        .x_labels(10)
+        .x_labels(x_labels)
         .y_labels(8)
-        .x_label_formatter(&tick)
+        .x_label_formatter(&x_format)
         .y_label_formatter(&tick)
         .draw()?;
-    for s in &panel.series {
+    for (s, x) in panel.series.iter().zip(&xs) {
         let points = || {
-            s.x.iter()
+            x.iter()
                 .copied()
                 .zip(s.y.iter().copied())
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
@@ -245,14 +289,33 @@ fn draw_panel<DB: DrawingBackend>(
                     .label(&s.label)
                     .legend(move |(x, y)| Circle::new((x + 25, y), r, c.filled()));
             }
+            Look::Dots(c, r) => {
+                chart
+                    .draw_series(points().map(|p| Circle::new(p, r, c.filled())))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| Circle::new((x + 25, y), r, c.filled()));
+            }
+            Look::Whiskers(c, w) => {
+                let ends: Vec<(f64, f64)> = x.iter().copied().zip(s.y.iter().copied()).collect();
+                let pairs = ends
+                    .chunks_exact(2)
+                    .filter(|p| p.iter().all(|(x, y)| x.is_finite() && y.is_finite()));
+                for p in pairs {
+                    chart.draw_series(std::iter::once(PathElement::new(vec![p[0], p[1]], c.stroke_width(w))))?;
+                    chart.draw_series(p.iter().map(|&end| {
+                        EmptyElement::at(end) + PathElement::new(vec![(-10, 0), (10, 0)], c.stroke_width(w))
+                    }))?;
+                }
+            }
         }
     }
-    if panel.series.iter().all(|s| s.label.is_empty()) {
+    let labelled = |s: &&crate::figures::Series| !matches!(s.role, Role::Interval(_));
+    if panel.series.iter().filter(labelled).all(|s| s.label.is_empty()) {
         return Ok(());
     }
     chart
         .configure_series_labels()
-        .position(legend_position(panel, (x0, x1), (y0, y1)))
+        .position(legend_position(panel, &xs, (x0, x1), (y0, y1)))
         .margin(24)
         .legend_area_size(70)
         .border_style(BLACK.mix(0.6))
@@ -268,7 +331,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> DrawR
     let areas = body.split_evenly((fig.panels.len().max(1), 1));
     let last = fig.panels.len().saturating_sub(1);
     for (i, (area, panel)) in areas.iter().zip(&fig.panels).enumerate() {
-        draw_panel(area, (i == last).then_some(fig.x_label.as_str()), panel)?;
+        draw_panel(area, (i == last).then_some(fig.x_label.as_str()), &fig.x_axis, panel)?;
     }
     root.present()
 }
@@ -339,4 +402,23 @@ pub fn write_figure(fig: &Figure, dir: &Path) -> Result<String> {
     write_atomic(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
     write_atomic(&dir.join(format!("{}.png", fig.stem)), &render_png(fig)?)?;
     Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_and_category_ticks_show_values_and_names() {
+        assert_eq!(x_tick(&XAxis::Log2, -2.0), "0.25");
+        assert_eq!(x_tick(&XAxis::Log2, -1.5), "0.354");
+        assert_eq!(x_tick(&XAxis::Log2, 0.5), "1.41");
+        assert_eq!(x_tick(&XAxis::Log2, 2.0), "4");
+        let names = XAxis::Categories(vec!["J_em".into(), "c_em".into()]);
+        assert_eq!(x_tick(&names, 1.0), "c_em");
+        assert_eq!(x_tick(&names, 0.5), "");
+        assert_eq!(x_tick(&names, 2.0), "");
+        assert_eq!(x_tick(&names, -1.0), "");
+        assert_eq!(x_tick(&XAxis::Linear, 0.5), "0.5");
+    }
 }

@@ -104,3 +104,42 @@ impl Drop for FitBar {
         }
     }
 }
+
+/// A progress bar over the points of a scaling study.
+pub struct StudyBar {
+    bar: Option<ProgressBar>,
+}
+
+impl StudyBar {
+    /// A bar on stderr, or a silent one under `--quiet` or when stderr is not a terminal.
+    pub fn new(options: GlobalOptions) -> Self {
+        Self {
+            bar: terminal_bar(
+                options,
+                "{spinner} scaling points {pos}/{len} [{bar:20}] {elapsed}, about {eta} left",
+            ),
+        }
+    }
+
+    /// Removes the bar from the terminal.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+impl steerfeel::scaling::StudyProgress for StudyBar {
+    fn point_done(&self, done: usize, total: usize) {
+        if let Some(b) = &self.bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    }
+}
+
+impl Drop for StudyBar {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}

@@ -97,3 +97,13 @@ pub use study::experiment::{
 };
 pub use study::metric;
 pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
+/// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios and the EPS-side factors,
+/// one at a time or over a Sobol' design, with Sobol' indices (see [`scaling::Factor`]).
+pub mod scaling {
+    pub use crate::study::scaling::{
+        first_order, merge_shards, normal_quantile, run_design, saltelli_unit_points, sobol_indices, study_indices,
+        sweeps, total_order, Block, Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor, FactorIndices,
+        FactorSweep, Outcome, PointResult, Range, Ratio, SaltelliOutputs, Shard, SobolIndices, StudyProgress,
+        MAX_SAMPLES,
+    };
+}

@@ -1,9 +1,11 @@
 //! The data behind each figure, as plain series computed from the results and kept apart from
 //! the drawing in [`crate::plot`]: the figure types here, the paper's figures in [`paper`] (with
-//! the members they draw, [`members`]) and `simulate --plot` in [`trajectory`].
+//! the members they draw, [`members`]), `simulate --plot` in [`trajectory`] and the scaling
+//! study's in [`scaling`].
 
 pub mod members;
 pub mod paper;
+pub mod scaling;
 pub mod trajectory;
 
 pub use members::MemberChoice;
@@ -27,6 +29,22 @@ pub enum Role {
     Paper,
     /// The refined minimum (one large marker).
     RefinedMinimum,
+    /// Markers only, in the `n`-th member colour.
+    Points(usize),
+    /// Vertical whiskers in the `n`-th member colour: a segment from each point at an even
+    /// position (0, 2, ...) to the next one (no legend entry).
+    Interval(usize),
+}
+
+/// How the shared x axis maps values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum XAxis {
+    /// Linear in the values.
+    Linear,
+    /// Logarithmic (base 2) in the values, which must be > 0; ticks show the values.
+    Log2,
+    /// Categories at x = 0, 1, ...: the tick at i shows the i-th name.
+    Categories(Vec<String>),
 }
 
 /// One curve or set of markers: `y[k]` against `x[k]`, in the plotted units. A panel whose
@@ -65,6 +83,8 @@ pub struct Figure {
     pub caption: String,
     /// X axis label, with its unit.
     pub x_label: String,
+    /// How the x axis maps the values.
+    pub x_axis: XAxis,
     /// The panels, top to bottom.
     pub panels: Vec<Panel>,
 }

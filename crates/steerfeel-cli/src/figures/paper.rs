@@ -4,7 +4,7 @@
 use steerfeel::metric::samples_up_to;
 use steerfeel::{paper_figures, Eps, ExperimentResult, Hwa, Member, Signal, PAPER_AMPLITUDES};
 
-use super::{Figure, MemberChoice, Panel, Role, Series};
+use super::{Figure, MemberChoice, Panel, Role, Series, XAxis};
 
 /// Number of samples of `r` from t = 0 up to `t_end` (inclusive), at most the whole trajectory.
 fn samples(r: &ExperimentResult, t_end: f64) -> usize {
@@ -158,6 +158,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                 fig4a_t_end(r)
             ),
             x_label: time.clone(),
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "driving torque [N m]".into(),
                 series: fig4a_series(r, choice),
@@ -172,6 +173,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                  members {members} and the refined best, in degrees, over {window}."
             ),
             x_label: time.clone(),
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "steering wheel angle [deg]".into(),
                 series: fig4b_series(r, choice, AngleScale::Degrees),
@@ -188,6 +190,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                 norm.to_degrees()
             ),
             x_label: time.clone(),
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "θ / θ_sw,EPS(5 τ_HWA) [-]".into(),
                 series: fig4b_series(r, choice, AngleScale::Normalised),
@@ -206,6 +209,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                 paper_figures::BEST_ERROR_PCT
             ),
             x_label: time.clone(),
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "momentary relative error [%]".into(),
                 series: fig5_series(r),
@@ -223,6 +227,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                 paper_figures::EXCITATION_WINDOW_ERROR_PCT
             ),
             x_label: time,
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "momentary relative error [%]".into(),
                 series: fig6_series(r),
@@ -237,6 +242,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
                  amplitude (line), the paper's Table 1 (markers) and the refined minimum (black dot)."
             ),
             x_label: "HWA pulse amplitude A [N m]".into(),
+            x_axis: XAxis::Linear,
             panels: vec![Panel {
                 y_label: "mean relative error [%]".into(),
                 series: error_vs_amplitude_series(r),

@@ -3,7 +3,7 @@
 
 use steerfeel::Trajectory;
 
-use super::{Figure, Panel, Role, Series};
+use super::{Figure, Panel, Role, Series, XAxis};
 
 /// The plotted unit of a position variable: angles (`theta_*`) in degrees, the rack (`x_r`) in mm.
 pub fn position_unit(name: &str) -> (&'static str, f64) {
@@ -38,6 +38,7 @@ pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
         title: title.to_string(),
         caption: format!("Positions of {title} against time."),
         x_label: "t [s]".into(),
+        x_axis: XAxis::Linear,
         panels,
     }
 }

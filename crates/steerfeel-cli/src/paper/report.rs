@@ -170,6 +170,7 @@ mod tests {
             title: "X".into(),
             caption: "A <caption> & more".into(),
             x_label: "t [s]".into(),
+            x_axis: crate::figures::XAxis::Linear,
             panels: Vec::new(),
         };
         let svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"><path d=\"M0 0\"/></svg>";

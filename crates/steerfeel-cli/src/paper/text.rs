@@ -96,10 +96,9 @@ pub fn report_text(r: &ExperimentResult) -> String {
         let _ = writeln!(s, "  {name:<39}{ours:>12}{theirs:>12}");
     }
     if r.best_outside_family {
-        let (lo, hi) = r
-            .family
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| (lo.min(m.amplitude), hi.max(m.amplitude)));
+        let (lo, hi) = r.family.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| {
+            (lo.min(m.amplitude), hi.max(m.amplitude))
+        });
         let _ = writeln!(
             s,
             "\nThe refined best {:.4} N m lies outside the family's range [{lo}, {hi}] N m: the search stepped beyond it.",

@@ -185,6 +185,10 @@ pub(super) fn refine(
     )))
 }
 
+/// A bracket `(lo, hi)` of the minimum, if there is one to refine, and the best `(amplitude,
+/// error)` simulated so far.
+type BracketAndBest = (Option<(f64, f64)>, (f64, f64));
+
 /// The search is not bounded by the grid: while the best member is the largest amplitude of the
 /// grid (or the smallest, above 0), amplitudes beyond it are simulated, each a quarter further,
 /// until the error rises again; that run closes the bracket. Returns the bracket and the best
@@ -195,7 +199,7 @@ fn beyond_the_grid(
     range: Option<(f64, f64)>,
     best: (f64, f64),
     real_error: &dyn Fn(&[f64]) -> f64,
-) -> Result<(Option<(f64, f64)>, (f64, f64))> {
+) -> Result<BracketAndBest> {
     let top = config.amplitudes.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let bottom = config.amplitudes.iter().copied().fold(f64::INFINITY, f64::min);
     let factor = if best.0 == top && top > 0.0 {

@@ -15,7 +15,21 @@
 //! the simulated best at the end: the window, the best amplitude and tau_HWA are one fixed point,
 //! as in the full search ([`crate::run_experiment`]).
 
+mod design;
 mod median;
+mod ratios;
+mod sobol;
+mod study;
+
+pub use design::{saltelli_unit_points, Block, Design, DesignKind, DesignPoint, Range, MAX_SAMPLES};
+pub use ratios::{Factor, Ratio};
+pub use sobol::{
+    first_order, normal_quantile, sobol_indices, total_order, Bootstrap, Estimate, FactorIndices, SaltelliOutputs,
+    SobolIndices,
+};
+pub use study::{
+    merge_shards, run_design, study_indices, sweeps, FactorSweep, Outcome, PointResult, Shard, StudyProgress,
+};
 
 use steerfeel_core::{samples_up_to, Hwa, Sampling, SolverConfig};
 

@@ -1,0 +1,411 @@
+//! The factors of the scaling study: the nine HWA/EPS parameter ratios of Eq. 5.3 ([`Ratio`]),
+//! and the factors that are not ratios but move s* all the same ([`Factor`]): the EPS reference
+//! amplitude T_max and the EPS-only rack.
+//!
+//! Eq. 5.3 asks for s = T_em'Amp / T_max as a function of J_em'/J_em, J_wg'/J_wg, J_ww'/J_ww,
+//! J_sw'/J_sw, k_ms'/k_ms, k_tb'/k_tb, c_em'/c_em, c_ms'/c_ms, c_sw'/c_sw and T_em'/T_em. The
+//! first nine are HWA parameters over their EPS counterparts: a [`Ratio`] sets the HWA value to
+//! the ratio times the EPS value. The last one is not a parameter ratio: T_em' is the HWA torque
+//! the experiment solves for, so s cannot depend on it. What the torque level does change is s
+//! itself, through the worm friction (the only part of either model that is not linear in the
+//! torque): the study takes T_em'/T_em of Eq. 5.3 as the EPS reference amplitude T_max
+//! (`excitation.reference_amplitude`), [`Factor::ReferenceAmplitude`], a multiple of the base
+//! value. The rack (`eps.rack.mass`, `eps.rack.stiffness`, `eps.rack.damping`) has no HWA
+//! counterpart, but it loads the EPS reference and so moves s: [`Factor::RackMass`],
+//! [`Factor::RackStiffness`] and [`Factor::RackDamping`], each a multiple of its base value.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{did_you_mean, Error, Result};
+use crate::io::Parameters;
+
+/// One of the nine HWA/EPS parameter ratios of Eq. 5.3 (HWA value over EPS value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Ratio {
+    /// J_em'/J_em, the motor rotor inertia (`hwa.motor.inertia`).
+    MotorInertia,
+    /// J_wg'/J_wg, the worm inertia (`hwa.worm.inertia`).
+    WormInertia,
+    /// J_ww'/J_ww, the column and worm wheel inertia (`hwa.column.inertia`).
+    ColumnInertia,
+    /// J_sw'/J_sw, the steering wheel inertia (`hwa.steering_wheel.inertia`).
+    SteeringWheelInertia,
+    /// k_ms'/k_ms, the motor shaft stiffness (`hwa.motor.shaft_stiffness`).
+    MotorShaftStiffness,
+    /// k_tb'/k_tb, the torsion bar stiffness (`hwa.torsion_bar.stiffness`).
+    TorsionBarStiffness,
+    /// c_em'/c_em, the motor damping (`hwa.motor.damping`).
+    MotorDamping,
+    /// c_ms'/c_ms, the motor shaft damping (`hwa.motor.shaft_damping`).
+    MotorShaftDamping,
+    /// c_sw'/c_sw, the steering wheel damping (`hwa.steering_wheel.damping`).
+    SteeringWheelDamping,
+}
+
+impl Ratio {
+    /// The nine ratios in the order of Eq. 5.3.
+    pub const ALL: [Ratio; 9] = [
+        Ratio::MotorInertia,
+        Ratio::WormInertia,
+        Ratio::ColumnInertia,
+        Ratio::SteeringWheelInertia,
+        Ratio::MotorShaftStiffness,
+        Ratio::TorsionBarStiffness,
+        Ratio::MotorDamping,
+        Ratio::MotorShaftDamping,
+        Ratio::SteeringWheelDamping,
+    ];
+
+    /// (symbol, snake_case name, HWA path, EPS path).
+    const fn row(self) -> (&'static str, &'static str, &'static str, &'static str) {
+        match self {
+            Ratio::MotorInertia => ("J_em", "motor_inertia", "hwa.motor.inertia", "eps.motor.inertia"),
+            Ratio::WormInertia => ("J_wg", "worm_inertia", "hwa.worm.inertia", "eps.worm.inertia"),
+            Ratio::ColumnInertia => ("J_ww", "column_inertia", "hwa.column.inertia", "eps.column.inertia"),
+            Ratio::SteeringWheelInertia => (
+                "J_sw",
+                "steering_wheel_inertia",
+                "hwa.steering_wheel.inertia",
+                "eps.steering_wheel.inertia",
+            ),
+            Ratio::MotorShaftStiffness => (
+                "k_ms",
+                "motor_shaft_stiffness",
+                "hwa.motor.shaft_stiffness",
+                "eps.motor.shaft_stiffness",
+            ),
+            Ratio::TorsionBarStiffness => (
+                "k_tb",
+                "torsion_bar_stiffness",
+                "hwa.torsion_bar.stiffness",
+                "eps.torsion_bar.stiffness",
+            ),
+            Ratio::MotorDamping => ("c_em", "motor_damping", "hwa.motor.damping", "eps.motor.damping"),
+            Ratio::MotorShaftDamping => (
+                "c_ms",
+                "motor_shaft_damping",
+                "hwa.motor.shaft_damping",
+                "eps.motor.shaft_damping",
+            ),
+            Ratio::SteeringWheelDamping => (
+                "c_sw",
+                "steering_wheel_damping",
+                "hwa.steering_wheel.damping",
+                "eps.steering_wheel.damping",
+            ),
+        }
+    }
+
+    /// The paper's symbol of the parameter, e.g. `J_em` (the ratio is `J_em'/J_em`).
+    pub const fn symbol(self) -> &'static str {
+        self.row().0
+    }
+
+    /// The snake_case name, e.g. `motor_inertia`.
+    pub const fn name(self) -> &'static str {
+        self.row().1
+    }
+
+    /// The HWA parameter path the ratio sets, e.g. `hwa.motor.inertia`.
+    pub const fn hwa_path(self) -> &'static str {
+        self.row().2
+    }
+
+    /// The EPS parameter path the ratio is taken of, e.g. `eps.motor.inertia`.
+    pub const fn eps_path(self) -> &'static str {
+        self.row().3
+    }
+
+    /// The ratio of `params`: its HWA value over its EPS value (1 when the HWA inherits it).
+    pub fn of(self, params: &Parameters) -> Result<f64> {
+        let (hwa, eps) = (params.get(self.hwa_path())?, params.get(self.eps_path())?);
+        if hwa == eps {
+            Ok(1.0)
+        } else if eps == 0.0 {
+            Err(Error::InvalidSetting {
+                name: self.hwa_path().into(),
+                value: hwa.to_string(),
+                expected: format!("a value with a ratio to `{}` = 0 (none has)", self.eps_path()),
+            })
+        } else {
+            Ok(hwa / eps)
+        }
+    }
+
+    /// Sets the HWA value to `ratio` times the EPS value.
+    pub fn apply(self, params: &mut Parameters, ratio: f64) -> Result<()> {
+        let eps = params.get(self.eps_path())?;
+        params.set(self.hwa_path(), ratio * eps)
+    }
+}
+
+/// A factor of the study: a parameter ratio of Eq. 5.3, or a multiple of an EPS-side value that
+/// is not a ratio (the reference amplitude T_max, the rack).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Factor {
+    /// An HWA/EPS parameter ratio; its value is the ratio (1 = the paper's equal parameters).
+    Ratio(Ratio),
+    /// T_max, the EPS reference amplitude (`excitation.reference_amplitude`), as a multiple of
+    /// its base value: the study's reading of Eq. 5.3's T_em'/T_em (see the module docs).
+    ReferenceAmplitude,
+    /// m_r, the EPS rack mass (`eps.rack.mass`), as a multiple of its base value.
+    RackMass,
+    /// k_r, the EPS rack stiffness (`eps.rack.stiffness`), as a multiple of its base value.
+    RackStiffness,
+    /// c_r, the EPS rack damping (`eps.rack.damping`), as a multiple of its base value.
+    RackDamping,
+}
+
+impl Factor {
+    /// Every factor: the nine ratios, T_max, then the rack's mass, stiffness and damping.
+    pub const ALL: [Factor; 13] = [
+        Factor::Ratio(Ratio::MotorInertia),
+        Factor::Ratio(Ratio::WormInertia),
+        Factor::Ratio(Ratio::ColumnInertia),
+        Factor::Ratio(Ratio::SteeringWheelInertia),
+        Factor::Ratio(Ratio::MotorShaftStiffness),
+        Factor::Ratio(Ratio::TorsionBarStiffness),
+        Factor::Ratio(Ratio::MotorDamping),
+        Factor::Ratio(Ratio::MotorShaftDamping),
+        Factor::Ratio(Ratio::SteeringWheelDamping),
+        Factor::ReferenceAmplitude,
+        Factor::RackMass,
+        Factor::RackStiffness,
+        Factor::RackDamping,
+    ];
+
+    /// The arguments of Eq. 5.3: the nine ratios and T_max (for T_em'/T_em). The default set of
+    /// factors of a study.
+    pub const EQ_5_3: [Factor; 10] = [
+        Factor::Ratio(Ratio::MotorInertia),
+        Factor::Ratio(Ratio::WormInertia),
+        Factor::Ratio(Ratio::ColumnInertia),
+        Factor::Ratio(Ratio::SteeringWheelInertia),
+        Factor::Ratio(Ratio::MotorShaftStiffness),
+        Factor::Ratio(Ratio::TorsionBarStiffness),
+        Factor::Ratio(Ratio::MotorDamping),
+        Factor::Ratio(Ratio::MotorShaftDamping),
+        Factor::Ratio(Ratio::SteeringWheelDamping),
+        Factor::ReferenceAmplitude,
+    ];
+
+    /// The symbol: the parameter's (`J_em`, `T_max`, `m_r`, `k_r`, `c_r`). It names the factor's
+    /// column in the study's CSV.
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            Factor::Ratio(r) => r.symbol(),
+            Factor::ReferenceAmplitude => "T_max",
+            Factor::RackMass => "m_r",
+            Factor::RackStiffness => "k_r",
+            Factor::RackDamping => "c_r",
+        }
+    }
+
+    /// The snake_case name (`motor_inertia`, `reference_amplitude`, `rack_mass`, ...).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Factor::Ratio(r) => r.name(),
+            Factor::ReferenceAmplitude => "reference_amplitude",
+            Factor::RackMass => "rack_mass",
+            Factor::RackStiffness => "rack_stiffness",
+            Factor::RackDamping => "rack_damping",
+        }
+    }
+
+    /// What the factor's value is, e.g. `J_em'/J_em` or `T_max/T_max,base`.
+    pub fn label(self) -> String {
+        match self {
+            Factor::Ratio(r) => format!("{0}'/{0}", r.symbol()),
+            other => format!("{0}/{0},base", other.symbol()),
+        }
+    }
+
+    /// The parameter path the factor sets: the HWA path of a ratio, the EPS or excitation path
+    /// of the others.
+    pub const fn path(self) -> &'static str {
+        match self {
+            Factor::Ratio(r) => r.hwa_path(),
+            Factor::ReferenceAmplitude => "excitation.reference_amplitude",
+            Factor::RackMass => "eps.rack.mass",
+            Factor::RackStiffness => "eps.rack.stiffness",
+            Factor::RackDamping => "eps.rack.damping",
+        }
+    }
+
+    /// Whether the factor is one of the nine parameter ratios.
+    pub const fn is_ratio(self) -> bool {
+        matches!(self, Factor::Ratio(_))
+    }
+
+    /// The factor's value in `base`: a ratio's HWA/EPS value, 1 for the multiples.
+    pub fn base_value(self, base: &Parameters) -> Result<f64> {
+        match self {
+            Factor::Ratio(r) => r.of(base),
+            _ => Ok(1.0),
+        }
+    }
+
+    /// Sets the factor to `value` in `params`, a copy of `base` that the factors not yet applied
+    /// have left alone: a ratio sets the HWA value to `value` times the EPS value, a multiple sets
+    /// its path to `value` times the base value. A value equal to the base value leaves `params`
+    /// as it is (bit for bit the base set).
+    pub fn apply(self, params: &mut Parameters, base: &Parameters, value: f64) -> Result<()> {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(Error::InvalidSetting {
+                name: self.symbol().into(),
+                value: value.to_string(),
+                expected: "a factor value > 0".into(),
+            });
+        }
+        if value == self.base_value(base)? {
+            return Ok(());
+        }
+        match self {
+            Factor::Ratio(r) => r.apply(params, value),
+            other => params.set(other.path(), value * base.get(other.path())?),
+        }
+    }
+
+    /// Every name a factor is known by, for messages: `J_em (motor_inertia), ...`.
+    pub fn known_names() -> String {
+        Factor::ALL
+            .iter()
+            .map(|f| format!("{} ({})", f.symbol(), f.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Parses a comma-separated list of factor names (each once).
+    pub fn parse_list(text: &str) -> Result<Vec<Factor>> {
+        let mut out: Vec<Factor> = Vec::new();
+        for word in text.split(',').map(str::trim) {
+            let factor: Factor = word.parse()?;
+            if out.contains(&factor) {
+                return Err(Error::InvalidSetting {
+                    name: "factors".into(),
+                    value: text.into(),
+                    expected: format!("each factor once ({} is given twice)", factor.symbol()),
+                });
+            }
+            out.push(factor);
+        }
+        Ok(out)
+    }
+}
+
+impl fmt::Display for Factor {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
+
+impl FromStr for Factor {
+    type Err = Error;
+
+    /// A factor by its symbol (`J_em`, `T_max`, also `T_em` for T_max, and `J_em'/J_em`), its
+    /// snake_case name (`motor_inertia`) or its parameter path (`hwa.motor.inertia`); case and
+    /// `-` for `_` do not matter.
+    fn from_str(s: &str) -> Result<Self> {
+        let norm = |x: &str| x.trim().to_ascii_lowercase().replace('-', "_");
+        let word = norm(s);
+        let found = Factor::ALL.into_iter().find(|f| {
+            [f.symbol(), f.name(), f.path(), f.label().as_str()]
+                .iter()
+                .any(|n| norm(n) == word)
+                || (*f == Factor::ReferenceAmplitude && word == "t_em")
+        });
+        found.ok_or_else(|| {
+            let candidates: Vec<&str> = Factor::ALL.iter().flat_map(|f| [f.symbol(), f.name()]).collect();
+            let hint = did_you_mean(s.trim(), candidates.iter().copied());
+            Error::InvalidSetting {
+                name: "factor".into(),
+                value: format!("`{}`{hint}", s.trim()),
+                expected: format!("one of {}", Factor::known_names()),
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_factor_parses_from_its_symbol_name_and_path() {
+        for f in Factor::ALL {
+            for word in [
+                f.symbol().to_string(),
+                f.name().to_string(),
+                f.path().to_string(),
+                f.label(),
+            ] {
+                assert_eq!(word.parse::<Factor>().unwrap(), f, "{word}");
+            }
+            assert_eq!(f.symbol().to_uppercase().parse::<Factor>().unwrap(), f);
+            Parameters::spec(f.path()).unwrap();
+        }
+        assert_eq!("T_em".parse::<Factor>().unwrap(), Factor::ReferenceAmplitude);
+        assert_eq!(
+            "motor-inertia".parse::<Factor>().unwrap(),
+            Factor::Ratio(Ratio::MotorInertia)
+        );
+        for r in Ratio::ALL {
+            let spec = Parameters::spec(r.eps_path()).unwrap();
+            assert_eq!(spec.symbol, r.symbol(), "the symbol is the schema's");
+            assert_eq!(r.hwa_path().strip_prefix("hwa."), r.eps_path().strip_prefix("eps."));
+        }
+    }
+
+    #[test]
+    fn an_unknown_factor_lists_the_known_ones() {
+        let e = "J_en".parse::<Factor>().unwrap_err().to_string();
+        assert!(e.contains("J_en") && e.contains("did you mean `J_em`"), "{e}");
+        assert!(
+            e.contains("k_tb (torsion_bar_stiffness)") && e.contains("c_r (rack_damping)"),
+            "{e}"
+        );
+        let e = Factor::parse_list("J_em,k_tb,J_em").unwrap_err().to_string();
+        assert!(e.contains("twice"), "{e}");
+        assert_eq!(
+            Factor::parse_list("J_em, k_tb").unwrap(),
+            vec![
+                Factor::Ratio(Ratio::MotorInertia),
+                Factor::Ratio(Ratio::TorsionBarStiffness)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_ratio_sets_the_hwa_value_from_the_eps_value_and_a_multiple_scales_the_base() {
+        let base = Parameters::embedded();
+        let mut p = base.clone();
+        Factor::Ratio(Ratio::MotorInertia).apply(&mut p, &base, 2.0).unwrap();
+        assert_eq!(
+            p.get("hwa.motor.inertia").unwrap(),
+            2.0 * base.get("eps.motor.inertia").unwrap()
+        );
+        assert_eq!(
+            p.get("eps.motor.inertia").unwrap(),
+            base.get("eps.motor.inertia").unwrap()
+        );
+        assert_eq!(Ratio::MotorInertia.of(&p).unwrap(), 2.0);
+        Factor::RackMass.apply(&mut p, &base, 0.5).unwrap();
+        assert_eq!(
+            p.get("eps.rack.mass").unwrap(),
+            0.5 * base.get("eps.rack.mass").unwrap()
+        );
+        Factor::ReferenceAmplitude.apply(&mut p, &base, 2.0).unwrap();
+        assert_eq!(
+            p.excitation.reference_amplitude,
+            2.0 * base.excitation.reference_amplitude
+        );
+        // At the base value nothing moves.
+        let mut q = base.clone();
+        for f in Factor::ALL {
+            f.apply(&mut q, &base, f.base_value(&base).unwrap()).unwrap();
+        }
+        assert_eq!(q, base);
+        assert!(Factor::RackMass.apply(&mut q, &base, 0.0).is_err());
+    }
+}
