@@ -46,6 +46,7 @@ mod math;
 mod model;
 mod params;
 mod ports;
+mod scaling;
 mod solver;
 mod system;
 
@@ -58,6 +59,10 @@ pub use params::{
     TorsionBar, Worm, WormDrive,
 };
 pub use ports::{EpsPorts, HwaPorts, Port, PortValues, RwaPorts};
+pub use scaling::{
+    predict_scaling, scaling_ratios, CorrectionTerm, PredictionError, ScalingCorrection, ScalingPrediction,
+    ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION, SCALING_RATIOS,
+};
 pub use solver::{
     integrate, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5, Dopri5Stepper, DynSimulator, Rk4,
     Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator, SolverConfig, SolverStats, Stepper,

@@ -29,6 +29,8 @@ unary! {
     tan => tan;
     /// e^x.
     exp => exp;
+    /// e^x - 1, accurate for small x.
+    exp_m1 => expm1;
     /// The natural logarithm.
     ln => log;
     /// The square root.

@@ -101,6 +101,27 @@ impl WormContact {
         self.friction_sharpness
     }
 
+    /// sin(gamma) of the lead angle [-].
+    pub fn sin_gamma(&self) -> f64 {
+        self.sin_gamma
+    }
+
+    /// cos(gamma) of the lead angle [-].
+    pub fn cos_gamma(&self) -> f64 {
+        self.cos_gamma
+    }
+
+    /// cos(beta) of the normal pressure angle [-].
+    pub fn cos_beta(&self) -> f64 {
+        self.cos_beta
+    }
+
+    /// The normal force F_N = N1 + N2 at the preloaded rest, `2 k_c h0 = F_0 / sin(beta)` [N]
+    /// (Eqs. 3.16, 3.18, 3.19, 3.23 at dh = 0).
+    pub fn preload_normal_force(&self) -> f64 {
+        2.0 * self.contact_stiffness * self.preload_compression
+    }
+
     /// The same contact with friction switched off (mu_kmax = 0), for reference problems.
     pub fn without_friction(mut self) -> Self {
         self.friction_max = 0.0;

@@ -1,0 +1,335 @@
+//! The minimum of Eq. 4.4 in the HWA amplitude between two model responses, as the weighted
+//! median of the samples' own minimisers (section 2 of [`super::predict_scaling`]), iterated with tau_HWA to one
+//! fixed point: on the rigid bodies' closed-form responses, and on the reduced models' runs.
+
+use super::reduced::{ReducedModel, ReducedRun};
+use super::rigid::PulseResponse;
+use super::{PredictionError, PREDICTION_TAU_FRACTION};
+use crate::math;
+
+/// Number of samples of Eq. 4.4 over [0, 5 tau_HWA] (the experiment takes one every 1 ms; the
+/// weighted median of a smooth curve needs far fewer).
+pub(crate) const NODES: usize = 500;
+
+/// Most rounds of an amplitude iteration.
+const MAX_ITERATIONS: usize = 60;
+
+/// Longest step of the reduced models' integration [s]: the torsion-bar mode (~60 rad/s) gets
+/// a hundred steps per period, and so does the flank force the friction drag follows.
+const MAX_STEP: f64 = 1e-3;
+
+/// The reduced runs are sampled 2 % beyond 5 tau_HWA, so the time constant's fixed point finds
+/// the angle at 5 tau among the samples.
+const WINDOW_MARGIN: f64 = 1.02;
+
+/// Relative change of the amplitude and tau_HWA at which an iteration has settled.
+const TOLERANCE: f64 = 1e-9;
+
+/// Whether an iteration `(amplitude, tau)` has settled, from its previous, current and next
+/// iterates: the next within [`TOLERANCE`] of the current (the answer: the next), or a two-cycle
+/// within 1e-6 (the next back at the previous; the answer: the cycle's middle).
+fn settled(previous: (f64, f64), current: (f64, f64), next: (f64, f64)) -> Option<(f64, f64)> {
+    let close = |x: (f64, f64), y: (f64, f64), tol: f64| {
+        (x.0 - y.0).abs() <= tol * y.0.abs() && (x.1 - y.1).abs() <= tol * y.1.abs()
+    };
+    if close(next, current, TOLERANCE) {
+        Some(next)
+    } else if close(next, previous, TOLERANCE) && close(next, current, 1e-6) {
+        Some((0.5 * (next.0 + current.0), 0.5 * (next.1 + current.1)))
+    } else {
+        None
+    }
+}
+
+/// The weighted median of `(value, weight)` pairs, continuous in the data: each pair holds the
+/// stretch `[W_(i-1), W_i]` of the cumulative weight of the sorted values, and the value is
+/// interpolated linearly between the stretches' midpoints at half the total weight.
+pub(crate) fn weighted_median(points: &mut [(f64, f64)]) -> Option<f64> {
+    if points.is_empty() {
+        return None;
+    }
+    points.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+    let half = 0.5 * points.iter().map(|p| p.1).sum::<f64>();
+    let mut below = 0.0;
+    let mut prev: Option<(f64, f64)> = None; // (midpoint, value)
+    for &(value, weight) in points.iter() {
+        let mid = below + 0.5 * weight;
+        if mid >= half {
+            return Some(match prev {
+                Some((m0, v0)) if mid > m0 => v0 + (value - v0) * (half - m0) / (mid - m0),
+                _ => value,
+            });
+        }
+        prev = Some((mid, value));
+        below += weight;
+    }
+    prev.map(|p| p.1)
+}
+
+/// The samples' pairs `(c_k, w_k)` of Eq. 4.4 linearised in the amplitude about `a` (section 2):
+/// `c_k = a - (theta'_k - theta_k) / d_k`, `w_k = |d_k / theta_k|`, from the reference `theta`,
+/// the HWA angle `theta'` at `a` and its slope `d` in the amplitude; samples where the reference
+/// is 0 (left out of Eq. 4.4) or the angle does not move with the amplitude do not count.
+fn linearised_terms(a: f64, samples: impl Iterator<Item = (f64, f64, f64)>, points: &mut [(f64, f64); NODES]) -> usize {
+    let mut n = 0;
+    for (r, theta, d) in samples {
+        if r != 0.0 && d != 0.0 && n < NODES {
+            points[n] = (a - (theta - r) / d, (d / r).abs());
+            n += 1;
+        }
+    }
+    n
+}
+
+/// The amplitude at which the rigid HWA settles at `target` (the settled angle grows with the
+/// amplitude, nearly in proportion): secant steps from the proportional guess.
+pub(crate) fn settled_match(hwa_at: &impl Fn(f64) -> PulseResponse, target: f64, start: f64) -> Option<f64> {
+    let g = |a: f64| hwa_at(a).settled_angle() - target;
+    let (mut a0, mut g0) = (start, g(start));
+    let mut a1 = if g0 + target != 0.0 {
+        start * target / (g0 + target)
+    } else {
+        2.0 * start
+    };
+    for _ in 0..MAX_ITERATIONS {
+        let g1 = g(a1);
+        if g1 == 0.0 || (a1 - a0).abs() <= 1e-14 * a1.abs() {
+            return Some(a1);
+        }
+        let next = if g1 != g0 {
+            a1 - g1 * (a1 - a0) / (g1 - g0)
+        } else {
+            2.0 * a1
+        };
+        (a0, g0, a1) = (a1, g1, next);
+        if !a1.is_finite() {
+            return None;
+        }
+    }
+    (g(a1).abs() <= 1e-9 * target.abs()).then_some(a1)
+}
+
+/// tau_HWA of a closed-form response: the first time it reaches [`PREDICTION_TAU_FRACTION`] of
+/// its value at 5 tau, as the fixed point of that map, from `start`.
+fn rigid_time_constant(response: &PulseResponse, start: f64) -> Option<f64> {
+    let mut tau = start;
+    for _ in 0..200 {
+        let end = 5.0 * tau;
+        let target = PREDICTION_TAU_FRACTION * response.angle(end);
+        if target == 0.0 || !target.is_finite() {
+            return None;
+        }
+        let next = response.first_time_at(target, end);
+        if (next - tau).abs() <= 1e-13 * tau {
+            return Some(next);
+        }
+        tau = next;
+    }
+    None
+}
+
+/// The HWA amplitude minimising Eq. 4.4 between the rigid HWA (`hwa_at`) and the rigid EPS
+/// (`reference`) over [0, 5 tau_HWA], with tau_HWA that of the minimiser, and that tau_HWA.
+pub(crate) fn rigid_minimiser(
+    reference: &PulseResponse,
+    hwa_at: &impl Fn(f64) -> PulseResponse,
+    start: f64,
+    tau_start: f64,
+) -> Result<(f64, f64), PredictionError> {
+    let (mut a, mut tau_guess) = (start, tau_start);
+    let mut points = [(0.0, 0.0); NODES];
+    let mut previous = (f64::NAN, f64::NAN);
+    for _ in 0..MAX_ITERATIONS {
+        let h = hwa_at(a);
+        let tau = rigid_time_constant(&h, tau_guess).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        tau_guess = tau;
+        let delta = 1e-6 * a.abs().max(1e-9);
+        let (hi, lo) = (hwa_at(a + delta), hwa_at(a - delta));
+        let samples = (1..=NODES).map(|k| {
+            let t = 5.0 * tau * k as f64 / NODES as f64;
+            (
+                reference.angle(t),
+                h.angle(t),
+                (hi.angle(t) - lo.angle(t)) / (2.0 * delta),
+            )
+        });
+        let n = linearised_terms(a, samples, &mut points);
+        let next = weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        if let Some(done) = settled(previous, (a, tau), (next, tau)) {
+            return Ok(done);
+        }
+        previous = (a, tau);
+        a = next;
+    }
+    Err(PredictionError::NotConverged)
+}
+
+/// The steering wheel angles of one pass at the nodes `t_k = k W / NODES`, k = 1..=NODES: the
+/// EPS under T_max and the HWA under `a` and `a + delta`.
+struct Pass {
+    eps: [f64; NODES],
+    hwa: [f64; NODES],
+    up: [f64; NODES],
+}
+
+/// The reduced models' fixed step: at most [`MAX_STEP`], with the pulse's end on a step boundary.
+fn step_of(duration: f64) -> f64 {
+    duration / math::ceil(duration / MAX_STEP).max(1.0)
+}
+
+/// One pass of the three reduced runs over `[0, window]`, in lockstep on the fixed step of
+/// [`step_of`], each node read by cubic Hermite interpolation between the steps around it (so the
+/// runs do not depend on the window, only where they are read does).
+fn pass(models: &(ReducedModel, ReducedModel), t_max: f64, duration: f64, a: f64, delta: f64, window: f64) -> Pass {
+    let (me, mh) = models;
+    let h = step_of(duration);
+    let pulse_steps = math::floor(duration / h + 0.5) as usize;
+    let (de, dh) = (me.discretise(h), mh.discretise(h));
+    let mut runs = [ReducedRun::new(t_max), ReducedRun::new(a), ReducedRun::new(a + delta)];
+    let mut before = runs;
+    let mut out = Pass {
+        eps: [0.0; NODES],
+        hwa: [0.0; NODES],
+        up: [0.0; NODES],
+    };
+    let mut j = 0usize; // steps taken: `runs` are at t = j h, `before` at (j - 1) h
+    for k in 0..NODES {
+        let t = window * (k + 1) as f64 / NODES as f64;
+        while (j as f64) * h < t {
+            before = runs;
+            let on = j < pulse_steps;
+            runs[0].step(me, &de, on);
+            runs[1].step(mh, &dh, on);
+            runs[2].step(mh, &dh, on);
+            j += 1;
+        }
+        let u = (t - (j - 1) as f64 * h) / h;
+        out.eps[k] = before[0].interpolate(me, &runs[0], u, h);
+        out.hwa[k] = before[1].interpolate(mh, &runs[1], u, h);
+        out.up[k] = before[2].interpolate(mh, &runs[2], u, h);
+    }
+    out
+}
+
+/// tau_HWA of angles sampled at `t_k = k spacing` (k = 1, 2, ...; 0 at t = 0), as the
+/// experiment defines it (the fixed point of "the first time the angle reaches
+/// [`PREDICTION_TAU_FRACTION`] of its value at 5 tau", linear between samples), from `start`;
+/// `Err(needed)` where 5 tau lies beyond the samples.
+fn sampled_time_constant(angle: &[f64], spacing: f64, start: f64) -> Result<Option<f64>, f64> {
+    let value = |i: usize| {
+        if i == 0 {
+            0.0
+        } else {
+            angle[(i - 1).min(angle.len() - 1)]
+        }
+    };
+    let at = |t: f64| {
+        let u = t / spacing;
+        let k = math::floor(u);
+        let (left, right) = (value(k as usize), value(k as usize + 1));
+        left + (right - left) * (u - k)
+    };
+    let t_last = angle.len() as f64 * spacing;
+    let mut tau = start;
+    for _ in 0..200 {
+        let end = 5.0 * tau;
+        if end > t_last * (1.0 + 1e-12) {
+            return Err(end);
+        }
+        let target = PREDICTION_TAU_FRACTION * at(end);
+        if target <= 0.0 || !target.is_finite() {
+            return Ok(None);
+        }
+        let Some(k) = angle.iter().position(|&v| v >= target) else {
+            return Ok(None);
+        };
+        let next = (k as f64 + (target - value(k)) / (angle[k] - value(k))) * spacing;
+        if (next - tau).abs() <= 1e-12 * tau {
+            return Ok(Some(next));
+        }
+        tau = next;
+    }
+    Ok(None)
+}
+
+/// The HWA amplitude minimising Eq. 4.4 between the reduced HWA and the reduced EPS over
+/// [0, 5 tau_HWA] (tau_HWA that of the minimiser: one fixed point), from `start` and
+/// `tau_start` (the rigid bodies' answer), and that tau_HWA.
+pub(crate) fn reduced_minimiser(
+    models: &(ReducedModel, ReducedModel),
+    t_max: f64,
+    duration: f64,
+    start: f64,
+    tau_start: f64,
+) -> Result<(f64, f64), PredictionError> {
+    let (mut a, mut tau) = (start, tau_start);
+    let mut points = [(0.0, 0.0); NODES];
+    let mut previous = (f64::NAN, f64::NAN);
+    for _ in 0..MAX_ITERATIONS {
+        let window = 5.0 * tau * WINDOW_MARGIN;
+        let spacing = window / NODES as f64;
+        let delta = 1e-4 * a.abs().max(1e-9);
+        let p = pass(models, t_max, duration, a, delta, window);
+        let next_tau = match sampled_time_constant(&p.hwa, spacing, tau) {
+            Ok(Some(t)) => t,
+            Ok(None) => return Err(PredictionError::NoMotion { system: "HWA" }),
+            Err(needed) => {
+                tau = needed / 5.0;
+                continue;
+            }
+        };
+        let used = (math::floor(5.0 * next_tau / spacing * (1.0 + 1e-12)) as usize).min(NODES);
+        let samples = (0..used).map(|k| (p.eps[k], p.hwa[k], (p.up[k] - p.hwa[k]) / delta));
+        let n = linearised_terms(a, samples, &mut points);
+        let next = weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        if let Some(done) = settled(previous, (a, tau), (next, next_tau)) {
+            return Ok(done);
+        }
+        previous = (a, tau);
+        (a, tau) = (next, next_tau);
+    }
+    Err(PredictionError::NotConverged)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weighted median: the middle value of an odd count of equal weights, the median of a
+    /// fine sample of a distribution (`c = u^2` of u uniform on (0, 1): 1/4; with weights `2 u`,
+    /// half the weight lies below `u = 1/sqrt(2)`: 1/2), and continuous in the data.
+    #[test]
+    fn weighted_median_of_fine_samples_is_the_distribution_median() {
+        assert_eq!(weighted_median(&mut [(3.0, 1.0), (1.0, 1.0), (2.0, 1.0)]), Some(2.0));
+        assert_eq!(weighted_median(&mut []), None);
+        let mut fine: [(f64, f64); 400] = core::array::from_fn(|k| {
+            let u = (k as f64 + 0.5) / 400.0;
+            (u * u, 1.0)
+        });
+        let m = weighted_median(&mut fine).unwrap();
+        assert!((m - 0.25).abs() < 1e-5, "{m}");
+        // Weights w(u) = 2 u on u in (0, 1): half the weight below u = 1/sqrt(2), c = 1/2.
+        let mut weighted: [(f64, f64); 400] = core::array::from_fn(|k| {
+            let u = (k as f64 + 0.5) / 400.0;
+            (u * u, 2.0 * u)
+        });
+        let m = weighted_median(&mut weighted).unwrap();
+        assert!((m - 0.5).abs() < 1e-4, "{m}");
+        let m = |x: f64| weighted_median(&mut [(0.0, 1.0), (1.0, 1.0), (x, 1.0), (5.0, 1.0)]).unwrap();
+        assert!((m(2.0) - m(2.0 + 1e-9)).abs() < 1e-8);
+    }
+
+    /// tau of a sampled first-order rise `1 - e^(-t/T)` is T (the 1 - 1/e point of its value at
+    /// 5 T, a hair short of T: the value at 5 T is 1 - e^-5).
+    #[test]
+    fn sampled_time_constant_of_a_first_order_rise() {
+        let (t_c, spacing) = (0.8, 0.01);
+        let angle: [f64; 500] = core::array::from_fn(|k| 1.0 - math::exp(-((k + 1) as f64) * spacing / t_c));
+        let tau = sampled_time_constant(&angle, spacing, 0.5).unwrap().unwrap();
+        // Exact: 1 - e^(-tau/T) = f (1 - e^(-5 tau/T)), near tau = T.
+        let f = PREDICTION_TAU_FRACTION;
+        let exact = (0..50).fold(t_c, |t, _| -t_c * math::ln(1.0 - f * (1.0 - math::exp(-5.0 * t / t_c))));
+        assert!((tau - exact).abs() < 2e-4 * exact, "tau {tau}, exact {exact}");
+        assert_eq!(sampled_time_constant(&angle[..50], spacing, 0.5), Err(2.5));
+    }
+}
