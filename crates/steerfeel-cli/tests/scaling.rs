@@ -315,3 +315,25 @@ fn a_failing_point_is_a_row_with_its_reason_and_the_rest_goes_on() {
         stderr(&o)
     );
 }
+
+/// `scaling predict`: the reduced-model prediction in JSON, and with `--verify` the searched s*
+/// beside it; on the default set (equal parameters, inside the fit range) the two agree within
+/// the prediction's held-out maximum error of 1 % (README, "The scaling coefficient over
+/// parameter ratios").
+#[test]
+fn predict_prints_the_prediction_and_verifies_it_against_the_search() {
+    let o = scaling(&["predict", "--json", "--verify"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let predicted = v["predicted"].as_f64().expect("predicted");
+    let searched = v["searched"].as_f64().expect("searched");
+    assert!((searched - 0.7251).abs() < 1e-3, "searched {searched}");
+    assert!((predicted / searched - 1.0).abs() < 0.01, "predicted {predicted}, searched {searched}");
+    assert_eq!(v["relative_difference"].as_f64(), Some(predicted / searched - 1.0));
+    assert_eq!(v["in_fit_range"], serde_json::Value::Bool(true));
+    assert_eq!(v["ratios"]["c_em"].as_f64(), Some(1.0));
+    // Solver options without --verify would be silently ignored: an input error instead.
+    let o = scaling(&["predict", "--dt", "1e-4"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--verify"), "{}", stderr(&o));
+}

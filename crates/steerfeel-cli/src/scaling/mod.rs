@@ -11,6 +11,7 @@
 
 mod manifest;
 mod points;
+mod predict;
 mod report;
 
 use std::path::{Path, PathBuf};
@@ -50,6 +51,9 @@ pub enum ScalingCommand {
     Merge(MergeArgs),
     /// Compute the Sobol' indices of a whole design's folder (again, e.g. with other bootstrap settings).
     Indices(IndicesArgs),
+    /// The predicted s* of one parameter set (reduced models and the fitted correction; about 5 ms),
+    /// with `--verify` beside the searched one.
+    Predict(predict::PredictArgs),
 }
 
 /// The factors and their range.
@@ -298,6 +302,7 @@ pub fn run(args: &ScalingArgs, global: GlobalOptions) -> Result<()> {
         }
         ScalingCommand::Merge(a) => merge(a),
         ScalingCommand::Indices(a) => indices(a),
+        ScalingCommand::Predict(a) => predict::run(a),
     }
 }
 

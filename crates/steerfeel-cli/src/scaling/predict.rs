@@ -1,0 +1,119 @@
+//! `steerfeel scaling predict`: the predicted scaling coefficient of one parameter set (the
+//! reduced models of both systems and the fitted correction, no simulation of the full models),
+//! and with `--verify` the searched s* beside it.
+
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use serde_json::json;
+use steerfeel::{predict_scaling, scaling_coefficient, ScalingConfig, SCALING_CORRECTION, SCALING_RATIOS};
+
+use crate::params::ParamsArg;
+use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::BadInput;
+
+/// Options of `steerfeel scaling predict`.
+#[derive(Debug, clap::Args)]
+pub struct PredictArgs {
+    /// The parameter set.
+    #[command(flatten)]
+    pub params: ParamsArg,
+    /// Also search s* on the full models (one EPS run and a few HWA runs) and give the
+    /// prediction's relative difference to it.
+    #[arg(long)]
+    pub verify: bool,
+    /// The solver of `--verify`'s search.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Print one JSON object on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `steerfeel scaling predict`.
+pub fn run(args: &PredictArgs) -> Result<()> {
+    if !args.verify && args.solver.any_given() {
+        return Err(BadInput("--solver, --dt, --rtol and --atol apply to --verify only".into()).into());
+    }
+    let p = args.params.load()?;
+    let solver = args.solver.config()?;
+    let prediction = predict_scaling(&p.eps, &p.hwa, &p.excitation)?;
+    let searched = if args.verify {
+        let config = ScalingConfig {
+            solver,
+            ..ScalingConfig::default()
+        };
+        Some(scaling_coefficient(&p, &config).hint_divergence(&solver)?)
+    } else {
+        None
+    };
+    let ratios: serde_json::Map<String, serde_json::Value> = SCALING_RATIOS
+        .iter()
+        .zip(prediction.ratios)
+        .map(|(r, v)| (r.symbol.to_string(), json!(v)))
+        .collect();
+    if args.json {
+        let mut out = json!({
+            "predicted": prediction.scaling_coefficient,
+            "predicted_amplitude": prediction.amplitude,
+            "uncorrected": prediction.uncorrected,
+            "correction": prediction.correction,
+            "correction_version": SCALING_CORRECTION.version,
+            "in_fit_range": prediction.in_fit_range,
+            "rigid_body": prediction.rigid_body,
+            "settled_angle_ratio": prediction.settled_angle_ratio,
+            "tau_hwa": prediction.tau_hwa,
+            "eps_damping": prediction.eps_damping,
+            "hwa_damping": prediction.hwa_damping,
+            "hwa_torsion_frequency": prediction.hwa_torsion_frequency,
+            "ratios": ratios,
+        });
+        if let Some(s) = &searched {
+            out["searched"] = json!(s.scaling_coefficient);
+            out["searched_amplitude"] = json!(s.amplitude);
+            out["searched_error_pct"] = json!(s.mean_relative_error_pct);
+            out["relative_difference"] = json!(prediction.scaling_coefficient / s.scaling_coefficient - 1.0);
+        }
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "predicted s_EPS2HWA = {:.4} (amplitude {:.4} N m; reduced models {:.4} x correction {:.4}, version {})",
+        prediction.scaling_coefficient,
+        prediction.amplitude,
+        prediction.uncorrected,
+        prediction.correction,
+        SCALING_CORRECTION.version
+    );
+    if !prediction.in_fit_range {
+        let _ = writeln!(
+            s,
+            "  (a ratio lies outside the correction's fit range [0.5, 2]: the correction is taken at the range's end)"
+        );
+    }
+    let _ = writeln!(
+        s,
+        "  rigid bodies: {:.4}; settled angles alone: {:.4}",
+        prediction.rigid_body, prediction.settled_angle_ratio
+    );
+    let listed: Vec<String> = SCALING_RATIOS
+        .iter()
+        .zip(prediction.ratios)
+        .map(|(r, v)| format!("{}'/{} = {v:.4}", r.symbol, r.symbol))
+        .collect();
+    let _ = writeln!(s, "  ratios: {}", listed.join(", "));
+    if let Some(r) = &searched {
+        let _ = writeln!(
+            s,
+            "searched s* = {:.4} (amplitude {:.4} N m, error {:.3} %): prediction {:+.2} %",
+            r.scaling_coefficient,
+            r.amplitude,
+            r.mean_relative_error_pct,
+            100.0 * (prediction.scaling_coefficient / r.scaling_coefficient - 1.0)
+        );
+    }
+    print!("{s}");
+    Ok(())
+}
