@@ -328,7 +328,10 @@ fn predict_prints_the_prediction_and_verifies_it_against_the_search() {
     let predicted = v["predicted"].as_f64().expect("predicted");
     let searched = v["searched"].as_f64().expect("searched");
     assert!((searched - 0.7251).abs() < 1e-3, "searched {searched}");
-    assert!((predicted / searched - 1.0).abs() < 0.01, "predicted {predicted}, searched {searched}");
+    assert!(
+        (predicted / searched - 1.0).abs() < 0.01,
+        "predicted {predicted}, searched {searched}"
+    );
     assert_eq!(v["relative_difference"].as_f64(), Some(predicted / searched - 1.0));
     assert_eq!(v["in_fit_range"], serde_json::Value::Bool(true));
     assert_eq!(v["ratios"]["c_em"].as_f64(), Some(1.0));

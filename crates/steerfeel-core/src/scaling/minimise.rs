@@ -44,7 +44,7 @@ fn settled(previous: (f64, f64), current: (f64, f64), next: (f64, f64)) -> Optio
 /// The weighted median of `(value, weight)` pairs, continuous in the data: each pair holds the
 /// stretch `[W_(i-1), W_i]` of the cumulative weight of the sorted values, and the value is
 /// interpolated linearly between the stretches' midpoints at half the total weight.
-pub(crate) fn weighted_median(points: &mut [(f64, f64)]) -> Option<f64> {
+pub(crate) fn continuous_weighted_median(points: &mut [(f64, f64)]) -> Option<f64> {
     if points.is_empty() {
         return None;
     }
@@ -154,7 +154,7 @@ pub(crate) fn rigid_minimiser(
             )
         });
         let n = linearised_terms(a, samples, &mut points);
-        let next = weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        let next = continuous_weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
         if let Some(done) = settled(previous, (a, tau), (next, tau)) {
             return Ok(done);
         }
@@ -281,7 +281,7 @@ pub(crate) fn reduced_minimiser(
         let used = (math::floor(5.0 * next_tau / spacing * (1.0 + 1e-12)) as usize).min(NODES);
         let samples = (0..used).map(|k| (p.eps[k], p.hwa[k], (p.up[k] - p.hwa[k]) / delta));
         let n = linearised_terms(a, samples, &mut points);
-        let next = weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        let next = continuous_weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
         if let Some(done) = settled(previous, (a, tau), (next, next_tau)) {
             return Ok(done);
         }
@@ -300,22 +300,25 @@ mod tests {
     /// half the weight lies below `u = 1/sqrt(2)`: 1/2), and continuous in the data.
     #[test]
     fn weighted_median_of_fine_samples_is_the_distribution_median() {
-        assert_eq!(weighted_median(&mut [(3.0, 1.0), (1.0, 1.0), (2.0, 1.0)]), Some(2.0));
-        assert_eq!(weighted_median(&mut []), None);
+        assert_eq!(
+            continuous_weighted_median(&mut [(3.0, 1.0), (1.0, 1.0), (2.0, 1.0)]),
+            Some(2.0)
+        );
+        assert_eq!(continuous_weighted_median(&mut []), None);
         let mut fine: [(f64, f64); 400] = core::array::from_fn(|k| {
             let u = (k as f64 + 0.5) / 400.0;
             (u * u, 1.0)
         });
-        let m = weighted_median(&mut fine).unwrap();
+        let m = continuous_weighted_median(&mut fine).unwrap();
         assert!((m - 0.25).abs() < 1e-5, "{m}");
         // Weights w(u) = 2 u on u in (0, 1): half the weight below u = 1/sqrt(2), c = 1/2.
         let mut weighted: [(f64, f64); 400] = core::array::from_fn(|k| {
             let u = (k as f64 + 0.5) / 400.0;
             (u * u, 2.0 * u)
         });
-        let m = weighted_median(&mut weighted).unwrap();
+        let m = continuous_weighted_median(&mut weighted).unwrap();
         assert!((m - 0.5).abs() < 1e-4, "{m}");
-        let m = |x: f64| weighted_median(&mut [(0.0, 1.0), (1.0, 1.0), (x, 1.0), (5.0, 1.0)]).unwrap();
+        let m = |x: f64| continuous_weighted_median(&mut [(0.0, 1.0), (1.0, 1.0), (x, 1.0), (5.0, 1.0)]).unwrap();
         assert!((m(2.0) - m(2.0 + 1e-9)).abs() < 1e-8);
     }
 

@@ -1,4 +1,6 @@
-//! The weighted median: the `x` that minimises `sum_k w_k |x - c_k|`.
+//! The weighted median: the `x` that minimises `sum_k w_k |x - c_k|` exactly (the search needs the
+//! minimiser itself; the prediction in the core uses `continuous_weighted_median`, which
+//! interpolates between the pairs so that its fixed point moves smoothly with the data).
 
 /// The weighted median of `(value, weight)` pairs (weights >= 0): the smallest value at which the
 /// cumulative weight of the sorted values reaches half the total. `None` when no weight is
