@@ -83,11 +83,8 @@ fn latin_hypercube(n: usize, spread: f64, seed: u64) -> Vec<Ratios> {
 fn with_ratios(base: &Parameters, ratios: &Ratios) -> Parameters {
     let mut p = base.clone();
     for (spec, r) in SCALING_RATIOS.iter().zip(ratios) {
-        let eps = base
-            .get(&format!("eps.{}.{}", spec.section, spec.key))
-            .expect("an eps path");
-        p.set(&format!("hwa.{}.{}", spec.section, spec.key), eps * r)
-            .expect("an admissible value");
+        let eps = base.get(spec.eps_path).expect("an eps path");
+        p.set(spec.hwa_path, eps * r).expect("an admissible value");
     }
     p
 }

@@ -38,11 +38,8 @@ fn latin_hypercube(n: usize, seed: u64) -> Vec<[f64; 9]> {
 fn with_ratios(ratios: &[f64; 9]) -> Parameters {
     let mut p = Parameters::embedded();
     for (spec, r) in SCALING_RATIOS.iter().zip(ratios) {
-        let eps = p
-            .get(&format!("eps.{}.{}", spec.section, spec.key))
-            .expect("an eps path");
-        p.set(&format!("hwa.{}.{}", spec.section, spec.key), eps * r)
-            .expect("an admissible value");
+        let eps = p.get(spec.eps_path).expect("an eps path");
+        p.set(spec.hwa_path, eps * r).expect("an admissible value");
     }
     p
 }

@@ -23,16 +23,18 @@ use minimise::{reduced_minimiser, rigid_minimiser, settled_match};
 use reduced::ReducedModel;
 use rigid::{PulseResponse, RigidDrive};
 
-/// One HWA/EPS ratio of Eq. 5.3: the parameter, named by its section and key (the HWA path is
-/// `hwa.<section>.<key>`, the EPS one `eps.<section>.<key>`), and its symbol.
+/// One HWA/EPS ratio of Eq. 5.3: the parameter's symbol, its name and its HWA and EPS paths
+/// (the one table of the nine ratios; the `steerfeel` study's `Ratio` reads it too).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ScalingRatio {
     /// The paper's symbol of the parameter, e.g. `J_em`.
     pub symbol: &'static str,
-    /// The parameter section, e.g. `motor`.
-    pub section: &'static str,
-    /// The key within it, e.g. `inertia`.
-    pub key: &'static str,
+    /// The snake_case name, e.g. `motor_inertia`.
+    pub name: &'static str,
+    /// The HWA parameter path, e.g. `hwa.motor.inertia`.
+    pub hwa_path: &'static str,
+    /// The EPS parameter path, e.g. `eps.motor.inertia`.
+    pub eps_path: &'static str,
 }
 
 /// The nine ratios of Eq. 5.3, in the order of [`ScalingPrediction::ratios`] and of the
@@ -40,48 +42,57 @@ pub struct ScalingRatio {
 pub const SCALING_RATIOS: [ScalingRatio; 9] = [
     ScalingRatio {
         symbol: "J_em",
-        section: "motor",
-        key: "inertia",
+        name: "motor_inertia",
+        hwa_path: "hwa.motor.inertia",
+        eps_path: "eps.motor.inertia",
     },
     ScalingRatio {
         symbol: "J_wg",
-        section: "worm",
-        key: "inertia",
+        name: "worm_inertia",
+        hwa_path: "hwa.worm.inertia",
+        eps_path: "eps.worm.inertia",
     },
     ScalingRatio {
         symbol: "J_ww",
-        section: "column",
-        key: "inertia",
+        name: "column_inertia",
+        hwa_path: "hwa.column.inertia",
+        eps_path: "eps.column.inertia",
     },
     ScalingRatio {
         symbol: "J_sw",
-        section: "steering_wheel",
-        key: "inertia",
+        name: "steering_wheel_inertia",
+        hwa_path: "hwa.steering_wheel.inertia",
+        eps_path: "eps.steering_wheel.inertia",
     },
     ScalingRatio {
         symbol: "k_ms",
-        section: "motor",
-        key: "shaft_stiffness",
+        name: "motor_shaft_stiffness",
+        hwa_path: "hwa.motor.shaft_stiffness",
+        eps_path: "eps.motor.shaft_stiffness",
     },
     ScalingRatio {
         symbol: "k_tb",
-        section: "torsion_bar",
-        key: "stiffness",
+        name: "torsion_bar_stiffness",
+        hwa_path: "hwa.torsion_bar.stiffness",
+        eps_path: "eps.torsion_bar.stiffness",
     },
     ScalingRatio {
         symbol: "c_em",
-        section: "motor",
-        key: "damping",
+        name: "motor_damping",
+        hwa_path: "hwa.motor.damping",
+        eps_path: "eps.motor.damping",
     },
     ScalingRatio {
         symbol: "c_ms",
-        section: "motor",
-        key: "shaft_damping",
+        name: "motor_shaft_damping",
+        hwa_path: "hwa.motor.shaft_damping",
+        eps_path: "eps.motor.shaft_damping",
     },
     ScalingRatio {
         symbol: "c_sw",
-        section: "steering_wheel",
-        key: "damping",
+        name: "steering_wheel_damping",
+        hwa_path: "hwa.steering_wheel.damping",
+        eps_path: "eps.steering_wheel.damping",
     },
 ];
 

@@ -17,6 +17,8 @@
 use std::fmt;
 use std::str::FromStr;
 
+use steerfeel_core::{ScalingRatio, SCALING_RATIOS};
+
 use crate::error::{did_you_mean, Error, Result};
 use crate::io::Parameters;
 
@@ -57,64 +59,29 @@ impl Ratio {
         Ratio::SteeringWheelDamping,
     ];
 
-    /// (symbol, snake_case name, HWA path, EPS path).
-    const fn row(self) -> (&'static str, &'static str, &'static str, &'static str) {
-        match self {
-            Ratio::MotorInertia => ("J_em", "motor_inertia", "hwa.motor.inertia", "eps.motor.inertia"),
-            Ratio::WormInertia => ("J_wg", "worm_inertia", "hwa.worm.inertia", "eps.worm.inertia"),
-            Ratio::ColumnInertia => ("J_ww", "column_inertia", "hwa.column.inertia", "eps.column.inertia"),
-            Ratio::SteeringWheelInertia => (
-                "J_sw",
-                "steering_wheel_inertia",
-                "hwa.steering_wheel.inertia",
-                "eps.steering_wheel.inertia",
-            ),
-            Ratio::MotorShaftStiffness => (
-                "k_ms",
-                "motor_shaft_stiffness",
-                "hwa.motor.shaft_stiffness",
-                "eps.motor.shaft_stiffness",
-            ),
-            Ratio::TorsionBarStiffness => (
-                "k_tb",
-                "torsion_bar_stiffness",
-                "hwa.torsion_bar.stiffness",
-                "eps.torsion_bar.stiffness",
-            ),
-            Ratio::MotorDamping => ("c_em", "motor_damping", "hwa.motor.damping", "eps.motor.damping"),
-            Ratio::MotorShaftDamping => (
-                "c_ms",
-                "motor_shaft_damping",
-                "hwa.motor.shaft_damping",
-                "eps.motor.shaft_damping",
-            ),
-            Ratio::SteeringWheelDamping => (
-                "c_sw",
-                "steering_wheel_damping",
-                "hwa.steering_wheel.damping",
-                "eps.steering_wheel.damping",
-            ),
-        }
+    /// The ratio's row of the core's table [`SCALING_RATIOS`] (same order as [`Ratio::ALL`]).
+    const fn row(self) -> &'static ScalingRatio {
+        &SCALING_RATIOS[self as usize]
     }
 
     /// The paper's symbol of the parameter, e.g. `J_em` (the ratio is `J_em'/J_em`).
     pub const fn symbol(self) -> &'static str {
-        self.row().0
+        self.row().symbol
     }
 
     /// The snake_case name, e.g. `motor_inertia`.
     pub const fn name(self) -> &'static str {
-        self.row().1
+        self.row().name
     }
 
     /// The HWA parameter path the ratio sets, e.g. `hwa.motor.inertia`.
     pub const fn hwa_path(self) -> &'static str {
-        self.row().2
+        self.row().hwa_path
     }
 
     /// The EPS parameter path the ratio is taken of, e.g. `eps.motor.inertia`.
     pub const fn eps_path(self) -> &'static str {
-        self.row().3
+        self.row().eps_path
     }
 
     /// The ratio of `params`: its HWA value over its EPS value (1 when the HWA inherits it).
@@ -350,7 +317,23 @@ mod tests {
             "motor-inertia".parse::<Factor>().unwrap(),
             Factor::Ratio(Ratio::MotorInertia)
         );
-        for r in Ratio::ALL {
+        for (i, r) in Ratio::ALL.into_iter().enumerate() {
+            // Each variant reads its own row of the core's table: the variant's name, in
+            // snake_case, is the row's name (so the two orders cannot drift apart).
+            assert_eq!(r as usize, i);
+            let snake: String = format!("{r:?}")
+                .chars()
+                .enumerate()
+                .flat_map(|(k, c)| {
+                    let lower = c.to_ascii_lowercase();
+                    if c.is_ascii_uppercase() && k > 0 {
+                        vec!['_', lower]
+                    } else {
+                        vec![lower]
+                    }
+                })
+                .collect();
+            assert_eq!(r.name(), snake, "{r:?}");
             let spec = Parameters::spec(r.eps_path()).unwrap();
             assert_eq!(spec.symbol, r.symbol(), "the symbol is the schema's");
             assert_eq!(r.hwa_path().strip_prefix("hwa."), r.eps_path().strip_prefix("eps."));
