@@ -10,6 +10,7 @@ mod params;
 mod plot;
 mod progress;
 mod scaling;
+mod search;
 mod simulate;
 mod solver;
 #[cfg(test)]

@@ -17,7 +17,8 @@ use crate::figures::MemberChoice;
 use crate::output::write_atomic;
 use crate::params::ParamsArg;
 use crate::progress::{Bar, GlobalOptions};
-use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::search::SearchArgs;
+use crate::solver::HintDivergence as _;
 use crate::{figures, plot, BadInput};
 use report::{command_line, report_html, ReportInput};
 
@@ -27,28 +28,15 @@ pub struct PaperArgs {
     /// The parameter set.
     #[command(flatten)]
     pub params: ParamsArg,
-    /// The solver and its step or tolerances.
+    /// The search's solver and settings.
     #[command(flatten)]
-    pub solver: SolverArgs,
-    /// Interval between the samples the errors are computed on [s].
-    #[arg(long, default_value_t = 1e-3)]
-    pub sample: f64,
-    /// Fraction of the settled angle defining tau_HWA (default 1 - 1/e = 0.6321; the paper
-    /// prints 62.31 %, most likely a transposition).
-    #[arg(long)]
-    pub tau_fraction: Option<f64>,
+    pub search: SearchArgs,
     /// HWA amplitudes of the family [N m], comma separated (default: the paper's 13 of Table 1).
     #[arg(long, value_delimiter = ',', value_name = "A,B,...")]
     pub amplitudes: Option<Vec<f64>>,
     /// Add N evenly spaced amplitudes over [0, T_max] to the family.
     #[arg(long, value_name = "N")]
     pub grid_points: Option<usize>,
-    /// Accuracy of the refined best amplitude [N m].
-    #[arg(long, default_value_t = 1e-4)]
-    pub refine_tol: f64,
-    /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
-    #[arg(long, default_value_t = 5.5)]
-    pub horizon: f64,
     /// Print the results as one JSON object on stdout instead of text.
     #[arg(long)]
     pub json: bool,
@@ -79,16 +67,7 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
             }
         }
     }
-    let defaults = ExperimentConfig::default();
-    Ok(ExperimentConfig {
-        amplitudes,
-        solver: args.solver.config()?,
-        sample_interval: args.sample,
-        tau_fraction: args.tau_fraction.unwrap_or(defaults.tau_fraction),
-        refine_tolerance: args.refine_tol,
-        horizon: args.horizon,
-        criterion_pct: defaults.criterion_pct,
-    })
+    args.search.experiment_config(amplitudes)
 }
 
 /// Runs `steerfeel paper`.

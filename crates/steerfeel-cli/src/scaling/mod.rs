@@ -25,7 +25,8 @@ use steerfeel::{Parameters, ScalingConfig};
 use crate::output::write_atomic;
 use crate::params::ParamsArg;
 use crate::progress::{GlobalOptions, StudyBar};
-use crate::solver::{divergence_hint, SolverArgs};
+use crate::search::SearchArgs;
+use crate::solver::divergence_hint;
 use crate::{figures, plot, BadInput};
 use manifest::Study;
 
@@ -105,21 +106,9 @@ pub struct RunArgs {
     /// The base parameter set.
     #[command(flatten)]
     pub params: ParamsArg,
-    /// The solver and its step or tolerances.
+    /// The search's solver and settings.
     #[command(flatten)]
-    pub solver: SolverArgs,
-    /// Interval between the samples the errors are computed on [s].
-    #[arg(long, default_value_t = 1e-3)]
-    pub sample: f64,
-    /// Fraction of the settled angle defining tau_HWA [default: 1 - 1/e].
-    #[arg(long)]
-    pub tau_fraction: Option<f64>,
-    /// Accuracy of each best amplitude [N m].
-    #[arg(long, default_value_t = 1e-4)]
-    pub refine_tol: f64,
-    /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
-    #[arg(long, default_value_t = 5.5)]
-    pub horizon: f64,
+    pub search: SearchArgs,
     /// Write points.csv, study.json and the figures (and a design's indices) into DIR.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -134,15 +123,7 @@ pub struct RunArgs {
 
 impl RunArgs {
     fn config(&self) -> Result<ScalingConfig> {
-        let defaults = ScalingConfig::default();
-        Ok(ScalingConfig {
-            solver: self.solver.config()?,
-            sample_interval: self.sample,
-            tau_fraction: self.tau_fraction.unwrap_or(defaults.tau_fraction),
-            tolerance: self.refine_tol,
-            horizon: self.horizon,
-            criterion_pct: defaults.criterion_pct,
-        })
+        Ok(ScalingConfig::from(&self.search.experiment_config(Vec::new())?))
     }
 
     fn shard(&self) -> Result<Shard> {
