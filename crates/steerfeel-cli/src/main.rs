@@ -78,6 +78,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
                 | E::InvalidValue { .. }
                 | E::UnknownParameter { .. }
                 | E::Signal { .. }
+                | E::Malformed { .. }
                 | E::InvalidSetting { .. }
                 | E::Stepping(_) => 2,
             };

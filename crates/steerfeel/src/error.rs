@@ -71,6 +71,14 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A data file (a study's `points.csv`, say) does not have the form expected.
+    #[error("{file}: {message}")]
+    Malformed {
+        /// The file, or a description of the data.
+        file: String,
+        /// What is wrong, with the row and column.
+        message: String,
+    },
     /// A run or an experiment was configured with values that cannot work.
     #[error("invalid setting `{name}` = {value}: expected {expected}")]
     InvalidSetting {

@@ -375,7 +375,10 @@ fn write_outputs(
     indices: Option<&Result<SobolIndices>>,
 ) -> Result<()> {
     create_dir(dir)?;
-    write_atomic(&dir.join("points.csv"), &points::to_csv(design, results)?)?;
+    write_atomic(
+        &dir.join("points.csv"),
+        &steerfeel::scaling::points_csv(design, results)?,
+    )?;
     let doc = serde_json::json!({
         "study": study,
         "summary": report::summary_json(design, results, indices),

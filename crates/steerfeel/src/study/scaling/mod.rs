@@ -17,11 +17,13 @@
 
 mod design;
 mod median;
+mod points;
 mod ratios;
 mod sobol;
 mod study;
 
 pub use design::{saltelli_unit_points, Block, Design, DesignKind, DesignPoint, Range, MAX_SAMPLES};
+pub use points::{check_points, points_csv, points_header, read_points, PointRow};
 pub use ratios::{Factor, Ratio};
 pub use sobol::{
     first_order, normal_quantile, sobol_indices, total_order, Bootstrap, Estimate, FactorIndices, SaltelliOutputs,
