@@ -4,6 +4,7 @@
 
 mod calibrate;
 mod figures;
+mod html;
 mod output;
 mod paper;
 mod params;

@@ -56,8 +56,8 @@ fn a_small_sweep_writes_its_points_figure_and_json_summary() {
     assert_eq!(
         lines.next(),
         Some(
-            "index,block,J_em,k_tb,s,amplitude,mean_relative_error_pct,excitation_window_error_pct,tau_hwa,\
-             criterion_met,hwa_runs,status,reason"
+            "index,block,J_em,k_tb,s,s_predicted,amplitude,mean_relative_error_pct,excitation_window_error_pct,\
+             tau_hwa,criterion_met,hwa_runs,status,reason"
         )
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
@@ -77,24 +77,46 @@ fn a_small_sweep_writes_its_points_figure_and_json_summary() {
     );
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r[0], i.to_string());
-        assert_eq!((r[11], r[12]), ("ok", ""), "{r:?}");
+        assert_eq!((r[12], r[13]), ("ok", ""), "{r:?}");
         let s: f64 = r[4].parse().unwrap();
-        let amplitude: f64 = r[5].parse().unwrap();
+        let amplitude: f64 = r[6].parse().unwrap();
         assert!((s * 4.5 - amplitude).abs() < 1e-12, "s = amplitude / T_max: {r:?}");
+        // The prediction's held-out accuracy over [0.25, 4] is 5.6 % at worst (README); these
+        // one-factor points lie well inside it.
+        let predicted: f64 = r[5].parse().unwrap();
+        assert!((predicted / s - 1.0).abs() < 0.03, "predicted {predicted} against searched {s}");
     }
-    assert_eq!(rows[1][4..11], rows[4][4..11], "the base point twice, the same run");
+    assert_eq!(rows[1][4..12], rows[4][4..12], "the base point twice, the same run");
     assert!(
         (rows[1][4].parse::<f64>().unwrap() - 0.725).abs() < 0.005,
         "the paper's s on the default set"
     );
-    for f in ["scaling_sweep.svg", "scaling_sweep.png", "study.json"] {
+    for f in [
+        "scaling_sweep.svg",
+        "scaling_sweep.png",
+        "scaling_prediction.svg",
+        "scaling_prediction.png",
+        "study.json",
+    ] {
         assert!(out.join(f).metadata().unwrap().len() > 100, "{f}");
     }
+    let html = read(&out.join("report.html"));
+    for part in [
+        "<figure id=\"scaling_sweep\">",
+        "<figure id=\"scaling_prediction\">",
+        "<h2 id=\"prediction\">",
+        "<code>hwa.motor.inertia</code>",
+    ] {
+        assert!(html.contains(part), "report.html lacks {part}");
+    }
+    assert!(!html.contains("http"), "the page names no outside address");
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(json["study"]["kind"], "sweep");
     assert_eq!(json["study"]["factors"], serde_json::json!(["J_em", "k_tb"]));
     assert_eq!(json["summary"]["points"], 6);
     assert_eq!(json["summary"]["failed"], 0);
+    assert_eq!(json["summary"]["prediction"]["points"], 6);
+    assert!(json["summary"]["prediction"]["max_relative_error"].as_f64().unwrap() < 0.03);
     let j_em = &json["summary"]["factors"][0];
     assert_eq!(j_em["values"], serde_json::json!([0.25, 1.0, 4.0]));
     assert_eq!(j_em["scaling_coefficient"].as_array().unwrap().len(), 3);

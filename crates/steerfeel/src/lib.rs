@@ -101,9 +101,9 @@ pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
 /// one at a time or over a Sobol' design, with Sobol' indices (see [`scaling::Factor`]).
 pub mod scaling {
     pub use crate::study::scaling::{
-        check_points, first_order, merge_shards, normal_quantile, points_csv, points_header, read_points, run_design,
-        saltelli_unit_points, sobol_indices, study_indices, sweeps, total_order, Block, Bootstrap, Design, DesignKind,
-        DesignPoint, Estimate, Factor, FactorIndices, FactorSweep, Outcome, PointResult, PointRow, Range, Ratio,
-        SaltelliOutputs, Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
+        check_points, first_order, merge_shards, normal_quantile, points_csv, points_header, prediction_accuracy,
+        read_points, run_design, saltelli_unit_points, sobol_indices, study_indices, sweeps, total_order, Block,
+        Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor, FactorIndices, FactorSweep, Outcome, PointResult,
+        PointRow, PredictionAccuracy, Range, Ratio, SaltelliOutputs, Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
     };
 }

@@ -1,8 +1,9 @@
 //! The figures of `steerfeel scaling`: s* against each factor of a sweep (one panel per factor,
 //! log axis), and the first-order and total Sobol' indices of a design (points with their
-//! bootstrap intervals as whiskers, one category per factor).
+//! bootstrap intervals as whiskers, one category per factor), and the predicted s* against the
+//! searched one at every point (split by whether the point meets the criterion of Eq. 4.1).
 
-use steerfeel::scaling::{sweeps, Design, PointResult, SobolIndices};
+use steerfeel::scaling::{prediction_accuracy, sweeps, Design, PointResult, SobolIndices};
 
 use super::{Figure, Panel, Role, Series, XAxis};
 
@@ -112,6 +113,75 @@ pub fn indices_figure(design: &Design, indices: &SobolIndices) -> Figure {
     }
 }
 
+/// The prediction figure: the predicted s* ([`steerfeel::predict_scaling`]) against the searched
+/// s* at every point that has both, with the line predicted = searched; the points whose best
+/// pulse meets the criterion of Eq. 4.1 (mean relative error <= 5 %) and those where no
+/// amplitude does are told apart. `None` when no point has both values.
+pub fn prediction_figure(results: &[PointResult]) -> Option<Figure> {
+    let accuracy = prediction_accuracy(results)?;
+    let mut met = (Vec::new(), Vec::new());
+    let mut missed = (Vec::new(), Vec::new());
+    for r in results {
+        let (Some(found), Some(predicted)) = (r.outcome.result(), r.predicted) else {
+            continue;
+        };
+        let into = if found.criterion_met { &mut met } else { &mut missed };
+        into.0.push(found.scaling_coefficient);
+        into.1.push(predicted);
+    }
+    let all = met.0.iter().chain(&missed.0).chain(&met.1).chain(&missed.1);
+    let (lo, hi) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let mut series = vec![Series {
+        label: "predicted = searched".into(),
+        role: Role::Reference,
+        x: vec![lo, hi],
+        y: vec![lo, hi],
+    }];
+    for (n, (label, (x, y))) in [
+        ("criterion of Eq. 4.1 met (Q <= 5 %)", met),
+        ("criterion missed by the best pulse", missed),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if !x.is_empty() {
+            series.push(Series {
+                label: format!("{label}: {} points", x.len()),
+                role: Role::Points(n),
+                x,
+                y,
+            });
+        }
+    }
+    Some(Figure {
+        stem: "scaling_prediction".into(),
+        title: format!(
+            "Predicted against searched s* ({} points: RMS {:.2} %, max {:.2} %)",
+            accuracy.points,
+            100.0 * accuracy.rms,
+            100.0 * accuracy.max
+        ),
+        caption: format!(
+            "The predicted scaling coefficient (reduced models of both systems times the fitted correction; \
+             `steerfeel scaling predict`) against the searched s* (the minimum of Eq. 4.4) at each of the \
+             {} points with both; the line is predicted = searched. RMS of predicted/searched - 1: {:.2} %, \
+             largest {:.2} % (point {}). Points whose best pulse misses the 5 % criterion of Eq. 4.1 lie \
+             where pulse scaling is not enough.",
+            accuracy.points,
+            100.0 * accuracy.rms,
+            100.0 * accuracy.max,
+            accuracy.worst_index
+        ),
+        x_label: "searched s*".into(),
+        x_axis: XAxis::Linear,
+        panels: vec![Panel {
+            y_label: "predicted s*".into(),
+            series,
+            y_from_zero: false,
+        }],
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use steerfeel::scaling::{Bootstrap, Design, Factor, Outcome, Range, Ratio, SaltelliOutputs};
@@ -131,6 +201,7 @@ mod tests {
                 criterion_met: true,
                 hwa_runs: 3,
             }),
+            predicted: Some(s),
         }
     }
 

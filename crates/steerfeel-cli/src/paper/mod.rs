@@ -14,13 +14,14 @@ use anyhow::{Context, Result};
 use steerfeel::{run_experiment, ExperimentConfig, ExperimentResult, Parameters};
 
 use crate::figures::MemberChoice;
+use crate::html::command_line;
 use crate::output::write_atomic;
 use crate::params::ParamsArg;
 use crate::progress::{Bar, GlobalOptions};
 use crate::search::SearchArgs;
 use crate::solver::HintDivergence as _;
 use crate::{figures, plot, BadInput};
-use report::{command_line, report_html, ReportInput};
+use report::{report_html, ReportInput};
 
 /// Options of `steerfeel paper`.
 #[derive(Debug, clap::Args)]

@@ -7,6 +7,7 @@ use steerfeel::{paper_figures, ExperimentResult, Parameters};
 
 use super::text::report_text;
 use crate::figures::Figure;
+use crate::html::{escape, figures_section, parameters_section, STYLE};
 
 /// What the report is made of.
 pub struct ReportInput<'a> {
@@ -21,51 +22,6 @@ pub struct ReportInput<'a> {
     /// The figures and their SVG text, in order.
     pub figures: &'a [(Figure, String)],
 }
-
-/// `s` with `&`, `<`, `>` and `"` escaped for HTML text and attributes.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
-}
-
-/// The command line as a shell would take it back (arguments with spaces or quotes quoted).
-pub fn command_line(args: impl IntoIterator<Item = String>) -> String {
-    args.into_iter()
-        .map(|a| {
-            let plain = !a.is_empty() && a.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=,:+@%".contains(c));
-            if plain {
-                a
-            } else {
-                format!("'{}'", a.replace('\'', r"'\''"))
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
-/// An SVG document made fit to sit inside HTML: no XML prolog, no namespace URL (HTML5 needs
-/// none, and the page must not name any outside address), scaled to the page width.
-pub fn inline_svg(svg: &str) -> String {
-    let start = svg.find("<svg").unwrap_or(0);
-    svg[start..]
-        .replacen(r#" xmlns="http://www.w3.org/2000/svg""#, "", 1)
-        .replacen("<svg", r#"<svg role="img" style="max-width:100%;height:auto""#, 1)
-}
-
-const STYLE: &str = "body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}\
-table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.25em .6em}\
-td.n{text-align:right;font-variant-numeric:tabular-nums}th{background:#eee}\
-figure{margin:2em 0}figcaption{margin-top:.5em}pre{background:#f6f6f6;padding:1em;overflow-x:auto}\
-code{background:#f6f6f6}";
 
 /// The whole page.
 pub fn report_html(input: &ReportInput<'_>) -> String {
@@ -112,54 +68,15 @@ pub fn report_html(input: &ReportInput<'_>) -> String {
         escape(&report_text(r))
     );
 
-    let _ = writeln!(s, "<h2 id=\"figures\">Figures</h2>");
-    for (fig, svg) in input.figures {
-        let _ = write!(
-            s,
-            "<figure id=\"{}\">\n{}\n<figcaption>{} (Files <code>{0}.svg</code>, <code>{0}.png</code>.)</figcaption>\n</figure>\n",
-            escape(&fig.stem),
-            inline_svg(svg),
-            escape(&fig.caption)
-        );
-    }
-
-    let _ = write!(
-        s,
-        "<h2 id=\"parameters\">Parameters</h2>\n<p>Every key of the parameter set used ({}).</p>\n<table>\n\
-         <tr><th>path</th><th>value</th><th>unit</th><th>symbol</th><th>meaning</th></tr>\n",
-        escape(input.params_source)
-    );
-    for (path, value, spec) in input.params.entries() {
-        let _ = writeln!(
-            s,
-            "<tr><td><code>{}</code></td><td class=\"n\">{value:?}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape(&path),
-            escape(spec.unit),
-            escape(spec.symbol),
-            escape(spec.meaning)
-        );
-    }
-    s.push_str("</table>\n</body>\n</html>\n");
+    s.push_str(&figures_section(input.figures));
+    s.push_str(&parameters_section(input.params, input.params_source));
+    s.push_str("</body>\n</html>\n");
     s
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn escapes_html() {
-        assert_eq!(
-            escape(r#"<a href="x">&</a>"#),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&lt;/a&gt;"
-        );
-    }
-
-    #[test]
-    fn quotes_the_command_line() {
-        let args = ["steerfeel", "paper", "--out", "my figs", "--members", "0,8"].map(String::from);
-        assert_eq!(command_line(args), "steerfeel paper --out 'my figs' --members 0,8");
-    }
 
     #[test]
     fn the_page_holds_the_text_report_the_figures_and_every_parameter() {
@@ -196,14 +113,5 @@ mod tests {
         }
         assert_eq!(html.matches("<tr><td><code>").count(), params.entries().len());
         assert!(!html.contains("http"));
-    }
-
-    #[test]
-    fn inline_svg_drops_the_prolog_and_namespace() {
-        let svg =
-            "<?xml version=\"1.0\"?>\n<svg width=\"10\" height=\"10\" xmlns=\"http://www.w3.org/2000/svg\"><g/></svg>";
-        let s = inline_svg(svg);
-        assert!(s.starts_with("<svg role=\"img\""));
-        assert!(!s.contains("http") && !s.contains("<?xml"));
     }
 }

@@ -12,7 +12,7 @@ use steerfeel::{Parameters, ScalingConfig, SolverConfig};
 use crate::BadInput;
 
 /// The format tag of `study.json`.
-pub const FORMAT: &str = "steerfeel-scaling-study/1";
+pub const FORMAT: &str = "steerfeel-scaling-study/2";
 
 /// The search settings of a study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -10,6 +10,7 @@
 //! checked before the first simulation (exit code 2).
 
 mod manifest;
+mod page;
 mod points;
 mod predict;
 mod report;
@@ -366,7 +367,7 @@ fn evaluate(
     Ok(())
 }
 
-/// Writes `points.csv`, `study.json`, and for a whole study its figure (and a design's indices).
+/// Writes `points.csv`, `study.json`, and for a whole study its pages ([`write_pages`]).
 fn write_outputs(
     dir: &Path,
     study: &Study,
@@ -387,25 +388,48 @@ fn write_outputs(
     if study.shard != Shard::WHOLE.to_string() {
         return Ok(());
     }
-    if matches!(design.kind, steerfeel::scaling::DesignKind::Sweep { .. }) {
-        plot::write_figure(&figures::scaling::sweep_figure(design, results), dir)?;
-    }
-    if let Some(Ok(i)) = indices {
-        write_indices(dir, design, i)?;
-    }
-    Ok(())
+    write_pages(dir, study, design, results, indices)
 }
 
-/// Writes `indices.csv`, `indices.json` and `sobol_indices.{svg,png}`.
-fn write_indices(dir: &Path, design: &Design, indices: &SobolIndices) -> Result<()> {
+/// Writes a whole study's figures (`scaling_sweep` for a sweep, `sobol_indices` with
+/// `indices.csv` and `indices.json` for a design, `scaling_prediction` for either, each as SVG
+/// and PNG) and `report.html` into `dir`.
+fn write_pages(
+    dir: &Path,
+    study: &Study,
+    design: &Design,
+    results: &[steerfeel::scaling::PointResult],
+    indices: Option<&Result<SobolIndices>>,
+) -> Result<()> {
     create_dir(dir)?;
-    write_atomic(&dir.join("indices.csv"), &report::indices_csv(design, indices)?)?;
-    write_atomic(
-        &dir.join("indices.json"),
-        serde_json::to_string_pretty(&report::indices_json(design, indices))?.as_bytes(),
-    )?;
-    plot::write_figure(&figures::scaling::indices_figure(design, indices), dir)?;
-    Ok(())
+    let mut figures = Vec::new();
+    if matches!(design.kind, steerfeel::scaling::DesignKind::Sweep { .. }) {
+        figures.push(figures::scaling::sweep_figure(design, results));
+    }
+    if let Some(Ok(i)) = indices {
+        write_atomic(&dir.join("indices.csv"), &report::indices_csv(design, i)?)?;
+        write_atomic(
+            &dir.join("indices.json"),
+            serde_json::to_string_pretty(&report::indices_json(design, i))?.as_bytes(),
+        )?;
+        figures.push(figures::scaling::indices_figure(design, i));
+    }
+    figures.extend(figures::scaling::prediction_figure(results));
+    let mut drawn = Vec::new();
+    for fig in figures {
+        let svg = plot::write_figure(&fig, dir)?;
+        drawn.push((fig, svg));
+    }
+    let html = page::study_html(&page::StudyPage {
+        study,
+        design,
+        results,
+        indices,
+        base: &study.base()?,
+        command_line: &crate::html::command_line(std::env::args()),
+        figures: &drawn,
+    });
+    write_atomic(&dir.join("report.html"), html.as_bytes())
 }
 
 /// Prints the summary: text, or with `json` the study (without its parameter list) and summary.
@@ -580,15 +604,17 @@ fn indices(args: &IndicesArgs) -> Result<()> {
     let design = study.design(&base, values)?;
     points::check_against(&rows, &design, &path)?;
     let results: Vec<_> = rows.into_iter().map(|r| r.result).collect();
-    let indices = study_indices(&design, &results, &bootstrap)?;
-    write_indices(args.out.as_deref().unwrap_or(&args.dir), &design, &indices)?;
-    if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&report::indices_json(&design, &indices))?
-        );
-    } else {
-        print!("{}", report::text(&design, &results, Some(&Ok(indices))));
+    let indices: Result<SobolIndices> = Ok(study_indices(&design, &results, &bootstrap)?);
+    write_pages(
+        args.out.as_deref().unwrap_or(&args.dir),
+        &study,
+        &design,
+        &results,
+        Some(&indices),
+    )?;
+    match (&indices, args.json) {
+        (Ok(i), true) => println!("{}", serde_json::to_string_pretty(&report::indices_json(&design, i))?),
+        _ => print!("{}", report::text(&design, &results, Some(&indices))),
     }
     Ok(())
 }

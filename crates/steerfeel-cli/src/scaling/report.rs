@@ -5,7 +5,9 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use serde_json::{json, Value};
-use steerfeel::scaling::{sweeps, Design, DesignKind, Estimate, FactorSweep, PointResult, SobolIndices};
+use steerfeel::scaling::{
+    prediction_accuracy, sweeps, Design, DesignKind, Estimate, FactorSweep, PointResult, SobolIndices,
+};
 
 use crate::output::Csv;
 
@@ -130,6 +132,19 @@ pub fn summary_json(design: &Design, results: &[PointResult], indices: Option<&R
             .collect();
         out["factors"] = Value::Array(factors);
     }
+    if let Some(a) = prediction_accuracy(results) {
+        out["prediction"] = json!({
+            "points": a.points,
+            "rms_relative_error": a.rms,
+            "max_relative_error": a.max,
+            "worst_index": a.worst_index,
+        });
+    }
+    let missed = results
+        .iter()
+        .filter(|r| r.outcome.result().is_some_and(|s| !s.criterion_met))
+        .count();
+    out["criterion_missed"] = json!(missed);
     match indices {
         Some(Ok(i)) => out["indices"] = indices_json(design, i),
         Some(Err(e)) => out["indices_error"] = json!(format!("{e:#}")),
@@ -202,6 +217,26 @@ pub fn text(design: &Design, results: &[PointResult], indices: Option<&Result<So
                 let _ = writeln!(t, "s*: mean {mean:.4}, sd {sd:.4}, min {lo:.4}, max {hi:.4}");
             }
         }
+    }
+    if let Some(a) = prediction_accuracy(results) {
+        let _ = writeln!(
+            t,
+            "\npredicted s* against searched ({} points): RMS {:.2} %, max {:.2} % (point {})",
+            a.points,
+            100.0 * a.rms,
+            100.0 * a.max,
+            a.worst_index
+        );
+    }
+    let missed = results
+        .iter()
+        .filter(|r| r.outcome.result().is_some_and(|s| !s.criterion_met))
+        .count();
+    if missed > 0 {
+        let _ = writeln!(
+            t,
+            "the best pulse misses the 5 % criterion of Eq. 4.1 at {missed} of {ok} points (criterion_met = false in points.csv)"
+        );
     }
     match indices {
         Some(Ok(i)) => {

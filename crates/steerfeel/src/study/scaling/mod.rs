@@ -30,7 +30,8 @@ pub use sobol::{
     SobolIndices,
 };
 pub use study::{
-    merge_shards, run_design, study_indices, sweeps, FactorSweep, Outcome, PointResult, Shard, StudyProgress,
+    merge_shards, prediction_accuracy, run_design, study_indices, sweeps, FactorSweep, Outcome, PointResult,
+    PredictionAccuracy, Shard, StudyProgress,
 };
 
 use steerfeel_core::{samples_up_to, Hwa, Sampling, SolverConfig};

@@ -1,5 +1,6 @@
 //! A study's `points.csv`, one row per evaluated design point: `index`, `block`, every factor's
-//! value (its symbol as the column), then `s` (s*), `amplitude` (T_em'Amp [N m]),
+//! value (its symbol as the column), then `s` (s*), `s_predicted` (the predicted s*, empty
+//! where the prediction has no answer), `amplitude` (T_em'Amp [N m]),
 //! `mean_relative_error_pct`, `excitation_window_error_pct`, `tau_hwa` [s], `criterion_met`,
 //! `hwa_runs`, `status` (`ok` or `failed`) and `reason` (why it failed; empty when ok). The
 //! result fields of a failed point are empty. Numbers are written in their shortest round-trip
@@ -12,8 +13,9 @@ use crate::study::scaling::{Block, Design, Outcome, PointResult};
 use crate::ScalingResult;
 
 /// The result columns after the factors.
-const RESULT_COLUMNS: [&str; 9] = [
+const RESULT_COLUMNS: [&str; 10] = [
     "s",
+    "s_predicted",
     "amplitude",
     "mean_relative_error_pct",
     "excitation_window_error_pct",
@@ -50,11 +52,13 @@ pub fn points_csv(design: &Design, results: &[PointResult]) -> Result<Vec<u8>> {
         })?;
         let mut fields = vec![r.index.to_string(), point.block.label(&design.factors)];
         fields.extend(point.values.iter().map(f64::to_string));
+        let predicted = r.predicted.map(|s| s.to_string()).unwrap_or_default();
         match &r.outcome {
             Outcome::Done(s) => {
+                fields.push(s.scaling_coefficient.to_string());
+                fields.push(predicted);
                 fields.extend(
                     [
-                        s.scaling_coefficient,
                         s.amplitude,
                         s.mean_relative_error_pct,
                         s.excitation_window_error_pct,
@@ -71,7 +75,9 @@ pub fn points_csv(design: &Design, results: &[PointResult]) -> Result<Vec<u8>> {
                 ]);
             }
             Outcome::Failed(reason) => {
-                fields.extend(std::iter::repeat_n(String::new(), 7));
+                fields.push(String::new());
+                fields.push(predicted);
+                fields.extend(std::iter::repeat_n(String::new(), 6));
                 fields.extend(["failed".to_string(), reason.clone()]);
             }
         }
@@ -134,30 +140,38 @@ pub fn read_points<S: AsRef<str>>(bytes: &[u8], file: &str, factor_symbols: &[S]
             .map_err(|_| bad("the index is not a whole number".into()))?;
         let values = (0..k).map(|i| number(2 + i)).collect::<Result<Vec<f64>>>()?;
         let at = 2 + k;
-        let outcome = match field(at + 7) {
+        let predicted = match field(at + 1) {
+            "" => None,
+            _ => Some(number(at + 1)?),
+        };
+        let outcome = match field(at + 8) {
             "ok" => Outcome::Done(ScalingResult {
                 scaling_coefficient: number(at)?,
-                amplitude: number(at + 1)?,
-                mean_relative_error_pct: number(at + 2)?,
-                excitation_window_error_pct: number(at + 3)?,
-                tau_hwa: number(at + 4)?,
-                criterion_met: match field(at + 5) {
+                amplitude: number(at + 2)?,
+                mean_relative_error_pct: number(at + 3)?,
+                excitation_window_error_pct: number(at + 4)?,
+                tau_hwa: number(at + 5)?,
+                criterion_met: match field(at + 6) {
                     "true" => true,
                     "false" => false,
                     _ => return Err(bad("criterion_met is neither true nor false".into())),
                 },
-                hwa_runs: field(at + 6)
+                hwa_runs: field(at + 7)
                     .parse()
                     .map_err(|_| bad("hwa_runs is not a whole number".into()))?,
             }),
-            "failed" => Outcome::Failed(field(at + 8).to_string()),
+            "failed" => Outcome::Failed(field(at + 9).to_string()),
             other => return Err(bad(format!("status `{other}` is neither ok nor failed"))),
         };
         rows.push(PointRow {
             index,
             block: field(1).to_string(),
             values,
-            result: PointResult { index, outcome },
+            result: PointResult {
+                index,
+                outcome,
+                predicted,
+            },
         });
     }
     Ok(rows)

@@ -8,6 +8,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
+use steerfeel_core::predict_scaling;
 
 use crate::error::{Error, Result};
 use crate::io::Parameters;
@@ -115,6 +116,47 @@ pub struct PointResult {
     pub index: usize,
     /// Its outcome.
     pub outcome: Outcome,
+    /// The predicted s* of the point's parameters ([`steerfeel_core::predict_scaling`]: the
+    /// reduced models times the fitted correction), beside the searched one; `None` where the
+    /// prediction has no answer (a system that does not move or does not settle).
+    pub predicted: Option<f64>,
+}
+
+/// How close the predicted s* came to the searched s* over a study's points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PredictionAccuracy {
+    /// The points with both a searched and a predicted s*.
+    pub points: usize,
+    /// RMS of `predicted / searched - 1` (a fraction, not %).
+    pub rms: f64,
+    /// The largest `|predicted / searched - 1|`.
+    pub max: f64,
+    /// The index of the point where it is largest.
+    pub worst_index: usize,
+}
+
+/// The accuracy of the prediction over the points of `results` that have both s* values;
+/// `None` when none has.
+pub fn prediction_accuracy(results: &[PointResult]) -> Option<PredictionAccuracy> {
+    let errors: Vec<(usize, f64)> = results
+        .iter()
+        .filter_map(|r| Some((r.index, r.predicted? / r.outcome.scaling_coefficient()? - 1.0)))
+        .collect();
+    let (worst_index, max) =
+        errors
+            .iter()
+            .map(|&(i, e)| (i, e.abs()))
+            .fold(None, |best: Option<(usize, f64)>, (i, e)| match best {
+                Some((_, m)) if m >= e => best,
+                _ => Some((i, e)),
+            })?;
+    let rms = (errors.iter().map(|(_, e)| e * e).sum::<f64>() / errors.len() as f64).sqrt();
+    Some(PredictionAccuracy {
+        points: errors.len(),
+        rms,
+        max,
+        worst_index,
+    })
 }
 
 /// Told after each point of a study.
@@ -150,19 +192,25 @@ pub fn run_design(
     let evaluated: Vec<Result<PointResult>> = indices
         .par_iter()
         .map(|&index| {
-            let outcome = design
-                .parameters(base, index)
-                .and_then(|p| scaling_coefficient(&p, config));
+            let params = design.parameters(base, index);
+            let predicted = params.as_ref().ok().and_then(|p| {
+                predict_scaling(&p.eps, &p.hwa, &p.excitation)
+                    .ok()
+                    .map(|x| x.scaling_coefficient)
+            });
+            let outcome = params.and_then(|p| scaling_coefficient(&p, config));
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
             progress.point_done(n, total);
             match outcome {
                 Ok(r) => Ok(PointResult {
                     index,
                     outcome: Outcome::Done(r),
+                    predicted,
                 }),
                 Err(e) if is_point_failure(&e) => Ok(PointResult {
                     index,
                     outcome: Outcome::Failed(e.to_string()),
+                    predicted,
                 }),
                 Err(e) => Err(e),
             }
@@ -340,8 +388,41 @@ mod tests {
             .map(|index| PointResult {
                 index,
                 outcome: Outcome::Failed(format!("point {index}")),
+                predicted: None,
             })
             .collect()
+    }
+
+    #[test]
+    fn prediction_accuracy_is_the_rms_and_largest_relative_difference_over_points_with_both() {
+        let point = |index: usize, s: Option<f64>, predicted: Option<f64>| PointResult {
+            index,
+            outcome: match s {
+                Some(s) => Outcome::Done(ScalingResult {
+                    scaling_coefficient: s,
+                    amplitude: 4.5 * s,
+                    mean_relative_error_pct: 1.0,
+                    excitation_window_error_pct: 1.0,
+                    tau_hwa: 1.0,
+                    criterion_met: true,
+                    hwa_runs: 2,
+                }),
+                None => Outcome::Failed("diverged".into()),
+            },
+            predicted,
+        };
+        // Relative differences +1 % and -3 %; the failed and the unpredicted points do not count.
+        let results = [
+            point(0, Some(1.0), Some(1.01)),
+            point(1, Some(2.0), Some(1.94)),
+            point(2, None, Some(1.0)),
+            point(3, Some(1.0), None),
+        ];
+        let a = prediction_accuracy(&results).unwrap();
+        assert_eq!((a.points, a.worst_index), (2, 1));
+        assert!((a.max - 0.03).abs() < 1e-12, "{a:?}");
+        assert!((a.rms - (0.5f64 * (0.01 * 0.01 + 0.03 * 0.03)).sqrt()).abs() < 1e-12, "{a:?}");
+        assert_eq!(prediction_accuracy(&results[2..3]), None);
     }
 
     #[test]
@@ -449,6 +530,7 @@ mod tests {
             .map(|index| PointResult {
                 index,
                 outcome: Outcome::Failed("x".into()),
+                predicted: None,
             })
             .collect();
         let e = study_indices(&design, &results[..5], &Bootstrap::default())
