@@ -184,6 +184,42 @@ fn paper_json_has_the_documented_keys() {
     assert!(v["best"]["mean_relative_error_pct"].as_f64().is_some());
 }
 
+/// `paper --no-family` is the fast search: the full run's best amplitude to the 1e-4 N m
+/// tolerance and every shared key with the same meaning, in a few HWA runs; options that only a
+/// family has are refused.
+#[test]
+fn paper_without_family_is_the_fast_search_with_the_full_runs_answer() {
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = steerfeel(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let full = json(&["paper", "--json"]);
+    let fast = json(&["paper", "--json", "--no-family"]);
+    assert!(fast.get("family").is_none());
+    let number = |v: &serde_json::Value, path: &[&str]| path.iter().fold(v, |v, k| &v[*k]).as_f64().unwrap();
+    let amplitude = |v: &serde_json::Value| number(v, &["best", "amplitude"]);
+    assert!((amplitude(&fast) - amplitude(&full)).abs() <= 1e-4, "{fast} {full}");
+    assert!((number(&fast, &["tau_hwa"]) - number(&full, &["tau_hwa"])).abs() <= 1e-4);
+    for key in ["criterion_met", "solver", "rtol", "atol", "sample_interval", "paper"] {
+        assert_eq!(fast[key], full[key], "{key}");
+    }
+    assert!(number(&fast, &["hwa_simulations"]) <= 3.0);
+    let text = steerfeel(&["paper", "--no-family"]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("s_EPS2HWA (Eq. 5.1)                          0.7251"));
+    for extra in [
+        ["--out", "never"],
+        ["--amplitudes", "1,2"],
+        ["--grid-points", "5"],
+        ["--members", "0"],
+    ] {
+        let o = steerfeel(&["paper", "--no-family", extra[0], extra[1]]);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+    }
+    assert!(!Path::new("never").exists());
+}
+
 #[test]
 fn paper_text_and_out_dir() {
     let dir = tempfile::tempdir().unwrap();

@@ -84,7 +84,10 @@ fn a_small_sweep_writes_its_points_figure_and_json_summary() {
         // The prediction's held-out accuracy over [0.25, 4] is 5.6 % at worst (README); these
         // one-factor points lie well inside it.
         let predicted: f64 = r[5].parse().unwrap();
-        assert!((predicted / s - 1.0).abs() < 0.03, "predicted {predicted} against searched {s}");
+        assert!(
+            (predicted / s - 1.0).abs() < 0.03,
+            "predicted {predicted} against searched {s}"
+        );
     }
     assert_eq!(rows[1][4..12], rows[4][4..12], "the base point twice, the same run");
     assert!(

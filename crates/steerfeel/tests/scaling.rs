@@ -26,7 +26,7 @@ const SHARP: [(&str, f64); 7] = [
 
 /// The fast path lands on the full search's best amplitude to the search tolerance (1e-4 N m:
 /// both stop within half of it of the minimiser their model of the angle predicts), with one
-/// EPS run and at most four HWA runs (the full search runs the 13-member family and more).
+/// EPS run and at most three HWA runs (the full search runs the 13-member family and more).
 #[test]
 fn fast_scaling_coefficient_equals_the_full_search_on_unequal_sets() {
     for (path, ratio) in SHARP {
@@ -55,7 +55,7 @@ fn fast_scaling_coefficient_equals_the_full_search_on_unequal_sets() {
             fast.mean_relative_error_pct,
             full.best.mean_relative_error_pct
         );
-        assert!(fast.hwa_runs <= 4, "{what}: {} HWA runs", fast.hwa_runs);
+        assert!(fast.hwa_runs <= 3, "{what}: {} HWA runs", fast.hwa_runs);
     }
 }
 
@@ -115,7 +115,18 @@ fn the_search_goes_past_the_family_range() {
         full.best.amplitude
     );
     assert!(full.best_outside_family);
-    assert!((fast.amplitude - full.best.amplitude).abs() <= 1e-4);
+    // At 12 % error Eq. 4.4 is flat around its minimum here: the two stop up to 3e-4 N m apart
+    // with errors equal to 1e-5 percentage points (as on_a_flat_minimum_both_searches_are_equally_good).
+    assert!(
+        (fast.amplitude - full.best.amplitude).abs() <= 3e-4
+            && (fast.mean_relative_error_pct - full.best.mean_relative_error_pct).abs() <= 1e-5,
+        "fast {} N m ({} %, {} runs), full {} N m ({} %)",
+        fast.amplitude,
+        fast.mean_relative_error_pct,
+        fast.hwa_runs,
+        full.best.amplitude,
+        full.best.mean_relative_error_pct
+    );
     // Stepping past the grid found a better amplitude than the grid's top.
     let top = full.family.last().expect("the 4.5 N m member");
     assert!(full.best.mean_relative_error_pct < top.mean_relative_error_pct);

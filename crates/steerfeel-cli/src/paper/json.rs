@@ -1,7 +1,7 @@
 //! The experiment's results as one JSON object: `steerfeel paper --json` and `summary.json`.
 
 use serde_json::json;
-use steerfeel::{paper_figures, ExperimentResult};
+use steerfeel::{paper_figures, ExperimentResult, Parameters, ScalingConfig, ScalingResult};
 
 /// The results as one JSON object (family members in grid order, each with its grid `index`).
 pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
@@ -40,13 +40,44 @@ pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
         "sample_interval": r.config.sample_interval,
         "tau_fraction": r.config.tau_fraction,
         "hwa_simulations": r.hwa_simulations,
-        "paper": {
-            "best_amplitude": paper_figures::BEST_AMPLITUDE,
-            "best_error_pct": paper_figures::BEST_ERROR_PCT,
-            "tau_hwa": paper_figures::TAU_HWA,
-            "scaling_coefficient": paper_figures::SCALING_COEFFICIENT,
-            "excitation_window_error_pct": paper_figures::EXCITATION_WINDOW_ERROR_PCT,
+        "paper": paper_json(),
+    })
+}
+
+/// `steerfeel paper --no-family --json`: the keys of [`to_json`] that the fast search has (no
+/// `family`, `window_end` or `best_outside_family`), with the same meaning.
+pub fn scaling_json(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -> serde_json::Value {
+    json!({
+        "best": {
+            "amplitude": r.amplitude,
+            "mean_relative_error_pct": r.mean_relative_error_pct,
         },
+        "tau_hwa": r.tau_hwa,
+        "scaling_coefficient": r.scaling_coefficient,
+        "excitation_window_error_pct": r.excitation_window_error_pct,
+        "criterion_met": r.criterion_met,
+        "criterion_pct": c.criterion_pct,
+        "reference_amplitude": params.excitation.reference_amplitude,
+        "pulse_duration": params.excitation.duration,
+        "solver": c.solver.name(),
+        "dt": c.solver.dt(),
+        "rtol": c.solver.tolerances().map(|t| t.rtol),
+        "atol": c.solver.tolerances().map(|t| t.atol),
+        "sample_interval": c.sample_interval,
+        "tau_fraction": c.tau_fraction,
+        "hwa_simulations": r.hwa_runs,
+        "paper": paper_json(),
+    })
+}
+
+/// The paper's published figures.
+fn paper_json() -> serde_json::Value {
+    json!({
+        "best_amplitude": paper_figures::BEST_AMPLITUDE,
+        "best_error_pct": paper_figures::BEST_ERROR_PCT,
+        "tau_hwa": paper_figures::TAU_HWA,
+        "scaling_coefficient": paper_figures::SCALING_COEFFICIENT,
+        "excitation_window_error_pct": paper_figures::EXCITATION_WINDOW_ERROR_PCT,
     })
 }
 

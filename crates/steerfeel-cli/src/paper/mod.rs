@@ -11,7 +11,7 @@ mod text;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use steerfeel::{run_experiment, ExperimentConfig, ExperimentResult, Parameters};
+use steerfeel::{run_experiment, scaling_coefficient, ExperimentConfig, ExperimentResult, Parameters, ScalingConfig};
 
 use crate::figures::MemberChoice;
 use crate::html::command_line;
@@ -38,6 +38,11 @@ pub struct PaperArgs {
     /// Add N evenly spaced amplitudes over [0, T_max] to the family.
     #[arg(long, value_name = "N")]
     pub grid_points: Option<usize>,
+    /// No family (Table 1): only s*, its amplitude, error and tau_HWA, from the fast search (one
+    /// EPS run and about three HWA runs; the library's `scaling_coefficient`), for a set of your
+    /// own in a few tens of milliseconds.
+    #[arg(long, conflicts_with_all = ["amplitudes", "grid_points", "members", "out"])]
+    pub no_family: bool,
     /// Print the results as one JSON object on stdout instead of text.
     #[arg(long)]
     pub json: bool,
@@ -73,6 +78,9 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
 
 /// Runs `steerfeel paper`.
 pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
+    if args.no_family {
+        return run_without_family(args);
+    }
     let params = args.params.load()?;
     let config = config(args, params.excitation.reference_amplitude)?;
     // Checked before the long run, so a bad --members fails at once.
@@ -94,6 +102,22 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
         println!("{}", serde_json::to_string_pretty(&json::to_json(&result))?);
     } else {
         print!("{}", text::report_text(&result));
+    }
+    Ok(())
+}
+
+/// Runs `steerfeel paper --no-family`: the fast s* alone.
+fn run_without_family(args: &PaperArgs) -> Result<()> {
+    let params = args.params.load()?;
+    let config = ScalingConfig::from(&args.search.experiment_config(Vec::new())?);
+    let result = scaling_coefficient(&params, &config).hint_divergence(&config.solver)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json::scaling_json(&result, &params, &config))?
+        );
+    } else {
+        print!("{}", text::scaling_text(&result, &params, &config));
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use steerfeel::{paper_figures, ExperimentResult};
+use steerfeel::{paper_figures, ExperimentResult, Parameters, ScalingConfig, ScalingResult};
 
 /// Decimals of an amplitude refined to `tolerance` [N m]: those the tolerance fixes, 0 to 5.
 fn refined_digits(tolerance: f64) -> usize {
@@ -109,6 +109,59 @@ pub fn report_text(r: &ExperimentResult) -> String {
         s,
         "\n({} HWA simulations, {} window iterations; tau fraction {:.4})",
         r.hwa_simulations, r.iterations, c.tau_fraction
+    );
+    s
+}
+
+/// The text of `steerfeel paper --no-family`: the fast search's s* and what goes with it, beside
+/// the paper's figures.
+pub fn scaling_text(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "steerfeel paper --no-family: EPS reference pulse T_max = {} N m for tau = {} s; {}; samples every {} s",
+        params.excitation.reference_amplitude, params.excitation.duration, c.solver, c.sample_interval
+    );
+    let _ = writeln!(s, "\nSummary{:>44}{:>12}", "steerfeel", "paper");
+    let rows: [(&str, String, String); 6] = [
+        (
+            "best amplitude T_em'Amp [N m]",
+            format!("{:.*}", refined_digits(c.tolerance), r.amplitude),
+            format!("{}", paper_figures::BEST_AMPLITUDE),
+        ),
+        (
+            "its mean relative error [%]",
+            pct(r.mean_relative_error_pct),
+            pct(paper_figures::BEST_ERROR_PCT),
+        ),
+        (
+            "tau_HWA [s]",
+            format!("{:.4}", r.tau_hwa),
+            format!("{}", paper_figures::TAU_HWA),
+        ),
+        (
+            "s_EPS2HWA (Eq. 5.1)",
+            format!("{:.4}", r.scaling_coefficient),
+            format!("{}", paper_figures::SCALING_COEFFICIENT),
+        ),
+        (
+            "excitation-window error [0, tau] [%]",
+            format!("{:.1}", r.excitation_window_error_pct),
+            format!("{}", paper_figures::EXCITATION_WINDOW_ERROR_PCT),
+        ),
+        (
+            "criterion Q <= 5 % (Eq. 4.1)",
+            (if r.criterion_met { "met" } else { "not met" }).to_string(),
+            "met".to_string(),
+        ),
+    ];
+    for (name, ours, theirs) in rows {
+        let _ = writeln!(s, "  {name:<39}{ours:>12}{theirs:>12}");
+    }
+    let _ = writeln!(
+        s,
+        "\n({} HWA simulations, no family; tau fraction {:.4})",
+        r.hwa_runs, c.tau_fraction
     );
     s
 }

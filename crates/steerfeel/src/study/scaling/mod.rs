@@ -8,10 +8,12 @@
 //! nearly affine in the amplitude, `theta_k(A) = theta_k(a) + (A - a) d_k`. Eq. 4.4 of that angle,
 //! `sum_k |theta_k(a) - r_k + (A - a) d_k| / |r_k|`, is a sum of `w_k |A - c_k|` with
 //! `w_k = |d_k / r_k|` and `c_k = a - (theta_k(a) - r_k) / d_k`: its minimum is the weighted
-//! median of the `c_k`. The first run (at the reference amplitude T_max) gives the homogeneous
-//! model `theta_k(A) = A theta_k(T_max) / T_max`; each further run sits at the previous model's
-//! minimum, so the model is a secant through the two runs nearest the answer and converges as a
-//! secant does. tau_HWA (and so the window) is that of the model's angle at its minimum, and of
+//! median of the `c_k`. The first run, at the predicted amplitude ([`predict_scaling`], within
+//! about 1 % of s* over the ratios [0.5, 2]; T_max where the prediction has no answer), gives the
+//! homogeneous model `theta_k(A) = A theta_k(a) / a`; each further run sits at the previous
+//! model's minimum (the second at least a node spacing from the first), so the model is a
+//! secant, then a parabola, through the runs nearest the answer and converges as a secant does:
+//! started that close, in three HWA runs as a rule. tau_HWA (and so the window) is that of the model's angle at its minimum, and of
 //! the simulated best at the end: the window, the best amplitude and tau_HWA are one fixed point,
 //! as in the full search ([`crate::run_experiment`]).
 
@@ -34,12 +36,12 @@ pub use study::{
     PredictionAccuracy, Shard, StudyProgress,
 };
 
-use steerfeel_core::{samples_up_to, Hwa, Sampling, SolverConfig};
+use steerfeel_core::{predict_scaling, samples_up_to, Hwa, Sampling, SolverConfig};
 
 use crate::error::{Error, Result};
 use crate::io::Parameters;
 use crate::study::experiment::refine::interpolate_angle;
-use crate::study::experiment::{hwa_trajectory, reference_trajectory, ExperimentConfig};
+use crate::study::experiment::{hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, NoProgress};
 use crate::study::metric::{mean_relative_error, time_constant, TimeConstantFailure};
 use median::weighted_median;
 
@@ -139,8 +141,44 @@ struct Run {
 /// The scaling coefficient s* of `params` (Eq. 5.1 for unequal EPS and HWA parameters): see the
 /// module documentation for the method. Equal to the full search's best amplitude to the
 /// tolerance (tested), from one EPS run and usually three HWA runs.
+///
+/// Where the fast search does not settle in its runs (5 of the 768 points of a Saltelli design
+/// of the ten factors over [0.25, 4], all at 11 to 19 % error, far from the criterion), the full
+/// search of the experiment (the family grid and its refinement) answers instead; `hwa_runs`
+/// then counts its runs.
 pub fn scaling_coefficient(params: &Parameters, config: &ScalingConfig) -> Result<ScalingResult> {
     config.validate()?;
+    match fast_scaling_coefficient(params, config) {
+        Err(Error::Optimizer(_)) => full_search(params, config),
+        other => other,
+    }
+}
+
+/// s* from the full search of the paper's experiment ([`crate::run_experiment`]).
+fn full_search(params: &Parameters, config: &ScalingConfig) -> Result<ScalingResult> {
+    let experiment = ExperimentConfig {
+        solver: config.solver,
+        sample_interval: config.sample_interval,
+        tau_fraction: config.tau_fraction,
+        refine_tolerance: config.tolerance,
+        horizon: config.horizon,
+        criterion_pct: config.criterion_pct,
+        ..ExperimentConfig::default()
+    };
+    let r = run_experiment(params, &experiment, &NoProgress)?;
+    Ok(ScalingResult {
+        scaling_coefficient: r.scaling_coefficient,
+        amplitude: r.best.amplitude,
+        mean_relative_error_pct: r.best.mean_relative_error_pct,
+        excitation_window_error_pct: r.excitation_window_error_pct,
+        tau_hwa: r.tau_hwa,
+        criterion_met: r.criterion_met,
+        hwa_runs: r.hwa_simulations,
+    })
+}
+
+/// The fast search: one EPS run and a few HWA runs (the module documentation).
+fn fast_scaling_coefficient(params: &Parameters, config: &ScalingConfig) -> Result<ScalingResult> {
     let mut horizon = config.horizon;
     loop {
         match search(params, config, horizon)? {
@@ -177,7 +215,14 @@ fn search(
             angle: t.column(Hwa::STEERING_WHEEL_ANGLE),
         })
     };
-    let (reference, first) = rayon::join(|| reference_trajectory(params, &config.solver, sampling), || run(t_max));
+    // The first HWA run sits at the predicted amplitude (reduced models and the fitted
+    // correction, usually within 1 % of s*), or at T_max where the prediction has no answer.
+    let start = predict_scaling(&params.eps, &params.hwa, &params.excitation)
+        .ok()
+        .map(|p| p.amplitude)
+        .filter(|a| a.is_finite() && *a > 0.0)
+        .unwrap_or(t_max);
+    let (reference, first) = rayon::join(|| reference_trajectory(params, &config.solver, sampling), || run(start));
     let reference = reference?.column(steerfeel_core::Eps::STEERING_WHEEL_ANGLE);
     let mut runs = vec![first?];
     let tau_of = |angle: &[f64]| time_constant(angle, interval, config.tau_fraction);
@@ -190,7 +235,7 @@ fn search(
             Ok(samples_up_to(end, interval))
         }
     };
-    let mut estimate = t_max;
+    let mut estimate = start;
     loop {
         // The model's angle at the estimate, its tau_HWA and window, and its minimum there.
         let model = Model::through(&runs, estimate, config.tolerance);
@@ -248,7 +293,23 @@ fn search(
                 "the scaling coefficient did not settle in {MAX_RUNS} HWA runs (last estimate {minimum} N m)"
             )));
         }
-        runs.push(run(minimum)?);
+        // The second run is at least four node spacings (1 %) from the first, towards the
+        // homogeneous model's minimum: every later run then lies more than a spacing from one
+        // of the two, so the model keeps a secant at least (a run closer than a spacing to a
+        // nearer one is left out of it), and the secant differentiates the HWA, not the
+        // solver's noise.
+        let next = match runs.as_slice() {
+            [only] => {
+                let step = 4.0 * Model::spacing(only.amplitude, config.tolerance);
+                if (minimum - only.amplitude).abs() >= step {
+                    minimum
+                } else {
+                    only.amplitude + if minimum < only.amplitude { -step } else { step }
+                }
+            }
+            _ => minimum,
+        };
+        runs.push(run(next)?);
         estimate = minimum;
     }
 }

@@ -421,7 +421,10 @@ mod tests {
         let a = prediction_accuracy(&results).unwrap();
         assert_eq!((a.points, a.worst_index), (2, 1));
         assert!((a.max - 0.03).abs() < 1e-12, "{a:?}");
-        assert!((a.rms - (0.5f64 * (0.01 * 0.01 + 0.03 * 0.03)).sqrt()).abs() < 1e-12, "{a:?}");
+        assert!(
+            (a.rms - (0.5f64 * (0.01 * 0.01 + 0.03 * 0.03)).sqrt()).abs() < 1e-12,
+            "{a:?}"
+        );
         assert_eq!(prediction_accuracy(&results[2..3]), None);
     }
 
