@@ -71,7 +71,10 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         if let Some(e) = library {
             use steerfeel::Error as E;
             return match e {
-                E::Diverged { .. } | E::TimeConstant { .. } | E::Optimizer(_) => 1,
+                E::Diverged { .. }
+                | E::TimeConstant { .. }
+                | E::Optimizer(_)
+                | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => 1,
                 E::Io { .. }
                 | E::ParamsSyntax { .. }
                 | E::UnknownKey { .. }

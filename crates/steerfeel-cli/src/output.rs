@@ -30,6 +30,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// A CSV document built in memory (header first), written atomically.
 pub struct Csv {
     writer: csv::Writer<Vec<u8>>,
+    numbers: steerfeel::NumberText,
 }
 
 impl Csv {
@@ -37,16 +38,22 @@ impl Csv {
     pub fn new<S: AsRef<str>>(header: &[S]) -> Result<Self> {
         let mut writer = csv::Writer::from_writer(Vec::new());
         writer.write_record(header.iter().map(|s| s.as_ref()))?;
-        Ok(Self { writer })
+        Ok(Self {
+            writer,
+            numbers: steerfeel::NumberText::new(),
+        })
     }
 
-    /// Appends a row of numbers (shortest round-trip form; `None` is an empty field).
+    /// Appends a row of numbers (shortest round-trip form, [`steerfeel::NumberText`]; `None` is
+    /// an empty field), with no allocation per field.
     pub fn row(&mut self, values: impl IntoIterator<Item = Option<f64>>) -> Result<()> {
-        let fields: Vec<String> = values
-            .into_iter()
-            .map(|v| v.map(|x| x.to_string()).unwrap_or_default())
-            .collect();
-        self.writer.write_record(&fields)?;
+        for v in values {
+            match v {
+                Some(x) => self.writer.write_field(self.numbers.format(x))?,
+                None => self.writer.write_field("")?,
+            }
+        }
+        self.writer.write_record(None::<&[u8]>)?;
         Ok(())
     }
 

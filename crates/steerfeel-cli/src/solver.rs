@@ -74,7 +74,20 @@ pub fn divergence_hint(solver: &SolverConfig) -> String {
     }
 }
 
-/// A diverged run with the hint that fits its solver: the library's message, then the hint.
+/// What to try after an adaptive run used up its step budget ([`steerfeel::CoreError::StepBudget`]):
+/// the stiff solver for Dopri5; for Rodas4 (which steps over stiff modes) a look at the inputs.
+pub fn step_budget_hint(solver: &SolverConfig) -> String {
+    match solver {
+        SolverConfig::Rodas4(_) => "even the stiff solver cannot follow it: check the inputs (amplitude, frequency, \
+                                    table) and the parameter file for values far outside their usual range"
+            .into(),
+        _ => "the parameter set is likely stiff (a mode faster than the explicit method can follow): \
+              try --solver rodas4"
+            .into(),
+    }
+}
+
+/// A diverged run, or one out of steps, with the hint that fits its solver: the library's message, then the hint.
 /// It stands for the library's error (the exit code is that of [`steerfeel::Error::Diverged`]).
 #[derive(Debug)]
 pub struct DivergedRun {
@@ -105,6 +118,11 @@ impl<T> HintDivergence<T> for steerfeel::Result<T> {
             steerfeel::Error::Diverged { .. } => DivergedRun {
                 error,
                 hint: divergence_hint(solver),
+            }
+            .into(),
+            steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget { .. }) => DivergedRun {
+                error,
+                hint: step_budget_hint(solver),
             }
             .into(),
             other => other.into(),

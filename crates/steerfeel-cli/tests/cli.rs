@@ -220,6 +220,49 @@ fn paper_without_family_is_the_fast_search_with_the_full_runs_answer() {
     assert!(!Path::new("never").exists());
 }
 
+/// An input far too large for the model (1e300 N m) once made Dopri5 crawl with ever smaller
+/// steps and never return; the step budget (a mean step of 1 us at least) stops it at once,
+/// exit 1, naming the cause and the stiff solver, and writing nothing.
+#[test]
+fn an_adaptive_run_out_of_steps_exits_1_at_once_with_the_stiff_solver_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never.csv");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--amplitude",
+        "1e300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("steps from t = 0 s") && e.contains("try --solver rodas4"),
+        "{e}"
+    );
+    assert!(!out.exists());
+    // RK4 has no step control: it finishes, and its huge numbers are written in short form.
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--amplitude",
+        "1e300",
+        "--solver",
+        "rk4",
+        "--dt",
+        "1e-4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = read(&out);
+    assert!(csv.lines().all(|l| l.len() < 200), "numbers in exponent form");
+    assert!(csv.contains("e30"), "{}", &csv[..300.min(csv.len())]);
+}
+
 #[test]
 fn paper_text_and_out_dir() {
     let dir = tempfile::tempdir().unwrap();

@@ -54,6 +54,27 @@ pub enum CoreError {
         /// How many were given.
         got: usize,
     },
+    /// An error-controlled solver used up its step budget before the end of an advance: its
+    /// steps shrank to a mean below [`crate::MIN_MEAN_STEP`], which on these models means a
+    /// stiff set at an explicit method's stability limit (or inputs too large or too fast).
+    #[error(
+        "the solver took {steps} steps from t = {} s to {} s without reaching {} s (mean step {} s): \
+         the system is too stiff here for its step control (or its inputs too large or too fast)",
+        Num(*start),
+        Num(*time),
+        Num(*end),
+        Num((*time - *start) / *steps as f64)
+    )]
+    StepBudget {
+        /// Where the advance started [s].
+        start: f64,
+        /// Where the budget ran out [s].
+        time: f64,
+        /// Where the advance was to end [s].
+        end: f64,
+        /// The steps taken (accepted and rejected).
+        steps: u64,
+    },
     /// A step was asked to end before the stepper's time.
     #[error("cannot step backwards: asked for t = {} s from t = {} s", Num(*requested), Num(*time))]
     Backwards {

@@ -66,6 +66,6 @@ pub use scaling::{
 pub use solver::{
     integrate, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5, Dopri5Stepper, DynSimulator, Rk4,
     Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator, SolverConfig, SolverStats, Stepper,
-    Tolerances, SOLVER_NAMES,
+    Tolerances, MIN_MEAN_STEP, MIN_STEP_BUDGET, SOLVER_NAMES,
 };
 pub use system::{EnergyAudit, System};

@@ -83,7 +83,7 @@ mod study;
 
 pub use error::{Error, Result};
 pub use input::{Inputs, Signal, Table};
-pub use io::{Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
+pub use io::{number_text, NumberText, Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
 pub use run::{simulate, simulate_from, simulate_kind, solver_from_name, solver_from_options, Trajectory};
 pub use steerfeel_core::*;
 pub use study::calibrate::{

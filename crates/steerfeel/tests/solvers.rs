@@ -356,6 +356,67 @@ fn non_finite_state_stops_with_diverged() {
     }
 }
 
+/// A stiff linear pair: one mode at -1e9 rad/s (the fast one) and one at -1 rad/s.
+struct Stiff;
+
+impl System<2> for Stiff {
+    type Input = HwaPorts;
+
+    fn name(&self) -> &'static str {
+        "stiff"
+    }
+    fn state_names(&self) -> [&'static str; 2] {
+        ["fast", "slow"]
+    }
+    fn rhs(&self, _t: f64, s: &[f64; 2], _u: &HwaPorts, ds: &mut [f64; 2]) {
+        ds[0] = -1e9 * (s[0] - s[1]);
+        ds[1] = -s[1];
+    }
+    fn jacobian(&self, _t: f64, _s: &[f64; 2], _u: &HwaPorts, jac: &mut [[f64; 2]; 2]) {
+        *jac = [[-1e9, 1e9], [0.0, -1.0]];
+    }
+}
+
+/// Dopri5 can follow the -1e9 rad/s mode only with steps below its stability limit, about
+/// 3.3e-9 s: 3e8 steps for 1 s. The step budget (a mean step of MIN_MEAN_STEP = 1 us, so 1e6
+/// steps over 1 s) stops it with StepBudget instead of crawling; Rodas4 steps over the mode and
+/// finishes within the budget, on the slow mode's e^-t.
+#[test]
+fn an_explicit_solver_at_its_stability_limit_stops_at_the_step_budget() {
+    let s = Sampling {
+        t_end: 1.0,
+        interval: 1e-2,
+    };
+    let run = |solver: SolverConfig| {
+        let mut last = [0.0; 2];
+        let r = integrate(
+            &mut solver.stepper(),
+            &Stiff,
+            &Held(HwaPorts::default()),
+            [1.0, 1.0],
+            s,
+            |_, _, x| last = *x,
+        );
+        (r, last)
+    };
+    match run(SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-9).unwrap())).0 {
+        Err(CoreError::StepBudget {
+            start,
+            time,
+            end,
+            steps,
+        }) => {
+            assert_eq!((start, end), (0.0, 1.0));
+            assert_eq!(steps, (1.0 / steerfeel::MIN_MEAN_STEP) as u64);
+            assert!(time < 0.01, "stuck near the start at the stability limit: {time}");
+        }
+        other => panic!("expected StepBudget, got {other:?}"),
+    }
+    let (r, last) = run(SolverConfig::Rodas4(Rodas4::new(1e-6, 1e-9).unwrap()));
+    r.expect("Rodas4 handles the stiff mode");
+    assert!((last[1] - (-1.0f64).exp()).abs() < 1e-5, "{last:?}");
+}
+
 /// The three solvers at the settings the accuracy tests use.
 fn all_solvers() -> Vec<SolverConfig> {
     let mut solvers = vec![SolverConfig::Rk4(Rk4 { dt: 1e-5 })];

@@ -177,6 +177,28 @@ fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
     (100.0 * h).min(h1).min(h_max)
 }
 
+/// The least mean step an error-controlled advance may take [s]: an advance over `T` seconds
+/// stops with [`CoreError::StepBudget`] after `max(MIN_STEP_BUDGET, T / MIN_MEAN_STEP)` steps.
+/// The sets that come with steerfeel need 5 000 to 50 000 steps per simulated second under
+/// Dopri5 at the default tolerances (a mean step of 20 to 200 us); a mean below 1 us means
+/// a mode faster than about 3e6 rad/s followed at the explicit method's stability limit, which
+/// Rodas4 steps over, or an input the step control cannot follow. At about 0.2 us per step the
+/// budget costs at most 0.2 s of computing per simulated second before it stops a run.
+pub const MIN_MEAN_STEP: f64 = 1e-6;
+
+/// The least step budget of one advance, whatever its length (co-simulation steps are short).
+pub const MIN_STEP_BUDGET: u64 = 10_000;
+
+/// The step budget of an advance from `t` to `b`.
+fn step_budget(t: f64, b: f64) -> u64 {
+    let by_length = (b - t) / MIN_MEAN_STEP;
+    if by_length >= u64::MAX as f64 {
+        u64::MAX
+    } else {
+        (math::ceil(by_length) as u64).max(MIN_STEP_BUDGET)
+    }
+}
+
 /// An error-controlled method holding a state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AdaptiveStepper<M, const N: usize> {
@@ -245,7 +267,19 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
         let mut h = initial_step(sys, input, t, t_cap, &x, &f0, &tol, M::Q, b - t);
         let mut ln_err_old = math::ln(1e-4);
         let mut rejected = false;
+        let (start, budget) = (t, step_budget(t, b));
+        let mut steps: u64 = 0;
         while t < b {
+            steps += 1;
+            if steps > budget {
+                self.set_state(t, x);
+                return Err(CoreError::StepBudget {
+                    start,
+                    time: t,
+                    end: b,
+                    steps: budget,
+                });
+            }
             let mut last = false;
             if t + 1.01 * h >= b - slack_b {
                 h = b - t;

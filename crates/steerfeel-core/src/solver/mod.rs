@@ -13,7 +13,7 @@ mod rk4;
 mod rodas4;
 mod sampling;
 
-pub use adaptive::{AdaptiveStepper, Tolerances};
+pub use adaptive::{AdaptiveStepper, Tolerances, MIN_MEAN_STEP, MIN_STEP_BUDGET};
 pub use config::{AnyStepper, SolverConfig, SOLVER_NAMES};
 pub use dopri5::{Dopri5, Dopri5Stepper};
 pub use driver::integrate;

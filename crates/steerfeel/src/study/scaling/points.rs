@@ -9,6 +9,7 @@
 //! run) equal the single run byte for byte.
 
 use crate::error::{Error, Result};
+use crate::io::number_text;
 use crate::study::scaling::{Block, Design, Outcome, PointResult};
 use crate::ScalingResult;
 
@@ -51,11 +52,11 @@ pub fn points_csv(design: &Design, results: &[PointResult]) -> Result<Vec<u8>> {
             message: format!("result for point {} of a design of {} points", r.index, design.len()),
         })?;
         let mut fields = vec![r.index.to_string(), point.block.label(&design.factors)];
-        fields.extend(point.values.iter().map(f64::to_string));
-        let predicted = r.predicted.map(|s| s.to_string()).unwrap_or_default();
+        fields.extend(point.values.iter().map(|&v| number_text(v)));
+        let predicted = r.predicted.map(number_text).unwrap_or_default();
         match &r.outcome {
             Outcome::Done(s) => {
-                fields.push(s.scaling_coefficient.to_string());
+                fields.push(number_text(s.scaling_coefficient));
                 fields.push(predicted);
                 fields.extend(
                     [
@@ -65,7 +66,7 @@ pub fn points_csv(design: &Design, results: &[PointResult]) -> Result<Vec<u8>> {
                         s.tau_hwa,
                     ]
                     .iter()
-                    .map(f64::to_string),
+                    .map(|&v| number_text(v)),
                 );
                 fields.extend([
                     s.criterion_met.to_string(),
