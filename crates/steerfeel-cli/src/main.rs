@@ -5,6 +5,7 @@
 mod calibrate;
 mod figures;
 mod html;
+mod matching;
 mod output;
 mod paper;
 mod params;
@@ -45,6 +46,9 @@ enum Command {
     /// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios, one at a time or over
     /// a Sobol' design with its sensitivity indices.
     Scaling(scaling::ScalingArgs),
+    /// The transient phase: the HWA motor torque that matches the EPS inside the excitation
+    /// window too (strategies scale, filter, emulation), its comparison and the ECU data.
+    Match(matching::MatchArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a run that failed (exit code 1).
@@ -98,6 +102,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Calibrate(args) => calibrate::run(&args, cli.global),
         Command::Params(args) => params::run(&args),
         Command::Scaling(args) => scaling::run(&args, cli.global),
+        Command::Match(args) => matching::run(&args),
     }
 }
 

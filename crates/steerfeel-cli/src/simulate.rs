@@ -96,42 +96,92 @@ pub struct SimulateArgs {
     pub plot_dir: Option<PathBuf>,
 }
 
-fn need(value: Option<f64>, flag: &str, input: &str) -> Result<f64> {
-    value.ok_or_else(|| BadInput(format!("--input {input} needs {flag}")).into())
+fn need(value: Option<f64>, flag: &str, input: &str, kind_flag: &str) -> Result<f64> {
+    value.ok_or_else(|| BadInput(format!("{kind_flag} {input} needs {flag}")).into())
+}
+
+/// The options that shape a motor torque signal, whatever the command calls them: `simulate`'s
+/// `--input` and `--rate`, `match`'s `--reference` and `--ramp-rate` (one builder, one set of
+/// messages).
+#[derive(Debug, Clone)]
+pub struct SignalOptions<'a> {
+    /// The option that names the shape (e.g. `--input`), for messages.
+    pub kind_flag: &'static str,
+    /// The shape.
+    pub kind: InputKind,
+    /// Amplitude A [N m] (pulse, step, sine).
+    pub amplitude: Option<f64>,
+    /// The amplitude when none is given (`None`: the amplitude is required).
+    pub default_amplitude: Option<f64>,
+    /// Pulse duration or ramp length [s].
+    pub duration: Option<f64>,
+    /// Start time [s].
+    pub start: f64,
+    /// Sine frequency [Hz].
+    pub frequency: Option<f64>,
+    /// Ramp rate [N m/s].
+    pub rate: Option<f64>,
+    /// The option that gives the ramp rate (e.g. `--rate`), for messages.
+    pub rate_flag: &'static str,
+    /// CSV table (t, T_em).
+    pub table: Option<&'a std::path::Path>,
+}
+
+impl SimulateArgs {
+    /// `simulate`'s signal options.
+    pub fn signal_options(&self) -> SignalOptions<'_> {
+        SignalOptions {
+            kind_flag: "--input",
+            kind: self.input,
+            amplitude: self.amplitude,
+            default_amplitude: None,
+            duration: self.duration,
+            start: self.start,
+            frequency: self.frequency,
+            rate: self.rate,
+            rate_flag: "--rate",
+            table: self.table.as_deref(),
+        }
+    }
 }
 
 /// Builds T_em(t) from the options.
 pub fn motor_signal(args: &SimulateArgs, default_duration: f64) -> Result<Signal> {
-    let duration = args.duration.unwrap_or(default_duration);
-    let signal = match args.input {
+    signal_from(&args.signal_options(), default_duration)
+}
+
+/// Builds a motor torque signal from its options.
+pub fn signal_from(o: &SignalOptions, default_duration: f64) -> Result<Signal> {
+    let duration = o.duration.unwrap_or(default_duration);
+    let amplitude = |input: &str| need(o.amplitude.or(o.default_amplitude), "--amplitude", input, o.kind_flag);
+    let signal = match o.kind {
         InputKind::Pulse => Signal::Pulse {
-            amplitude: need(args.amplitude, "--amplitude", "pulse")?,
-            start: args.start,
+            amplitude: amplitude("pulse")?,
+            start: o.start,
             duration,
         },
         InputKind::Step => Signal::Step {
-            amplitude: need(args.amplitude, "--amplitude", "step")?,
-            start: args.start,
+            amplitude: amplitude("step")?,
+            start: o.start,
         },
         InputKind::Ramp => Signal::Ramp {
-            rate: need(args.rate, "--rate", "ramp")?,
-            start: args.start,
-            end: args.start + args.duration.unwrap_or(f64::INFINITY),
+            rate: need(o.rate, o.rate_flag, "ramp", o.kind_flag)?,
+            start: o.start,
+            end: o.start + o.duration.unwrap_or(f64::INFINITY),
         },
         InputKind::Sine => Signal::Sine {
-            amplitude: need(args.amplitude, "--amplitude", "sine")?,
-            frequency: need(args.frequency, "--frequency", "sine")?,
-            start: args.start,
+            amplitude: amplitude("sine")?,
+            frequency: need(o.frequency, "--frequency", "sine", o.kind_flag)?,
+            start: o.start,
         },
         InputKind::Table => {
-            let path = args
+            let path = o
                 .table
-                .as_ref()
-                .ok_or_else(|| BadInput("--input table needs --table FILE.csv".into()))?;
+                .ok_or_else(|| BadInput(format!("{} table needs --table FILE.csv", o.kind_flag)))?;
             Signal::Table(Table::from_csv_path(path)?)
         }
     };
-    signal.validate("--input")?;
+    signal.validate(o.kind_flag)?;
     Ok(signal)
 }
 

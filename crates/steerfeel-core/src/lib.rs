@@ -39,6 +39,7 @@
 #[cfg(any(feature = "std", test))]
 extern crate std;
 
+pub mod ecu;
 mod error;
 mod input;
 pub mod interp;

@@ -95,6 +95,10 @@ pub use study::experiment::{
     hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, Member, NoProgress,
     Progress, PAPER_AMPLITUDES,
 };
+/// The transient phase: HWA torques that match the EPS inside the excitation window too
+/// (strategies `scale`, `filter`, `emulation`; see [`matching::match_eps`]).
+pub use study::matching;
+pub use study::matching::{match_eps, MatchConfig, Matching, Strategy};
 pub use study::metric;
 pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
 /// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios and the EPS-side factors,

@@ -3,6 +3,7 @@
 //! the members they draw, [`members`]), `simulate --plot` in [`trajectory`] and the scaling
 //! study's in [`scaling`].
 
+pub mod matching;
 pub mod members;
 pub mod paper;
 pub mod scaling;

@@ -2,5 +2,6 @@
 
 pub(crate) mod calibrate;
 pub(crate) mod experiment;
+pub mod matching;
 pub mod metric;
 pub(crate) mod scaling;

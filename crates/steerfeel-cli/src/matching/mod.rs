@@ -1,0 +1,247 @@
+//! `steerfeel match`: the HWA motor torque T_em'(t) for an EPS reference torque, by one
+//! strategy, with the comparison of all strategies, the figures and the ECU form's data.
+//!
+//! Writes `DIR/torque.csv` (`t,T_em`: the chosen strategy's torque, held at the ECU rate, as
+//! the corners of its steps), `DIR/comparison.csv`, the figures, and the emulation's ECU data
+//! (`DIR/ecu/emulation.toml`, `.json` and `steerfeel_emulation.h`); `--json` prints the
+//! comparison as JSON instead of text.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use steerfeel::matching::{self, ecu_files, MatchConfig, Matching, Strategy};
+use steerfeel::Signal;
+
+use crate::output::{write_atomic, Csv};
+use crate::params::ParamsArg;
+use crate::simulate::{signal_from, InputKind, SignalOptions};
+use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::{figures, plot};
+
+/// `--strategy scale|filter|emulation`.
+fn strategy_parser() -> impl TypedValueParser<Value = Strategy> {
+    PossibleValuesParser::new(Strategy::ALL.map(|s| {
+        PossibleValue::new(s.name()).help(match s {
+            Strategy::Scale => "Eq. 5.2 with the searched s* (the paper's; the baseline)",
+            Strategy::Filter => "the model-matching filter G_HWA^-1 G_EPS as second-order sections",
+            Strategy::Emulation => "the EPS emulated on the ECU, the HWA's dynamics inverted (the default)",
+        })
+    }))
+    .map(|name| name.parse::<Strategy>().expect("one of the possible values"))
+}
+
+/// Options of `steerfeel match`.
+#[derive(Debug, clap::Args)]
+pub struct MatchArgs {
+    /// The strategy whose torque is written [default: emulation, the best real-time one].
+    #[arg(long, value_parser = strategy_parser())]
+    pub strategy: Option<Strategy>,
+    /// The parameter set.
+    #[command(flatten)]
+    pub params: ParamsArg,
+    /// Shape of the EPS reference torque T_em(t) [default: the paper's pulse, excitation.reference_amplitude for excitation.duration].
+    #[arg(long, value_enum)]
+    pub reference: Option<InputKind>,
+    /// Reference amplitude A [N m] (pulse, step, sine) [default: excitation.reference_amplitude].
+    #[arg(long, allow_negative_numbers = true)]
+    pub amplitude: Option<f64>,
+    /// Pulse duration, or ramp length [s] (default: excitation.duration).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Time the reference starts [s].
+    #[arg(long, default_value_t = 0.0)]
+    pub start: f64,
+    /// Sine frequency [Hz].
+    #[arg(long)]
+    pub frequency: Option<f64>,
+    /// Ramp rate of the reference [N m/s] (`--rate` is the ECU rate here).
+    #[arg(long, allow_negative_numbers = true)]
+    pub ramp_rate: Option<f64>,
+    /// CSV table (t [s], T_em [N m]) for --reference table.
+    #[arg(long, value_name = "FILE")]
+    pub table: Option<PathBuf>,
+    /// ECU rate [Hz]: at least twice the fastest mode the strategies keep.
+    #[arg(long, default_value_t = 1000.0)]
+    pub rate: f64,
+    /// The solver of the EPS reference and of the HWA runs that judge each torque.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Interval between the samples of the errors [s].
+    #[arg(long, default_value_t = 1e-3)]
+    pub sample: f64,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "match")]
+    pub out: PathBuf,
+    /// Print the comparison as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl MatchArgs {
+    fn reference_signal(&self, params: &steerfeel::Parameters) -> Result<Signal> {
+        let options = SignalOptions {
+            kind_flag: "--reference",
+            kind: self.reference.unwrap_or(InputKind::Pulse),
+            amplitude: self.amplitude,
+            default_amplitude: Some(params.excitation.reference_amplitude),
+            duration: self.duration,
+            start: self.start,
+            frequency: self.frequency,
+            rate: self.ramp_rate,
+            rate_flag: "--ramp-rate",
+            table: self.table.as_deref(),
+        };
+        signal_from(&options, params.excitation.duration)
+    }
+}
+
+/// Runs `steerfeel match`.
+pub fn run(args: &MatchArgs) -> Result<()> {
+    let params = args.params.load()?;
+    let reference = args.reference_signal(&params)?;
+    let config = MatchConfig {
+        rate_hz: args.rate,
+        solver: args.solver.config()?,
+        sample_interval: args.sample,
+    };
+    let strategy = args.strategy.unwrap_or(Strategy::DEFAULT);
+    let result = matching::match_eps(&params, &reference, &Strategy::ALL, &config).hint_divergence(&config.solver)?;
+    std::fs::create_dir_all(args.out.join("ecu"))
+        .with_context(|| format!("{}: cannot create the output folder", args.out.display()))?;
+    write_torque(&result, strategy, &args.out.join("torque.csv"))?;
+    write_comparison(&result, &args.out.join("comparison.csv"))?;
+    let data = matching::emulation_data(&params, args.rate)?;
+    let ecu = args.out.join("ecu");
+    write_atomic(&ecu.join("emulation.toml"), ecu_files::to_toml(&data).as_bytes())?;
+    write_atomic(&ecu.join("emulation.json"), ecu_files::to_json(&data).as_bytes())?;
+    write_atomic(
+        &ecu.join("steerfeel_emulation.h"),
+        ecu_files::to_c_header(&data).as_bytes(),
+    )?;
+    for fig in figures::matching::matching_figures(&result) {
+        plot::write_figure(&fig, &args.out)?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&comparison_json(&result, strategy))?);
+    } else {
+        print!("{}", comparison_text(&result, strategy, &args.params.source()));
+    }
+    Ok(())
+}
+
+/// `torque.csv`: the corners of the held torque (`t,T_em`).
+fn write_torque(m: &Matching, strategy: Strategy, path: &std::path::Path) -> Result<()> {
+    let r = m.result(strategy).expect("every strategy is run");
+    let (times, values) = r.torque.corners();
+    let mut csv = Csv::new(&["t", "T_em"])?;
+    for (t, v) in times.into_iter().zip(values) {
+        csv.row([Some(t), Some(v)])?;
+    }
+    csv.write_to(path)
+}
+
+/// The comparison's columns.
+const COLUMNS: [&str; 10] = [
+    "strategy",
+    "window_error_pct",
+    "whole_window_error_pct",
+    "max_error_after_10ms_pct",
+    "peak_torque_nm",
+    "peak_torque_rate_nm_per_s",
+    "ecu_multiply_adds",
+    "ecu_divisions",
+    "ecu_exponentials",
+    "status",
+];
+
+fn write_comparison(m: &Matching, path: &std::path::Path) -> Result<()> {
+    let mut csv = Csv::new(&COLUMNS)?;
+    for r in &m.results {
+        csv.record([
+            r.strategy.name().to_string(),
+            r.errors.window_pct.to_string(),
+            r.errors.whole_window_pct.to_string(),
+            r.errors.max_after_10ms_pct.to_string(),
+            r.peak_torque.to_string(),
+            r.peak_torque_rate.to_string(),
+            r.cost.multiply_adds.to_string(),
+            r.cost.divisions.to_string(),
+            r.cost.exponentials.to_string(),
+            r.status.text(),
+        ])?;
+    }
+    csv.write_to(path)
+}
+
+fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
+    let rows: Vec<serde_json::Value> = m
+        .results
+        .iter()
+        .map(|r| {
+            serde_json::json!({
+                "strategy": r.strategy.name(),
+                "window_error_pct": r.errors.window_pct,
+                "whole_window_error_pct": r.errors.whole_window_pct,
+                "max_error_after_10ms_pct": r.errors.max_after_10ms_pct,
+                "peak_torque_nm": r.peak_torque,
+                "peak_torque_rate_nm_per_s": r.peak_torque_rate,
+                "ecu_multiply_adds": r.cost.multiply_adds,
+                "ecu_divisions": r.cost.divisions,
+                "ecu_exponentials": r.cost.exponentials,
+                "meets_targets": r.status == matching::Status::Meets,
+                "status": r.status.text(),
+            })
+        })
+        .collect();
+    serde_json::json!({
+        "written_strategy": strategy.name(),
+        "rate_hz": m.config.rate_hz,
+        "tau_hwa_s": m.scaling.tau_hwa,
+        "window_end_s": m.window_end,
+        "scaling_coefficient": m.scaling.scaling_coefficient,
+        "targets": {
+            "window_pct": m.targets.window_pct,
+            "whole_window_pct": m.targets.whole_window_pct,
+            "equal_parameters": m.targets.equal_parameters,
+        },
+        "strategies": rows,
+    })
+}
+
+fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
+    let mut out = format!(
+        "Parameters: {source}; ECU rate {} Hz; tau_HWA = {:.4} s (window [0, {:.4} s]); s* = {:.4}\n\
+         Targets: window <= {} %, whole window <= {} % ({})\n\n",
+        m.config.rate_hz,
+        m.scaling.tau_hwa,
+        m.window_end,
+        m.scaling.scaling_coefficient,
+        m.targets.window_pct,
+        m.targets.whole_window_pct,
+        if m.targets.equal_parameters {
+            "HWA parameters equal the EPS's"
+        } else {
+            "HWA parameters differ from the EPS's"
+        }
+    );
+    out += &format!(
+        "{:<10} {:>10} {:>10} {:>12} {:>9} {:>12} {:>8}  status\n",
+        "strategy", "window %", "whole %", "max>10ms %", "peak N m", "peak N m/s", "MAC/smp"
+    );
+    for r in &m.results {
+        out += &format!(
+            "{:<10} {:>10.3} {:>10.3} {:>12.3} {:>9.3} {:>12.1} {:>8}  {}{}\n",
+            r.strategy.name(),
+            r.errors.window_pct,
+            r.errors.whole_window_pct,
+            r.errors.max_after_10ms_pct,
+            r.peak_torque,
+            r.peak_torque_rate,
+            r.cost.multiply_adds,
+            r.status.text(),
+            if r.strategy == strategy { "  (written)" } else { "" }
+        );
+    }
+    out
+}

@@ -1,0 +1,427 @@
+//! The emulation strategy on the ECU: the EPS model (Eqs. 3.1 to 3.5 with the worm contact of
+//! Eqs. 3.16 to 3.28) advanced one ECU period at a time, and the HWA motor torque that makes the
+//! HWA's steering wheel follow the emulated EPS's, from the EPS's state by inverting the HWA's
+//! equations (3.6 to 3.9).
+//!
+//! # The inverse
+//!
+//! Let `y(t)` be the EPS steering wheel angle. Its derivatives up to the fourth follow from the
+//! EPS's state and its right-hand side alone (Eq. 3.1 differentiated twice, with the column's
+//! acceleration from Eq. 3.2). For the HWA's steering wheel to move as `y`, Eq. 3.6 fixes the
+//! HWA column angle, `theta_ww'* = y + (J_sw' y'' + c_sw' y')/k_tb'`, with its rate and
+//! acceleration; Eq. 3.7 then fixes the torque the worm wheel must put on the column,
+//! `T_cww'* = J_ww' theta_ww'*'' + c_ww' theta_ww'*' - k_tb' (y - theta_ww'*)`. The contact law
+//! (Eqs. 3.22 to 3.28: both flanks under preload `F_N0`, one flank beyond; friction
+//! `mu_kmax tanh(C v)` on `F_N = max(|F_C|, F_N0)`) is piecewise linear in the flank force `F_C`,
+//! so `F_C` and the contact torque on the worm `T_cwg'*` follow exactly. Eqs. 3.8 and 3.9 with
+//! the shaft torque eliminated give the motor torque
+//! `T_em' = J_em' theta_em'*'' + J_wg' theta_wg'*'' + c_em' theta_em'*' - T_cwg'*`.
+//!
+//! The worm and the motor of the HWA are given the EPS's *relative* motion (worm against the
+//! column reflected through the ratio, shaft twist) plus the ratio `N'` times the HWA column's:
+//! the drive's fast modes (the shaft and the mesh, near 1 kHz) are then the EPS's own, run in the
+//! emulated EPS, not differentiated numerically. With equal parameters this is exact up to the
+//! rack: `T_em' = T_em + T_cwg(EPS) - T_cwg'*`, the EPS rack's reaction torque
+//! `r_p C_f k_r (theta_ww - x_r/C_f)` taken back through the worm contact with its friction.
+//! Where the HWA's drive differs, the drive's fast transients differ too; that residual is what
+//! the error on such sets is made of (see the README's comparison).
+//!
+//! # Timing
+//!
+//! The ECU receives the reference torque to hold over the coming period `[t_k, t_k + h)` (what an
+//! EPS's own controller at the same rate commands) and returns the HWA torque for the same
+//! period. The emulated EPS is advanced over the period in `substeps` classical RK4 steps (the
+//! EPS's mesh and shaft modes need steps well under 1 ms), and the HWA torque is the trapezoidal
+//! mean of the continuous inverse over those steps: the held torque has the continuous one's
+//! impulse over each period, so holding it costs no half-period delay.
+//!
+//! # Coordinates
+//!
+//! The EPS is integrated in relative coordinates: the worm against the column reflected
+//! (`q = theta_wg - N theta_ww`, so the flank displacement of Eq. 3.17 is `r_wg sin(gamma) q`),
+//! the shaft twist (`e = theta_em - theta_wg`) and the rack stretch (`s = C_f theta_ww - x_r`).
+//! These are the small quantities the stiff springs act on; in absolute angles (tens of radians
+//! of motor) `f32` would lose them to cancellation.
+
+use crate::ecu::real::Real;
+use crate::error::CoreError;
+use crate::math;
+use crate::model::worm::WormContact;
+use crate::params::{EpsParams, HwaParams};
+
+/// The lowest ECU rate accepted at all [Hz] (the library checks the rate against the modes the
+/// emulation keeps as well).
+pub const MIN_RATE_HZ: f64 = 1.0;
+
+/// The longest RK4 substep of the emulated EPS [s]: the EPS's stiffest mode (the worm between
+/// the shaft and the loaded flank, ~1 kHz) is resolved with several steps per period.
+const MAX_SUBSTEP: f64 = 1e-4;
+
+/// Declares a struct of named constants generic over the number type, with its field table.
+macro_rules! constants {
+    ($(#[$doc:meta])* $name:ident { $( $field:ident : $unit:literal, $meaning:literal; )* }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name<R> {
+            $( #[doc = concat!($meaning, " [", $unit, "]")] pub $field: R, )*
+        }
+
+        impl<R: Real> $name<R> {
+            /// The fields: (name, unit, meaning), in declaration order.
+            pub const FIELDS: &'static [(&'static str, &'static str, &'static str)] =
+                &[ $( (stringify!($field), $unit, $meaning), )* ];
+
+            /// Calls `f(name, value)` for each field, in declaration order.
+            pub fn for_each(&self, mut f: impl FnMut(&'static str, f64)) {
+                $( f(stringify!($field), self.$field.to_f64()); )*
+            }
+
+            /// The constants from `value(name)` for each field; `None` if one is missing.
+            pub fn try_from_fn(mut value: impl FnMut(&str) -> Option<f64>) -> Option<Self> {
+                Some(Self { $( $field: R::from_f64(value(stringify!($field))?), )* })
+            }
+
+            /// The same constants in another number type.
+            pub fn cast<S: Real>(&self) -> $name<S> {
+                $name { $( $field: S::from_f64(self.$field.to_f64()), )* }
+            }
+        }
+    };
+}
+
+constants! {
+    /// The emulated EPS (Eqs. 3.1 to 3.5, 3.16 to 3.28).
+    EpsConstants {
+        j_sw: "kg m^2", "Steering wheel inertia J_sw";
+        c_sw: "N m s/rad", "Steering wheel damping c_sw";
+        k_tb: "N m/rad", "Torsion bar stiffness k_tb";
+        j_ww: "kg m^2", "Column and worm wheel inertia J_ww";
+        c_ww: "N m s/rad", "Column damping c_ww";
+        j_wg: "kg m^2", "Worm inertia J_wg";
+        j_em: "kg m^2", "Motor rotor inertia J_em";
+        c_em: "N m s/rad", "Motor damping c_em";
+        k_ms: "N m/rad", "Motor shaft stiffness k_ms";
+        c_ms: "N m s/rad", "Motor shaft damping c_ms";
+        r_wg: "m", "Worm pitch radius r_wg";
+        r_ww: "m", "Wheel pitch radius r_ww";
+        sin_gamma: "-", "sin of the lead angle gamma";
+        cos_gamma: "-", "cos of the lead angle gamma";
+        cos_beta: "-", "cos of the pressure angle beta";
+        k_c: "N/m", "Flank contact stiffness k_c";
+        h0: "m", "Preload compression h0 (Eq. 3.16)";
+        mu_max: "-", "Maximum kinetic friction coefficient mu_kmax (Eq. 3.26)";
+        sharpness: "s/m", "tanh sharpness C (Eq. 3.26)";
+        ratio: "-", "Worm ratio N = r_ww cos(gamma) / (r_wg sin(gamma))";
+        m_r: "kg", "Rack mass m_r";
+        k_r: "N/m", "Rack stiffness k_r";
+        c_r: "N s/m", "Rack damping c_r";
+        r_p: "m", "Pinion radius r_p of Eq. 3.2";
+        c_f: "m/rad", "C-factor C_f";
+    }
+}
+
+constants! {
+    /// The HWA whose dynamics the emulation inverts (Eqs. 3.6 to 3.9, 3.22 to 3.28).
+    HwaConstants {
+        j_sw: "kg m^2", "Steering wheel inertia J_sw'";
+        c_sw: "N m s/rad", "Steering wheel damping c_sw'";
+        k_tb: "N m/rad", "Torsion bar stiffness k_tb'";
+        j_ww: "kg m^2", "Column and worm wheel inertia J_ww'";
+        c_ww: "N m s/rad", "Column damping c_ww'";
+        j_wg: "kg m^2", "Worm inertia J_wg'";
+        j_em: "kg m^2", "Motor rotor inertia J_em'";
+        c_em: "N m s/rad", "Motor damping c_em'";
+        r_wg: "m", "Worm pitch radius r_wg'";
+        r_ww: "m", "Wheel pitch radius r_ww'";
+        sin_gamma: "-", "sin of the lead angle gamma'";
+        cos_gamma: "-", "cos of the lead angle gamma'";
+        cos_beta: "-", "cos of the pressure angle beta'";
+        preload_normal: "N", "Normal force of the preload F_N0' = F_0' / sin(beta')";
+        mu_max: "-", "Maximum kinetic friction coefficient mu_kmax'";
+        sharpness: "s/m", "tanh sharpness C'";
+        ratio: "-", "Worm ratio N'";
+    }
+}
+
+impl EpsConstants<f64> {
+    /// The constants of an EPS parameter set.
+    pub fn from_params(p: &EpsParams) -> Self {
+        let c = WormContact::new(&p.worm_drive);
+        Self {
+            j_sw: p.steering_wheel.inertia,
+            c_sw: p.steering_wheel.damping,
+            k_tb: p.torsion_bar.stiffness,
+            j_ww: p.column.inertia,
+            c_ww: p.column.damping,
+            j_wg: p.worm.inertia,
+            j_em: p.motor.inertia,
+            c_em: p.motor.damping,
+            k_ms: p.motor.shaft_stiffness,
+            c_ms: p.motor.shaft_damping,
+            r_wg: c.worm_radius(),
+            r_ww: c.wheel_radius(),
+            sin_gamma: c.sin_gamma(),
+            cos_gamma: c.cos_gamma(),
+            cos_beta: c.cos_beta(),
+            k_c: c.contact_stiffness(),
+            h0: c.preload_compression(),
+            mu_max: c.friction_max(),
+            sharpness: c.friction_sharpness(),
+            ratio: c.ratio(),
+            m_r: p.rack.mass,
+            k_r: p.rack.stiffness,
+            c_r: p.rack.damping,
+            r_p: p.rack.pinion_radius,
+            c_f: p.rack.c_factor,
+        }
+    }
+}
+
+impl HwaConstants<f64> {
+    /// The constants of an HWA parameter set.
+    pub fn from_params(p: &HwaParams) -> Self {
+        let c = WormContact::new(&p.worm_drive);
+        Self {
+            j_sw: p.steering_wheel.inertia,
+            c_sw: p.steering_wheel.damping,
+            k_tb: p.torsion_bar.stiffness,
+            j_ww: p.column.inertia,
+            c_ww: p.column.damping,
+            j_wg: p.worm.inertia,
+            j_em: p.motor.inertia,
+            c_em: p.motor.damping,
+            r_wg: c.worm_radius(),
+            r_ww: c.wheel_radius(),
+            sin_gamma: c.sin_gamma(),
+            cos_gamma: c.cos_gamma(),
+            cos_beta: c.cos_beta(),
+            preload_normal: c.preload_normal_force(),
+            mu_max: c.friction_max(),
+            sharpness: c.friction_sharpness(),
+            ratio: c.ratio(),
+        }
+    }
+}
+
+/// Everything the ECU form runs on: the rate, the substeps and the two models' constants
+/// (plain data; the `steerfeel` crate writes it as TOML, JSON and a C header).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EmulationData {
+    /// ECU rate 1/h [Hz].
+    pub rate_hz: f64,
+    /// RK4 steps of the emulated EPS per ECU period.
+    pub substeps: u32,
+    /// The emulated EPS.
+    pub eps: EpsConstants<f64>,
+    /// The HWA whose dynamics are inverted.
+    pub hwa: HwaConstants<f64>,
+}
+
+impl EmulationData {
+    /// The data for an EPS and an HWA parameter set at `rate_hz`, with as many substeps as keep
+    /// each at most 0.1 ms.
+    pub fn new(eps: &EpsParams, hwa: &HwaParams, rate_hz: f64) -> Result<Self, CoreError> {
+        if !(rate_hz.is_finite() && rate_hz >= MIN_RATE_HZ) {
+            return Err(CoreError::InvalidSetting {
+                name: "rate",
+                value: rate_hz,
+                expected: "a finite ECU rate >= 1 Hz",
+            });
+        }
+        let substeps = math::ceil(1.0 / (rate_hz * MAX_SUBSTEP) - 1e-9).max(1.0);
+        Ok(Self {
+            rate_hz,
+            substeps: substeps as u32,
+            eps: EpsConstants::from_params(eps),
+            hwa: HwaConstants::from_params(hwa),
+        })
+    }
+
+    /// The ECU period h = 1 / rate [s].
+    pub fn period(&self) -> f64 {
+        1.0 / self.rate_hz
+    }
+}
+
+/// The emulated EPS's state derivative in the ECU's coordinates:
+/// `[theta_sw, theta_ww, q, e, s, omega_sw, omega_ww, q', e', s']'` (see the module doc).
+pub type EpsRates<R> = [R; 10];
+
+/// The ECU form of the emulation strategy in the number type `R` (`f64` or `f32`): call
+/// [`Emulation::step`] once per ECU period. No allocation; the state is the emulated EPS's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Emulation<R> {
+    eps: EpsConstants<R>,
+    hwa: HwaConstants<R>,
+    /// 1/J_sw, 1/J_ww, 1/J_wg, 1/J_em, 1/m_r (formed in f64, then rounded).
+    inv_inertia: [R; 5],
+    /// 1 / k_tb' (formed in f64, then rounded).
+    inv_k_tb_hwa: R,
+    /// The contact's flank force per unit of the HWA wheel torque target: 1 / r_ww'.
+    inv_r_ww_hwa: R,
+    /// `r_wg sin(gamma)`: flank displacement per radian of q [m].
+    lever: R,
+    substeps: u32,
+    /// The RK4 substep h / substeps [s].
+    dt: R,
+    /// 1 / substeps.
+    inv_substeps: R,
+    x: [R; 10],
+}
+
+impl<R: Real> Emulation<R> {
+    /// The ECU form of `data`, with the EPS at rest.
+    pub fn new(data: &EmulationData) -> Self {
+        let e = &data.eps;
+        let substeps = data.substeps.max(1);
+        Self {
+            eps: e.cast(),
+            hwa: data.hwa.cast(),
+            inv_inertia: [e.j_sw, e.j_ww, e.j_wg, e.j_em, e.m_r].map(|j| R::from_f64(1.0 / j)),
+            inv_k_tb_hwa: R::from_f64(1.0 / data.hwa.k_tb),
+            inv_r_ww_hwa: R::from_f64(1.0 / data.hwa.r_ww),
+            lever: R::from_f64(e.r_wg * e.sin_gamma),
+            substeps,
+            dt: R::from_f64(data.period() / f64::from(substeps)),
+            inv_substeps: R::from_f64(1.0 / f64::from(substeps)),
+            x: [R::zero(); 10],
+        }
+    }
+
+    /// Back to rest (the paper's initial condition).
+    pub fn reset(&mut self) {
+        self.x = [R::zero(); 10];
+    }
+
+    /// The emulated EPS's state in the ECU's coordinates (see the module doc).
+    pub fn state(&self) -> &[R; 10] {
+        &self.x
+    }
+
+    /// The emulated EPS's steering wheel angle theta_sw [rad].
+    pub fn steering_wheel_angle(&self) -> R {
+        self.x[0]
+    }
+
+    /// One ECU period: `t_em` is the EPS reference motor torque held over the coming period
+    /// [N m]; returns the HWA motor torque T_em' to hold over the same period [N m].
+    pub fn step(&mut self, t_em: R) -> R {
+        let half = R::from_f64(0.5);
+        let mut rates = self.rates(&self.x, t_em);
+        let mut sum = half * self.inverse(&self.x, &rates);
+        for j in 0..self.substeps {
+            self.rk4(t_em, &rates);
+            rates = self.rates(&self.x, t_em);
+            let u = self.inverse(&self.x, &rates);
+            sum = sum + if j + 1 == self.substeps { half * u } else { u };
+        }
+        sum * self.inv_substeps
+    }
+
+    /// One classical RK4 step of the emulated EPS from its state, whose derivative is `k1`.
+    fn rk4(&mut self, t_em: R, k1: &EpsRates<R>) {
+        let half_dt = R::from_f64(0.5) * self.dt;
+        let sixth = self.dt / R::from_f64(6.0);
+        let two = R::from_f64(2.0);
+        let x = self.x;
+        let mut y = [R::zero(); 10];
+        for i in 0..10 {
+            y[i] = x[i] + half_dt * k1[i];
+        }
+        let k2 = self.rates(&y, t_em);
+        for i in 0..10 {
+            y[i] = x[i] + half_dt * k2[i];
+        }
+        let k3 = self.rates(&y, t_em);
+        for i in 0..10 {
+            y[i] = x[i] + self.dt * k3[i];
+        }
+        let k4 = self.rates(&y, t_em);
+        for i in 0..10 {
+            self.x[i] = x[i] + sixth * (k1[i] + two * (k2[i] + k3[i]) + k4[i]);
+        }
+    }
+
+    /// The EPS right-hand side (Eqs. 3.1 to 3.5, 3.17 to 3.28) in the ECU's coordinates,
+    /// with T_dr = 0 and F_r = 0 (the experiment's inputs).
+    #[inline(always)]
+    pub fn rates(&self, x: &[R; 10], t_em: R) -> EpsRates<R> {
+        let p = &self.eps;
+        let [th_sw, th_ww, q, e, s, w_sw, w_ww, dq, de, ds] = *x;
+        let w_wg = dq + p.ratio * w_ww;
+        let w_em = de + w_wg;
+        let v_r = p.c_f * w_ww - ds;
+        let torsion = p.k_tb * (th_sw - th_ww);
+        // Eq. 3.17 (total form): dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma) = r_wg sin(gamma) q
+        let dh = self.lever * q;
+        let zero = R::zero();
+        let n1 = p.k_c * (p.h0 + dh).max(zero); // Eq. 3.19
+        let n2 = p.k_c * (p.h0 - dh).max(zero); // Eq. 3.18
+        let f_c = n1 - n2; // Eq. 3.22
+        let f_n = n1 + n2; // Eq. 3.23
+        let v = p.r_wg * w_wg * p.cos_gamma + p.r_ww * w_ww * p.sin_gamma;
+        let mu_f_n = p.mu_max * (p.sharpness * v).tanh() * f_n; // Eqs. 3.20, 3.21, 3.26
+        let t_cwg = p.r_wg * (-f_c * p.sin_gamma * p.cos_beta - mu_f_n * p.cos_gamma); // Eqs. 3.24, 3.27
+        let t_cww = p.r_ww * (f_c * p.cos_gamma * p.cos_beta - mu_f_n * p.sin_gamma); // Eqs. 3.25, 3.28
+        let shaft = p.k_ms * e + p.c_ms * de;
+        let [i_sw, i_ww, i_wg, i_em, i_r] = self.inv_inertia;
+        let a_sw = (-torsion - p.c_sw * w_sw) * i_sw; // Eq. 3.1
+        let a_ww = (torsion - p.r_p * p.k_r * s - p.c_ww * w_ww + t_cww) * i_ww; // Eq. 3.2
+        let a_wg = (shaft + t_cwg) * i_wg; // Eq. 3.3
+        let a_em = (t_em - shaft - p.c_em * w_em) * i_em; // Eq. 3.4
+        let a_r = (p.k_r * s - p.c_r * v_r) * i_r; // Eq. 3.5 (F_r = 0)
+        [
+            w_sw,
+            w_ww,
+            dq,
+            de,
+            ds,
+            a_sw,
+            a_ww,
+            a_wg - p.ratio * a_ww,
+            a_em - a_wg,
+            p.c_f * a_ww - a_r,
+        ]
+    }
+
+    /// The HWA motor torque that makes the HWA's steering wheel move as the EPS's at this
+    /// instant (the module doc's inverse): `x` the EPS state, `dx` its derivative.
+    #[inline(always)]
+    pub fn inverse(&self, x: &[R; 10], dx: &EpsRates<R>) -> R {
+        let (p, h) = (&self.eps, &self.hwa);
+        let (y, y1, y2) = (x[0], x[5], dx[5]);
+        let (w_ww, a_ww) = (x[6], dx[6]);
+        let i_sw = self.inv_inertia[0];
+        // Eq. 3.1 differentiated: y''' and y'''' from the EPS's rates and accelerations.
+        let y3 = (-p.k_tb * (y1 - w_ww) - p.c_sw * y2) * i_sw;
+        let y4 = (-p.k_tb * (y2 - a_ww) - p.c_sw * y3) * i_sw;
+        // Eq. 3.6 solved for the HWA column angle, and its two derivatives.
+        let th = y + (h.j_sw * y2 + h.c_sw * y1) * self.inv_k_tb_hwa;
+        let om = y1 + (h.j_sw * y3 + h.c_sw * y2) * self.inv_k_tb_hwa;
+        let al = y2 + (h.j_sw * y4 + h.c_sw * y3) * self.inv_k_tb_hwa;
+        // Eq. 3.7 solved for the contact torque on the HWA column.
+        let t_cww = h.j_ww * al + h.c_ww * om - h.k_tb * (y - th);
+        // The HWA drive: the EPS's relative motion plus N' times the HWA column's.
+        let w_wg = x[7] + h.ratio * om;
+        let a_wg = dx[7] + h.ratio * al;
+        let w_em = x[8] + w_wg;
+        let a_em = dx[8] + a_wg;
+        // Eqs. 3.22 to 3.28 solved for the flank force F_C: piecewise linear, monotone.
+        let v = h.r_wg * w_wg * h.cos_gamma + h.r_ww * om * h.sin_gamma;
+        let mu = h.mu_max * (h.sharpness * v).tanh();
+        let a = h.cos_gamma * h.cos_beta;
+        let b = mu * h.sin_gamma;
+        let target = t_cww * self.inv_r_ww_hwa;
+        let fn0 = h.preload_normal;
+        let mut f_c = (target + b * fn0) / a; // both flanks: F_N = F_N0
+        if f_c > fn0 {
+            f_c = target / (a - b); // flank 1 alone: F_N = F_C
+        } else if f_c < -fn0 {
+            f_c = target / (a + b); // flank 2 alone: F_N = -F_C
+        }
+        let f_n = f_c.abs().max(fn0);
+        let t_cwg = h.r_wg * (-f_c * h.sin_gamma * h.cos_beta - mu * f_n * h.cos_gamma); // Eqs. 3.24, 3.27
+                                                                                         // Eqs. 3.8 + 3.9 with the shaft torque eliminated.
+        h.j_em * a_em + h.j_wg * a_wg + h.c_em * w_em - t_cwg
+    }
+}

@@ -1,0 +1,123 @@
+//! The ECU cost of the emulation per sample, counted rather than estimated: the ECU code runs in
+//! a number type that counts its operations.
+
+use std::cell::Cell;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+use steerfeel_core::ecu::{Emulation, EmulationData, Real};
+
+/// Operations per ECU sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OperationCount {
+    /// Multiplications.
+    pub multiplications: usize,
+    /// Additions and subtractions.
+    pub additions: usize,
+    /// Divisions.
+    pub divisions: usize,
+    /// Exponentials (one per tanh of the friction law).
+    pub exponentials: usize,
+}
+
+impl OperationCount {
+    /// Multiply-adds per sample: each multiply-add instruction does one multiplication and one
+    /// addition, so the larger of the two counts (divisions and exponentials are counted apart).
+    pub fn multiply_adds(&self) -> usize {
+        self.multiplications.max(self.additions)
+    }
+}
+
+thread_local! {
+    static COUNT: Cell<OperationCount> = const { Cell::new(OperationCount { multiplications: 0, additions: 0, divisions: 0, exponentials: 0 }) };
+}
+
+/// An operation to count.
+#[derive(Clone, Copy)]
+enum Op {
+    Multiplication,
+    Addition,
+    Division,
+    Exponential,
+}
+
+fn count(op: Op) {
+    COUNT.with(|c| {
+        let mut v = c.get();
+        match op {
+            Op::Multiplication => v.multiplications += 1,
+            Op::Addition => v.additions += 1,
+            Op::Division => v.divisions += 1,
+            Op::Exponential => v.exponentials += 1,
+        }
+        c.set(v);
+    });
+}
+
+/// An f64 that counts the operations done on it.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+struct Counted(f64);
+
+impl Add for Counted {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        count(Op::Addition);
+        Counted(self.0 + o.0)
+    }
+}
+impl Sub for Counted {
+    type Output = Self;
+    fn sub(self, o: Self) -> Self {
+        count(Op::Addition);
+        Counted(self.0 - o.0)
+    }
+}
+impl Mul for Counted {
+    type Output = Self;
+    fn mul(self, o: Self) -> Self {
+        count(Op::Multiplication);
+        Counted(self.0 * o.0)
+    }
+}
+impl Div for Counted {
+    type Output = Self;
+    fn div(self, o: Self) -> Self {
+        count(Op::Division);
+        Counted(self.0 / o.0)
+    }
+}
+impl Neg for Counted {
+    type Output = Self;
+    fn neg(self) -> Self {
+        Counted(-self.0)
+    }
+}
+impl Real for Counted {
+    fn from_f64(x: f64) -> Self {
+        Counted(x)
+    }
+    fn to_f64(self) -> f64 {
+        self.0
+    }
+    fn exp(self) -> Self {
+        count(Op::Exponential);
+        Counted(self.0.exp())
+    }
+}
+
+/// The operations of one emulation step, the mean over one run of the ECU under
+/// the held torques `inputs` (the count varies by a few with the flank and friction branches).
+pub fn emulation_cost(data: &EmulationData, inputs: &[f64]) -> OperationCount {
+    let mut ecu = Emulation::<Counted>::new(data);
+    COUNT.with(|c| c.set(OperationCount::default()));
+    for &u in inputs {
+        ecu.step(Counted(u));
+    }
+    let total = COUNT.with(|c| c.get());
+    let n = inputs.len().max(1);
+    OperationCount {
+        multiplications: total.multiplications.div_ceil(n),
+        additions: total.additions.div_ceil(n),
+        divisions: total.divisions.div_ceil(n),
+        exponentials: total.exponentials.div_ceil(n),
+    }
+}

@@ -1,0 +1,448 @@
+//! The transient phase, the paper's second open problem: an HWA motor torque T_em'(t) whose
+//! steering wheel angle matches the EPS's inside the excitation window too, not only over
+//! [0, 5 tau_HWA] as the scaled pulse of Eq. 5.2 does.
+//!
+//! Strategies ([`Strategy`]), each run as an ECU would run it: at the ECU rate, sample by sample
+//! on the reference torque held over each period ([`reference`]), nothing known of the future:
+//!
+//! * `scale` — Eq. 5.2 with the searched s* ([`crate::scaling_coefficient`]): the baseline.
+//! * `filter` — the model-matching filter F = G_HWA^-1 G_EPS of the linearised, reduced models
+//!   as second-order sections ([`filter`]).
+//! * `emulation` — the EPS model run on the ECU and the HWA's dynamics inverted from its state
+//!   (the core's [`steerfeel_core::ecu::Emulation`], the ECU form): the default.
+//!
+//! Each result is the held torque and its errors against the EPS under the reference as given
+//! (Eq. 4.2 momentary, its mean over the excitation window [0, tau], Eq. 4.4 over
+//! [0, 5 tau_HWA] with tau_HWA of the paper's run on the same parameters), checked against the
+//! targets ([`Targets`]) with a status that says when a target is missed.
+
+pub mod cost;
+pub mod ecu_files;
+pub mod filter;
+pub mod reference;
+
+use std::str::FromStr;
+
+use steerfeel_core::ecu::{Emulation, EmulationData};
+use steerfeel_core::{samples_up_to, Eps, Hwa, HwaParams, Sampling, SolverConfig};
+
+use crate::error::{did_you_mean, Error, Result};
+use crate::input::{Inputs, Signal};
+use crate::io::Parameters;
+use crate::run::simulate;
+use crate::study::metric::{mean_relative_error, momentary_relative_error};
+use crate::study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
+use cost::{emulation_cost, OperationCount};
+use filter::ModelMatchingFilter;
+use reference::{sample_reference, HeldTorque};
+
+/// A way to compute the HWA torque from the EPS reference torque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Strategy {
+    /// Eq. 5.2: `T_em' = s* T_em` with the searched s* (the baseline).
+    Scale,
+    /// The model-matching filter F = G_HWA^-1 G_EPS as second-order sections.
+    Filter,
+    /// The EPS model on the ECU and the HWA's dynamics inverted from its state.
+    Emulation,
+}
+
+impl Strategy {
+    /// Every strategy, in the order of the comparison.
+    pub const ALL: [Strategy; 3] = [Strategy::Scale, Strategy::Filter, Strategy::Emulation];
+
+    /// The default: the real-time strategy that meets the targets on more parameter sets
+    /// (emulation; the tests compare it with the filter), and the one the ECU form implements.
+    pub const DEFAULT: Strategy = Strategy::Emulation;
+
+    /// The name on the command line and in the outputs.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Strategy::Scale => "scale",
+            Strategy::Filter => "filter",
+            Strategy::Emulation => "emulation",
+        }
+    }
+}
+
+impl std::fmt::Display for Strategy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Strategy {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Strategy::ALL.into_iter().find(|k| k.name() == s).ok_or_else(|| {
+            let names: Vec<&str> = Strategy::ALL.iter().map(|k| k.name()).collect();
+            Error::InvalidSetting {
+                name: "strategy".into(),
+                value: s.into(),
+                expected: format!("one of {}{}", names.join(", "), did_you_mean(s, names.iter().copied())),
+            }
+        })
+    }
+}
+
+/// How the strategies are run and judged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MatchConfig {
+    /// ECU rate [Hz]. Default 1000.
+    pub rate_hz: f64,
+    /// The solver of the EPS reference, of the HWA runs that judge each torque and of the s*
+    /// search (default [`SolverConfig::DEFAULT`]).
+    pub solver: SolverConfig,
+    /// Interval between the samples the errors are computed on [s]. Default 1e-3.
+    pub sample_interval: f64,
+}
+
+impl Default for MatchConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: 1000.0,
+            solver: SolverConfig::default(),
+            sample_interval: 1e-3,
+        }
+    }
+}
+
+/// The targets of the comparison: the excitation-window error and Eq. 4.4 over [0, 5 tau_HWA].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Targets {
+    /// Largest mean momentary error over the excitation window [0, tau] [%].
+    pub window_pct: f64,
+    /// Largest mean relative error over [0, 5 tau_HWA] [%].
+    pub whole_window_pct: f64,
+    /// Whether the HWA's parameters equal the EPS's (the paper's case, the stricter targets).
+    pub equal_parameters: bool,
+}
+
+impl Targets {
+    /// 2 % and 1 % where the HWA's parameters equal the EPS's (the paper's case); 5 % and 2 %
+    /// where they differ.
+    pub fn for_params(params: &Parameters) -> Self {
+        let equal = hwa_equals_eps(params);
+        Self {
+            window_pct: if equal { 2.0 } else { 5.0 },
+            whole_window_pct: if equal { 1.0 } else { 2.0 },
+            equal_parameters: equal,
+        }
+    }
+}
+
+/// Whether every HWA section equals the EPS's.
+fn hwa_equals_eps(p: &Parameters) -> bool {
+    let e = &p.eps;
+    p.hwa
+        == HwaParams {
+            steering_wheel: e.steering_wheel,
+            torsion_bar: e.torsion_bar,
+            column: e.column,
+            worm: e.worm,
+            motor: e.motor,
+            worm_drive: e.worm_drive,
+        }
+}
+
+/// Whether a strategy met the targets on this set, and if not, which and by how much.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Both errors within their targets.
+    Meets,
+    /// A target missed: the reason, e.g. `window 23.7 % > 2 %`.
+    Misses(String),
+}
+
+impl Status {
+    /// `meets`, or `misses: <reason>`.
+    pub fn text(&self) -> String {
+        match self {
+            Status::Meets => "meets".into(),
+            Status::Misses(r) => format!("misses: {r}"),
+        }
+    }
+}
+
+/// The errors of one torque against the EPS reference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Errors {
+    /// Mean momentary error (Eq. 4.2) over the excitation window [0, tau] [%].
+    pub window_pct: f64,
+    /// Mean relative error (Eq. 4.4) over [0, 5 tau_HWA] [%].
+    pub whole_window_pct: f64,
+    /// Largest momentary error over (10 ms, 5 tau_HWA] [%].
+    pub max_after_10ms_pct: f64,
+}
+
+/// The ECU cost of a strategy per sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Cost {
+    /// Multiply-adds per sample ([`OperationCount::multiply_adds`]).
+    pub multiply_adds: usize,
+    /// Divisions per sample.
+    pub divisions: usize,
+    /// Exponentials per sample.
+    pub exponentials: usize,
+}
+
+impl From<OperationCount> for Cost {
+    fn from(c: OperationCount) -> Self {
+        Self {
+            multiply_adds: c.multiply_adds(),
+            divisions: c.divisions,
+            exponentials: c.exponentials,
+        }
+    }
+}
+
+/// One strategy's torque and how well it matches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrategyResult {
+    /// The strategy.
+    pub strategy: Strategy,
+    /// The HWA motor torque, held over each ECU period.
+    pub torque: HeldTorque,
+    /// The HWA steering wheel angle under it, at the error samples [rad].
+    pub angle: Vec<f64>,
+    /// Its momentary error (Eq. 4.2) at each sample of [0, 5 tau_HWA] [%] (`None` where the
+    /// reference is zero).
+    pub momentary_error_pct: Vec<Option<f64>>,
+    /// The errors.
+    pub errors: Errors,
+    /// Largest |T_em'| [N m].
+    pub peak_torque: f64,
+    /// Largest |dT_em'/dt| of the staircase, step over one period ([`HeldTorque::peak_rate`]) [N m/s].
+    pub peak_torque_rate: f64,
+    /// ECU cost per sample.
+    pub cost: Cost,
+    /// Against the targets.
+    pub status: Status,
+}
+
+/// The comparison of the strategies on one parameter set and one reference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Matching {
+    /// The EPS reference motor torque T_em(t).
+    pub reference: Signal,
+    /// The configuration used.
+    pub config: MatchConfig,
+    /// The paper's run on the same parameters (s*, tau_HWA, its errors).
+    pub scaling: ScalingResult,
+    /// End of the error window, 5 tau_HWA [s].
+    pub window_end: f64,
+    /// Samples in [0, tau] (the excitation window, t = 0 included).
+    pub excitation_samples: usize,
+    /// Samples in [0, 5 tau_HWA].
+    pub window_samples: usize,
+    /// The error sample times [s].
+    pub times: Vec<f64>,
+    /// The EPS steering wheel angle under the reference [rad].
+    pub eps_angle: Vec<f64>,
+    /// The targets for this set.
+    pub targets: Targets,
+    /// One result per strategy asked for, in the order asked.
+    pub results: Vec<StrategyResult>,
+}
+
+impl Matching {
+    /// The result of `strategy`, if it was run.
+    pub fn result(&self, strategy: Strategy) -> Option<&StrategyResult> {
+        self.results.iter().find(|r| r.strategy == strategy)
+    }
+}
+
+/// The fastest mode the strategies keep [Hz], and the rate it asks for: the modes of the reduced
+/// models (the filter's poles and zeros, which are also what the emulation's inverse
+/// differentiates: the steering wheels on their torsion bars, the rigid-body lags, the rack).
+pub fn fastest_kept_mode_hz(params: &Parameters) -> Result<f64> {
+    Ok(ModelMatchingFilter::new(&params.eps, &params.hwa, 1000.0)?.fastest_mode_hz())
+}
+
+impl MatchConfig {
+    /// Checks the settings (the rate against the modes the strategies keep on `params`).
+    pub fn validate(&self, params: &Parameters) -> Result<()> {
+        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0) {
+            return Err(Error::InvalidSetting {
+                name: "rate".into(),
+                value: self.rate_hz.to_string(),
+                expected: "an ECU rate > 0 Hz".into(),
+            });
+        }
+        let fastest = fastest_kept_mode_hz(params)?;
+        if self.rate_hz < 2.0 * fastest {
+            return Err(Error::InvalidSetting {
+                name: "rate".into(),
+                value: format!("{} Hz", self.rate_hz),
+                expected: format!(
+                    "at least twice the fastest mode the strategies keep ({fastest:.2} Hz): >= {:.2} Hz",
+                    2.0 * fastest
+                ),
+            });
+        }
+        if !(self.sample_interval.is_finite() && self.sample_interval > 0.0) {
+            return Err(Error::InvalidSetting {
+                name: "sample".into(),
+                value: self.sample_interval.to_string(),
+                expected: "an interval > 0 s".into(),
+            });
+        }
+        Ok(self.solver.validate()?)
+    }
+}
+
+/// The emulation's ECU data for `params` at `rate_hz`.
+pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData> {
+    Ok(EmulationData::new(&params.eps, &params.hwa, rate_hz)?)
+}
+
+/// Runs `strategies` on `params` for the EPS reference torque `reference` and judges each.
+pub fn match_eps(
+    params: &Parameters,
+    reference: &Signal,
+    strategies: &[Strategy],
+    config: &MatchConfig,
+) -> Result<Matching> {
+    config.validate(params)?;
+    reference.validate("reference")?;
+    let scaling = scaling_coefficient(
+        params,
+        &ScalingConfig {
+            solver: config.solver,
+            sample_interval: config.sample_interval,
+            ..ScalingConfig::default()
+        },
+    )?;
+    let window_end = 5.0 * scaling.tau_hwa;
+    let period = 1.0 / config.rate_hz;
+    // Periods covering at least [0, 5 tau_HWA], and one more so the last sample lies inside.
+    let periods = (window_end / period).ceil() as usize + 1;
+    let t_end = periods as f64 * period;
+    let sampling = Sampling {
+        t_end: window_end,
+        interval: config.sample_interval,
+    };
+    let eps = simulate(
+        &Eps::new(params.eps),
+        &Inputs::motor(reference.clone()),
+        config.solver,
+        sampling,
+    )?;
+    let eps_angle = eps.column(Eps::STEERING_WHEEL_ANGLE);
+    let window_samples = eps_angle.len();
+    let excitation_samples = samples_up_to(params.excitation.duration, config.sample_interval).min(window_samples);
+    let held = sample_reference(reference, period, periods);
+    let targets = Targets::for_params(params);
+    let mut results = Vec::with_capacity(strategies.len());
+    for &strategy in strategies {
+        let (values, cost) = run_strategy(strategy, params, &scaling, &held, config.rate_hz)?;
+        let torque = HeldTorque { period, values };
+        debug_assert!(torque.end() >= t_end - 1e-9);
+        let hwa = simulate(&Hwa::new(params.hwa), &torque, config.solver, sampling)?;
+        let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
+        let errors = errors(&eps_angle, &angle, excitation_samples, config.sample_interval)?;
+        let status = judge(&errors, &targets);
+        results.push(StrategyResult {
+            strategy,
+            peak_torque: torque.peak(),
+            peak_torque_rate: torque.peak_rate(),
+            momentary_error_pct: momentary_relative_error(&eps_angle, &angle),
+            torque,
+            angle,
+            errors,
+            cost,
+            status,
+        });
+    }
+    Ok(Matching {
+        reference: reference.clone(),
+        config: *config,
+        scaling,
+        window_end,
+        excitation_samples,
+        window_samples,
+        times: eps.times().to_vec(),
+        eps_angle,
+        targets,
+        results,
+    })
+}
+
+/// The held HWA torques of `strategy` for the held reference torques, and its ECU cost.
+fn run_strategy(
+    strategy: Strategy,
+    params: &Parameters,
+    scaling: &ScalingResult,
+    held: &[f64],
+    rate_hz: f64,
+) -> Result<(Vec<f64>, Cost)> {
+    Ok(match strategy {
+        Strategy::Scale => {
+            let s = scaling.scaling_coefficient;
+            // Eq. 5.2: T_em' = s_EPS2HWA T_em
+            let cost = Cost {
+                multiply_adds: 1,
+                divisions: 0,
+                exponentials: 0,
+            };
+            (held.iter().map(|t| s * t).collect(), cost)
+        }
+        Strategy::Filter => {
+            let filter = ModelMatchingFilter::new(&params.eps, &params.hwa, rate_hz)?;
+            let mut runner = filter.runner();
+            let cost = Cost {
+                multiply_adds: filter.multiply_adds(),
+                divisions: 0,
+                exponentials: 0,
+            };
+            (held.iter().map(|&t| runner.step(t)).collect(), cost)
+        }
+        Strategy::Emulation => {
+            let data = emulation_data(params, rate_hz)?;
+            let mut ecu = Emulation::<f64>::new(&data);
+            let values = held.iter().map(|&t| ecu.step(t)).collect();
+            let sample = &held[..held.len().min(200)];
+            (values, emulation_cost(&data, sample).into())
+        }
+    })
+}
+
+/// The errors of `angle` against `reference` (both sampled alike over [0, 5 tau_HWA]).
+pub fn errors(reference: &[f64], angle: &[f64], excitation_samples: usize, interval: f64) -> Result<Errors> {
+    let n = reference.len().min(angle.len());
+    let undefined = |what: &str| Error::TimeConstant {
+        reason: format!("the EPS reference stays at 0 over {what}: its relative error is undefined"),
+    };
+    let window_pct = mean_relative_error(reference, angle, 0..excitation_samples.min(n))
+        .ok_or_else(|| undefined("the excitation window [0, tau]"))?;
+    let whole_window_pct = mean_relative_error(reference, angle, 0..n).ok_or_else(|| undefined("[0, 5 tau_HWA]"))?;
+    let first = samples_up_to(0.010, interval);
+    let max_after_10ms_pct = (first..n)
+        .filter(|&k| reference[k] != 0.0)
+        .map(|k| ((angle[k] - reference[k]) / reference[k]).abs() * 100.0)
+        .fold(0.0, f64::max);
+    Ok(Errors {
+        window_pct,
+        whole_window_pct,
+        max_after_10ms_pct,
+    })
+}
+
+/// The status of `errors` against `targets`.
+pub fn judge(errors: &Errors, targets: &Targets) -> Status {
+    let mut missed = Vec::new();
+    if errors.window_pct > targets.window_pct {
+        missed.push(format!("window {:.3} % > {} %", errors.window_pct, targets.window_pct));
+    }
+    if errors.whole_window_pct > targets.whole_window_pct {
+        missed.push(format!(
+            "whole window {:.3} % > {} %",
+            errors.whole_window_pct, targets.whole_window_pct
+        ));
+    }
+    if missed.is_empty() {
+        Status::Meets
+    } else {
+        Status::Misses(missed.join("; "))
+    }
+}
