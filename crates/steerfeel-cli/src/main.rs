@@ -5,6 +5,7 @@
 mod calibrate;
 mod figures;
 mod html;
+mod limits;
 mod matching;
 mod output;
 mod paper;
@@ -87,6 +88,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
                 | E::UnknownParameter { .. }
                 | E::Signal { .. }
                 | E::Malformed { .. }
+                | E::TooLarge { .. }
                 | E::InvalidSetting { .. }
                 | E::Stepping(_) => 2,
             };

@@ -2,8 +2,9 @@
 //! solver, the sampling of Eq. 4.4, tau_HWA's fraction, the tolerance and the first horizon.
 
 use anyhow::Result;
-use steerfeel::ExperimentConfig;
+use steerfeel::{ExperimentConfig, Sampling};
 
+use crate::limits::LimitArgs;
 use crate::solver::SolverArgs;
 
 /// The search options, flattened into each command that searches an amplitude.
@@ -25,6 +26,9 @@ pub struct SearchArgs {
     /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
     #[arg(long, default_value_t = 5.5)]
     pub horizon: f64,
+    /// The run-size limits, checked on the first horizon.
+    #[command(flatten)]
+    pub limits: LimitArgs,
 }
 
 impl SearchArgs {
@@ -32,9 +36,20 @@ impl SearchArgs {
     /// scaling study takes its settings from it: `ScalingConfig::from`).
     pub fn experiment_config(&self, amplitudes: Vec<f64>) -> Result<ExperimentConfig> {
         let defaults = ExperimentConfig::default();
+        let solver = self.solver.config()?;
+        if self.sample.is_finite() && self.sample > 0.0 && self.horizon.is_finite() {
+            // (Non-finite or non-positive values get the library's own message.)
+            self.limits.check(
+                &solver,
+                Sampling {
+                    t_end: self.horizon,
+                    interval: self.sample,
+                },
+            )?;
+        }
         Ok(ExperimentConfig {
             amplitudes,
-            solver: self.solver.config()?,
+            solver,
             sample_interval: self.sample,
             tau_fraction: self.tau_fraction.unwrap_or(defaults.tau_fraction),
             refine_tolerance: self.refine_tol,

@@ -8,6 +8,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
 use steerfeel::{simulate_kind, CoreError, Inputs, Port, Sampling, Signal, SystemKind, Table, Trajectory};
 
+use crate::limits::LimitArgs;
 use crate::output::Csv;
 use crate::params::ParamsArg;
 use crate::solver::{HintDivergence as _, SolverArgs};
@@ -82,6 +83,9 @@ pub struct SimulateArgs {
     /// Interval between CSV rows [s].
     #[arg(long, default_value_t = 1e-3)]
     pub sample: f64,
+    /// The run-size limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
     /// Also write the velocity states (omega_*, v_r) after the positions.
     #[arg(long)]
     pub velocities: bool,
@@ -217,6 +221,10 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         t_end: args.t_end,
         interval: args.sample,
     };
+    if args.sample.is_finite() && args.sample > 0.0 && args.t_end.is_finite() {
+        // (Non-finite or non-positive values get the library's own message.)
+        args.limits.check(&solver, sampling)?;
+    }
     let trajectory = match simulate_kind(args.system, &params, &inputs, solver, sampling) {
         // An input the system has no port for (a rack force on the HWA): name the option too.
         Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) => {

@@ -81,8 +81,8 @@ pub fn step_budget_hint(solver: &SolverConfig) -> String {
         SolverConfig::Rodas4(_) => "even the stiff solver cannot follow it: check the inputs (amplitude, frequency, \
                                     table) and the parameter file for values far outside their usual range"
             .into(),
-        _ => "the parameter set is likely stiff (a mode faster than the explicit method can follow): \
-              try --solver rodas4"
+        _ => "if the parameter set is stiff (a mode faster than the explicit method can follow), try \
+              --solver rodas4; if the inputs are very large or very fast, check them"
             .into(),
     }
 }

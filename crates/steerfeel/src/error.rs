@@ -71,6 +71,24 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A run would be larger than its limits ([`crate::RunLimits`]); refused before it starts.
+    #[error(
+        "{what} needs {} {unit}, more than the limit of {} (`{setting}`)",
+        Num(*needed),
+        Num(*limit)
+    )]
+    TooLarge {
+        /// The run, e.g. `5 s at a fixed step of 1e-12 s`.
+        what: String,
+        /// What it would need.
+        needed: f64,
+        /// `samples` or `steps`.
+        unit: &'static str,
+        /// The limit.
+        limit: f64,
+        /// The limit's name (a CLI flag `--max-samples` / `--max-steps`).
+        setting: &'static str,
+    },
     /// A data file (a study's `points.csv`, say) does not have the form expected.
     #[error("{file}: {message}")]
     Malformed {

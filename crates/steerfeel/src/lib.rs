@@ -84,7 +84,7 @@ mod study;
 pub use error::{Error, Result};
 pub use input::{Inputs, Signal, Table};
 pub use io::{number_text, NumberText, Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
-pub use run::{simulate, simulate_from, simulate_kind, solver_from_name, solver_from_options, Trajectory};
+pub use run::{simulate, simulate_from, simulate_kind, solver_from_name, solver_from_options, RunLimits, Trajectory};
 pub use steerfeel_core::*;
 pub use study::calibrate::{
     calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,

@@ -56,6 +56,10 @@ pub struct PaperArgs {
     pub members: Option<Vec<usize>>,
 }
 
+/// Most `--grid-points`: each is one HWA run of the family (about 5 ms each), so 10 000 take a
+/// minute on two cores.
+pub const MAX_GRID_POINTS: usize = 10_000;
+
 /// The experiment configuration the options describe.
 pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
     let mut amplitudes = args
@@ -63,8 +67,11 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
         .clone()
         .unwrap_or_else(|| steerfeel::PAPER_AMPLITUDES.to_vec());
     if let Some(n) = args.grid_points {
-        if n < 2 {
-            return Err(BadInput(format!("--grid-points {n}: expected at least 2")).into());
+        if !(2..=MAX_GRID_POINTS).contains(&n) {
+            return Err(BadInput(format!(
+                "--grid-points {n}: expected 2 to {MAX_GRID_POINTS} (each point is an HWA run)"
+            ))
+            .into());
         }
         for i in 0..n {
             let a = t_max * i as f64 / (n - 1) as f64;
