@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use steerfeel::{calibrate, CalibrationResult, CalibrationSpec};
 
-use crate::output::write_atomic;
+use crate::output::{check_output_files, write_all_atomic};
 use crate::params::ParamsArg;
 use crate::progress::{FitBar, GlobalOptions};
 use crate::solver::{HintDivergence as _, SolverArgs};
@@ -81,6 +81,9 @@ pub fn report_text(r: &CalibrationResult) -> String {
 pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     let base = args.params.load()?;
     let mut spec = CalibrationSpec::from_file(&args.spec)?;
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.report.as_deref().map(|p| ("--report", p)));
+    check_output_files(&outputs)?; // before the fit, not after it
     if args.solver.any_given() {
         spec.settings.solver = args.solver.config()?;
     }
@@ -94,13 +97,11 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
         result.start_cost,
         result.cost
     );
-    write_atomic(
-        &args.out,
-        format!("{header}{}", result.params.to_documented_toml()).as_bytes(),
-    )?;
-    if let Some(path) = &args.report {
-        write_atomic(path, report.as_bytes())?;
-    }
+    // The fitted file and the report are written together, or neither.
+    let fitted = format!("{header}{}", result.params.to_documented_toml());
+    let mut files = vec![(args.out.as_path(), fitted.as_bytes())];
+    files.extend(args.report.as_deref().map(|p| (p, report.as_bytes())));
+    write_all_atomic(&files)?;
     print!("{report}");
     Ok(())
 }

@@ -64,11 +64,15 @@ impl std::fmt::Display for BadInput {
     }
 }
 
-/// The exit code for an error: 2 for bad usage or input, 1 for a run that failed.
+/// The exit code for an error: 2 for bad usage or input, 1 for a run that failed, 3 for an output
+/// that could not be written after the run (the README's table).
 fn exit_code(err: &anyhow::Error) -> u8 {
     for cause in err.chain() {
         if cause.downcast_ref::<BadInput>().is_some() {
             return 2;
+        }
+        if cause.downcast_ref::<output::WriteFailed>().is_some() {
+            return 3;
         }
         let library = cause
             .downcast_ref::<steerfeel::Error>()
@@ -108,7 +112,12 @@ fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// The exit code after SIGINT or SIGTERM (128 + SIGINT, as shells report an interrupted command).
+const INTERRUPTED: i32 = 130;
+
 fn main() -> ExitCode {
+    // On SIGINT or SIGTERM no file of an unfinished write is left, temporary ones included.
+    let _ = ctrlc::set_handler(|| output::remove_unfinished_and_exit(INTERRUPTED));
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -116,11 +125,67 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    match run(cli) {
+    let outcome = run(cli);
+    match &outcome {
+        Ok(()) => output::finish(),
+        Err(_) => output::discard(),
+    }
+    match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("steerfeel: error: {err:#}");
             ExitCode::from(exit_code(&err))
+        }
+    }
+}
+
+#[cfg(test)]
+mod exit_code_tests {
+    use super::*;
+
+    /// The README's exit-code table, row by row: what kind of error gets which code.
+    #[test]
+    fn each_kind_of_error_gets_the_code_of_the_readme_table() {
+        let diverged = steerfeel::Error::Diverged {
+            time: 1.0,
+            variable: "omega_wg",
+            value: f64::NAN,
+            step: 1e-5,
+        };
+        let out_of_steps = steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget {
+            start: 0.0,
+            time: 1e-9,
+            end: 1.0,
+            steps: 10_000,
+        });
+        let too_large = steerfeel::Error::TooLarge {
+            what: "1e9 s".into(),
+            needed: 1e12,
+            unit: "samples",
+            limit: 1e7,
+            setting: "max_samples",
+        };
+        let cases: Vec<(anyhow::Error, u8)> = vec![
+            (anyhow::Error::new(diverged), 1),
+            (anyhow::Error::new(out_of_steps), 1),
+            (anyhow::Error::new(steerfeel::Error::Optimizer("no".into())), 1),
+            (anyhow::Error::new(BadInput("--range 4,1".into())), 2),
+            (anyhow::Error::new(too_large), 2),
+            (
+                anyhow::Error::new(steerfeel::Error::UnknownParameter {
+                    path: "eps.x".into(),
+                    hint: String::new(),
+                }),
+                2,
+            ),
+            (
+                anyhow::Error::new(output::WriteFailed("out.csv: cannot write".into())),
+                3,
+            ),
+            (anyhow::Error::new(BadInput("inner".into())).context("outer"), 2),
+        ];
+        for (err, code) in cases {
+            assert_eq!(exit_code(&err), code, "{err:#}");
         }
     }
 }

@@ -388,11 +388,11 @@ impl Format {
     }
 }
 
-/// Draws `fig` into `path` (format from its extension), whole or not at all.
-pub fn write_figure_to(fig: &Figure, path: &Path) -> Result<()> {
+/// `fig` drawn in the format `path` names (its extension), as the file's bytes.
+pub fn render_for(fig: &Figure, path: &Path) -> Result<Vec<u8>> {
     match Format::of(path)? {
-        Format::Svg => write_atomic(path, render_svg(fig)?.as_bytes()),
-        Format::Png => write_atomic(path, &render_png(fig)?),
+        Format::Svg => Ok(render_svg(fig)?.into_bytes()),
+        Format::Png => render_png(fig),
     }
 }
 

@@ -3,13 +3,13 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
 use steerfeel::{simulate_kind, CoreError, Inputs, Port, Sampling, Signal, SystemKind, Table, Trajectory};
 
 use crate::limits::LimitArgs;
-use crate::output::Csv;
+use crate::output::{check_output_dir, check_output_files, write_all_atomic, Csv};
 use crate::params::ParamsArg;
 use crate::solver::{HintDivergence as _, SolverArgs};
 use crate::{figures, plot, BadInput};
@@ -156,6 +156,7 @@ pub fn motor_signal(args: &SimulateArgs, default_duration: f64) -> Result<Signal
 
 /// Builds a motor torque signal from its options.
 pub fn signal_from(o: &SignalOptions, default_duration: f64) -> Result<Signal> {
+    check_applies(o)?;
     let duration = o.duration.unwrap_or(default_duration);
     let amplitude = |input: &str| need(o.amplitude.or(o.default_amplitude), "--amplitude", input, o.kind_flag);
     let signal = match o.kind {
@@ -189,6 +190,37 @@ pub fn signal_from(o: &SignalOptions, default_duration: f64) -> Result<Signal> {
     Ok(signal)
 }
 
+/// An option given for a shape that does not use it is an input error, not silently ignored
+/// (`--frequency` with a pulse, `--amplitude` with a table, `--table` with a step).
+fn check_applies(o: &SignalOptions) -> Result<()> {
+    let (name, takes): (&str, &[&str]) = match o.kind {
+        InputKind::Pulse => ("pulse", &["--amplitude", "--duration", "--start"]),
+        InputKind::Step => ("step", &["--amplitude", "--start"]),
+        InputKind::Ramp => ("ramp", &[o.rate_flag, "--duration", "--start"]),
+        InputKind::Sine => ("sine", &["--amplitude", "--frequency", "--start"]),
+        InputKind::Table => ("table", &["--table"]),
+    };
+    let given = [
+        ("--amplitude", o.amplitude.is_some()),
+        ("--duration", o.duration.is_some()),
+        ("--frequency", o.frequency.is_some()),
+        (o.rate_flag, o.rate.is_some()),
+        ("--table", o.table.is_some()),
+        ("--start", o.start != 0.0),
+    ];
+    for (flag, is_given) in given {
+        if is_given && !takes.contains(&flag) {
+            return Err(BadInput(format!(
+                "{flag} does not apply to {} {name} (it takes {})",
+                o.kind_flag,
+                takes.join(", ")
+            ))
+            .into());
+        }
+    }
+    Ok(())
+}
+
 fn table_signal(path: Option<&PathBuf>) -> Result<Signal> {
     Ok(match path {
         Some(p) => Signal::Table(Table::from_csv_path(p)?),
@@ -216,6 +248,17 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     if let Some(path) = &args.plot {
         plot::Format::of(path)?; // fail before the run, not after it
     }
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.plot.as_deref().map(|p| ("--plot", p)));
+    let dir_files = args
+        .plot_dir
+        .as_ref()
+        .map(|dir| ["trajectory.svg", "trajectory.png"].map(|f| dir.join(f)));
+    if let Some(dir) = &args.plot_dir {
+        check_output_dir("--plot-dir", dir)?;
+    }
+    outputs.extend(dir_files.iter().flatten().map(|p| ("--plot-dir", p.as_path())));
+    check_output_files(&outputs)?;
     let solver = args.solver.config()?;
     let sampling = Sampling {
         t_end: args.t_end,
@@ -232,13 +275,18 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         }
         other => other.hint_divergence(&solver)?,
     };
-    write_trajectory(&trajectory, args.velocities, &args.out)?;
-    write_plots(args, &trajectory)
+    // The CSV and the plots are written together, or none of them.
+    let csv = trajectory_csv(&trajectory, args.velocities)?;
+    let plots = plot_files(args, &trajectory)?;
+    let mut files = vec![(args.out.as_path(), csv.as_slice())];
+    files.extend(plots.iter().map(|(path, bytes)| (path.as_path(), bytes.as_slice())));
+    write_all_atomic(&files)
 }
 
-fn write_plots(args: &SimulateArgs, trajectory: &Trajectory) -> Result<()> {
+/// The plot files asked for (`--plot FILE`, `--plot-dir DIR`) and their bytes.
+fn plot_files(args: &SimulateArgs, trajectory: &Trajectory) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     if args.plot.is_none() && args.plot_dir.is_none() {
-        return Ok(());
+        return Ok(Vec::new());
     }
     let title = format!(
         "{} under a {} motor torque",
@@ -246,14 +294,18 @@ fn write_plots(args: &SimulateArgs, trajectory: &Trajectory) -> Result<()> {
         input_name(args.input)
     );
     let fig = figures::trajectory_figure(trajectory, &title);
+    let mut files = Vec::new();
     if let Some(path) = &args.plot {
-        plot::write_figure_to(&fig, path)?;
+        files.push((path.clone(), plot::render_for(&fig, path)?));
     }
     if let Some(dir) = &args.plot_dir {
-        std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the plot folder", dir.display()))?;
-        plot::write_figure(&fig, dir)?;
+        files.push((
+            dir.join(format!("{}.svg", fig.stem)),
+            plot::render_svg(&fig)?.into_bytes(),
+        ));
+        files.push((dir.join(format!("{}.png", fig.stem)), plot::render_png(&fig)?));
     }
-    Ok(())
+    Ok(files)
 }
 
 fn input_name(input: InputKind) -> &'static str {
@@ -267,7 +319,8 @@ fn input_name(input: InputKind) -> &'static str {
 }
 
 /// Writes `t` and the position columns (and the velocities if asked) of a trajectory.
-pub fn write_trajectory(trajectory: &Trajectory, velocities: bool, path: &std::path::Path) -> Result<()> {
+/// The trajectory CSV: `t` and the positions (and with `velocities` the velocities).
+pub fn trajectory_csv(trajectory: &Trajectory, velocities: bool) -> Result<Vec<u8>> {
     let n_pos = trajectory.width() / 2;
     let n_cols = if velocities { trajectory.width() } else { n_pos };
     let mut header = vec!["t"];
@@ -276,5 +329,5 @@ pub fn write_trajectory(trajectory: &Trajectory, velocities: bool, path: &std::p
     for (k, &t) in trajectory.times().iter().enumerate() {
         csv.row(std::iter::once(Some(t)).chain(trajectory.row(k)[..n_cols].iter().map(|&v| Some(v))))?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
 }

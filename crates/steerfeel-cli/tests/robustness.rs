@@ -128,7 +128,132 @@ const CASES: &[Case] = &[
         code: 1,
         message: "inputs are very large or very fast",
     },
+    // Accepted nonsense: options that do not apply to the input, an output named twice.
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--table",
+            "t.csv",
+            "--out",
+            "OUT",
+        ],
+        code: 2,
+        message: "--table does not apply to --input pulse (it takes --amplitude, --duration, --start)",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--frequency",
+            "2",
+            "--out",
+            "OUT",
+        ],
+        code: 2,
+        message: "--frequency does not apply to --input pulse",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--rate",
+            "2",
+            "--out",
+            "OUT",
+        ],
+        code: 2,
+        message: "--rate does not apply to --input pulse",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--input",
+            "table",
+            "--table",
+            "t.csv",
+            "--amplitude",
+            "2",
+            "--out",
+            "OUT",
+        ],
+        code: 2,
+        message: "--amplitude does not apply to --input table (it takes --table)",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--out",
+            "same.svg",
+            "--plot",
+            "same.svg",
+        ],
+        code: 2,
+        message: "--plot same.svg: is also the file of --out: each output needs its own path",
+    },
+    // Checked too late: unwritable outputs are refused before the run or the fit.
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--out",
+            "/proc/x.csv",
+        ],
+        code: 2,
+        message: "--out /proc/x.csv: cannot be written",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--out",
+            "OUT",
+            "--plot",
+            "nowhere/p.svg",
+        ],
+        code: 2,
+        message: "--plot nowhere/p.svg: the folder nowhere does not exist",
+    },
+    Case {
+        args: &["calibrate", "--spec", SPEC, "--out", "/proc/f.toml"],
+        code: 2,
+        message: "--out /proc/f.toml: cannot be written",
+    },
+    Case {
+        args: &["calibrate", "--spec", SPEC, "--out", "OUT", "--report", "/proc/r.txt"],
+        code: 2,
+        message: "--report /proc/r.txt: cannot be written",
+    },
+    Case {
+        args: &["paper", "--out", "/proc/p"],
+        code: 2,
+        message: "--out /proc/p: cannot be created",
+    },
 ];
+
+/// The paper's calibration spec.
+const SPEC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../calibration/paper.toml");
 
 #[test]
 fn each_input_that_once_aborted_or_hung_gets_its_exit_code_and_message() {
@@ -156,5 +281,55 @@ fn each_input_that_once_aborted_or_hung_gets_its_exit_code_and_message() {
         assert!(!out.exists(), "{args:?} left {}", out.display());
         let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
         assert!(left.is_empty(), "{args:?} left files: {left:?}");
+    }
+}
+
+/// SIGINT or SIGTERM at any moment of `paper --out DIR` (about 0.1 s of work and 18 files) once
+/// left hidden `.NAME.PID.tmp` files and a subset of the files; now the folder holds all of the
+/// run's files or none, and never a temporary one.
+#[cfg(unix)]
+#[test]
+fn a_signal_during_a_run_leaves_all_its_files_or_none() {
+    let whole = {
+        let dir = tempfile::tempdir().unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_steerfeel"))
+            .args(["paper", "-q", "--out"])
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        std::fs::read_dir(dir.path().join("out")).unwrap().count()
+    };
+    for i in 0..24u64 {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_steerfeel"))
+            .args(["paper", "-q", "--out"])
+            .arg(&out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        // Delays spread over the run, its writing phase included (deterministic, not random).
+        std::thread::sleep(std::time::Duration::from_millis(5 * i + (i * 7) % 5));
+        let signal = if i % 2 == 0 { "-INT" } else { "-TERM" };
+        let _ = Command::new("kill").args([signal, &child.id().to_string()]).status();
+        let _ = child.wait();
+        let files: Vec<String> = std::fs::read_dir(&out)
+            .map(|d| {
+                d.flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        assert!(
+            files.iter().all(|f| !f.ends_with(".tmp")),
+            "after {signal} at step {i}: {files:?}"
+        );
+        assert!(
+            files.is_empty() || files.len() == whole,
+            "after {signal} at step {i}: {} of {whole} files: {files:?}",
+            files.len()
+        );
     }
 }

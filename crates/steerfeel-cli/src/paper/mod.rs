@@ -15,7 +15,7 @@ use steerfeel::{run_experiment, scaling_coefficient, ExperimentConfig, Experimen
 
 use crate::figures::MemberChoice;
 use crate::html::command_line;
-use crate::output::write_atomic;
+use crate::output::{check_output_dir, write_atomic};
 use crate::params::ParamsArg;
 use crate::progress::{Bar, GlobalOptions};
 use crate::search::SearchArgs;
@@ -90,6 +90,9 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     }
     let params = args.params.load()?;
     let config = config(args, params.excitation.reference_amplitude)?;
+    if let Some(dir) = &args.out {
+        check_output_dir("--out", dir)?; // before the run, not after it
+    }
     // Checked before the long run, so a bad --members fails at once.
     let choice = MemberChoice::new(args.members.as_deref(), config.amplitudes.len())?;
     let bar = Bar::new(global);

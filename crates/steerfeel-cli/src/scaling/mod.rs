@@ -23,7 +23,7 @@ use steerfeel::scaling::{
 };
 use steerfeel::{Parameters, ScalingConfig};
 
-use crate::output::write_atomic;
+use crate::output::{check_output_dir, write_atomic};
 use crate::params::ParamsArg;
 use crate::progress::{GlobalOptions, StudyBar};
 use crate::search::SearchArgs;
@@ -341,7 +341,7 @@ fn evaluate(
     global: GlobalOptions,
 ) -> Result<()> {
     if let Some(dir) = &run.out {
-        create_dir(dir)?;
+        check_output_dir("--out", dir)?; // before the run, not after it
     }
     let bar = StudyBar::new(global);
     let results = run_design(base, design, config, shard, &bar)?;
