@@ -1,0 +1,159 @@
+//! `steerfeel-fmu --system eps|hwa|rwa --out FILE.fmu`: builds the FMU of one steering model.
+//!
+//! cargo-fmi's `bundle` (run in-process, release profile) builds the model's shared library
+//! (`fmus/<system>`) and packs it with the modelDescription.xml it derives from the library's
+//! variables; this command then completes that description with what cargo-fmi 0.3.0 cannot write
+//! (units, log categories, the absent capabilities declared `false`: see
+//! `steerfeel_fmu::description::complete`), drops the generation date, and writes the FMU with
+//! fixed zip timestamps, so the same sources and toolchain give the same file. Written to a
+//! temporary file beside `--out`, then renamed. Exit codes: 0 done, 1 failed, 2 bad usage.
+
+use std::fs::File;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{bail, Context, Result};
+use clap::Parser;
+use fmi::schema::fmi3::Fmi3ModelDescription;
+use steerfeel_fmu::description::complete;
+use steerfeel_fmu::{Layout, SystemKind};
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
+
+/// The systems, as `steerfeel simulate --system` names them.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum System {
+    /// Column EPS, 5 DOF.
+    Eps,
+    /// SBW hand wheel actuator (HWA), 4 DOF.
+    Hwa,
+    /// SBW road wheel actuator (RWA), 4 DOF.
+    Rwa,
+}
+
+impl System {
+    fn kind(self) -> SystemKind {
+        match self {
+            System::Eps => SystemKind::Eps,
+            System::Hwa => SystemKind::Hwa,
+            System::Rwa => SystemKind::Rwa,
+        }
+    }
+}
+
+/// Builds the FMI 3.0 FMU (co-simulation and model exchange) of one steerfeel model.
+#[derive(Debug, Parser)]
+#[command(name = "steerfeel-fmu", version)]
+struct Args {
+    /// Which model.
+    #[arg(long, value_enum)]
+    system: System,
+    /// The FMU file to write (e.g. eps.fmu).
+    #[arg(long, value_name = "FILE.fmu")]
+    out: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("steerfeel-fmu: error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The workspace of the FMU crates (this package's parent).
+fn workspace_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn run(args: &Args) -> Result<()> {
+    let kind = args.system.kind();
+    let package = format!("steerfeel-fmu-{}", kind.name());
+    // Absolute before entering the FMU workspace (cargo-fmi works in the current directory).
+    let out = std::path::absolute(&args.out).with_context(|| format!("{}: not a usable path", args.out.display()))?;
+    let workspace = workspace_dir();
+    std::env::set_current_dir(&workspace)
+        .with_context(|| format!("{}: cannot enter the FMU workspace", workspace.display()))?;
+    let metadata = cargo_metadata::MetadataCommand::new()
+        .no_deps()
+        .exec()
+        .context("cargo metadata of the FMU workspace")?;
+    let built = metadata
+        .target_directory
+        .as_std_path()
+        .join("fmu")
+        .join(format!("steerfeel_{}.fmu", kind.name()));
+    cargo_fmi::entrypoint_from(["cargo-fmi", "bundle", "--package", package.as_str(), "--release"])
+        .with_context(|| format!("cargo fmi bundle --package {package} --release"))?;
+    let fmu = rewrite(&built, Layout::of(kind)).with_context(|| format!("{}: completing the FMU", built.display()))?;
+    write_whole(&out, &fmu)?;
+    println!(
+        "{}: {} FMU (FMI 3.0, co-simulation and model exchange)",
+        args.out.display(),
+        kind.title()
+    );
+    Ok(())
+}
+
+/// The FMU at `path` with its modelDescription.xml completed, every entry stored with the same
+/// fixed timestamp (1980-01-01, zip's epoch).
+fn rewrite(path: &Path, layout: &Layout) -> Result<Vec<u8>> {
+    let mut archive = ZipArchive::new(File::open(path)?)?;
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default());
+    let mut out = ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    out.set_comment("steerfeel-fmu (cargo-fmi 0.3.0, fmi-export 0.3.0)")?;
+    let mut saw_description = false;
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i)?;
+        let name = entry.name().to_string();
+        if entry.is_dir() {
+            out.add_directory(name, options)?;
+            continue;
+        }
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes)?;
+        if name == "modelDescription.xml" {
+            bytes = completed_description(&bytes, layout)?.into_bytes();
+            saw_description = true;
+        }
+        let mode = entry.unix_mode().unwrap_or(0o644);
+        out.start_file(name, options.unix_permissions(mode))?;
+        out.write_all(&bytes)?;
+    }
+    if !saw_description {
+        bail!("no modelDescription.xml in the FMU");
+    }
+    Ok(out.finish()?.into_inner())
+}
+
+fn completed_description(xml: &[u8], layout: &Layout) -> Result<String> {
+    let xml = std::str::from_utf8(xml).context("modelDescription.xml is not UTF-8")?;
+    let mut description: Fmi3ModelDescription =
+        fmi::schema::deserialize(xml).context("reading modelDescription.xml")?;
+    complete(&mut description, layout)?;
+    // The date cargo-fmi writes would make every build differ; the version says what it is.
+    description.generation_date_and_time = None;
+    description.generation_tool = Some("steerfeel-fmu (cargo-fmi 0.3.0, fmi-export 0.3.0)".to_string());
+    Ok(fmi::schema::serialize(&description, false)?)
+}
+
+/// Writes `bytes` to `path` whole or not at all (a temporary file beside it, then a rename).
+fn write_whole(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let file_name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(".{}.tmp", file_name.to_string_lossy()));
+    std::fs::write(&tmp, bytes).with_context(|| format!("{}: cannot write", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot rename to {}", tmp.display(), path.display()))?;
+    Ok(())
+}

@@ -1,0 +1,623 @@
+//! The FMU model: one of steerfeel's three steering models behind fmi-export's `Model`,
+//! `UserModel`, `ModelGetSet` and `ModelGetSetStates` traits.
+//!
+//! Co-simulation: `doStep` advances steerfeel-core's [`AnySimulator`] (the object-safe stepping
+//! layer, [`DynSimulator`]) with the inputs held over the communication step, with the solver the
+//! `solver.*` parameters choose (default: `SolverConfig::DEFAULT`, Dopri5 at rtol 1e-6, atol 1e-8).
+//! Model exchange: the importer integrates; the derivatives are the model's
+//! `System::rhs(t, &x, &u, &mut dx)` at the state and inputs it set.
+//!
+//! Every value the importer sets is checked: a parameter against its schema constraint, a solver
+//! setting against the solver's, an input or a state for being finite; a bad one is refused with
+//! `fmi3Error` and a message in the log category `logStatusError`, and the FMU keeps its former
+//! value.
+
+use std::marker::PhantomData;
+
+use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
+use fmi_export::fmi3::{
+    CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelLoggingCategory, ModelState, UserModel,
+};
+use steerfeel_core::{
+    AnySimulator, Dopri5, DynSimulator, Rk4, Rodas4, Simulator, SolverConfig, System, SystemKind, Tolerances,
+    SOLVER_NAMES,
+};
+
+use crate::params::SystemParams;
+use crate::variables::{DerivedOutput, Layout, Role, SolverSetting, Variable, DEFAULT_METHOD};
+
+/// Which of the three models an FMU type holds, at the type level (fmi-export's `Model` needs
+/// `Default` and constants per type).
+pub trait FmuKind: 'static {
+    /// The model.
+    const KIND: SystemKind;
+    /// The number of state variables.
+    const STATES: usize;
+    /// The FMU's model name.
+    const MODEL_NAME: &'static str;
+    /// The instantiation token: changes with the crate's version, whose variables it describes.
+    const TOKEN: &'static str;
+}
+
+macro_rules! fmu_kind {
+    ($(#[$doc:meta])* $name:ident, $kind:ident, $model:ident, $lower:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, Default)]
+        pub struct $name;
+
+        impl FmuKind for $name {
+            const KIND: SystemKind = SystemKind::$kind;
+            const STATES: usize = steerfeel_core::$model::N;
+            const MODEL_NAME: &'static str = concat!("steerfeel_", $lower);
+            const TOKEN: &'static str = concat!("{steerfeel-", $lower, "-", env!("CARGO_PKG_VERSION"), "}");
+        }
+    };
+}
+
+fmu_kind!(
+    /// The column EPS (Eqs. 3.1 to 3.5).
+    EpsKind, Eps, Eps, "eps"
+);
+fmu_kind!(
+    /// The SBW hand wheel actuator (Eqs. 3.6 to 3.9).
+    HwaKind, Hwa, Hwa, "hwa"
+);
+fmu_kind!(
+    /// The SBW road wheel actuator (Eqs. 3.10 to 3.13).
+    RwaKind, Rwa, Rwa, "rwa"
+);
+
+/// The EPS FMU.
+pub type EpsFmu = SteeringFmu<EpsKind>;
+/// The HWA FMU.
+pub type HwaFmu = SteeringFmu<HwaKind>;
+/// The RWA FMU.
+pub type RwaFmu = SteeringFmu<RwaKind>;
+
+/// The log categories (modelDescription.xml `LogCategories`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+pub enum LogCategory {
+    /// `logStatusError`: every call that returns a status other than OK says why. On from
+    /// instantiation, whatever `loggingOn` says (like the Reference FMUs' errors).
+    #[default]
+    StatusError,
+    /// `logCalls`: a trace of the FMI calls (debug logging).
+    Calls,
+}
+
+impl LogCategory {
+    /// The category's name in modelDescription.xml.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::StatusError => "logStatusError",
+            Self::Calls => "logCalls",
+        }
+    }
+
+    /// What the category logs.
+    pub const fn description(self) -> &'static str {
+        match self {
+            Self::StatusError => "Why a call did not return fmi3OK (always on from instantiation)",
+            Self::Calls => "A trace of the FMI calls",
+        }
+    }
+}
+
+impl core::fmt::Display for LogCategory {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl core::str::FromStr for LogCategory {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::all_categories()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| format!("unknown log category `{s}`: expected logStatusError or logCalls"))
+    }
+}
+
+impl ModelLoggingCategory for LogCategory {
+    fn all_categories() -> impl Iterator<Item = Self> {
+        [Self::StatusError, Self::Calls].into_iter()
+    }
+    fn trace_category() -> Self {
+        Self::Calls
+    }
+    fn error_category() -> Self {
+        Self::StatusError
+    }
+}
+
+/// The solver settings as the importer set them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverSettings {
+    /// Index into [`SOLVER_NAMES`].
+    pub method: i32,
+    /// Relative tolerance (dopri5, rodas4).
+    pub rtol: f64,
+    /// Absolute tolerance (dopri5, rodas4).
+    pub atol: f64,
+    /// RK4's step [s].
+    pub rk4_step: f64,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        Self {
+            method: SOLVER_NAMES.iter().position(|n| *n == DEFAULT_METHOD).unwrap_or(0) as i32,
+            rtol: SolverConfig::DEFAULT_RTOL,
+            atol: SolverConfig::DEFAULT_ATOL,
+            rk4_step: SolverConfig::DEFAULT_DT,
+        }
+    }
+}
+
+impl SolverSettings {
+    /// The solver these settings choose, checked.
+    pub fn config(&self) -> Result<SolverConfig, String> {
+        let tol = Tolerances {
+            rtol: self.rtol,
+            atol: self.atol,
+        };
+        let name = usize::try_from(self.method).ok().and_then(|i| SOLVER_NAMES.get(i));
+        let config = match name.copied() {
+            Some("rk4") => SolverConfig::Rk4(Rk4::new(self.rk4_step).map_err(|e| format!("solver.rk4_step: {e}"))?),
+            Some("dopri5") => SolverConfig::Dopri5(Dopri5 { tol }),
+            Some("rodas4") => SolverConfig::Rodas4(Rodas4 { tol }),
+            _ => {
+                let methods: Vec<String> = SOLVER_NAMES
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| format!("{i} ({n})"))
+                    .collect();
+                return Err(format!(
+                    "solver.method = {}: expected one of {}",
+                    self.method,
+                    methods.join(", ")
+                ));
+            }
+        };
+        config.validate().map_err(|e| format!("solver: {e}"))?;
+        Ok(config)
+    }
+}
+
+/// One steering model as an FMU instance's model: its parameters, solver settings and
+/// simulator (state, time, held inputs).
+#[derive(Debug, Clone)]
+pub struct SteeringFmu<K: FmuKind> {
+    params: SystemParams,
+    solver: SolverSettings,
+    sim: AnySimulator,
+    /// The time the importer last gave (model exchange: `fmi3SetTime`) [s].
+    time: f64,
+    layout: &'static Layout,
+    kind: PhantomData<K>,
+}
+
+impl<K: FmuKind> Default for SteeringFmu<K> {
+    fn default() -> Self {
+        let params = SystemParams::defaults(K::KIND);
+        Self {
+            params,
+            solver: SolverSettings::default(),
+            sim: params.simulator(SolverConfig::DEFAULT),
+            time: 0.0,
+            layout: Layout::of(K::KIND),
+            kind: PhantomData,
+        }
+    }
+}
+
+impl<K: FmuKind> SteeringFmu<K> {
+    /// The parameters.
+    pub fn params(&self) -> &SystemParams {
+        &self.params
+    }
+
+    /// The simulator (state, time, held inputs).
+    pub fn simulator(&self) -> &AnySimulator {
+        &self.sim
+    }
+
+    /// The variable behind index `vr` (value reference minus one), or the logged error.
+    fn variable(
+        &self,
+        vr: binding::fmi3ValueReference,
+        context: &dyn Context<Self>,
+    ) -> Result<&'static Variable, Fmi3Error> {
+        self.layout.get(vr).ok_or_else(|| {
+            log_error(context, format_args!("no variable has value reference {}", vr + 1));
+            Fmi3Error::Error
+        })
+    }
+
+    /// A new simulator for the current parameters and solver, with the state, time and inputs
+    /// of the old one.
+    fn rebuild(&self, params: SystemParams, solver: SolverSettings) -> Result<AnySimulator, String> {
+        let mut sim = params.simulator(solver.config()?);
+        sim.set_state(self.sim.time(), self.sim.state())
+            .map_err(|e| e.to_string())?;
+        for &port in self.sim.ports() {
+            let value = self.sim.input(port).map_err(|e| e.to_string())?;
+            sim.set_input(port, value).map_err(|e| e.to_string())?;
+        }
+        Ok(sim)
+    }
+
+    /// The state derivatives at the held state and inputs (Eqs. 3.1-3.5, 3.6-3.9, 3.10-3.13 via
+    /// the model's `System::rhs`), into `dx` (one value per state).
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), Fmi3Error> {
+        fn rhs<S: System<N>, const N: usize>(sim: &Simulator<S, N>, t: f64, dx: &mut [f64]) -> Result<(), Fmi3Error> {
+            let dx: &mut [f64; N] = dx.try_into().map_err(|_| Fmi3Error::Error)?;
+            sim.system().rhs(t, sim.state_array(), sim.inputs(), dx);
+            Ok(())
+        }
+        match &self.sim {
+            AnySimulator::Eps(s) => rhs(s, self.time, dx),
+            AnySimulator::Hwa(s) => rhs(s, self.time, dx),
+            AnySimulator::Rwa(s) => rhs(s, self.time, dx),
+        }
+    }
+
+    fn float64_value(&self, v: &Variable, context: &dyn Context<Self>) -> Result<f64, Fmi3Error> {
+        Ok(match v.role {
+            Role::Parameter { section, field } => self.params.get(section, field.key).ok_or(Fmi3Error::Error)?,
+            Role::Solver(SolverSetting::RelativeTolerance) => self.solver.rtol,
+            Role::Solver(SolverSetting::AbsoluteTolerance) => self.solver.atol,
+            Role::Solver(SolverSetting::Rk4Step) => self.solver.rk4_step,
+            Role::Solver(SolverSetting::Method) => {
+                log_error(
+                    context,
+                    format_args!("{} is an Int32: read it with fmi3GetInt32", v.name),
+                );
+                return Err(Fmi3Error::Error);
+            }
+            Role::Input(port) => self.sim.input(port).map_err(|_| Fmi3Error::Error)?,
+            Role::State(i) => self.sim.state()[i],
+            Role::Derivative(i) => {
+                let mut dx = vec![0.0; self.sim.state().len()];
+                self.derivatives(&mut dx)?;
+                dx[i]
+            }
+            Role::Output(DerivedOutput::TorsionBarTorque) => self
+                .params
+                .torsion_bar_torque(self.sim.state())
+                .ok_or(Fmi3Error::Error)?,
+            Role::Output(DerivedOutput::MotorShaftTorque) => self.params.motor_shaft_torque(self.sim.state()),
+        })
+    }
+
+    fn set_float64_value(&mut self, v: &Variable, value: f64, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
+        let refuse = |why: core::fmt::Arguments<'_>| {
+            log_error(
+                context,
+                format_args!("{} = {value}: {why}; the value is unchanged", v.name),
+            );
+            Fmi3Error::Error
+        };
+        match v.role {
+            Role::Parameter { section, field } => {
+                if !field.constraint.admits(value) {
+                    return Err(refuse(format_args!(
+                        "expected {} ({})",
+                        field.constraint.expected(),
+                        field.unit
+                    )));
+                }
+                let mut params = self.params;
+                let slot = params
+                    .section_mut(section)
+                    .and_then(|s| s.get_mut(field.key))
+                    .ok_or(Fmi3Error::Error)?;
+                *slot = value;
+                self.sim = self
+                    .rebuild(params, self.solver)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
+                self.params = params;
+            }
+            Role::Solver(setting) => {
+                let mut solver = self.solver;
+                match setting {
+                    SolverSetting::RelativeTolerance => solver.rtol = value,
+                    SolverSetting::AbsoluteTolerance => solver.atol = value,
+                    SolverSetting::Rk4Step => solver.rk4_step = value,
+                    SolverSetting::Method => return Err(refuse(format_args!("an Int32: set it with fmi3SetInt32"))),
+                }
+                // Settings of a solver not chosen are checked too (a bad rtol is refused even
+                // while rk4 is chosen) so that switching the method cannot fail later.
+                let check_all = [0, 1, 2].map(|method| SolverSettings { method, ..solver }.config());
+                if let Some(Err(e)) = check_all.into_iter().find(Result::is_err) {
+                    return Err(refuse(format_args!("{e}")));
+                }
+                self.sim = self
+                    .rebuild(self.params, solver)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
+                self.solver = solver;
+            }
+            Role::Input(port) => {
+                if !value.is_finite() {
+                    return Err(refuse(format_args!(
+                        "expected a finite {} in {}",
+                        port.name(),
+                        port.unit()
+                    )));
+                }
+                self.sim
+                    .set_input(port, value)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
+            }
+            Role::State(i) => {
+                if !value.is_finite() {
+                    return Err(refuse(format_args!("expected a finite start value of the state")));
+                }
+                let mut x = self.sim.state().to_vec();
+                x[i] = value;
+                let t = self.sim.time();
+                self.sim.set_state(t, &x).map_err(|e| refuse(format_args!("{e}")))?;
+            }
+            Role::Derivative(_) | Role::Output(_) => {
+                return Err(refuse(format_args!("calculated by the FMU, it cannot be set")));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn log_error<M: UserModel<LoggingCategory = LogCategory>>(context: &dyn Context<M>, message: core::fmt::Arguments<'_>) {
+    context.log(Fmi3Error::Error.into(), LogCategory::StatusError, message);
+}
+
+impl<K: FmuKind> Model for SteeringFmu<K> {
+    const MODEL_NAME: &'static str = K::MODEL_NAME;
+    const INSTANTIATION_TOKEN: &'static str = K::TOKEN;
+    const MAX_EVENT_INDICATORS: usize = 0;
+    const SUPPORTS_MODEL_EXCHANGE: bool = true;
+    const SUPPORTS_CO_SIMULATION: bool = true;
+    const SUPPORTS_SCHEDULED_EXECUTION: bool = false;
+
+    fn build_metadata(
+        variables: &mut fmi::schema::fmi3::ModelVariables,
+        model_structure: &mut fmi::schema::fmi3::ModelStructure,
+        vr_offset: u32,
+        _prefix: Option<&str>,
+    ) -> u32 {
+        crate::description::append_variables(Layout::of(K::KIND), variables, model_structure, vr_offset)
+    }
+
+    fn set_start_values(&mut self) {
+        *self = Self::default();
+    }
+
+    fn validate_variable_setting(vr: binding::fmi3ValueReference, state: &ModelState) -> Result<(), &'static str> {
+        let before_initialization = matches!(
+            state,
+            ModelState::Instantiated | ModelState::InitializationMode | ModelState::ConfigurationMode
+        );
+        match Layout::of(K::KIND).get(vr).map(|v| v.role) {
+            None => Err("no variable has this value reference"),
+            Some(Role::Parameter { .. } | Role::Solver(_)) if !before_initialization => {
+                Err("a fixed parameter: it can be set only before fmi3ExitInitializationMode")
+            }
+            Some(Role::State(_)) if !before_initialization => Err(
+                "a state: its start value can be set only before fmi3ExitInitializationMode (model exchange: fmi3SetContinuousStates)",
+            ),
+            Some(Role::Derivative(_) | Role::Output(_)) => Err("calculated by the FMU, it cannot be set"),
+            Some(Role::Input(_)) if matches!(state, ModelState::Terminated) => Err("the instance is terminated"),
+            Some(_) => Ok(()),
+        }
+    }
+}
+
+impl<K: FmuKind> UserModel for SteeringFmu<K> {
+    type LoggingCategory = LogCategory;
+
+    fn configurate(&mut self, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
+        // Leaving initialization: the state (at rest, or the start values set) is the state at
+        // the start time of fmi3EnterInitializationMode.
+        let start = context.time();
+        let x = self.sim.state().to_vec();
+        self.sim.set_state(start, &x).map_err(|e| {
+            log_error(context, format_args!("{e}"));
+            Fmi3Error::Error
+        })?;
+        self.time = start;
+        Ok(())
+    }
+
+    fn calculate_values(&mut self, context: &dyn Context<Self>) -> Result<Fmi3Res, Fmi3Error> {
+        // Called before derivatives and outputs are read after a change; the models do not
+        // depend on t explicitly (inputs enter through ports), the time is kept for rhs all the same.
+        self.time = context.time();
+        Ok(Fmi3Res::OK)
+    }
+
+    fn do_step(
+        &mut self,
+        context: &mut dyn Context<Self>,
+        current_communication_point: f64,
+        communication_step_size: f64,
+        _no_set_fmu_state_prior_to_current_point: bool,
+    ) -> Result<CSDoStepResult, Fmi3Error> {
+        let (t, h) = (current_communication_point, communication_step_size);
+        let now = self.sim.time();
+        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
+            log_error(
+                context,
+                format_args!("fmi3DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        // The importer's time and the FMU's may differ by rounding (t_k = k h against a sum of
+        // steps); anything more is a step from elsewhere, backwards included, which needs
+        // fmi3SetFMUState, and this FMU has none.
+        if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
+            log_error(
+                context,
+                format_args!(
+                    "fmi3DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (this FMU cannot get or set its state)"
+                ),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        let t_end = t + h;
+        if let Err(e) = self.sim.advance(t_end) {
+            log_error(context, format_args!("fmi3DoStep from t = {t} s to {t_end} s: {e}"));
+            return Err(Fmi3Error::Error);
+        }
+        context.set_time(t_end);
+        self.time = t_end;
+        Ok(CSDoStepResult::completed(t_end))
+    }
+}
+
+/// How far (relative to max(1 s, |t|)) the importer's communication point may be from the FMU's
+/// time: rounding of `t_k = t_0 + k h` against a sum of steps, nothing more.
+pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;
+
+impl<K: FmuKind> ModelGetSet<Self> for SteeringFmu<K> {
+    const FIELD_COUNT: usize = 0;
+
+    fn get_float64(
+        &self,
+        vr: binding::fmi3ValueReference,
+        values: &mut [f64],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = self.variable(vr, context)?;
+        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
+        *slot = self.float64_value(v, context)?;
+        Ok(1)
+    }
+
+    fn set_float64(
+        &mut self,
+        vr: binding::fmi3ValueReference,
+        values: &[f64],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = self.variable(vr, context)?;
+        let value = *values.first().ok_or(Fmi3Error::Error)?;
+        self.set_float64_value(v, value, context)?;
+        Ok(1)
+    }
+
+    fn get_int32(
+        &self,
+        vr: binding::fmi3ValueReference,
+        values: &mut [i32],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = self.variable(vr, context)?;
+        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
+        match v.role {
+            Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
+            _ => {
+                log_error(
+                    context,
+                    format_args!("{} is a Float64: read it with fmi3GetFloat64", v.name),
+                );
+                return Err(Fmi3Error::Error);
+            }
+        }
+        Ok(1)
+    }
+
+    fn set_int32(
+        &mut self,
+        vr: binding::fmi3ValueReference,
+        values: &[i32],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = self.variable(vr, context)?;
+        let value = *values.first().ok_or(Fmi3Error::Error)?;
+        if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
+            log_error(
+                context,
+                format_args!("{} is a Float64: set it with fmi3SetFloat64", v.name),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        let solver = SolverSettings {
+            method: value,
+            ..self.solver
+        };
+        let sim = solver.config().and_then(|_| self.rebuild(self.params, solver));
+        match sim {
+            Ok(sim) => {
+                self.sim = sim;
+                self.solver = solver;
+                Ok(1)
+            }
+            Err(e) => {
+                log_error(context, format_args!("{e}; the value is unchanged"));
+                Err(Fmi3Error::Error)
+            }
+        }
+    }
+}
+
+impl<K: FmuKind> ModelGetSetStates for SteeringFmu<K> {
+    const NUM_STATES: usize = K::STATES;
+
+    fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), Fmi3Error> {
+        let x = self.sim.state();
+        if states.len() != x.len() {
+            return Err(Fmi3Error::Error);
+        }
+        states.copy_from_slice(x);
+        Ok(())
+    }
+
+    fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), Fmi3Error> {
+        let t = self.sim.time();
+        self.sim.set_state(t, states).map_err(|_| Fmi3Error::Error)
+    }
+
+    fn get_continuous_state_derivatives(&mut self, derivatives: &mut [f64]) -> Result<(), Fmi3Error> {
+        self.derivatives(derivatives)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_solver_settings_are_the_cores_default() {
+        assert_eq!(SolverSettings::default().config(), Ok(SolverConfig::DEFAULT));
+    }
+
+    #[test]
+    fn bad_solver_settings_say_what_was_expected() {
+        let bad_method = SolverSettings {
+            method: 7,
+            ..SolverSettings::default()
+        };
+        let e = bad_method.config().unwrap_err();
+        assert!(e.contains("solver.method = 7") && e.contains("1 (dopri5)"), "{e}");
+        let bad_rtol = SolverSettings {
+            rtol: -1.0,
+            ..SolverSettings::default()
+        };
+        assert!(bad_rtol.config().unwrap_err().contains("rtol"));
+    }
+
+    #[test]
+    fn every_variable_is_settable_or_refused_by_its_role() {
+        // Parameters only before initialization, inputs at any time before termination,
+        // calculated values never.
+        let layout = Layout::of(SystemKind::Eps);
+        let vr = |name: &str| layout.index_of(name).unwrap();
+        let check = |name, state| EpsFmu::validate_variable_setting(vr(name), &state);
+        assert!(check("rack.mass", ModelState::Instantiated).is_ok());
+        assert!(check("rack.mass", ModelState::StepMode).is_err());
+        assert!(check("T_em", ModelState::StepMode).is_ok());
+        assert!(check("T_em", ModelState::ContinuousTimeMode).is_ok());
+        assert!(check("der(theta_sw)", ModelState::Instantiated).is_err());
+        assert!(check("motor_shaft_torque", ModelState::Instantiated).is_err());
+        assert!(EpsFmu::validate_variable_setting(layout.variables.len() as u32, &ModelState::Instantiated).is_err());
+    }
+}

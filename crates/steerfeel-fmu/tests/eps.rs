@@ -1,0 +1,239 @@
+//! The EPS FMU through its C API, as an importer calls it: co-simulation equals steerfeel-core's
+//! stepping bit for bit, model exchange gives the model's right-hand side, and every bad call
+//! (an invalid parameter, a NaN input, a step backwards, a function the FMU does not have, a
+//! wrong token) returns an error status with a logged reason and leaves the process running.
+
+mod common;
+
+use common::{Fmu, ERROR, OK};
+use steerfeel_core::{DynSimulator, EpsParams, Port, Rodas4, SolverConfig, Tolerances};
+use steerfeel_fmu::params::SystemParams;
+use steerfeel_fmu::EpsKind;
+
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::EpsKind);
+
+type Eps = Fmu<EpsKind>;
+
+#[test]
+fn co_simulation_matches_any_simulator_bit_for_bit() {
+    common::co_simulation_matches_any_simulator::<EpsKind>(api!(), 300);
+}
+
+#[test]
+fn model_exchange_derivatives_are_the_models_rhs() {
+    common::derivatives_are_the_models_rhs::<EpsKind>(api!());
+}
+
+#[test]
+fn an_invalid_parameter_is_refused_with_a_logged_reason_and_the_value_kept() {
+    let mut fmu = Eps::co_simulation(api!());
+    for (name, bad) in [
+        ("steering_wheel.inertia", -0.04),
+        ("rack.mass", 0.0),
+        ("worm_drive.lead_angle_deg", 95.0),
+        ("motor.damping", f64::NAN),
+    ] {
+        let before = fmu.get(name);
+        assert_eq!(fmu.set(name, bad), ERROR, "{name} = {bad} was accepted");
+        let errors = fmu.take_errors();
+        assert!(
+            errors.iter().any(|m| m.contains(name) && m.contains("expected")),
+            "{name}: {errors:?}"
+        );
+        assert_eq!(fmu.get(name), before, "{name} changed");
+    }
+    // A valid one is taken.
+    assert_eq!(fmu.set("rack.mass", 150.0), OK);
+    assert_eq!(fmu.get("rack.mass"), 150.0);
+}
+
+#[test]
+fn a_parameter_set_by_the_importer_is_the_one_simulated() {
+    // rack.mass 150 kg and Rodas4 at rtol 1e-7: the FMU's doStep equals AnySimulator built
+    // with the same parameters and solver, bit for bit, and differs from the default run.
+    let mut fmu = Eps::co_simulation(api!());
+    assert_eq!(fmu.set("rack.mass", 150.0), OK);
+    assert_eq!(fmu.set_int("solver.method", 2), OK, "{:?}", fmu.messages());
+    assert_eq!(fmu.set("solver.rtol", 1e-7), OK);
+    fmu.initialize(0.0);
+    let mut params = EpsParams::default();
+    params.rack.mass = 150.0;
+    let solver = SolverConfig::Rodas4(Rodas4 {
+        tol: Tolerances {
+            rtol: 1e-7,
+            atol: SolverConfig::DEFAULT_ATOL,
+        },
+    });
+    let mut sim = SystemParams::Eps(params).simulator(solver);
+    let mut default = SystemParams::Eps(EpsParams::default()).simulator(SolverConfig::DEFAULT);
+    for k in 0..200 {
+        let t = k as f64 * 1e-3;
+        let u = common::pulse(t);
+        fmu.set("T_em", u);
+        sim.set_input(Port::MotorTorque, u).unwrap();
+        default.set_input(Port::MotorTorque, u).unwrap();
+        assert_eq!(fmu.do_step(t, 1e-3), OK, "{:?}", fmu.messages());
+        sim.advance(t + 1e-3).unwrap();
+        default.advance(t + 1e-3).unwrap();
+    }
+    assert_eq!(fmu.get("x_r").to_bits(), sim.state()[4].to_bits());
+    // A lighter rack moves further, so this is not the default run: the rack is a small part of
+    // the inertia the motor drives (the motor's, reflected through the worm, dominates), so a
+    // quarter less rack mass gives 0.6 % more travel at 0.2 s, far above the solvers' 1e-6.
+    assert!(
+        fmu.get("x_r") > default.state()[4] * 1.001,
+        "{} vs {}",
+        fmu.get("x_r"),
+        default.state()[4]
+    );
+}
+
+#[test]
+fn a_bad_solver_setting_is_refused() {
+    let mut fmu = Eps::co_simulation(api!());
+    assert_eq!(fmu.set_int("solver.method", 9), ERROR);
+    assert!(fmu.take_errors().iter().any(|m| m.contains("solver.method = 9")));
+    assert_eq!(fmu.set("solver.rtol", 0.0), ERROR);
+    assert!(fmu.take_errors().iter().any(|m| m.contains("rtol")));
+    assert_eq!(fmu.set("solver.rk4_step", -1e-5), ERROR);
+    assert!(fmu.take_errors().iter().any(|m| m.contains("dt")));
+    // The Int32 is not a Float64.
+    assert_eq!(fmu.set("solver.method", 1.0), ERROR);
+    assert!(fmu.take_errors().iter().any(|m| m.contains("Int32")));
+}
+
+#[test]
+fn a_nan_input_is_refused_and_the_last_value_kept() {
+    let mut fmu = Eps::co_simulation(api!());
+    fmu.initialize(0.0);
+    assert_eq!(fmu.set("T_em", 2.0), OK);
+    assert_eq!(fmu.set("T_em", f64::NAN), ERROR);
+    assert!(fmu
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("T_em") && m.contains("finite")));
+    assert_eq!(fmu.get("T_em"), 2.0);
+    assert_eq!(fmu.set("F_r", f64::INFINITY), ERROR);
+}
+
+#[test]
+fn a_step_that_does_not_start_where_the_last_ended_is_an_error_and_the_fmu_goes_on() {
+    let mut fmu = Eps::co_simulation(api!());
+    fmu.initialize(0.0);
+    fmu.set("T_em", 4.5);
+    assert_eq!(fmu.do_step(0.0, 0.01), OK);
+    let angle = fmu.get("theta_sw");
+    // Backwards, forwards past a gap, a zero and a NaN step.
+    for (t, h) in [(0.0, 0.01), (0.005, 0.01), (0.02, 0.01), (0.01, 0.0), (0.01, f64::NAN)] {
+        assert_eq!(fmu.do_step(t, h), ERROR, "doStep({t}, {h}) was accepted");
+        let errors = fmu.take_errors();
+        assert!(errors.iter().any(|m| m.contains("fmi3DoStep")), "{errors:?}");
+        assert_eq!(fmu.get("theta_sw"), angle, "a refused step moved the state");
+    }
+    // Rounding of the importer's time (k h against a sum of steps) is not a gap.
+    assert_eq!(fmu.do_step(0.01 + 1e-15, 0.01), OK, "{:?}", fmu.messages());
+}
+
+#[test]
+fn fixed_parameters_cannot_change_after_initialization() {
+    let mut fmu = Eps::co_simulation(api!());
+    fmu.initialize(0.0);
+    assert_eq!(fmu.set("rack.mass", 150.0), ERROR);
+    assert!(fmu.take_errors().iter().any(|m| m.contains("fixed parameter")));
+    assert_eq!(fmu.set("der(theta_sw)", 1.0), ERROR);
+    assert_eq!(fmu.set("motor_shaft_torque", 1.0), ERROR);
+}
+
+#[test]
+fn the_functions_fmi_export_leaves_as_todo_return_an_error_not_an_abort() {
+    let fmu = Eps::co_simulation(api!());
+    let i = fmu.instance;
+    let api = &fmu.api;
+    let mut state: *mut std::ffi::c_void = std::ptr::null_mut();
+    let mut byte = 0u8;
+    let mut sensitivity = 0.0;
+    let (unknown, known, seed) = (1u32, 2u32, 1.0);
+    let mut interval = 0.0;
+    let mut qualifier = 0;
+    unsafe {
+        assert_eq!((api.get_fmu_state.unwrap())(i, &mut state), ERROR);
+        assert_eq!((api.serialize_fmu_state.unwrap())(i, state, &mut byte, 1), ERROR);
+        assert_eq!(
+            (api.get_directional_derivative.unwrap())(i, &unknown, 1, &known, 1, &seed, 1, &mut sensitivity, 1),
+            ERROR
+        );
+        assert_eq!(
+            (api.get_interval_decimal.unwrap())(i, &unknown, 1, &mut interval, &mut qualifier),
+            ERROR
+        );
+        assert_eq!((api.evaluate_discrete_states.unwrap())(i), ERROR);
+        let mut s: *const std::ffi::c_char = std::ptr::null();
+        assert_eq!((api.get_string.unwrap())(i, &unknown, 1, &mut s, 1), ERROR);
+    }
+    let errors = fmu.take_errors();
+    for function in [
+        "fmi3GetFMUState",
+        "fmi3SerializeFMUState",
+        "fmi3GetDirectionalDerivative",
+        "fmi3GetIntervalDecimal",
+    ] {
+        assert!(
+            errors
+                .iter()
+                .any(|m| m.starts_with(function) && m.contains("not supported")),
+            "{function}: {errors:?}"
+        );
+    }
+    // A NULL instance is an error too.
+    assert_eq!(
+        unsafe { (api.get_fmu_state.unwrap())(std::ptr::null_mut(), &mut state) },
+        ERROR
+    );
+}
+
+#[test]
+fn a_wrong_instantiation_token_gives_no_instance_and_says_why() {
+    let log = match Eps::instantiate_with_token(api!(), "{not-this-fmu}") {
+        Ok(_) => panic!("instantiated with a wrong token"),
+        Err(log) => log,
+    };
+    let entries = log.entries.lock().unwrap();
+    assert!(
+        entries
+            .iter()
+            .any(|(s, _, m)| *s == ERROR && m.contains("instantiation token")),
+        "{entries:?}"
+    );
+}
+
+#[test]
+fn reset_returns_to_the_start_values() {
+    let mut fmu = Eps::co_simulation(api!());
+    assert_eq!(fmu.set("rack.mass", 150.0), OK);
+    fmu.initialize(0.0);
+    fmu.set("T_em", 4.5);
+    assert_eq!(fmu.do_step(0.0, 0.01), OK);
+    assert!(fmu.get("theta_sw") > 0.0);
+    assert_eq!(unsafe { (fmu.api.reset.unwrap())(fmu.instance) }, OK);
+    assert_eq!(fmu.get("rack.mass"), EpsParams::default().rack.mass);
+    assert_eq!(fmu.get("theta_sw"), 0.0);
+    assert_eq!(fmu.get("T_em"), 0.0);
+}
+
+#[test]
+fn a_start_state_and_a_start_time_are_where_the_simulation_starts() {
+    // theta_sw = 0.1 rad at rest elsewhere, start at t = 2 s: the torsion bar is twisted by
+    // 0.1 rad (k_tb 0.1 N m), and the first step must start at 2 s.
+    let mut fmu = Eps::co_simulation(api!());
+    assert_eq!(fmu.set("theta_sw", 0.1), OK);
+    fmu.initialize(2.0);
+    assert_eq!(
+        fmu.get("torsion_bar_torque"),
+        EpsParams::default().torsion_bar.stiffness * 0.1
+    );
+    assert_eq!(fmu.do_step(0.0, 0.01), ERROR);
+    fmu.take_errors();
+    assert_eq!(fmu.do_step(2.0, 0.01), OK, "{:?}", fmu.messages());
+    // The twisted bar pulls the wheel back.
+    assert!(fmu.get("theta_sw") < 0.1);
+}

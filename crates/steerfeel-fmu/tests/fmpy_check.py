@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""The steerfeel FMUs checked by a real importer, FMPy.
+
+For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange):
+
+* FMPy's validate_fmu reports no problem (XML schema, variable names, model structure, start
+  values, causality/variability combinations, units);
+* its parameters are those `steerfeel params` documents for the model (name, default, unit,
+  symbol in the description);
+* under the paper's pulse (4.5 N m at the motor for 125 ms, as an input table), the steering
+  wheel angle at t = 1 s (the RWA: the rack position) from FMPy's co-simulation and from its
+  model exchange with its own CVode both equal `steerfeel simulate`'s within 1e-6 relative;
+* bad calls (an invalid parameter, a NaN input, a step backwards, the FMU-state and derivative
+  functions the FMU does not have) raise FMPy's FMICallException with the FMU's logged reason,
+  and the process goes on.
+
+The input edge: FMPy interpolates a table linearly, and treats a repeated time as an event
+(co-simulation lands a communication point on it and applies the value after it; model
+exchange stops CVode there). So FMPy's table holds t = 0.125 twice. steerfeel's table must
+increase strictly, so its second corner is at 0.125 + 1e-9 s: its ramp differs from the step by
+an impulse of 4.5 N m x 0.5e-9 s, 4e-9 of the pulse's 0.5625 N m s, far below the 1e-6 checked.
+(Not closer: steerfeel's driver takes breakpoints within 1e-12 max(1 s, t) of each other for
+round-off and merges them, and a step then starts on the corner's old value.)
+
+Model exchange runs CVode at relative_tolerance 1e-11 (FMPy sets the absolute tolerances to
+rtol x the states' nominals, 1 here, so 1e-11 rad, m, rad/s, m/s): its angle at 1 s is then
+within 1e-9 (relative) of CVode's at 1e-12, and the comparison measures steerfeel's own error at
+its default solver (Dopri5, rtol 1e-6, atol 1e-8): 1e-7 to 6e-7 measured, the HWA's the largest
+(its lightly damped mode). A second comparison runs steerfeel at rtol 1e-10, atol 1e-12
+(`steerfeel simulate --rtol --atol`, and the co-simulation FMU through its solver.rtol and
+solver.atol parameters) and asks for 1e-8: the independent integrators then agree on the FMU's
+equations to a few 1e-9.
+
+Usage: fmpy_check.py --fmus DIR --steerfeel PATH/TO/steerfeel [--work DIR]
+Ends with a line `N passed, M failed`; exit status 1 if anything failed.
+"""
+
+import argparse
+import csv
+import math
+import re
+import subprocess
+import sys
+import tempfile
+import zipfile
+from xml.etree import ElementTree
+from pathlib import Path
+
+import numpy as np
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
+from fmpy.validation import validate_fmu
+
+RELATIVE_TOLERANCE = 1e-6
+CVODE_RTOL = 1e-11
+PULSE_AMPLITUDE = 4.5
+PULSE_END = 0.125
+T_END = 1.0
+STEERFEEL_EDGE = 1e-9
+INTERVAL = 1e-3
+TIGHT_SOLVER = {"solver.rtol": 1e-10, "solver.atol": 1e-12}
+TIGHT_TOLERANCE = 1e-8
+
+# Each model's compared output, its inputs, and the [eps.*] sections it does not have (Eqs.
+# 3.6-3.9: the HWA has no rack; 3.10-3.13: the RWA has no steering wheel and no torsion bar).
+SYSTEMS = {
+    "eps": ("theta_sw", ["T_em", "T_dr", "F_r"], set()),
+    "hwa": ("theta_sw", ["T_em", "T_dr"], {"rack"}),
+    "rwa": ("x_r", ["T_em", "F_r"], {"steering_wheel", "torsion_bar"}),
+}
+
+results = []
+
+
+def check(name, ok, detail=""):
+    results.append(ok)
+    print(f"{'PASS' if ok else 'FAIL'} {name}{': ' + detail if detail else ''}", flush=True)
+    return ok
+
+
+def documented_parameters(steerfeel):
+    """`steerfeel params`: {(section, key): (value, unit, symbol)} of the [eps.*] tables."""
+    text = subprocess.run([steerfeel, "params"], check=True, capture_output=True, text=True).stdout
+    params, section = {}, None
+    line_re = re.compile(r"^(\w+)\s*=\s*(\S+)\s*#.*\[([^\]]*)\]\s*\(([^)]*)\)\s*$")
+    for line in text.splitlines():
+        header = re.match(r"^\[eps\.(\w+)\]$", line)
+        if header:
+            section = header.group(1)
+            continue
+        if line.startswith("["):
+            section = None
+            continue
+        m = line_re.match(line)
+        if section and m:
+            key, value, unit, symbol = m.groups()
+            params[(section, key)] = (float(value), unit, symbol)
+    return params
+
+
+def input_table(inputs):
+    """FMPy's input: T_em the pulse with both corners of the step at t = 0.125 s, the other
+    ports zero."""
+    rows = [(0.0, PULSE_AMPLITUDE), (PULSE_END, PULSE_AMPLITUDE), (PULSE_END, 0.0), (T_END, 0.0)]
+    dtype = [("time", np.float64)] + [(name, np.float64) for name in inputs]
+    return np.array([(t, u) + (0.0,) * (len(inputs) - 1) for t, u in rows], dtype=dtype)
+
+
+def steerfeel_reference(steerfeel, system, output, work, solver_options=()):
+    """`steerfeel simulate` under the same pulse as a table: the output at t = 1 s."""
+    table = work / "pulse.csv"
+    table.write_text(
+        "t,T_em\n"
+        f"0,{PULSE_AMPLITUDE}\n{PULSE_END},{PULSE_AMPLITUDE}\n{PULSE_END + STEERFEEL_EDGE!r},0\n{T_END},0\n"
+    )
+    out = work / f"{system}.csv"
+    subprocess.run(
+        [steerfeel, "simulate", "--system", system, "--input", "table", "--table", str(table),
+         "--t-end", str(T_END), "--sample", str(INTERVAL), "--out", str(out), "--quiet", *solver_options],
+        check=True,
+    )
+    with out.open() as f:
+        rows = list(csv.DictReader(f))
+    last = rows[-1]
+    assert math.isclose(float(last["t"]), T_END), last
+    return float(last[output])
+
+
+def relative(a, b):
+    return abs(a - b) / abs(b)
+
+
+def check_description(system, fmu, documented, absent_sections):
+    problems = validate_fmu(str(fmu))
+    check(f"{system}: validate_fmu", problems == [], "; ".join(problems) or "no problem")
+    md = read_model_description(str(fmu))
+    check(f"{system}: FMI 3.0, co-simulation and model exchange",
+          md.fmiVersion.startswith("3.0") and md.coSimulation is not None and md.modelExchange is not None)
+    with zipfile.ZipFile(fmu) as z:
+        root = ElementTree.fromstring(z.read("modelDescription.xml"))
+    capabilities = ["canGetAndSetFMUState", "canSerializeFMUState", "providesDirectionalDerivatives",
+                    "providesAdjointDerivatives"]
+    for tag in ["CoSimulation", "ModelExchange"]:
+        declared = {a: root.find(tag).get(a) for a in capabilities}
+        check(f"{system}: {tag} declares FMU state and derivatives absent",
+              all(v == "false" for v in declared.values()), str(declared))
+    variables = {v.name: v for v in md.modelVariables}
+    expected = {(s, k): spec for (s, k), spec in documented.items() if s not in absent_sections}
+    fmu_params = {n for n, v in variables.items() if v.causality == "parameter" and not n.startswith("solver.")}
+    check(f"{system}: parameters are the documented TOML keys",
+          fmu_params == {f"{s}.{k}" for s, k in expected},
+          f"{len(fmu_params)} parameters")
+    wrong = []
+    for (section, key), (value, unit, symbol) in expected.items():
+        v = variables.get(f"{section}.{key}")
+        if v is None:
+            continue
+        v_unit = v.unit or (v.declaredType.unit if v.declaredType is not None else None)
+        if float(v.start) != value or v_unit != unit or symbol not in (v.description or ""):
+            wrong.append(f"{section}.{key}: start {v.start} unit {v_unit!r} vs {value} {unit!r} ({symbol})")
+    check(f"{system}: parameter defaults, units and symbols match `steerfeel params`", not wrong, "; ".join(wrong[:3]))
+    return md
+
+
+def check_pulse(system, fmu, output, inputs, reference, tight_reference):
+    signals = input_table(inputs)
+
+    def final(**options):
+        result = simulate_fmu(str(fmu), stop_time=T_END, output_interval=INTERVAL, input=signals,
+                              output=[output], **options)
+        return float(result["time"][-1]), float(result[output][-1])
+
+    cs = final(fmi_type="CoSimulation")
+    me = final(fmi_type="ModelExchange", solver="CVode", relative_tolerance=CVODE_RTOL)
+    for name, (t, value) in [("co-simulation", cs), ("model exchange (CVode)", me)]:
+        err = relative(value, reference)
+        check(f"{system}: {name} {output}(1 s) = steerfeel simulate's within {RELATIVE_TOLERANCE:g}",
+              math.isclose(t, T_END) and err <= RELATIVE_TOLERANCE,
+              f"{value!r} vs {reference!r}, relative difference {err:.2e}")
+    # Tighter: both integrators near their limits, steerfeel's (in doStep, chosen by the FMU's
+    # solver.* parameters, and in `steerfeel simulate`) and CVode on the FMU's derivatives; the
+    # two solutions agree to a few 1e-9, so 1e-8 tests the derivatives, not the tolerances.
+    cs_tight = final(fmi_type="CoSimulation", start_values=TIGHT_SOLVER)
+    for name, (t, value) in [("co-simulation (solver.rtol 1e-10)", cs_tight), ("model exchange (CVode)", me)]:
+        err = relative(value, tight_reference)
+        check(f"{system}: {name} {output}(1 s) = steerfeel simulate --rtol 1e-10's within {TIGHT_TOLERANCE:g}",
+              math.isclose(t, T_END) and err <= TIGHT_TOLERANCE,
+              f"{value!r} vs {tight_reference!r}, relative difference {err:.2e}")
+
+
+def check_bad_calls(system, fmu, md):
+    """Bad calls through FMPy's own FMI 3.0 wrapper: FMICallException, a logged reason, no
+    crash."""
+    unzipdir = extract(str(fmu))
+    log = []
+
+    def logger(env, status, category, message):
+        log.append((status, category.decode(), message.decode()))
+
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bad-calls")
+    slave.instantiate(logMessage=logger)
+
+    def refused(name, call, expect_in_log):
+        log.clear()
+        try:
+            call()
+        except FMICallException as e:
+            said = [m for status, category, m in log if status == 3 and category == "logStatusError"]
+            check(f"{system}: {name} is refused with a reason", any(expect_in_log in m for m in said),
+                  f"{e}; logged: {said[:1]}")
+            return
+        check(f"{system}: {name} is refused with a reason", False, "the call succeeded")
+
+    first_param = next(v.name for v in md.modelVariables if v.causality == "parameter" and v.name.endswith(".inertia"))
+    refused(f"{first_param} = -1", lambda: slave.setFloat64([vr[first_param]], [-1.0]), "expected a finite number > 0")
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    refused("T_em = NaN", lambda: slave.setFloat64([vr["T_em"]], [float("nan")]), "finite")
+    slave.setFloat64([vr["T_em"]], [PULSE_AMPLITUDE])
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    refused("a step backwards", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
+            "each step must start where the last one ended")
+    refused("fmi3GetFMUState", lambda: slave.getFMUState(), "not supported")
+    refused("fmi3GetDirectionalDerivative",
+            lambda: slave.getDirectionalDerivative([vr["theta_sw" if "theta_sw" in vr else "x_r"]], [vr["T_em"]], [1.0]),
+            "not supported")
+    # Still alive and usable after all of that.
+    slave.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    check(f"{system}: the instance goes on after the refused calls", slave.getFloat64([vr["T_em"]])[0] == PULSE_AMPLITUDE)
+    slave.terminate()
+    slave.freeInstance()
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--fmus", type=Path, required=True, help="folder with eps.fmu, hwa.fmu, rwa.fmu")
+    parser.add_argument("--steerfeel", required=True, help="the steerfeel binary (release)")
+    parser.add_argument("--work", type=Path, help="folder for steerfeel's CSV files (default: a temporary one)")
+    args = parser.parse_args()
+    work = args.work or Path(tempfile.mkdtemp(prefix="steerfeel-fmpy-"))
+    work.mkdir(parents=True, exist_ok=True)
+    documented = documented_parameters(args.steerfeel)
+    check("steerfeel params documents the schema", len(documented) > 20, f"{len(documented)} [eps.*] keys")
+    for system, (output, inputs, absent) in SYSTEMS.items():
+        fmu = args.fmus / f"{system}.fmu"
+        md = check_description(system, fmu, documented, absent)
+        ports = [v.name for v in md.modelVariables if v.causality == "input"]
+        check(f"{system}: inputs are the model's ports", ports == inputs, ", ".join(ports))
+        reference = steerfeel_reference(args.steerfeel, system, output, work)
+        tight = steerfeel_reference(args.steerfeel, system, output, work,
+                                    ["--rtol", str(TIGHT_SOLVER["solver.rtol"]), "--atol", str(TIGHT_SOLVER["solver.atol"])])
+        check_pulse(system, fmu, output, inputs, reference, tight)
+        check_bad_calls(system, fmu, md)
+    failed = results.count(False)
+    print(f"{len(results) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
