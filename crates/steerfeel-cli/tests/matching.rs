@@ -21,9 +21,14 @@ fn match_writes_a_torque_that_meets_the_targets_when_read_back() {
     let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(json["written_strategy"], "emulation");
     let rows = json["strategies"].as_array().unwrap();
-    assert_eq!(rows.len(), 3);
+    assert_eq!(rows.len(), 4);
     let emulation = rows.iter().find(|r| r["strategy"] == "emulation").unwrap();
     assert_eq!(emulation["meets_targets"], true);
+    let optimal = rows.iter().find(|r| r["strategy"] == "optimal").unwrap();
+    assert_eq!(optimal["real_time"], false);
+    assert_eq!(optimal["meets_targets"], true, "{optimal}");
+    // The default's distance from the offline optimum, in points: positive (a lower bound).
+    assert!(json["default_above_optimal"]["window_points"].as_f64().unwrap() > 0.0);
     let scale = rows.iter().find(|r| r["strategy"] == "scale").unwrap();
     assert!(scale["status"].as_str().unwrap().starts_with("misses"), "{scale}");
     for f in [
@@ -95,4 +100,22 @@ fn bad_match_options_exit_2_with_a_clear_message() {
         assert_eq!(o.status.code(), Some(2), "{extra:?}: {stderr}");
         assert!(stderr.contains(message), "{extra:?}: {stderr}");
     }
+}
+
+#[test]
+fn match_strategy_optimal_writes_its_knots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = steerfeel(&["match", "--strategy", "optimal", "--out", out]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("points above the offline optimum"), "{text}");
+    // The optimum's torque.csv is its knots: piecewise linear, 2.5 ms apart in the window, the
+    // first at t = 0, the last at or after 5 tau_HWA (4.914 s on the default set).
+    let table = Table::from_csv_path(&dir.path().join("torque.csv")).unwrap();
+    let t = table.times();
+    assert_eq!(t[0], 0.0);
+    assert!((t[1] - 2.5e-3).abs() < 1e-12, "{}", t[1]);
+    assert!(*t.last().unwrap() >= 4.914);
+    assert!(t.len() < 400, "knots, not a staircase: {} rows", t.len());
 }

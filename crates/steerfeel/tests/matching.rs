@@ -6,7 +6,9 @@ mod common;
 
 use common::{check, check_rel, Expect};
 use steerfeel::ecu::{Emulation, EmulationData};
-use steerfeel::matching::{self, ecu_files, filter::ModelMatchingFilter, MatchConfig, Matching, Status, Strategy};
+use steerfeel::matching::{
+    self, ecu_files, filter::ModelMatchingFilter, Hold, MatchConfig, Matching, Status, Strategy,
+};
 use steerfeel::scaling::Ratio;
 use steerfeel::{simulate, Error, Hwa, Inputs, Parameters, Rk4, Sampling, Signal, SolverConfig, Table};
 
@@ -143,15 +145,114 @@ fn emulation_meets_the_default_set_targets_in_another_integrator() {
 }
 
 #[test]
-fn emulation_meets_the_targets_on_sets_whose_hwa_differs() {
+fn emulation_meets_the_targets_and_optimal_bounds_it_on_sets_whose_hwa_differs() {
     for (name, p) in differing_sets() {
-        let m = run(&p, &Signal::pulse(4.5, 0.125), &[Strategy::Emulation]);
+        let m = run(
+            &p,
+            &Signal::pulse(4.5, 0.125),
+            &[Strategy::Emulation, Strategy::Optimal],
+        );
         assert!(!m.targets.equal_parameters);
         let e = recheck(&p, &m, Strategy::Emulation);
         // Targets of the issue on sets with every ratio in [0.5, 2]: <= 5 % and <= 2 %.
         assert_within(&format!("emulation, {name} (RK4 re-run)"), &e, 5.0, 2.0);
         assert_eq!(m.result(Strategy::Emulation).unwrap().status, Status::Meets, "{name}");
+        // The offline optimum is a lower bound: below the real-time default on both errors
+        // (measured 0.24-0.93 % against 0.51-1.88 % in the window, 0.014-0.053 % against
+        // 0.12-0.81 % over 5 tau_HWA), with a torque rate the penalty keeps comparable (within
+        // 1.45 times the emulation's, measured; bound 1.6).
+        let o = recheck(&p, &m, Strategy::Optimal);
+        assert!(
+            o.window_pct < e.window_pct && o.whole_window_pct < e.whole_window_pct,
+            "{name}: optimal {o:?} vs emulation {e:?}"
+        );
+        let (ro, re) = (
+            m.result(Strategy::Optimal).unwrap(),
+            m.result(Strategy::Emulation).unwrap(),
+        );
+        assert!(
+            ro.peak_torque_rate <= 1.6 * re.peak_torque_rate,
+            "{name}: optimal peak rate {} vs emulation {}",
+            ro.peak_torque_rate,
+            re.peak_torque_rate
+        );
     }
+}
+
+#[test]
+fn optimal_meets_its_targets_on_the_default_set_in_another_integrator() {
+    use matching::optimal::{optimal_torque, Target};
+    let p = Parameters::embedded();
+    let pulse = Signal::pulse(4.5, 0.125);
+    let m = run(&p, &pulse, &[Strategy::Emulation, Strategy::Optimal]);
+    let r = m.result(Strategy::Optimal).unwrap();
+    assert_eq!(r.status, Status::Meets);
+    let e = recheck(&p, &m, Strategy::Optimal);
+    // The issue's targets for the optimum on the paper's set: <= 0.5 % and <= 0.3 %
+    // (measured 0.041 % and 0.014 %).
+    assert_within("optimal, default set (RK4 re-run)", &e, 0.5, 0.3);
+    // The same errors in both integrators to 0.01 points (as for the emulation above; the
+    // piecewise-linear torque is as smooth as the held one between its breakpoints).
+    for (got, want, what) in [
+        (e.window_pct, r.errors.window_pct, "window"),
+        (e.whole_window_pct, r.errors.whole_window_pct, "whole window"),
+    ] {
+        check(
+            got,
+            &Expect {
+                name: what,
+                want,
+                tol: 0.01,
+                why: "RK4 at 20 us vs Dopri5 at rtol 1e-6",
+            },
+        );
+    }
+    // The lower bound lies below the real-time default, and its rate is the others' (the
+    // first value from rest over one period, 4.5 N m / 1 ms; 2 % for the knot's small overshoot).
+    let d = recheck(&p, &m, Strategy::DEFAULT);
+    assert!(e.window_pct < d.window_pct && e.whole_window_pct < d.whole_window_pct);
+    let rd = m.result(Strategy::DEFAULT).unwrap();
+    assert!(
+        r.peak_torque_rate <= 1.02 * rd.peak_torque_rate,
+        "{} vs {}",
+        r.peak_torque_rate,
+        rd.peak_torque_rate
+    );
+    // Piecewise linear from t = 0 over [0, 5 tau_HWA]: knots every 2.5 ms in the window.
+    let (times, _) = r.torque.corners();
+    assert!(r.torque.held().is_none());
+    assert_eq!(times[0], 0.0);
+    assert!(*times.last().unwrap() >= m.window_end);
+    assert!((times[1] - 2.5e-3).abs() < 1e-12);
+    // Gauss-Newton on real simulations: the cost falls at every accepted step, by more than an
+    // order of magnitude over the first (measured 100 times: the HWA is nearly linear in its
+    // torque), and the search is deterministic (the same knots bit for bit).
+    let target = Target {
+        eps_angle: &m.eps_angle,
+        sample_interval: m.config.sample_interval,
+        excitation: p.excitation.duration,
+        tau_hwa: m.scaling.tau_hwa,
+        reference: &pulse,
+    };
+    let found = optimal_torque(&Hwa::new(p.hwa), &target, m.config.solver, &m.config.optimal).unwrap();
+    let h = &found.cost_history;
+    assert!(h.len() >= 3 && h.windows(2).all(|w| w[1] < w[0]), "{h:?}");
+    assert!(h[1] < 0.1 * h[0], "{h:?}");
+    let (t2, v2) = r.torque.corners();
+    assert_eq!(t2, found.knots.times());
+    assert!(
+        v2.iter().zip(&found.values).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "deterministic"
+    );
+}
+
+#[test]
+fn the_default_is_chosen_among_real_time_strategies_only() {
+    assert!(Strategy::DEFAULT.is_real_time());
+    assert!(!Strategy::Optimal.is_real_time());
+    assert_eq!("optimal".parse::<Strategy>().unwrap(), Strategy::Optimal);
+    let real_time: Vec<Strategy> = Strategy::ALL.into_iter().filter(|s| s.is_real_time()).collect();
+    assert_eq!(real_time, [Strategy::Scale, Strategy::Filter, Strategy::Emulation]);
 }
 
 /// A piecewise-linear torque from 0 with knots every 50 ms at pseudo-random levels in
@@ -199,31 +300,32 @@ fn emulation_matches_the_systems_not_one_input() {
         let m = run(&p, &reference, &[Strategy::Emulation]);
         let r = m.result(Strategy::Emulation).unwrap();
         let e = recheck(&p, &m, Strategy::Emulation);
-        // Over [0, 5 tau_HWA] the default set's target (1 %) holds for every reference, and
-        // after the first 10 ms no momentary error exceeds 2 %.
-        assert!(
-            e.whole_window_pct <= 1.0,
-            "{name}: whole window {:.4} %",
-            e.whole_window_pct
-        );
+        // The default set's targets (2 % in the window, 1 % over 5 tau_HWA) hold for every
+        // reference (measured 0.16 % / 0.006 % for the sine and the ramp), and after the first
+        // 10 ms no momentary error exceeds 2 %.
+        assert_within(&format!("emulation, {name} (RK4 re-run)"), &e, 2.0, 1.0);
+        assert_eq!(r.status, Status::Meets, "{name}");
         assert!(
             r.errors.max_after_10ms_pct <= 2.0,
             "{name}: max after 10 ms {:.3} %",
             r.errors.max_after_10ms_pct
         );
-        // Inside the window these references start from zero torque with a finite slope, and a
-        // torque held over 1 ms cannot follow the continuous reference's first milliseconds,
-        // where Eq. 4.2 divides by an angle of a few microradians: ~3.8 % at 1 kHz (the README
-        // says so). The row must say whether the target is met, whichever it is.
-        assert!(e.window_pct <= 5.0, "{name}: window {:.4} %", e.window_pct);
-        let meets =
-            r.errors.window_pct <= m.targets.window_pct && r.errors.whole_window_pct <= m.targets.whole_window_pct;
-        assert_eq!(
-            r.status == Status::Meets,
-            meets,
-            "{name}: the status says what the numbers say: {:?}",
-            r.status
-        );
+        // That is the first-order hold's doing: held over each 1 ms period, the same inverse
+        // cannot follow a reference that rises from zero, and misses the window target (~3.8 %,
+        // Eq. 4.2 dividing by an angle of microradians in the first milliseconds).
+        let held = matching::match_eps(
+            &p,
+            &reference,
+            &[Strategy::Emulation],
+            &MatchConfig {
+                hold: Hold::Zero,
+                ..MatchConfig::default()
+            },
+        )
+        .unwrap();
+        let rz = held.result(Strategy::Emulation).unwrap();
+        assert!(rz.errors.window_pct > 2.0, "{name}: held {:?}", rz.errors);
+        assert!(matches!(rz.status, Status::Misses(_)), "{name}: the row says so");
     }
 }
 
@@ -247,16 +349,40 @@ fn emulation_is_the_default_because_it_meets_more_sets_than_the_filter() {
 
 #[test]
 fn the_ecu_form_is_the_std_path_bit_for_bit_in_f64_and_close_in_f32() {
+    use matching::reference::{ramps_to_table, sample_reference, sample_reference_ramps};
     let p = Parameters::embedded();
-    let m = run(&p, &Signal::pulse(4.5, 0.125), &[Strategy::Emulation]);
-    let std_path = &m.result(Strategy::Emulation).unwrap().torque.values;
     // The ECU data written as TOML and read back, then stepped sample by sample.
     let data = matching::emulation_data(&p, 1000.0).unwrap();
     let back = ecu_files::from_toml(&ecu_files::to_toml(&data), "emulation.toml").unwrap();
     assert_eq!(back, data, "the TOML round trip is exact");
-    let held = matching::reference::sample_reference(&Signal::pulse(4.5, 0.125), 1e-3, std_path.len());
-    let mut f64_ecu = Emulation::<f64>::new(&back);
-    let mut f32_ecu = Emulation::<f32>::new(&back);
+    // A reference with both a ramp and a jump: up at 20 N m/s for 0.2 s, then off.
+    let reference =
+        Signal::Table(Table::new(vec![0.0, 0.2, 0.2 + 1e-3, 6.0], vec![0.0, 4.0, 0.0, 0.0], "ramp").unwrap());
+    // f32: the emulated EPS's slow angles (tens of rad of column, hundreds of motor) carry
+    // 24-bit mantissas, so each substep rounds them by ~1e-6 rad; over 5000 periods this walks
+    // the emulated state by ~1e-4 of its value, and the torque by a few 1e-3 N m. Bound: 0.5 %
+    // of the peak torque (measured ~0.05 %).
+    let f32_bound = |worst: f64, peak: f64, what: &str| {
+        assert!(
+            worst <= 5e-3 * peak,
+            "{what}: f32 deviates by {worst} N m (peak {peak} N m)"
+        );
+    };
+    // The held form (Hold::Zero): `step` on the period means.
+    let held_config = MatchConfig {
+        hold: Hold::Zero,
+        ..MatchConfig::default()
+    };
+    let m = matching::match_eps(&p, &reference, &[Strategy::Emulation], &held_config).unwrap();
+    let std_path = &m
+        .result(Strategy::Emulation)
+        .unwrap()
+        .torque
+        .held()
+        .expect("held")
+        .values;
+    let held = sample_reference(&reference, 1e-3, std_path.len());
+    let (mut f64_ecu, mut f32_ecu) = (Emulation::<f64>::new(&back), Emulation::<f32>::new(&back));
     let peak = std_path.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let mut worst = 0.0f64;
     for (k, (&t, &want)) in held.iter().zip(std_path).enumerate() {
@@ -268,11 +394,42 @@ fn the_ecu_form_is_the_std_path_bit_for_bit_in_f64_and_close_in_f32() {
         );
         worst = worst.max((f64::from(f32_ecu.step(t as f32)) - want).abs());
     }
-    // f32: the emulated EPS's slow angles (tens of rad of column, hundreds of motor) carry
-    // 24-bit mantissas, so each substep rounds them by ~1e-6 rad; over 5000 periods this walks
-    // the emulated state by ~1e-4 of its value, and the torque by a few 1e-3 N m. Bound: 0.5 %
-    // of the peak torque (measured ~0.05 %).
-    assert!(worst <= 5e-3 * peak, "f32 deviates by {worst} N m (peak {peak} N m)");
+    f32_bound(worst, peak, "held");
+    // The default first-order hold: `step_ramp` on the periods' two ends, written as a table.
+    let m = run(&p, &reference, &[Strategy::Emulation]);
+    let (want_t, want_v) = m.result(Strategy::Emulation).unwrap().torque.corners();
+    let ramps = sample_reference_ramps(&reference, 1e-3, held.len());
+    let (mut f64_ecu, mut f32_ecu) = (Emulation::<f64>::new(&back), Emulation::<f32>::new(&back));
+    let mut out = Vec::new();
+    let mut worst = 0.0f64;
+    for &(a, b) in &ramps {
+        let got = f64_ecu.step_ramp(a, b);
+        let low = f32_ecu.step_ramp(a as f32, b as f32);
+        worst = worst
+            .max((f64::from(low.0) - got.0).abs())
+            .max((f64::from(low.1) - got.1).abs());
+        out.push(got);
+    }
+    let table = ramps_to_table(&out, 1e-3).unwrap();
+    assert_eq!(table.times(), &want_t[..]);
+    assert!(
+        table
+            .values()
+            .iter()
+            .zip(&want_v)
+            .all(|(a, b)| a.to_bits() == b.to_bits()),
+        "the f64 ECU's ramps are the std path's bit for bit"
+    );
+    let peak = want_v.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    f32_bound(worst, peak, "first-order hold");
+    // Under a constant reference the ramp is the held value exactly (its slope is the
+    // reference's, zero).
+    let (mut a, mut b) = (Emulation::<f64>::new(&back), Emulation::<f64>::new(&back));
+    for _ in 0..50 {
+        let (lo, hi) = a.step_ramp(3.0, 3.0);
+        let h = b.step(3.0);
+        assert_eq!((lo.to_bits(), hi.to_bits()), (h.to_bits(), h.to_bits()));
+    }
 }
 
 #[test]

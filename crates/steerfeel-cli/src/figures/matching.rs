@@ -70,7 +70,7 @@ pub fn matching_figures(m: &Matching) -> Vec<Figure> {
     let fig_t = Figure {
         stem: "matching_torques".into(),
         title: "EPS reference torque and the HWA torque of each strategy".into(),
-        caption: "T_em(t) of the EPS and T_em'(t) of each strategy (held at the ECU rate) over [0, 4 tau].".into(),
+        caption: "T_em(t) of the EPS and T_em'(t) of each strategy (held at the ECU rate; optimal piecewise linear between its knots) over [0, 4 tau].".into(),
         x_label: "t [s]".into(),
         x_axis: XAxis::Linear,
         panels: vec![Panel {

@@ -1,8 +1,9 @@
 //! `steerfeel match`: the HWA motor torque T_em'(t) for an EPS reference torque, by one
 //! strategy, with the comparison of all strategies, the figures and the ECU form's data.
 //!
-//! Writes `DIR/torque.csv` (`t,T_em`: the chosen strategy's torque, held at the ECU rate, as
-//! the corners of its steps), `DIR/comparison.csv`, the figures, and the emulation's ECU data
+//! Writes `DIR/torque.csv` (`t,T_em`: the chosen strategy's torque as piecewise-linear rows:
+//! a held torque's step corners, the emulation's ramps under `--hold first`, the optimum's
+//! knots), `DIR/comparison.csv`, the figures, and the emulation's ECU data
 //! (`DIR/ecu/emulation.toml`, `.json` and `steerfeel_emulation.h`); `--json` prints the
 //! comparison as JSON instead of text.
 
@@ -10,7 +11,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
-use steerfeel::matching::{self, ecu_files, MatchConfig, Matching, Strategy};
+use steerfeel::matching::{self, ecu_files, Hold, MatchConfig, Matching, Strategy};
 use steerfeel::Signal;
 
 use crate::output::{write_atomic, Csv};
@@ -19,16 +20,33 @@ use crate::simulate::{signal_from, InputKind, SignalOptions};
 use crate::solver::{HintDivergence as _, SolverArgs};
 use crate::{figures, plot};
 
-/// `--strategy scale|filter|emulation`.
+/// `--strategy scale|filter|emulation|optimal`.
 fn strategy_parser() -> impl TypedValueParser<Value = Strategy> {
     PossibleValuesParser::new(Strategy::ALL.map(|s| {
         PossibleValue::new(s.name()).help(match s {
             Strategy::Scale => "Eq. 5.2 with the searched s* (the paper's; the baseline)",
             Strategy::Filter => "the model-matching filter G_HWA^-1 G_EPS as second-order sections",
             Strategy::Emulation => "the EPS emulated on the ECU, the HWA's dynamics inverted (the default)",
+            Strategy::Optimal => "offline, not real time: the least-squares piecewise-linear torque (the lower bound)",
         })
     }))
     .map(|name| name.parse::<Strategy>().expect("one of the possible values"))
+}
+
+/// `--hold first|zero`.
+fn hold_parser() -> impl TypedValueParser<Value = Hold> {
+    PossibleValuesParser::new([
+        PossibleValue::new(Hold::FirstOrder.name())
+            .help("the reference's ramp over each period in, the HWA torque ramped out (the default)"),
+        PossibleValue::new(Hold::Zero.name()).help("the reference's mean over each period in, one value held out"),
+    ])
+    .map(|name| {
+        if name == Hold::Zero.name() {
+            Hold::Zero
+        } else {
+            Hold::FirstOrder
+        }
+    })
 }
 
 /// Options of `steerfeel match`.
@@ -61,6 +79,9 @@ pub struct MatchArgs {
     /// CSV table (t [s], T_em [N m]) for --reference table.
     #[arg(long, value_name = "FILE")]
     pub table: Option<PathBuf>,
+    /// The emulation's hold: what its ECU receives of the reference each period and commands.
+    #[arg(long, value_parser = hold_parser(), default_value = "first")]
+    pub hold: Hold,
     /// ECU rate [Hz]: at least twice the fastest mode the strategies keep.
     #[arg(long, default_value_t = 1000.0)]
     pub rate: f64,
@@ -104,6 +125,8 @@ pub fn run(args: &MatchArgs) -> Result<()> {
         rate_hz: args.rate,
         solver: args.solver.config()?,
         sample_interval: args.sample,
+        hold: args.hold,
+        ..MatchConfig::default()
     };
     let strategy = args.strategy.unwrap_or(Strategy::DEFAULT);
     let result = matching::match_eps(&params, &reference, &Strategy::ALL, &config).hint_divergence(&config.solver)?;
@@ -130,7 +153,8 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     Ok(())
 }
 
-/// `torque.csv`: the corners of the held torque (`t,T_em`).
+/// `torque.csv`: the torque's piecewise-linear rows (`t,T_em`): a held torque's step corners or
+/// the optimum's knots.
 fn write_torque(m: &Matching, strategy: Strategy, path: &std::path::Path) -> Result<()> {
     let r = m.result(strategy).expect("every strategy is run");
     let (times, values) = r.torque.corners();
@@ -189,6 +213,7 @@ fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
                 "ecu_multiply_adds": r.cost.multiply_adds,
                 "ecu_divisions": r.cost.divisions,
                 "ecu_exponentials": r.cost.exponentials,
+                "real_time": r.strategy.is_real_time(),
                 "meets_targets": r.status == matching::Status::Meets,
                 "status": r.status.text(),
             })
@@ -197,6 +222,7 @@ fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
     serde_json::json!({
         "written_strategy": strategy.name(),
         "rate_hz": m.config.rate_hz,
+        "emulation_hold": m.config.hold.name(),
         "tau_hwa_s": m.scaling.tau_hwa,
         "window_end_s": m.window_end,
         "scaling_coefficient": m.scaling.scaling_coefficient,
@@ -204,16 +230,39 @@ fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
             "window_pct": m.targets.window_pct,
             "whole_window_pct": m.targets.whole_window_pct,
             "equal_parameters": m.targets.equal_parameters,
+            "optimal_window_pct": m.targets.optimal_window_pct,
+            "optimal_whole_window_pct": m.targets.optimal_whole_window_pct,
         },
+        "default_strategy": Strategy::DEFAULT.name(),
+        "default_above_optimal": distance_from_optimal(m).map(|(w, a)| serde_json::json!({
+            "window_points": w,
+            "whole_window_points": a,
+        })),
         "strategies": rows,
     })
 }
 
+/// How far the default (real-time) strategy's errors are above the offline optimum's, in
+/// percentage points (window, whole window).
+fn distance_from_optimal(m: &Matching) -> Option<(f64, f64)> {
+    let d = m.result(Strategy::DEFAULT)?;
+    let o = m.result(Strategy::Optimal)?;
+    Some((
+        d.errors.window_pct - o.errors.window_pct,
+        d.errors.whole_window_pct - o.errors.whole_window_pct,
+    ))
+}
+
 fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
     let mut out = format!(
-        "Parameters: {source}; ECU rate {} Hz; tau_HWA = {:.4} s (window [0, {:.4} s]); s* = {:.4}\n\
+        "Parameters: {source}; ECU rate {} Hz ({} hold); tau_HWA = {:.4} s (window [0, {:.4} s]); s* = {:.4}\n\
          Targets: window <= {} %, whole window <= {} % ({})\n\n",
         m.config.rate_hz,
+        if m.config.hold == Hold::Zero {
+            "zero-order"
+        } else {
+            "first-order"
+        },
         m.scaling.tau_hwa,
         m.window_end,
         m.scaling.scaling_coefficient,
@@ -241,6 +290,13 @@ fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
             r.cost.multiply_adds,
             r.status.text(),
             if r.strategy == strategy { "  (written)" } else { "" }
+        );
+    }
+    if let Some((w, a)) = distance_from_optimal(m) {
+        out += &format!(
+            "\n{} (the default, real time) is {w:.3} / {a:.3} points above the offline optimum \
+             (window / whole window); optimal is not real time (it knows the whole reference).\n",
+            Strategy::DEFAULT.name()
         );
     }
     out

@@ -266,6 +266,8 @@ pub struct Emulation<R> {
     dt: R,
     /// 1 / substeps.
     inv_substeps: R,
+    /// The inverse's direct feedthrough of the reference, `J_em' / J_em` (formed in f64).
+    feedthrough: R,
     x: [R; 10],
 }
 
@@ -284,6 +286,7 @@ impl<R: Real> Emulation<R> {
             substeps,
             dt: R::from_f64(data.period() / f64::from(substeps)),
             inv_substeps: R::from_f64(1.0 / f64::from(substeps)),
+            feedthrough: R::from_f64(data.hwa.j_em / e.j_em),
             x: [R::zero(); 10],
         }
     }
@@ -310,7 +313,7 @@ impl<R: Real> Emulation<R> {
         let mut rates = self.rates(&self.x, t_em);
         let mut sum = half * self.inverse(&self.x, &rates);
         for j in 0..self.substeps {
-            self.rk4(t_em, &rates);
+            self.rk4(t_em, t_em, &rates);
             rates = self.rates(&self.x, t_em);
             let u = self.inverse(&self.x, &rates);
             sum = sum + if j + 1 == self.substeps { half * u } else { u };
@@ -318,8 +321,42 @@ impl<R: Real> Emulation<R> {
         sum * self.inv_substeps
     }
 
-    /// One classical RK4 step of the emulated EPS from its state, whose derivative is `k1`.
-    fn rk4(&mut self, t_em: R, k1: &EpsRates<R>) {
+    /// One ECU period under a first-order hold: `t_em_start` and `t_em_end` are the EPS
+    /// reference motor torque at the start of the coming period and just before its end [N m]
+    /// (the ramp the EPS's controller commands over it; a jump lies between two periods);
+    /// returns the HWA motor torque at those two instants [N m], the ends of the ramp to command
+    /// over the same period.
+    ///
+    /// The emulated EPS runs under the ramp; the HWA torque's mean over the period is the
+    /// continuous inverse's (as in [`Emulation::step`], so the drive's fast ripple averages out
+    /// as in the held torque), and its slope is the reference's times the inverse's direct
+    /// feedthrough `J_em' / J_em` (the reference enters the inverse through the EPS motor's
+    /// acceleration alone, Eq. 3.4 into Eqs. 3.8-3.9): a reference that rises from zero is
+    /// followed within the period, where a held torque lags it by half a period. With a constant
+    /// reference this is `step` exactly.
+    pub fn step_ramp(&mut self, t_em_start: R, t_em_end: R) -> (R, R) {
+        let half = R::from_f64(0.5);
+        let step = (t_em_end - t_em_start) * self.inv_substeps;
+        let mut k1 = self.rates(&self.x, t_em_start);
+        let mut sum = half * self.inverse(&self.x, &k1);
+        let mut u0 = t_em_start;
+        for j in 0..self.substeps {
+            let last = j + 1 == self.substeps;
+            let u1 = if last { t_em_end } else { u0 + step };
+            self.rk4(half * (u0 + u1), u1, &k1);
+            k1 = self.rates(&self.x, u1);
+            let u = self.inverse(&self.x, &k1);
+            sum = sum + if last { half * u } else { u };
+            u0 = u1;
+        }
+        let mean = sum * self.inv_substeps;
+        let half_rise = half * self.feedthrough * (t_em_end - t_em_start);
+        (mean - half_rise, mean + half_rise)
+    }
+
+    /// One classical RK4 step of the emulated EPS from its state, whose derivative is `k1`,
+    /// under the input `mid` at the step's midpoint and `end` at its end.
+    fn rk4(&mut self, mid: R, end: R, k1: &EpsRates<R>) {
         let half_dt = R::from_f64(0.5) * self.dt;
         let sixth = self.dt / R::from_f64(6.0);
         let two = R::from_f64(2.0);
@@ -328,15 +365,15 @@ impl<R: Real> Emulation<R> {
         for i in 0..10 {
             y[i] = x[i] + half_dt * k1[i];
         }
-        let k2 = self.rates(&y, t_em);
+        let k2 = self.rates(&y, mid);
         for i in 0..10 {
             y[i] = x[i] + half_dt * k2[i];
         }
-        let k3 = self.rates(&y, t_em);
+        let k3 = self.rates(&y, mid);
         for i in 0..10 {
             y[i] = x[i] + self.dt * k3[i];
         }
-        let k4 = self.rates(&y, t_em);
+        let k4 = self.rates(&y, end);
         for i in 0..10 {
             self.x[i] = x[i] + sixth * (k1[i] + two * (k2[i] + k3[i]) + k4[i]);
         }

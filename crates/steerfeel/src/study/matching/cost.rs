@@ -108,12 +108,30 @@ impl Real for Counted {
 /// the held torques `inputs` (the count varies by a few with the flank and friction branches).
 pub fn emulation_cost(data: &EmulationData, inputs: &[f64]) -> OperationCount {
     let mut ecu = Emulation::<Counted>::new(data);
+    count_mean(inputs.len(), || {
+        for &u in inputs {
+            ecu.step(Counted(u));
+        }
+    })
+}
+
+/// The operations of one first-order-hold emulation step ([`Emulation::step_ramp`]), the mean
+/// over one run under the ramps `inputs`.
+pub fn emulation_ramp_cost(data: &EmulationData, inputs: &[(f64, f64)]) -> OperationCount {
+    let mut ecu = Emulation::<Counted>::new(data);
+    count_mean(inputs.len(), || {
+        for &(a, b) in inputs {
+            ecu.step_ramp(Counted(a), Counted(b));
+        }
+    })
+}
+
+/// The operations `run` does, per sample over `samples` samples.
+fn count_mean(samples: usize, run: impl FnOnce()) -> OperationCount {
     COUNT.with(|c| c.set(OperationCount::default()));
-    for &u in inputs {
-        ecu.step(Counted(u));
-    }
+    run();
     let total = COUNT.with(|c| c.get());
-    let n = inputs.len().max(1);
+    let n = samples.max(1);
     OperationCount {
         multiplications: total.multiplications.div_ceil(n),
         additions: total.additions.div_ceil(n),

@@ -10,6 +10,8 @@
 //!   as second-order sections ([`filter`]).
 //! * `emulation` — the EPS model run on the ECU and the HWA's dynamics inverted from its state
 //!   (the core's [`steerfeel_core::ecu::Emulation`], the ECU form): the default.
+//! * `optimal` — offline, not real time: the piecewise-linear torque that minimises Eq. 4.2 by
+//!   least squares knowing the whole reference ([`optimal`]): the lower bound.
 //!
 //! Each result is the held torque and its errors against the EPS under the reference as given
 //! (Eq. 4.2 momentary, its mean over the excitation window [0, tau], Eq. 4.4 over
@@ -19,6 +21,7 @@
 pub mod cost;
 pub mod ecu_files;
 pub mod filter;
+pub mod optimal;
 pub mod reference;
 
 use std::str::FromStr;
@@ -32,9 +35,10 @@ use crate::io::Parameters;
 use crate::run::simulate;
 use crate::study::metric::{mean_relative_error, momentary_relative_error};
 use crate::study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
-use cost::{emulation_cost, OperationCount};
+use cost::{emulation_cost, emulation_ramp_cost, OperationCount};
 use filter::ModelMatchingFilter;
-use reference::{sample_reference, HeldTorque};
+use optimal::{optimal_torque, OptimalConfig, Target};
+use reference::{ramps_to_table, sample_reference, sample_reference_ramps, HeldTorque, TorqueCommand};
 
 /// A way to compute the HWA torque from the EPS reference torque.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -45,15 +49,35 @@ pub enum Strategy {
     Filter,
     /// The EPS model on the ECU and the HWA's dynamics inverted from its state.
     Emulation,
+    /// Offline, not real time: the piecewise-linear torque that minimises Eq. 4.2 by least
+    /// squares over [0, 5 tau_HWA], knowing the whole reference (the lower bound).
+    Optimal,
 }
 
 impl Strategy {
     /// Every strategy, in the order of the comparison.
-    pub const ALL: [Strategy; 3] = [Strategy::Scale, Strategy::Filter, Strategy::Emulation];
+    pub const ALL: [Strategy; 4] = [
+        Strategy::Scale,
+        Strategy::Filter,
+        Strategy::Emulation,
+        Strategy::Optimal,
+    ];
 
     /// The default: the real-time strategy that meets the targets on more parameter sets
     /// (emulation; the tests compare it with the filter), and the one the ECU form implements.
+    /// Only a real-time strategy can be the default ([`Strategy::is_real_time`], checked when
+    /// the crate is compiled): `optimal` needs the whole reference in advance, so it is the
+    /// bound the default is measured against, never the default.
     pub const DEFAULT: Strategy = Strategy::Emulation;
+
+    /// Whether an ECU can run the strategy as the reference arrives, sample by sample with
+    /// nothing known of the future (every strategy but `optimal`).
+    pub const fn is_real_time(self) -> bool {
+        match self {
+            Strategy::Scale | Strategy::Filter | Strategy::Emulation => true,
+            Strategy::Optimal => false,
+        }
+    }
 
     /// The name on the command line and in the outputs.
     pub const fn name(self) -> &'static str {
@@ -61,9 +85,13 @@ impl Strategy {
             Strategy::Scale => "scale",
             Strategy::Filter => "filter",
             Strategy::Emulation => "emulation",
+            Strategy::Optimal => "optimal",
         }
     }
 }
+
+// The rule of the default, checked by the compiler: it is a real-time strategy.
+const _: () = assert!(Strategy::DEFAULT.is_real_time());
 
 impl std::fmt::Display for Strategy {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -85,6 +113,29 @@ impl FromStr for Strategy {
     }
 }
 
+/// What the emulation's ECU receives of the reference over each period, and what it commands.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Hold {
+    /// A zero-order hold: the reference's mean over the period in, one value held over the
+    /// same period out ([`Emulation::step`]).
+    Zero,
+    /// A first-order hold (the default): the reference at the period's two ends in (the ramp
+    /// the EPS's controller commands), the HWA torque at both ends out, ramped between them
+    /// ([`Emulation::step_ramp`]); the HWA's current loop follows the ramp.
+    #[default]
+    FirstOrder,
+}
+
+impl Hold {
+    /// The name on the command line and in the outputs.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Hold::Zero => "zero",
+            Hold::FirstOrder => "first",
+        }
+    }
+}
+
 /// How the strategies are run and judged.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MatchConfig {
@@ -95,6 +146,11 @@ pub struct MatchConfig {
     pub solver: SolverConfig,
     /// Interval between the samples the errors are computed on [s]. Default 1e-3.
     pub sample_interval: f64,
+    /// How the `optimal` strategy searches its torque (default [`OptimalConfig::default`]).
+    pub optimal: OptimalConfig,
+    /// The emulation's hold (default [`Hold::FirstOrder`]); `scale` and `filter` hold their
+    /// output over each period either way.
+    pub hold: Hold,
 }
 
 impl Default for MatchConfig {
@@ -103,6 +159,8 @@ impl Default for MatchConfig {
             rate_hz: 1000.0,
             solver: SolverConfig::default(),
             sample_interval: 1e-3,
+            optimal: OptimalConfig::default(),
+            hold: Hold::default(),
         }
     }
 }
@@ -116,6 +174,12 @@ pub struct Targets {
     pub whole_window_pct: f64,
     /// Whether the HWA's parameters equal the EPS's (the paper's case, the stricter targets).
     pub equal_parameters: bool,
+    /// The offline optimum's window target [%]: 0.5 where the parameters are equal; where they
+    /// differ the issue sets none stricter than the real-time one, so [`Self::window_pct`].
+    pub optimal_window_pct: f64,
+    /// The offline optimum's whole-window target [%]: 0.3 where the parameters are equal, else
+    /// [`Self::whole_window_pct`].
+    pub optimal_whole_window_pct: f64,
 }
 
 impl Targets {
@@ -123,10 +187,23 @@ impl Targets {
     /// where they differ.
     pub fn for_params(params: &Parameters) -> Self {
         let equal = hwa_equals_eps(params);
+        let (window_pct, whole_window_pct) = if equal { (2.0, 1.0) } else { (5.0, 2.0) };
         Self {
-            window_pct: if equal { 2.0 } else { 5.0 },
-            whole_window_pct: if equal { 1.0 } else { 2.0 },
+            window_pct,
+            whole_window_pct,
             equal_parameters: equal,
+            optimal_window_pct: if equal { 0.5 } else { window_pct },
+            optimal_whole_window_pct: if equal { 0.3 } else { whole_window_pct },
+        }
+    }
+
+    /// The (window, whole-window) targets of `strategy` [%]: the real-time ones, or the
+    /// optimum's.
+    pub fn limits(&self, strategy: Strategy) -> (f64, f64) {
+        if strategy.is_real_time() {
+            (self.window_pct, self.whole_window_pct)
+        } else {
+            (self.optimal_window_pct, self.optimal_whole_window_pct)
         }
     }
 }
@@ -201,8 +278,8 @@ impl From<OperationCount> for Cost {
 pub struct StrategyResult {
     /// The strategy.
     pub strategy: Strategy,
-    /// The HWA motor torque, held over each ECU period.
-    pub torque: HeldTorque,
+    /// The HWA motor torque: held over each ECU period, or piecewise linear (`optimal`).
+    pub torque: TorqueCommand,
     /// The HWA steering wheel angle under it, at the error samples [rad].
     pub angle: Vec<f64>,
     /// Its momentary error (Eq. 4.2) at each sample of [0, 5 tau_HWA] [%] (`None` where the
@@ -212,7 +289,8 @@ pub struct StrategyResult {
     pub errors: Errors,
     /// Largest |T_em'| [N m].
     pub peak_torque: f64,
-    /// Largest |dT_em'/dt| of the staircase, step over one period ([`HeldTorque::peak_rate`]) [N m/s].
+    /// Largest |dT_em'/dt|: a staircase's steps over one period, a piecewise-linear torque's
+    /// steepest segment ([`TorqueCommand::peak_rate`]) [N m/s].
     pub peak_torque_rate: f64,
     /// ECU cost per sample.
     pub cost: Cost,
@@ -333,19 +411,26 @@ pub fn match_eps(
     let excitation_samples = samples_up_to(params.excitation.duration, config.sample_interval).min(window_samples);
     let held = sample_reference(reference, period, periods);
     let targets = Targets::for_params(params);
+    let context = Context {
+        params,
+        scaling: &scaling,
+        held: &held,
+        config,
+        reference,
+        eps_angle: &eps_angle,
+    };
     let mut results = Vec::with_capacity(strategies.len());
     for &strategy in strategies {
-        let (values, cost) = run_strategy(strategy, params, &scaling, &held, config.rate_hz)?;
-        let torque = HeldTorque { period, values };
-        debug_assert!(torque.end() >= t_end - 1e-9);
+        let (torque, cost) = run_strategy(strategy, &context)?;
+        debug_assert!(torque.end() >= window_end.min(t_end) - 1e-9);
         let hwa = simulate(&Hwa::new(params.hwa), &torque, config.solver, sampling)?;
         let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
         let errors = errors(&eps_angle, &angle, excitation_samples, config.sample_interval)?;
-        let status = judge(&errors, &targets);
+        let status = judge(&errors, targets.limits(strategy));
         results.push(StrategyResult {
             strategy,
             peak_torque: torque.peak(),
-            peak_torque_rate: torque.peak_rate(),
+            peak_torque_rate: torque.peak_rate(period),
             momentary_error_pct: momentary_relative_error(&eps_angle, &angle),
             torque,
             angle,
@@ -368,17 +453,27 @@ pub fn match_eps(
     })
 }
 
-/// The held HWA torques of `strategy` for the held reference torques, and its ECU cost.
-fn run_strategy(
-    strategy: Strategy,
-    params: &Parameters,
-    scaling: &ScalingResult,
-    held: &[f64],
-    rate_hz: f64,
-) -> Result<(Vec<f64>, Cost)> {
-    Ok(match strategy {
+/// What the strategies are run on.
+struct Context<'a> {
+    params: &'a Parameters,
+    scaling: &'a ScalingResult,
+    /// The reference held over each ECU period.
+    held: &'a [f64],
+    config: &'a MatchConfig,
+    /// The reference as given (`optimal` knows all of it).
+    reference: &'a Signal,
+    /// The EPS steering wheel angle at the error samples (what `optimal` fits).
+    eps_angle: &'a [f64],
+}
+
+/// The HWA torque of `strategy` for the reference, and its ECU cost.
+fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, Cost)> {
+    let (params, held, rate_hz) = (c.params, c.held, c.config.rate_hz);
+    let period = 1.0 / rate_hz;
+    let held_torque = |values: Vec<f64>| TorqueCommand::Held(HeldTorque { period, values });
+    let (values, cost) = match strategy {
         Strategy::Scale => {
-            let s = scaling.scaling_coefficient;
+            let s = c.scaling.scaling_coefficient;
             // Eq. 5.2: T_em' = s_EPS2HWA T_em
             let cost = Cost {
                 multiply_adds: 1,
@@ -397,6 +492,14 @@ fn run_strategy(
             };
             (held.iter().map(|&t| runner.step(t)).collect(), cost)
         }
+        Strategy::Emulation if c.config.hold == Hold::FirstOrder => {
+            let data = emulation_data(params, rate_hz)?;
+            let mut ecu = Emulation::<f64>::new(&data);
+            let ramps = sample_reference_ramps(c.reference, period, held.len());
+            let out: Vec<(f64, f64)> = ramps.iter().map(|&(a, b)| ecu.step_ramp(a, b)).collect();
+            let cost = emulation_ramp_cost(&data, &ramps[..ramps.len().min(200)]).into();
+            return Ok((TorqueCommand::PiecewiseLinear(ramps_to_table(&out, period)?), cost));
+        }
         Strategy::Emulation => {
             let data = emulation_data(params, rate_hz)?;
             let mut ecu = Emulation::<f64>::new(&data);
@@ -404,7 +507,30 @@ fn run_strategy(
             let sample = &held[..held.len().min(200)];
             (values, emulation_cost(&data, sample).into())
         }
-    })
+        Strategy::Optimal => return optimal_command(c),
+    };
+    Ok((held_torque(values), cost))
+}
+
+/// The `optimal` strategy's torque and its playback cost.
+fn optimal_command(c: &Context<'_>) -> Result<(TorqueCommand, Cost)> {
+    let params = c.params;
+    let target = Target {
+        eps_angle: c.eps_angle,
+        sample_interval: c.config.sample_interval,
+        excitation: params.excitation.duration,
+        tau_hwa: c.scaling.tau_hwa,
+        reference: c.reference,
+    };
+    let found = optimal_torque(&Hwa::new(params.hwa), &target, c.config.solver, &c.config.optimal)?;
+    // Offline: the ECU plays a stored table back, one multiply-add per sample (the value
+    // plus the segment's slope times the time into it).
+    let cost = Cost {
+        multiply_adds: 1,
+        divisions: 0,
+        exponentials: 0,
+    };
+    Ok((TorqueCommand::PiecewiseLinear(found.table()?), cost))
 }
 
 /// The errors of `angle` against `reference` (both sampled alike over [0, 5 tau_HWA]).
@@ -428,17 +554,16 @@ pub fn errors(reference: &[f64], angle: &[f64], excitation_samples: usize, inter
     })
 }
 
-/// The status of `errors` against `targets`.
-pub fn judge(errors: &Errors, targets: &Targets) -> Status {
+/// The status of `errors` against the (window, whole-window) targets `limits` [%]
+/// ([`Targets::limits`]).
+pub fn judge(errors: &Errors, limits: (f64, f64)) -> Status {
+    let (window, whole) = limits;
     let mut missed = Vec::new();
-    if errors.window_pct > targets.window_pct {
-        missed.push(format!("window {:.3} % > {} %", errors.window_pct, targets.window_pct));
+    if errors.window_pct > window {
+        missed.push(format!("window {:.3} % > {window} %", errors.window_pct));
     }
-    if errors.whole_window_pct > targets.whole_window_pct {
-        missed.push(format!(
-            "whole window {:.3} % > {} %",
-            errors.whole_window_pct, targets.whole_window_pct
-        ));
+    if errors.whole_window_pct > whole {
+        missed.push(format!("whole window {:.3} % > {whole} %", errors.whole_window_pct));
     }
     if missed.is_empty() {
         Status::Meets
