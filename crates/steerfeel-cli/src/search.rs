@@ -14,17 +14,17 @@ pub struct SearchArgs {
     #[command(flatten)]
     pub solver: SolverArgs,
     /// Interval between the samples the errors are computed on [s].
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
     pub sample: f64,
     /// Fraction of the settled angle defining tau_HWA (default 1 - 1/e = 0.6321; the paper
     /// prints 62.31 %, most likely a transposition).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub tau_fraction: Option<f64>,
     /// Accuracy of the best amplitude [N m].
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-4)]
     pub refine_tol: f64,
     /// Initial simulation length [s] (extended automatically when 5 tau_HWA needs more).
-    #[arg(long, default_value_t = 5.5)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5.5)]
     pub horizon: f64,
     /// The run-size limits, checked on the first horizon.
     #[command(flatten)]

@@ -54,13 +54,13 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub amplitude: Option<f64>,
     /// Pulse duration, or ramp length [s] (default: excitation.duration of the parameters).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Time the input starts [s].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub start: f64,
     /// Sine frequency [Hz].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub frequency: Option<f64>,
     /// Ramp rate [N m/s].
     #[arg(long, allow_negative_numbers = true)]
@@ -75,13 +75,13 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE")]
     pub rack_force: Option<PathBuf>,
     /// End time [s].
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
     pub t_end: f64,
     /// The solver and its step or tolerances.
     #[command(flatten)]
     pub solver: SolverArgs,
     /// Interval between CSV rows [s].
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1e-3)]
     pub sample: f64,
     /// The run-size limits.
     #[command(flatten)]

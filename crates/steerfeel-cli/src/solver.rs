@@ -24,13 +24,13 @@ pub struct SolverArgs {
     #[arg(long, value_enum)]
     pub solver: Option<SolverKind>,
     /// RK4 step [s] (--solver rk4 only) [default: 1e-5].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Relative tolerance of the adaptive solvers (dopri5, rodas4) [default: 1e-6].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub rtol: Option<f64>,
     /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s] [default: 1e-8].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub atol: Option<f64>,
 }
 
@@ -87,6 +87,17 @@ pub fn step_budget_hint(solver: &SolverConfig) -> String {
     }
 }
 
+/// [`divergence_hint`] for a run that diverged with a step of `step`: RK4 is cut at every sample,
+/// so its step may have been smaller than `--dt`; the smaller step is the one to divide.
+pub fn divergence_hint_at(solver: &SolverConfig, step: f64) -> String {
+    match solver {
+        SolverConfig::Rk4(rk4) if step > 0.0 && step < rk4.dt => {
+            format!("try a smaller step, e.g. --dt {}", compact(step / 10.0))
+        }
+        _ => divergence_hint(solver),
+    }
+}
+
 /// A diverged run, or one out of steps, with the hint that fits its solver: the library's message, then the hint.
 /// It stands for the library's error (the exit code is that of [`steerfeel::Error::Diverged`]).
 #[derive(Debug)]
@@ -115,9 +126,9 @@ pub trait HintDivergence<T> {
 impl<T> HintDivergence<T> for steerfeel::Result<T> {
     fn hint_divergence(self, solver: &SolverConfig) -> Result<T> {
         self.map_err(|error| match error {
-            steerfeel::Error::Diverged { .. } => DivergedRun {
+            steerfeel::Error::Diverged { step, .. } => DivergedRun {
+                hint: divergence_hint_at(solver, step),
                 error,
-                hint: divergence_hint(solver),
             }
             .into(),
             steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget { .. }) => DivergedRun {

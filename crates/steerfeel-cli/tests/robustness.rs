@@ -250,6 +250,48 @@ const CASES: &[Case] = &[
         code: 2,
         message: "--out /proc/p: cannot be created",
     },
+    // Misleading messages: a negative number is a value, not an option; the hint divides the
+    // step the run used (RK4 is cut at every 1 ms sample), not a --dt it never took.
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "1",
+            "--t-end",
+            "-1",
+            "--out",
+            "OUT",
+        ],
+        code: 2,
+        message: "invalid setting `t_end` = -1: expected a finite time > 0 s",
+    },
+    Case {
+        args: &["paper", "--horizon", "-3"],
+        code: 2,
+        message: "invalid setting `horizon` = -3",
+    },
+    Case {
+        args: &[
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "100000",
+            "--dt",
+            "1",
+            "--out",
+            "OUT",
+        ],
+        code: 1,
+        message: "(step 0.001 s); try a smaller step, e.g. --dt 1e-4",
+    },
+    Case {
+        args: &["paper", "--params", "nope.toml"],
+        code: 2,
+        message: "nope.toml: cannot read: No such file or directory (os error 2)\n",
+    },
 ];
 
 /// The paper's calibration spec.

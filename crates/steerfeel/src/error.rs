@@ -7,8 +7,9 @@ use steerfeel_core::{CoreError, Num};
 /// Everything that can go wrong in steerfeel's library.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    /// A file could not be read. The operating system's reason is the error's source (printed
+    /// once, after this message, by whoever prints the chain).
+    #[error("{path}: cannot read")]
     Io {
         /// The file.
         path: PathBuf,
