@@ -179,7 +179,7 @@ section! {
 section! {
     /// The rack and pinion (Eqs. 3.2, 3.5, 3.10, 3.13).
     Rack {
-        mass = 200.0, "kg", "m_r", Positive, "Mass of the steering rack with what moves with it (the default lumps the tie rods and both wheels about their steering axes, reflected to the rack)";
+        mass = 200.0, "kg", "m_r", Positive, "Mass of the steering rack with what moves with it (the tie rods, and the wheels about their steering axes reflected to the rack, where they are lumped in)";
         stiffness = 8.59e5, "N/m", "k_r", Positive, "Stiffness between pinion and rack";
         damping = 1385.0, "N s/m", "c_r", NonNegative, "Damping of the rack";
         pinion_radius = 0.008, "m", "r_p", Positive,
