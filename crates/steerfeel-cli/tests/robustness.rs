@@ -292,7 +292,17 @@ const CASES: &[Case] = &[
         code: 2,
         message: "nope.toml: cannot read: No such file or directory (os error 2)\n",
     },
+    // Accepted nonsense: a tau_HWA target of 0 (fitted by its relative residual) made every cost
+    // infinite, and the fit still wrote its file.
+    Case {
+        args: &["calibrate", "--spec", SPEC_TAU_ZERO, "--out", "OUT"],
+        code: 2,
+        message: "key `target[0].value` = 0: expected a finite value > 0 s",
+    },
 ];
+
+/// A calibration spec whose tau_HWA target is 0.
+const SPEC_TAU_ZERO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/tau_zero.toml");
 
 /// The paper's calibration spec.
 const SPEC: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../calibration/paper.toml");

@@ -76,6 +76,15 @@ pub(super) fn check_targets(base: &Parameters, spec: &CalibrationSpec) -> Result
                 Err(bad(file, key(k), v.to_string(), "a finite number"))
             }
         };
+        // tau_HWA and the best amplitude are fitted by their relative residual: they must be > 0
+        // (a 0 target made every cost infinite, and the fit still wrote a "fitted" file).
+        let positive = |k: &str, v: f64, unit: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(bad(file, key(k), v.to_string(), &format!("a finite value > 0 {unit}")))
+            }
+        };
         let (target, weight) = match t {
             TargetSpec::TableRow {
                 amplitude,
@@ -100,11 +109,11 @@ pub(super) fn check_targets(base: &Parameters, spec: &CalibrationSpec) -> Result
                 )
             }
             TargetSpec::TauHwa { value, weight } => {
-                finite("value", *value)?;
+                positive("value", *value, "s")?;
                 (Target::TauHwa(*value), *weight)
             }
             TargetSpec::BestAmplitude { value, weight } => {
-                finite("value", *value)?;
+                positive("value", *value, "N m")?;
                 (Target::BestAmplitude(*value), *weight)
             }
             TargetSpec::BestError { value, weight } => {
