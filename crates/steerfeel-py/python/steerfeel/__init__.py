@@ -1,0 +1,54 @@
+"""steerfeel: column EPS and steer-by-wire (HWA, RWA) steering models, and the experiment of
+"Driving torque for a steer-by-wire system hand wheel actuator based on the reference driving
+torque from an electric power steering system".
+
+The computation is steerfeel's Rust library (the native module ``steerfeel._native``); this
+package re-exports it:
+
+* ``Parameters`` -- a parameter set: the embedded default, a TOML file, get/set by dotted path;
+  ``schema()`` -- every key's unit, symbol, meaning and default.
+* ``simulate(system, motor_torque, ...)`` -- one system under open-loop inputs (``Signal``
+  forms, numbers or NumPy tables), its trajectory as a dict of NumPy columns.
+* ``run_experiment(params)`` -- the paper's experiment, the figures of ``steerfeel paper --json``.
+* ``scaling_coefficient(params)`` / ``scaling_coefficients(ratios)`` -- s* of Eq. 5.1 for one set
+  or a batch of Eq. 5.3 ratio sets; ``steerfeel.scaling`` has the study's designs and shards.
+* ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers).
+* ``SteerfeelError`` (a ``ValueError``: bad input) and ``SimulationError`` (a ``RuntimeError``:
+  a run that failed, e.g. diverged).
+"""
+
+from steerfeel._native import (
+    EQ_5_3,
+    RATIOS,
+    SYSTEMS,
+    Parameters,
+    Signal,
+    SimulationError,
+    Simulator,
+    SteerfeelError,
+    __version__,
+    run_experiment,
+    scaling_coefficient,
+    scaling_coefficients,
+    schema,
+    simulate,
+)
+from steerfeel import scaling
+
+__all__ = [
+    "EQ_5_3",
+    "RATIOS",
+    "SYSTEMS",
+    "Parameters",
+    "Signal",
+    "SimulationError",
+    "Simulator",
+    "SteerfeelError",
+    "__version__",
+    "run_experiment",
+    "scaling",
+    "scaling_coefficient",
+    "scaling_coefficients",
+    "schema",
+    "simulate",
+]

@@ -1,0 +1,299 @@
+"""Type stubs of steerfeel's native module (the Rust library, built by maturin). Import
+``steerfeel``; see each object's docstring for the full documentation."""
+
+import os
+from typing import Any, Literal, Mapping, Optional, Sequence, Union, final
+
+import numpy as np
+import numpy.typing as npt
+from typing_extensions import TypeAlias
+
+__all__ = [
+    "SteerfeelError",
+    "SimulationError",
+    "__version__",
+    "Parameters",
+    "Signal",
+    "Simulator",
+    "Design",
+    "StudyResults",
+    "schema",
+    "simulate",
+    "run_experiment",
+    "scaling_coefficient",
+    "scaling_coefficients",
+    "factors",
+    "_restore_design",
+    "_restore_results",
+    "RATIOS",
+    "EQ_5_3",
+    "SYSTEMS",
+]
+
+__version__: str
+#: The nine HWA/EPS ratios of Eq. 5.3, in its order: J_em, J_wg, J_ww, J_sw, k_ms, k_tb, c_em, c_ms, c_sw.
+RATIOS: list[str]
+#: The arguments of Eq. 5.3 as study factors: the nine ratios and T_max.
+EQ_5_3: list[str]
+#: The systems: "eps", "hwa", "rwa".
+SYSTEMS: list[str]
+
+_FloatArray: TypeAlias = npt.NDArray[np.float64]
+_ArrayLike: TypeAlias = npt.ArrayLike
+_PathLike: TypeAlias = Union[str, "os.PathLike[str]"]
+_ParamsLike: TypeAlias = Union["Parameters", _PathLike, None]
+_System: TypeAlias = Literal["eps", "hwa", "rwa"]
+_SolverName: TypeAlias = Literal["rk4", "dopri5", "rodas4"]
+#: A port's input: None (zero), a Signal, a number (constant), or a (t, value) table of shape (n, 2).
+_InputLike: TypeAlias = Union["Signal", float, _ArrayLike, None]
+
+class SteerfeelError(ValueError):
+    """Bad input: an unknown system, path or port, a value outside its domain, an ill-formed
+    table or array, a step backwards in time."""
+
+class SimulationError(RuntimeError):
+    """A run that failed on valid input: divergence, no time constant, a search that did not settle."""
+
+@final
+class Parameters:
+    """A parameter set: the embedded default (``Parameters()``) or a TOML file (``Parameters(path)``);
+    values by dotted path, validated; eps keys inherited by hwa/rwa unless overridden."""
+
+    def __new__(cls, path: Optional[_PathLike] = None) -> Parameters: ...
+    @staticmethod
+    def embedded() -> Parameters: ...
+    @staticmethod
+    def from_file(path: _PathLike) -> Parameters: ...
+    @staticmethod
+    def from_toml(text: str, name: str = "<string>") -> Parameters: ...
+    @staticmethod
+    def paths() -> list[str]: ...
+    @staticmethod
+    def spec(path: str) -> dict[str, Any]:
+        """``{"path", "unit", "symbol", "meaning", "expected", "default"}`` of one key."""
+    def get(self, path: str) -> float: ...
+    def set(self, path: str, value: float) -> None: ...
+    def __getitem__(self, path: str, /) -> float: ...
+    def __setitem__(self, path: str, value: float, /) -> None: ...
+    def __contains__(self, path: str, /) -> bool: ...
+    def __len__(self) -> int: ...
+    def is_overridden(self, path: str) -> bool: ...
+    def to_dict(self) -> dict[str, float]: ...
+    def to_toml(self) -> str: ...
+    def copy(self) -> Parameters: ...
+    def __copy__(self) -> Parameters: ...
+    def __deepcopy__(self, memo: Any) -> Parameters: ...
+    def __eq__(self, other: object, /) -> bool: ...
+
+def schema() -> dict[str, dict[str, Any]]:
+    """Every key: ``{path: {"path", "unit", "symbol", "meaning", "expected", "default"}}``."""
+
+@final
+class Signal:
+    """An input signal of time for one port: the forms of ``steerfeel simulate``."""
+
+    @staticmethod
+    def zero() -> Signal: ...
+    @staticmethod
+    def pulse(amplitude: float, duration: Optional[float] = None, start: float = 0.0) -> Signal:
+        """``A (1(t - start) - 1(t - start - duration))`` (Eq. 4.5); duration defaults to the
+        parameter set's ``excitation.duration``."""
+    @staticmethod
+    def step(amplitude: float, start: float = 0.0) -> Signal: ...
+    @staticmethod
+    def ramp(rate: float, duration: Optional[float] = None, start: float = 0.0) -> Signal: ...
+    @staticmethod
+    def sine(amplitude: float, frequency: float, start: float = 0.0) -> Signal: ...
+    @staticmethod
+    def table(data: _ArrayLike, values: Optional[_ArrayLike] = None) -> Signal:
+        """Piecewise linear: ``data`` of shape (n, 2) (t, value), or ``table(times, values)``."""
+    @staticmethod
+    def table_csv(path: _PathLike) -> Signal: ...
+    def __call__(self, t: Union[float, _ArrayLike]) -> Union[float, _FloatArray]: ...
+    def __eq__(self, other: object, /) -> bool: ...
+
+def simulate(
+    system: _System,
+    motor_torque: _InputLike = None,
+    *,
+    driver_torque: _InputLike = None,
+    rack_force: _InputLike = None,
+    params: _ParamsLike = None,
+    t_end: float = 5.0,
+    sample: float = 1e-3,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> dict[str, _FloatArray]:
+    """The trajectory from rest: ``{"t": ..., state name: column, ...}`` of 1-D float64 arrays."""
+
+def run_experiment(
+    params: _ParamsLike = None,
+    *,
+    amplitudes: Optional[Sequence[float]] = None,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    sample: Optional[float] = None,
+    tau_fraction: Optional[float] = None,
+    refine_tol: Optional[float] = None,
+    horizon: Optional[float] = None,
+) -> dict[str, Any]:
+    """The paper's experiment: the keys of ``steerfeel paper --json``, plus
+    ``reference_trajectory`` and ``best_trajectory``."""
+
+def scaling_coefficient(
+    params: _ParamsLike = None,
+    *,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    sample: Optional[float] = None,
+    tau_fraction: Optional[float] = None,
+    refine_tol: Optional[float] = None,
+    horizon: Optional[float] = None,
+) -> dict[str, Any]:
+    """s* of one set: ``scaling_coefficient``, ``amplitude``, ``mean_relative_error_pct``,
+    ``excitation_window_error_pct``, ``tau_hwa``, ``criterion_met``, ``hwa_runs``."""
+
+def scaling_coefficients(
+    ratios: _ArrayLike,
+    factors: Optional[Sequence[str]] = None,
+    params: _ParamsLike = None,
+    *,
+    threads: Optional[int] = None,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    sample: Optional[float] = None,
+    tau_fraction: Optional[float] = None,
+    refine_tol: Optional[float] = None,
+    horizon: Optional[float] = None,
+) -> dict[str, Any]:
+    """s* of each row of ``ratios`` (shape (n, len(factors)); default factors ``RATIOS``): a dict
+    of 1-D arrays ``index``, ``block``, the factors, ``s``, ``amplitude``,
+    ``mean_relative_error_pct``, ``excitation_window_error_pct``, ``tau_hwa`` (NaN where a set
+    failed), ``criterion_met``, ``hwa_runs``, ``ok``, and the list ``reason``."""
+
+def factors() -> list[dict[str, Any]]:
+    """Every study factor: ``{"symbol", "name", "label", "path", "is_ratio"}``."""
+
+@final
+class Design:
+    """A scaling study's design: factors, ranges and points in order."""
+
+    @staticmethod
+    def sweep(
+        factors: Optional[Sequence[str]] = None,
+        range: tuple[float, float] = ...,  # (0.25, 4.0)
+        points: int = 9,
+        params: _ParamsLike = None,
+    ) -> Design: ...
+    @staticmethod
+    def saltelli(
+        factors: Optional[Sequence[str]] = None,
+        range: tuple[float, float] = ...,  # (0.25, 4.0)
+        samples: int = 64,
+        seed: int = 0,
+        params: _ParamsLike = None,
+    ) -> Design: ...
+    @staticmethod
+    def given(values: _ArrayLike, factors: Optional[Sequence[str]] = None, params: _ParamsLike = None) -> Design: ...
+    @property
+    def kind(self) -> Literal["sweep", "design", "given"]: ...
+    @property
+    def factors(self) -> list[str]: ...
+    @property
+    def ranges(self) -> list[tuple[float, float]]: ...
+    @property
+    def base_values(self) -> list[float]: ...
+    @property
+    def params(self) -> Parameters: ...
+    @property
+    def values(self) -> _FloatArray: ...
+    @property
+    def blocks(self) -> list[str]: ...
+    def __len__(self) -> int: ...
+    def run(
+        self,
+        shard: Optional[tuple[int, int]] = None,
+        *,
+        threads: Optional[int] = None,
+        solver: Optional[_SolverName] = None,
+        dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+        sample: Optional[float] = None,
+        tau_fraction: Optional[float] = None,
+        refine_tol: Optional[float] = None,
+        horizon: Optional[float] = None,
+    ) -> StudyResults: ...
+    def merge(self, parts: Sequence[StudyResults]) -> StudyResults: ...
+
+@final
+class StudyResults:
+    """A study's (or a shard's) results, held as its ``points.csv`` bytes."""
+
+    @property
+    def shard(self) -> tuple[int, int]: ...
+    @property
+    def factors(self) -> list[str]: ...
+    @property
+    def design_len(self) -> int: ...
+    def __len__(self) -> int: ...
+    def points_csv(self) -> bytes: ...
+    def write_points(self, path: _PathLike) -> None: ...
+    def to_dict(self) -> dict[str, Any]: ...
+
+@final
+class Simulator:
+    """One model stepped from Python: inputs by port, ``advance(t)``, state by name, ``reset()``."""
+
+    def __new__(
+        cls,
+        system: _System,
+        params: _ParamsLike = None,
+        *,
+        solver: Optional[_SolverName] = None,
+        dt: Optional[float] = None,
+        rtol: Optional[float] = None,
+        atol: Optional[float] = None,
+    ) -> Simulator: ...
+    @property
+    def system(self) -> _System: ...
+    @property
+    def state_names(self) -> list[str]: ...
+    @property
+    def ports(self) -> list[str]: ...
+    @property
+    def time(self) -> float: ...
+    @property
+    def state(self) -> _FloatArray: ...
+    @property
+    def inputs(self) -> dict[str, float]: ...
+    @property
+    def stats(self) -> dict[str, int]: ...
+    def state_dict(self) -> dict[str, float]: ...
+    def input(self, port: str) -> float: ...
+    def set_input(self, port: str, value: float) -> None: ...
+    def set_inputs(self, values: Union[Mapping[str, float], Sequence[float], _ArrayLike]) -> None: ...
+    def advance(self, t: float) -> None: ...
+    def step(self, dt: float) -> None: ...
+    def advance_interpolated(self, t: float, end: _ArrayLike) -> None: ...
+    def set_state(self, t: float, x: _ArrayLike) -> None: ...
+    def reset(self) -> None: ...
+
+def _restore_design(
+    kind: str,
+    factors: list[str],
+    ranges: list[tuple[float, float]],
+    count: int,
+    seed: int,
+    values: Optional[list[list[float]]],
+    params: Parameters,
+) -> Design: ...
+def _restore_results(factors: list[str], design_len: int, index: int, count: int, csv: bytes) -> StudyResults: ...

@@ -1,0 +1,80 @@
+//! The package's exceptions and the one place a library error becomes one: bad input is a
+//! `SteerfeelError` (a `ValueError`), a run that failed (diverged, no time constant, a search
+//! that did not settle) a `SimulationError` (a `RuntimeError`), each with the library's message.
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::PyErr;
+
+create_exception!(
+    steerfeel,
+    SteerfeelError,
+    PyValueError,
+    "Bad input to steerfeel: an unknown system, parameter path or port, a value outside its \
+     domain, an ill-formed table or array, a step backwards in time. A ValueError; the message \
+     is the library's (what, which value, what was expected)."
+);
+
+create_exception!(
+    steerfeel,
+    SimulationError,
+    PyRuntimeError,
+    "A run that failed on valid input: the simulation diverged (a non-finite state, with the \
+     time, the variable and the step), the time constant was not found, or the amplitude \
+     search did not settle. A RuntimeError; the message is the library's."
+);
+
+/// The Python exception of a library error: [`SimulationError`] for a failed run, else
+/// [`SteerfeelError`] (the command line's exit codes 1 and 2).
+pub fn to_py(e: steerfeel::Error) -> PyErr {
+    use steerfeel::Error as E;
+    let message = with_sources(&e);
+    match e {
+        E::Diverged { .. }
+        | E::TimeConstant { .. }
+        | E::Optimizer(_)
+        | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => SimulationError::new_err(message),
+        _ => SteerfeelError::new_err(message),
+    }
+}
+
+/// The error's message followed by its sources' (a file's operating-system reason, say), as the
+/// command line prints them: `a: b: c`.
+fn with_sources(e: &dyn std::error::Error) -> String {
+    let mut message = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        message.push_str(": ");
+        message.push_str(&s.to_string());
+        source = s.source();
+    }
+    message
+}
+
+/// The Python exception of a core (stepping) error, by the same rule as [`to_py`].
+pub fn core_to_py(e: steerfeel::CoreError) -> PyErr {
+    to_py(e.into())
+}
+
+/// A [`SteerfeelError`] with this message.
+pub fn bad_input(message: impl Into<String>) -> PyErr {
+    SteerfeelError::new_err(message.into())
+}
+
+/// `Result<T, steerfeel::Error>` into a `PyResult<T>`.
+pub trait IntoPyResult<T> {
+    /// The value, or the Python exception of the error.
+    fn py(self) -> pyo3::PyResult<T>;
+}
+
+impl<T> IntoPyResult<T> for Result<T, steerfeel::Error> {
+    fn py(self) -> pyo3::PyResult<T> {
+        self.map_err(to_py)
+    }
+}
+
+impl<T> IntoPyResult<T> for Result<T, steerfeel::CoreError> {
+    fn py(self) -> pyo3::PyResult<T> {
+        self.map_err(core_to_py)
+    }
+}
