@@ -135,7 +135,11 @@ fn every_command_of_the_readme_runs_or_names_what_exists() {
         std::os::unix::fs::symlink(repo().join(folder), dir.path().join(folder)).unwrap();
     }
     // The user's own EPS torque table the match example reads: a 4.5 N m, 125 ms pulse.
-    std::fs::write(dir.path().join("t_em.csv"), "t,T_em\n0,4.5\n0.125,4.5\n0.125000001,0\n10,0\n").unwrap();
+    std::fs::write(
+        dir.path().join("t_em.csv"),
+        "t,T_em\n0,4.5\n0.125,4.5\n0.125000001,0\n10,0\n",
+    )
+    .unwrap();
     let mut ran = 0;
     for command in &commands {
         let words = words(command);
@@ -153,7 +157,11 @@ fn every_command_of_the_readme_runs_or_names_what_exists() {
                 _ => repo(),
             };
             for path in named_paths(&words) {
-                let at = if path.starts_with("crates") || path.starts_with("scripts") { repo() } else { base.clone() };
+                let at = if path.starts_with("crates") || path.starts_with("scripts") {
+                    repo()
+                } else {
+                    base.clone()
+                };
                 assert!(
                     at.join(&path).exists() || repo().join(&path).exists(),
                     "README: `{command}` names {}, which does not exist",

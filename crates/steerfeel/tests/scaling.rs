@@ -26,7 +26,7 @@ const SHARP: [(&str, f64); 7] = [
 
 /// The fast path lands on the full search's best amplitude to the search tolerance (1e-4 N m:
 /// both stop within half of it of the minimiser their model of the angle predicts), with one
-/// EPS run and at most three HWA runs (the full search runs the 13-member family and more).
+/// EPS run and at most four HWA runs (the full search runs the 13-member family and more).
 #[test]
 fn fast_scaling_coefficient_equals_the_full_search_on_unequal_sets() {
     for (path, ratio) in SHARP {
@@ -55,7 +55,7 @@ fn fast_scaling_coefficient_equals_the_full_search_on_unequal_sets() {
             fast.mean_relative_error_pct,
             full.best.mean_relative_error_pct
         );
-        assert!(fast.hwa_runs <= 3, "{what}: {} HWA runs", fast.hwa_runs);
+        assert!(fast.hwa_runs <= 4, "{what}: {} HWA runs", fast.hwa_runs);
     }
 }
 
