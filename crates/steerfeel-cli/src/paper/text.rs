@@ -59,42 +59,18 @@ pub fn report_text(r: &ExperimentResult) -> String {
         w = 15 - (5 - digits),
         pad = 5 - digits,
     );
-    let _ = writeln!(s, "\nSummary{:>44}{:>12}", "steerfeel", "paper");
-    let rows: [(&str, String, String); 6] = [
-        (
-            "best amplitude T_em'Amp [N m]",
-            format!("{:.4}", r.best.amplitude),
-            format!("{}", paper_figures::BEST_AMPLITUDE),
-        ),
-        (
-            "its mean relative error [%]",
-            pct(r.best.mean_relative_error_pct),
-            pct(paper_figures::BEST_ERROR_PCT),
-        ),
-        (
-            "tau_HWA [s]",
-            format!("{:.4}", r.tau_hwa),
-            format!("{}", paper_figures::TAU_HWA),
-        ),
-        (
-            "s_EPS2HWA (Eq. 5.1)",
-            format!("{:.4}", r.scaling_coefficient),
-            format!("{}", paper_figures::SCALING_COEFFICIENT),
-        ),
-        (
-            "excitation-window error [0, tau] [%]",
-            format!("{:.1}", r.excitation_window_error_pct),
-            format!("{}", paper_figures::EXCITATION_WINDOW_ERROR_PCT),
-        ),
-        (
-            "criterion Q <= 5 % (Eq. 4.1)",
-            (if r.criterion_met { "met" } else { "not met" }).to_string(),
-            "met".to_string(),
-        ),
-    ];
-    for (name, ours, theirs) in rows {
-        let _ = writeln!(s, "  {name:<39}{ours:>12}{theirs:>12}");
-    }
+    summary_table(
+        &mut s,
+        &ScalingResult {
+            scaling_coefficient: r.scaling_coefficient,
+            amplitude: r.best.amplitude,
+            mean_relative_error_pct: r.best.mean_relative_error_pct,
+            excitation_window_error_pct: r.excitation_window_error_pct,
+            tau_hwa: r.tau_hwa,
+            criterion_met: r.criterion_met,
+            hwa_runs: r.hwa_simulations,
+        },
+    );
     if r.best_outside_family {
         let (lo, hi) = r.family.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), m| {
             (lo.min(m.amplitude), hi.max(m.amplitude))
@@ -113,20 +89,14 @@ pub fn report_text(r: &ExperimentResult) -> String {
     s
 }
 
-/// The text of `steerfeel paper --no-family`: the fast search's s* and what goes with it, beside
-/// the paper's figures.
-pub fn scaling_text(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "steerfeel paper --no-family: EPS reference pulse T_max = {} N m for tau = {} s; {}; samples every {} s",
-        params.excitation.reference_amplitude, params.excitation.duration, c.solver, c.sample_interval
-    );
+/// The summary: the best amplitude, its error, tau_HWA, s_EPS2HWA, the excitation-window error
+/// and the criterion, each beside the paper's figure.
+fn summary_table(s: &mut String, r: &ScalingResult) {
     let _ = writeln!(s, "\nSummary{:>44}{:>12}", "steerfeel", "paper");
     let rows: [(&str, String, String); 6] = [
         (
             "best amplitude T_em'Amp [N m]",
-            format!("{:.*}", refined_digits(c.tolerance), r.amplitude),
+            format!("{:.4}", r.amplitude),
             format!("{}", paper_figures::BEST_AMPLITUDE),
         ),
         (
@@ -158,6 +128,18 @@ pub fn scaling_text(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -
     for (name, ours, theirs) in rows {
         let _ = writeln!(s, "  {name:<39}{ours:>12}{theirs:>12}");
     }
+}
+
+/// The text of `steerfeel paper --no-family`: the fast search's s* and what goes with it, beside
+/// the paper's figures.
+pub fn scaling_text(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "steerfeel paper --no-family: EPS reference pulse T_max = {} N m for tau = {} s; {}; samples every {} s",
+        params.excitation.reference_amplitude, params.excitation.duration, c.solver, c.sample_interval
+    );
+    summary_table(&mut s, r);
     let _ = writeln!(
         s,
         "\n({} HWA simulations, no family; tau fraction {:.4})",
