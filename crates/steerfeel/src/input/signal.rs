@@ -48,6 +48,22 @@ impl Table {
                     times[i - 1]
                 )));
             }
+            // The integrators evaluate the interpolated value and its slope between the rows:
+            // both must be finite numbers, not only the rows themselves.
+            if i > 0 {
+                let (dt, dv) = (t - times[i - 1], v - values[i - 1]);
+                let slope = dv / dt;
+                if !(dt.is_finite() && dv.is_finite() && slope.is_finite()) {
+                    return Err(err(format!(
+                        "rows {} to {}: from (t = {} s, {}) to (t = {t} s, {v}) the slope is {slope}: \
+                         expected a finite slope (rows closer in time or values nearer each other)",
+                        i,
+                        i + 1,
+                        times[i - 1],
+                        values[i - 1]
+                    )));
+                }
+            }
         }
         Ok(Self { times, values })
     }

@@ -87,10 +87,46 @@ impl Default for FitSettingsFile {
     }
 }
 
+impl FitSettingsFile {
+    /// Checks the settings a fit cannot run with, when the spec is read rather than at the first
+    /// simulation: the experiment would refuse each evaluation, and the fit would end only after
+    /// its whole budget of failed evaluations.
+    fn check(&self) -> Result<()> {
+        let bad = |key: &str, value: f64, expected: &str| {
+            Err(Error::InvalidSetting {
+                name: format!("settings.{key}"),
+                value: value.to_string(),
+                expected: expected.into(),
+            })
+        };
+        if !(self.sample.is_finite() && self.sample > 0.0) {
+            return bad("sample", self.sample, "an interval > 0 s");
+        }
+        if !(self.tau_fraction > 0.0 && self.tau_fraction < 1.0) {
+            return bad("tau_fraction", self.tau_fraction, "a fraction strictly between 0 and 1");
+        }
+        if let Some(&a) = self.amplitudes.iter().find(|a| !(a.is_finite() && **a >= 0.0)) {
+            return bad("amplitudes", a, "finite amplitudes >= 0 N m");
+        }
+        if !(self.tolerance.is_finite() && self.tolerance >= 0.0) {
+            return bad("tolerance", self.tolerance, "a finite tolerance >= 0");
+        }
+        if !(self.initial_step.is_finite() && self.initial_step > 0.0) {
+            return bad(
+                "initial_step",
+                self.initial_step,
+                "a finite step > 0 (pi/2 spans half a range)",
+            );
+        }
+        Ok(())
+    }
+}
+
 impl TryFrom<FitSettingsFile> for FitSettings {
     type Error = Error;
 
     fn try_from(f: FitSettingsFile) -> Result<Self> {
+        f.check()?;
         Ok(Self {
             solver: solver_from_options(f.solver.as_deref(), f.dt, f.rtol, f.atol, "settings.")?,
             sample: f.sample,

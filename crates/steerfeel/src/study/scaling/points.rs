@@ -131,10 +131,17 @@ pub fn read_points<S: AsRef<str>>(bytes: &[u8], file: &str, factor_symbols: &[S]
         let bad = |what: String| malformed(format!("row {}: {what}", line + 1));
         let record = record.map_err(|e| bad(e.to_string()))?;
         let field = |i: usize| record.get(i).unwrap_or("");
+        // A finite number: `NaN`, `inf` and an overflowing `1e999` parse as f64 but are no result.
         let number = |i: usize| -> Result<f64> {
-            field(i)
-                .parse::<f64>()
-                .map_err(|_| bad(format!("`{}` in column {} is not a number", field(i), expected[i])))
+            match field(i).parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                Ok(v) => Err(bad(format!(
+                    "`{}` in column {} is {v}: expected a finite number",
+                    field(i),
+                    expected[i]
+                ))),
+                Err(_) => Err(bad(format!("`{}` in column {} is not a number", field(i), expected[i]))),
+            }
         };
         let index: usize = field(0)
             .parse()
