@@ -102,6 +102,6 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     let mut files = vec![(args.out.as_path(), fitted.as_bytes())];
     files.extend(args.report.as_deref().map(|p| (p, report.as_bytes())));
     write_all_atomic(&files)?;
-    print!("{report}");
+    crate::output::out!("{report}")?;
     Ok(())
 }

@@ -127,11 +127,13 @@ fn main() -> ExitCode {
     };
     let outcome = run(cli);
     match &outcome {
-        Ok(()) => output::finish(),
-        Err(_) => output::discard(),
+        Err(err) if !err.chain().any(|c| c.downcast_ref::<output::StdoutClosed>().is_some()) => output::discard(),
+        _ => output::finish(),
     }
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of standard output closed it (`| head`): the run itself went well.
+        Err(err) if err.chain().any(|c| c.downcast_ref::<output::StdoutClosed>().is_some()) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("steerfeel: error: {err:#}");
             ExitCode::from(exit_code(&err))

@@ -7,6 +7,40 @@ use anyhow::{Context, Result};
 
 use crate::BadInput;
 
+/// Standard output was closed by its reader (`steerfeel paper --json | head`): not an error;
+/// the command ends quietly with exit code 0, as a pipeline expects.
+#[derive(Debug)]
+pub struct StdoutClosed;
+
+impl std::error::Error for StdoutClosed {}
+
+impl std::fmt::Display for StdoutClosed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("standard output was closed")
+    }
+}
+
+/// Writes to standard output, flushed; a closed pipe is [`StdoutClosed`], never a panic (which
+/// `print!` would be).
+pub fn write_stdout(args: std::fmt::Arguments<'_>) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_fmt(args).and_then(|()| out.flush()).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            anyhow::Error::new(StdoutClosed)
+        } else {
+            anyhow::Error::new(e).context("standard output")
+        }
+    })
+}
+
+/// `print!` through [`write_stdout`]: `out!(...)?`.
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::output::write_stdout(format_args!($($arg)*))
+    };
+}
+pub(crate) use out;
+
 /// An output that could not be written after the run (exit code 3): the disk filled, the folder
 /// went away. Paths that cannot be written at all are refused before the run (exit code 2).
 #[derive(Debug)]

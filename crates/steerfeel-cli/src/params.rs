@@ -43,8 +43,8 @@ pub struct ParamsArgs {
 /// Runs `steerfeel params`: the embedded file verbatim, or the loaded set as documented TOML.
 pub fn run(args: &ParamsArgs) -> Result<()> {
     match &args.params.params {
-        None => print!("{}", steerfeel::EMBEDDED_TOML),
-        Some(_) => print!("{}", args.params.load()?.to_documented_toml()),
+        None => crate::output::out!("{}", steerfeel::EMBEDDED_TOML)?,
+        Some(_) => crate::output::out!("{}", args.params.load()?.to_documented_toml())?,
     }
     Ok(())
 }

@@ -385,3 +385,20 @@ fn a_signal_during_a_run_leaves_all_its_files_or_none() {
         );
     }
 }
+
+/// `steerfeel paper --json | head -c 600` once panicked ("failed printing to stdout: Broken
+/// pipe", exit 101): a reader that closes standard output ends the command quietly, exit 0.
+#[test]
+fn a_closed_standard_output_ends_the_command_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_steerfeel"))
+        .args(["paper", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before the run prints
+    let o = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

@@ -146,9 +146,12 @@ pub fn run(args: &MatchArgs) -> Result<()> {
         plot::write_figure(&fig, &args.out)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&comparison_json(&result, strategy))?);
+        crate::output::out!(
+            "{}\n",
+            serde_json::to_string_pretty(&comparison_json(&result, strategy))?
+        )?;
     } else {
-        print!("{}", comparison_text(&result, strategy, &args.params.source()));
+        crate::output::out!("{}", comparison_text(&result, strategy, &args.params.source()))?;
     }
     Ok(())
 }

@@ -109,9 +109,9 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
         write_figures_and_report(&result, &report, dir)?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&json::to_json(&result))?);
+        crate::output::out!("{}\n", serde_json::to_string_pretty(&json::to_json(&result))?)?;
     } else {
-        print!("{}", text::report_text(&result));
+        crate::output::out!("{}", text::report_text(&result))?;
     }
     Ok(())
 }
@@ -122,12 +122,12 @@ fn run_without_family(args: &PaperArgs) -> Result<()> {
     let config = ScalingConfig::from(&args.search.experiment_config(Vec::new())?);
     let result = scaling_coefficient(&params, &config).hint_divergence(&config.solver)?;
     if args.json {
-        println!(
-            "{}",
+        crate::output::out!(
+            "{}\n",
             serde_json::to_string_pretty(&json::scaling_json(&result, &params, &config))?
-        );
+        )?;
     } else {
-        print!("{}", text::scaling_text(&result, &params, &config));
+        crate::output::out!("{}", text::scaling_text(&result, &params, &config))?;
     }
     Ok(())
 }

@@ -446,9 +446,9 @@ fn print_summary(
             o.remove("params");
         }
         let doc = serde_json::json!({"study": s, "summary": report::summary_json(design, results, indices)});
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        crate::output::out!("{}\n", serde_json::to_string_pretty(&doc)?)?;
     } else {
-        print!("{}", report::text(design, results, indices));
+        crate::output::out!("{}", report::text(design, results, indices))?;
     }
     Ok(())
 }
@@ -613,8 +613,8 @@ fn indices(args: &IndicesArgs) -> Result<()> {
         Some(&indices),
     )?;
     match (&indices, args.json) {
-        (Ok(i), true) => println!("{}", serde_json::to_string_pretty(&report::indices_json(&design, i))?),
-        _ => print!("{}", report::text(&design, &results, Some(&indices))),
+        (Ok(i), true) => crate::output::out!("{}\n", serde_json::to_string_pretty(&report::indices_json(&design, i))?)?,
+        _ => crate::output::out!("{}", report::text(&design, &results, Some(&indices)))?,
     }
     Ok(())
 }

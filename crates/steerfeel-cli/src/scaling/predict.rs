@@ -74,7 +74,7 @@ pub fn run(args: &PredictArgs) -> Result<()> {
             out["searched_error_pct"] = json!(s.mean_relative_error_pct);
             out["relative_difference"] = json!(prediction.scaling_coefficient / s.scaling_coefficient - 1.0);
         }
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        crate::output::out!("{}\n", serde_json::to_string_pretty(&out)?)?;
         return Ok(());
     }
     let mut s = String::new();
@@ -114,6 +114,6 @@ pub fn run(args: &PredictArgs) -> Result<()> {
             100.0 * (prediction.scaling_coefficient / r.scaling_coefficient - 1.0)
         );
     }
-    print!("{s}");
+    crate::output::out!("{s}")?;
     Ok(())
 }
