@@ -20,7 +20,12 @@ pub struct LimitArgs {
 
 impl LimitArgs {
     /// Checks a run over `sampling` with `solver`: an input error naming the figure and the flag.
+    /// Times that are no size at all (non-finite, or an interval <= 0) pass: the command's own
+    /// validation names them by their option.
     pub fn check(&self, solver: &SolverConfig, sampling: Sampling) -> Result<()> {
+        if !(sampling.interval.is_finite() && sampling.interval > 0.0 && sampling.t_end.is_finite()) {
+            return Ok(());
+        }
         let limits = RunLimits {
             max_samples: self.max_samples,
             max_steps: self.max_steps,

@@ -158,13 +158,7 @@ pub fn check_output_files(outputs: &[(&str, &Path)]) -> Result<()> {
             return Err(bad(format!("the folder {} does not exist", dir.display())).into());
         }
         remove_stale_temps(dir);
-        let probe = dir.join(format!(
-            ".{}.steerfeel-probe.{}.tmp",
-            name.to_string_lossy(),
-            std::process::id()
-        ));
-        std::fs::File::create(&probe).map_err(|e| bad(format!("cannot be written ({e})")))?;
-        let _ = std::fs::remove_file(&probe);
+        probe(dir).map_err(|e| bad(format!("cannot be written ({e})")))?;
         let full = std::fs::canonicalize(dir)
             .unwrap_or_else(|_| dir.to_path_buf())
             .join(name);
@@ -185,8 +179,14 @@ pub fn check_output_dir(option: &str, dir: &Path) -> Result<()> {
     }
     std::fs::create_dir_all(dir).map_err(|e| bad(format!("cannot be created ({e})")))?;
     remove_stale_temps(dir);
+    probe(dir).map_err(|e| bad(format!("does not take new files ({e})")))?;
+    Ok(())
+}
+
+/// Whether `dir` takes a new file: one is created and removed.
+fn probe(dir: &Path) -> std::io::Result<()> {
     let probe = dir.join(format!(".steerfeel-probe.{}.tmp", std::process::id()));
-    std::fs::File::create(&probe).map_err(|e| bad(format!("does not take new files ({e})")))?;
+    std::fs::File::create(&probe)?;
     let _ = std::fs::remove_file(&probe);
     Ok(())
 }

@@ -37,16 +37,13 @@ impl SearchArgs {
     pub fn experiment_config(&self, amplitudes: Vec<f64>) -> Result<ExperimentConfig> {
         let defaults = ExperimentConfig::default();
         let solver = self.solver.config()?;
-        if self.sample.is_finite() && self.sample > 0.0 && self.horizon.is_finite() {
-            // (Non-finite or non-positive values get the library's own message.)
-            self.limits.check(
-                &solver,
-                Sampling {
-                    t_end: self.horizon,
-                    interval: self.sample,
-                },
-            )?;
-        }
+        self.limits.check(
+            &solver,
+            Sampling {
+                t_end: self.horizon,
+                interval: self.sample,
+            },
+        )?;
         Ok(ExperimentConfig {
             amplitudes,
             solver,

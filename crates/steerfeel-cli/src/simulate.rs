@@ -264,10 +264,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         t_end: args.t_end,
         interval: args.sample,
     };
-    if args.sample.is_finite() && args.sample > 0.0 && args.t_end.is_finite() {
-        // (Non-finite or non-positive values get the library's own message.)
-        args.limits.check(&solver, sampling)?;
-    }
+    args.limits.check(&solver, sampling)?;
     let trajectory = match simulate_kind(args.system, &params, &inputs, solver, sampling) {
         // An input the system has no port for (a rack force on the HWA): name the option too.
         Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) => {
