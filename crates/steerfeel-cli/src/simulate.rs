@@ -253,7 +253,7 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     let dir_files = args
         .plot_dir
         .as_ref()
-        .map(|dir| ["trajectory.svg", "trajectory.png"].map(|f| dir.join(f)));
+        .map(|dir| ["svg", "png"].map(|ext| dir.join(format!("{}.{ext}", figures::TRAJECTORY_STEM))));
     if let Some(dir) = &args.plot_dir {
         check_output_dir("--plot-dir", dir)?;
     }

@@ -11,7 +11,7 @@ pub mod trajectory;
 
 pub use members::MemberChoice;
 pub use paper::paper_figures;
-pub use trajectory::trajectory_figure;
+pub use trajectory::{trajectory_figure, TRAJECTORY_STEM};
 
 /// What a series stands for; the drawing picks its colour and line or marker from it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -14,6 +14,9 @@ pub fn position_unit(name: &str) -> (&'static str, f64) {
     }
 }
 
+/// The file stem of the trajectory figure (`DIR/trajectory.svg`, `DIR/trajectory.png`).
+pub const TRAJECTORY_STEM: &str = "trajectory";
+
 /// `simulate --plot`: one panel per position variable (the first half of the state) against time.
 pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
     let n_pos = trajectory.width() / 2;
@@ -34,7 +37,7 @@ pub fn trajectory_figure(trajectory: &Trajectory, title: &str) -> Figure {
         })
         .collect();
     Figure {
-        stem: "trajectory".into(),
+        stem: TRAJECTORY_STEM.into(),
         title: title.to_string(),
         caption: format!("Positions of {title} against time."),
         x_label: "t [s]".into(),

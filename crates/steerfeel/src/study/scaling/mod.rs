@@ -11,8 +11,9 @@
 //! median of the `c_k`. The first run (at the reference amplitude T_max) gives the homogeneous
 //! model `theta_k(A) = A theta_k(T_max) / T_max`; each further run sits at the previous model's
 //! minimum (the second at least four node spacings from the first), so the model is a secant,
-//! then a parabola, through the runs nearest the answer and converges as a secant does. tau_HWA (and so the window) is that of the model's angle at its minimum, and of
-//! the simulated best at the end: the window, the best amplitude and tau_HWA are one fixed point,
+//! then a parabola, through the runs nearest the answer and converges as a secant does. tau_HWA
+//! (and so the window) is that of the model's angle at its minimum, and of the simulated best at
+//! the end: the window, the best amplitude and tau_HWA are one fixed point,
 //! as in the full search ([`crate::run_experiment`]).
 
 mod design;
