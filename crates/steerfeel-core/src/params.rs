@@ -119,6 +119,8 @@ macro_rules! section {
     };
 }
 
+pub(crate) use section;
+
 section! {
     /// The steering wheel (Eqs. 3.1, 3.6).
     SteeringWheel {
