@@ -83,6 +83,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
                 E::Diverged { .. }
                 | E::TimeConstant { .. }
                 | E::Optimizer(_)
+                | E::Analysis { .. }
                 | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => 1,
                 E::Io { .. }
                 | E::ParamsSyntax { .. }
@@ -171,6 +172,13 @@ mod exit_code_tests {
             (anyhow::Error::new(diverged), 1),
             (anyhow::Error::new(out_of_steps), 1),
             (anyhow::Error::new(steerfeel::Error::Optimizer("no".into())), 1),
+            (
+                anyhow::Error::new(steerfeel::Error::Analysis {
+                    what: "weave analysis".into(),
+                    reason: "fewer than one full cycle".into(),
+                }),
+                1,
+            ),
             (anyhow::Error::new(BadInput("--range 4,1".into())), 2),
             (anyhow::Error::new(too_large), 2),
             (

@@ -234,6 +234,8 @@ fn port_option(port: Port) -> &'static str {
         Port::MotorTorque => "--input",
         Port::DriverTorque => "--driver-torque",
         Port::RackForce => "--rack-force",
+        // The closed-loop cars' ports are fed by `steerfeel feel`, not by an option here.
+        other => other.name(),
     }
 }
 

@@ -39,6 +39,7 @@
 #[cfg(any(feature = "std", test))]
 extern crate std;
 
+mod car;
 pub mod ecu;
 mod error;
 mod input;
@@ -51,6 +52,12 @@ mod scaling;
 mod solver;
 mod system;
 
+pub use car::{
+    driver_torque, Assist, Bus, BusLink, CarOutputs, CarParams, CarParamsError, Driver, EmulatedEps, EndStop, EpsCar,
+    HwaControl, HwaController, HwaMeasurement, HwaStrategy, LoopSample, RackEndStop, RackForceFeedback, Ratio, Road,
+    RoadMode, RoadOutputs, RoadParams, RwaCommand, RwaControl, RwaController, RwaMeasurement, SbwLoop, SbwOutputs,
+    SbwPlant, ScrubContact, SingleTrack, Standstill, Vehicle, MAX_LATENCY,
+};
 pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
 pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
@@ -59,7 +66,7 @@ pub use params::{
     Column, Constraint, EpsParams, Excitation, FieldSpec, HwaParams, Motor, Rack, RwaParams, Section, SteeringWheel,
     TorsionBar, Worm, WormDrive,
 };
-pub use ports::{EpsPorts, HwaPorts, Port, PortValues, RwaPorts};
+pub use ports::{CarPorts, EpsPorts, HwaPorts, Port, PortValues, RwaPorts, SbwPorts};
 pub use scaling::{
     predict_scaling, scaling_ratios, CorrectionTerm, PredictionError, ScalingCorrection, ScalingPrediction,
     ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION, SCALING_RATIOS,

@@ -15,6 +15,10 @@ pub enum Constraint {
     NonNegative,
     /// An angle in degrees strictly between 0 and 90.
     AngleDeg,
+    /// A whole number >= 0 (a count: bus periods, a seed).
+    WholeNumber,
+    /// A probability: a number >= 0 and < 1.
+    Fraction,
 }
 
 impl Constraint {
@@ -25,6 +29,8 @@ impl Constraint {
                 Constraint::Positive => v > 0.0,
                 Constraint::NonNegative => v >= 0.0,
                 Constraint::AngleDeg => v > 0.0 && v < 90.0,
+                Constraint::WholeNumber => v >= 0.0 && v == crate::math::floor(v) && v < 9.007_199_254_740_992e15,
+                Constraint::Fraction => (0.0..1.0).contains(&v),
             }
     }
 
@@ -34,6 +40,8 @@ impl Constraint {
             Constraint::Positive => "a finite number > 0",
             Constraint::NonNegative => "a finite number >= 0",
             Constraint::AngleDeg => "an angle in degrees strictly between 0 and 90",
+            Constraint::WholeNumber => "a whole number >= 0",
+            Constraint::Fraction => "a number >= 0 and < 1",
         }
     }
 }

@@ -17,10 +17,18 @@ pub enum Port {
     DriverTorque,
     /// The rack force on the tie rods F_r [N] (Eqs. 3.5, 3.13).
     RackForce,
+    /// The target steering wheel angle of an angle-driven driver (a steering robot) [rad]: the
+    /// closed-loop cars' driver torque is `T_dr + k_d (theta_target - theta_sw) - c_d omega_sw`.
+    SteeringWheelTarget,
+    /// The HWA motor torque T_em' [N m] in the whole SBW plant (Eq. 3.9), beside the RWA's.
+    HwaMotorTorque,
+    /// The RWA motor torque T_em'' [N m] in the whole SBW plant (Eq. 3.12), beside the HWA's.
+    RwaMotorTorque,
 }
 
 impl Port {
-    /// Every port, in the order of [`EpsPorts`].
+    /// Every port of the open-loop models, in the order of [`EpsPorts`] (the closed-loop cars'
+    /// ports are [`CarPorts::PORTS`] and [`SbwPorts::PORTS`]).
     pub const ALL: [Port; 3] = [Port::MotorTorque, Port::DriverTorque, Port::RackForce];
 
     /// The port's name: `motor_torque`, `driver_torque`, `rack_force`.
@@ -29,6 +37,9 @@ impl Port {
             Port::MotorTorque => "motor_torque",
             Port::DriverTorque => "driver_torque",
             Port::RackForce => "rack_force",
+            Port::SteeringWheelTarget => "steering_wheel_target",
+            Port::HwaMotorTorque => "hwa_motor_torque",
+            Port::RwaMotorTorque => "rwa_motor_torque",
         }
     }
 
@@ -38,18 +49,22 @@ impl Port {
             Port::MotorTorque => "T_em",
             Port::DriverTorque => "T_dr",
             Port::RackForce => "F_r",
+            Port::SteeringWheelTarget => "theta_target",
+            Port::HwaMotorTorque => "T_em'",
+            Port::RwaMotorTorque => "T_em''",
         }
     }
 
     /// The SI unit: `N m` or `N`.
     pub const fn unit(self) -> &'static str {
         match self {
-            Port::MotorTorque | Port::DriverTorque => "N m",
+            Port::MotorTorque | Port::DriverTorque | Port::HwaMotorTorque | Port::RwaMotorTorque => "N m",
             Port::RackForce => "N",
+            Port::SteeringWheelTarget => "rad",
         }
     }
 
-    /// The port called `name`, if there is one.
+    /// The port of the open-loop models called `name`, if there is one.
     pub fn from_name(name: &str) -> Option<Port> {
         Port::ALL.into_iter().find(|p| p.name() == name)
     }
@@ -142,5 +157,32 @@ ports! {
         motor_torque: MotorTorque,
         /// Rack force F_r [N] (Eq. 3.13).
         rack_force: RackForce,
+    }
+}
+
+ports! {
+    /// The closed-loop EPS car's inputs: a motor torque added to the assist's (zero in a car; a
+    /// test's handle on the open-loop model), and the driver's torque and target angle.
+    CarPorts {
+        /// Motor torque added to the assist law's [N m] (Eq. 3.4).
+        motor_torque: MotorTorque,
+        /// Driver's torque fed forward [N m] (Eq. 3.1).
+        driver_torque: DriverTorque,
+        /// Target steering wheel angle of the angle-driven driver [rad].
+        steering_wheel_target: SteeringWheelTarget,
+    }
+}
+
+ports! {
+    /// The whole SBW plant's inputs: both motors (held by their controllers) and the driver.
+    SbwPorts {
+        /// HWA motor torque T_em' [N m] (Eq. 3.9).
+        hwa_motor_torque: HwaMotorTorque,
+        /// RWA motor torque T_em'' [N m] (Eq. 3.12).
+        rwa_motor_torque: RwaMotorTorque,
+        /// Driver's torque fed forward [N m] (Eq. 3.6).
+        driver_torque: DriverTorque,
+        /// Target steering wheel angle of the angle-driven driver [rad].
+        steering_wheel_target: SteeringWheelTarget,
     }
 }

@@ -239,6 +239,9 @@ fn port_meaning(port: Port) -> &'static str {
         Port::MotorTorque => "Motor driving torque",
         Port::DriverTorque => "Driver's torque on the steering wheel",
         Port::RackForce => "Rack force on the tie rods",
+        Port::SteeringWheelTarget => "Target steering wheel angle of an angle-driven driver",
+        Port::HwaMotorTorque => "HWA motor driving torque",
+        Port::RwaMotorTorque => "RWA motor driving torque",
     }
 }
 

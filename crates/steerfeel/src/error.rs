@@ -134,6 +134,16 @@ pub enum Error {
         /// Why (e.g. the trajectory never moves).
         reason: String,
     },
+    /// Sampled time histories could not be analysed (the weave figures, a tracking error): series
+    /// of different lengths, a non-finite value, a window of less than a cycle, a signal that does
+    /// not cross zero.
+    #[error("{what}: {reason}")]
+    Analysis {
+        /// The analysis, e.g. `weave analysis` or `tracking`.
+        what: String,
+        /// What is wrong, with the values and what was expected.
+        reason: String,
+    },
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),

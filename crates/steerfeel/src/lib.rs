@@ -83,7 +83,10 @@ mod study;
 
 pub use error::{Error, Result};
 pub use input::{Inputs, Signal, Table};
-pub use io::{number_text, NumberText, Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};
+pub use io::{
+    car_params_from_toml_str, car_params_toml, embedded_car_params, number_text, read_car_params, NumberText,
+    Parameters, EMBEDDED_CAR_NAME, EMBEDDED_CAR_TOML, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
+};
 pub use run::{simulate, simulate_from, simulate_kind, solver_from_name, solver_from_options, RunLimits, Trajectory};
 pub use steerfeel_core::*;
 pub use study::calibrate::{
@@ -97,6 +100,7 @@ pub use study::experiment::{
 };
 /// The transient phase: HWA torques that match the EPS inside the excitation window too
 /// (strategies `scale`, `filter`, `emulation`; see [`matching::match_eps`]).
+pub use study::feel;
 pub use study::matching;
 pub use study::matching::{match_eps, MatchConfig, Matching, Strategy};
 pub use study::metric;

@@ -391,15 +391,20 @@ impl Inputs {
             .min_by(f64::total_cmp)
     }
 
-    /// The signal at `port`.
+    /// The signal at `port` (zero at a port that is not one of the open-loop three).
     pub fn signal(&self, port: Port) -> &Signal {
         match port {
             Port::MotorTorque => &self.motor_torque,
             Port::DriverTorque => &self.driver_torque,
             Port::RackForce => &self.rack_force,
+            // The open-loop signals drive the three open-loop ports; the others stay at zero.
+            _ => &NO_SIGNAL,
         }
     }
 }
+
+/// The signal of a port that [`Inputs`] does not drive.
+static NO_SIGNAL: Signal = Signal::Zero;
 
 impl<U: PortValues> InputSource<U> for Inputs {
     #[inline(always)]

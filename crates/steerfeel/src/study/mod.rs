@@ -2,6 +2,7 @@
 
 pub(crate) mod calibrate;
 pub(crate) mod experiment;
+pub mod feel;
 pub mod matching;
 pub mod metric;
 pub(crate) mod scaling;

@@ -11,8 +11,8 @@ use std::path::Path;
 
 use steerfeel_core::{Constraint, EpsParams, Excitation, FieldSpec, HwaParams, RwaParams, Section};
 
-mod read;
-mod write;
+pub(crate) mod read;
+pub(crate) mod write;
 
 use crate::error::{did_you_mean, Error, Result};
 

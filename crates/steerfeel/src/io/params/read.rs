@@ -89,7 +89,7 @@ impl Parameters {
     }
 }
 
-fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<Item = &'a str>) -> Error {
+pub(crate) fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<Item = &'a str>) -> Error {
     Error::UnknownKey {
         file: file.into(),
         key: key.into(),
@@ -127,7 +127,7 @@ fn sub_table<'t>(file: &str, system: &str, section: &str, t: &'t toml::Table) ->
     }
 }
 
-fn read_section(
+pub(crate) fn read_section(
     file: &str,
     prefix: &str,
     table: Option<&toml::Table>,

@@ -53,7 +53,7 @@ impl Parameters {
     }
 }
 
-fn write_key(s: &mut String, f: &FieldSpec, value: f64) {
+pub(crate) fn write_key(s: &mut String, f: &FieldSpec, value: f64) {
     let v = format!("{value:?}");
     let _ = writeln!(
         s,

@@ -1,0 +1,173 @@
+//! One direction of the bus between the HWA and the RWA: frames sent once per period of the
+//! sender, quantised, delayed by a whole number of periods, lost at random (the receiver holds
+//! the last value it had). No allocation: the frames in flight live in a fixed ring.
+
+use crate::car::params::Bus;
+use crate::math;
+
+/// The longest latency a link holds [periods of its sender].
+pub const MAX_LATENCY: usize = 1000;
+
+/// Frames in flight at most: those sent in the last `MAX_LATENCY` periods, and the one sent now.
+const CAPACITY: usize = MAX_LATENCY + 1;
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Frame {
+    arrival: f64,
+    value: f64,
+}
+
+/// One direction of the bus.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BusLink {
+    latency: u64,
+    resolution: f64,
+    frame_loss: f64,
+    rng: u64,
+    frames: [Frame; CAPACITY],
+    head: usize,
+    len: usize,
+    held: f64,
+    sent: u64,
+    lost: u64,
+}
+
+impl BusLink {
+    /// A link with the bus's latency and loss; `quantised` applies the bus's angle resolution to
+    /// what it carries (the steering wheel angle's link), `stream` tells the links' loss
+    /// sequences apart (each link draws its own from the bus's seed).
+    pub fn new(bus: &Bus, quantised: bool, stream: u64) -> Self {
+        Self {
+            latency: bus.latency as u64,
+            resolution: if quantised { bus.angle_resolution } else { 0.0 },
+            frame_loss: bus.frame_loss,
+            rng: (bus.loss_seed as u64) ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            frames: [Frame::default(); CAPACITY],
+            head: 0,
+            len: 0,
+            held: 0.0,
+            sent: 0,
+            lost: 0,
+        }
+    }
+
+    /// Sends `value` at the sender's tick `tick` of period `period` [s]: it arrives at
+    /// `(tick + L) period`, unless it is lost.
+    pub fn send(&mut self, tick: u64, period: f64, value: f64) {
+        let now = tick as f64 * period;
+        self.deliver(now);
+        self.sent += 1;
+        if self.frame_loss > 0.0 && self.uniform() < self.frame_loss {
+            self.lost += 1;
+            return;
+        }
+        let value = if self.resolution > 0.0 {
+            self.resolution * math::floor(value / self.resolution + 0.5)
+        } else {
+            value
+        };
+        let frame = Frame {
+            arrival: (tick + self.latency) as f64 * period,
+            value,
+        };
+        if self.len == CAPACITY {
+            // Unreachable with latency <= MAX_LATENCY (frames that arrived were delivered
+            // above); drop the oldest rather than overrun.
+            self.head = (self.head + 1) % CAPACITY;
+            self.len -= 1;
+        }
+        self.frames[(self.head + self.len) % CAPACITY] = frame;
+        self.len += 1;
+    }
+
+    /// The value the receiver holds at `t` [s]: the last frame that has arrived by then.
+    pub fn receive(&mut self, t: f64) -> f64 {
+        self.deliver(t);
+        self.held
+    }
+
+    /// Frames sent and frames lost so far.
+    pub fn counts(&self) -> (u64, u64) {
+        (self.sent, self.lost)
+    }
+
+    fn deliver(&mut self, t: f64) {
+        while self.len > 0 && self.frames[self.head].arrival <= t {
+            self.held = self.frames[self.head].value;
+            self.head = (self.head + 1) % CAPACITY;
+            self.len -= 1;
+        }
+    }
+
+    /// A uniform number in [0, 1) (splitmix64: small, fast, the same sequence on every target).
+    fn uniform(&mut self) -> f64 {
+        self.rng = self.rng.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.rng;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bus(latency: f64, frame_loss: f64) -> Bus {
+        Bus {
+            latency,
+            frame_loss,
+            ..Bus::default()
+        }
+    }
+
+    #[test]
+    fn a_frame_arrives_a_whole_number_of_periods_later() {
+        let mut link = BusLink::new(&bus(3.0, 0.0), false, 0);
+        let h = 1e-3;
+        let mut got = [0.0; 8];
+        for k in 0..8u64 {
+            link.send(k, h, (k + 1) as f64);
+            got[k as usize] = link.receive(k as f64 * h);
+        }
+        // Sent k+1 at tick k, read at tick k: the value of tick k - 3 (0 before any arrived).
+        assert_eq!(got, [0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+
+    #[test]
+    fn frame_loss_holds_the_last_value_and_loses_the_asked_share() {
+        let mut link = BusLink::new(&bus(0.0, 0.3), false, 7);
+        let h = 1e-3;
+        let mut previous = 0.0;
+        for k in 0..20_000u64 {
+            let (_, lost_before) = link.counts();
+            link.send(k, h, k as f64);
+            let got = link.receive(k as f64 * h);
+            let (_, lost_after) = link.counts();
+            if lost_after > lost_before {
+                assert_eq!(got, previous, "a lost frame leaves the last value held");
+            } else {
+                assert_eq!(got, k as f64);
+            }
+            previous = got;
+        }
+        // 20 000 Bernoulli(0.3) draws: standard deviation sqrt(n p (1-p)) = 65 frames; 5 sigma.
+        let (sent, lost) = link.counts();
+        assert_eq!(sent, 20_000);
+        assert!((lost as f64 - 6000.0).abs() < 5.0 * 65.0, "{lost}");
+    }
+
+    #[test]
+    fn the_angle_is_quantised_to_the_resolution() {
+        let b = Bus {
+            angle_resolution: 0.01,
+            ..Bus::default()
+        };
+        let mut link = BusLink::new(&b, true, 0);
+        link.send(0, 1e-3, 0.123);
+        assert!((link.receive(0.0) - 0.12).abs() < 1e-15);
+        link.send(1, 1e-3, -0.126);
+        assert!((link.receive(1e-3) + 0.13).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,329 @@
+//! The SBW's two controllers, each run once per period of its own: the HWA's feedback torque
+//! (three strategies) and the RWA's rack position controller with the rack force estimate it
+//! sends back; and the EPS the emulation and scale strategies run inside the HWA's controller.
+
+use crate::car::params::{Assist, CarParams, HwaController, RackForceFeedback, Ratio, RwaController};
+use crate::math;
+use crate::model::worm::WormContact;
+use crate::model::Rwa;
+use crate::params::{EpsParams, HwaParams, Rack, RwaParams};
+use crate::ports::RwaPorts;
+use crate::system::System;
+
+/// The longest RK4 substep of the emulated EPS [s] (its drive's mesh and shaft modes, near
+/// 1 kHz, need steps well under a millisecond; as the ECU emulation of the matching strategies).
+const MAX_SUBSTEP: f64 = 1e-4;
+
+/// The EPS below its torsion bar, run in the HWA's controller: column, worm, motor and rack
+/// (Eqs. 3.2 to 3.5) with the assist law on the motor, driven by the torsion bar torque the HWA
+/// measures and the rack force the RWA estimates. With a steering wheel and torsion bar on top
+/// that are the EPS's, this *is* the EPS: its column is what the HWA's column must follow.
+///
+/// State: `[theta_ww, theta_wg, theta_em, x_r, omega_ww, omega_wg, omega_em, v_r, T_a]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EmulatedEps {
+    /// Eqs. 3.2 to 3.5 without the torsion bar are the RWA's Eqs. 3.10 to 3.13 on the EPS's
+    /// parameters; the torsion bar torque is added on the column.
+    below_torsion_bar: Rwa,
+    inv_column_inertia: f64,
+    assist: Assist,
+    speed: f64,
+}
+
+impl EmulatedEps {
+    /// The emulated EPS with its assist law at `speed` [m/s].
+    pub fn new(eps: &EpsParams, assist: Assist, speed: f64) -> Self {
+        let rwa = RwaParams {
+            column: eps.column,
+            worm: eps.worm,
+            motor: eps.motor,
+            worm_drive: eps.worm_drive,
+            rack: eps.rack,
+        };
+        Self {
+            below_torsion_bar: Rwa::new(rwa),
+            inv_column_inertia: 1.0 / eps.column.inertia,
+            assist,
+            speed,
+        }
+    }
+
+    /// Writes the derivatives at `x` under the torsion bar torque [N m] and the rack force [N];
+    /// returns the motor torque the assist gives there [N m].
+    pub fn rates(&self, x: &[f64; 9], torsion_bar_torque: f64, rack_force: f64, dx: &mut [f64; 9]) -> f64 {
+        let target = self.assist.boost(torsion_bar_torque, self.speed);
+        let motor_torque = self.assist.applied(x[8], target);
+        let mut lower = [0.0; 8];
+        lower.copy_from_slice(&x[..8]);
+        let mut d = [0.0; 8];
+        let ports = RwaPorts {
+            motor_torque,
+            rack_force,
+        };
+        self.below_torsion_bar.rhs(0.0, &lower, &ports, &mut d); // Eqs. 3.2 to 3.5 (as 3.10 to 3.13)
+        d[4] += torsion_bar_torque * self.inv_column_inertia; // Eq. 3.2: + k_tb (theta_sw - theta_ww)
+        dx[..8].copy_from_slice(&d);
+        dx[8] = self.assist.lag_rate(x[8], target);
+        motor_torque
+    }
+
+    /// Advances `x` over `period` [s] under held inputs, in classical RK4 substeps of at most
+    /// 0.1 ms.
+    pub fn advance(&self, x: &mut [f64; 9], torsion_bar_torque: f64, rack_force: f64, period: f64) {
+        let n = math::ceil(period / MAX_SUBSTEP).max(1.0);
+        let h = period / n;
+        for _ in 0..n as u64 {
+            let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 9], [0.0; 9], [0.0; 9], [0.0; 9]);
+            let f = |y: &[f64; 9], k: &mut [f64; 9]| {
+                self.rates(y, torsion_bar_torque, rack_force, k);
+            };
+            f(x, &mut k1);
+            let y2 = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
+            f(&y2, &mut k2);
+            let y3 = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
+            f(&y3, &mut k3);
+            let y4 = core::array::from_fn(|i| x[i] + h * k3[i]);
+            f(&y4, &mut k4);
+            for i in 0..9 {
+                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+    }
+}
+
+/// How the HWA's controller makes the steering feel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HwaStrategy {
+    /// The paper's idea with the matching of the transient-phase issue: the EPS runs in the
+    /// controller ([`EmulatedEps`]) and the HWA's column is made to follow its column (the
+    /// inverse of Eqs. 3.7 to 3.9 fed forward, a PD on what remains).
+    Emulation,
+    /// The paper's Eq. 5.2: the emulated EPS's motor torque, with the rack force taken to the
+    /// motor (`T_em - F_r r_p / N`, what the motor would give with no rack load), times the
+    /// scaling coefficient s.
+    Scale,
+    /// The industrial baseline: the rack force's pinion torque times a gain, plus damping and
+    /// friction ([`RackForceFeedback`]).
+    RackForce,
+}
+
+impl HwaStrategy {
+    /// Every strategy, in the order of [`HwaStrategy::name`]'s names.
+    pub const ALL: [HwaStrategy; 3] = [HwaStrategy::Emulation, HwaStrategy::Scale, HwaStrategy::RackForce];
+
+    /// The name as the command line writes it: `emulation`, `scale`, `rack-force`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            HwaStrategy::Emulation => "emulation",
+            HwaStrategy::Scale => "scale",
+            HwaStrategy::RackForce => "rack-force",
+        }
+    }
+}
+
+/// What the HWA's controller reads at a tick (ideal sensors: the plant's values).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HwaMeasurement {
+    /// Steering wheel angle theta_sw' [rad].
+    pub steering_wheel_angle: f64,
+    /// Steering wheel rate omega_sw' [rad/s].
+    pub steering_wheel_rate: f64,
+    /// Column angle theta_ww' [rad].
+    pub column_angle: f64,
+    /// Column rate omega_ww' [rad/s].
+    pub column_rate: f64,
+    /// Motor angle theta_em' [rad].
+    pub motor_angle: f64,
+    /// Motor rate omega_em' [rad/s].
+    pub motor_rate: f64,
+}
+
+/// The HWA's controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HwaControl {
+    strategy: HwaStrategy,
+    settings: HwaController,
+    feedback: RackForceFeedback,
+    emulated: EmulatedEps,
+    state: [f64; 9],
+    hwa_torsion_bar: f64,
+    hwa_ratio: f64,
+    eps_ratio: f64,
+    eps_pinion_radius: f64,
+}
+
+impl HwaControl {
+    /// The controller of an HWA for the EPS it replaces, at `speed` [m/s].
+    pub fn new(eps: &EpsParams, hwa: &HwaParams, car: &CarParams, strategy: HwaStrategy, speed: f64) -> Self {
+        Self {
+            strategy,
+            settings: car.hwa_controller,
+            feedback: car.rack_force_feedback,
+            emulated: EmulatedEps::new(eps, car.assist, speed),
+            state: [0.0; 9],
+            hwa_torsion_bar: hwa.torsion_bar.stiffness,
+            hwa_ratio: WormContact::new(&hwa.worm_drive).ratio(),
+            eps_ratio: WormContact::new(&eps.worm_drive).ratio(),
+            eps_pinion_radius: eps.rack.pinion_radius,
+        }
+    }
+
+    /// The strategy.
+    pub fn strategy(&self) -> HwaStrategy {
+        self.strategy
+    }
+
+    /// The emulated EPS's state (see [`EmulatedEps`]).
+    pub fn emulated_state(&self) -> &[f64; 9] {
+        &self.state
+    }
+
+    /// One tick: the HWA motor torque T_em' [N m] to hold over the coming period, from the
+    /// measurement and the rack force estimate last received [N]; the emulated EPS advances
+    /// over the period.
+    pub fn tick(&mut self, m: &HwaMeasurement, rack_force: f64) -> f64 {
+        // Eq. 3.6 / 3.7: the torsion bar torque the HWA's sensor reads.
+        let torsion_bar_torque = self.hwa_torsion_bar * (m.steering_wheel_angle - m.column_angle);
+        let n = self.hwa_ratio;
+        let command = match self.strategy {
+            HwaStrategy::Emulation => {
+                let mut d = [0.0; 9];
+                let assist = self.emulated.rates(&self.state, torsion_bar_torque, rack_force, &mut d);
+                // The HWA's motor follows the emulated EPS's motor (scaled by the ratios where
+                // the drives differ): a PD at the motor, collocated with its torque, so the
+                // drive's mesh and shaft modes (near 1 kHz) stay passive under the sampled loop.
+                // Through its own drive (Eqs. 3.7 to 3.9) the HWA's column then moves as the
+                // EPS's does (Eqs. 3.2 to 3.4); the emulated assist is fed forward, the PD
+                // supplies what the HWA lacks (the rack, the mass the EPS's motor moves).
+                let k = n / self.eps_ratio;
+                let (angle, rate) = (k * self.state[2], k * self.state[6]);
+                let s = &self.settings;
+                assist * k + s.tracking_stiffness * (angle - m.motor_angle) + s.tracking_damping * (rate - m.motor_rate)
+            }
+            HwaStrategy::Scale => {
+                let mut d = [0.0; 9];
+                let motor = self.emulated.rates(&self.state, torsion_bar_torque, rack_force, &mut d);
+                // Eq. 5.2 on the torque that moves the EPS with no rack load: the rack force's
+                // torque on the column (Eq. 3.2, r_p F_r) taken to the motor through the ratio.
+                let unloaded = motor - self.eps_pinion_radius * rack_force / self.eps_ratio;
+                self.settings.scaling_coefficient * unloaded
+            }
+            HwaStrategy::RackForce => {
+                let f = &self.feedback;
+                let w = m.steering_wheel_rate;
+                let on_column = -(f.gain * rack_force * self.eps_pinion_radius
+                    + f.damping * w
+                    + f.friction * math::tanh(w / f.friction_speed));
+                on_column / n
+            }
+        };
+        if self.strategy != HwaStrategy::RackForce {
+            let period = self.settings.period;
+            self.emulated
+                .advance(&mut self.state, torsion_bar_torque, rack_force, period);
+        }
+        command
+    }
+}
+
+/// What the RWA's controller reads at a tick (ideal sensors: the plant's values).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RwaMeasurement {
+    /// Rack position x_r'' [m].
+    pub rack_position: f64,
+    /// Rack velocity v_r'' [m/s].
+    pub rack_velocity: f64,
+    /// Rack acceleration [m/s^2].
+    pub rack_acceleration: f64,
+    /// Pinion angle theta_ww'' [rad].
+    pub pinion_angle: f64,
+    /// Motor angle theta_em'' [rad].
+    pub motor_angle: f64,
+    /// Motor rate omega_em'' [rad/s].
+    pub motor_rate: f64,
+}
+
+/// What the RWA's controller gives at a tick.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RwaCommand {
+    /// RWA motor torque T_em'' to hold over the coming period [N m].
+    pub motor_torque: f64,
+    /// The rack position asked for [m].
+    pub rack_target: f64,
+    /// The rack force estimate sent to the HWA [N].
+    pub rack_force_estimate: f64,
+}
+
+/// The RWA's rack position controller: P on the position, PI on the velocity, the torque limited
+/// and the integrator held where the limit holds it (conditional integration).
+///
+/// Position and velocity are the motor's, taken to the rack through the drive's ratio,
+/// `C_f theta_em'' / N''` and `C_f omega_em'' / N''`, as the motor's angle sensor gives them: the
+/// loop is collocated with its torque (the shaft, mesh and rack compliances, Eqs. 3.11 to 3.13,
+/// stay passive under the sampled loop), and the rack's compliance stays between the motor and
+/// the road, as it is in the EPS.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RwaControl {
+    settings: RwaController,
+    ratio: f64,
+    steering_arm: f64,
+    rack: Rack,
+    /// The RWA drive's ratio N'' (worm turns per pinion turn).
+    ratio_drive: f64,
+    integral: f64,
+    estimate: f64,
+}
+
+impl RwaControl {
+    /// The controller of an RWA with `rwa`'s rack, steering through `steering_arm` [m] at the
+    /// ratio `ratio` gives at `speed` [m/s].
+    pub fn new(rwa: &RwaParams, car: &CarParams, speed: f64) -> Self {
+        Self::with_ratio(rwa, car.rwa_controller, &car.ratio, car.vehicle.steering_arm, speed)
+    }
+
+    fn with_ratio(rwa: &RwaParams, settings: RwaController, ratio: &Ratio, steering_arm: f64, speed: f64) -> Self {
+        Self {
+            settings,
+            ratio: ratio.at(speed),
+            steering_arm,
+            rack: rwa.rack,
+            ratio_drive: WormContact::new(&rwa.worm_drive).ratio(),
+            integral: 0.0,
+            estimate: 0.0,
+        }
+    }
+
+    /// One tick, from the steering wheel angle received [rad] and the measurement.
+    pub fn tick(&mut self, steering_wheel_angle: f64, m: &RwaMeasurement) -> RwaCommand {
+        let s = &self.settings;
+        // The road wheel angle asked for, theta_sw / i, on the steering arm.
+        let rack_target = steering_wheel_angle / self.ratio * self.steering_arm;
+        let r = &self.rack;
+        let to_rack = r.c_factor / self.ratio_drive;
+        let (position, velocity) = (to_rack * m.motor_angle, to_rack * m.motor_rate);
+        let velocity_target = s.position_gain * (rack_target - position);
+        let error = velocity_target - velocity;
+        let asked = s.velocity_gain * error + self.integral;
+        let motor_torque = asked.clamp(-s.torque_limit, s.torque_limit);
+        let saturated_up = asked > s.torque_limit && error > 0.0;
+        let saturated_down = asked < -s.torque_limit && error < 0.0;
+        if !(saturated_up || saturated_down) {
+            self.integral += s.velocity_integral_gain * error * s.period;
+        }
+        // Eq. 3.13 solved for the rack force: k_r (C_f theta_ww'' - x_r'') - c_r v_r'' - m_r a.
+        let force = r.stiffness * (r.c_factor * m.pinion_angle - m.rack_position)
+            - r.damping * m.rack_velocity
+            - r.mass * m.rack_acceleration;
+        self.estimate = if s.force_estimate_lag > 0.0 {
+            // Backward Euler of the first-order low-pass.
+            self.estimate + s.period / (s.force_estimate_lag + s.period) * (force - self.estimate)
+        } else {
+            force
+        };
+        RwaCommand {
+            motor_torque,
+            rack_target,
+            rack_force_estimate: self.estimate,
+        }
+    }
+}

@@ -1,0 +1,144 @@
+//! The EPS car: the column EPS (Eqs. 3.1 to 3.5) with its assist law on the motor, a driver on
+//! the steering wheel and the road on the rack, one [`System`] of 14 states.
+
+use crate::car::assist::driver_torque;
+use crate::car::params::{Assist, Driver};
+use crate::car::road::{Road, RoadOutputs};
+use crate::model::Eps;
+use crate::params::EpsParams;
+use crate::ports::{CarPorts, EpsPorts};
+use crate::system::System;
+
+/// The EPS car.
+///
+/// State: the EPS's ten (`theta_sw ... v_r`, see [`Eps`]), the lagged assist torque `T_a` and
+/// the road's three ([`Road`]: `v_y`, `r`, `z`); inputs: [`CarPorts`] (a motor torque added to
+/// the assist, the driver's torque and target angle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpsCar {
+    eps: Eps,
+    assist: Assist,
+    driver: Driver,
+    road: Road,
+    speed: f64,
+}
+
+/// What the driver and an engineer read off a car at one instant (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CarOutputs {
+    /// Steering wheel angle theta_sw [rad].
+    pub steering_wheel_angle: f64,
+    /// The driver's torque on the steering wheel T_dr [N m] (the steering wheel torque).
+    pub steering_wheel_torque: f64,
+    /// Torsion bar torque `k_tb (theta_sw - theta_ww)` [N m].
+    pub torsion_bar_torque: f64,
+    /// Motor torque T_em [N m]: the assist (EPS) or the HWA's command (SBW).
+    pub motor_torque: f64,
+    /// Rack position x_r [m].
+    pub rack_position: f64,
+    /// The road's and end stops' force on the rack F_r [N] (Eq. 3.5's sign: it resists).
+    pub rack_force: f64,
+    /// The road's outputs (lateral acceleration, yaw rate, end-stop force, ...).
+    pub road: RoadOutputs,
+}
+
+impl EpsCar {
+    /// Number of state variables.
+    pub const N: usize = 14;
+    /// Index of the lagged assist torque in the state.
+    pub const ASSIST_TORQUE: usize = 10;
+    /// Index of the road's first state.
+    pub const ROAD: usize = 11;
+    /// Names of the state variables.
+    pub const STATE_NAMES: [&'static str; 14] = [
+        "theta_sw", "theta_ww", "theta_wg", "theta_em", "x_r", "omega_sw", "omega_ww", "omega_wg", "omega_em", "v_r",
+        "T_a", "v_y", "r", "z",
+    ];
+
+    /// The EPS car at the road's speed.
+    pub fn new(eps: &EpsParams, assist: Assist, driver: Driver, road: Road) -> Self {
+        Self {
+            eps: Eps::new(*eps),
+            assist,
+            driver,
+            speed: road.speed(),
+            road,
+        }
+    }
+
+    /// The EPS model inside.
+    pub fn eps(&self) -> &Eps {
+        &self.eps
+    }
+
+    /// The road inside.
+    pub fn road(&self) -> &Road {
+        &self.road
+    }
+
+    /// The car's derivatives and what it shows at `(x, u)`.
+    #[inline(always)]
+    fn evaluate(&self, t: f64, x: &[f64; 14], u: &CarPorts, dx: &mut [f64; 14]) -> CarOutputs {
+        let p = self.eps.params();
+        let mut e = [0.0; 10];
+        e.copy_from_slice(&x[..10]);
+        let (theta_sw, theta_ww, omega_sw) = (e[0], e[1], e[5]);
+        // Eqs. 3.1, 3.2: the torsion bar torque the assist's sensor reads.
+        let torsion_bar_torque = p.torsion_bar.stiffness * (theta_sw - theta_ww);
+        let target = self.assist.boost(torsion_bar_torque, self.speed);
+        let assist = self.assist.applied(x[Self::ASSIST_TORQUE], target);
+        let steering_wheel_torque = driver_torque(
+            &self.driver,
+            u.driver_torque,
+            u.steering_wheel_target,
+            theta_sw,
+            omega_sw,
+        );
+        let mut road_state = [0.0; 3];
+        road_state.copy_from_slice(&x[Self::ROAD..]);
+        let mut d_road = [0.0; 3];
+        let road = self.road.rates(&road_state, e[4], e[9], &mut d_road);
+        let ports = EpsPorts {
+            motor_torque: u.motor_torque + assist,
+            driver_torque: steering_wheel_torque,
+            rack_force: road.rack_force,
+        };
+        let mut de = [0.0; 10];
+        self.eps.rhs(t, &e, &ports, &mut de); // Eqs. 3.1 to 3.5
+        dx[..10].copy_from_slice(&de);
+        dx[Self::ASSIST_TORQUE] = self.assist.lag_rate(x[Self::ASSIST_TORQUE], target);
+        dx[Self::ROAD..].copy_from_slice(&d_road);
+        CarOutputs {
+            steering_wheel_angle: theta_sw,
+            steering_wheel_torque,
+            torsion_bar_torque,
+            motor_torque: ports.motor_torque,
+            rack_position: e[4],
+            rack_force: road.rack_force,
+            road,
+        }
+    }
+
+    /// What the car shows at `(t, x, u)`.
+    pub fn outputs(&self, t: f64, x: &[f64; 14], u: &CarPorts) -> CarOutputs {
+        let mut dx = [0.0; 14];
+        self.evaluate(t, x, u, &mut dx)
+    }
+}
+
+impl System<14> for EpsCar {
+    type Input = CarPorts;
+
+    fn name(&self) -> &'static str {
+        "EPS car"
+    }
+
+    fn state_names(&self) -> [&'static str; 14] {
+        Self::STATE_NAMES
+    }
+
+    #[inline(always)]
+    fn rhs(&self, t: f64, x: &[f64; 14], u: &CarPorts, dx: &mut [f64; 14]) {
+        self.evaluate(t, x, u, dx);
+    }
+}

@@ -1,0 +1,33 @@
+//! The closed-loop cars of the steering-feel comparison: the EPS car (the EPS of Eqs. 3.1 to
+//! 3.5 with its assist law, a driver and the road) and the SBW car (the HWA of Eqs. 3.6 to 3.9
+//! and the RWA of Eqs. 3.10 to 3.13 on one road, joined by a bus and two sampled controllers).
+//!
+//! * [`EpsCar`] and [`SbwPlant`] are [`crate::System`]s: the mechanics, integrated by any
+//!   stepper; the SBW's controllers are not in them.
+//! * [`HwaControl`] (the feedback torque: emulation, scale or rack-force feedback),
+//!   [`RwaControl`] (cascaded P position / PI velocity) and [`BusLink`] (latency, loss,
+//!   quantisation) run at their own fixed rates; [`SbwLoop`] joins them to the plant.
+//! * [`Road`] loads the rack: the single-track model while driving, the tyres' torsion and scrub
+//!   at standstill, and the rack's end stops.
+
+mod assist;
+pub(crate) mod bus;
+mod control;
+mod eps_car;
+mod params;
+mod road;
+mod sbw_loop;
+mod sbw_plant;
+
+pub use assist::driver_torque;
+pub use bus::{BusLink, MAX_LATENCY};
+pub use control::{EmulatedEps, HwaControl, HwaMeasurement, HwaStrategy, RwaCommand, RwaControl, RwaMeasurement};
+pub use eps_car::{CarOutputs, EpsCar};
+pub use params::{
+    Assist, Bus, CarParams, CarParamsError, Driver, HwaController, RackForceFeedback, Ratio, RwaController,
+};
+pub use road::{
+    EndStop, RackEndStop, Road, RoadMode, RoadOutputs, RoadParams, ScrubContact, SingleTrack, Standstill, Vehicle,
+};
+pub use sbw_loop::{LoopSample, SbwLoop};
+pub use sbw_plant::{SbwOutputs, SbwPlant};

@@ -1,0 +1,251 @@
+//! The closed-loop cars' parameters beside the steering systems': the EPS's assist law, the SBW's
+//! steering ratio, bus and controllers, the rack-force feedback baseline and the driver, each a
+//! `section!` table (key, default, unit, symbol, constraint, meaning); the road's are in
+//! [`super::road`]. [`CarParams`] gathers them as the `params/car.toml` file does.
+
+use crate::car::road::{EndStop, RoadParams, Standstill, Vehicle};
+use crate::params::{section, Constraint, FieldSpec, Section};
+
+section! {
+    /// The EPS's assist law, the boost curve (`[eps.assist]`): the motor torque from the torsion
+    /// bar torque `T_tb = k_tb (theta_sw - theta_ww)` and the vehicle speed `v`,
+    /// `T_em = sign(T_tb) min(T_em,max, K(v) max(|T_tb| - T_db, 0))` with
+    /// `K(v) = K_0 / (1 + (v / v_half)^2)`, optionally through a first-order lag (the torque loop).
+    Assist {
+        dead_band = 0.3, "N m", "T_db", NonNegative,
+            "Torsion bar torque below which the motor gives no assist (the boost curve's dead band)";
+        gain = 0.8, "-", "K_0", NonNegative,
+            "Boost gain at standstill: motor torque per torsion bar torque beyond the dead band (at the motor, before the worm ratio)";
+        gain_half_speed = 10.0, "m/s", "v_half", Positive,
+            "Vehicle speed at which the boost gain has fallen to half its standstill value";
+        torque_limit = 4.5, "N m", "T_em,max", Positive,
+            "Motor torque limit: the boost curve saturates here";
+        lag = 0.0, "s", "tau_a", NonNegative,
+            "Time constant of the assist torque loop, 1 / (2 pi bandwidth), a first-order low-pass; 0 is an ideal loop";
+    }
+}
+
+section! {
+    /// The SBW's steering ratio (`[sbw.ratio]`): steering wheel angle per road wheel angle,
+    /// `i(v)`, constant below `low_speed` and above `high_speed`, linear between. Equal ratios
+    /// (the default, 15 = the EPS car's `l_arm / C_f`) give a constant ratio.
+    Ratio {
+        low_speed_ratio = 15.0, "-", "i_0", Positive,
+            "Steering ratio up to `low_speed` (parking and town)";
+        high_speed_ratio = 15.0, "-", "i_1", Positive,
+            "Steering ratio from `high_speed` up";
+        low_speed = 5.0, "m/s", "v_0", NonNegative,
+            "Speed up to which the low-speed ratio holds";
+        high_speed = 30.0, "m/s", "v_1", Positive,
+            "Speed from which the high-speed ratio holds (greater than `low_speed`)";
+    }
+}
+
+section! {
+    /// The bus between the HWA and the RWA (`[sbw.bus]`): each side sends one frame per period of
+    /// its controller; a frame arrives a whole number of periods later, or is lost (the receiver
+    /// holds the last value it had).
+    Bus {
+        angle_resolution = 0.0, "rad", "q_theta", NonNegative,
+            "Quantisation step of the sampled HWA steering wheel angle; 0 is an ideal sensor";
+        latency = 0.0, "periods", "L", WholeNumber,
+            "Transport delay of every frame, in whole periods of its sender's controller (at most 1000)";
+        frame_loss = 0.0, "-", "p_loss", Fraction,
+            "Probability that a frame is lost";
+        loss_seed = 1.0, "-", "-", WholeNumber,
+            "Seed of the frame-loss sequence (the same seed loses the same frames)";
+    }
+}
+
+section! {
+    /// The HWA's controller (`[sbw.hwa_controller]`): its period, the motor tracking gains of
+    /// the emulation strategy and the paper's scaling coefficient for the scale strategy.
+    HwaController {
+        period = 0.001, "s", "h'", Positive,
+            "Sampling period of the HWA controller, and of its frames on the bus";
+        tracking_stiffness = 25.0, "N m/rad", "K_p'", NonNegative,
+            "Emulation: stiffness pulling the HWA motor onto the emulated EPS motor (at the motor)";
+        tracking_damping = 0.12, "N m s/rad", "K_d'", NonNegative,
+            "Emulation: damping on the rate difference to the emulated EPS motor (at the motor)";
+        scaling_coefficient = 0.72, "-", "s_EPS2HWA", Positive,
+            "Scale strategy: the paper's scaling coefficient, T_em' = s T_em (Eq. 5.2)";
+    }
+}
+
+section! {
+    /// The RWA's position controller (`[sbw.rwa_controller]`): a P position loop on the rack
+    /// over a PI velocity loop, the motor torque limited with anti-windup, and the rack force
+    /// estimate it sends back to the HWA.
+    RwaController {
+        period = 0.001, "s", "h''", Positive,
+            "Sampling period of the RWA controller, and of its frames on the bus";
+        position_gain = 50.0, "1/s", "K_x", NonNegative,
+            "Rack velocity asked per metre of rack position error (the position loop's bandwidth)";
+        velocity_gain = 170.0, "N m s/m", "K_v", NonNegative,
+            "Motor torque per rack velocity error (proportional part of the velocity loop)";
+        velocity_integral_gain = 5000.0, "N m/m", "K_i", NonNegative,
+            "Motor torque per integrated rack velocity error (integral part of the velocity loop)";
+        torque_limit = 6.0, "N m", "T_em'',max", Positive,
+            "Motor torque limit of the RWA (the integrator stops where the torque saturates)";
+        force_estimate_lag = 0.0, "s", "tau_F", NonNegative,
+            "Time constant of the low-pass on the rack force estimate sent to the HWA; 0 is none";
+    }
+}
+
+section! {
+    /// The rack-force feedback strategy, the common industrial baseline
+    /// (`[sbw.rack_force_feedback]`): the HWA column torque is
+    /// `-(G_F F_r C_f + c_fb omega_sw' + T_fb tanh(omega_sw' / omega_fb))`.
+    RackForceFeedback {
+        gain = 0.35, "-", "G_F", NonNegative,
+            "Share of the rack force's pinion torque F_r C_f fed back to the steering wheel";
+        damping = 0.05, "N m s/rad", "c_fb", NonNegative,
+            "Damping on the steering wheel rate";
+        friction = 0.2, "N m", "T_fb", NonNegative,
+            "Friction torque added for feel (smoothed by tanh)";
+        friction_speed = 0.05, "rad/s", "omega_fb", Positive,
+            "Steering wheel rate at which the friction term reaches 76 % (tanh 1) of its value";
+    }
+}
+
+section! {
+    /// The driver, or the steering robot of a weave test (`[driver]`): an angle-driven driver
+    /// puts `k_d (theta_target - theta_sw) - c_d omega_sw` on the steering wheel; a
+    /// torque-driven one gives its torque signal alone.
+    Driver {
+        stiffness = 1000.0, "N m/rad", "k_d", NonNegative,
+            "Angle-driven: torque per radian of steering wheel angle error";
+        damping = 10.0, "N m s/rad", "c_d", NonNegative,
+            "Angle-driven: torque per rad/s of steering wheel rate";
+    }
+}
+
+/// Every parameter of the closed-loop cars beside the steering systems' (`params/car.toml`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CarParams {
+    /// `[eps.assist]`
+    pub assist: Assist,
+    /// `[vehicle]`
+    pub vehicle: Vehicle,
+    /// `[standstill]`
+    pub standstill: Standstill,
+    /// `[end_stop]`
+    pub end_stop: EndStop,
+    /// `[sbw.ratio]`
+    pub ratio: Ratio,
+    /// `[sbw.bus]`
+    pub bus: Bus,
+    /// `[sbw.hwa_controller]`
+    pub hwa_controller: HwaController,
+    /// `[sbw.rwa_controller]`
+    pub rwa_controller: RwaController,
+    /// `[sbw.rack_force_feedback]`
+    pub rack_force_feedback: RackForceFeedback,
+    /// `[driver]`
+    pub driver: Driver,
+}
+
+impl CarParams {
+    /// The tables, as the file writes them (`eps.assist`, `vehicle`, ...), in file order.
+    pub const TABLES: [&'static str; 10] = [
+        "eps.assist",
+        "vehicle",
+        "standstill",
+        "end_stop",
+        "sbw.ratio",
+        "sbw.bus",
+        "sbw.hwa_controller",
+        "sbw.rwa_controller",
+        "sbw.rack_force_feedback",
+        "driver",
+    ];
+
+    /// The section of the table named `table` (one of [`CarParams::TABLES`]).
+    pub fn section(&self, table: &str) -> Option<&dyn Section> {
+        Some(match table {
+            "eps.assist" => &self.assist,
+            "vehicle" => &self.vehicle,
+            "standstill" => &self.standstill,
+            "end_stop" => &self.end_stop,
+            "sbw.ratio" => &self.ratio,
+            "sbw.bus" => &self.bus,
+            "sbw.hwa_controller" => &self.hwa_controller,
+            "sbw.rwa_controller" => &self.rwa_controller,
+            "sbw.rack_force_feedback" => &self.rack_force_feedback,
+            "driver" => &self.driver,
+            _ => return None,
+        })
+    }
+
+    /// Mutable access to the section of the table named `table`.
+    pub fn section_mut(&mut self, table: &str) -> Option<&mut dyn Section> {
+        Some(match table {
+            "eps.assist" => &mut self.assist,
+            "vehicle" => &mut self.vehicle,
+            "standstill" => &mut self.standstill,
+            "end_stop" => &mut self.end_stop,
+            "sbw.ratio" => &mut self.ratio,
+            "sbw.bus" => &mut self.bus,
+            "sbw.hwa_controller" => &mut self.hwa_controller,
+            "sbw.rwa_controller" => &mut self.rwa_controller,
+            "sbw.rack_force_feedback" => &mut self.rack_force_feedback,
+            "driver" => &mut self.driver,
+            _ => return None,
+        })
+    }
+
+    /// The road's parameters (`[vehicle]`, `[standstill]`, `[end_stop]`).
+    pub fn road(&self) -> RoadParams {
+        RoadParams {
+            vehicle: self.vehicle,
+            standstill: self.standstill,
+            end_stop: self.end_stop,
+        }
+    }
+
+    /// The checks that join keys (each key's own range is its [`Constraint`]): the ratio's
+    /// speeds in order, the bus latency within what the bus holds.
+    pub fn check(&self) -> Result<(), CarParamsError> {
+        if self.ratio.high_speed <= self.ratio.low_speed {
+            return Err(CarParamsError {
+                key: "sbw.ratio.high_speed",
+                value: self.ratio.high_speed,
+                expected: "a speed greater than sbw.ratio.low_speed",
+            });
+        }
+        if self.bus.latency > crate::car::bus::MAX_LATENCY as f64 {
+            return Err(CarParamsError {
+                key: "sbw.bus.latency",
+                value: self.bus.latency,
+                expected: "at most 1000 periods",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A car parameter that its own range admits but the others do not.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[error("`{key}` = {}: expected {expected}", crate::Num(*value))]
+pub struct CarParamsError {
+    /// The dotted key, e.g. `sbw.ratio.high_speed`.
+    pub key: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// What the other keys ask of it.
+    pub expected: &'static str,
+}
+
+impl Ratio {
+    /// The steering ratio `i(v)` at the vehicle speed `speed` [-].
+    pub fn at(&self, speed: f64) -> f64 {
+        if speed <= self.low_speed {
+            self.low_speed_ratio
+        } else if speed >= self.high_speed {
+            self.high_speed_ratio
+        } else {
+            let k = (speed - self.low_speed) / (self.high_speed - self.low_speed);
+            crate::interp::lerp(self.low_speed_ratio, self.high_speed_ratio, k)
+        }
+    }
+}

@@ -1,0 +1,221 @@
+//! The SBW loop: the plant ([`SbwPlant`]) integrated by a stepper between the ticks of its two
+//! controllers, each at its own fixed rate, joined by the two directions of the bus. No
+//! allocation: it runs where the controllers would (an FMU, an ECU test bench).
+//!
+//! At a tick the controller reads the plant (ideal sensors), takes the last frame that has
+//! arrived, sends its own, and holds its motor torque until its next tick. Ticks at the same
+//! instant run HWA first: with zero latency the steering wheel angle reaches the RWA in the same
+//! tick, and the rack force reaches the HWA at its next.
+
+use crate::car::bus::BusLink;
+use crate::car::control::{HwaControl, HwaMeasurement, RwaCommand, RwaControl, RwaMeasurement};
+use crate::car::params::Bus;
+use crate::car::sbw_plant::{SbwOutputs, SbwPlant};
+use crate::error::CoreError;
+use crate::input::InputSource;
+use crate::ports::{CarPorts, Port, SbwPorts};
+use crate::solver::{AnyStepper, SolverConfig, Stepper};
+
+/// The driver's inputs with the controllers' held torques: the plant's inputs over one piece.
+struct LoopInput<'a, I> {
+    hwa_motor_torque: f64,
+    rwa_motor_torque: f64,
+    driver: &'a I,
+}
+
+impl<I: InputSource<CarPorts>> InputSource<SbwPorts> for LoopInput<'_, I> {
+    #[inline(always)]
+    fn value(&self, t: f64) -> SbwPorts {
+        let d = self.driver.value(t);
+        SbwPorts {
+            hwa_motor_torque: self.hwa_motor_torque,
+            rwa_motor_torque: self.rwa_motor_torque,
+            driver_torque: d.driver_torque,
+            steering_wheel_target: d.steering_wheel_target,
+        }
+    }
+
+    fn slope(&self, t: f64) -> SbwPorts {
+        let d = self.driver.slope(t);
+        SbwPorts {
+            driver_torque: d.driver_torque,
+            steering_wheel_target: d.steering_wheel_target,
+            ..SbwPorts::default()
+        }
+    }
+
+    fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        self.driver.next_breakpoint(after)
+    }
+
+    fn foreign_port(&self, _ports: &[Port]) -> Option<Port> {
+        None
+    }
+}
+
+/// One recorded instant of the loop.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoopSample {
+    /// Time [s].
+    pub time: f64,
+    /// What the plant shows.
+    pub plant: SbwOutputs,
+    /// The RWA controller's last command (its rack target and rack force estimate).
+    pub rwa: RwaCommand,
+    /// The steering wheel angle the RWA last received [rad].
+    pub received_angle: f64,
+}
+
+/// The SBW loop.
+#[derive(Debug, Clone)]
+pub struct SbwLoop {
+    plant: SbwPlant,
+    stepper: AnyStepper<19>,
+    hwa: HwaControl,
+    rwa: RwaControl,
+    angle_link: BusLink,
+    force_link: BusLink,
+    hwa_period: f64,
+    rwa_period: f64,
+    hwa_tick: u64,
+    rwa_tick: u64,
+    hwa_motor_torque: f64,
+    rwa_command: RwaCommand,
+    received_angle: f64,
+}
+
+impl SbwLoop {
+    /// The loop at rest at t = 0; the controllers tick every `hwa_period` and `rwa_period` [s].
+    pub fn new(
+        plant: SbwPlant,
+        solver: SolverConfig,
+        hwa: HwaControl,
+        rwa: RwaControl,
+        bus: &Bus,
+        hwa_period: f64,
+        rwa_period: f64,
+    ) -> Result<Self, CoreError> {
+        solver.validate()?;
+        for (name, period) in [("hwa_period", hwa_period), ("rwa_period", rwa_period)] {
+            if !(period.is_finite() && period > 0.0) {
+                return Err(CoreError::InvalidSetting {
+                    name,
+                    value: period,
+                    expected: "a controller period > 0 s",
+                });
+            }
+        }
+        Ok(Self {
+            plant,
+            stepper: solver.stepper(),
+            hwa,
+            rwa,
+            angle_link: BusLink::new(bus, true, 1),
+            force_link: BusLink::new(bus, false, 2),
+            hwa_period,
+            rwa_period,
+            hwa_tick: 0,
+            rwa_tick: 0,
+            hwa_motor_torque: 0.0,
+            rwa_command: RwaCommand::default(),
+            received_angle: 0.0,
+        })
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &SbwPlant {
+        &self.plant
+    }
+
+    /// The time [s].
+    pub fn time(&self) -> f64 {
+        self.stepper.time()
+    }
+
+    /// The plant's state.
+    pub fn state(&self) -> &[f64; 19] {
+        self.stepper.state()
+    }
+
+    /// The HWA's controller.
+    pub fn hwa(&self) -> &HwaControl {
+        &self.hwa
+    }
+
+    /// Frames sent and lost on the two links: (angle to the RWA, force to the HWA).
+    pub fn frame_counts(&self) -> ((u64, u64), (u64, u64)) {
+        (self.angle_link.counts(), self.force_link.counts())
+    }
+
+    fn input<'a, I>(&self, driver: &'a I) -> LoopInput<'a, I> {
+        LoopInput {
+            hwa_motor_torque: self.hwa_motor_torque,
+            rwa_motor_torque: self.rwa_command.motor_torque,
+            driver,
+        }
+    }
+
+    /// What the loop shows now under the driver's inputs.
+    pub fn sample<I: InputSource<CarPorts>>(&self, driver: &I) -> LoopSample {
+        let t = self.time();
+        LoopSample {
+            time: t,
+            plant: self.plant.outputs(t, self.state(), &self.input(driver).value(t)),
+            rwa: self.rwa_command,
+            received_angle: self.received_angle,
+        }
+    }
+
+    /// Runs the controllers whose ticks are due at the current time.
+    fn run_due_ticks<I: InputSource<CarPorts>>(&mut self, driver: &I) {
+        let t = self.time();
+        if self.hwa_tick as f64 * self.hwa_period <= t {
+            let x = self.state();
+            let m = HwaMeasurement {
+                steering_wheel_angle: x[0],
+                steering_wheel_rate: x[4],
+                column_angle: x[1],
+                column_rate: x[5],
+                motor_angle: x[3],
+                motor_rate: x[7],
+            };
+            let force = self.force_link.receive(t);
+            self.hwa_motor_torque = self.hwa.tick(&m, force);
+            self.angle_link
+                .send(self.hwa_tick, self.hwa_period, m.steering_wheel_angle);
+            self.hwa_tick += 1;
+        }
+        if self.rwa_tick as f64 * self.rwa_period <= t {
+            let out = self.plant.outputs(t, self.state(), &self.input(driver).value(t));
+            let m = RwaMeasurement {
+                rack_position: out.car.rack_position,
+                rack_velocity: out.rack_velocity,
+                rack_acceleration: out.rack_acceleration,
+                pinion_angle: out.pinion_angle,
+                motor_angle: self.state()[SbwPlant::RWA + 2],
+                motor_rate: self.state()[SbwPlant::RWA + 6],
+            };
+            self.received_angle = self.angle_link.receive(t);
+            self.rwa_command = self.rwa.tick(self.received_angle, &m);
+            self.force_link
+                .send(self.rwa_tick, self.rwa_period, self.rwa_command.rack_force_estimate);
+            self.rwa_tick += 1;
+        }
+    }
+
+    /// Advances the loop to `t_end` [s] under the driver's inputs (ticks on the way, and one at
+    /// `t_end` if it falls there, run before the plant moves on).
+    pub fn advance_to<I: InputSource<CarPorts>>(&mut self, driver: &I, t_end: f64) -> Result<(), CoreError> {
+        loop {
+            self.run_due_ticks(driver);
+            let t = self.time();
+            if t >= t_end {
+                return Ok(());
+            }
+            let next_tick = (self.hwa_tick as f64 * self.hwa_period).min(self.rwa_tick as f64 * self.rwa_period);
+            let t_next = next_tick.min(t_end);
+            let input = self.input(driver);
+            self.stepper.advance_to(&self.plant, &input, t_next)?;
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! Steering feel, EPS against SBW: the same manoeuvre on the EPS car and on the SBW car, the
+//! weave figures of each, their difference and the RWA's tracking.
+
+mod manoeuvre;
+mod metrics;
+mod run;
+
+pub use manoeuvre::{AngleTarget, Manoeuvre, ManoeuvrePlan, ON_CENTRE_SPEED};
+pub use metrics::{
+    difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures, WeaveSeries,
+    ACCELERATION_BAND, ANGLE_BAND_FRACTION, LEVEL_01G, STANDARD_GRAVITY,
+};
+pub use run::{run_eps_car, run_sbw_car, CarHistory, LoopOutcome, SbwOptions};

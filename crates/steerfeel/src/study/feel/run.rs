@@ -1,0 +1,213 @@
+//! Running a manoeuvre on the EPS car and on the SBW car, recorded as time histories of what a
+//! steering engineer reads (steering wheel angle and torque, lateral acceleration, rack), and
+//! the SBW loop's stability: a run whose loop loses stability is reported with when and why,
+//! never written as NaN.
+
+use steerfeel_core::{
+    CarOutputs, CarParams, CoreError, EpsCar, HwaControl, HwaStrategy, InputSource, Road, RwaControl, Sampling,
+    SbwLoop, SbwPlant, SolverConfig,
+};
+
+use crate::error::Result;
+use crate::study::feel::manoeuvre::ManoeuvrePlan;
+use crate::{simulate, Parameters};
+
+/// Time histories of one car over a manoeuvre (SI units, one entry per sample).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CarHistory {
+    /// Time [s].
+    pub time: Vec<f64>,
+    /// The driver's target steering wheel angle [rad].
+    pub target_angle: Vec<f64>,
+    /// Steering wheel angle [rad].
+    pub steering_wheel_angle: Vec<f64>,
+    /// Steering wheel torque, the driver's [N m].
+    pub steering_wheel_torque: Vec<f64>,
+    /// Torsion bar torque [N m].
+    pub torsion_bar_torque: Vec<f64>,
+    /// Motor torque: the EPS's assist, or the HWA's [N m].
+    pub motor_torque: Vec<f64>,
+    /// Lateral acceleration [m/s^2].
+    pub lateral_acceleration: Vec<f64>,
+    /// Yaw rate [rad/s].
+    pub yaw_rate: Vec<f64>,
+    /// Rack position [m].
+    pub rack_position: Vec<f64>,
+    /// Rack force from the road and the end stops [N].
+    pub rack_force: Vec<f64>,
+    /// SBW only: the rack position the RWA controller asks for [m].
+    pub rack_target: Vec<f64>,
+    /// SBW only: the RWA motor torque [N m].
+    pub rwa_motor_torque: Vec<f64>,
+    /// SBW only: the rack force estimate sent to the HWA [N].
+    pub rack_force_estimate: Vec<f64>,
+}
+
+impl CarHistory {
+    fn push(&mut self, t: f64, target: f64, o: &CarOutputs) {
+        self.time.push(t);
+        self.target_angle.push(target);
+        self.steering_wheel_angle.push(o.steering_wheel_angle);
+        self.steering_wheel_torque.push(o.steering_wheel_torque);
+        self.torsion_bar_torque.push(o.torsion_bar_torque);
+        self.motor_torque.push(o.motor_torque);
+        self.lateral_acceleration.push(o.road.lateral_acceleration);
+        self.yaw_rate.push(o.road.yaw_rate);
+        self.rack_position.push(o.rack_position);
+        self.rack_force.push(o.rack_force);
+    }
+
+    /// The columns by name, in CSV order (the SBW's own columns only where they were recorded).
+    pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
+        let mut out: Vec<(&'static str, &[f64])> = vec![
+            ("t", &self.time),
+            ("target_angle", &self.target_angle),
+            ("steering_wheel_angle", &self.steering_wheel_angle),
+            ("steering_wheel_torque", &self.steering_wheel_torque),
+            ("torsion_bar_torque", &self.torsion_bar_torque),
+            ("motor_torque", &self.motor_torque),
+            ("lateral_acceleration", &self.lateral_acceleration),
+            ("yaw_rate", &self.yaw_rate),
+            ("rack_position", &self.rack_position),
+            ("rack_force", &self.rack_force),
+        ];
+        if !self.rack_target.is_empty() {
+            out.push(("rack_target", &self.rack_target));
+            out.push(("rwa_motor_torque", &self.rwa_motor_torque));
+            out.push(("rack_force_estimate", &self.rack_force_estimate));
+        }
+        out
+    }
+}
+
+/// How an SBW run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LoopOutcome {
+    /// The loop stayed stable to the end.
+    Stable,
+    /// The loop lost stability at `time` [s]; the history stops there.
+    Unstable {
+        /// When it was seen [s].
+        time: f64,
+        /// What was seen, e.g. "rack tracking error 3.2 mm exceeds the rack target's amplitude".
+        reason: String,
+    },
+}
+
+/// The SBW car's options beside its parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SbwOptions {
+    /// The HWA's feedback strategy.
+    pub strategy: HwaStrategy,
+    /// The solver that integrates the plant between the controllers' ticks.
+    pub solver: SolverConfig,
+}
+
+impl Default for SbwOptions {
+    fn default() -> Self {
+        Self {
+            strategy: HwaStrategy::Emulation,
+            solver: SolverConfig::default(),
+        }
+    }
+}
+
+fn sampling(plan: &ManoeuvrePlan) -> Sampling {
+    Sampling {
+        t_end: plan.duration,
+        interval: plan.interval,
+    }
+}
+
+/// Runs the manoeuvre on the EPS car (the steering system of `params.eps`).
+pub fn run_eps_car(
+    params: &Parameters,
+    car: &CarParams,
+    plan: &ManoeuvrePlan,
+    solver: SolverConfig,
+) -> Result<CarHistory> {
+    let road = Road::new(&car.road(), plan.speed)?;
+    let model = EpsCar::new(&params.eps, car.assist, car.driver, road);
+    let traj = simulate(&model, &plan.target, solver, sampling(plan))?;
+    let mut h = CarHistory::default();
+    for (k, &t) in traj.times().iter().enumerate() {
+        let x: [f64; 14] = traj.row(k).try_into().expect("14 states");
+        let u = plan.target.value(t);
+        h.push(t, u.steering_wheel_target, &model.outputs(t, &x, &u));
+    }
+    Ok(h)
+}
+
+/// Runs the manoeuvre on the SBW car (the HWA of `params.hwa`, the RWA of `params.rwa`, the
+/// HWA's controller emulating the EPS of `params.eps`). A loop that loses stability ends the run
+/// with [`LoopOutcome::Unstable`] and the history up to then.
+pub fn run_sbw_car(
+    params: &Parameters,
+    car: &CarParams,
+    plan: &ManoeuvrePlan,
+    options: &SbwOptions,
+) -> Result<(CarHistory, LoopOutcome)> {
+    let road = Road::new(&car.road(), plan.speed)?;
+    let plant = SbwPlant::new(&params.hwa, &params.rwa, car.driver, road);
+    let hwa = HwaControl::new(&params.eps, &params.hwa, car, options.strategy, plan.speed);
+    let rwa = RwaControl::new(&params.rwa, car, plan.speed);
+    let mut sbw = SbwLoop::new(
+        plant,
+        options.solver,
+        hwa,
+        rwa,
+        &car.bus,
+        car.hwa_controller.period,
+        car.rwa_controller.period,
+    )?;
+    let steering_arm = car.vehicle.steering_arm;
+    let ratio = car.ratio.at(plan.speed);
+    // What the loop may not exceed while it holds the manoeuvre: a rack tracking error or a
+    // steering wheel angle error as large as the manoeuvre's own amplitude.
+    let angle_limit = plan.target.peak().max(1e-3);
+    let rack_limit = angle_limit / ratio * steering_arm;
+    let mut h = CarHistory::default();
+    let n = sampling(plan).count();
+    for k in 0..n {
+        let t = k as f64 * plan.interval;
+        if let Err(e) = sbw.advance_to(&plan.target, t) {
+            return match e {
+                CoreError::Diverged { .. } | CoreError::StepBudget { .. } => Ok((
+                    h,
+                    LoopOutcome::Unstable {
+                        time: sbw.time(),
+                        reason: e.to_string(),
+                    },
+                )),
+                other => Err(other.into()),
+            };
+        }
+        let s = sbw.sample(&plan.target);
+        let target = plan.target.value(t).steering_wheel_target;
+        h.push(t, target, &s.plant.car);
+        h.rack_target.push(s.rwa.rack_target);
+        h.rwa_motor_torque.push(s.plant.rwa_motor_torque);
+        h.rack_force_estimate.push(s.rwa.rack_force_estimate);
+        let rack_error = (s.plant.car.rack_position - s.rwa.rack_target).abs();
+        let angle_error = (s.plant.car.steering_wheel_angle - target).abs();
+        let reason = if rack_error > rack_limit {
+            Some(format!(
+                "rack tracking error {} m exceeds the manoeuvre's rack amplitude {} m",
+                crate::Num(rack_error),
+                crate::Num(rack_limit)
+            ))
+        } else if angle_error > angle_limit {
+            Some(format!(
+                "steering wheel angle error {} rad exceeds the manoeuvre's amplitude {} rad",
+                crate::Num(angle_error),
+                crate::Num(angle_limit)
+            ))
+        } else {
+            None
+        };
+        if let Some(reason) = reason {
+            return Ok((h, LoopOutcome::Unstable { time: t, reason }));
+        }
+    }
+    Ok((h, LoopOutcome::Stable))
+}
