@@ -254,7 +254,8 @@ pub struct RwaCommand {
     pub rack_force_estimate: f64,
 }
 
-/// The RWA's rack position controller: P on the position, PI on the velocity, the torque limited
+/// The RWA's rack position controller: P on the position with the target's rate fed forward, PI
+/// on the velocity, the torque limited
 /// and the integrator held where the limit holds it (conditional integration).
 ///
 /// Position and velocity are the motor's, taken to the rack through the drive's ratio,
@@ -272,6 +273,7 @@ pub struct RwaControl {
     ratio_drive: f64,
     integral: f64,
     estimate: f64,
+    last_target: Option<f64>,
 }
 
 impl RwaControl {
@@ -290,6 +292,7 @@ impl RwaControl {
             ratio_drive: WormContact::new(&rwa.worm_drive).ratio(),
             integral: 0.0,
             estimate: 0.0,
+            last_target: None,
         }
     }
 
@@ -301,7 +304,14 @@ impl RwaControl {
         let r = &self.rack;
         let to_rack = r.c_factor / self.ratio_drive;
         let (position, velocity) = (to_rack * m.motor_angle, to_rack * m.motor_rate);
-        let velocity_target = s.position_gain * (rack_target - position);
+        // The target's rate fed forward (its backward difference over the period): without it
+        // the position loop alone would lag the target by 1 / K_x.
+        let target_rate = match self.last_target {
+            Some(last) => (rack_target - last) / s.period,
+            None => 0.0,
+        };
+        self.last_target = Some(rack_target);
+        let velocity_target = target_rate + s.position_gain * (rack_target - position);
         let error = velocity_target - velocity;
         let asked = s.velocity_gain * error + self.integral;
         let motor_torque = asked.clamp(-s.torque_limit, s.torque_limit);

@@ -181,8 +181,7 @@ impl SbwLoop {
             };
             let force = self.force_link.receive(t);
             self.hwa_motor_torque = self.hwa.tick(&m, force);
-            self.angle_link
-                .send(self.hwa_tick, self.hwa_period, m.steering_wheel_angle);
+            self.angle_link.send(self.hwa_tick, self.hwa_period, m.column_angle);
             self.hwa_tick += 1;
         }
         if self.rwa_tick as f64 * self.rwa_period <= t {

@@ -1,10 +1,15 @@
 //! Steering feel, EPS against SBW: the same manoeuvre on the EPS car and on the SBW car, the
 //! weave figures of each, their difference and the RWA's tracking.
 
+mod compare;
 mod manoeuvre;
 mod metrics;
 mod run;
 
+pub use compare::{
+    latency_periods, latency_sweep, run_feel, Differences, FeelConfig, FeelReport, Figures, RackTracking,
+    SbwComparison, Stability, SweepDifferences, SweepFigures,
+};
 pub use manoeuvre::{AngleTarget, Manoeuvre, ManoeuvrePlan, ON_CENTRE_SPEED};
 pub use metrics::{
     difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures, WeaveSeries,

@@ -41,6 +41,9 @@ pub struct CarHistory {
     pub rwa_motor_torque: Vec<f64>,
     /// SBW only: the rack force estimate sent to the HWA [N].
     pub rack_force_estimate: Vec<f64>,
+    /// SBW only: the rack position at the pinion, `C_f theta_ww''` (the rack less its
+    /// compliance) [m].
+    pub pinion_position: Vec<f64>,
 }
 
 impl CarHistory {
@@ -75,6 +78,7 @@ impl CarHistory {
             out.push(("rack_target", &self.rack_target));
             out.push(("rwa_motor_torque", &self.rwa_motor_torque));
             out.push(("rack_force_estimate", &self.rack_force_estimate));
+            out.push(("pinion_position", &self.pinion_position));
         }
         out
     }
@@ -188,6 +192,7 @@ pub fn run_sbw_car(
         h.rack_target.push(s.rwa.rack_target);
         h.rwa_motor_torque.push(s.plant.rwa_motor_torque);
         h.rack_force_estimate.push(s.rwa.rack_force_estimate);
+        h.pinion_position.push(params.rwa.rack.c_factor * s.plant.pinion_angle);
         let rack_error = (s.plant.car.rack_position - s.rwa.rack_target).abs();
         let angle_error = (s.plant.car.steering_wheel_angle - target).abs();
         let reason = if rack_error > rack_limit {

@@ -1,0 +1,369 @@
+//! The comparison `steerfeel feel` reports: one manoeuvre on the EPS car and on the SBW car, the
+//! figures of each (the ISO 13674-1 weave figures for the weave, peaks and gradients for the
+//! transition and parking), their difference in %, the RWA's tracking, and the loop's stability;
+//! and the same over a sweep of bus latencies.
+
+use rayon::prelude::*;
+use serde::Serialize;
+use steerfeel_core::{CarParams, HwaStrategy, SolverConfig};
+
+use crate::error::{Error, Result};
+use crate::study::feel::manoeuvre::{Manoeuvre, ManoeuvrePlan};
+use crate::study::feel::metrics::{
+    difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures, WeaveSeries,
+};
+use crate::study::feel::run::{run_eps_car, run_sbw_car, CarHistory, LoopOutcome, SbwOptions};
+use crate::Parameters;
+
+/// What `steerfeel feel` compares.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeelConfig {
+    /// The manoeuvre.
+    pub manoeuvre: Manoeuvre,
+    /// The HWA's feedback strategy.
+    pub strategy: HwaStrategy,
+    /// The solver of both cars' mechanics.
+    pub solver: SolverConfig,
+}
+
+impl Default for FeelConfig {
+    fn default() -> Self {
+        Self {
+            manoeuvre: Manoeuvre::Weave,
+            strategy: HwaStrategy::Emulation,
+            solver: SolverConfig::default(),
+        }
+    }
+}
+
+/// The figures of the manoeuvres other than the weave (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepFigures {
+    /// Largest |steering wheel torque| in the window [N m].
+    pub peak_steering_wheel_torque: f64,
+    /// Largest |steering wheel angle| in the window [rad].
+    pub peak_steering_wheel_angle: f64,
+    /// Largest |lateral acceleration| in the window [m/s^2].
+    pub peak_lateral_acceleration: f64,
+    /// Largest |motor torque| (EPS assist, HWA motor) in the window [N m].
+    pub peak_motor_torque: f64,
+    /// Transition: the least-squares slope of steering wheel torque against lateral
+    /// acceleration while 0.5 < |a_y| < 3.5 m/s^2 on the ramp [N m/(m/s^2)]; `None` at standstill.
+    pub torque_gradient: Option<f64>,
+    /// The least-squares slope of steering wheel torque against steering wheel angle over the
+    /// window [N m/rad] (at parking: the effort of turning against the scrub).
+    pub steering_stiffness: f64,
+}
+
+/// Per figure of [`SweepFigures`], 100 (sbw - eps) / |eps| [%] (`None` below the floors of
+/// [`FigureDifferences`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepDifferences {
+    /// Of the peak torque [%].
+    pub peak_steering_wheel_torque: Option<f64>,
+    /// Of the peak angle [%].
+    pub peak_steering_wheel_angle: Option<f64>,
+    /// Of the peak lateral acceleration [%].
+    pub peak_lateral_acceleration: Option<f64>,
+    /// Of the peak motor torque [%].
+    pub peak_motor_torque: Option<f64>,
+    /// Of the torque gradient [%].
+    pub torque_gradient: Option<f64>,
+    /// Of the steering stiffness [%].
+    pub steering_stiffness: Option<f64>,
+}
+
+/// A car's figures over a manoeuvre.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Figures {
+    /// The weave's ISO 13674-1 figures.
+    Weave(WeaveFigures),
+    /// The transition's and parking's.
+    Sweep(SweepFigures),
+}
+
+/// The difference of two cars' [`Figures`] [%].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Differences {
+    /// Of weave figures.
+    Weave(FigureDifferences),
+    /// Of transition or parking figures.
+    Sweep(SweepDifferences),
+}
+
+/// The RWA's tracking: its rack against the rack target (the rack's compliance F_r / k_r
+/// included, as in the EPS), and its pinion (`C_f theta_ww''`, the position the controller
+/// holds through the motor) against the same target.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RackTracking {
+    /// The rack [m, m, s].
+    pub rack: Tracking,
+    /// The pinion [m, m, s].
+    pub pinion: Tracking,
+}
+
+/// The SBW loop's stability in the JSON: `stable`, and when and why it was lost.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stability {
+    /// Whether the loop stayed stable to the end.
+    pub stable: bool,
+    /// When it was seen to lose stability [s].
+    pub time: Option<f64>,
+    /// What was seen.
+    pub reason: Option<String>,
+}
+
+impl From<&LoopOutcome> for Stability {
+    fn from(o: &LoopOutcome) -> Self {
+        match o {
+            LoopOutcome::Stable => Stability {
+                stable: true,
+                time: None,
+                reason: None,
+            },
+            LoopOutcome::Unstable { time, reason } => Stability {
+                stable: false,
+                time: Some(*time),
+                reason: Some(reason.clone()),
+            },
+        }
+    }
+}
+
+/// The SBW car at one setting, compared with the EPS car.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SbwComparison {
+    /// The bus latency [s].
+    pub latency: f64,
+    /// The loop's stability.
+    pub stability: Stability,
+    /// The SBW car's figures (`None` when the loop lost stability).
+    pub sbw: Option<Figures>,
+    /// Their difference from the EPS car's [%].
+    pub difference_pct: Option<Differences>,
+    /// The RWA's tracking.
+    pub tracking: Option<RackTracking>,
+    /// The SBW car's histories (not in the JSON: the CSV and figures have them).
+    #[serde(skip)]
+    pub history: CarHistory,
+}
+
+/// One manoeuvre on both cars.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FeelReport {
+    /// The manoeuvre's name.
+    pub manoeuvre: &'static str,
+    /// The HWA strategy's name.
+    pub strategy: &'static str,
+    /// Vehicle speed [m/s].
+    pub speed: f64,
+    /// The analysed window [s].
+    pub window: [f64; 2],
+    /// The EPS car's figures.
+    pub eps: Figures,
+    /// The SBW car at the car file's latency.
+    #[serde(flatten)]
+    pub sbw: SbwComparison,
+    /// The EPS car's histories.
+    #[serde(skip)]
+    pub eps_history: CarHistory,
+}
+
+fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
+    let window = AnalysisWindow {
+        start: plan.window.0,
+        end: plan.window.1,
+    };
+    if plan.manoeuvre == Manoeuvre::Weave {
+        let series = WeaveSeries {
+            time: &h.time,
+            steering_wheel_angle: &h.steering_wheel_angle,
+            steering_wheel_torque: &h.steering_wheel_torque,
+            lateral_acceleration: &h.lateral_acceleration,
+        };
+        return Ok(Figures::Weave(weave_figures(&series, window)?));
+    }
+    let inside: Vec<usize> = (0..h.time.len())
+        .filter(|&k| h.time[k] >= window.start && h.time[k] <= window.end)
+        .collect();
+    let peak = |v: &[f64]| inside.iter().map(|&k| v[k].abs()).fold(0.0, f64::max);
+    let pick = |v: &[f64], keep: &dyn Fn(usize) -> bool| -> Vec<f64> {
+        inside.iter().copied().filter(|&k| keep(k)).map(|k| v[k]).collect()
+    };
+    let all = |_: usize| true;
+    let steering_stiffness = least_squares_slope(
+        &pick(&h.steering_wheel_angle, &all),
+        &pick(&h.steering_wheel_torque, &all),
+    )
+    .ok_or_else(|| Error::Analysis {
+        what: format!("{} analysis", plan.manoeuvre),
+        reason: "the steering wheel angle does not move in the window".into(),
+    })?;
+    let torque_gradient = if plan.speed > 0.0 {
+        let on_ramp = |k: usize| (0.5..3.5).contains(&h.lateral_acceleration[k].abs());
+        least_squares_slope(
+            &pick(&h.lateral_acceleration, &on_ramp),
+            &pick(&h.steering_wheel_torque, &on_ramp),
+        )
+    } else {
+        None
+    };
+    Ok(Figures::Sweep(SweepFigures {
+        peak_steering_wheel_torque: peak(&h.steering_wheel_torque),
+        peak_steering_wheel_angle: peak(&h.steering_wheel_angle),
+        peak_lateral_acceleration: peak(&h.lateral_acceleration),
+        peak_motor_torque: peak(&h.motor_torque),
+        torque_gradient,
+        steering_stiffness,
+    }))
+}
+
+/// The slope of the least-squares line through `(x, y)`; `None` for fewer than 3 points or an
+/// `x` that does not vary.
+fn least_squares_slope(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len() as f64;
+    if x.len() < 3 {
+        return None;
+    }
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// 100 (b - a) / |a|, `None` where |a| is below `floor`.
+fn pct(a: f64, b: f64, floor: f64) -> Option<f64> {
+    (a.abs() >= floor).then(|| 100.0 * (b - a) / a.abs())
+}
+
+fn differences(eps: &Figures, sbw: &Figures) -> Option<Differences> {
+    Some(match (eps, sbw) {
+        (Figures::Weave(a), Figures::Weave(b)) => Differences::Weave(difference_pct(a, b)),
+        (Figures::Sweep(a), Figures::Sweep(b)) => Differences::Sweep(SweepDifferences {
+            peak_steering_wheel_torque: pct(a.peak_steering_wheel_torque, b.peak_steering_wheel_torque, 0.05),
+            peak_steering_wheel_angle: pct(a.peak_steering_wheel_angle, b.peak_steering_wheel_angle, 1.745e-3),
+            peak_lateral_acceleration: pct(a.peak_lateral_acceleration, b.peak_lateral_acceleration, 0.05),
+            peak_motor_torque: pct(a.peak_motor_torque, b.peak_motor_torque, 0.05),
+            torque_gradient: a
+                .torque_gradient
+                .zip(b.torque_gradient)
+                .and_then(|(x, y)| pct(x, y, 0.05)),
+            steering_stiffness: pct(a.steering_stiffness, b.steering_stiffness, 0.5),
+        }),
+        _ => return None,
+    })
+}
+
+/// Runs the SBW car of `car` (its bus latency as given) and compares it with the EPS car's
+/// figures.
+fn compare_sbw(
+    params: &Parameters,
+    car: &CarParams,
+    plan: &ManoeuvrePlan,
+    config: &FeelConfig,
+    eps: &Figures,
+) -> Result<SbwComparison> {
+    let options = SbwOptions {
+        strategy: config.strategy,
+        solver: config.solver,
+    };
+    let (history, outcome) = run_sbw_car(params, car, plan, &options)?;
+    let latency = car.bus.latency * car.hwa_controller.period;
+    if outcome != LoopOutcome::Stable {
+        return Ok(SbwComparison {
+            latency,
+            stability: Stability::from(&outcome),
+            sbw: None,
+            difference_pct: None,
+            tracking: None,
+            history,
+        });
+    }
+    let sbw = figures(plan, &history)?;
+    let tracking = RackTracking {
+        rack: tracking(&history.time, &history.rack_target, &history.rack_position)?,
+        pinion: tracking(&history.time, &history.rack_target, &history.pinion_position)?,
+    };
+    Ok(SbwComparison {
+        latency,
+        stability: Stability::from(&outcome),
+        difference_pct: differences(eps, &sbw),
+        sbw: Some(sbw),
+        tracking: Some(tracking),
+        history,
+    })
+}
+
+/// Runs `config.manoeuvre` on the EPS car and on the SBW car and compares them.
+pub fn run_feel(params: &Parameters, car: &CarParams, config: &FeelConfig) -> Result<FeelReport> {
+    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps, car)?;
+    let eps_history = run_eps_car(params, car, &plan, config.solver)?;
+    let eps = figures(&plan, &eps_history)?;
+    let sbw = compare_sbw(params, car, &plan, config, &eps)?;
+    Ok(FeelReport {
+        manoeuvre: config.manoeuvre.name(),
+        strategy: config.strategy.name(),
+        speed: plan.speed,
+        window: [plan.window.0, plan.window.1],
+        eps,
+        sbw,
+        eps_history,
+    })
+}
+
+/// The bus latency `latency` [s] in whole periods of the HWA controller (the frames' sender in
+/// both directions runs at its own period; the latency is asked of both).
+pub fn latency_periods(car: &CarParams, latency: f64) -> Result<f64> {
+    let bad = |expected: String| Error::InvalidSetting {
+        name: "latency".into(),
+        value: format!("{} s", crate::Num(latency)),
+        expected,
+    };
+    if !(latency.is_finite() && latency >= 0.0) {
+        return Err(bad("a latency >= 0 s".into()));
+    }
+    let mut periods = None;
+    for period in [car.hwa_controller.period, car.rwa_controller.period] {
+        let n = (latency / period).round();
+        if (n * period - latency).abs() > 1e-9 * period.max(latency) {
+            return Err(bad(format!(
+                "a whole number of controller periods ({} s)",
+                crate::Num(period)
+            )));
+        }
+        if periods.is_some_and(|p| p != n) {
+            return Err(bad("the same number of periods of both controllers".into()));
+        }
+        periods = Some(n);
+    }
+    let n = periods.unwrap_or(0.0);
+    if n > steerfeel_core::MAX_LATENCY as f64 {
+        return Err(bad(format!("at most {} periods", steerfeel_core::MAX_LATENCY)));
+    }
+    Ok(n)
+}
+
+/// The SBW car at each latency [s] of `latencies`, compared with the EPS car of `report` (runs
+/// in parallel; same input, same output, whatever the threads).
+pub fn latency_sweep(
+    params: &Parameters,
+    car: &CarParams,
+    config: &FeelConfig,
+    report: &FeelReport,
+    latencies: &[f64],
+) -> Result<Vec<SbwComparison>> {
+    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps, car)?;
+    let cars = latencies
+        .iter()
+        .map(|&l| {
+            let mut c = *car;
+            c.bus.latency = latency_periods(car, l)?;
+            Ok(c)
+        })
+        .collect::<Result<Vec<_>>>()?;
+    cars.par_iter()
+        .map(|c| compare_sbw(params, c, &plan, config, &report.eps))
+        .collect()
+}
