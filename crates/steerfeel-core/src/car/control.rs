@@ -337,3 +337,50 @@ impl RwaControl {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rwa_integrator_stops_where_the_torque_limit_holds_it() {
+        // A rack held against a far target: the asked torque saturates at once. With
+        // conditional integration the integrator does not wind up, so the torque leaves the
+        // limit as soon as the error changes sign (a windup would hold it there for long).
+        let car = CarParams::default();
+        let rwa = RwaParams::default();
+        let mut c = RwaControl::new(&rwa, &car, 20.0);
+        let far = RwaMeasurement::default();
+        for _ in 0..1000 {
+            let cmd = c.tick(1.0, &far);
+            assert_eq!(cmd.motor_torque, car.rwa_controller.torque_limit);
+        }
+        assert_eq!(c.integral, 0.0, "the integrator held while saturated");
+        // The rack now past the target (as a motor angle): the torque turns at once.
+        let ratio = WormContact::new(&rwa.worm_drive).ratio();
+        let past = RwaMeasurement {
+            motor_angle: 2.0 * ratio * car.vehicle.steering_arm / car.ratio.at(20.0) / rwa.rack.c_factor,
+            ..far
+        };
+        assert!(c.tick(1.0, &past).motor_torque < 0.0);
+    }
+
+    #[test]
+    fn the_rack_force_estimate_is_eq_3_13_solved_for_f_r() {
+        // With ideal sensors the estimate is the rack force itself: the stretch's force less the
+        // damping's and the rack's inertia.
+        let car = CarParams::default();
+        let rwa = RwaParams::default();
+        let mut c = RwaControl::new(&rwa, &car, 20.0);
+        let m = RwaMeasurement {
+            rack_position: 1e-3,
+            rack_velocity: 0.01,
+            rack_acceleration: 0.5,
+            pinion_angle: 0.2,
+            ..RwaMeasurement::default()
+        };
+        let r = rwa.rack;
+        let want = r.stiffness * (r.c_factor * 0.2 - 1e-3) - r.damping * 0.01 - r.mass * 0.5;
+        assert_eq!(c.tick(0.0, &m).rack_force_estimate, want);
+    }
+}
