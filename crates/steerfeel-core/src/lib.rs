@@ -18,6 +18,11 @@
 //! * **Steppers** — [`Rk4`] (the paper's fixed step), [`Dopri5`] and [`Rodas4`] (error
 //!   controlled) behind one [`Stepper`] trait: hold a state, advance it exactly to `t_next`, read
 //!   or set it. [`SolverConfig`] picks one; [`integrate`] runs a whole [`Sampling`] on it.
+//! * **Closed-loop cars** — [`EpsCar`] (the EPS with its boost-curve [`Assist`], a [`Driver`]
+//!   and the [`Road`]: single-track model, standstill scrub, end stops) and the SBW car:
+//!   [`SbwPlant`] (HWA and RWA on one road) stepped by [`SbwLoop`] between the ticks of
+//!   [`HwaControl`] (strategies [`HwaStrategy`]) and [`RwaControl`], joined by [`BusLink`]s;
+//!   their parameters are [`CarParams`].
 //! * **Run-time layer** — [`DynSimulator`] (object safe: slices in, slices out) over a
 //!   [`Simulator`], with the model chosen at run time in [`AnySimulator`].
 //!

@@ -24,6 +24,11 @@
 //! * **The experiment** — [`run_experiment`] runs the paper's stages a and b and returns the
 //!   family (Table 1), the refined best amplitude, tau_HWA, s_EPS2HWA and the errors
 //!   ([`ExperimentResult`]); [`metric`] has Eqs. 4.2 to 4.4 and the time constant.
+//! * **Steering feel** — [`feel::run_feel`] runs a manoeuvre ([`feel::Manoeuvre`]: the ISO
+//!   13674-1 weave, a transition ramp, parking) on the EPS car and on the SBW car (the car file
+//!   `params/car.toml`, [`embedded_car_params`]) and compares their weave figures
+//!   ([`feel::weave_figures`]), the RWA's tracking and the loop's stability;
+//!   [`feel::latency_sweep`] does it over bus latencies.
 //! * **Calibration** — [`calibrate`] fits parameters named by their TOML paths, inside bounds,
 //!   to the paper's published results or to measured trajectories ([`CalibrationSpec`]).
 //!
