@@ -327,3 +327,20 @@ fn the_weave_is_sized_by_the_single_track_closed_form() {
     let want = 2.0 / track.lateral_acceleration_gain() * car.vehicle.steering_arm / p.eps.rack.c_factor;
     assert_eq!(plan.target.peak(), want);
 }
+
+#[test]
+fn a_bounded_oscillation_from_latency_is_reported_as_unstable_too() {
+    // 8 ms of latency keeps the rack near its target but the column's mode rings on: the
+    // steering wheel torque no longer repeats with the weave's 5 s period. A settled loop repeats
+    // it to 0.02 % (zero latency); this one changes by more than OSCILLATION_LIMIT of its RMS.
+    let (p, mut car, plan) = weave();
+    car.bus.latency = 8.0;
+    let (_, outcome) = run_sbw_car(&p, &car, &plan, &SbwOptions::default()).unwrap();
+    let LoopOutcome::Unstable { reason, .. } = outcome else {
+        panic!("8 ms leaves a sustained oscillation");
+    };
+    assert!(
+        reason.contains("does not repeat with the target's 5 s period"),
+        "{reason}"
+    );
+}

@@ -15,4 +15,4 @@ pub use metrics::{
     difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures, WeaveSeries,
     ACCELERATION_BAND, ANGLE_BAND_FRACTION, LEVEL_01G, STANDARD_GRAVITY,
 };
-pub use run::{run_eps_car, run_sbw_car, CarHistory, LoopOutcome, SbwOptions};
+pub use run::{run_eps_car, run_sbw_car, CarHistory, LoopOutcome, SbwOptions, OSCILLATION_LIMIT};

@@ -9,7 +9,7 @@ use steerfeel_core::{
 };
 
 use crate::error::Result;
-use crate::study::feel::manoeuvre::ManoeuvrePlan;
+use crate::study::feel::manoeuvre::{AngleTarget, ManoeuvrePlan};
 use crate::{simulate, Parameters};
 
 /// Time histories of one car over a manoeuvre (SI units, one entry per sample).
@@ -214,5 +214,68 @@ pub fn run_sbw_car(
             return Ok((h, LoopOutcome::Unstable { time: t, reason }));
         }
     }
+    if let Some(reason) = sustained_oscillation(plan, &h) {
+        return Ok((
+            h,
+            LoopOutcome::Unstable {
+                time: plan.duration,
+                reason,
+            },
+        ));
+    }
     Ok((h, LoopOutcome::Stable))
+}
+
+/// The share of the steering wheel torque that does not settle [-] above which a loop that
+/// stayed bounded is reported as oscillating: a settled loop repeats its periodic input's period
+/// (or holds still after a ramp) to well under 1 % (0.02 % at zero latency on the default set).
+pub const OSCILLATION_LIMIT: f64 = 0.05;
+
+/// Whether the steering wheel torque settles as a stable loop's would: under a periodic target
+/// it repeats with the target's period over the last cycle; after a ramp it holds still over the
+/// last second. A bounded limit cycle (a loop with too much latency) does neither.
+fn sustained_oscillation(plan: &ManoeuvrePlan, h: &CarHistory) -> Option<String> {
+    let torque = &h.steering_wheel_torque;
+    let n = torque.len();
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let (sum, count) = v.fold((0.0, 0usize), |(s, c), x| (s + x * x, c + 1));
+        (sum / count.max(1) as f64).sqrt()
+    };
+    let (change, scale, what) = match plan.target {
+        AngleTarget::Sine { frequency, .. } => {
+            let period = (1.0 / (frequency * plan.interval)).round() as usize;
+            if n < 2 * period + 1 {
+                return None;
+            }
+            let last = n - period..n;
+            let change = rms(&mut last.clone().map(|k| torque[k] - torque[k - period]));
+            let scale = rms(&mut last.map(|k| torque[k]));
+            (
+                change,
+                scale,
+                format!(
+                    "does not repeat with the target's {} s period",
+                    crate::Num(1.0 / frequency)
+                ),
+            )
+        }
+        AngleTarget::Ramp { duration, .. } => {
+            let hold = ((plan.duration - duration).min(1.0) / plan.interval).round() as usize;
+            if hold < 2 || n <= hold {
+                return None;
+            }
+            let last = &torque[n - hold..];
+            let mean = last.iter().sum::<f64>() / hold as f64;
+            let change = rms(&mut last.iter().map(|x| x - mean));
+            (change, mean.abs(), "does not hold still after the ramp".to_string())
+        }
+    };
+    (scale > 0.0 && change > OSCILLATION_LIMIT * scale).then(|| {
+        format!(
+            "the steering wheel torque {what}: it changes by {} N m RMS, {} % of its {} N m RMS (a sustained oscillation)",
+            crate::Num(change),
+            crate::Num(100.0 * change / scale),
+            crate::Num(scale)
+        )
+    })
 }
