@@ -1,7 +1,7 @@
 //! The native module `steerfeel._native` of the `steerfeel` Python package (built with maturin;
 //! the package's pure-Python layer in `python/steerfeel/` re-exports it with type stubs): the
 //! parameters ([`params`]), input signals ([`signal`]), `simulate` ([`simulate`]), the paper's
-//! experiment ([`experiment`]), the scaling coefficient and its study ([`scaling`]), the
+//! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the scaling coefficient and its study ([`scaling`]), the
 //! stepwise simulator ([`stepping`]), and the exceptions ([`errors`]).
 
 use pyo3::prelude::*;
@@ -9,6 +9,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod errors;
 mod experiment;
+mod feel;
 mod options;
 mod params;
 mod scaling;
@@ -32,6 +33,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(params::schema, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
+    m.add_function(wrap_pyfunction!(feel::feel, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::factors, m)?)?;

@@ -10,6 +10,8 @@ package re-exports it:
 * ``simulate(system, motor_torque, ...)`` -- one system under open-loop inputs (``Signal``
   forms, numbers or NumPy tables), its trajectory as a dict of NumPy columns.
 * ``run_experiment(params)`` -- the paper's experiment, the figures of ``steerfeel paper --json``.
+* ``feel(manoeuvre)`` -- steering feel, EPS against SBW: the weave (ISO 13674-1), transition or
+  parking on both closed-loop cars, the keys of ``steerfeel feel --json`` plus both histories.
 * ``scaling_coefficient(params)`` / ``scaling_coefficients(ratios)`` -- s* of Eq. 5.1 for one set
   or a batch of Eq. 5.3 ratio sets; ``steerfeel.scaling`` has the study's designs and shards.
 * ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers).
@@ -27,6 +29,7 @@ from steerfeel._native import (
     Simulator,
     SteerfeelError,
     __version__,
+    feel,
     run_experiment,
     scaling_coefficient,
     scaling_coefficients,
@@ -36,6 +39,7 @@ from steerfeel._native import (
 from steerfeel import scaling
 
 __all__ = [
+    "feel",
     "EQ_5_3",
     "RATIOS",
     "SYSTEMS",

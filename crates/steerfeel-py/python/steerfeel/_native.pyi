@@ -144,6 +144,22 @@ def run_experiment(
     """The paper's experiment: the keys of ``steerfeel paper --json``, plus
     ``reference_trajectory`` and ``best_trajectory``."""
 
+def feel(
+    manoeuvre: Literal["weave", "transition", "parking"] = "weave",
+    *,
+    strategy: Literal["emulation", "scale", "rack-force"] = "emulation",
+    latency: Union[float, Sequence[float], None] = None,
+    params: _ParamsLike = None,
+    car: Union[str, "os.PathLike[str]", None] = None,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> dict[str, Any]:
+    """Steering feel, EPS against SBW: the keys of ``steerfeel feel --json`` (``eps``, ``sbw``,
+    ``difference_pct``, ``tracking``, ``stability``, ``latency_sweep`` when ``latency`` is a list
+    [ms]), plus ``eps_history`` and ``sbw_history`` (dicts of NumPy arrays, SI units)."""
+
 def scaling_coefficient(
     params: _ParamsLike = None,
     *,

@@ -1,0 +1,112 @@
+//! `steerfeel.feel`: steering feel, EPS against SBW — one manoeuvre on both cars, returning what
+//! `steerfeel feel --json` prints (the library's report serialised once, by serde, so the two
+//! cannot drift), with both cars' time histories beside it as NumPy arrays.
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use steerfeel::feel::{latency_periods, latency_sweep, run_feel, CarHistory, FeelConfig, Manoeuvre};
+use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy};
+
+use crate::errors::{bad_input, IntoPyResult};
+use crate::options;
+use crate::params::params_arg;
+
+/// A history as ``{"t": times, column: values, ...}`` of 1-D float arrays.
+fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (name, column) in h.columns() {
+        d.set_item(name, PyArray1::from_slice(py, column))?;
+    }
+    Ok(d)
+}
+
+fn car_arg(car: Option<std::path::PathBuf>) -> PyResult<CarParams> {
+    match car {
+        None => Ok(embedded_car_params()),
+        Some(path) => read_car_params(&path).py(),
+    }
+}
+
+fn strategy_arg(name: &str) -> PyResult<HwaStrategy> {
+    HwaStrategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
+        bad_input(format!(
+            "strategy = {name:?}: expected one of emulation, scale, rack-force"
+        ))
+    })
+}
+
+/// Runs ``manoeuvre`` (``"weave"``, ``"transition"`` or ``"parking"``) on the EPS car and on the
+/// SBW car of ``params`` (a ``Parameters``, a TOML path or ``None``) and ``car`` (the path of a
+/// car file, or ``None`` for the embedded ``params/car.toml``), with the HWA's ``strategy``
+/// (``"emulation"``, ``"scale"``, ``"rack-force"``).
+///
+/// ``latency`` [ms]: one number sets the bus latency (a whole number of controller periods); a
+/// list runs the comparison at the car file's latency and a sweep over the list
+/// (``latency_sweep``). The dict has the keys of ``steerfeel feel --json`` (``eps``, ``sbw``,
+/// ``difference_pct``, ``tracking``, ``stability``, ...) and ``eps_history`` and ``sbw_history``
+/// (dicts of arrays, SI units). A loop that loses stability is reported in ``stability``; a run
+/// that fails raises ``SimulationError``, bad input ``SteerfeelError``.
+#[pyfunction]
+#[pyo3(signature = (manoeuvre="weave", *, strategy="emulation", latency=None, params=None, car=None,
+                    solver=None, dt=None, rtol=None, atol=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn feel<'py>(
+    py: Python<'py>,
+    manoeuvre: &str,
+    strategy: &str,
+    latency: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyAny>>,
+    car: Option<std::path::PathBuf>,
+    solver: Option<&str>,
+    dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let params = params_arg(params)?;
+    let mut car = car_arg(car)?;
+    let config = FeelConfig {
+        manoeuvre: manoeuvre.parse::<Manoeuvre>().py()?,
+        strategy: strategy_arg(strategy)?,
+        solver: options::solver(solver, dt, rtol, atol)?,
+    };
+    let latencies_ms: Option<Vec<f64>> = match latency.filter(|l| !l.is_none()) {
+        None => None,
+        Some(l) => Some(match l.extract::<f64>() {
+            Ok(one) => vec![one],
+            Err(_) => l
+                .extract::<Vec<f64>>()
+                .map_err(|_| bad_input("latency: expected a number of ms or a list of them"))?,
+        }),
+    };
+    let sweep: Option<Vec<f64>> = match latencies_ms.as_deref() {
+        Some([one]) => {
+            car.bus.latency = latency_periods(&car, one * 1e-3).py()?;
+            None
+        }
+        Some(many) => Some(many.iter().map(|ms| ms * 1e-3).collect()),
+        None => None,
+    };
+    let (report, points) = py
+        .detach(|| -> steerfeel::Result<_> {
+            let report = run_feel(&params, &car, &config)?;
+            let points = match &sweep {
+                Some(l) => Some(latency_sweep(&params, &car, &config, &report, l)?),
+                None => None,
+            };
+            Ok((report, points))
+        })
+        .py()?;
+    let mut value = serde_json::to_value(&report).map_err(|e| bad_input(format!("the report: {e}")))?;
+    if let Some(points) = &points {
+        value["latency_sweep"] = serde_json::to_value(points).map_err(|e| bad_input(format!("the sweep: {e}")))?;
+    }
+    let json = py.import("json")?;
+    let d = json
+        .getattr("loads")?
+        .call1((value.to_string(),))?
+        .cast_into::<PyDict>()?;
+    d.set_item("eps_history", history_dict(py, &report.eps_history)?)?;
+    d.set_item("sbw_history", history_dict(py, &report.sbw.history)?)?;
+    Ok(d)
+}
