@@ -3,6 +3,7 @@
 //! Exit codes, mapped in one place ([`exit_code`]): 0 success, 1 the run failed, 2 bad usage or input.
 
 mod calibrate;
+mod feel;
 mod figures;
 mod html;
 mod limits;
@@ -50,6 +51,9 @@ enum Command {
     /// The transient phase: the HWA motor torque that matches the EPS inside the excitation
     /// window too (strategies scale, filter, emulation), its comparison and the ECU data.
     Match(matching::MatchArgs),
+    /// Steering feel, EPS against SBW: one manoeuvre (weave, transition, parking) on both cars,
+    /// the figures of each and their difference, the RWA's tracking, a latency sweep.
+    Feel(feel::FeelArgs),
 }
 
 /// An error in what the user gave (exit code 2), as opposed to a run that failed (exit code 1).
@@ -110,6 +114,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Params(args) => params::run(&args),
         Command::Scaling(args) => scaling::run(&args, cli.global),
         Command::Match(args) => matching::run(&args),
+        Command::Feel(args) => feel::run(&args),
     }
 }
 

@@ -1,10 +1,10 @@
 //! `--params FILE`: the parameter set of every command (one declaration, flattened into each),
-//! and `steerfeel params`, which prints it.
+//! `--car FILE`: the car file of `steerfeel feel`, and `steerfeel params`, which prints either.
 
 use std::path::PathBuf;
 
 use anyhow::Result;
-use steerfeel::Parameters;
+use steerfeel::{CarParams, Parameters};
 
 /// The `--params` option.
 #[derive(Debug, Clone, Default, clap::Args)]
@@ -31,6 +31,32 @@ impl ParamsArg {
     }
 }
 
+/// The `--car` option: the closed-loop cars' file.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct CarArg {
+    /// Car file: the EPS's assist, the road, the SBW's ratio, bus and controllers (default: the
+    /// embedded params/car.toml; `steerfeel params --car` prints it).
+    #[arg(long, value_name = "FILE")]
+    pub car: Option<PathBuf>,
+}
+
+impl CarArg {
+    /// Loads and validates `--car FILE`, or the embedded default car.
+    pub fn load(&self) -> Result<CarParams> {
+        Ok(match &self.car {
+            Some(path) => steerfeel::read_car_params(path)?,
+            None => steerfeel::embedded_car_params(),
+        })
+    }
+
+    /// Where the car comes from: the file as given, or the embedded file's name.
+    pub fn source(&self) -> String {
+        self.car
+            .as_ref()
+            .map_or(steerfeel::EMBEDDED_CAR_NAME.to_string(), |p| p.display().to_string())
+    }
+}
+
 /// Options of `steerfeel params`.
 #[derive(Debug, clap::Args)]
 pub struct ParamsArgs {
@@ -38,13 +64,22 @@ pub struct ParamsArgs {
     /// printed in full.
     #[command(flatten)]
     pub params: ParamsArg,
+    /// Print the car file of `steerfeel feel` instead: the embedded params/car.toml as shipped,
+    /// or FILE loaded, validated and printed in full.
+    #[arg(long, value_name = "FILE", num_args = 0..=1, conflicts_with = "params")]
+    pub car: Option<Option<PathBuf>>,
 }
 
-/// Runs `steerfeel params`: the embedded file verbatim, or the loaded set as documented TOML.
+/// Runs `steerfeel params`: the embedded file verbatim, or the loaded set as documented TOML (the
+/// parameter set, or with `--car` the car file).
 pub fn run(args: &ParamsArgs) -> Result<()> {
-    match &args.params.params {
-        None => crate::output::out!("{}", steerfeel::EMBEDDED_TOML)?,
-        Some(_) => crate::output::out!("{}", args.params.load()?.to_documented_toml())?,
+    match (&args.car, &args.params.params) {
+        (Some(None), _) => crate::output::out!("{}", steerfeel::EMBEDDED_CAR_TOML)?,
+        (Some(Some(path)), _) => {
+            crate::output::out!("{}", steerfeel::car_params_toml(&steerfeel::read_car_params(path)?))?
+        }
+        (None, None) => crate::output::out!("{}", steerfeel::EMBEDDED_TOML)?,
+        (None, Some(_)) => crate::output::out!("{}", args.params.load()?.to_documented_toml())?,
     }
     Ok(())
 }

@@ -64,6 +64,7 @@ enum Look {
     Line(RGBColor, u32),
     Dashed(RGBColor, u32),
     LineWithMarkers(RGBColor, u32),
+    BrokenLineWithMarkers(RGBColor, u32),
     Markers(RGBColor, u32),
     BigMarker(RGBColor, u32),
     Dots(RGBColor, u32),
@@ -81,6 +82,8 @@ fn look(role: Role) -> Look {
         Role::RefinedMinimum => Look::BigMarker(BLACK, 16),
         Role::Points(n) => Look::Dots(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 10),
         Role::Interval(n) => Look::Whiskers(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 3),
+        Role::Curve(n) => Look::BrokenLineWithMarkers(MEMBER_COLOURS[n % MEMBER_COLOURS.len()], 3),
+        Role::Unstable => Look::Markers(BLACK, 13),
     }
 }
 
@@ -263,6 +266,21 @@ fn draw_panel<DB: DrawingBackend>(
             }
             Look::LineWithMarkers(c, w) => {
                 chart.draw_series(LineSeries::new(points(), c.stroke_width(w)))?;
+                chart
+                    .draw_series(points().map(|p| Circle::new(p, 2 * w, c.filled())))?
+                    .label(&s.label)
+                    .legend(move |(x, y)| {
+                        EmptyElement::at((x, y))
+                            + PathElement::new(vec![(0, 0), (50, 0)], c.stroke_width(w))
+                            + Circle::new((25, 0), 2 * w, c.filled())
+                    });
+            }
+            Look::BrokenLineWithMarkers(c, w) => {
+                // One line per run of finite points: a missing value breaks the line.
+                let pairs: Vec<(f64, f64)> = x.iter().copied().zip(s.y.iter().copied()).collect();
+                for run in pairs.split(|(x, y)| !(x.is_finite() && y.is_finite())) {
+                    chart.draw_series(LineSeries::new(run.iter().copied(), c.stroke_width(w)))?;
+                }
                 chart
                     .draw_series(points().map(|p| Circle::new(p, 2 * w, c.filled())))?
                     .label(&s.label)

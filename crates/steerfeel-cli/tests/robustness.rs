@@ -95,6 +95,11 @@ const CASES: &[Case] = &[
         message: "raise --max-steps if you mean it",
     },
     Case {
+        args: &["feel", "--manoeuvre", "weave", "--dt", "1e-12"],
+        code: 2,
+        message: "20 s at a fixed step of 1e-12 s needs 2e13 steps, more than the limit of 1e9",
+    },
+    Case {
         args: &["paper", "--grid-points", "100000000"],
         code: 2,
         message: "--grid-points 100000000: expected 2 to 10000",
@@ -249,6 +254,11 @@ const CASES: &[Case] = &[
         args: &["paper", "--out", "/proc/p"],
         code: 2,
         message: "--out /proc/p: cannot be created",
+    },
+    Case {
+        args: &["feel", "--manoeuvre", "weave", "--out", "/proc/f"],
+        code: 2,
+        message: "--out /proc/f: cannot be created",
     },
     // Misleading messages: a negative number is a value, not an option; the hint divides the
     // step the run used (RK4 is cut at every 1 ms sample), not a --dt it never took.

@@ -1,8 +1,9 @@
 //! The data behind each figure, as plain series computed from the results and kept apart from
 //! the drawing in [`crate::plot`]: the figure types here, the paper's figures in [`paper`] (with
-//! the members they draw, [`members`]), `simulate --plot` in [`trajectory`] and the scaling
-//! study's in [`scaling`].
+//! the members they draw, [`members`]), `simulate --plot` in [`trajectory`], the scaling
+//! study's in [`scaling`] and `steerfeel feel`'s in [`feel`].
 
+pub mod feel;
 pub mod matching;
 pub mod members;
 pub mod paper;
@@ -32,6 +33,11 @@ pub enum Role {
     RefinedMinimum,
     /// Markers only, in the `n`-th member colour.
     Points(usize),
+    /// A line with markers in the `n`-th member colour, broken where a value is not finite (one
+    /// of several figures over a sweep, missing where a run gave none).
+    Curve(usize),
+    /// Markers only, at points where a run gave no value (an unstable loop).
+    Unstable,
     /// Vertical whiskers in the `n`-th member colour: a segment from each point at an even
     /// position (0, 2, ...) to the next one (no legend entry).
     Interval(usize),

@@ -45,8 +45,6 @@ pub struct SweepFigures {
     pub peak_steering_wheel_angle: f64,
     /// Largest |lateral acceleration| in the window [m/s^2].
     pub peak_lateral_acceleration: f64,
-    /// Largest |motor torque| (EPS assist, HWA motor) in the window [N m].
-    pub peak_motor_torque: f64,
     /// Transition: the least-squares slope of steering wheel torque against lateral
     /// acceleration while 0.5 < |a_y| < 3.5 m/s^2 on the ramp [N m/(m/s^2)]; `None` at standstill.
     pub torque_gradient: Option<f64>,
@@ -65,8 +63,6 @@ pub struct SweepDifferences {
     pub peak_steering_wheel_angle: Option<f64>,
     /// Of the peak lateral acceleration [%].
     pub peak_lateral_acceleration: Option<f64>,
-    /// Of the peak motor torque [%].
-    pub peak_motor_torque: Option<f64>,
     /// Of the torque gradient [%].
     pub torque_gradient: Option<f64>,
     /// Of the steering stiffness [%].
@@ -169,6 +165,9 @@ pub struct FeelReport {
     /// The EPS car's histories.
     #[serde(skip)]
     pub eps_history: CarHistory,
+    /// The plan both cars ran (its target sized on the EPS car).
+    #[serde(skip)]
+    pub plan: ManoeuvrePlan,
 }
 
 fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
@@ -214,7 +213,6 @@ fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
         peak_steering_wheel_torque: peak(&h.steering_wheel_torque),
         peak_steering_wheel_angle: peak(&h.steering_wheel_angle),
         peak_lateral_acceleration: peak(&h.lateral_acceleration),
-        peak_motor_torque: peak(&h.motor_torque),
         torque_gradient,
         steering_stiffness,
     }))
@@ -245,7 +243,6 @@ fn differences(eps: &Figures, sbw: &Figures) -> Option<Differences> {
             peak_steering_wheel_torque: pct(a.peak_steering_wheel_torque, b.peak_steering_wheel_torque, 0.05),
             peak_steering_wheel_angle: pct(a.peak_steering_wheel_angle, b.peak_steering_wheel_angle, 1.745e-3),
             peak_lateral_acceleration: pct(a.peak_lateral_acceleration, b.peak_lateral_acceleration, 0.05),
-            peak_motor_torque: pct(a.peak_motor_torque, b.peak_motor_torque, 0.05),
             torque_gradient: a
                 .torque_gradient
                 .zip(b.torque_gradient)
@@ -296,10 +293,45 @@ fn compare_sbw(
     })
 }
 
-/// Runs `config.manoeuvre` on the EPS car and on the SBW car and compares them.
+/// How many times the target is resized on the EPS car: the steering is close to linear in the
+/// angle on centre, so the second resize leaves the peak within 0.1 % of the aim.
+const SIZING_PASSES: usize = 2;
+
+/// The manoeuvre's plan with its target resized so that the EPS car reaches the plan's lateral
+/// acceleration (2 m/s^2 in the weave, 4 m/s^2 at the end of the transition), as a weave
+/// test's driver adjusts the amplitude; and the EPS car's run of it. Both cars then get this
+/// target.
+pub fn sized_plan(
+    params: &Parameters,
+    car: &CarParams,
+    manoeuvre: Manoeuvre,
+    solver: SolverConfig,
+) -> Result<(ManoeuvrePlan, CarHistory)> {
+    let mut plan = ManoeuvrePlan::new(manoeuvre, &params.eps, car)?;
+    let mut history = run_eps_car(params, car, &plan, solver)?;
+    if let Some(aim) = plan.lateral_acceleration {
+        for _ in 0..SIZING_PASSES {
+            let reached = (0..history.time.len())
+                .filter(|&k| history.time[k] >= plan.window.0 && history.time[k] <= plan.window.1)
+                .map(|k| history.lateral_acceleration[k].abs())
+                .fold(0.0, f64::max);
+            if reached.is_nan() || reached <= 0.0 {
+                return Err(Error::Analysis {
+                    what: format!("sizing the {manoeuvre}"),
+                    reason: "the EPS car reaches no lateral acceleration".into(),
+                });
+            }
+            plan = plan.scaled(aim / reached);
+            history = run_eps_car(params, car, &plan, solver)?;
+        }
+    }
+    Ok((plan, history))
+}
+
+/// Runs `config.manoeuvre` on the EPS car and on the SBW car and compares them (the target
+/// sized on the EPS car, [`sized_plan`]).
 pub fn run_feel(params: &Parameters, car: &CarParams, config: &FeelConfig) -> Result<FeelReport> {
-    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps, car)?;
-    let eps_history = run_eps_car(params, car, &plan, config.solver)?;
+    let (plan, eps_history) = sized_plan(params, car, config.manoeuvre, config.solver)?;
     let eps = figures(&plan, &eps_history)?;
     let sbw = compare_sbw(params, car, &plan, config, &eps)?;
     Ok(FeelReport {
@@ -310,6 +342,7 @@ pub fn run_feel(params: &Parameters, car: &CarParams, config: &FeelConfig) -> Re
         eps,
         sbw,
         eps_history,
+        plan,
     })
 }
 
@@ -354,7 +387,7 @@ pub fn latency_sweep(
     report: &FeelReport,
     latencies: &[f64],
 ) -> Result<Vec<SbwComparison>> {
-    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps, car)?;
+    let plan = report.plan;
     let cars = latencies
         .iter()
         .map(|&l| {

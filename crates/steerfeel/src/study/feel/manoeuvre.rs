@@ -140,16 +140,36 @@ pub struct ManoeuvrePlan {
     pub window: (f64, f64),
     /// Sampling interval of the recorded histories [s].
     pub interval: f64,
+    /// The peak lateral acceleration the target is sized to reach on the EPS car [m/s^2]
+    /// (`None` at standstill); see [`ManoeuvrePlan::scaled`].
+    pub lateral_acceleration: Option<f64>,
 }
 
 impl ManoeuvrePlan {
+    /// The plan with its target angle scaled by `factor`.
+    pub fn scaled(mut self, factor: f64) -> Self {
+        self.target = match self.target {
+            AngleTarget::Sine { amplitude, frequency } => AngleTarget::Sine {
+                amplitude: amplitude * factor,
+                frequency,
+            },
+            AngleTarget::Ramp { angle, duration } => AngleTarget::Ramp {
+                angle: angle * factor,
+                duration,
+            },
+        };
+        self
+    }
+
     /// The plan of `manoeuvre` for the EPS car of `eps` and `car` (the SBW car gets the same
     /// target: the same steering, so the two are compared at the same input).
     ///
     /// The weave's and transition's amplitudes come from the single-track model's steady-state
     /// lateral acceleration gain `U^2 / (L + K_us U^2)` and the EPS car's overall ratio
-    /// `l_arm / C_f`; the compliance of the torsion bar and the rack makes the reached lateral
-    /// acceleration somewhat less (both cars are reported with their peaks).
+    /// `l_arm / C_f`: a rigid steering's angle. The torsion bar's and the rack's compliance take
+    /// a share of it (on the default set the weave then reaches 1.2 m/s^2, not 2), so the
+    /// comparison resizes it on the EPS car as a weave test's driver does
+    /// ([`ManoeuvrePlan::scaled`], [`crate::feel::run_feel`]).
     pub fn new(manoeuvre: Manoeuvre, eps: &EpsParams, car: &CarParams) -> Result<Self> {
         let ratio = car.vehicle.steering_arm / eps.rack.c_factor;
         let angle_for = |lateral_acceleration: f64| -> Result<f64> {
@@ -168,6 +188,7 @@ impl ManoeuvrePlan {
                 duration: 20.0,
                 window: (5.0, 20.0),
                 interval,
+                lateral_acceleration: Some(2.0),
             },
             Manoeuvre::Transition => ManoeuvrePlan {
                 manoeuvre,
@@ -179,6 +200,7 @@ impl ManoeuvrePlan {
                 duration: 12.0,
                 window: (0.0, 12.0),
                 interval,
+                lateral_acceleration: Some(4.0),
             },
             Manoeuvre::Parking => ManoeuvrePlan {
                 manoeuvre,
@@ -190,6 +212,7 @@ impl ManoeuvrePlan {
                 duration: 15.0,
                 window: (5.0, 15.0),
                 interval,
+                lateral_acceleration: None,
             },
         })
     }

@@ -7,7 +7,7 @@ mod metrics;
 mod run;
 
 pub use compare::{
-    latency_periods, latency_sweep, run_feel, Differences, FeelConfig, FeelReport, Figures, RackTracking,
+    latency_periods, latency_sweep, run_feel, sized_plan, Differences, FeelConfig, FeelReport, Figures, RackTracking,
     SbwComparison, Stability, SweepDifferences, SweepFigures,
 };
 pub use manoeuvre::{AngleTarget, Manoeuvre, ManoeuvrePlan, ON_CENTRE_SPEED};

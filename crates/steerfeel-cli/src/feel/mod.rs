@@ -1,0 +1,472 @@
+//! `steerfeel feel`: one manoeuvre on the EPS car and on the SBW car, the steering-feel figures of
+//! each and their difference, the RWA's tracking and the loop's stability; with several
+//! `--latency` values also a latency sweep. The table ([`text`]) or JSON on stdout, and with
+//! `--out DIR` the JSON, the histories and the sweep as CSV ([`files`]) and the figures
+//! ([`crate::figures::feel`]), written as one set.
+
+mod files;
+mod text;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use steerfeel::feel::{
+    latency_periods, latency_sweep, run_feel, Differences, FeelConfig, FeelReport, Figures, Manoeuvre, ManoeuvrePlan,
+    SbwComparison,
+};
+use steerfeel::{CarParams, HwaStrategy, Num, Sampling};
+
+use crate::limits::LimitArgs;
+use crate::output::{check_output_dir, check_output_files, write_all_atomic};
+use crate::params::{CarArg, ParamsArg};
+use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::{figures, plot, BadInput};
+
+/// A figure whose |difference| exceeds this is marked in the table and the sweep [%].
+pub const MARKED_DIFFERENCE_PCT: f64 = 10.0;
+
+/// `--manoeuvre weave|transition|parking`.
+fn manoeuvre_parser() -> impl TypedValueParser<Value = Manoeuvre> {
+    PossibleValuesParser::new(Manoeuvre::ALL.map(|m| {
+        PossibleValue::new(m.name()).help(match m {
+            Manoeuvre::Weave => "ISO 13674-1: 100 km/h, a 0.2 Hz sine of steering wheel angle to about 2 m/s^2",
+            Manoeuvre::Transition => "after ISO 13674-2: 100 km/h, a 10 s ramp to the angle of 4 m/s^2, held 2 s",
+            Manoeuvre::Parking => "standstill, a 0.2 Hz sine of 5 rad (286 deg) against the tyres' scrub",
+        })
+    }))
+    .map(|name| name.parse::<Manoeuvre>().expect("one of the possible values"))
+}
+
+/// `--strategy emulation|scale|rack-force`.
+fn strategy_parser() -> impl TypedValueParser<Value = HwaStrategy> {
+    PossibleValuesParser::new(HwaStrategy::ALL.map(|s| {
+        PossibleValue::new(s.name()).help(match s {
+            HwaStrategy::Emulation => {
+                "the EPS runs in the HWA controller on the RWA's rack force estimate, the HWA made to follow it (the default)"
+            }
+            HwaStrategy::Scale => "Eq. 5.2: the emulated EPS's unloaded motor torque times the scaling coefficient s",
+            HwaStrategy::RackForce => "the industrial baseline: the rack force's pinion torque times a gain, plus damping",
+        })
+    }))
+    .map(|name| {
+        HwaStrategy::ALL
+            .into_iter()
+            .find(|s| s.name() == name)
+            .expect("one of the possible values")
+    })
+}
+
+/// Options of `steerfeel feel`.
+#[derive(Debug, clap::Args)]
+pub struct FeelArgs {
+    /// The manoeuvre, run on both cars with the same target steering wheel angle.
+    #[arg(long, value_parser = manoeuvre_parser())]
+    pub manoeuvre: Manoeuvre,
+    /// The HWA's feedback torque strategy.
+    #[arg(long, value_parser = strategy_parser(), default_value = "emulation")]
+    pub strategy: HwaStrategy,
+    /// Bus latency [ms], a whole number of controller periods: one value is the run's latency;
+    /// several (`0,5,10,20,50`, increasing) add a sweep over them to the run at the car file's.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "MS[,MS...]",
+        allow_negative_numbers = true
+    )]
+    pub latency: Vec<f64>,
+    /// The parameter set (the EPS, and the HWA and RWA of the SBW car).
+    #[command(flatten)]
+    pub params: ParamsArg,
+    /// The car file (assist, road, SBW bus and controllers).
+    #[command(flatten)]
+    pub car: CarArg,
+    /// The solver of both cars' mechanics.
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// The run-size limits.
+    #[command(flatten)]
+    pub limits: LimitArgs,
+    /// Write feel.json, eps.csv, sbw.csv, the figures (SVG and PNG) and, with a sweep,
+    /// latency_sweep.csv into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the report as one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `--latency` asks for.
+#[derive(Debug, Clone, PartialEq)]
+enum LatencyRequest {
+    /// The car file's latency.
+    CarFile,
+    /// One latency [s] for the run.
+    Run(f64),
+    /// The run at the car file's latency and a sweep over these [s].
+    Sweep(Vec<f64>),
+}
+
+/// Checks `--latency` against the car's controller periods and converts it to seconds: an input
+/// error naming the value as given (ms) and the library's reason.
+fn latency_request(values_ms: &[f64], car: &CarParams) -> Result<LatencyRequest> {
+    let mut seconds = Vec::with_capacity(values_ms.len());
+    for &ms in values_ms {
+        let s = ms / 1000.0;
+        latency_periods(car, s).with_context(|| format!("--latency {} ms", Num(ms)))?;
+        seconds.push(s);
+    }
+    if let Some(k) = values_ms.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(BadInput(format!(
+            "--latency: {} ms after {} ms: expected increasing latencies, each once",
+            Num(values_ms[k + 1]),
+            Num(values_ms[k])
+        ))
+        .into());
+    }
+    Ok(match seconds.as_slice() {
+        [] => LatencyRequest::CarFile,
+        [one] => LatencyRequest::Run(*one),
+        _ => LatencyRequest::Sweep(seconds),
+    })
+}
+
+/// Everything one `steerfeel feel` prints and writes.
+pub struct FeelOutcome {
+    /// The run at the chosen latency.
+    pub report: FeelReport,
+    /// The sweep, when several latencies were given.
+    pub sweep: Option<Vec<SbwComparison>>,
+    /// Where the parameters came from.
+    pub params_source: String,
+    /// Where the car came from.
+    pub car_source: String,
+}
+
+/// The output files of `--out DIR` for `manoeuvre` (with or without the sweep's), in the order
+/// they are written. The figures are `STEM.svg` and `STEM.png`.
+fn output_files(dir: &Path, manoeuvre: Manoeuvre, sweep: bool) -> Vec<PathBuf> {
+    let mut names: Vec<String> = vec![files::JSON.into(), files::EPS_CSV.into(), files::SBW_CSV.into()];
+    if sweep {
+        names.push(files::SWEEP_CSV.into());
+    }
+    for stem in figures::feel::stems(manoeuvre, sweep) {
+        names.push(format!("{stem}.svg"));
+        names.push(format!("{stem}.png"));
+    }
+    names.into_iter().map(|n| dir.join(n)).collect()
+}
+
+/// Runs `steerfeel feel`.
+pub fn run(args: &FeelArgs) -> Result<()> {
+    let params = args.params.load()?;
+    let mut car = args.car.load()?;
+    let request = latency_request(&args.latency, &car)?;
+    if let LatencyRequest::Run(latency) = request {
+        car.bus.latency = latency_periods(&car, latency)?;
+    }
+    let config = FeelConfig {
+        manoeuvre: args.manoeuvre,
+        strategy: args.strategy,
+        solver: args.solver.config()?,
+    };
+    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps, &car)?;
+    args.limits.check(
+        &config.solver,
+        Sampling {
+            t_end: plan.duration,
+            interval: plan.interval,
+        },
+    )?;
+    let sweeping = matches!(request, LatencyRequest::Sweep(_));
+    let outputs = match &args.out {
+        Some(dir) => {
+            check_output_dir("--out", dir)?;
+            let paths = output_files(dir, config.manoeuvre, sweeping);
+            let named: Vec<(&str, &Path)> = paths.iter().map(|p| ("--out", p.as_path())).collect();
+            check_output_files(&named)?;
+            Some(paths)
+        }
+        None => None,
+    };
+    let report = run_feel(&params, &car, &config).hint_divergence(&config.solver)?;
+    let sweep = match &request {
+        LatencyRequest::Sweep(latencies) => {
+            Some(latency_sweep(&params, &car, &config, &report, latencies).hint_divergence(&config.solver)?)
+        }
+        _ => None,
+    };
+    let outcome = FeelOutcome {
+        report,
+        sweep,
+        params_source: args.params.source(),
+        car_source: args.car.source(),
+    };
+    let json = files::json_text(&outcome)?;
+    if let (Some(dir), Some(paths)) = (&args.out, outputs) {
+        let mut contents = files::contents(&outcome, &json)?;
+        for fig in figures::feel::feel_figures(&outcome.report, outcome.sweep.as_deref()) {
+            contents.push((format!("{}.svg", fig.stem), plot::render_svg(&fig)?.into_bytes()));
+            contents.push((format!("{}.png", fig.stem), plot::render_png(&fig)?));
+        }
+        let written: Vec<PathBuf> = contents.iter().map(|(name, _)| dir.join(name)).collect();
+        if written != paths {
+            anyhow::bail!("internal error: the files made ({written:?}) are not the files checked ({paths:?})");
+        }
+        let set: Vec<(&Path, &[u8])> = written
+            .iter()
+            .zip(&contents)
+            .map(|(p, (_, b))| (p.as_path(), b.as_slice()))
+            .collect();
+        write_all_atomic(&set)?;
+    }
+    if args.json {
+        crate::output::out!("{json}\n")?;
+    } else {
+        crate::output::out!("{}", text::report_text(&outcome))?;
+    }
+    Ok(())
+}
+
+/// One figure of a car: its name (the JSON key), unit, each car's value and their difference.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FigureRow {
+    /// The JSON key.
+    pub name: &'static str,
+    /// The SI unit.
+    pub unit: &'static str,
+    /// The EPS car's value (`None` where the figure does not exist).
+    pub eps: Option<f64>,
+    /// The SBW car's value (`None` where it does not exist or the loop lost stability).
+    pub sbw: Option<f64>,
+    /// 100 (sbw - eps) / |eps| [%] (`None` below the figure's floor, or without the SBW's).
+    pub difference: Option<f64>,
+}
+
+impl FigureRow {
+    /// Whether |difference| exceeds [`MARKED_DIFFERENCE_PCT`].
+    pub fn marked(&self) -> bool {
+        self.difference.is_some_and(|d| d.abs() > MARKED_DIFFERENCE_PCT)
+    }
+}
+
+/// The figures of a manoeuvre, in the order of the JSON, each with its values.
+pub fn figure_rows(eps: &Figures, sbw: Option<&Figures>, difference: Option<&Differences>) -> Vec<FigureRow> {
+    use steerfeel::feel::{FigureDifferences as WD, SweepDifferences as SD, SweepFigures as SF, WeaveFigures as WF};
+    type Weave = (
+        &'static str,
+        &'static str,
+        fn(&WF) -> Option<f64>,
+        fn(&WD) -> Option<f64>,
+    );
+    type Sweep = (
+        &'static str,
+        &'static str,
+        fn(&SF) -> Option<f64>,
+        fn(&SD) -> Option<f64>,
+    );
+    const GRADIENT: &str = "N m/(m/s^2)";
+    let weave: [Weave; 12] = [
+        ("torque_at_0g", "N m", |f| Some(f.torque_at_0g), |d| d.torque_at_0g),
+        (
+            "torque_dead_band",
+            "N m",
+            |f| Some(f.torque_dead_band),
+            |d| d.torque_dead_band,
+        ),
+        (
+            "torque_gradient_0g",
+            GRADIENT,
+            |f| Some(f.torque_gradient_0g),
+            |d| d.torque_gradient_0g,
+        ),
+        (
+            "torque_gradient_01g",
+            GRADIENT,
+            |f| f.torque_gradient_01g,
+            |d| d.torque_gradient_01g,
+        ),
+        (
+            "lateral_acceleration_at_0nm",
+            "m/s^2",
+            |f| Some(f.lateral_acceleration_at_0nm),
+            |d| d.lateral_acceleration_at_0nm,
+        ),
+        (
+            "steering_stiffness",
+            "N m/rad",
+            |f| Some(f.steering_stiffness),
+            |d| d.steering_stiffness,
+        ),
+        (
+            "torque_hysteresis",
+            "N m",
+            |f| Some(f.torque_hysteresis),
+            |d| d.torque_hysteresis,
+        ),
+        (
+            "angle_hysteresis",
+            "rad",
+            |f| Some(f.angle_hysteresis),
+            |d| d.angle_hysteresis,
+        ),
+        (
+            "friction_torque",
+            "N m",
+            |f| Some(f.friction_torque),
+            |d| d.friction_torque,
+        ),
+        (
+            "peak_lateral_acceleration",
+            "m/s^2",
+            |f| Some(f.peak_lateral_acceleration),
+            |d| d.peak_lateral_acceleration,
+        ),
+        (
+            "peak_steering_wheel_torque",
+            "N m",
+            |f| Some(f.peak_steering_wheel_torque),
+            |d| d.peak_steering_wheel_torque,
+        ),
+        (
+            "peak_steering_wheel_angle",
+            "rad",
+            |f| Some(f.peak_steering_wheel_angle),
+            |d| d.peak_steering_wheel_angle,
+        ),
+    ];
+    let sweep: [Sweep; 5] = [
+        (
+            "peak_steering_wheel_torque",
+            "N m",
+            |f| Some(f.peak_steering_wheel_torque),
+            |d| d.peak_steering_wheel_torque,
+        ),
+        (
+            "peak_steering_wheel_angle",
+            "rad",
+            |f| Some(f.peak_steering_wheel_angle),
+            |d| d.peak_steering_wheel_angle,
+        ),
+        (
+            "peak_lateral_acceleration",
+            "m/s^2",
+            |f| Some(f.peak_lateral_acceleration),
+            |d| d.peak_lateral_acceleration,
+        ),
+        (
+            "torque_gradient",
+            GRADIENT,
+            |f| f.torque_gradient,
+            |d| d.torque_gradient,
+        ),
+        (
+            "steering_stiffness",
+            "N m/rad",
+            |f| Some(f.steering_stiffness),
+            |d| d.steering_stiffness,
+        ),
+    ];
+    match eps {
+        Figures::Weave(e) => {
+            let s = match sbw {
+                Some(Figures::Weave(s)) => Some(s),
+                _ => None,
+            };
+            let d = match difference {
+                Some(Differences::Weave(d)) => Some(d),
+                _ => None,
+            };
+            weave
+                .iter()
+                .map(|&(name, unit, value, diff)| FigureRow {
+                    name,
+                    unit,
+                    eps: value(e),
+                    sbw: s.and_then(value),
+                    difference: d.and_then(diff),
+                })
+                .collect()
+        }
+        Figures::Sweep(e) => {
+            let s = match sbw {
+                Some(Figures::Sweep(s)) => Some(s),
+                _ => None,
+            };
+            let d = match difference {
+                Some(Differences::Sweep(d)) => Some(d),
+                _ => None,
+            };
+            sweep
+                .iter()
+                .map(|&(name, unit, value, diff)| FigureRow {
+                    name,
+                    unit,
+                    eps: value(e),
+                    sbw: s.and_then(value),
+                    difference: d.and_then(diff),
+                })
+                .collect()
+        }
+    }
+}
+
+/// The rows of one SBW comparison against the EPS car's figures.
+pub fn comparison_rows(eps: &Figures, sbw: &SbwComparison) -> Vec<FigureRow> {
+    figure_rows(eps, sbw.sbw.as_ref(), sbw.difference_pct.as_ref())
+}
+
+/// The figure with the largest |difference| of `rows`, and that difference [%].
+pub fn largest_difference(rows: &[FigureRow]) -> Option<(&'static str, f64)> {
+    rows.iter().filter_map(|r| r.difference.map(|d| (r.name, d))).fold(
+        None,
+        |best: Option<(&'static str, f64)>, (name, d)| match best {
+            Some((_, b)) if b.abs() >= d.abs() => best,
+            _ => Some((name, d)),
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use steerfeel::embedded_car_params;
+
+    use super::*;
+
+    #[test]
+    fn latencies_are_checked_in_milliseconds_and_converted_to_seconds() {
+        let car = embedded_car_params();
+        assert_eq!(latency_request(&[], &car).unwrap(), LatencyRequest::CarFile);
+        assert_eq!(latency_request(&[5.0], &car).unwrap(), LatencyRequest::Run(0.005));
+        assert_eq!(
+            latency_request(&[0.0, 10.0], &car).unwrap(),
+            LatencyRequest::Sweep(vec![0.0, 0.01])
+        );
+        let message = |ms: &[f64]| format!("{:#}", latency_request(ms, &car).unwrap_err());
+        assert!(message(&[0.3]).contains("--latency 0.3 ms"), "{}", message(&[0.3]));
+        assert!(message(&[0.3]).contains("a whole number of controller periods (0.001 s)"));
+        assert!(message(&[-1.0]).contains("a latency >= 0 s"), "{}", message(&[-1.0]));
+        assert!(message(&[10.0, 5.0]).contains("expected increasing latencies"));
+        assert!(message(&[5.0, 5.0]).contains("each once"));
+    }
+
+    #[test]
+    fn the_largest_difference_is_by_magnitude_whatever_its_sign() {
+        let row = |name, difference| FigureRow {
+            name,
+            unit: "N m",
+            eps: Some(1.0),
+            sbw: Some(1.0),
+            difference,
+        };
+        let rows = [
+            row("a", Some(3.0)),
+            row("b", Some(-12.0)),
+            row("c", None),
+            row("d", Some(11.0)),
+        ];
+        assert_eq!(largest_difference(&rows), Some(("b", -12.0)));
+        assert!(rows[1].marked() && rows[3].marked() && !rows[0].marked() && !rows[2].marked());
+        assert_eq!(largest_difference(&rows[2..3]), None);
+    }
+}
