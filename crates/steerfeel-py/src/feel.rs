@@ -98,9 +98,8 @@ pub fn feel<'py>(
         })
         .py()?;
     let mut value = serde_json::to_value(&report).map_err(|e| bad_input(format!("the report: {e}")))?;
-    if let Some(points) = &points {
-        value["latency_sweep"] = serde_json::to_value(points).map_err(|e| bad_input(format!("the sweep: {e}")))?;
-    }
+    // As the command line: the sweep's array, or null without one.
+    value["latency_sweep"] = serde_json::to_value(&points).map_err(|e| bad_input(format!("the sweep: {e}")))?;
     let json = py.import("json")?;
     let d = json
         .getattr("loads")?

@@ -1,0 +1,53 @@
+"""feel() from Python: steering feel, EPS against SBW, equal to `steerfeel feel --json` on every
+key they share (the dict adds both cars' histories as NumPy arrays)."""
+
+import json
+
+import numpy as np
+import pytest
+
+import steerfeel as sf
+
+
+def test_feel_is_the_command_lines_json(run_cli):
+    cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "weave", "--json"))
+    py = sf.feel("weave")
+    # The dict adds the histories; the command line adds where its inputs came from.
+    assert set(py) - set(cli) == {"eps_history", "sbw_history"}
+    assert set(cli) - set(py) == {"parameter_file", "car_file"}
+    assert py["latency_sweep"] is None
+    for key in set(cli) & set(py):
+        # serde_json prints shortest round-trip numbers on both sides, so equal floats compare equal.
+        assert py[key] == cli[key], key
+    assert py["stability"]["stable"] is True
+
+
+def test_the_sbw_car_feels_as_the_eps_car_and_its_histories_are_arrays():
+    py = sf.feel("weave")
+    for name, pct in py["difference_pct"].items():
+        if pct is not None:
+            assert abs(pct) <= 10.0, (name, pct)
+    eps, sbw = py["eps_history"], py["sbw_history"]
+    assert isinstance(eps["t"], np.ndarray) and eps["t"].shape == sbw["t"].shape
+    # The weave's lateral acceleration reaches about 1.2 m/s^2 on the default sets (the rack's
+    # and the torsion bar's compliance take some of the closed form's 2 m/s^2).
+    assert 1.0 < np.max(np.abs(eps["lateral_acceleration"])) < 2.0
+    assert "rack_target" in sbw and "rack_target" not in eps
+
+
+def test_a_latency_list_runs_a_sweep_and_reports_an_unstable_point():
+    py = sf.feel("weave", latency=[0, 10])
+    points = py["latency_sweep"]
+    assert [p["latency"] for p in points] == [0.0, 0.01]
+    assert points[0]["stability"]["stable"] is True
+    assert points[1]["stability"]["stable"] is False
+    assert points[1]["sbw"] is None and "exceeds" in points[1]["stability"]["reason"]
+
+
+def test_bad_feel_input_raises_with_the_message():
+    with pytest.raises(sf.SteerfeelError, match="manoeuvre"):
+        sf.feel("zigzag")
+    with pytest.raises(sf.SteerfeelError, match="rack-force"):
+        sf.feel("weave", strategy="magic")
+    with pytest.raises(sf.SteerfeelError, match="whole number of controller periods"):
+        sf.feel("weave", latency=0.3)
