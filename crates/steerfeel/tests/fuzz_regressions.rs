@@ -7,7 +7,9 @@
 use std::path::{Path, PathBuf};
 
 use steerfeel::scaling::read_points;
-use steerfeel::{CalibrationSpec, Error, Parameters, Signal, Table};
+use steerfeel::{
+    car_params_from_toml_str, car_params_toml, CalibrationSpec, CarParams, Error, Parameters, Signal, Table,
+};
 
 /// The header of a points.csv over the factors `c_em` and `c_sw` (the `points` target's study).
 const POINTS_HEADER: &str = "index,block,c_em,c_sw,s,s_predicted,amplitude,mean_relative_error_pct,\
@@ -152,6 +154,33 @@ fn params_corpus_replays() {
         assert_eq!(back, p, "{}", path.display());
     }
     assert!(accepted >= 4, "the seeds parse: {accepted} accepted");
+}
+
+/// Guards the car file reader over the `car_file` corpus: no panic; a car file it accepts has
+/// only values its keys admit and prints as a documented file that reads back to the same set
+/// (the seeds, params/car.toml among them, are accepted).
+#[test]
+fn car_file_corpus_replays() {
+    let mut accepted = 0;
+    for (path, bytes) in corpus("car_file") {
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue;
+        };
+        let Ok(car) = car_params_from_toml_str(text, "corpus.toml") else {
+            continue;
+        };
+        accepted += 1;
+        for table in CarParams::TABLES {
+            let section = car.section(table).unwrap();
+            for f in section.fields() {
+                let v = section.get(f.key).unwrap();
+                assert!(f.constraint.admits(v), "{}: {table}.{} = {v}", path.display(), f.key);
+            }
+        }
+        let back = car_params_from_toml_str(&car_params_toml(&car), "written.toml").unwrap();
+        assert_eq!(back, car, "{}", path.display());
+    }
+    assert!(accepted >= 3, "the seeds parse: {accepted} accepted");
 }
 
 /// Guards the calibration spec reader over the `calibration_spec` corpus: no panic; a spec it
