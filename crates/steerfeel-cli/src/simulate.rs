@@ -6,11 +6,14 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
-use steerfeel::{simulate_kind, CoreError, Inputs, Port, Sampling, Signal, SystemKind, Table, Trajectory};
+use steerfeel::{
+    simulate, simulate_kind, CoreError, EndStopped, Eps, Inputs, Port, Rwa, Sampling, Signal, SystemKind, Table,
+    Trajectory,
+};
 
 use crate::limits::LimitArgs;
 use crate::output::{check_output_dir, check_output_files, write_all_atomic, Csv};
-use crate::params::ParamsArg;
+use crate::params::{CarArg, ParamsArg};
 use crate::solver::{HintDivergence as _, SolverArgs};
 use crate::{figures, plot, BadInput};
 
@@ -89,6 +92,13 @@ pub struct SimulateArgs {
     /// Also write the velocity states (omega_*, v_r) after the positions.
     #[arg(long)]
     pub velocities: bool,
+    /// Put end stops on the rack (EPS, RWA): a stiff one-sided spring and damper at +-x_max,
+    /// from the car file's [end_stop] (the paper's experiment has none).
+    #[arg(long)]
+    pub end_stops: bool,
+    /// The car file whose [end_stop] `--end-stops` takes.
+    #[command(flatten)]
+    pub car: CarArg,
     /// Output CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub out: PathBuf,
@@ -242,6 +252,16 @@ fn port_option(port: Port) -> &'static str {
 /// Runs `steerfeel simulate`.
 pub fn run(args: &SimulateArgs) -> Result<()> {
     let params = args.params.load()?;
+    let end_stop = match (args.end_stops, args.system) {
+        (true, SystemKind::Hwa) => {
+            return Err(BadInput("--end-stops: the HWA has no rack (it applies to eps and rwa)".into()).into())
+        }
+        (true, _) => Some(args.car.load()?.end_stop),
+        (false, _) if args.car.car.is_some() => {
+            return Err(BadInput("--car applies with --end-stops only".into()).into())
+        }
+        (false, _) => None,
+    };
     let inputs = Inputs {
         motor_torque: motor_signal(args, params.excitation.duration)?,
         driver_torque: table_signal(args.driver_torque.as_ref())?,
@@ -267,7 +287,18 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
         interval: args.sample,
     };
     args.limits.check(&solver, sampling)?;
-    let trajectory = match simulate_kind(args.system, &params, &inputs, solver, sampling) {
+    let run = |kind: SystemKind| -> steerfeel::Result<Trajectory> {
+        match (end_stop, kind) {
+            (Some(stop), SystemKind::Eps) => {
+                simulate(&EndStopped::eps(Eps::new(params.eps), &stop), &inputs, solver, sampling)
+            }
+            (Some(stop), SystemKind::Rwa) => {
+                simulate(&EndStopped::rwa(Rwa::new(params.rwa), &stop), &inputs, solver, sampling)
+            }
+            _ => simulate_kind(kind, &params, &inputs, solver, sampling),
+        }
+    };
+    let trajectory = match run(args.system) {
         // An input the system has no port for (a rack force on the HWA): name the option too.
         Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) => {
             return Err(anyhow::Error::new(e).context(port_option(port)))

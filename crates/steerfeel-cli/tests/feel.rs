@@ -406,3 +406,70 @@ fn params_car_prints_the_documented_default_car_file() {
     let o = steerfeel(&["params", "--car", "--params", "params/paper.toml"]);
     assert_eq!(o.status.code(), Some(2), "one file at a time");
 }
+
+/// `simulate --end-stops` puts the car file's end stops on the rack: the paper's pulse, which
+/// drives the free EPS rack some 360 mm, ends inside x_max plus the stop's compliance; the HWA,
+/// which has no rack, refuses the option, and `--car` alone is refused too.
+#[test]
+fn simulate_with_end_stops_holds_the_rack() {
+    let dir = tempfile::tempdir().unwrap();
+    let rack_peak = |extra: &[&str]| -> f64 {
+        let out = dir.path().join("run.csv");
+        let mut args = vec![
+            "simulate",
+            "--system",
+            "eps",
+            "--amplitude",
+            "4.5",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = steerfeel(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let text = std::fs::read_to_string(&out).unwrap();
+        let column = text
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "x_r")
+            .unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(column).unwrap().parse::<f64>().unwrap().abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(rack_peak(&[]) > 0.3, "the free rack runs far");
+    let stopped = rack_peak(&["--end-stops"]);
+    assert!(stopped > 0.075 && stopped < 0.08, "the stop holds it: {stopped} m");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "hwa",
+        "--amplitude",
+        "3",
+        "--end-stops",
+        "--out",
+        "x.csv",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("the HWA has no rack"), "{}", stderr(&o));
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "eps",
+        "--amplitude",
+        "3",
+        "--car",
+        "params/car.toml",
+        "--out",
+        "x.csv",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("--car applies with --end-stops only"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -13,6 +13,7 @@
 mod assist;
 pub(crate) mod bus;
 mod control;
+mod end_stopped;
 mod eps_car;
 mod params;
 mod road;
@@ -22,6 +23,7 @@ mod sbw_plant;
 pub use assist::driver_torque;
 pub use bus::{BusLink, MAX_LATENCY};
 pub use control::{EmulatedEps, HwaControl, HwaMeasurement, HwaStrategy, RwaCommand, RwaControl, RwaMeasurement};
+pub use end_stopped::EndStopped;
 pub use eps_car::{CarOutputs, EpsCar};
 pub use params::{
     Assist, Bus, CarParams, CarParamsError, Driver, HwaController, RackForceFeedback, Ratio, RwaController,

@@ -62,8 +62,8 @@ section! {
         travel = 0.075, "m", "x_max", Positive,
             "Free rack travel each side of centre; the stop acts beyond +-x_max";
         stiffness = 1.0e7, "N/m", "k_es", Positive, "Stiffness of the end stop per metre of penetration";
-        damping = 2.0e4, "N s/m", "c_es", NonNegative,
-            "Damping of the end stop while the rack is in it (the stop only pushes, never pulls)";
+        damping = 1.0e5, "N s/m", "c_es", NonNegative,
+            "Damping of the end stop while the rack is in it (the stop only pushes, never pulls); the default is about critical for the rack's own 200 kg, so the rack does not bounce on the stop (the motor behind it, 2000 kg reflected to the rack, still rebounds through the rack's compliance k_r)";
     }
 }
 
