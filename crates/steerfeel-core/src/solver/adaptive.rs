@@ -118,12 +118,17 @@ pub trait Method<const N: usize> {
 
 /// Weighted RMS norm of an error vector: `sqrt(mean((e_i / (atol + rtol max(|x_i|, |y_i|)))^2))`.
 #[inline(always)]
+///
+/// The sum is carried through [`core::hint::black_box`]: rustc 1.95's LLVM SLP vectorizer
+/// miscompiled this reduction over 8 states in small programs (the fourth state's update was
+/// lost; `crates/steerfeel/tests/stepper_codegen.rs`). The barrier keeps the sum scalar and in order, the same
+/// numbers as before, for about 4 % of a paper run's instructions.
 pub(crate) fn error_norm<const N: usize>(e: &[f64; N], x: &[f64; N], y: &[f64; N], tol: &Tolerances) -> f64 {
     let mut s = 0.0;
     for i in 0..N {
         let sc = tol.atol + tol.rtol * x[i].abs().max(y[i].abs());
         let r = e[i] / sc;
-        s += r * r;
+        s = core::hint::black_box(s + r * r);
     }
     math::sqrt(s / N as f64)
 }
@@ -145,8 +150,9 @@ fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
     for i in 0..N {
         let sk = tol.atol + tol.rtol * x[i].abs();
         let (a, b) = (f0[i] / sk, x[i] / sk);
-        dnf += a * a;
-        dny += b * b;
+        // The same barrier as in `error_norm` (once per advance: no cost to speak of).
+        dnf = core::hint::black_box(dnf + a * a);
+        dny = core::hint::black_box(dny + b * b);
     }
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
         1e-6
@@ -165,7 +171,7 @@ fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
     for i in 0..N {
         let sk = tol.atol + tol.rtol * x[i].abs();
         let d = (f1[i] - f0[i]) / sk;
-        der2 += d * d;
+        der2 = core::hint::black_box(der2 + d * d);
     }
     let der2 = math::sqrt(der2) / h;
     let der12 = der2.max(math::sqrt(dnf));
