@@ -4,9 +4,9 @@
 //! under the paper's pulse with the default solver.
 //!
 //! `predict_scaling` (what `steerfeel scaling predict` and `paper --no-family` run next) is left
-//! out: its work grows with the HWA's time constant (17 s for a 5 kg m^2 motor inertia, see
-//! crates/steerfeel/tests/data/fuzz/predict_scaling_slow.toml), which is for the scaling code to
-//! bound, not for this reader.
+//! out: its work grows with the HWA's time constant (0.6 s for a 5 kg m^2 motor inertia, once
+//! 17 s before the reduced models' steps per pass were bounded, see
+//! crates/steerfeel/tests/data/fuzz/predict_scaling_slow.toml), far more than this reader's.
 //!
 //! Never panics on its own account except where an invariant of the reader is broken:
 //! every value read is one its key admits, the documented file parses back to the same set, and

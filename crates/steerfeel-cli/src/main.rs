@@ -109,11 +109,11 @@ fn exit_code(err: &anyhow::Error) -> u8 {
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Paper(args) => paper::run(&args, cli.global),
-        Command::Simulate(args) => simulate::run(&args),
+        Command::Simulate(args) => simulate::run(&args, cli.global),
         Command::Calibrate(args) => calibrate::run(&args, cli.global),
         Command::Params(args) => params::run(&args),
         Command::Scaling(args) => scaling::run(&args, cli.global),
-        Command::Match(args) => matching::run(&args),
+        Command::Match(args) => matching::run(&args, cli.global),
         Command::Feel(args) => feel::run(&args),
     }
 }

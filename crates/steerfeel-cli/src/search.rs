@@ -2,7 +2,7 @@
 //! solver, the sampling of Eq. 4.4, tau_HWA's fraction, the tolerance and the first horizon.
 
 use anyhow::Result;
-use steerfeel::{ExperimentConfig, Sampling};
+use steerfeel::{ExperimentConfig, Sampling, SolverChoice, SolverConfig};
 
 use crate::limits::LimitArgs;
 use crate::solver::SolverArgs;
@@ -33,10 +33,21 @@ pub struct SearchArgs {
 
 impl SearchArgs {
     /// The experiment's configuration with these settings and the family `amplitudes` (the
-    /// scaling study takes its settings from it: `ScalingConfig::from`).
+    /// scaling study takes its settings from it: `ScalingConfig::from`); `--solver auto` is an
+    /// input error here (see [`SolverArgs::config`]).
     pub fn experiment_config(&self, amplitudes: Vec<f64>) -> Result<ExperimentConfig> {
+        self.config_with(self.solver.config()?, amplitudes)
+    }
+
+    /// The solver choice (`auto` included) and the experiment's configuration with its first
+    /// solver ([`SolverChoice::first`]), for a command that runs one search.
+    pub fn experiment_choice(&self, amplitudes: Vec<f64>) -> Result<(ExperimentConfig, SolverChoice)> {
+        let choice = self.solver.choice()?;
+        Ok((self.config_with(choice.first(), amplitudes)?, choice))
+    }
+
+    fn config_with(&self, solver: SolverConfig, amplitudes: Vec<f64>) -> Result<ExperimentConfig> {
         let defaults = ExperimentConfig::default();
-        let solver = self.solver.config()?;
         self.limits.check(
             &solver,
             Sampling {

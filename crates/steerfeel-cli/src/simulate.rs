@@ -14,7 +14,8 @@ use steerfeel::{
 use crate::limits::LimitArgs;
 use crate::output::{check_output_dir, check_output_files, write_all_atomic, Csv};
 use crate::params::{CarArg, ParamsArg};
-use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::progress::GlobalOptions;
+use crate::solver::{finish_run, SolverArgs};
 use crate::{figures, plot, BadInput};
 
 /// `--system eps|hwa|rwa`: the library's [`SystemKind`] by name, each value with its title.
@@ -250,7 +251,7 @@ fn port_option(port: Port) -> &'static str {
 }
 
 /// Runs `steerfeel simulate`.
-pub fn run(args: &SimulateArgs) -> Result<()> {
+pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
     let params = args.params.load()?;
     let end_stop = match (args.end_stops, args.system) {
         (true, SystemKind::Hwa) => {
@@ -281,30 +282,29 @@ pub fn run(args: &SimulateArgs) -> Result<()> {
     }
     outputs.extend(dir_files.iter().flatten().map(|p| ("--plot-dir", p.as_path())));
     check_output_files(&outputs)?;
-    let solver = args.solver.config()?;
+    let choice = args.solver.choice()?;
     let sampling = Sampling {
         t_end: args.t_end,
         interval: args.sample,
     };
-    args.limits.check(&solver, sampling)?;
-    let run = |kind: SystemKind| -> steerfeel::Result<Trajectory> {
-        match (end_stop, kind) {
+    args.limits.check(&choice.first(), sampling)?;
+    let run_on = |solver| -> steerfeel::Result<Trajectory> {
+        match (end_stop, args.system) {
             (Some(stop), SystemKind::Eps) => {
                 simulate(&EndStopped::eps(Eps::new(params.eps), &stop), &inputs, solver, sampling)
             }
             (Some(stop), SystemKind::Rwa) => {
                 simulate(&EndStopped::rwa(Rwa::new(params.rwa), &stop), &inputs, solver, sampling)
             }
-            _ => simulate_kind(kind, &params, &inputs, solver, sampling),
+            _ => simulate_kind(args.system, &params, &inputs, solver, sampling),
         }
     };
-    let trajectory = match run(args.system) {
-        // An input the system has no port for (a rack force on the HWA): name the option too.
-        Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) => {
-            return Err(anyhow::Error::new(e).context(port_option(port)))
-        }
-        other => other.hint_divergence(&solver)?,
-    };
+    let run = choice.run(run_on);
+    // An input the system has no port for (a rack force on the HWA): name the option too.
+    if let Err(e @ steerfeel::Error::Stepping(CoreError::NoSuchPort { port, .. })) = run.result {
+        return Err(anyhow::Error::new(e).context(port_option(port)));
+    }
+    let (trajectory, _) = finish_run(run, choice, global)?;
     // The CSV and the plots are written together, or none of them.
     let csv = trajectory_csv(&trajectory, args.velocities)?;
     let plots = plot_files(args, &trajectory)?;

@@ -1,9 +1,13 @@
 //! `--solver`, `--dt`, `--rtol`, `--atol`: the solver options shared by every command that
-//! integrates, and the hint a diverged run gets in terms of those options.
+//! integrates (`--solver auto` where one run or one search is made), the hint a diverged run gets
+//! in terms of those options, and the note `auto` prints when it switches.
 
 use anyhow::Result;
 use clap::ValueEnum;
-use steerfeel::SolverConfig;
+use steerfeel::{ChosenRun, SolverChoice, SolverConfig, SolverSwitch};
+
+use crate::progress::GlobalOptions;
+use crate::BadInput;
 
 /// The solver names of `--solver`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -14,19 +18,24 @@ pub enum SolverKind {
     Dopri5,
     /// Rodas4, stiff Rosenbrock with the analytic Jacobian (--rtol, --atol).
     Rodas4,
+    /// Dopri5, and where it uses up its step budget (a stiff set) the whole run again on Rodas4
+    /// with the same --rtol/--atol, with a note on stderr (simulate, paper, match, scaling
+    /// predict).
+    Auto,
 }
 
 /// The solver options. Without `--solver`, `--dt` alone selects RK4 and otherwise the default
 /// is Dopri5; a step given to an adaptive solver, or tolerances given to RK4, are input errors.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SolverArgs {
-    /// The integrator [default: dopri5, or rk4 when only --dt is given].
+    /// The integrator [default: dopri5, or rk4 when only --dt is given]. auto: Dopri5, restarted
+    /// on Rodas4 if it runs out of steps.
     #[arg(long, value_enum)]
     pub solver: Option<SolverKind>,
     /// RK4 step [s] (--solver rk4 only) [default: 1e-5].
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
-    /// Relative tolerance of the adaptive solvers (dopri5, rodas4) [default: 1e-6].
+    /// Relative tolerance of the adaptive solvers (dopri5, rodas4, auto) [default: 1e-6].
     #[arg(long, allow_negative_numbers = true)]
     pub rtol: Option<f64>,
     /// Absolute tolerance of the adaptive solvers [rad, m, rad/s, m/s] [default: 1e-8].
@@ -40,18 +49,69 @@ impl SolverArgs {
         self.solver.is_some() || self.dt.is_some() || self.rtol.is_some() || self.atol.is_some()
     }
 
-    /// The library's solver configuration ([`steerfeel::solver_from_options`]: `--dt` alone selects
-    /// RK4; mismatched options are input errors).
-    pub fn config(&self) -> Result<SolverConfig> {
+    /// The library's solver choice ([`steerfeel::solver_choice_from_options`]: `--dt` alone
+    /// selects RK4; mismatched options are input errors), `auto` included.
+    pub fn choice(&self) -> Result<SolverChoice> {
         let name = self.solver.map(|kind| match kind {
             SolverKind::Rk4 => "rk4",
             SolverKind::Dopri5 => "dopri5",
             SolverKind::Rodas4 => "rodas4",
+            SolverKind::Auto => SolverChoice::AUTO_NAME,
         });
-        Ok(steerfeel::solver_from_options(
+        Ok(steerfeel::solver_choice_from_options(
             name, self.dt, self.rtol, self.atol, "--",
         )?)
     }
+
+    /// The one solver of a command that runs many models whose results are compared (a fit, a
+    /// study, the two cars of `feel`), where `--solver auto` is an input error: one run's switch
+    /// would change the solver of a part of the results only.
+    pub fn config(&self) -> Result<SolverConfig> {
+        match self.choice()? {
+            SolverChoice::Fixed(solver) => Ok(solver),
+            SolverChoice::Auto(_) => Err(BadInput(
+                "--solver auto: not for a command whose runs are compared with each other (calibrate, \
+                 scaling sweep/design/eval, feel): choose dopri5, or rodas4 for stiff sets"
+                    .into(),
+            )
+            .into()),
+        }
+    }
+}
+
+/// How a command's solver was chosen and what `auto` did: `solver_choice` and `solver_switch` in
+/// its JSON.
+#[derive(Debug, Clone, Copy)]
+pub struct SolverUsed {
+    /// The choice (`auto`, or a solver).
+    pub choice: SolverChoice,
+    /// The switch `auto` made, if it made one.
+    pub switch: Option<SolverSwitch>,
+}
+
+impl SolverUsed {
+    /// The two JSON keys: `solver_choice` (`auto` or the solver's name) and `solver_switch`
+    /// (null, or why and to what `auto` switched).
+    pub fn add_to_json(&self, v: &mut serde_json::Value) {
+        v["solver_choice"] = self.choice.name().into();
+        v["solver_switch"] = self.switch.map(|s| s.to_string()).into();
+    }
+}
+
+/// A run of [`SolverChoice::run`] as the command reports it: `auto`'s switch noted on stderr
+/// (unless `--quiet`), a failure with the hint of the solver it is from.
+pub fn finish_run<T>(run: ChosenRun<T>, choice: SolverChoice, global: GlobalOptions) -> Result<(T, SolverUsed)> {
+    if let (Some(switch), false) = (&run.switch, global.quiet) {
+        eprintln!("steerfeel: note: --solver auto: {switch}");
+    }
+    let value = run.result.hint_divergence(&run.solver)?;
+    Ok((
+        value,
+        SolverUsed {
+            choice,
+            switch: run.switch,
+        },
+    ))
 }
 
 /// A number as a short option value: two significant digits, shortest form (`1e-4`, `2.5e-5`).
@@ -82,7 +142,8 @@ pub fn step_budget_hint(solver: &SolverConfig) -> String {
                                     table) and the parameter file for values far outside their usual range"
             .into(),
         _ => "if the parameter set is stiff (a mode faster than the explicit method can follow), try \
-              --solver rodas4; if the inputs are very large or very fast, check them"
+              --solver rodas4 (or --solver auto, which switches to it when this happens); if the inputs are \
+              very large or very fast, check them"
             .into(),
     }
 }

@@ -92,7 +92,10 @@ pub use io::{
     car_params_from_toml_str, car_params_toml, embedded_car_params, number_text, read_car_params, NumberText,
     Parameters, EMBEDDED_CAR_NAME, EMBEDDED_CAR_TOML, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
 };
-pub use run::{simulate, simulate_from, simulate_kind, solver_from_name, solver_from_options, RunLimits, Trajectory};
+pub use run::{
+    simulate, simulate_from, simulate_kind, solver_choice_from_options, solver_from_name, solver_from_options,
+    ChosenRun, RunLimits, SolverChoice, SolverSwitch, Trajectory,
+};
 pub use steerfeel_core::*;
 pub use study::calibrate::{
     calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,
@@ -101,7 +104,7 @@ pub use study::calibrate::{
 pub use study::experiment::paper_figures;
 pub use study::experiment::{
     hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, Member, NoProgress,
-    Progress, PAPER_AMPLITUDES,
+    Progress, MAX_HORIZON, PAPER_AMPLITUDES,
 };
 /// The transient phase: HWA torques that match the EPS inside the excitation window too
 /// (strategies `scale`, `filter`, `emulation`; see [`matching::match_eps`]).

@@ -109,6 +109,27 @@ fn signal_table_refuses_rows_whose_slope_is_not_finite() {
     }
 }
 
+/// Guards the work of `predict_scaling` (what `steerfeel scaling predict` runs after reading a
+/// set): params/literature.toml with `eps.motor.inertia = 5.0003907` kg m^2 (the `params`
+/// target's input, `tests/data/fuzz/predict_scaling_slow.toml`) settles over minutes, and the
+/// reduced models stepped each pass over its 3 248 s window at 1 ms (3.2 million steps per run,
+/// 17 s in all). Their steps after the pulse are now bounded; the answer stays that of the 1 ms
+/// steps, measured before the bound (s* = 0.9777123106054231, tau_HWA = 636.8051303740963 s),
+/// within 1e-7 in s* and 1e-4 in tau_HWA (the longer steps change them by 3.6e-8 and 1.1e-5).
+#[test]
+fn predict_scaling_on_a_slow_set_keeps_its_answer() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/predict_scaling_slow.toml");
+    let p = Parameters::from_file(&path).expect("the set reads");
+    let prediction = steerfeel::predict_scaling(&p.eps, &p.hwa, &p.excitation).expect("a prediction");
+    let s_fine = 0.977_712_310_605_423_1;
+    let tau_fine = 636.805_130_374_096_3;
+    assert!(
+        (prediction.scaling_coefficient / s_fine - 1.0).abs() < 1e-7,
+        "{prediction:?}"
+    );
+    assert!((prediction.tau_hwa / tau_fine - 1.0).abs() < 1e-4, "{prediction:?}");
+}
+
 /// The inputs of the fuzz target `target`: its seeds (`fuzz/seeds/<target>/`) and its corpus
 /// (`fuzz/corpus/<target>/`), neither empty.
 fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {

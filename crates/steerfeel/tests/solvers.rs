@@ -378,8 +378,8 @@ impl System<2> for Stiff {
 }
 
 /// Dopri5 can follow the -1e9 rad/s mode only with steps below its stability limit, about
-/// 3.3e-9 s: 3e8 steps for 1 s. The step budget (a mean step of MIN_MEAN_STEP = 1 us, so 1e6
-/// steps over 1 s) stops it with StepBudget instead of crawling; Rodas4 steps over the mode and
+/// 3.3e-9 s: 3e8 steps for 1 s. The step budget (a mean step of MIN_MEAN_STEP = 5 us at rtol
+/// 1e-6, so 2e5 steps over 1 s) stops it with StepBudget instead of crawling; Rodas4 steps over the mode and
 /// finishes within the budget, on the slow mode's e^-t.
 #[test]
 fn an_explicit_solver_at_its_stability_limit_stops_at_the_step_budget() {
@@ -407,7 +407,7 @@ fn an_explicit_solver_at_its_stability_limit_stops_at_the_step_budget() {
             steps,
         }) => {
             assert_eq!((start, end), (0.0, 1.0));
-            assert_eq!(steps, (1.0 / steerfeel::MIN_MEAN_STEP) as u64);
+            assert_eq!(steps, (1.0 / steerfeel::MIN_MEAN_STEP).ceil() as u64);
             assert!(time < 0.01, "stuck near the start at the stability limit: {time}");
         }
         other => panic!("expected StepBudget, got {other:?}"),

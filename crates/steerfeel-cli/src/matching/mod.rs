@@ -16,8 +16,9 @@ use steerfeel::Signal;
 
 use crate::output::{write_atomic, Csv};
 use crate::params::ParamsArg;
+use crate::progress::GlobalOptions;
 use crate::simulate::{signal_from, InputKind, SignalOptions};
-use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::solver::{finish_run, SolverArgs};
 use crate::{figures, plot};
 
 /// `--strategy scale|filter|emulation|optimal`.
@@ -118,18 +119,21 @@ impl MatchArgs {
 }
 
 /// Runs `steerfeel match`.
-pub fn run(args: &MatchArgs) -> Result<()> {
+pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
     let params = args.params.load()?;
     let reference = args.reference_signal(&params)?;
+    let solver = args.solver.choice()?;
     let config = MatchConfig {
         rate_hz: args.rate,
-        solver: args.solver.config()?,
+        solver: solver.first(),
         sample_interval: args.sample,
         hold: args.hold,
         ..MatchConfig::default()
     };
     let strategy = args.strategy.unwrap_or(Strategy::DEFAULT);
-    let result = matching::match_eps(&params, &reference, &Strategy::ALL, &config).hint_divergence(&config.solver)?;
+    let run = solver
+        .run(|solver| matching::match_eps(&params, &reference, &Strategy::ALL, &MatchConfig { solver, ..config }));
+    let (result, used) = finish_run(run, solver, global)?;
     std::fs::create_dir_all(args.out.join("ecu"))
         .with_context(|| format!("{}: cannot create the output folder", args.out.display()))?;
     write_torque(&result, strategy, &args.out.join("torque.csv"))?;
@@ -148,7 +152,11 @@ pub fn run(args: &MatchArgs) -> Result<()> {
     if args.json {
         crate::output::out!(
             "{}\n",
-            serde_json::to_string_pretty(&comparison_json(&result, strategy))?
+            serde_json::to_string_pretty(&{
+                let mut v = comparison_json(&result, strategy);
+                used.add_to_json(&mut v);
+                v
+            })?
         )?;
     } else {
         crate::output::out!("{}", comparison_text(&result, strategy, &args.params.source()))?;

@@ -3,6 +3,8 @@
 use serde_json::json;
 use steerfeel::{paper_figures, ExperimentResult, Parameters, ScalingConfig, ScalingResult};
 
+use crate::solver::SolverUsed;
+
 /// The results as one JSON object (family members in grid order, each with its grid `index`).
 pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
     let family: Vec<_> = r
@@ -42,6 +44,15 @@ pub fn to_json(r: &ExperimentResult) -> serde_json::Value {
         "hwa_simulations": r.hwa_simulations,
         "paper": paper_json(),
     })
+}
+
+/// [`to_json`] with how the solver was chosen: `solver_choice` (`auto` or the solver's name) and
+/// `solver_switch` (null, or what `auto` switched to and why); `solver` is the one the results
+/// are from.
+pub fn with_solver(r: &ExperimentResult, solver: &SolverUsed) -> serde_json::Value {
+    let mut v = to_json(r);
+    solver.add_to_json(&mut v);
+    v
 }
 
 /// `steerfeel paper --no-family --json`: the keys of [`to_json`] that the fast search has (no

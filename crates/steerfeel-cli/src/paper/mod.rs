@@ -11,7 +11,9 @@ mod text;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use steerfeel::{run_experiment, scaling_coefficient, ExperimentConfig, ExperimentResult, Parameters, ScalingConfig};
+use steerfeel::{
+    run_experiment, scaling_coefficient, ExperimentConfig, ExperimentResult, Parameters, ScalingConfig, SolverChoice,
+};
 
 use crate::figures::MemberChoice;
 use crate::html::command_line;
@@ -19,7 +21,7 @@ use crate::output::{check_output_dir, write_atomic};
 use crate::params::ParamsArg;
 use crate::progress::{Bar, GlobalOptions};
 use crate::search::SearchArgs;
-use crate::solver::HintDivergence as _;
+use crate::solver::{finish_run, SolverUsed};
 use crate::{figures, plot, BadInput};
 use report::{report_html, ReportInput};
 
@@ -60,8 +62,9 @@ pub struct PaperArgs {
 /// minute on two cores.
 pub const MAX_GRID_POINTS: usize = 10_000;
 
-/// The experiment configuration the options describe.
-pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
+/// The experiment configuration the options describe (with the first solver of the choice), and
+/// the solver choice.
+pub fn config(args: &PaperArgs, t_max: f64) -> Result<(ExperimentConfig, SolverChoice)> {
     let mut amplitudes = args
         .amplitudes
         .clone()
@@ -80,26 +83,36 @@ pub fn config(args: &PaperArgs, t_max: f64) -> Result<ExperimentConfig> {
             }
         }
     }
-    args.search.experiment_config(amplitudes)
+    args.search.experiment_choice(amplitudes)
 }
 
 /// Runs `steerfeel paper`.
 pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     if args.no_family {
-        return run_without_family(args);
+        return run_without_family(args, global);
     }
     let params = args.params.load()?;
-    let config = config(args, params.excitation.reference_amplitude)?;
+    let (config, solver) = config(args, params.excitation.reference_amplitude)?;
     if let Some(dir) = &args.out {
         check_output_dir("--out", dir)?; // before the run, not after it
     }
     // Checked before the long run, so a bad --members fails at once.
     let choice = MemberChoice::new(args.members.as_deref(), config.amplitudes.len())?;
     let bar = Bar::new(global);
-    let result = run_experiment(&params, &config, &bar).hint_divergence(&config.solver)?;
+    let run = solver.run(|solver| {
+        run_experiment(
+            &params,
+            &ExperimentConfig {
+                solver,
+                ..config.clone()
+            },
+            &bar,
+        )
+    });
     bar.finish();
+    let (result, used) = finish_run(run, solver, global)?;
     if let Some(dir) = &args.out {
-        write_outputs(&result, dir)?;
+        write_outputs(&result, &used, dir)?;
         let report = ReportOptions {
             choice: &choice,
             params: &params,
@@ -109,7 +122,10 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
         write_figures_and_report(&result, &report, dir)?;
     }
     if args.json {
-        crate::output::out!("{}\n", serde_json::to_string_pretty(&json::to_json(&result))?)?;
+        crate::output::out!(
+            "{}\n",
+            serde_json::to_string_pretty(&json::with_solver(&result, &used))?
+        )?;
     } else {
         crate::output::out!("{}", text::report_text(&result))?;
     }
@@ -117,15 +133,20 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
 }
 
 /// Runs `steerfeel paper --no-family`: the fast s* alone.
-fn run_without_family(args: &PaperArgs) -> Result<()> {
+fn run_without_family(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     let params = args.params.load()?;
-    let config = ScalingConfig::from(&args.search.experiment_config(Vec::new())?);
-    let result = scaling_coefficient(&params, &config).hint_divergence(&config.solver)?;
+    let (experiment, solver) = args.search.experiment_choice(Vec::new())?;
+    let first = ScalingConfig::from(&experiment);
+    let run = solver.run(|solver| scaling_coefficient(&params, &ScalingConfig { solver, ..first }));
+    let config = ScalingConfig {
+        solver: run.solver,
+        ..first
+    };
+    let (result, used) = finish_run(run, solver, global)?;
     if args.json {
-        crate::output::out!(
-            "{}\n",
-            serde_json::to_string_pretty(&json::scaling_json(&result, &params, &config))?
-        )?;
+        let mut v = json::scaling_json(&result, &params, &config);
+        used.add_to_json(&mut v);
+        crate::output::out!("{}\n", serde_json::to_string_pretty(&v)?)?;
     } else {
         crate::output::out!("{}", text::scaling_text(&result, &params, &config))?;
     }
@@ -138,12 +159,12 @@ fn create_dir(dir: &Path) -> Result<()> {
 }
 
 /// Writes `angles.csv`, `torques.csv`, `table.csv`, `momentary_error.csv` and `summary.json`.
-pub fn write_outputs(r: &ExperimentResult, dir: &Path) -> Result<()> {
+pub fn write_outputs(r: &ExperimentResult, solver: &SolverUsed, dir: &Path) -> Result<()> {
     create_dir(dir)?;
     csv::write_all(r, dir)?;
     write_atomic(
         &dir.join("summary.json"),
-        serde_json::to_string_pretty(&json::to_json(r))?.as_bytes(),
+        serde_json::to_string_pretty(&json::with_solver(r, solver))?.as_bytes(),
     )
 }
 

@@ -284,7 +284,7 @@ pub fn run(args: &ScalingArgs, global: GlobalOptions) -> Result<()> {
         }
         ScalingCommand::Merge(a) => merge(a),
         ScalingCommand::Indices(a) => indices(a),
-        ScalingCommand::Predict(a) => predict::run(a),
+        ScalingCommand::Predict(a) => predict::run(a, global),
     }
 }
 

@@ -9,7 +9,8 @@ use serde_json::json;
 use steerfeel::{predict_scaling, scaling_coefficient, ScalingConfig, SCALING_CORRECTION, SCALING_RATIOS};
 
 use crate::params::ParamsArg;
-use crate::solver::{HintDivergence as _, SolverArgs};
+use crate::progress::GlobalOptions;
+use crate::solver::{finish_run, SolverArgs};
 use crate::BadInput;
 
 /// Options of `steerfeel scaling predict`.
@@ -31,21 +32,25 @@ pub struct PredictArgs {
 }
 
 /// Runs `steerfeel scaling predict`.
-pub fn run(args: &PredictArgs) -> Result<()> {
+pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     if !args.verify && args.solver.any_given() {
         return Err(BadInput("--solver, --dt, --rtol and --atol apply to --verify only".into()).into());
     }
     let p = args.params.load()?;
-    let solver = args.solver.config()?;
+    let choice = args.solver.choice()?;
     let prediction = predict_scaling(&p.eps, &p.hwa, &p.excitation)?;
-    let searched = if args.verify {
-        let config = ScalingConfig {
-            solver,
-            ..ScalingConfig::default()
-        };
-        Some(scaling_coefficient(&p, &config).hint_divergence(&solver)?)
+    let (searched, used) = if args.verify {
+        let run = choice.run(|solver| {
+            let config = ScalingConfig {
+                solver,
+                ..ScalingConfig::default()
+            };
+            scaling_coefficient(&p, &config)
+        });
+        let (searched, used) = finish_run(run, choice, global)?;
+        (Some(searched), Some(used))
     } else {
-        None
+        (None, None)
     };
     let ratios: serde_json::Map<String, serde_json::Value> = SCALING_RATIOS
         .iter()
@@ -73,6 +78,9 @@ pub fn run(args: &PredictArgs) -> Result<()> {
             out["searched_amplitude"] = json!(s.amplitude);
             out["searched_error_pct"] = json!(s.mean_relative_error_pct);
             out["relative_difference"] = json!(prediction.scaling_coefficient / s.scaling_coefficient - 1.0);
+        }
+        if let Some(used) = &used {
+            used.add_to_json(&mut out);
         }
         crate::output::out!("{}\n", serde_json::to_string_pretty(&out)?)?;
         return Ok(());

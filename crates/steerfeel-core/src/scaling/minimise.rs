@@ -172,9 +172,53 @@ struct Pass {
     up: [f64; NODES],
 }
 
-/// The reduced models' fixed step: at most [`MAX_STEP`], with the pulse's end on a step boundary.
+/// Most steps of a reduced run over the pulse in one pass, and most after it: the work of a pass
+/// is bounded whatever the pulse and the window. A set whose HWA settles over minutes (a motor
+/// inertia of 5 kg m^2 gives tau_HWA = 637 s, a window of 3 248 s) once took 3.2 million 1 ms
+/// steps per run and pass, 17 s in all; the sets of the fit's range (windows up to tens of
+/// seconds) never reach the bound, so their prediction is unchanged, bit for bit.
+const MAX_PASS_STEPS: f64 = 200_000.0;
+
+/// The reduced models' step over the pulse: at most [`MAX_STEP`] (unless the pulse would need
+/// more than [`MAX_PASS_STEPS`] of them), with the pulse's end on a step boundary.
 fn step_of(duration: f64) -> f64 {
-    duration / math::ceil(duration / MAX_STEP).max(1.0)
+    duration / math::ceil(duration / MAX_STEP).clamp(1.0, MAX_PASS_STEPS)
+}
+
+/// The step after the pulse, in a pass over `[0, window]`: the pulse's `h`, or longer where the
+/// rest of the window would need more than [`MAX_PASS_STEPS`] of them (a slow set's long window:
+/// the linear part is exact for any step, the drag is implicit, and the nodes lie window / 500
+/// apart).
+fn step_after(h: f64, duration: f64, window: f64) -> f64 {
+    h.max((window - duration) / MAX_PASS_STEPS)
+}
+
+/// The reduced runs' time grid: `h` over the first `pulse_steps` steps, `after` beyond (one
+/// uniform grid `j h` where they are equal).
+struct Grid {
+    h: f64,
+    pulse_steps: usize,
+    after: f64,
+}
+
+impl Grid {
+    /// The time after `j` steps.
+    fn time(&self, j: usize) -> f64 {
+        if self.after == self.h || j <= self.pulse_steps {
+            j as f64 * self.h
+        } else {
+            self.pulse_steps as f64 * self.h + (j - self.pulse_steps) as f64 * self.after
+        }
+    }
+
+    /// The length of step `j` (from `time(j)` to `time(j + 1)`).
+    fn step(&self, j: usize) -> f64 {
+        if j < self.pulse_steps {
+            self.h
+        } else {
+            self.after
+        }
+    }
 }
 
 /// One pass of the three reduced runs over `[0, window]`, in lockstep on the fixed step of
@@ -184,7 +228,17 @@ fn pass(models: &(ReducedModel, ReducedModel), t_max: f64, duration: f64, a: f64
     let (me, mh) = models;
     let h = step_of(duration);
     let pulse_steps = math::floor(duration / h + 0.5) as usize;
+    let grid = Grid {
+        h,
+        pulse_steps,
+        after: step_after(h, duration, window),
+    };
     let (de, dh) = (me.discretise(h), mh.discretise(h));
+    let (de_after, dh_after) = if grid.after == h {
+        (de, dh)
+    } else {
+        (me.discretise(grid.after), mh.discretise(grid.after))
+    };
     let mut runs = [ReducedRun::new(t_max), ReducedRun::new(a), ReducedRun::new(a + delta)];
     let mut before = runs;
     let mut out = Pass {
@@ -195,18 +249,20 @@ fn pass(models: &(ReducedModel, ReducedModel), t_max: f64, duration: f64, a: f64
     let mut j = 0usize; // steps taken: `runs` are at t = j h, `before` at (j - 1) h
     for k in 0..NODES {
         let t = window * (k + 1) as f64 / NODES as f64;
-        while (j as f64) * h < t {
+        while grid.time(j) < t {
             before = runs;
             let on = j < pulse_steps;
-            runs[0].step(me, &de, on);
-            runs[1].step(mh, &dh, on);
-            runs[2].step(mh, &dh, on);
+            let (de, dh) = if on { (&de, &dh) } else { (&de_after, &dh_after) };
+            runs[0].step(me, de, on);
+            runs[1].step(mh, dh, on);
+            runs[2].step(mh, dh, on);
             j += 1;
         }
-        let u = (t - (j - 1) as f64 * h) / h;
-        out.eps[k] = before[0].interpolate(me, &runs[0], u, h);
-        out.hwa[k] = before[1].interpolate(mh, &runs[1], u, h);
-        out.up[k] = before[2].interpolate(mh, &runs[2], u, h);
+        let step = grid.step(j - 1);
+        let u = (t - grid.time(j - 1)) / step;
+        out.eps[k] = before[0].interpolate(me, &runs[0], u, step);
+        out.hwa[k] = before[1].interpolate(mh, &runs[1], u, step);
+        out.up[k] = before[2].interpolate(mh, &runs[2], u, step);
     }
     out
 }

@@ -183,21 +183,44 @@ fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
     (100.0 * h).min(h1).min(h_max)
 }
 
-/// The least mean step an error-controlled advance may take [s]: an advance over `T` seconds
-/// stops with [`CoreError::StepBudget`] after `max(MIN_STEP_BUDGET, T / MIN_MEAN_STEP)` steps.
-/// The sets that come with steerfeel need 5 000 to 50 000 steps per simulated second under
-/// Dopri5 at the default tolerances (a mean step of 20 to 200 us); a mean below 1 us means
-/// a mode faster than about 3e6 rad/s followed at the explicit method's stability limit, which
-/// Rodas4 steps over, or an input the step control cannot follow. At about 0.2 us per step the
-/// budget costs at most 0.2 s of computing per simulated second before it stops a run.
-pub const MIN_MEAN_STEP: f64 = 1e-6;
+/// The least mean step an error-controlled advance may take at the default relative tolerance
+/// (1e-6) or a looser one [s]: an advance over `T` seconds stops with [`CoreError::StepBudget`]
+/// after `max(MIN_STEP_BUDGET, T / floor)` steps, where the floor is `MIN_MEAN_STEP`, smaller
+/// under a tighter tolerance by `(rtol / 1e-6)^(1/q)` for a method of order `q` (5 for Dopri5,
+/// 4 for Rodas4): the steps an accurate run needs shrink so (at rtol 1e-14, 1.25e-7 s for
+/// Dopri5).
+///
+/// The sets that come with steerfeel need 3 500 to 7 000 steps per simulated second under
+/// Dopri5 at the default tolerances (a mean step of 140 to 280 us; at rtol 1e-9 about 8 000 on
+/// the default EPS, a mean of 120 us). A mean below 5 us means a mode faster than about 7e5
+/// rad/s (100 kHz) followed at the explicit method's stability limit, which Rodas4 steps over,
+/// or an input the step control cannot follow. Dopri5 at that limit is slow (0.15 s of
+/// computing per simulated second) and can be wrong: on a contact stiffness of 6e11 N/m (60 000
+/// times the default) its mean step is 1.7 us and its angle after 1 s 7 % off RK4 at dt = 2e-8
+/// s, where Rodas4 is within 1e-4 in a twentieth of the time
+/// (`tests/data/mutations/mutant-0888.toml` of the `steerfeel` crate). At about 0.2 us per step
+/// the budget costs at most 0.04 s of computing per simulated second before it stops a run.
+pub const MIN_MEAN_STEP: f64 = 5e-6;
 
 /// The least step budget of one advance, whatever its length (co-simulation steps are short).
 pub const MIN_STEP_BUDGET: u64 = 10_000;
 
-/// The step budget of an advance from `t` to `b`.
-fn step_budget(t: f64, b: f64) -> u64 {
-    let by_length = (b - t) / MIN_MEAN_STEP;
+/// The relative tolerance at and above which the step floor is [`MIN_MEAN_STEP`] itself.
+const FLOOR_RTOL: f64 = 1e-6;
+
+/// The least mean step of an advance of a method of order `q` at tolerances `tol` [s]: see
+/// [`MIN_MEAN_STEP`].
+fn min_mean_step(tol: &Tolerances, q: f64) -> f64 {
+    if tol.rtol >= FLOOR_RTOL {
+        MIN_MEAN_STEP
+    } else {
+        MIN_MEAN_STEP * math::powf(tol.rtol / FLOOR_RTOL, 1.0 / q)
+    }
+}
+
+/// The step budget of an advance from `t` to `b` with a least mean step of `floor`.
+fn step_budget(t: f64, b: f64, floor: f64) -> u64 {
+    let by_length = (b - t) / floor;
     if by_length >= u64::MAX as f64 {
         u64::MAX
     } else {
@@ -273,7 +296,7 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
         let mut h = initial_step(sys, input, t, t_cap, &x, &f0, &tol, M::Q, b - t);
         let mut ln_err_old = math::ln(1e-4);
         let mut rejected = false;
-        let (start, budget) = (t, step_budget(t, b));
+        let (start, budget) = (t, step_budget(t, b, min_mean_step(&tol, M::Q)));
         let mut steps: u64 = 0;
         while t < b {
             steps += 1;

@@ -32,6 +32,33 @@ pub const PAPER_AMPLITUDES: [f64; 13] = [
     0.0, 0.40704, 0.42965, 1.0176, 1.5151, 2.0126, 2.5101, 3.0075, 3.2769, 3.3026, 3.505, 4.0025, 4.5,
 ];
 
+/// The longest run the experiment (and the fast search of s*) extends its horizon to [s]: where
+/// 5 tau_HWA needs more, the search fails with [`Error::TimeConstant`].
+pub const MAX_HORIZON: f64 = 600.0;
+
+/// Refuses, before any run, a pulse longer than [`MAX_HORIZON`] where the search is certain to
+/// need a longer run (`tau_fraction` at least 0.5, as the paper's 63 %): under a held torque the
+/// HWA has nothing to hold it (no spring to ground: the hand wheel, column and drive turn against
+/// damping and friction only), so from rest its angle grows at least about linearly while the
+/// pulse lasts, and `theta(tau) / theta(5 tau)` stays near 0.2 or below, never the fraction
+/// (which asks the wheel to slow to a seventh of its speed with the torque still on). The
+/// fixed point 5 tau_HWA therefore lies after the pulse's end, beyond the longest run. Without
+/// this check such a set was simulated for minutes (a 4 072 s pulse: 83 s) before that failure.
+pub(crate) fn check_pulse_fits_horizon(params: &Parameters, tau_fraction: f64) -> Result<()> {
+    let duration = params.excitation.duration;
+    if tau_fraction >= 0.5 && duration > MAX_HORIZON {
+        return Err(Error::InvalidSetting {
+            name: "excitation.duration".into(),
+            value: steerfeel_core::Num(duration).to_string(),
+            expected: format!(
+                "a pulse of at most {MAX_HORIZON} s, the longest run the search makes: under a held torque the \
+                 HWA keeps turning (nothing holds it), so 5 tau_HWA lies after the pulse's end"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// How the experiment is run. Defaults reproduce the paper's procedure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExperimentConfig {
@@ -217,13 +244,14 @@ pub fn run_experiment(
     progress: &dyn Progress,
 ) -> Result<ExperimentResult> {
     config.validate()?;
+    check_pulse_fits_horizon(params, config.tau_fraction)?;
     let mut horizon = config.horizon;
     loop {
         match run_with_horizon(params, config, horizon, progress)? {
             Outcome::Done(result) => return Ok(*result),
             Outcome::NeedHorizon(needed) => {
                 let next = (needed * 1.25).max(horizon * 1.5);
-                if next > 600.0 {
+                if next > MAX_HORIZON {
                     return Err(Error::TimeConstant {
                         reason: format!("5 tau would need a run longer than {next:.1} s: the system barely settles"),
                     });

@@ -40,7 +40,10 @@ use steerfeel_core::{samples_up_to, Hwa, Sampling, SolverConfig};
 use crate::error::{Error, Result};
 use crate::io::Parameters;
 use crate::study::experiment::refine::interpolate_angle;
-use crate::study::experiment::{hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, NoProgress};
+use crate::study::experiment::{
+    check_pulse_fits_horizon, hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, NoProgress,
+    MAX_HORIZON,
+};
 use crate::study::metric::{mean_relative_error, time_constant, TimeConstantFailure};
 use median::weighted_median;
 
@@ -147,6 +150,7 @@ struct Run {
 /// then counts its runs.
 pub fn scaling_coefficient(params: &Parameters, config: &ScalingConfig) -> Result<ScalingResult> {
     config.validate()?;
+    check_pulse_fits_horizon(params, config.tau_fraction)?;
     match fast_scaling_coefficient(params, config) {
         Err(Error::Optimizer(_)) => full_search(params, config),
         other => other,
@@ -184,7 +188,7 @@ fn fast_scaling_coefficient(params: &Parameters, config: &ScalingConfig) -> Resu
             Ok(result) => return Ok(result),
             Err(needed) => {
                 let next = (needed * 1.25).max(horizon * 1.5);
-                if next > 600.0 {
+                if next > MAX_HORIZON {
                     return Err(Error::TimeConstant {
                         reason: format!("5 tau would need a run longer than {next:.1} s: the system barely settles"),
                     });
