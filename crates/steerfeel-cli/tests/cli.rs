@@ -1,18 +1,9 @@
 //! The `steerfeel` binary on good and bad input: outputs, formats and exit codes.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn steerfeel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
-        .args(args)
-        .output()
-        .expect("run steerfeel")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, steerfeel};
 
 fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap()

@@ -3,20 +3,12 @@
 //! loop unstable, bad inputs, and `steerfeel params --car`.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn steerfeel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
-        .args(args)
-        .output()
-        .expect("run steerfeel")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, steerfeel};
 
 fn json(o: &Output) -> Value {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(o));

@@ -1,16 +1,10 @@
 //! `steerfeel match` end to end: its files, the torque read back as a table and judged by
 //! another integrator, and the exit code 2 for bad options.
 
-use std::process::{Command, Output};
-
 use steerfeel::{matching, simulate, Eps, Hwa, Inputs, Parameters, Rk4, Sampling, Signal, SolverConfig, Table};
 
-fn steerfeel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
-        .args(args)
-        .output()
-        .expect("run steerfeel")
-}
+mod common;
+use common::steerfeel;
 
 #[test]
 fn match_writes_a_torque_that_meets_the_targets_when_read_back() {

@@ -3,27 +3,19 @@
 //! failing point recorded rather than dropped, and given points (SALib's layout) evaluated.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+mod common;
+use common::{stderr, steerfeel};
 
 /// The coarse, fast solver of these tests.
 const COARSE: [&str; 4] = ["--solver", "rk4", "--dt", "1e-4"];
-
-fn steerfeel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
-        .args(args)
-        .output()
-        .expect("run steerfeel")
-}
 
 fn scaling(args: &[&str]) -> Output {
     let mut all = vec!["scaling"];
     all.extend_from_slice(args);
     all.push("-q");
     steerfeel(&all)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn read(path: &Path) -> String {

@@ -4,18 +4,10 @@
 //! code and the message it now ends with.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn steerfeel(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_steerfeel"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+mod common;
+use common::{stderr, steerfeel};
 
 fn ok(o: &Output) -> &Output {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(o));

@@ -228,6 +228,26 @@ pub fn run(args: &FeelArgs) -> Result<()> {
     Ok(())
 }
 
+/// The rows of one figure table: each figure's EPS value, SBW value and difference.
+#[allow(clippy::type_complexity)]
+fn rows_of<F, D>(
+    table: &[(&'static str, &'static str, fn(&F) -> Option<f64>, fn(&D) -> Option<f64>)],
+    eps: &F,
+    sbw: Option<&F>,
+    difference: Option<&D>,
+) -> Vec<FigureRow> {
+    table
+        .iter()
+        .map(|&(name, unit, value, diff)| FigureRow {
+            name,
+            unit,
+            eps: value(eps),
+            sbw: sbw.and_then(value),
+            difference: difference.and_then(diff),
+        })
+        .collect()
+}
+
 /// One figure of a car: its name (the JSON key), unit, each car's value and their difference.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FigureRow {
@@ -377,16 +397,7 @@ pub fn figure_rows(eps: &Figures, sbw: Option<&Figures>, difference: Option<&Dif
                 Some(Differences::Weave(d)) => Some(d),
                 _ => None,
             };
-            weave
-                .iter()
-                .map(|&(name, unit, value, diff)| FigureRow {
-                    name,
-                    unit,
-                    eps: value(e),
-                    sbw: s.and_then(value),
-                    difference: d.and_then(diff),
-                })
-                .collect()
+            rows_of(&weave, e, s, d)
         }
         Figures::Sweep(e) => {
             let s = match sbw {
@@ -397,16 +408,7 @@ pub fn figure_rows(eps: &Figures, sbw: Option<&Figures>, difference: Option<&Dif
                 Some(Differences::Sweep(d)) => Some(d),
                 _ => None,
             };
-            sweep
-                .iter()
-                .map(|&(name, unit, value, diff)| FigureRow {
-                    name,
-                    unit,
-                    eps: value(e),
-                    sbw: s.and_then(value),
-                    difference: d.and_then(diff),
-                })
-                .collect()
+            rows_of(&sweep, e, s, d)
         }
     }
 }
