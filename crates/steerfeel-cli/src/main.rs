@@ -88,6 +88,7 @@ fn exit_code(err: &anyhow::Error) -> u8 {
                 | E::TimeConstant { .. }
                 | E::Optimizer(_)
                 | E::Analysis { .. }
+                | E::StrategyFailed { .. }
                 | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => 1,
                 E::Io { .. }
                 | E::ParamsSyntax { .. }
@@ -177,6 +178,15 @@ mod exit_code_tests {
             (anyhow::Error::new(diverged), 1),
             (anyhow::Error::new(out_of_steps), 1),
             (anyhow::Error::new(steerfeel::Error::Optimizer("no".into())), 1),
+            (
+                anyhow::Error::new(steerfeel::Error::StrategyFailed {
+                    strategy: "emulation",
+                    time: 0.005,
+                    value: f64::NAN,
+                    reason: "no",
+                }),
+                1,
+            ),
             (
                 anyhow::Error::new(steerfeel::Error::Analysis {
                     what: "weave analysis".into(),

@@ -223,3 +223,18 @@ fn a_stiff_contact_stops_at_the_step_budget_or_switches_under_auto() {
     assert_eq!(auto, run("rodas4"), "auto's report is Rodas4's, bit for bit");
     assert!(String::from_utf8_lossy(&auto).contains("Rodas4 rtol = 1e-6, atol = 1e-8"));
 }
+
+/// The stiff mutant's matching: Rodas4 runs the EPS reference, but the ECU's emulated EPS
+/// (fixed 0.1 ms RK4 substeps) diverges on its stiff contact: a failed run (exit 1) that names
+/// the strategy, not a bad-input NaN in a torque table (exit 2, as it was).
+#[test]
+fn a_strategy_whose_real_time_model_diverges_is_a_failed_run() {
+    let path = mutant("mutant-0888");
+    let o = steerfeel(&["-q", "match", "--params", path.to_str().unwrap(), "--solver", "auto"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("the emulation strategy failed at t = ") && stderr(&o).contains("NaN"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -144,6 +144,18 @@ pub enum Error {
         /// What is wrong, with the values and what was expected.
         reason: String,
     },
+    /// A matching strategy's real-time model failed on a set (its torque became non-finite).
+    #[error("the {strategy} strategy failed at t = {} s: its HWA torque became {value}; {reason}", Num(*time))]
+    StrategyFailed {
+        /// The strategy, e.g. `emulation`.
+        strategy: &'static str,
+        /// The period where it happened [s].
+        time: f64,
+        /// The value (NaN or +-inf).
+        value: f64,
+        /// Why, and what to try.
+        reason: &'static str,
+    },
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),

@@ -497,19 +497,41 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
             let mut ecu = Emulation::<f64>::new(&data);
             let ramps = sample_reference_ramps(c.reference, period, held.len());
             let out: Vec<(f64, f64)> = ramps.iter().map(|&(a, b)| ecu.step_ramp(a, b)).collect();
+            first_non_finite(
+                strategy,
+                out.iter().map(|&(a, b)| if a.is_finite() { b } else { a }),
+                period,
+            )?;
             let cost = emulation_ramp_cost(&data, &ramps[..ramps.len().min(200)]).into();
             return Ok((TorqueCommand::PiecewiseLinear(ramps_to_table(&out, period)?), cost));
         }
         Strategy::Emulation => {
             let data = emulation_data(params, rate_hz)?;
             let mut ecu = Emulation::<f64>::new(&data);
-            let values = held.iter().map(|&t| ecu.step(t)).collect();
+            let values: Vec<f64> = held.iter().map(|&t| ecu.step(t)).collect();
             let sample = &held[..held.len().min(200)];
             (values, emulation_cost(&data, sample).into())
         }
         Strategy::Optimal => return optimal_command(c),
     };
+    first_non_finite(strategy, values.iter().copied(), period)?;
     Ok((held_torque(values), cost))
+}
+
+/// A run failure for the first non-finite HWA torque of a command held over periods of
+/// `period` [s]: a strategy whose real-time model diverged (the ECU's fixed substeps on a set
+/// stiffer than they resolve) has failed, not been given bad input.
+fn first_non_finite(strategy: Strategy, torques: impl Iterator<Item = f64>, period: f64) -> Result<()> {
+    match torques.enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((k, value)) => Err(Error::StrategyFailed {
+            strategy: strategy.name(),
+            time: k as f64 * period,
+            value,
+            reason: "its real-time model (the ECU's fixed substeps) does not resolve this set's \
+                     stiffest mode; the optimal strategy runs on the chosen solver",
+        }),
+        None => Ok(()),
+    }
 }
 
 /// The `optimal` strategy's torque and its playback cost.
