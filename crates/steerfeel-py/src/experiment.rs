@@ -48,6 +48,9 @@ fn result_dict<'py>(py: Python<'py>, r: &ExperimentResult) -> PyResult<Bound<'py
     d.set_item("reference_amplitude", r.reference_amplitude)?;
     d.set_item("pulse_duration", r.pulse_duration)?;
     d.set_item("solver", r.config.solver.name())?;
+    // As `paper --json`: how the solver was chosen (Python takes a fixed solver: no switch).
+    d.set_item("solver_choice", r.config.solver.name())?;
+    d.set_item("solver_switch", py.None())?;
     d.set_item("dt", r.config.solver.dt())?;
     d.set_item("rtol", r.config.solver.tolerances().map(|t| t.rtol))?;
     d.set_item("atol", r.config.solver.tolerances().map(|t| t.atol))?;
