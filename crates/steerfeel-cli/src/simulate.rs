@@ -257,7 +257,11 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
         (true, SystemKind::Hwa) => {
             return Err(BadInput("--end-stops: the HWA has no rack (it applies to eps and rwa)".into()).into())
         }
-        (true, _) => Some(args.car.load()?.end_stop),
+        (true, kind) => {
+            // The end-stopped models are the tanh ones (Eq. 3.26).
+            params.require_tanh("simulate --end-stops", &[kind])?;
+            Some(args.car.load()?.end_stop)
+        }
         (false, _) if args.car.car.is_some() => {
             return Err(BadInput("--car applies with --end-stops only".into()).into())
         }

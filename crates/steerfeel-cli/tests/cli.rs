@@ -470,3 +470,53 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("did you mean `eps.rack.damping`"), "{}", stderr(&o));
 }
+
+/// `friction_law = "lugre"`: `simulate` runs the LuGre model (its bristle deflection `z` the last
+/// column with `--velocities`), `params` writes the law back, and the tanh-only commands
+/// (`match`, `scaling`) exit 2 naming the key.
+#[test]
+fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
+    let dir = tempfile::tempdir().unwrap();
+    let params = dir.path().join("lugre.toml");
+    let text = steerfeel::EMBEDDED_TOML.replace(
+        "[eps.rack]",
+        "[eps.lugre]\nstatic_friction = 0.03\ncoulomb_friction = 0.013\nstribeck_speed = 0.001\n\
+         bristle_stiffness = 1306.0\nbristle_damping = 4.13\nviscous_friction = 0.0\n\n[eps.rack]",
+    );
+    let text = text.replacen(
+        "friction_sharpness ",
+        "friction_law = \"lugre\"\nfriction_sharpness ",
+        1,
+    );
+    std::fs::write(&params, text).unwrap();
+    let p = params.to_str().unwrap();
+    let out = dir.path().join("hwa.csv");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "hwa",
+        "--params",
+        p,
+        "--amplitude",
+        "1",
+        "--t-end",
+        "0.05",
+        "--velocities",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        read(&out).lines().next(),
+        Some("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em,z")
+    );
+    let o = steerfeel(&["params", "--params", p]);
+    let written = String::from_utf8(o.stdout).unwrap();
+    assert!(written.contains("friction_law         = \"lugre\"") && written.contains("[eps.lugre]"));
+    for args in [vec!["match", "--params", p], vec!["scaling", "predict", "--params", p]] {
+        let o = steerfeel(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.contains("eps.worm_drive.friction_law") && e.contains("tanh"), "{e}");
+    }
+}

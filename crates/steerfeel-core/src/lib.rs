@@ -65,11 +65,12 @@ pub use car::{
 };
 pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
+pub use model::lugre::{LuGreFriction, LuGreOutput, LuGrePartials};
 pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
-pub use model::{Eps, Hwa, Rwa, SystemKind};
+pub use model::{Eps, EpsLuGre, Hwa, HwaLuGre, Rwa, RwaLuGre, SystemKind};
 pub use params::{
-    Column, Constraint, EpsParams, Excitation, FieldSpec, HwaParams, Motor, Rack, RwaParams, Section, SteeringWheel,
-    TorsionBar, Worm, WormDrive,
+    Column, Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, FrictionLaw, HwaParams, LuGre, Motor, Rack,
+    RwaParams, Section, SteeringWheel, TorsionBar, UnknownFrictionLaw, Worm, WormDrive,
 };
 pub use ports::{CarPorts, EpsPorts, HwaPorts, Port, PortValues, RwaPorts, SbwPorts};
 pub use scaling::{

@@ -187,6 +187,97 @@ section! {
 }
 
 section! {
+    /// The LuGre friction law of the worm contact (Canudas de Wit, Olsson, Astrom, Lischinsky
+    /// 1995, "A new model for control of systems with friction", IEEE TAC 40(3)), normalised by
+    /// the normal force F_N of Eq. 3.23: the friction coefficient is
+    /// `mu = sigma_0 z + sigma_1 dz/dt + sigma_2 v` with the bristle deflection
+    /// `dz/dt = v - sigma_0 |v| z / g(v)` and `g(v) = mu_c + (mu_s - mu_c) exp(-(v / v_s)^2)`, at
+    /// the sliding velocity v of the tanh law (Eq. 3.26). Used where `friction_law = "lugre"`.
+    ///
+    /// The defaults are Canudas de Wit et al.'s (1995, section "Simulation"; the same set in
+    /// Olsson, Astrom, Canudas de Wit, Gafvert, Lischinsky 1998, "Friction models and friction
+    /// compensation", Eur. J. Control 4(3)): F_c = 1 N, F_s = 1.5 N, v_s = 1 mm/s,
+    /// sigma_0 = 1e5 N/m, sigma_1 = sqrt(1e5) N s/m, scaled to a law per unit normal force
+    /// with F_c -> mu_c = mu_kmax (so every force is multiplied by mu_kmax / 1 N and the presliding
+    /// distance mu_s / sigma_0 stays theirs, 15 um); their sigma_2 = 0.4 N s/m is not taken: the
+    /// models' viscous losses are their dampers (c_sw, c_ww, c_em, c_ms), and sigma_2 = 0 makes
+    /// LuGre and the tanh law agree in steady sliding (mu = mu_c = mu_kmax once |v| >> v_s, 1/C).
+    LuGre {
+        static_friction = 0.01959, "-", "mu_s", NonNegative,
+            "Static (breakaway) friction coefficient of the LuGre law (Canudas de Wit et al. 1995: F_s = 1.5 F_c)";
+        coulomb_friction = 0.01306, "-", "mu_c", NonNegative,
+            "Coulomb (sliding) friction coefficient of the LuGre law (default: the default mu_kmax, so LuGre and the tanh law of Eq. 3.26 agree in steady sliding)";
+        stribeck_speed = 0.001, "m/s", "v_s", Positive,
+            "Stribeck speed of the LuGre law: friction falls from mu_s to mu_c over about v_s of sliding (Canudas de Wit et al. 1995)";
+        bristle_stiffness = 1306.0, "1/m", "sigma_0", Positive,
+            "Bristle stiffness of the LuGre law per unit normal force (Canudas de Wit et al.'s 1e5 N/m times mu_kmax / 1 N: presliding mu_s / sigma_0 = 15 um)";
+        bristle_damping = 4.13, "s/m", "sigma_1", NonNegative,
+            "Bristle damping of the LuGre law per unit normal force (Canudas de Wit et al.'s sqrt(1e5) N s/m times mu_kmax / 1 N)";
+        viscous_friction = 0.0, "s/m", "sigma_2", NonNegative,
+            "Viscous friction of the LuGre law per unit normal force (0: the models' dampers carry the viscous losses)";
+    }
+}
+
+/// The friction law of a worm contact: which law gives the friction coefficient of
+/// Eqs. 3.20 to 3.25 (`friction_law` of `[*.worm_drive]`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum FrictionLaw {
+    /// The Rooney-Deravi law `mu_kmax tanh(C v)` of Eq. 3.26 (the paper's, the default): no
+    /// breakaway, zero at zero sliding speed.
+    #[default]
+    Tanh,
+    /// The LuGre law ([`LuGre`]): a bristle state, a breakaway (static) friction, the Stribeck
+    /// fall to Coulomb friction.
+    LuGre,
+}
+
+impl FrictionLaw {
+    /// Every law, in the order tanh, lugre.
+    pub const ALL: [FrictionLaw; 2] = [FrictionLaw::Tanh, FrictionLaw::LuGre];
+
+    /// The name as files write it: `tanh`, `lugre`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            FrictionLaw::Tanh => "tanh",
+            FrictionLaw::LuGre => "lugre",
+        }
+    }
+}
+
+impl core::fmt::Display for FrictionLaw {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The error of parsing a [`FrictionLaw`]: the name was not `tanh` or `lugre`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("expected \"tanh\" or \"lugre\"")]
+pub struct UnknownFrictionLaw;
+
+impl core::str::FromStr for FrictionLaw {
+    type Err = UnknownFrictionLaw;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        FrictionLaw::ALL
+            .into_iter()
+            .find(|l| l.name() == s)
+            .ok_or(UnknownFrictionLaw)
+    }
+}
+
+/// The flank friction of one system's worm contact: its law and the LuGre parameters (used
+/// where the law is [`FrictionLaw::LuGre`]; the tanh law's are `mu_kmax` and `C` of
+/// [`WormDrive`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactFriction {
+    /// `friction_law` of `[*.worm_drive]`. Default: [`FrictionLaw::Tanh`].
+    pub law: FrictionLaw,
+    /// `[*.lugre]`.
+    pub lugre: LuGre,
+}
+
+section! {
     /// The rack and pinion (Eqs. 3.2, 3.5, 3.10, 3.13).
     Rack {
         mass = 200.0, "kg", "m_r", Positive, "Mass of the steering rack with what moves with it (the tie rods, and the wheels about their steering axes reflected to the rack, where they are lumped in)";

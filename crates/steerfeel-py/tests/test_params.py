@@ -21,8 +21,9 @@ def test_the_embedded_set_is_the_shipped_file_and_the_schema_defaults():
     assert schema["eps.motor.inertia"]["symbol"] == "J_em"
     assert schema["eps.motor.inertia"]["unit"] == "kg m^2"
     assert schema["eps.worm_drive.lead_angle_deg"]["unit"] == "deg"
-    # 23 EPS keys, 18 HWA (no rack), 20 RWA (no steering wheel, no torsion bar), 2 excitation.
-    assert len(p) == 63
+    # 29 EPS keys, 24 HWA (no rack), 26 RWA (no steering wheel, no torsion bar), 2 excitation:
+    # each system's count includes the 6 keys of its optional LuGre table ([*.lugre]).
+    assert len(p) == 81
 
 
 def sf_repo_params(name):

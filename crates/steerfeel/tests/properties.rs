@@ -24,11 +24,12 @@ use steerfeel::{
 /// The fixed seed of every property's cases.
 const SEED: u64 = 0x5EE7_FEE1;
 
-/// Keys of the three systems (not the excitation: the inputs are drawn on their own).
+/// Keys of the three systems (not the excitation: the inputs are drawn on their own; not the
+/// `*.lugre.*` keys, which do not act on these tanh models).
 fn system_paths() -> Vec<String> {
     Parameters::paths()
         .into_iter()
-        .filter(|p| !p.starts_with("excitation."))
+        .filter(|p| !p.starts_with("excitation.") && !p.contains(".lugre."))
         .collect()
 }
 

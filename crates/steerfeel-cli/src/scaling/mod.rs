@@ -292,7 +292,10 @@ pub fn run(args: &ScalingArgs, global: GlobalOptions) -> Result<()> {
 fn prepare(run: &RunArgs) -> Result<(Parameters, ScalingConfig, Shard)> {
     let shard = run.shard()?;
     let config = run.config()?;
-    Ok((run.params.load()?, config, shard))
+    let params = run.params.load()?;
+    // study.json records the numeric keys only, so a LuGre study could not be resumed or merged.
+    params.require_tanh("the scaling study", &steerfeel::SystemKind::ALL)?;
+    Ok((params, config, shard))
 }
 
 /// A design of the points in a CSV file (header: factor names).

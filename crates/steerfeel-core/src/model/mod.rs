@@ -2,11 +2,14 @@
 //! [`parts`]: the column EPS (Eqs. 3.1 to 3.5), the SBW hand wheel actuator (Eqs. 3.6 to 3.9) and
 //! road wheel actuator (Eqs. 3.10 to 3.13), each with the worm drive contact of Eqs. 3.16 to 3.28.
 //!
-//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s).
+//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s). The LuGre
+//! variants ([`EpsLuGre`], [`HwaLuGre`], [`RwaLuGre`]) add the bristle deflection z [m] last.
 
 mod eps;
 mod hwa;
 mod kind;
+pub(crate) mod lugre;
+mod lugre_models;
 pub(crate) mod parts;
 mod rwa;
 pub(crate) mod worm;
@@ -14,6 +17,7 @@ pub(crate) mod worm;
 pub use eps::Eps;
 pub use hwa::Hwa;
 pub use kind::SystemKind;
+pub use lugre_models::{EpsLuGre, HwaLuGre, RwaLuGre};
 pub use rwa::Rwa;
 
 /// Implements [`crate::System`] and [`crate::EnergyAudit`] for a model struct with fields
@@ -50,12 +54,14 @@ macro_rules! steering_model {
                 let mut f = [0.0; $n];
                 $( $crate::model::parts::Part::<$n, $ports>::forces(&self.$part, x, u, &mut f); )+
                 $crate::model::parts::accelerations(x, &f, &self.inv_inertia, dx);
+                $( $crate::model::parts::Part::<$n, $ports>::internal_rates(&self.$part, x, dx); )+
             }
 
             fn jacobian(&self, _t: f64, x: &[f64; $n], _u: &$ports, jac: &mut [[f64; $n]; $n]) {
                 let mut jf = [[0.0; $n]; $n];
                 $( $crate::model::parts::Part::<$n, $ports>::force_jacobian(&self.$part, x, &mut jf); )+
                 $crate::model::parts::jacobian_from_forces(&jf, &self.inv_inertia, jac);
+                $( $crate::model::parts::Part::<$n, $ports>::internal_jacobian(&self.$part, x, jac); )+
             }
 
             fn input_rate(&self, _t: f64, _x: &[f64; $n], _u: &$ports, du: &$ports, dfdt: &mut [f64; $n]) {

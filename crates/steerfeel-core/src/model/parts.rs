@@ -31,12 +31,18 @@ pub(crate) trait Part<const N: usize, U: PortValues> {
     fn coupling_power(&self, _x: &[f64; N]) -> f64 {
         0.0
     }
+    /// Writes the rates of the part's internal states (states after the positions and rates,
+    /// such as the LuGre bristle deflection) into `dx`; a part without any writes nothing.
+    #[inline(always)]
+    fn internal_rates(&self, _x: &[f64; N], _dx: &mut [f64; N]) {}
+    /// Writes the Jacobian rows of those internal states into `jac`.
+    fn internal_jacobian(&self, _x: &[f64; N], _jac: &mut [[f64; N]; N]) {}
 }
 
 /// The value at `port` (0 where a model has no such port; a part is only built into models that
 /// have the ports it reads).
 #[inline(always)]
-fn port<U: PortValues>(u: &U, port: Port) -> f64 {
+pub(crate) fn port<U: PortValues>(u: &U, port: Port) -> f64 {
     u.get(port).unwrap_or(0.0)
 }
 

@@ -155,20 +155,31 @@ impl WormContact {
         self.friction_max * saturating_tanh(self.friction_sharpness * v)
     }
 
-    /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28).
+    /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28) with the tanh friction law of
+    /// Eq. 3.26.
     #[inline(always)]
     pub fn torques(&self, worm_angle: f64, wheel_angle: f64, worm_rate: f64, wheel_rate: f64) -> ContactTorques {
+        let v = self.sliding_velocity(worm_rate, wheel_rate);
+        let mu = if self.friction_max == 0.0 {
+            0.0
+        } else {
+            self.friction_coefficient(v) // sgn(v) mu, Eq. 3.26
+        };
+        self.torques_with_friction(worm_angle, wheel_angle, mu)
+    }
+
+    /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28) under the signed friction
+    /// coefficient `mu` (the `sgn(v) mu` of Eqs. 3.20, 3.21, 3.24, 3.25) given by a friction law
+    /// outside the contact: the tanh law of Eq. 3.26 ([`WormContact::torques`]) or LuGre
+    /// ([`crate::LuGreFriction`]).
+    #[inline(always)]
+    pub fn torques_with_friction(&self, worm_angle: f64, wheel_angle: f64, mu: f64) -> ContactTorques {
         let dh = self.displacement(worm_angle, wheel_angle);
         let (n1, n2) = self.normal_forces(dh);
         let f_c = n1 - n2; // Eq. 3.22
         let f_n = n1 + n2; // Eq. 3.23
-        let v = self.sliding_velocity(worm_rate, wheel_rate);
-        let mu_f_n = if self.friction_max == 0.0 {
-            0.0
-        } else {
-            self.friction_coefficient(v) * f_n // sgn(v) mu F_N, Eqs. 3.20, 3.21, 3.26
-        };
-        // Eq. 3.24: F^x_cwg = -F_C sin(gamma) cos(beta) - sgn(v) mu F_N cos(gamma)
+        let mu_f_n = mu * f_n; // sgn(v) mu F_N, Eqs. 3.20, 3.21
+                               // Eq. 3.24: F^x_cwg = -F_C sin(gamma) cos(beta) - sgn(v) mu F_N cos(gamma)
         let f_x = -f_c * self.sin_gamma * self.cos_beta - mu_f_n * self.cos_gamma;
         // Eq. 3.25: F^y_cww = F_C cos(gamma) cos(beta) - sgn(v) mu F_N sin(gamma)
         let f_y = f_c * self.cos_gamma * self.cos_beta - mu_f_n * self.sin_gamma;
@@ -236,6 +247,60 @@ impl WormContact {
             },
             jac,
         )
+    }
+
+    /// [`WormContact::torques_with_friction`] and its partial derivatives: by
+    /// `(worm_angle, wheel_angle)` at fixed `mu` (a [`ContactJacobian`] whose rate entries are
+    /// zero), and by `mu` (`d T_cwg / d mu`, `d T_cww / d mu` [N m], as a [`ContactTorques`]).
+    /// The one-sided contacts are differentiated as in [`WormContact::torques_with_jacobian`].
+    #[inline(always)]
+    pub fn torques_with_friction_jacobian(
+        &self,
+        worm_angle: f64,
+        wheel_angle: f64,
+        mu: f64,
+    ) -> (ContactTorques, ContactJacobian, ContactTorques) {
+        let (sg, cg, cb) = (self.sin_gamma, self.cos_gamma, self.cos_beta);
+        let dh = self.displacement(worm_angle, wheel_angle); // Eq. 3.17
+        let h0 = self.preload_compression;
+        let k = self.contact_stiffness;
+        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
+        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
+        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
+        let f_c = n1 - n2; // Eq. 3.22
+        let f_n = n1 + n2; // Eq. 3.23
+        let dfc = dn1 - dn2;
+        let dfn = dn1 + dn2;
+        let mu_f_n = mu * f_n;
+        // Eqs. 3.24, 3.25 and their derivatives by dh and by mu.
+        let f_x = -f_c * sg * cb - mu_f_n * cg;
+        let f_y = f_c * cg * cb - mu_f_n * sg;
+        let dfx_dh = -dfc * sg * cb - mu * dfn * cg;
+        let dfy_dh = dfc * cg * cb - mu * dfn * sg;
+        let (a, b) = (self.worm_radius * sg, self.wheel_radius * cg);
+        let (rw, rv) = (self.worm_radius, self.wheel_radius);
+        (
+            ContactTorques {
+                on_worm: rw * f_x,  // Eq. 3.27
+                on_wheel: rv * f_y, // Eq. 3.28
+            },
+            ContactJacobian {
+                on_worm: [rw * dfx_dh * a, -rw * dfx_dh * b, 0.0, 0.0],
+                on_wheel: [rv * dfy_dh * a, -rv * dfy_dh * b, 0.0, 0.0],
+            },
+            ContactTorques {
+                on_worm: -rw * f_n * cg,
+                on_wheel: -rv * f_n * sg,
+            },
+        )
+    }
+
+    /// Power the flank friction takes from the mechanics under the signed friction coefficient
+    /// `mu`, `mu F_N v` [W] (for the tanh law, [`WormContact::friction_power`]).
+    pub fn friction_power_with(&self, worm_angle: f64, wheel_angle: f64, sliding_velocity: f64, mu: f64) -> f64 {
+        let dh = self.displacement(worm_angle, wheel_angle);
+        let (n1, n2) = self.normal_forces(dh);
+        mu * (n1 + n2) * sliding_velocity
     }
 
     /// Elastic energy stored in the flanks relative to the preloaded rest [J]:

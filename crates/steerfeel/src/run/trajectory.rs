@@ -1,7 +1,10 @@
 //! Sampled trajectories and the `simulate` entry point: any system, any input source, any solver,
 //! from rest or a given state.
 
-use steerfeel_core::{integrate, AnySimulator, Eps, Hwa, InputSource, Rwa, Sampling, SolverConfig, System, SystemKind};
+use steerfeel_core::{
+    integrate, AnySimulator, Eps, EpsLuGre, FrictionLaw, Hwa, HwaLuGre, InputSource, Rwa, RwaLuGre, Sampling,
+    SolverConfig, System, SystemKind,
+};
 
 use crate::input::Inputs;
 use crate::io::Parameters;
@@ -121,7 +124,9 @@ pub fn simulate_from<S: System<N>, I: InputSource<S::Input>, const N: usize>(
 }
 
 /// Simulates the model of `kind` built from `params` under `inputs` from rest: the run-time
-/// choice of [`simulate`] (inputs for a port the model lacks are an error).
+/// choice of [`simulate`] (inputs for a port the model lacks are an error), with the friction
+/// law of `kind`'s worm contact (the LuGre models add the bristle deflection `z` as the last
+/// column).
 pub fn simulate_kind(
     kind: SystemKind,
     params: &Parameters,
@@ -129,16 +134,21 @@ pub fn simulate_kind(
     solver: impl Into<SolverConfig>,
     sampling: Sampling,
 ) -> Result<Trajectory> {
-    match kind {
-        SystemKind::Eps => simulate(&Eps::new(params.eps), inputs, solver, sampling),
-        SystemKind::Hwa => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
-        SystemKind::Rwa => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
+    let lugre = params.friction(kind).lugre;
+    match (kind, params.friction_law(kind)) {
+        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(params.eps), inputs, solver, sampling),
+        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
+        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
+        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(&EpsLuGre::new(params.eps, lugre), inputs, solver, sampling),
+        (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(&HwaLuGre::new(params.hwa, lugre), inputs, solver, sampling),
+        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(&RwaLuGre::new(params.rwa, lugre), inputs, solver, sampling),
     }
 }
 
 impl Parameters {
     /// The model of `kind` built from these parameters, at rest at t = 0 with zero inputs, for
-    /// stepping through [`steerfeel_core::DynSimulator`].
+    /// stepping through [`steerfeel_core::DynSimulator`]: the tanh model (Eq. 3.26) whatever
+    /// the friction law (a front end that steps it checks [`Parameters::require_tanh`]).
     pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
         AnySimulator::new(kind, &self.eps, &self.hwa, &self.rwa, solver)
     }

@@ -9,8 +9,9 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use steerfeel_core::{Constraint, EpsParams, Excitation, FieldSpec, HwaParams, RwaParams, Section};
+use steerfeel_core::{Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, HwaParams, RwaParams, Section};
 
+pub(crate) mod friction;
 pub(crate) mod read;
 pub(crate) mod write;
 
@@ -38,6 +39,10 @@ pub struct Parameters {
     pub rwa: RwaParams,
     /// The experiment's pulse.
     pub excitation: Excitation,
+    /// The worm contacts' friction of eps, hwa, rwa (`friction_law` of `[*.worm_drive]`,
+    /// `[*.lugre]`): read through [`Parameters::friction`], set through
+    /// [`Parameters::set_friction_law`] and the `*.lugre.*` paths, so inheritance holds.
+    friction: [ContactFriction; 3],
     /// Dotted paths of `hwa`/`rwa` keys given explicitly (not inherited from `eps`).
     overrides: BTreeSet<String>,
 }
@@ -65,6 +70,40 @@ fn section_names(system: &str) -> &'static [&'static str] {
     }
 }
 
+/// The optional section of each system: the LuGre law's `[*.lugre]` (absent: its defaults).
+const LUGRE_SECTION: &str = "lugre";
+const EPS_ALL_SECTIONS: [&str; 8] = [
+    "steering_wheel",
+    "torsion_bar",
+    "column",
+    "worm",
+    "motor",
+    "worm_drive",
+    LUGRE_SECTION,
+    "rack",
+];
+const HWA_ALL_SECTIONS: [&str; 7] = [
+    "steering_wheel",
+    "torsion_bar",
+    "column",
+    "worm",
+    "motor",
+    "worm_drive",
+    LUGRE_SECTION,
+];
+const RWA_ALL_SECTIONS: [&str; 6] = ["column", "worm", "motor", "worm_drive", LUGRE_SECTION, "rack"];
+
+/// Every section of a system in file order: [`section_names`] with the optional `lugre` after
+/// `worm_drive`.
+fn all_sections(system: &str) -> &'static [&'static str] {
+    match system {
+        "eps" => &EPS_ALL_SECTIONS,
+        "hwa" => &HWA_ALL_SECTIONS,
+        "rwa" => &RWA_ALL_SECTIONS,
+        _ => &[],
+    }
+}
+
 /// The name used in messages for the embedded default parameter file.
 pub const EMBEDDED_NAME: &str = "<embedded params/paper.toml>";
 
@@ -81,6 +120,7 @@ macro_rules! section_of {
             ("eps", "worm") => &$($m)? $p.eps.worm,
             ("eps", "motor") => &$($m)? $p.eps.motor,
             ("eps", "worm_drive") => &$($m)? $p.eps.worm_drive,
+            ("eps", "lugre") => &$($m)? $p.friction[0].lugre,
             ("eps", "rack") => &$($m)? $p.eps.rack,
             ("hwa", "steering_wheel") => &$($m)? $p.hwa.steering_wheel,
             ("hwa", "torsion_bar") => &$($m)? $p.hwa.torsion_bar,
@@ -88,10 +128,12 @@ macro_rules! section_of {
             ("hwa", "worm") => &$($m)? $p.hwa.worm,
             ("hwa", "motor") => &$($m)? $p.hwa.motor,
             ("hwa", "worm_drive") => &$($m)? $p.hwa.worm_drive,
+            ("hwa", "lugre") => &$($m)? $p.friction[1].lugre,
             ("rwa", "column") => &$($m)? $p.rwa.column,
             ("rwa", "worm") => &$($m)? $p.rwa.worm,
             ("rwa", "motor") => &$($m)? $p.rwa.motor,
             ("rwa", "worm_drive") => &$($m)? $p.rwa.worm_drive,
+            ("rwa", "lugre") => &$($m)? $p.friction[2].lugre,
             ("rwa", "rack") => &$($m)? $p.rwa.rack,
             ("excitation", "") => &$($m)? $p.excitation,
             _ => return None,
@@ -125,12 +167,13 @@ impl Parameters {
         section_of!(self, system, section, mut)
     }
 
-    /// Every parameter path (`eps.rack.damping`, `excitation.duration`, …) in file order.
+    /// Every parameter path (`eps.rack.damping`, `excitation.duration`, …) in file order (the
+    /// `*.lugre.*` keys of the optional `[*.lugre]` tables after `*.worm_drive.*`).
     pub fn paths() -> Vec<String> {
         let p = Parameters::default();
         let mut out = Vec::new();
         for system in ["eps", "hwa", "rwa"] {
-            for &section in section_names(system) {
+            for &section in all_sections(system) {
                 for f in p.section(system, section).expect("section").fields() {
                     out.push(format!("{system}.{section}.{}", f.key));
                 }
@@ -250,12 +293,13 @@ mod tests {
     fn every_path_resolves_to_its_schema_entry_and_value() {
         let p = Parameters::embedded();
         let paths = Parameters::paths();
-        // steering wheel 2, torsion bar 1, column 2, worm 1, motor 4, worm drive 8, rack 5 keys:
-        // the EPS has all seven sections, the HWA all but the rack, the RWA all but the first two.
+        // steering wheel 2, torsion bar 1, column 2, worm 1, motor 4, worm drive 8, lugre 6, rack
+        // 5 keys: the EPS has all eight sections, the HWA all but the rack, the RWA all but the
+        // first two (the 6 LuGre keys of the optional [*.lugre] tables included in each).
         let per_system = |sys: &str| paths.iter().filter(|q| q.starts_with(&format!("{sys}."))).count();
-        assert_eq!(per_system("eps"), 23);
-        assert_eq!(per_system("hwa"), 18);
-        assert_eq!(per_system("rwa"), 20);
+        assert_eq!(per_system("eps"), 29);
+        assert_eq!(per_system("hwa"), 24);
+        assert_eq!(per_system("rwa"), 26);
         assert_eq!(per_system("excitation"), 2);
         for path in &paths {
             let spec = Parameters::spec(path).unwrap();

@@ -1,9 +1,10 @@
 //! Reading a parameter file: TOML parsed, every key checked against the schema (unknown keys
 //! with a suggestion, missing keys, values outside their constraint), hwa/rwa inherited from eps.
 
-use steerfeel_core::Section;
+use steerfeel_core::{Section, SystemKind};
 
-use super::{describe, section_names, Parameters, EPS_SECTIONS, SYSTEMS};
+use super::friction::{law_path, split_law};
+use super::{all_sections, describe, Parameters, LUGRE_SECTION, SYSTEMS};
 use crate::error::{did_you_mean, Error, Result};
 
 impl Parameters {
@@ -30,13 +31,28 @@ impl Parameters {
         let empty = toml::Table::new();
         let get_table = |name: &str| table.get(name).and_then(|v| v.as_table()).unwrap_or(&empty);
 
-        // eps and excitation: every key required.
+        // eps and excitation: every key required (but the optional [eps.lugre] table, whose
+        // keys are all required when it is given, and friction_law, default tanh).
         let eps = get_table("eps");
         check_section_names(file, "eps", eps)?;
-        for section in EPS_SECTIONS {
+        for &section in all_sections("eps") {
+            let prefix = format!("eps.{section}");
             let sub = sub_table(file, "eps", section, eps)?;
+            if section == LUGRE_SECTION && sub.is_none() {
+                continue;
+            }
+            let numeric;
+            let sub = match sub {
+                Some(t) if section == "worm_drive" => {
+                    let (law, rest) = split_law(file, &prefix, t)?;
+                    params.friction_mut(SystemKind::Eps).law = law.unwrap_or_default();
+                    numeric = rest;
+                    Some(&numeric)
+                }
+                other => other,
+            };
             let target = params.section_mut("eps", section).expect("eps section");
-            read_section(file, &format!("eps.{section}"), sub, target, true)?;
+            read_section(file, &prefix, sub, target, true)?;
         }
         let exc = get_table("excitation");
         read_section(file, "excitation", Some(exc), &mut params.excitation, true)?;
@@ -53,10 +69,23 @@ impl Parameters {
         for system in ["hwa", "rwa"] {
             let t = get_table(system);
             check_section_names(file, system, t)?;
-            for &section in section_names(system) {
+            for &section in all_sections(system) {
                 let sub = sub_table(file, system, section, t)?;
                 if let Some(sub) = sub {
                     let prefix = format!("{system}.{section}");
+                    let numeric;
+                    let sub = if section == "worm_drive" {
+                        let (law, rest) = split_law(file, &prefix, sub)?;
+                        if let Some(law) = law {
+                            let kind: SystemKind = system.parse().expect("hwa or rwa");
+                            params.friction_mut(kind).law = law;
+                            params.overrides.insert(law_path(kind));
+                        }
+                        numeric = rest;
+                        &numeric
+                    } else {
+                        sub
+                    };
                     let target = params.section_mut(system, section).expect("section");
                     read_section(file, &prefix, Some(sub), target, false)?;
                     for key in sub.keys() {
@@ -68,10 +97,16 @@ impl Parameters {
         Ok(params)
     }
 
-    /// Copies every `eps` value into the `hwa`/`rwa` keys that are not overridden.
+    /// Copies every `eps` value (and the friction law) into the `hwa`/`rwa` keys that are not
+    /// overridden.
     fn inherit_from_eps(&mut self) {
+        for kind in [SystemKind::Hwa, SystemKind::Rwa] {
+            if !self.overrides.contains(&law_path(kind)) {
+                self.friction_mut(kind).law = self.friction_law(SystemKind::Eps);
+            }
+        }
         for system in ["hwa", "rwa"] {
-            for &section in section_names(system) {
+            for &section in all_sections(system) {
                 let fields = self.section("eps", section).expect("eps").fields();
                 for f in fields {
                     let path = format!("{system}.{section}.{}", f.key);
@@ -98,7 +133,7 @@ pub(crate) fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<I
 }
 
 fn check_section_names(file: &str, system: &str, t: &toml::Table) -> Result<()> {
-    let names = section_names(system);
+    let names = all_sections(system);
     for (name, v) in t {
         if !names.contains(&name.as_str()) {
             return Err(unknown(file, &format!("{system}.{name}"), names.iter().copied()));

@@ -3,14 +3,17 @@
 
 use std::fmt::Write as _;
 
-use steerfeel_core::{Excitation, FieldSpec, Section};
+use steerfeel_core::{Excitation, FieldSpec, FrictionLaw, LuGre, Section, SystemKind};
 
-use super::{section_names, Parameters};
+use super::friction::{law_path, FRICTION_LAW_KEY};
+use super::{all_sections, section_names, Parameters, LUGRE_SECTION};
 
 impl Parameters {
     /// The parameter set as a documented TOML file: every key with its meaning, unit and symbol.
     ///
-    /// `hwa`/`rwa` keys appear only where they are overridden; the rest inherit from `eps`.
+    /// `hwa`/`rwa` keys appear only where they are overridden; the rest inherit from `eps`. The
+    /// friction law and the `[eps.lugre]` table appear only where they are not the defaults
+    /// (tanh; the LuGre defaults), so a tanh file reads and writes as before.
     /// Parsing the output gives back an equal [`Parameters`] (values print in shortest
     /// round-trip form).
     pub fn to_documented_toml(&self) -> String {
@@ -22,19 +25,38 @@ impl Parameters {
              # special case of equal EPS and HWA parameters (section 4).\n",
         );
         for system in ["eps", "hwa", "rwa"] {
-            for &section in section_names(system) {
+            let kind: SystemKind = system.parse().expect("a system");
+            for &section in all_sections(system) {
+                if system == "eps" && section == LUGRE_SECTION && self.friction(kind).lugre == LuGre::default() {
+                    continue;
+                }
                 let sec = self.section(system, section).expect("section");
                 let given: Vec<&FieldSpec> = sec
                     .fields()
                     .iter()
                     .filter(|f| system == "eps" || self.overrides.contains(&format!("{system}.{section}.{}", f.key)))
                     .collect();
-                if given.is_empty() {
+                let law = self.friction_law(kind);
+                let write_law = section == "worm_drive"
+                    && if system == "eps" {
+                        law != FrictionLaw::Tanh
+                    } else {
+                        self.overrides.contains(&law_path(kind))
+                    };
+                if given.is_empty() && !write_law {
                     continue;
                 }
                 let _ = writeln!(s, "\n[{system}.{section}]");
                 for f in given {
                     write_key(&mut s, f, sec.get(f.key).expect("key"));
+                }
+                if write_law {
+                    let _ = writeln!(
+                        s,
+                        "{:<20} = {:<12} # Friction law of the flank contact: \"tanh\" (Eq. 3.26) or \"lugre\" ([{system}.lugre])",
+                        FRICTION_LAW_KEY,
+                        format!("\"{law}\"")
+                    );
                 }
             }
             if system != "eps" && !self.overrides.iter().any(|p| p.starts_with(&format!("{system}."))) {

@@ -16,7 +16,7 @@ pub(crate) mod refine;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use steerfeel_core::{samples_up_to, Eps, Hwa, Sampling, SolverConfig};
+use steerfeel_core::{samples_up_to, Eps, EpsLuGre, FrictionLaw, Hwa, HwaLuGre, Sampling, SolverConfig, SystemKind};
 
 use crate::input::{Inputs, Signal};
 use crate::io::Parameters;
@@ -216,17 +216,19 @@ fn reference_pulse(params: &Parameters) -> Signal {
     Signal::pulse(params.excitation.reference_amplitude, params.excitation.duration)
 }
 
-/// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5).
+/// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5), with the
+/// EPS's friction law ([`Eps`], or [`EpsLuGre`] whose extra bristle column comes last).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
-    simulate(
-        &Eps::new(params.eps),
-        &Inputs::motor(reference_pulse(params)),
-        *solver,
-        sampling,
-    )
+    let pulse = Inputs::motor(reference_pulse(params));
+    let friction = params.friction(SystemKind::Eps);
+    match friction.law {
+        FrictionLaw::Tanh => simulate(&Eps::new(params.eps), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(&EpsLuGre::new(params.eps, friction.lugre), &pulse, *solver, sampling),
+    }
 }
 
-/// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6).
+/// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6), with the
+/// HWA's friction law ([`Hwa`], or [`HwaLuGre`] whose extra bristle column comes last).
 pub fn hwa_trajectory(
     params: &Parameters,
     amplitude: f64,
@@ -234,7 +236,11 @@ pub fn hwa_trajectory(
     sampling: Sampling,
 ) -> Result<Trajectory> {
     let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation.duration));
-    simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling)
+    let friction = params.friction(SystemKind::Hwa);
+    match friction.law {
+        FrictionLaw::Tanh => simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(&HwaLuGre::new(params.hwa, friction.lugre), &pulse, *solver, sampling),
+    }
 }
 
 /// Runs the whole experiment of section 4 on `params`.

@@ -27,7 +27,7 @@ pub mod reference;
 use std::str::FromStr;
 
 use steerfeel_core::ecu::{Emulation, EmulationData};
-use steerfeel_core::{samples_up_to, Eps, Hwa, HwaParams, Sampling, SolverConfig};
+use steerfeel_core::{samples_up_to, Eps, Hwa, HwaParams, Sampling, SolverConfig, SystemKind};
 
 use crate::error::{did_you_mean, Error, Result};
 use crate::input::{Inputs, Signal};
@@ -369,8 +369,10 @@ impl MatchConfig {
     }
 }
 
-/// The emulation's ECU data for `params` at `rate_hz`.
+/// The emulation's ECU data for `params` at `rate_hz` (the tanh friction law only: a set
+/// that selects another is refused).
 pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData> {
+    params.require_tanh("the ECU emulation", &[SystemKind::Eps, SystemKind::Hwa])?;
     Ok(EmulationData::new(&params.eps, &params.hwa, rate_hz)?)
 }
 
@@ -381,6 +383,8 @@ pub fn match_eps(
     strategies: &[Strategy],
     config: &MatchConfig,
 ) -> Result<Matching> {
+    // The strategies and their models are the tanh ones (Eq. 3.26).
+    params.require_tanh("the matching study (match)", &[SystemKind::Eps, SystemKind::Hwa])?;
     config.validate(params)?;
     reference.validate("reference")?;
     let scaling = scaling_coefficient(

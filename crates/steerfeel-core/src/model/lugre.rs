@@ -1,0 +1,315 @@
+//! The LuGre friction law of the worm contact (Canudas de Wit, Olsson, Astrom, Lischinsky 1995,
+//! "A new model for control of systems with friction", IEEE TAC 40(3)) and the drive part that
+//! uses it in place of the tanh law of Eq. 3.26.
+//!
+//! Normalised by the normal force F_N of Eq. 3.23, the law gives the signed friction coefficient
+//! of Eqs. 3.20 to 3.25 from the sliding velocity v along the thread (the velocity of the tanh
+//! law, see [`crate::WormContact::sliding_velocity`]) and the bristle deflection z [m]:
+//!
+//! ```text
+//! g(v)  = mu_c + (mu_s - mu_c) exp(-(v / v_s)^2)          (the Stribeck curve)
+//! dz/dt = v - sigma_0 |v| z / g(v)
+//! mu    = sigma_0 z + sigma_1 dz/dt + sigma_2 v
+//! ```
+//!
+//! In steady sliding z settles at `sgn(v) g(v) / sigma_0` and `mu = sgn(v) g(v) + sigma_2 v`;
+//! a force below `mu_s F_N` deflects the bristles (presliding, `|z| <= mu_s / sigma_0` from
+//! rest) but does not make the contact slide.
+
+use crate::math;
+use crate::model::parts::{port, Part};
+use crate::model::worm::WormContact;
+use crate::params::{LuGre, Motor, WormDrive};
+use crate::ports::{Port, PortValues};
+
+/// The LuGre law with its parameters ([`LuGre`]), ready for the right-hand side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LuGreFriction {
+    static_friction: f64,
+    coulomb_friction: f64,
+    /// 1 / v_s [s/m].
+    inv_stribeck_speed: f64,
+    bristle_stiffness: f64,
+    bristle_damping: f64,
+    viscous_friction: f64,
+}
+
+/// The law at one `(v, z)`: the bristles' rate and the friction coefficient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LuGreOutput {
+    /// dz/dt [m/s].
+    pub deflection_rate: f64,
+    /// The signed friction coefficient `sigma_0 z + sigma_1 dz/dt + sigma_2 v` [-].
+    pub coefficient: f64,
+}
+
+/// Partial derivatives of [`LuGreOutput`] by the sliding velocity v and the deflection z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LuGrePartials {
+    /// d(dz/dt)/dv [-].
+    pub rate_by_velocity: f64,
+    /// d(dz/dt)/dz [1/s].
+    pub rate_by_deflection: f64,
+    /// d mu / dv [s/m].
+    pub coefficient_by_velocity: f64,
+    /// d mu / dz [1/m].
+    pub coefficient_by_deflection: f64,
+}
+
+impl LuGreFriction {
+    /// The law of the `[*.lugre]` parameters.
+    pub fn new(p: &LuGre) -> Self {
+        Self {
+            static_friction: p.static_friction,
+            coulomb_friction: p.coulomb_friction,
+            inv_stribeck_speed: 1.0 / p.stribeck_speed,
+            bristle_stiffness: p.bristle_stiffness,
+            bristle_damping: p.bristle_damping,
+            viscous_friction: p.viscous_friction,
+        }
+    }
+
+    /// The Stribeck curve `g(v) = mu_c + (mu_s - mu_c) exp(-(v / v_s)^2)` [-]: the friction
+    /// coefficient of steady sliding at v, without the viscous term.
+    #[inline(always)]
+    pub fn stribeck(&self, v: f64) -> f64 {
+        let r = v * self.inv_stribeck_speed;
+        self.coulomb_friction + (self.static_friction - self.coulomb_friction) * math::exp(-(r * r))
+    }
+
+    /// The bristles' rate and the friction coefficient at sliding velocity `v` [m/s] and
+    /// deflection `z` [m].
+    ///
+    /// Where g(v) = 0 (mu_s = mu_c = 0: no Coulomb or static friction) the bristles carry no
+    /// load: z is held (dz/dt = 0) and mu = sigma_2 v.
+    #[inline(always)]
+    pub fn evaluate(&self, v: f64, z: f64) -> LuGreOutput {
+        let g = self.stribeck(v);
+        if g > 0.0 {
+            let rate = v - self.bristle_stiffness * v.abs() * z / g;
+            LuGreOutput {
+                deflection_rate: rate,
+                coefficient: self.bristle_stiffness * z + self.bristle_damping * rate + self.viscous_friction * v,
+            }
+        } else {
+            LuGreOutput {
+                deflection_rate: 0.0,
+                coefficient: self.viscous_friction * v,
+            }
+        }
+    }
+
+    /// [`LuGreFriction::evaluate`] and its partial derivatives (`d|v|/dv` taken as 0 at v = 0).
+    #[inline(always)]
+    pub fn evaluate_with_partials(&self, v: f64, z: f64) -> (LuGreOutput, LuGrePartials) {
+        let out = self.evaluate(v, z);
+        let g = self.stribeck(v);
+        let partials = if g > 0.0 {
+            let r = v * self.inv_stribeck_speed;
+            // g'(v) = (mu_s - mu_c) exp(-r^2) (-2 r / v_s)
+            let dg = (self.static_friction - self.coulomb_friction)
+                * math::exp(-(r * r))
+                * (-2.0 * r * self.inv_stribeck_speed);
+            let sign = if v > 0.0 {
+                1.0
+            } else if v < 0.0 {
+                -1.0
+            } else {
+                0.0
+            };
+            let s0 = self.bristle_stiffness;
+            // d(|v| / g)/dv = (sgn(v) g - |v| g') / g^2
+            let rate_by_velocity = 1.0 - s0 * z * (sign * g - v.abs() * dg) / (g * g);
+            let rate_by_deflection = -s0 * v.abs() / g;
+            LuGrePartials {
+                rate_by_velocity,
+                rate_by_deflection,
+                coefficient_by_velocity: self.bristle_damping * rate_by_velocity + self.viscous_friction,
+                coefficient_by_deflection: s0 + self.bristle_damping * rate_by_deflection,
+            }
+        } else {
+            LuGrePartials {
+                rate_by_velocity: 0.0,
+                rate_by_deflection: 0.0,
+                coefficient_by_velocity: self.viscous_friction,
+                coefficient_by_deflection: 0.0,
+            }
+        };
+        (out, partials)
+    }
+
+    /// Static (breakaway) friction coefficient mu_s [-].
+    pub fn static_friction(&self) -> f64 {
+        self.static_friction
+    }
+
+    /// Coulomb friction coefficient mu_c [-].
+    pub fn coulomb_friction(&self) -> f64 {
+        self.coulomb_friction
+    }
+
+    /// Bristle stiffness sigma_0 [1/m].
+    pub fn bristle_stiffness(&self) -> f64 {
+        self.bristle_stiffness
+    }
+}
+
+/// The drive of [`crate::model::parts`] (motor, shaft, worm, worm drive contact: Eqs. 3.3-3.4,
+/// 3.8-3.9, 3.11-3.12 and T_cww in Eqs. 3.2 / 3.7 / 3.10) with the LuGre law in place of
+/// Eq. 3.26, and its bristle deflection as an internal state.
+///
+/// `WW`, `WG` and `EM` are the state indices of theta_ww, theta_wg and theta_em, `V` the offset
+/// to their rates, `Z` the index of the bristle deflection z.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LuGreDrive<const WW: usize, const WG: usize, const EM: usize, const V: usize, const Z: usize> {
+    pub motor: Motor,
+    pub contact: WormContact,
+    pub friction: LuGreFriction,
+}
+
+impl<const WW: usize, const WG: usize, const EM: usize, const V: usize, const Z: usize> LuGreDrive<WW, WG, EM, V, Z> {
+    const COLUMN: usize = WW;
+    const WORM: usize = WG;
+    const MOTOR_ANGLE: usize = EM;
+    const RATE: usize = V;
+    const DEFLECTION: usize = Z;
+
+    /// The part with its parameters; the contact and the law are derived here, once.
+    pub fn new(motor: Motor, worm_drive: &WormDrive, lugre: &LuGre) -> Self {
+        Self {
+            motor,
+            contact: WormContact::new(worm_drive),
+            friction: LuGreFriction::new(lugre),
+        }
+    }
+
+    /// The sliding velocity along the thread at `x` [m/s].
+    #[inline(always)]
+    fn sliding_velocity<const N: usize>(&self, x: &[f64; N]) -> f64 {
+        self.contact
+            .sliding_velocity(x[Self::WORM + Self::RATE], x[Self::COLUMN + Self::RATE])
+    }
+}
+
+impl<
+        const N: usize,
+        U: PortValues,
+        const WW: usize,
+        const WG: usize,
+        const EM: usize,
+        const V: usize,
+        const Z: usize,
+    > Part<N, U> for LuGreDrive<WW, WG, EM, V, Z>
+{
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
+        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
+        let m = &self.motor;
+        let lugre = self.friction.evaluate(self.sliding_velocity(x), x[Self::DEFLECTION]);
+        // Eqs. 3.22 to 3.28 with the LuGre coefficient in place of sgn(v) mu of Eq. 3.26.
+        let tc = self.contact.torques_with_friction(x[wg], x[ww], lugre.coefficient);
+        // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
+        let shaft = m.shaft_stiffness * (x[em] - x[wg]) + m.shaft_damping * (x[em + v] - x[wg + v]);
+        // Eq. 3.2 / 3.7 / 3.10: + T_cww
+        f[ww] += tc.on_wheel;
+        // Eq. 3.3 / 3.8 / 3.11: shaft + T_cwg
+        f[wg] = shaft + tc.on_worm;
+        // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
+        f[em] = port(u, Port::MotorTorque) - shaft - m.damping * x[em + v];
+    }
+
+    fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (ww, wg, em, v, z) = (
+            Self::COLUMN,
+            Self::WORM,
+            Self::MOTOR_ANGLE,
+            Self::RATE,
+            Self::DEFLECTION,
+        );
+        let (lugre, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
+        let (_, cj, by_mu) = self
+            .contact
+            .torques_with_friction_jacobian(x[wg], x[ww], lugre.coefficient);
+        // v = p omega_wg + q omega_ww (the sliding velocity); mu = mu(v, z).
+        let (p, q) = (
+            self.contact.worm_radius() * self.contact.cos_gamma(),
+            self.contact.wheel_radius() * self.contact.sin_gamma(),
+        );
+        let [wg_a, ww_a, _, _] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww) at fixed mu
+        let [wg_b, ww_b, _, _] = cj.on_wheel; // d T_cww / d(theta_wg, theta_ww)
+        let (worm_v, wheel_v) = (
+            by_mu.on_worm * d.coefficient_by_velocity,
+            by_mu.on_wheel * d.coefficient_by_velocity,
+        );
+        let (kms, cms) = (self.motor.shaft_stiffness, self.motor.shaft_damping);
+        // T_cww on the column (Eqs. 3.2, 3.7, 3.10)
+        jf[ww][ww] += ww_b;
+        jf[ww][wg] += wg_b;
+        jf[ww][ww + v] += wheel_v * q;
+        jf[ww][wg + v] += wheel_v * p;
+        jf[ww][z] += by_mu.on_wheel * d.coefficient_by_deflection;
+        // Eqs. 3.3, 3.8, 3.11
+        jf[wg][ww] += ww_a;
+        jf[wg][wg] += -kms + wg_a;
+        jf[wg][em] += kms;
+        jf[wg][ww + v] += worm_v * q;
+        jf[wg][wg + v] += -cms + worm_v * p;
+        jf[wg][em + v] += cms;
+        jf[wg][z] += by_mu.on_worm * d.coefficient_by_deflection;
+        // Eqs. 3.4, 3.9, 3.12
+        jf[em][wg] += kms;
+        jf[em][em] -= kms;
+        jf[em][wg + v] += cms;
+        jf[em][em + v] += -cms - self.motor.damping;
+    }
+
+    fn input_rate(&self, du: &U, f: &mut [f64; N]) {
+        f[Self::MOTOR_ANGLE] += port(du, Port::MotorTorque);
+    }
+
+    fn potential_energy(&self, x: &[f64; N]) -> f64 {
+        let twist = x[Self::MOTOR_ANGLE] - x[Self::WORM];
+        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+    }
+
+    /// The dampers' power and the power the LuGre friction takes from the mechanics,
+    /// `mu F_N v`: the bristles give back, in presliding, part of what they took, so unlike the
+    /// tanh law's this term can be briefly negative.
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let v = Self::RATE;
+        let (w_em, w_wg) = (x[Self::MOTOR_ANGLE + v], x[Self::WORM + v]);
+        let slip = w_em - w_wg;
+        let sliding = self.sliding_velocity(x);
+        let mu = self.friction.evaluate(sliding, x[Self::DEFLECTION]).coefficient;
+        self.motor.shaft_damping * slip * slip
+            + self.motor.damping * w_em * w_em
+            + self
+                .contact
+                .friction_power_with(x[Self::WORM], x[Self::COLUMN], sliding, mu)
+    }
+
+    fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
+        port(u, Port::MotorTorque) * x[Self::MOTOR_ANGLE + Self::RATE]
+    }
+
+    #[inline(always)]
+    fn internal_rates(&self, x: &[f64; N], dx: &mut [f64; N]) {
+        dx[Self::DEFLECTION] = self
+            .friction
+            .evaluate(self.sliding_velocity(x), x[Self::DEFLECTION])
+            .deflection_rate;
+    }
+
+    fn internal_jacobian(&self, x: &[f64; N], jac: &mut [[f64; N]; N]) {
+        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, Self::DEFLECTION);
+        let (_, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
+        let (p, q) = (
+            self.contact.worm_radius() * self.contact.cos_gamma(),
+            self.contact.wheel_radius() * self.contact.sin_gamma(),
+        );
+        jac[z] = [0.0; N];
+        jac[z][wg + v] = d.rate_by_velocity * p;
+        jac[z][ww + v] = d.rate_by_velocity * q;
+        jac[z][z] = d.rate_by_deflection;
+    }
+}
