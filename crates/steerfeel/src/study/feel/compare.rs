@@ -10,7 +10,8 @@ use steerfeel_core::{CarParams, HwaStrategy, SolverConfig, SystemKind};
 use crate::error::{Error, Result};
 use crate::study::feel::manoeuvre::{Manoeuvre, ManoeuvrePlan};
 use crate::study::feel::metrics::{
-    difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures, WeaveSeries,
+    difference_pct, floors, line_slope, pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking,
+    WeaveFigures, WeaveSeries,
 };
 use crate::study::feel::run::{run_eps_car, run_sbw_car, CarHistory, LoopOutcome, SbwOptions};
 use crate::Parameters;
@@ -192,7 +193,7 @@ fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
         inside.iter().copied().filter(|&k| keep(k)).map(|k| v[k]).collect()
     };
     let all = |_: usize| true;
-    let steering_stiffness = least_squares_slope(
+    let steering_stiffness = line_slope(
         &pick(&h.steering_wheel_angle, &all),
         &pick(&h.steering_wheel_torque, &all),
     )
@@ -202,7 +203,7 @@ fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
     })?;
     let torque_gradient = if plan.speed > 0.0 {
         let on_ramp = |k: usize| (0.5..3.5).contains(&h.lateral_acceleration[k].abs());
-        least_squares_slope(
+        line_slope(
             &pick(&h.lateral_acceleration, &on_ramp),
             &pick(&h.steering_wheel_torque, &on_ramp),
         )
@@ -218,36 +219,26 @@ fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
     }))
 }
 
-/// The slope of the least-squares line through `(x, y)`; `None` for fewer than 3 points or an
-/// `x` that does not vary.
-fn least_squares_slope(x: &[f64], y: &[f64]) -> Option<f64> {
-    let n = x.len() as f64;
-    if x.len() < 3 {
-        return None;
-    }
-    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-    let sxx: f64 = x.iter().map(|a| (a - mx) * (a - mx)).sum();
-    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - mx) * (b - my)).sum();
-    (sxx > 0.0).then(|| sxy / sxx)
-}
-
-/// 100 (b - a) / |a|, `None` where |a| is below `floor`.
-fn pct(a: f64, b: f64, floor: f64) -> Option<f64> {
-    (a.abs() >= floor).then(|| 100.0 * (b - a) / a.abs())
-}
-
 fn differences(eps: &Figures, sbw: &Figures) -> Option<Differences> {
     Some(match (eps, sbw) {
         (Figures::Weave(a), Figures::Weave(b)) => Differences::Weave(difference_pct(a, b)),
         (Figures::Sweep(a), Figures::Sweep(b)) => Differences::Sweep(SweepDifferences {
-            peak_steering_wheel_torque: pct(a.peak_steering_wheel_torque, b.peak_steering_wheel_torque, 0.05),
-            peak_steering_wheel_angle: pct(a.peak_steering_wheel_angle, b.peak_steering_wheel_angle, 1.745e-3),
-            peak_lateral_acceleration: pct(a.peak_lateral_acceleration, b.peak_lateral_acceleration, 0.05),
+            peak_steering_wheel_torque: pct(
+                a.peak_steering_wheel_torque,
+                b.peak_steering_wheel_torque,
+                floors::TORQUE,
+            ),
+            peak_steering_wheel_angle: pct(a.peak_steering_wheel_angle, b.peak_steering_wheel_angle, floors::ANGLE),
+            peak_lateral_acceleration: pct(
+                a.peak_lateral_acceleration,
+                b.peak_lateral_acceleration,
+                floors::ACCELERATION,
+            ),
             torque_gradient: a
                 .torque_gradient
                 .zip(b.torque_gradient)
-                .and_then(|(x, y)| pct(x, y, 0.05)),
-            steering_stiffness: pct(a.steering_stiffness, b.steering_stiffness, 0.5),
+                .and_then(|(x, y)| pct(x, y, floors::GRADIENT)),
+            steering_stiffness: pct(a.steering_stiffness, b.steering_stiffness, floors::STIFFNESS),
         }),
         _ => return None,
     })

@@ -212,14 +212,29 @@ pub fn weave_figures(series: &WeaveSeries<'_>, window: AnalysisWindow) -> Result
     })
 }
 
+/// The floors below which a figure's difference in % says nothing (see [`FigureDifferences`]),
+/// shared by every figure table of the comparison.
+pub(super) mod floors {
+    /// Torques [N m] (a torque sensor's resolution).
+    pub const TORQUE: f64 = 0.05;
+    /// Torque gradients [N m/(m/s^2)].
+    pub const GRADIENT: f64 = 0.05;
+    /// Lateral accelerations [m/s^2] (an accelerometer's resolution).
+    pub const ACCELERATION: f64 = 0.05;
+    /// Steering stiffnesses [N m/rad].
+    pub const STIFFNESS: f64 = 0.5;
+    /// Angles [rad] (0.1 deg, an angle sensor's resolution).
+    pub const ANGLE: f64 = 1.745e-3;
+}
+
+/// 100 (sbw - eps) / |eps| [%], `None` where |eps| is below `floor`.
+pub(super) fn pct(eps: f64, sbw: f64, floor: f64) -> Option<f64> {
+    (eps.abs() >= floor).then(|| 100.0 * (sbw - eps) / eps.abs())
+}
+
 /// 100 (sbw - eps) / |eps| for every figure, `None` by the floors of [`FigureDifferences`].
 pub fn difference_pct(eps: &WeaveFigures, sbw: &WeaveFigures) -> FigureDifferences {
-    const TORQUE: f64 = 0.05; // N m
-    const GRADIENT: f64 = 0.05; // N m/(m/s^2)
-    const ACCELERATION: f64 = 0.05; // m/s^2
-    const STIFFNESS: f64 = 0.5; // N m/rad
-    const ANGLE: f64 = 1.745e-3; // rad, 0.1 deg
-    let pct = |e: f64, s: f64, floor: f64| (e.abs() >= floor).then(|| 100.0 * (s - e) / e.abs());
+    use floors::{ACCELERATION, ANGLE, GRADIENT, STIFFNESS, TORQUE};
     let pct_opt = |e: Option<f64>, s: Option<f64>, floor: f64| pct(e?, s?, floor);
     FigureDifferences {
         torque_at_0g: pct(eps.torque_at_0g, sbw.torque_at_0g, TORQUE),
@@ -502,7 +517,7 @@ fn mean_slope(slopes: &[Option<f64>]) -> Option<f64> {
 }
 
 /// The slope of the least-squares line y = a + b x (`None` below 3 points or with x constant).
-fn line_slope(x: &[f64], y: &[f64]) -> Option<f64> {
+pub(super) fn line_slope(x: &[f64], y: &[f64]) -> Option<f64> {
     let n = x.len() as f64;
     let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
     let sxx: f64 = x.iter().map(|v| (v - mx) * (v - mx)).sum();
