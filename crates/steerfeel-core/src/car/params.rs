@@ -120,80 +120,57 @@ section! {
     }
 }
 
-/// Every parameter of the closed-loop cars beside the steering systems' (`params/car.toml`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct CarParams {
-    /// `[eps.assist]`
-    pub assist: Assist,
-    /// `[vehicle]`
-    pub vehicle: Vehicle,
-    /// `[standstill]`
-    pub standstill: Standstill,
-    /// `[end_stop]`
-    pub end_stop: EndStop,
-    /// `[sbw.ratio]`
-    pub ratio: Ratio,
-    /// `[sbw.bus]`
-    pub bus: Bus,
-    /// `[sbw.hwa_controller]`
-    pub hwa_controller: HwaController,
-    /// `[sbw.rwa_controller]`
-    pub rwa_controller: RwaController,
-    /// `[sbw.rack_force_feedback]`
-    pub rack_force_feedback: RackForceFeedback,
-    /// `[driver]`
-    pub driver: Driver,
+/// Declares [`CarParams`] from one list of its tables (field, type, TOML table), so the struct,
+/// the table names and the by-name access cannot disagree.
+macro_rules! car_params {
+    ($($field:ident: $ty:ty = $table:literal,)*) => {
+        /// Every parameter of the closed-loop cars beside the steering systems'
+        /// (`params/car.toml`).
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct CarParams {
+            $(
+                #[doc = concat!("`[", $table, "]`")]
+                pub $field: $ty,
+            )*
+        }
+
+        impl CarParams {
+            /// The tables, as the file writes them (`eps.assist`, `vehicle`, ...), in file order.
+            pub const TABLES: &'static [&'static str] = &[$($table),*];
+
+            /// The section of the table named `table` (one of [`CarParams::TABLES`]).
+            pub fn section(&self, table: &str) -> Option<&dyn Section> {
+                match table {
+                    $($table => Some(&self.$field),)*
+                    _ => None,
+                }
+            }
+
+            /// Mutable access to the section of the table named `table`.
+            pub fn section_mut(&mut self, table: &str) -> Option<&mut dyn Section> {
+                match table {
+                    $($table => Some(&mut self.$field),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+car_params! {
+    assist: Assist = "eps.assist",
+    vehicle: Vehicle = "vehicle",
+    standstill: Standstill = "standstill",
+    end_stop: EndStop = "end_stop",
+    ratio: Ratio = "sbw.ratio",
+    bus: Bus = "sbw.bus",
+    hwa_controller: HwaController = "sbw.hwa_controller",
+    rwa_controller: RwaController = "sbw.rwa_controller",
+    rack_force_feedback: RackForceFeedback = "sbw.rack_force_feedback",
+    driver: Driver = "driver",
 }
 
 impl CarParams {
-    /// The tables, as the file writes them (`eps.assist`, `vehicle`, ...), in file order.
-    pub const TABLES: [&'static str; 10] = [
-        "eps.assist",
-        "vehicle",
-        "standstill",
-        "end_stop",
-        "sbw.ratio",
-        "sbw.bus",
-        "sbw.hwa_controller",
-        "sbw.rwa_controller",
-        "sbw.rack_force_feedback",
-        "driver",
-    ];
-
-    /// The section of the table named `table` (one of [`CarParams::TABLES`]).
-    pub fn section(&self, table: &str) -> Option<&dyn Section> {
-        Some(match table {
-            "eps.assist" => &self.assist,
-            "vehicle" => &self.vehicle,
-            "standstill" => &self.standstill,
-            "end_stop" => &self.end_stop,
-            "sbw.ratio" => &self.ratio,
-            "sbw.bus" => &self.bus,
-            "sbw.hwa_controller" => &self.hwa_controller,
-            "sbw.rwa_controller" => &self.rwa_controller,
-            "sbw.rack_force_feedback" => &self.rack_force_feedback,
-            "driver" => &self.driver,
-            _ => return None,
-        })
-    }
-
-    /// Mutable access to the section of the table named `table`.
-    pub fn section_mut(&mut self, table: &str) -> Option<&mut dyn Section> {
-        Some(match table {
-            "eps.assist" => &mut self.assist,
-            "vehicle" => &mut self.vehicle,
-            "standstill" => &mut self.standstill,
-            "end_stop" => &mut self.end_stop,
-            "sbw.ratio" => &mut self.ratio,
-            "sbw.bus" => &mut self.bus,
-            "sbw.hwa_controller" => &mut self.hwa_controller,
-            "sbw.rwa_controller" => &mut self.rwa_controller,
-            "sbw.rack_force_feedback" => &mut self.rack_force_feedback,
-            "driver" => &mut self.driver,
-            _ => return None,
-        })
-    }
-
     /// The road's parameters (`[vehicle]`, `[standstill]`, `[end_stop]`).
     pub fn road(&self) -> RoadParams {
         RoadParams {
