@@ -29,7 +29,7 @@ fn car_arg(car: Option<std::path::PathBuf>) -> PyResult<CarParams> {
 }
 
 fn strategy_arg(name: &str) -> PyResult<HwaStrategy> {
-    HwaStrategy::ALL.into_iter().find(|s| s.name() == name).ok_or_else(|| {
+    HwaStrategy::from_name(name).ok_or_else(|| {
         bad_input(format!(
             "strategy = {name:?}: expected one of emulation, scale, rack-force"
         ))

@@ -49,12 +49,7 @@ fn strategy_parser() -> impl TypedValueParser<Value = HwaStrategy> {
             HwaStrategy::RackForce => "the industrial baseline: the rack force's pinion torque times a gain, plus damping",
         })
     }))
-    .map(|name| {
-        HwaStrategy::ALL
-            .into_iter()
-            .find(|s| s.name() == name)
-            .expect("one of the possible values")
-    })
+    .map(|name| HwaStrategy::from_name(&name).expect("one of the possible values"))
 }
 
 /// Options of `steerfeel feel`.

@@ -119,6 +119,11 @@ impl HwaStrategy {
             HwaStrategy::RackForce => "rack-force",
         }
     }
+
+    /// The strategy called `name` (as [`HwaStrategy::name`] writes it), if there is one.
+    pub fn from_name(name: &str) -> Option<HwaStrategy> {
+        HwaStrategy::ALL.into_iter().find(|s| s.name() == name)
+    }
 }
 
 /// What the HWA's controller reads at a tick (ideal sensors: the plant's values).
