@@ -67,7 +67,7 @@ pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
 pub use model::lugre::{LuGreFriction, LuGreOutput, LuGrePartials};
 pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
-pub use model::{Eps, EpsLuGre, Hwa, HwaLuGre, Rwa, RwaLuGre, SystemKind};
+pub use model::{Eps, FrictionModel, Hwa, Rwa, SystemKind, TanhFriction};
 pub use params::{
     Column, Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, FrictionLaw, HwaParams, LuGre, Motor, Rack,
     RwaParams, Section, SteeringWheel, TorsionBar, UnknownFrictionLaw, Worm, WormDrive,

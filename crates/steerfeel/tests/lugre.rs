@@ -9,9 +9,9 @@ mod common;
 use common::Audited;
 use steerfeel::matching::emulation_data;
 use steerfeel::{
-    hwa_trajectory, match_eps, reference_trajectory, simulate, simulate_kind, Dopri5, EnergyAudit, Eps, EpsLuGre,
-    FrictionLaw, Hwa, HwaLuGre, InputSource, Inputs, LuGre, LuGreFriction, MatchConfig, Parameters, Rk4, Rodas4, Rwa,
-    RwaLuGre, Sampling, Signal, SolverConfig, Strategy, System, SystemKind, Trajectory, WormContact, EMBEDDED_TOML,
+    hwa_trajectory, match_eps, reference_trajectory, simulate, simulate_kind, Dopri5, EnergyAudit, Eps, FrictionLaw,
+    Hwa, InputSource, Inputs, LuGre, LuGreFriction, MatchConfig, Parameters, Rk4, Rodas4, Rwa, Sampling, Signal,
+    SolverConfig, Strategy, System, SystemKind, Trajectory, WormContact, EMBEDDED_TOML,
 };
 
 /// A small deterministic generator (xorshift64*), so the random states are reproducible.
@@ -131,13 +131,19 @@ fn below_breakaway_the_lugre_worm_sticks_and_the_tanh_worm_creeps() {
         interval: 1e-3,
     };
     let solver = Dopri5::new(1e-8, 1e-12).unwrap();
-    let stuck = simulate(&HwaLuGre::new(p.hwa, lugre), &torque, solver, sampling).unwrap();
+    let stuck = simulate(
+        &Hwa::with_friction(p.hwa, LuGreFriction::new(&lugre)),
+        &torque,
+        solver,
+        sampling,
+    )
+    .unwrap();
     let creeping = simulate(&Hwa::new(p.hwa), &torque, solver, sampling).unwrap();
     let z_max = lugre.static_friction / lugre.bristle_stiffness;
     // The column turns with the presliding along the thread, plus the flank compliance under
     // F_C = mu F_N tan(gamma) / cos(beta) (dh = F_C / 2 k_c, 1e-8 m here): 10 % margin.
     let column_bound = 1.1 * z_max * contact.sin_gamma() / contact.wheel_radius();
-    let z = stuck.column(HwaLuGre::BRISTLE_DEFLECTION);
+    let z = stuck.column(Hwa::BRISTLE_DEFLECTION);
     let peak_z = z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(
         peak_z <= z_max,
@@ -166,7 +172,7 @@ fn below_breakaway_the_lugre_worm_sticks_and_the_tanh_worm_creeps() {
 fn a_slow_ramp_breaks_away_near_the_static_friction() {
     let lugre = LuGre::default();
     let p = lugre_params(lugre);
-    let model = HwaLuGre::new(p.hwa, lugre);
+    let model = Hwa::with_friction(p.hwa, LuGreFriction::new(&lugre));
     let contact = *model.contact();
     let t_b = breakaway_torque(&contact, lugre.static_friction);
     let rate = t_b / 2.0; // 2 s from 0 to the breakaway torque: quasi-static for these modes
@@ -180,7 +186,7 @@ fn a_slow_ramp_breaks_away_near_the_static_friction() {
         interval: 1e-4,
     };
     let traj = simulate(&model, &torque, Dopri5::new(1e-8, 1e-12).unwrap(), sampling).unwrap();
-    let z = traj.column(HwaLuGre::BRISTLE_DEFLECTION);
+    let z = traj.column(Hwa::BRISTLE_DEFLECTION);
     let peak = (0..z.len())
         .max_by(|&a, &b| z[a].abs().total_cmp(&z[b].abs()))
         .expect("samples");
@@ -254,15 +260,33 @@ fn without_friction_the_lugre_models_are_the_tanh_models() {
         let pairs = [
             (
                 simulate(&Eps::new(p.eps), &inputs, solver, sampling).unwrap(),
-                simulate(&EpsLuGre::new(p.eps, off), &inputs, solver, sampling).unwrap(),
+                simulate(
+                    &Eps::with_friction(p.eps, LuGreFriction::new(&off)),
+                    &inputs,
+                    solver,
+                    sampling,
+                )
+                .unwrap(),
             ),
             (
                 simulate(&Hwa::new(p.hwa), &hwa_inputs, solver, sampling).unwrap(),
-                simulate(&HwaLuGre::new(p.hwa, off), &hwa_inputs, solver, sampling).unwrap(),
+                simulate(
+                    &Hwa::with_friction(p.hwa, LuGreFriction::new(&off)),
+                    &hwa_inputs,
+                    solver,
+                    sampling,
+                )
+                .unwrap(),
             ),
             (
                 simulate(&Rwa::new(p.rwa), &rwa_inputs, solver, sampling).unwrap(),
-                simulate(&RwaLuGre::new(p.rwa, off), &rwa_inputs, solver, sampling).unwrap(),
+                simulate(
+                    &Rwa::with_friction(p.rwa, LuGreFriction::new(&off)),
+                    &rwa_inputs,
+                    solver,
+                    sampling,
+                )
+                .unwrap(),
             ),
         ];
         for (tanh, lugre) in &pairs {
@@ -363,9 +387,9 @@ fn analytic_jacobians_match_finite_differences() {
     };
     for lugre in [LuGre::default(), stiff] {
         let (eps, hwa, rwa) = (
-            EpsLuGre::new(p.eps, lugre),
-            HwaLuGre::new(p.hwa, lugre),
-            RwaLuGre::new(p.rwa, lugre),
+            Eps::with_friction(p.eps, LuGreFriction::new(&lugre)),
+            Hwa::with_friction(p.hwa, LuGreFriction::new(&lugre)),
+            Rwa::with_friction(p.rwa, LuGreFriction::new(&lugre)),
         );
         let z_max = lugre.static_friction / lugre.bristle_stiffness;
         for _ in 0..100 {
@@ -395,8 +419,8 @@ fn the_lugre_eps_balances_its_energy() {
         },
         rack_force: Signal::Zero,
     };
-    let model = EpsLuGre::new(p.eps, LuGre::default());
-    let audited: Audited<'_, EpsLuGre, Inputs, 11, 14> = Audited::new(&model, &inputs);
+    let model = Eps::with_friction(p.eps, LuGreFriction::new(&LuGre::default()));
+    let audited: Audited<'_, Eps<LuGreFriction>, Inputs, 11, 14> = Audited::new(&model, &inputs);
     let x = audited.run(Rk4::new(2e-6).unwrap(), 0.3);
     let mut state = [0.0; 11];
     state.copy_from_slice(&x[..11]);
@@ -537,9 +561,15 @@ fn the_dispatch_builds_the_lugre_models() {
         assert_eq!(tanh.names(), kind.state_names());
     }
     let eps = reference_trajectory(&p, &solver, sampling).unwrap();
-    assert_eq!(eps.names(), &EpsLuGre::STATE_NAMES);
+    assert_eq!(
+        eps.names(),
+        &Eps::with_friction(p.eps, LuGreFriction::new(&LuGre::default())).state_names()
+    );
     let hwa = hwa_trajectory(&p, 1.0, &solver, sampling).unwrap();
-    assert_eq!(hwa.names(), &HwaLuGre::STATE_NAMES);
+    assert_eq!(
+        hwa.names(),
+        &Hwa::with_friction(p.hwa, LuGreFriction::new(&LuGre::default())).state_names()
+    );
     // An hwa override picks the HWA's law alone.
     let mut mixed = p.clone();
     mixed.set_friction_law(SystemKind::Hwa, FrictionLaw::Tanh);

@@ -1,6 +1,6 @@
 //! The LuGre friction law of the worm contact (Canudas de Wit, Olsson, Astrom, Lischinsky 1995,
-//! "A new model for control of systems with friction", IEEE TAC 40(3)) and the drive part that
-//! uses it in place of the tanh law of Eq. 3.26.
+//! "A new model for control of systems with friction", IEEE TAC 40(3)) and the worm mesh with it
+//! in place of the tanh law of Eq. 3.26.
 //!
 //! Normalised by the normal force F_N of Eq. 3.23, the law gives the signed friction coefficient
 //! of Eqs. 3.20 to 3.25 from the sliding velocity v along the thread (the velocity of the tanh
@@ -15,12 +15,14 @@
 //! In steady sliding z settles at `sgn(v) g(v) / sigma_0` and `mu = sgn(v) g(v) + sigma_2 v`;
 //! a force below `mu_s F_N` deflects the bristles (presliding, `|z| <= mu_s / sigma_0` from
 //! rest) but does not make the contact slide.
+//!
+//! The law is a [`super::friction::FrictionModel`]: `Eps<LuGreFriction>` (and the HWA's, the
+//! RWA's) are the tanh models' parts with this mesh, z their last state.
 
 use crate::math;
-use crate::model::parts::{port, Part};
-use crate::model::worm::WormContact;
-use crate::params::{LuGre, Motor, WormDrive};
-use crate::ports::{Port, PortValues};
+use crate::model::parts::{Part, WormMesh};
+use crate::params::LuGre;
+use crate::ports::PortValues;
 
 /// The LuGre law with its parameters ([`LuGre`]), ready for the right-hand side.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,162 +156,91 @@ impl LuGreFriction {
     }
 }
 
-/// The drive of [`crate::model::parts`] (motor, shaft, worm, worm drive contact: Eqs. 3.3-3.4,
-/// 3.8-3.9, 3.11-3.12 and T_cww in Eqs. 3.2 / 3.7 / 3.10) with the LuGre law in place of
-/// Eq. 3.26, and its bristle deflection as an internal state.
-///
-/// `WW`, `WG` and `EM` are the state indices of theta_ww, theta_wg and theta_em, `V` the offset
-/// to their rates, `Z` the index of the bristle deflection z.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct LuGreDrive<const WW: usize, const WG: usize, const EM: usize, const V: usize, const Z: usize> {
-    pub motor: Motor,
-    pub contact: WormContact,
-    pub friction: LuGreFriction,
-}
-
-impl<const WW: usize, const WG: usize, const EM: usize, const V: usize, const Z: usize> LuGreDrive<WW, WG, EM, V, Z> {
-    const COLUMN: usize = WW;
-    const WORM: usize = WG;
-    const MOTOR_ANGLE: usize = EM;
-    const RATE: usize = V;
-    const DEFLECTION: usize = Z;
-
-    /// The part with its parameters; the contact and the law are derived here, once.
-    pub fn new(motor: Motor, worm_drive: &WormDrive, lugre: &LuGre) -> Self {
-        Self {
-            motor,
-            contact: WormContact::new(worm_drive),
-            friction: LuGreFriction::new(lugre),
-        }
-    }
-
-    /// The sliding velocity along the thread at `x` [m/s].
-    #[inline(always)]
-    fn sliding_velocity<const N: usize>(&self, x: &[f64; N]) -> f64 {
-        self.contact
-            .sliding_velocity(x[Self::WORM + Self::RATE], x[Self::COLUMN + Self::RATE])
-    }
-}
-
-impl<
-        const N: usize,
-        U: PortValues,
-        const WW: usize,
-        const WG: usize,
-        const EM: usize,
-        const V: usize,
-        const Z: usize,
-    > Part<N, U> for LuGreDrive<WW, WG, EM, V, Z>
+/// The worm mesh with the LuGre law in place of Eq. 3.26 (Eqs. 3.16 to 3.25, 3.27, 3.28 under
+/// the LuGre coefficient), its bristle deflection z the model's last state (index `N - 1`).
+impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: usize> Part<N, U>
+    for WormMesh<WW, WG, V, LuGreFriction>
 {
     #[inline(always)]
-    fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
-        let m = &self.motor;
-        let lugre = self.friction.evaluate(self.sliding_velocity(x), x[Self::DEFLECTION]);
+    fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
+        let (ww, wg) = (Self::COLUMN, Self::WORM);
+        let lugre = self.friction.evaluate(self.sliding_velocity(x), x[N - 1]);
         // Eqs. 3.22 to 3.28 with the LuGre coefficient in place of sgn(v) mu of Eq. 3.26.
         let tc = self.contact.torques_with_friction(x[wg], x[ww], lugre.coefficient);
-        // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
-        let shaft = m.shaft_stiffness * (x[em] - x[wg]) + m.shaft_damping * (x[em + v] - x[wg + v]);
         // Eq. 3.2 / 3.7 / 3.10: + T_cww
         f[ww] += tc.on_wheel;
-        // Eq. 3.3 / 3.8 / 3.11: shaft + T_cwg
-        f[wg] = shaft + tc.on_worm;
-        // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
-        f[em] = port(u, Port::MotorTorque) - shaft - m.damping * x[em + v];
+        // Eq. 3.3 / 3.8 / 3.11: + T_cwg
+        f[wg] += tc.on_worm;
     }
 
     fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, wg, em, v, z) = (
-            Self::COLUMN,
-            Self::WORM,
-            Self::MOTOR_ANGLE,
-            Self::RATE,
-            Self::DEFLECTION,
-        );
+        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, N - 1);
         let (lugre, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
         let (_, cj, by_mu) = self
             .contact
             .torques_with_friction_jacobian(x[wg], x[ww], lugre.coefficient);
         // v = p omega_wg + q omega_ww (the sliding velocity); mu = mu(v, z).
-        let (p, q) = (
-            self.contact.worm_radius() * self.contact.cos_gamma(),
-            self.contact.wheel_radius() * self.contact.sin_gamma(),
-        );
+        let (p, q) = self.velocity_levers();
         let [wg_a, ww_a, _, _] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww) at fixed mu
         let [wg_b, ww_b, _, _] = cj.on_wheel; // d T_cww / d(theta_wg, theta_ww)
         let (worm_v, wheel_v) = (
             by_mu.on_worm * d.coefficient_by_velocity,
             by_mu.on_wheel * d.coefficient_by_velocity,
         );
-        let (kms, cms) = (self.motor.shaft_stiffness, self.motor.shaft_damping);
         // T_cww on the column (Eqs. 3.2, 3.7, 3.10)
         jf[ww][ww] += ww_b;
         jf[ww][wg] += wg_b;
         jf[ww][ww + v] += wheel_v * q;
         jf[ww][wg + v] += wheel_v * p;
         jf[ww][z] += by_mu.on_wheel * d.coefficient_by_deflection;
-        // Eqs. 3.3, 3.8, 3.11
+        // T_cwg on the worm (Eqs. 3.3, 3.8, 3.11)
         jf[wg][ww] += ww_a;
-        jf[wg][wg] += -kms + wg_a;
-        jf[wg][em] += kms;
+        jf[wg][wg] += wg_a;
         jf[wg][ww + v] += worm_v * q;
-        jf[wg][wg + v] += -cms + worm_v * p;
-        jf[wg][em + v] += cms;
+        jf[wg][wg + v] += worm_v * p;
         jf[wg][z] += by_mu.on_worm * d.coefficient_by_deflection;
-        // Eqs. 3.4, 3.9, 3.12
-        jf[em][wg] += kms;
-        jf[em][em] -= kms;
-        jf[em][wg + v] += cms;
-        jf[em][em + v] += -cms - self.motor.damping;
-    }
-
-    fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[Self::MOTOR_ANGLE] += port(du, Port::MotorTorque);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let twist = x[Self::MOTOR_ANGLE] - x[Self::WORM];
-        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+        self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
     }
 
-    /// The dampers' power and the power the LuGre friction takes from the mechanics,
-    /// `mu F_N v`: the bristles give back, in presliding, part of what they took, so unlike the
-    /// tanh law's this term can be briefly negative.
+    /// The power the LuGre friction takes from the mechanics, `mu F_N v`: the bristles give
+    /// back, in presliding, part of what they took, so unlike the tanh law's this term can be
+    /// briefly negative.
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = Self::RATE;
-        let (w_em, w_wg) = (x[Self::MOTOR_ANGLE + v], x[Self::WORM + v]);
-        let slip = w_em - w_wg;
         let sliding = self.sliding_velocity(x);
-        let mu = self.friction.evaluate(sliding, x[Self::DEFLECTION]).coefficient;
-        self.motor.shaft_damping * slip * slip
-            + self.motor.damping * w_em * w_em
-            + self
-                .contact
-                .friction_power_with(x[Self::WORM], x[Self::COLUMN], sliding, mu)
-    }
-
-    fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        port(u, Port::MotorTorque) * x[Self::MOTOR_ANGLE + Self::RATE]
+        let mu = self.friction.evaluate(sliding, x[N - 1]).coefficient;
+        self.contact
+            .friction_power_with(x[Self::WORM], x[Self::COLUMN], sliding, mu)
     }
 
     #[inline(always)]
     fn internal_rates(&self, x: &[f64; N], dx: &mut [f64; N]) {
-        dx[Self::DEFLECTION] = self
+        dx[N - 1] = self
             .friction
-            .evaluate(self.sliding_velocity(x), x[Self::DEFLECTION])
+            .evaluate(self.sliding_velocity(x), x[N - 1])
             .deflection_rate;
     }
 
     fn internal_jacobian(&self, x: &[f64; N], jac: &mut [[f64; N]; N]) {
-        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, Self::DEFLECTION);
+        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, N - 1);
         let (_, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
-        let (p, q) = (
-            self.contact.worm_radius() * self.contact.cos_gamma(),
-            self.contact.wheel_radius() * self.contact.sin_gamma(),
-        );
+        let (p, q) = self.velocity_levers();
         jac[z] = [0.0; N];
         jac[z][wg + v] = d.rate_by_velocity * p;
         jac[z][ww + v] = d.rate_by_velocity * q;
         jac[z][z] = d.rate_by_deflection;
+    }
+}
+
+impl<const WW: usize, const WG: usize, const V: usize> WormMesh<WW, WG, V, LuGreFriction> {
+    /// `(r_wg cos(gamma), r_ww sin(gamma))`: the sliding velocity per worm and per wheel rate.
+    #[inline(always)]
+    fn velocity_levers(&self) -> (f64, f64) {
+        (
+            self.contact.worm_radius() * self.contact.cos_gamma(),
+            self.contact.wheel_radius() * self.contact.sin_gamma(),
+        )
     }
 }

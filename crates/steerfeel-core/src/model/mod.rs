@@ -2,31 +2,37 @@
 //! [`parts`]: the column EPS (Eqs. 3.1 to 3.5), the SBW hand wheel actuator (Eqs. 3.6 to 3.9) and
 //! road wheel actuator (Eqs. 3.10 to 3.13), each with the worm drive contact of Eqs. 3.16 to 3.28.
 //!
-//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s). The LuGre
-//! variants ([`EpsLuGre`], [`HwaLuGre`], [`RwaLuGre`]) add the bristle deflection z [m] last.
+//! States are positions first, then velocities, in SI units (rad, m, rad/s, m/s). Each model is
+//! generic over its worm contact's friction law ([`FrictionModel`]): with [`TanhFriction`] (the
+//! paper's, the default) its states are the paper's; with [`crate::LuGreFriction`] the bristle
+//! deflection z [m] comes last.
 
 mod eps;
+pub(crate) mod friction;
 mod hwa;
 mod kind;
 pub(crate) mod lugre;
-mod lugre_models;
 pub(crate) mod parts;
 mod rwa;
 pub(crate) mod worm;
 
 pub use eps::Eps;
+pub use friction::{FrictionModel, TanhFriction};
 pub use hwa::Hwa;
 pub use kind::SystemKind;
-pub use lugre_models::{EpsLuGre, HwaLuGre, RwaLuGre};
 pub use rwa::Rwa;
 
-/// Implements [`crate::System`] and [`crate::EnergyAudit`] for a model struct with fields
-/// `params`, `inertia` and `inv_inertia` (one entry per degree of freedom), a `drive`, and the
-/// listed part fields, whose rows are summed in the order given; and its `params()` and
+/// Implements [`crate::System`] and [`crate::EnergyAudit`] of a model struct `$model<F>` for
+/// each friction law listed (`Law: number of states, "name"`), from its fields `params`,
+/// `inertia` and `inv_inertia` (one entry per degree of freedom) and the listed part fields,
+/// whose rows are summed in the order given (the mesh last among them); and its `params()` and
 /// `contact()` accessors.
 macro_rules! steering_model {
-    ($model:ident, $n:literal, $params:ty, $ports:ty, $name:literal, [$($part:ident),+ $(,)?]) => {
-        impl $model {
+    (
+        $model:ident, $params:ty, $ports:ty, $parts:tt,
+        $($law:ty: $n:literal, $name:literal, $names:expr);+ $(;)?
+    ) => {
+        impl<F: $crate::model::friction::FrictionModel> $model<F> {
             /// The parameters the model was built with.
             pub fn params(&self) -> &$params {
                 &self.params
@@ -34,11 +40,19 @@ macro_rules! steering_model {
 
             /// The worm drive contact derived from `params().worm_drive`.
             pub fn contact(&self) -> &$crate::WormContact {
-                &self.drive.contact
+                &self.mesh.contact
+            }
+
+            /// The friction law of its worm contact.
+            pub fn friction(&self) -> &F {
+                &self.mesh.friction
             }
         }
 
-        impl $crate::System<$n> for $model {
+        $( $crate::model::steering_model!(@law $model, $law, $n, $params, $ports, $name, $names, $parts); )+
+    };
+    (@law $model:ident, $law:ty, $n:literal, $params:ty, $ports:ty, $name:literal, $names:expr, [$($part:ident),+]) => {
+        impl $crate::System<$n> for $model<$law> {
             type Input = $ports;
 
             fn name(&self) -> &'static str {
@@ -46,7 +60,7 @@ macro_rules! steering_model {
             }
 
             fn state_names(&self) -> [&'static str; $n] {
-                Self::STATE_NAMES
+                $names
             }
 
             #[inline(always)]
@@ -75,7 +89,7 @@ macro_rules! steering_model {
             }
         }
 
-        impl $crate::EnergyAudit<$n> for $model {
+        impl $crate::EnergyAudit<$n> for $model<$law> {
             fn stored_energy(&self, x: &[f64; $n]) -> f64 {
                 $crate::model::parts::kinetic_energy(x, &self.inertia)
                     $( + $crate::model::parts::Part::<$n, $ports>::potential_energy(&self.$part, x) )+
@@ -96,3 +110,18 @@ macro_rules! steering_model {
     };
 }
 pub(crate) use steering_model;
+
+/// `names` with the LuGre bristle deflection `z` after them: the state names of a model with
+/// [`crate::LuGreFriction`] (`N = M + 1`).
+pub(crate) const fn with_bristle_deflection<const M: usize, const N: usize>(
+    names: [&'static str; M],
+) -> [&'static str; N] {
+    assert!(N == M + 1);
+    let mut out = ["z"; N];
+    let mut i = 0;
+    while i < M {
+        out[i] = names[i];
+        i += 1;
+    }
+    out
+}

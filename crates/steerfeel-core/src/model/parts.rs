@@ -7,6 +7,7 @@
 //! `d(rate_i)/dt = f_i / J_i`. Parts are added in a fixed order (hand wheel, rack, column damping,
 //! drive), so each sum is formed as the paper writes it.
 
+use crate::model::friction::TanhFriction;
 use crate::model::worm::WormContact;
 use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar, WormDrive};
 use crate::ports::{Port, PortValues};
@@ -222,67 +223,49 @@ impl<const N: usize, U: PortValues, const WW: usize, const V: usize> Part<N, U> 
     }
 }
 
-/// The motor, its shaft, the worm and the worm drive contact: Eqs. 3.3-3.4 (3.8-3.9,
-/// 3.11-3.12), and the contact torque T_cww on the column in Eqs. 3.2 / 3.7 / 3.10.
+/// The motor and its shaft onto the worm: Eq. 3.4 / 3.9 / 3.12 on the motor and the shaft
+/// torque `k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)` of Eq. 3.3 / 3.8 / 3.11 on
+/// the worm. The worm's other torque, the contact's, is [`WormMesh`]'s.
 ///
-/// `WW`, `WG` and `EM` are the state indices of theta_ww, theta_wg and theta_em, `V` the offset
-/// to their rates.
+/// `WG` and `EM` are the state indices of theta_wg and theta_em, `V` the offset to their rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Drive<const WW: usize, const WG: usize, const EM: usize, const V: usize> {
+pub(crate) struct MotorShaft<const WG: usize, const EM: usize, const V: usize> {
     pub motor: Motor,
-    pub contact: WormContact,
 }
 
-impl<const WW: usize, const WG: usize, const EM: usize, const V: usize> Drive<WW, WG, EM, V> {
-    const COLUMN: usize = WW;
+impl<const WG: usize, const EM: usize, const V: usize> MotorShaft<WG, EM, V> {
     const WORM: usize = WG;
     const MOTOR_ANGLE: usize = EM;
     const RATE: usize = V;
 
-    /// The part with its parameters; the contact is derived from `worm_drive` here, once.
-    pub fn new(motor: Motor, worm_drive: &WormDrive) -> Self {
-        Self {
-            motor,
-            contact: WormContact::new(worm_drive),
-        }
+    /// The part with its parameters.
+    pub fn new(motor: Motor) -> Self {
+        Self { motor }
     }
 }
 
-impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const EM: usize, const V: usize> Part<N, U>
-    for Drive<WW, WG, EM, V>
+impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: usize> Part<N, U>
+    for MotorShaft<WG, EM, V>
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
+        let (wg, em, v) = (Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
         let m = &self.motor;
-        let tc = self.contact.torques(x[wg], x[ww], x[wg + v], x[ww + v]);
         // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
         let shaft = m.shaft_stiffness * (x[em] - x[wg]) + m.shaft_damping * (x[em + v] - x[wg + v]);
-        // Eq. 3.2 / 3.7 / 3.10: + T_cww
-        f[ww] += tc.on_wheel;
-        // Eq. 3.3 / 3.8 / 3.11: shaft + T_cwg
-        f[wg] = shaft + tc.on_worm;
+        // Eq. 3.3 / 3.8 / 3.11: the shaft's torque on the worm (the contact's is added after)
+        f[wg] = shaft;
         // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
         f[em] = port(u, Port::MotorTorque) - shaft - m.damping * x[em + v];
     }
 
-    fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, wg, em, v) = (Self::COLUMN, Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
-        let (_, cj) = self.contact.torques_with_jacobian(x[wg], x[ww], x[wg + v], x[ww + v]);
-        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
-        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+    fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (wg, em, v) = (Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
         let (kms, cms) = (self.motor.shaft_stiffness, self.motor.shaft_damping);
-        // T_cww on the column (Eqs. 3.2, 3.7, 3.10)
-        jf[ww][ww] += ww_b;
-        jf[ww][wg] += wg_b;
-        jf[ww][ww + v] += ww_s;
-        jf[ww][wg + v] += wg_s;
         // Eqs. 3.3, 3.8, 3.11
-        jf[wg][ww] += ww_a;
-        jf[wg][wg] += -kms + wg_a;
+        jf[wg][wg] += -kms;
         jf[wg][em] += kms;
-        jf[wg][ww + v] += ww_r;
-        jf[wg][wg + v] += -cms + wg_r;
+        jf[wg][wg + v] += -cms;
         jf[wg][em + v] += cms;
         // Eqs. 3.4, 3.9, 3.12
         jf[em][wg] += kms;
@@ -297,20 +280,92 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const EM: 
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
         let twist = x[Self::MOTOR_ANGLE] - x[Self::WORM];
-        0.5 * self.motor.shaft_stiffness * twist * twist + self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+        0.5 * self.motor.shaft_stiffness * twist * twist
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
         let v = Self::RATE;
-        let (w_ww, w_wg, w_em) = (x[Self::COLUMN + v], x[Self::WORM + v], x[Self::MOTOR_ANGLE + v]);
+        let (w_wg, w_em) = (x[Self::WORM + v], x[Self::MOTOR_ANGLE + v]);
         let slip = w_em - w_wg;
-        self.motor.shaft_damping * slip * slip
-            + self.motor.damping * w_em * w_em
-            + self.contact.friction_power(x[Self::WORM], x[Self::COLUMN], w_wg, w_ww)
+        self.motor.shaft_damping * slip * slip + self.motor.damping * w_em * w_em
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
         port(u, Port::MotorTorque) * x[Self::MOTOR_ANGLE + Self::RATE]
+    }
+}
+
+/// The worm drive contact between the worm and the worm wheel (Eqs. 3.16 to 3.28): T_cwg on the
+/// worm in Eq. 3.3 / 3.8 / 3.11 and T_cww on the column in Eq. 3.2 / 3.7 / 3.10, with the
+/// friction law `F`: [`TanhFriction`] (Eq. 3.26, the paper's) or [`crate::LuGreFriction`] (its
+/// bristle deflection the model's last state).
+///
+/// `WW` and `WG` are the state indices of theta_ww and theta_wg, `V` the offset to their rates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct WormMesh<const WW: usize, const WG: usize, const V: usize, F> {
+    pub contact: WormContact,
+    pub friction: F,
+}
+
+impl<const WW: usize, const WG: usize, const V: usize, F> WormMesh<WW, WG, V, F> {
+    pub(crate) const COLUMN: usize = WW;
+    pub(crate) const WORM: usize = WG;
+    pub(crate) const RATE: usize = V;
+
+    /// The part with its parameters; the contact is derived from `worm_drive` here, once.
+    pub fn new(worm_drive: &WormDrive, friction: F) -> Self {
+        Self {
+            contact: WormContact::new(worm_drive),
+            friction,
+        }
+    }
+
+    /// The sliding velocity along the thread at `x` [m/s] (the velocity of Eq. 3.26).
+    #[inline(always)]
+    pub(crate) fn sliding_velocity<const N: usize>(&self, x: &[f64; N]) -> f64 {
+        self.contact
+            .sliding_velocity(x[Self::WORM + Self::RATE], x[Self::COLUMN + Self::RATE])
+    }
+}
+
+impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: usize> Part<N, U>
+    for WormMesh<WW, WG, V, TanhFriction>
+{
+    #[inline(always)]
+    fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
+        let (ww, wg, v) = (Self::COLUMN, Self::WORM, Self::RATE);
+        let tc = self.contact.torques(x[wg], x[ww], x[wg + v], x[ww + v]);
+        // Eq. 3.2 / 3.7 / 3.10: + T_cww
+        f[ww] += tc.on_wheel;
+        // Eq. 3.3 / 3.8 / 3.11: + T_cwg
+        f[wg] += tc.on_worm;
+    }
+
+    fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
+        let (ww, wg, v) = (Self::COLUMN, Self::WORM, Self::RATE);
+        let (_, cj) = self.contact.torques_with_jacobian(x[wg], x[ww], x[wg + v], x[ww + v]);
+        let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
+        let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
+                                                    // T_cww on the column (Eqs. 3.2, 3.7, 3.10)
+        jf[ww][ww] += ww_b;
+        jf[ww][wg] += wg_b;
+        jf[ww][ww + v] += ww_s;
+        jf[ww][wg + v] += wg_s;
+        // T_cwg on the worm (Eqs. 3.3, 3.8, 3.11)
+        jf[wg][ww] += ww_a;
+        jf[wg][wg] += wg_a;
+        jf[wg][ww + v] += ww_r;
+        jf[wg][wg + v] += wg_r;
+    }
+
+    fn potential_energy(&self, x: &[f64; N]) -> f64 {
+        self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+    }
+
+    fn dissipated_power(&self, x: &[f64; N]) -> f64 {
+        let v = Self::RATE;
+        self.contact
+            .friction_power(x[Self::WORM], x[Self::COLUMN], x[Self::WORM + v], x[Self::COLUMN + v])
     }
 }
 

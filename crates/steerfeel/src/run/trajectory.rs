@@ -2,8 +2,8 @@
 //! from rest or a given state.
 
 use steerfeel_core::{
-    integrate, AnySimulator, Eps, EpsLuGre, FrictionLaw, Hwa, HwaLuGre, InputSource, Rwa, RwaLuGre, Sampling,
-    SolverConfig, System, SystemKind,
+    integrate, AnySimulator, Eps, FrictionLaw, Hwa, InputSource, LuGreFriction, Rwa, Sampling, SolverConfig, System,
+    SystemKind,
 };
 
 use crate::input::Inputs;
@@ -139,9 +139,24 @@ pub fn simulate_kind(
         (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(params.eps), inputs, solver, sampling),
         (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
         (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
-        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(&EpsLuGre::new(params.eps, lugre), inputs, solver, sampling),
-        (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(&HwaLuGre::new(params.hwa, lugre), inputs, solver, sampling),
-        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(&RwaLuGre::new(params.rwa, lugre), inputs, solver, sampling),
+        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
+            &Eps::with_friction(params.eps, LuGreFriction::new(&lugre)),
+            inputs,
+            solver,
+            sampling,
+        ),
+        (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(
+            &Hwa::with_friction(params.hwa, LuGreFriction::new(&lugre)),
+            inputs,
+            solver,
+            sampling,
+        ),
+        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
+            &Rwa::with_friction(params.rwa, LuGreFriction::new(&lugre)),
+            inputs,
+            solver,
+            sampling,
+        ),
     }
 }
 

@@ -16,7 +16,7 @@ pub(crate) mod refine;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use steerfeel_core::{samples_up_to, Eps, EpsLuGre, FrictionLaw, Hwa, HwaLuGre, Sampling, SolverConfig, SystemKind};
+use steerfeel_core::{samples_up_to, Eps, FrictionLaw, Hwa, LuGreFriction, Sampling, SolverConfig, SystemKind};
 
 use crate::input::{Inputs, Signal};
 use crate::io::Parameters;
@@ -217,18 +217,23 @@ fn reference_pulse(params: &Parameters) -> Signal {
 }
 
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5), with the
-/// EPS's friction law ([`Eps`], or [`EpsLuGre`] whose extra bristle column comes last).
+/// EPS's friction law ([`Eps`], or `Eps<LuGreFriction>` whose extra bristle column comes last).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
     let pulse = Inputs::motor(reference_pulse(params));
     let friction = params.friction(SystemKind::Eps);
     match friction.law {
         FrictionLaw::Tanh => simulate(&Eps::new(params.eps), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(&EpsLuGre::new(params.eps, friction.lugre), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(
+            &Eps::with_friction(params.eps, LuGreFriction::new(&friction.lugre)),
+            &pulse,
+            *solver,
+            sampling,
+        ),
     }
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6), with the
-/// HWA's friction law ([`Hwa`], or [`HwaLuGre`] whose extra bristle column comes last).
+/// HWA's friction law ([`Hwa`], or `Hwa<LuGreFriction>` whose extra bristle column comes last).
 pub fn hwa_trajectory(
     params: &Parameters,
     amplitude: f64,
@@ -239,7 +244,12 @@ pub fn hwa_trajectory(
     let friction = params.friction(SystemKind::Hwa);
     match friction.law {
         FrictionLaw::Tanh => simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(&HwaLuGre::new(params.hwa, friction.lugre), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(
+            &Hwa::with_friction(params.hwa, LuGreFriction::new(&friction.lugre)),
+            &pulse,
+            *solver,
+            sampling,
+        ),
     }
 }
 
