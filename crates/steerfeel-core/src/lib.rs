@@ -18,6 +18,8 @@
 //! * **Steppers** — [`Rk4`] (the paper's fixed step), [`Dopri5`] and [`Rodas4`] (error
 //!   controlled) behind one [`Stepper`] trait: hold a state, advance it exactly to `t_next`, read
 //!   or set it. [`SolverConfig`] picks one; [`integrate`] runs a whole [`Sampling`] on it.
+//!   [`rk4_step`] is the one classical RK4 step, of any right-hand side over a fixed-size array
+//!   in any [`Real`] (`f64`, `f32`, ...): `Rk4` steps with it, and so can any fixed-step loop.
 //! * **Closed-loop cars** — [`EpsCar`] (the EPS with its boost-curve [`Assist`], a [`Driver`]
 //!   and the [`Road`]: single-track model, standstill scrub, end stops) and the SBW car:
 //!   [`SbwPlant`] (HWA and RWA on one road) stepped by [`SbwLoop`] between the ticks of
@@ -53,6 +55,7 @@ mod math;
 mod model;
 mod params;
 mod ports;
+mod real;
 mod scaling;
 mod solver;
 mod system;
@@ -73,13 +76,14 @@ pub use params::{
     RwaParams, Section, SteeringWheel, TorsionBar, UnknownFrictionLaw, Worm, WormDrive,
 };
 pub use ports::{CarPorts, EpsPorts, HwaPorts, Port, PortValues, RwaPorts, SbwPorts};
+pub use real::Real;
 pub use scaling::{
     predict_scaling, scaling_ratios, CorrectionTerm, PredictionError, ScalingCorrection, ScalingPrediction,
     ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION, SCALING_RATIOS,
 };
 pub use solver::{
-    integrate, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5, Dopri5Stepper, DynSimulator, Rk4,
-    Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator, SolverConfig, SolverStats, Stepper,
-    Tolerances, MIN_MEAN_STEP, MIN_STEP_BUDGET, SOLVER_NAMES,
+    integrate, rk4_step, rk4_step_from, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5,
+    Dopri5Stepper, DynSimulator, Rk4, Rk4Stage, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator,
+    SolverConfig, SolverStats, Stepper, Tolerances, MIN_MEAN_STEP, MIN_STEP_BUDGET, SOLVER_NAMES,
 };
 pub use system::{EnergyAudit, System};
