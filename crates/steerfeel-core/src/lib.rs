@@ -51,6 +51,7 @@ pub mod ecu;
 mod error;
 mod input;
 pub mod interp;
+mod linalg;
 mod math;
 mod model;
 mod params;
@@ -68,6 +69,7 @@ pub use car::{
 };
 pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
+pub use linalg::expm;
 pub use model::lugre::{LuGreFriction, LuGreOutput, LuGrePartials};
 pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
 pub use model::{Eps, EpsLuGre, Hwa, HwaLuGre, Rwa, RwaLuGre, SystemKind};

@@ -6,10 +6,9 @@
 //! The derivation (the rigid-body limit, Eq. 4.4 as a weighted median, the torsion-bar mode's
 //! friction drag, the reduced models, the fitted correction) is [`predict_scaling`]'s
 //! documentation; this module's files: `rigid.rs` (sections 1, 2: the closed form), `reduced.rs`
-//! and `linalg.rs` (section 4), `minimise.rs` (the Eq. 4.4 iterations), the correction's data in
+//! (section 4), `minimise.rs` (the Eq. 4.4 iterations), the correction's data in
 //! `crates/steerfeel-core/data/scaling_correction.rs` (section 5).
 
-mod linalg;
 mod minimise;
 mod reduced;
 mod rigid;

@@ -5,10 +5,10 @@
 //! see [`super::predict_scaling`] (section 4) for the equations and why this is the level of detail needed.
 //!
 //! The linear part is discretised exactly, `x_(k+1) = e^(A h) x_k + Gamma_T T + Gamma_D D`
-//! (the matrix exponential of [`super::linalg`]), on a fixed step with the pulse's end on a
+//! (the matrix exponential [`crate::expm`]), on a fixed step with the pulse's end on a
 //! step boundary; the drag is held over each step and implicit in the column's rate.
 
-use super::linalg::{expm, Mat, ZERO};
+use crate::linalg::expm;
 use crate::model::worm::{saturating_tanh, WormContact};
 use crate::params::{EpsParams, HwaParams, Motor, Rack};
 
@@ -16,6 +16,9 @@ use crate::params::{EpsParams, HwaParams, Motor, Rack};
 const DOFS: usize = 3;
 /// Most states (angles, then rates).
 const STATES: usize = 2 * DOFS;
+/// The augmented matrix of the discretisation: the states and the two inputs (a smaller model's
+/// padded with zeros, which leaves its exponential's leading block bit for bit as it is).
+const AUGMENTED: usize = STATES + 2;
 
 /// A reduced model, `M q'' = -C q' - K q + b N T_em - e_ww D`, `q = (theta_sw, theta_ww[, x_r])`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,7 +26,7 @@ pub(crate) struct ReducedModel {
     /// Degrees of freedom (2: HWA, 3: EPS).
     dofs: usize,
     /// The state matrix `[[0, I], [-M^-1 K, -M^-1 C]]` (its leading `2 dofs` block).
-    a: Mat,
+    a: [[f64; STATES]; STATES],
     /// `dx/dt` per N m of motor torque.
     b_torque: [f64; STATES],
     /// `dx/dt` per N m of drag on the column.
@@ -120,7 +123,7 @@ impl ReducedModel {
             stiffness[2][1] = -r.stiffness * r.c_factor;
             stiffness[2][2] = r.stiffness;
         }
-        let mut a = ZERO;
+        let mut a = [[0.0; STATES]; STATES];
         for i in 0..dofs {
             a[i][dofs + i] = 1.0;
             for j in 0..dofs {
@@ -154,7 +157,7 @@ impl ReducedModel {
     /// matrix `[[A h, b_T h, b_D h], [0, 0, 0]]`, whose last two columns are the input gains.
     pub fn discretise(&self, h: f64) -> Discrete {
         let s = 2 * self.dofs;
-        let mut aug = ZERO;
+        let mut aug = [[0.0; AUGMENTED]; AUGMENTED];
         for (row, ((a, bt), bd)) in aug
             .iter_mut()
             .zip(self.a.iter().zip(&self.b_torque).zip(&self.b_drag))
@@ -166,7 +169,7 @@ impl ReducedModel {
             row[s] = bt * h;
             row[s + 1] = bd * h;
         }
-        let e = expm(&aug, s + 2);
+        let e = expm(&aug);
         let mut d = Discrete {
             phi: [[0.0; STATES]; STATES],
             g_torque: [0.0; STATES],

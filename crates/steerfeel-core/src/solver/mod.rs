@@ -8,7 +8,6 @@ mod config;
 mod dopri5;
 mod driver;
 mod dynamic;
-mod linalg;
 mod rk4;
 mod rodas4;
 mod sampling;

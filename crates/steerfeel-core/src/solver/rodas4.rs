@@ -8,8 +8,8 @@
 
 use crate::error::CoreError;
 use crate::input::InputSource;
+use crate::linalg::{lu_factor, lu_solve};
 use crate::solver::adaptive::{adaptive_solver, error_norm, AdaptiveStepper, Method, Tolerances};
-use crate::solver::linalg::{lu_factor, lu_solve};
 use crate::system::System;
 
 adaptive_solver!(

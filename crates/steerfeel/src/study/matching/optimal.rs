@@ -23,16 +23,16 @@
 //! (3.6 to 3.9) linearised along the simulated trajectory: on each interval of a grid of half the
 //! error sample interval, `dx' = A dx + b du` with `A` the model's analytic Jacobian (the mean of
 //! its values at the interval's ends) and `b` the motor torque's column; the torque being linear
-//! over the interval, the exact transition of this linear system is one matrix exponential of the
-//! augmented 10 x 10 system `[x, u, du]` ([`interval_transition`]), which handles the stiff
-//! modes (the shaft and the mesh near 1 kHz, the friction's steep slope at rest) at any step. All
-//! knots' sensitivities are propagated together; the normal equations are summed sample by
-//! sample, so `S` is never stored. Each step solves them (a tiny Levenberg term keeps them
+//! over the interval, the exact transition of this linear system is one matrix exponential (the
+//! core's [`expm`]) of the augmented 10 x 10 system `[x, u, du]` ([`interval_transition`]),
+//! which handles the stiff modes (the shaft and the mesh near 1 kHz, the friction's steep slope
+//! at rest) at any step. All knots' sensitivities are propagated together; the normal equations
+//! are summed sample by sample, so `S` is never stored. Each step solves them (a tiny Levenberg term keeps them
 //! positive definite), and the new torque is judged by a real simulation of the nonlinear HWA;
 //! a step that does not lower `F` is halved. The iteration stops when `F` falls by less than
 //! [`OptimalConfig::relative_improvement`], at the latest after [`OptimalConfig::max_iterations`].
 
-use steerfeel_core::{Hwa, HwaPorts, Sampling, SolverConfig, System};
+use steerfeel_core::{expm, Hwa, HwaPorts, Sampling, SolverConfig, System};
 
 use crate::error::{Error, Result};
 use crate::input::{Inputs, Signal, Table};
@@ -342,69 +342,6 @@ impl Penalty {
     }
 }
 
-/// The 10 x 10 matrices of the augmented system.
-type Mat10 = [[f64; 10]; 10];
-
-/// `e^a` by scaling and squaring of a Taylor series: `a` scaled by `2^-s` to an infinity norm of
-/// at most 1/4, twelve terms (remainder below 1e-16 there), squared `s` times.
-fn expm10(a: &Mat10) -> Mat10 {
-    let norm = a
-        .iter()
-        .map(|row| row.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max);
-    let mut s = 0i32;
-    while norm * 0.5f64.powi(s) > 0.25 {
-        s += 1;
-    }
-    let scale = 0.5f64.powi(s);
-    let mut x = *a;
-    for row in &mut x {
-        for v in row.iter_mut() {
-            *v *= scale;
-        }
-    }
-    // Horner: I + x (I + x/2 (I + x/3 (... (I + x/12))))
-    let mut e = identity();
-    for k in (1..=12).rev() {
-        let mut p = mul10(&x, &e);
-        let inv = 1.0 / k as f64;
-        for (i, row) in p.iter_mut().enumerate() {
-            for v in row.iter_mut() {
-                *v *= inv;
-            }
-            row[i] += 1.0;
-        }
-        e = p;
-    }
-    for _ in 0..s {
-        e = mul10(&e, &e);
-    }
-    e
-}
-
-fn identity() -> Mat10 {
-    let mut m = [[0.0; 10]; 10];
-    for (i, row) in m.iter_mut().enumerate() {
-        row[i] = 1.0;
-    }
-    m
-}
-
-fn mul10(a: &Mat10, b: &Mat10) -> Mat10 {
-    let mut c = [[0.0; 10]; 10];
-    for i in 0..10 {
-        for k in 0..10 {
-            let aik = a[i][k];
-            if aik != 0.0 {
-                for j in 0..10 {
-                    c[i][j] += aik * b[k][j];
-                }
-            }
-        }
-    }
-    c
-}
-
 /// The exact transition over one grid interval of `dx' = A dx + b du`, `du` linear from `u0` to
 /// `u1`: `dx1 = phi dx0 + g0 u0 + g1 u1`. From `e^(M h)`, `M = [[A, b, 0], [0, 0, 1/h], [0, 0, 0]]`
 /// on `[x, u, u1 - u0]`: its top blocks `[phi, G1, G2]` give `g0 = G1 - G2`, `g1 = G2`.
@@ -417,7 +354,7 @@ fn interval_transition(a: &[[f64; 8]; 8], b: &[f64; 8], h: f64) -> ([[f64; 8]; 8
         m[i][8] = b[i] * h;
     }
     m[8][9] = 1.0;
-    let e = expm10(&m);
+    let e = expm(&m);
     let mut phi = [[0.0; 8]; 8];
     let (mut g0, mut g1) = ([0.0; 8], [0.0; 8]);
     for i in 0..8 {
@@ -561,6 +498,7 @@ fn solve_levenberg(normal: &[Vec<f64>], gradient: &[f64]) -> Result<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use steerfeel_core::{rk4_step, Rk4Stage};
 
     #[test]
     fn the_transition_of_a_damped_oscillator_is_exact() {
@@ -578,16 +516,14 @@ mod tests {
             let mut x = x0;
             let steps = 10_000;
             let dt = h / steps as f64;
-            let f = |t: f64, x: [f64; 2]| [x[1], -w * w * x[0] - 2.0 * z * w * x[1] + u0 + (u1 - u0) * t / h];
+            let f = |t: f64, x: &[f64; 2]| [x[1], -w * w * x[0] - 2.0 * z * w * x[1] + u0 + (u1 - u0) * t / h];
             for s in 0..steps {
                 let t = s as f64 * dt;
-                let k1 = f(t, x);
-                let k2 = f(t + dt / 2.0, [x[0] + dt / 2.0 * k1[0], x[1] + dt / 2.0 * k1[1]]);
-                let k3 = f(t + dt / 2.0, [x[0] + dt / 2.0 * k2[0], x[1] + dt / 2.0 * k2[1]]);
-                let k4 = f(t + dt, [x[0] + dt * k3[0], x[1] + dt * k3[1]]);
-                for i in 0..2 {
-                    x[i] += dt / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-                }
+                rk4_step(&mut x, dt, |y, stage| match stage {
+                    Rk4Stage::Start => f(t, y),
+                    Rk4Stage::Middle => f(t + dt / 2.0, y),
+                    Rk4Stage::End => f(t + dt, y),
+                });
             }
             x
         };
