@@ -71,8 +71,14 @@ pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};
 pub use linalg::expm;
 pub use model::lugre::{LuGreFriction, LuGreOutput, LuGrePartials};
-pub use model::worm::{backward_efficiency, forward_efficiency, ContactJacobian, ContactTorques, WormContact};
-pub use model::{Eps, FrictionModel, Hwa, Rwa, SystemKind, TanhFriction};
+pub use model::worm::{
+    backward_efficiency, forward_efficiency, saturating_tanh, ContactJacobian, ContactTorques, WormContact,
+    WormGeometry,
+};
+pub use model::{
+    ColumnRows, Eps, FrictionModel, HandWheelRows, HandWheelTorques, Hwa, MotorShaftRows, MotorShaftTorques,
+    RackForces, RackRows, Rwa, SystemKind, TanhFriction,
+};
 pub use params::{
     Column, Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, FrictionLaw, HwaParams, LuGre, Motor, Rack,
     RwaParams, Section, SteeringWheel, TorsionBar, UnknownFrictionLaw, Worm, WormDrive,

@@ -47,6 +47,17 @@ pub trait Real:
         }
     }
 
+    /// `self` with the sign of `sign` (a negative zero counts as negative where the type has one).
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        let m = self.abs();
+        if sign < Self::zero() {
+            -m
+        } else {
+            m
+        }
+    }
+
     /// tanh(x) with one `exp`: `sgn(x) (1 - e) / (1 + e)`, `e = e^(-2 |x|)`. Accurate to a few
     /// units of the last place in absolute terms (the friction law needs the force, not the
     /// relative accuracy of tiny tanh values), and exactly +-1 for large |x|.
@@ -64,10 +75,28 @@ pub trait Real:
     }
 }
 
+/// `f64` with the host's own operations (`f64::abs`, `max`, `copysign`, and std's or libm's
+/// `tanh`), so the rows generic over [`Real`] are, in `f64`, the host models' numbers bit for bit.
 impl Real for f64 {
     #[inline(always)]
     fn from_f64(x: f64) -> Self {
         x
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
+    }
+    #[inline(always)]
+    fn copysign(self, sign: Self) -> Self {
+        f64::copysign(self, sign)
+    }
+    #[inline(always)]
+    fn tanh(self) -> Self {
+        crate::math::tanh(self)
     }
     #[inline(always)]
     fn to_f64(self) -> f64 {

@@ -10,7 +10,7 @@ use steerfeel::matching::{
     self, ecu_files, filter::ModelMatchingFilter, Hold, MatchConfig, Matching, Status, Strategy,
 };
 use steerfeel::scaling::Ratio;
-use steerfeel::{simulate, Error, Hwa, Inputs, Parameters, Rk4, Sampling, Signal, SolverConfig, Table};
+use steerfeel::{simulate, Dopri5, Eps, Error, Hwa, Inputs, Parameters, Rk4, Sampling, Signal, SolverConfig, Table};
 
 /// RK4 at 20 us: the HWA's stiffest mode (~1 kHz) is resolved with ~50 steps per period, so its
 /// angle agrees with Dopri5 at rtol 1e-6 to well under 0.01 % of the errors judged here.
@@ -348,79 +348,81 @@ fn emulation_is_the_default_because_it_meets_more_sets_than_the_filter() {
 }
 
 #[test]
-fn the_ecu_form_is_the_std_path_bit_for_bit_in_f64_and_close_in_f32() {
-    use matching::reference::{ramps_to_table, sample_reference, sample_reference_ramps};
+fn the_ecu_form_emulates_the_host_eps_and_stays_close_in_f32() {
+    use matching::reference::{sample_reference, sample_reference_ramps};
     let p = Parameters::embedded();
     // The ECU data written as TOML and read back, then stepped sample by sample.
     let data = matching::emulation_data(&p, 1000.0).unwrap();
     let back = ecu_files::from_toml(&ecu_files::to_toml(&data), "emulation.toml").unwrap();
     assert_eq!(back, data, "the TOML round trip is exact");
-    // A reference with both a ramp and a jump: up at 20 N m/s for 0.2 s, then off.
-    let reference =
-        Signal::Table(Table::new(vec![0.0, 0.2, 0.2 + 1e-3, 6.0], vec![0.0, 4.0, 0.0, 0.0], "ramp").unwrap());
+
+    // f64: the emulated EPS (relative coordinates, RK4 substeps of 0.1 ms) against the host EPS
+    // (absolute coordinates, Dopri5 at rtol 1e-10), under the paper's pulse, which the held
+    // reference carries exactly (125 whole periods). RK4's local error at h = 0.1 ms on the
+    // drive's ~1 kHz mode (h omega = 0.6) is ~1e-3 of that mode's small amplitude; on the
+    // steering wheel angle it is ~1e-7 of its peak (measured 4e-8). Bound: 1e-6 of the peak.
+    let pulse = Signal::pulse(4.5, 0.125);
+    let periods = 500;
+    let held = sample_reference(&pulse, 1e-3, periods);
+    let host = simulate(
+        &Eps::new(p.eps),
+        &Inputs::motor(pulse.clone()),
+        SolverConfig::Dopri5(Dopri5::new(1e-10, 1e-12).unwrap()),
+        Sampling {
+            t_end: periods as f64 * 1e-3,
+            interval: 1e-3,
+        },
+    )
+    .unwrap();
+    let want = host.column(Eps::STEERING_WHEEL_ANGLE);
+    let peak_angle = want.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let mut ecu = Emulation::<f64>::new(&back);
+    let mut angle_error = 0.0f64;
+    for (k, &t) in held.iter().enumerate() {
+        ecu.step(t);
+        angle_error = angle_error.max((ecu.steering_wheel_angle() - want[k + 1]).abs());
+    }
+    assert!(
+        angle_error <= 1e-6 * peak_angle,
+        "the emulated EPS's angle is {angle_error} rad off the host EPS's (peak {peak_angle} rad)"
+    );
+
     // f32: the emulated EPS's slow angles (tens of rad of column, hundreds of motor) carry
     // 24-bit mantissas, so each substep rounds them by ~1e-6 rad; over 5000 periods this walks
     // the emulated state by ~1e-4 of its value, and the torque by a few 1e-3 N m. Bound: 0.5 %
-    // of the peak torque (measured ~0.05 %).
+    // of the peak torque (measured 0.064 % held, 0.063 % ramped), against the f64 ECU.
     let f32_bound = |worst: f64, peak: f64, what: &str| {
         assert!(
             worst <= 5e-3 * peak,
             "{what}: f32 deviates by {worst} N m (peak {peak} N m)"
         );
     };
-    // The held form (Hold::Zero): `step` on the period means.
-    let held_config = MatchConfig {
-        hold: Hold::Zero,
-        ..MatchConfig::default()
-    };
-    let m = matching::match_eps(&p, &reference, &[Strategy::Emulation], &held_config).unwrap();
-    let std_path = &m
-        .result(Strategy::Emulation)
-        .unwrap()
-        .torque
-        .held()
-        .expect("held")
-        .values;
-    let held = sample_reference(&reference, 1e-3, std_path.len());
+    // A reference with both a ramp and a jump: up at 20 N m/s for 0.2 s, then off.
+    let reference =
+        Signal::Table(Table::new(vec![0.0, 0.2, 0.2 + 1e-3, 6.0], vec![0.0, 4.0, 0.0, 0.0], "ramp").unwrap());
+    let samples = 5000;
+    // The held form: `step` on the period means.
+    let held = sample_reference(&reference, 1e-3, samples);
     let (mut f64_ecu, mut f32_ecu) = (Emulation::<f64>::new(&back), Emulation::<f32>::new(&back));
-    let peak = std_path.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    let mut worst = 0.0f64;
-    for (k, (&t, &want)) in held.iter().zip(std_path).enumerate() {
-        let got = f64_ecu.step(t);
-        assert_eq!(
-            got.to_bits(),
-            want.to_bits(),
-            "sample {k}: f64 ECU {got} vs std path {want}"
-        );
+    let (mut peak, mut worst) = (0.0f64, 0.0f64);
+    for &t in &held {
+        let want = f64_ecu.step(t);
+        peak = peak.max(want.abs());
         worst = worst.max((f64::from(f32_ecu.step(t as f32)) - want).abs());
     }
     f32_bound(worst, peak, "held");
-    // The default first-order hold: `step_ramp` on the periods' two ends, written as a table.
-    let m = run(&p, &reference, &[Strategy::Emulation]);
-    let (want_t, want_v) = m.result(Strategy::Emulation).unwrap().torque.corners();
-    let ramps = sample_reference_ramps(&reference, 1e-3, held.len());
+    // The first-order hold: `step_ramp` on the periods' two ends.
+    let ramps = sample_reference_ramps(&reference, 1e-3, samples);
     let (mut f64_ecu, mut f32_ecu) = (Emulation::<f64>::new(&back), Emulation::<f32>::new(&back));
-    let mut out = Vec::new();
-    let mut worst = 0.0f64;
+    let (mut peak, mut worst) = (0.0f64, 0.0f64);
     for &(a, b) in &ramps {
         let got = f64_ecu.step_ramp(a, b);
         let low = f32_ecu.step_ramp(a as f32, b as f32);
+        peak = peak.max(got.0.abs()).max(got.1.abs());
         worst = worst
             .max((f64::from(low.0) - got.0).abs())
             .max((f64::from(low.1) - got.1).abs());
-        out.push(got);
     }
-    let table = ramps_to_table(&out, 1e-3).unwrap();
-    assert_eq!(table.times(), &want_t[..]);
-    assert!(
-        table
-            .values()
-            .iter()
-            .zip(&want_v)
-            .all(|(a, b)| a.to_bits() == b.to_bits()),
-        "the f64 ECU's ramps are the std path's bit for bit"
-    );
-    let peak = want_v.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     f32_bound(worst, peak, "first-order hold");
     // Under a constant reference the ramp is the held value exactly (its slope is the
     // reference's, zero).

@@ -5,9 +5,11 @@
 use crate::car::params::{Assist, CarParams, HwaController, RackForceFeedback, Ratio, RwaController};
 use crate::math;
 use crate::model::worm::WormContact;
+use crate::model::HandWheelRows;
 use crate::model::Rwa;
 use crate::params::{EpsParams, HwaParams, Rack, RwaParams};
 use crate::ports::RwaPorts;
+use crate::solver::rk4_step;
 use crate::system::System;
 
 /// The longest RK4 substep of the emulated EPS [s] (its drive's mesh and shaft modes, near
@@ -67,26 +69,17 @@ impl EmulatedEps {
         motor_torque
     }
 
-    /// Advances `x` over `period` [s] under held inputs, in classical RK4 substeps of at most
-    /// 0.1 ms.
+    /// Advances `x` over `period` [s] under held inputs, in classical RK4 substeps
+    /// ([`rk4_step`], the crate's one) of at most 0.1 ms.
     pub fn advance(&self, x: &mut [f64; 9], torsion_bar_torque: f64, rack_force: f64, period: f64) {
         let n = math::ceil(period / MAX_SUBSTEP).max(1.0);
         let h = period / n;
         for _ in 0..n as u64 {
-            let (mut k1, mut k2, mut k3, mut k4) = ([0.0; 9], [0.0; 9], [0.0; 9], [0.0; 9]);
-            let f = |y: &[f64; 9], k: &mut [f64; 9]| {
-                self.rates(y, torsion_bar_torque, rack_force, k);
-            };
-            f(x, &mut k1);
-            let y2 = core::array::from_fn(|i| x[i] + 0.5 * h * k1[i]);
-            f(&y2, &mut k2);
-            let y3 = core::array::from_fn(|i| x[i] + 0.5 * h * k2[i]);
-            f(&y3, &mut k3);
-            let y4 = core::array::from_fn(|i| x[i] + h * k3[i]);
-            f(&y4, &mut k4);
-            for i in 0..9 {
-                x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            rk4_step(x, h, |y, _held| {
+                let mut k = [0.0; 9];
+                self.rates(y, torsion_bar_torque, rack_force, &mut k);
+                k
+            });
         }
     }
 }
@@ -151,7 +144,8 @@ pub struct HwaControl {
     feedback: RackForceFeedback,
     emulated: EmulatedEps,
     state: [f64; 9],
-    hwa_torsion_bar: f64,
+    /// The HWA's steering wheel and torsion bar (its torque sensor, Eqs. 3.6, 3.7).
+    hwa_hand_wheel: HandWheelRows,
     hwa_ratio: f64,
     eps_ratio: f64,
     eps_pinion_radius: f64,
@@ -166,7 +160,7 @@ impl HwaControl {
             feedback: car.rack_force_feedback,
             emulated: EmulatedEps::new(eps, car.assist, speed),
             state: [0.0; 9],
-            hwa_torsion_bar: hwa.torsion_bar.stiffness,
+            hwa_hand_wheel: HandWheelRows::new(&hwa.steering_wheel, &hwa.torsion_bar),
             hwa_ratio: WormContact::new(&hwa.worm_drive).ratio(),
             eps_ratio: WormContact::new(&eps.worm_drive).ratio(),
             eps_pinion_radius: eps.rack.pinion_radius,
@@ -188,7 +182,9 @@ impl HwaControl {
     /// over the period.
     pub fn tick(&mut self, m: &HwaMeasurement, rack_force: f64) -> f64 {
         // Eq. 3.6 / 3.7: the torsion bar torque the HWA's sensor reads.
-        let torsion_bar_torque = self.hwa_torsion_bar * (m.steering_wheel_angle - m.column_angle);
+        let torsion_bar_torque = self
+            .hwa_hand_wheel
+            .torsion_bar_torque(m.steering_wheel_angle - m.column_angle);
         let n = self.hwa_ratio;
         let command = match self.strategy {
             HwaStrategy::Emulation => {

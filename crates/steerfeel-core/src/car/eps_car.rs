@@ -79,12 +79,11 @@ impl EpsCar {
     /// The car's derivatives and what it shows at `(x, u)`.
     #[inline(always)]
     fn evaluate(&self, t: f64, x: &[f64; 14], u: &CarPorts, dx: &mut [f64; 14]) -> CarOutputs {
-        let p = self.eps.params();
         let mut e = [0.0; 10];
         e.copy_from_slice(&x[..10]);
-        let (theta_sw, theta_ww, omega_sw) = (e[0], e[1], e[5]);
+        let (theta_sw, omega_sw) = (e[0], e[5]);
         // Eqs. 3.1, 3.2: the torsion bar torque the assist's sensor reads.
-        let torsion_bar_torque = p.torsion_bar.stiffness * (theta_sw - theta_ww);
+        let torsion_bar_torque = self.eps.torsion_bar_torque(&e);
         let target = self.assist.boost(torsion_bar_torque, self.speed);
         let assist = self.assist.applied(x[Self::ASSIST_TORQUE], target);
         let steering_wheel_torque = driver_torque(

@@ -117,12 +117,11 @@ impl SbwPlant {
         dx[..8].copy_from_slice(&dh);
         dx[Self::RWA..Self::ROAD].copy_from_slice(&dr);
         dx[Self::ROAD..].copy_from_slice(&dq);
-        let k_tb = self.hwa.params().torsion_bar.stiffness;
         SbwOutputs {
             car: CarOutputs {
                 steering_wheel_angle: h[0],
                 steering_wheel_torque,
-                torsion_bar_torque: k_tb * (h[0] - h[1]),
+                torsion_bar_torque: self.hwa.torsion_bar_torque(&h),
                 motor_torque: u.hwa_motor_torque,
                 rack_position: r[Rwa::RACK_POSITION],
                 rack_force: road.rack_force,

@@ -43,11 +43,13 @@
 //! These are the small quantities the stiff springs act on; in absolute angles (tens of radians
 //! of motor) `f32` would lose them to cancellation.
 
-use crate::ecu::real::Real;
 use crate::error::CoreError;
 use crate::math;
-use crate::model::worm::WormContact;
+use crate::model::rows::{ColumnRows, HandWheelRows, MotorShaftRows, RackRows};
+use crate::model::worm::{WormContact, WormGeometry};
 use crate::params::{EpsParams, HwaParams};
+use crate::real::Real;
+use crate::solver::{rk4_step_from, Rk4Stage};
 
 /// The lowest ECU rate accepted at all [Hz] (the library checks the rate against the modes the
 /// emulation keeps as well).
@@ -253,6 +255,18 @@ pub type EpsRates<R> = [R; 10];
 pub struct Emulation<R> {
     eps: EpsConstants<R>,
     hwa: HwaConstants<R>,
+    /// The EPS's rows (the host models' own, [`crate::model::rows`]): Eqs. 3.1, 3.2 (torsion).
+    hand_wheel: HandWheelRows<R>,
+    /// Eqs. 3.2 (rack term), 3.5.
+    rack: RackRows<R>,
+    /// Eq. 3.2 (column damping).
+    column: ColumnRows<R>,
+    /// Eqs. 3.3 (shaft), 3.4.
+    shaft: MotorShaftRows<R>,
+    /// Eqs. 3.16 to 3.28.
+    contact: WormContact<R>,
+    /// The HWA's worm geometry and friction law (Eqs. 3.24 to 3.28 in the inverse).
+    hwa_geometry: WormGeometry<R>,
     /// 1/J_sw, 1/J_ww, 1/J_wg, 1/J_em, 1/m_r (formed in f64, then rounded).
     inv_inertia: [R; 5],
     /// 1 / k_tb' (formed in f64, then rounded).
@@ -276,9 +290,52 @@ impl<R: Real> Emulation<R> {
     pub fn new(data: &EmulationData) -> Self {
         let e = &data.eps;
         let substeps = data.substeps.max(1);
+        let h = &data.hwa;
         Self {
             eps: e.cast(),
-            hwa: data.hwa.cast(),
+            hwa: h.cast(),
+            hand_wheel: HandWheelRows {
+                wheel_damping: e.c_sw,
+                torsion_bar_stiffness: e.k_tb,
+            }
+            .cast(),
+            rack: RackRows {
+                stiffness: e.k_r,
+                damping: e.c_r,
+                pinion_radius: e.r_p,
+            }
+            .cast(),
+            column: ColumnRows { damping: e.c_ww }.cast(),
+            shaft: MotorShaftRows {
+                shaft_stiffness: e.k_ms,
+                shaft_damping: e.c_ms,
+                motor_damping: e.c_em,
+            }
+            .cast(),
+            contact: WormContact::from_constants(
+                WormGeometry {
+                    worm_radius: e.r_wg,
+                    wheel_radius: e.r_ww,
+                    sin_gamma: e.sin_gamma,
+                    cos_gamma: e.cos_gamma,
+                    cos_beta: e.cos_beta,
+                    friction_max: e.mu_max,
+                    friction_sharpness: e.sharpness,
+                },
+                e.k_c,
+                e.h0,
+            )
+            .cast(),
+            hwa_geometry: WormGeometry {
+                worm_radius: h.r_wg,
+                wheel_radius: h.r_ww,
+                sin_gamma: h.sin_gamma,
+                cos_gamma: h.cos_gamma,
+                cos_beta: h.cos_beta,
+                friction_max: h.mu_max,
+                friction_sharpness: h.sharpness,
+            }
+            .cast(),
             inv_inertia: [e.j_sw, e.j_ww, e.j_wg, e.j_em, e.m_r].map(|j| R::from_f64(1.0 / j)),
             inv_k_tb_hwa: R::from_f64(1.0 / data.hwa.k_tb),
             inv_r_ww_hwa: R::from_f64(1.0 / data.hwa.r_ww),
@@ -313,7 +370,7 @@ impl<R: Real> Emulation<R> {
         let mut rates = self.rates(&self.x, t_em);
         let mut sum = half * self.inverse(&self.x, &rates);
         for j in 0..self.substeps {
-            self.rk4(t_em, t_em, &rates);
+            self.rk4(t_em, t_em, t_em, &rates);
             rates = self.rates(&self.x, t_em);
             let u = self.inverse(&self.x, &rates);
             sum = sum + if j + 1 == self.substeps { half * u } else { u };
@@ -343,7 +400,7 @@ impl<R: Real> Emulation<R> {
         for j in 0..self.substeps {
             let last = j + 1 == self.substeps;
             let u1 = if last { t_em_end } else { u0 + step };
-            self.rk4(half * (u0 + u1), u1, &k1);
+            self.rk4(u0, half * (u0 + u1), u1, &k1);
             k1 = self.rates(&self.x, u1);
             let u = self.inverse(&self.x, &k1);
             sum = sum + if last { half * u } else { u };
@@ -354,59 +411,46 @@ impl<R: Real> Emulation<R> {
         (mean - half_rise, mean + half_rise)
     }
 
-    /// One classical RK4 step of the emulated EPS from its state, whose derivative is `k1`,
-    /// under the input `mid` at the step's midpoint and `end` at its end.
-    fn rk4(&mut self, mid: R, end: R, k1: &EpsRates<R>) {
-        let half_dt = R::from_f64(0.5) * self.dt;
-        let sixth = self.dt / R::from_f64(6.0);
-        let two = R::from_f64(2.0);
-        let x = self.x;
-        let mut y = [R::zero(); 10];
-        for i in 0..10 {
-            y[i] = x[i] + half_dt * k1[i];
-        }
-        let k2 = self.rates(&y, mid);
-        for i in 0..10 {
-            y[i] = x[i] + half_dt * k2[i];
-        }
-        let k3 = self.rates(&y, mid);
-        for i in 0..10 {
-            y[i] = x[i] + self.dt * k3[i];
-        }
-        let k4 = self.rates(&y, end);
-        for i in 0..10 {
-            self.x[i] = x[i] + sixth * (k1[i] + two * (k2[i] + k3[i]) + k4[i]);
-        }
+    /// One classical RK4 step ([`crate::rk4_step`], the crate's one) of the emulated EPS from its
+    /// state, whose derivative is `k1`, under the input `start`, `mid` at the step's midpoint
+    /// and `end` at its end.
+    fn rk4(&mut self, start: R, mid: R, end: R, k1: &EpsRates<R>) {
+        let mut x = self.x;
+        rk4_step_from(&mut x, self.dt, k1, |y, stage| {
+            let t_em = match stage {
+                Rk4Stage::Start => start,
+                Rk4Stage::Middle => mid,
+                Rk4Stage::End => end,
+            };
+            self.rates(y, t_em)
+        });
+        self.x = x;
     }
 
     /// The EPS right-hand side (Eqs. 3.1 to 3.5, 3.17 to 3.28) in the ECU's coordinates,
-    /// with T_dr = 0 and F_r = 0 (the experiment's inputs).
+    /// with T_dr = 0 and F_r = 0 (the experiment's inputs): the host models' rows
+    /// ([`crate::model::rows`], [`WormContact`]) at the deflections the coordinates hold.
     #[inline(always)]
     pub fn rates(&self, x: &[R; 10], t_em: R) -> EpsRates<R> {
         let p = &self.eps;
         let [th_sw, th_ww, q, e, s, w_sw, w_ww, dq, de, ds] = *x;
+        let zero = R::zero();
         let w_wg = dq + p.ratio * w_ww;
         let w_em = de + w_wg;
         let v_r = p.c_f * w_ww - ds;
-        let torsion = p.k_tb * (th_sw - th_ww);
-        // Eq. 3.17 (total form): dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma) = r_wg sin(gamma) q
+        let wheel = self.hand_wheel.torques(th_sw - th_ww, w_sw, zero); // Eqs. 3.1, 3.2
+        let rack = self.rack.forces(s, v_r, zero); // Eqs. 3.2, 3.5 (F_r = 0)
+        let column = self.column.torque(w_ww); // Eq. 3.2
+                                               // Eq. 3.17 (total form): dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma) = r_wg sin(gamma) q
         let dh = self.lever * q;
-        let zero = R::zero();
-        let n1 = p.k_c * (p.h0 + dh).max(zero); // Eq. 3.19
-        let n2 = p.k_c * (p.h0 - dh).max(zero); // Eq. 3.18
-        let f_c = n1 - n2; // Eq. 3.22
-        let f_n = n1 + n2; // Eq. 3.23
-        let v = p.r_wg * w_wg * p.cos_gamma + p.r_ww * w_ww * p.sin_gamma;
-        let mu_f_n = p.mu_max * (p.sharpness * v).tanh() * f_n; // Eqs. 3.20, 3.21, 3.26
-        let t_cwg = p.r_wg * (-f_c * p.sin_gamma * p.cos_beta - mu_f_n * p.cos_gamma); // Eqs. 3.24, 3.27
-        let t_cww = p.r_ww * (f_c * p.cos_gamma * p.cos_beta - mu_f_n * p.sin_gamma); // Eqs. 3.25, 3.28
-        let shaft = p.k_ms * e + p.c_ms * de;
+        let mesh = self.contact.torques_at(dh, self.contact.sliding_velocity(w_wg, w_ww)); // Eqs. 3.18 to 3.28
+        let shaft = self.shaft.torques(e, de, w_em, t_em); // Eqs. 3.3, 3.4
         let [i_sw, i_ww, i_wg, i_em, i_r] = self.inv_inertia;
-        let a_sw = (-torsion - p.c_sw * w_sw) * i_sw; // Eq. 3.1
-        let a_ww = (torsion - p.r_p * p.k_r * s - p.c_ww * w_ww + t_cww) * i_ww; // Eq. 3.2
-        let a_wg = (shaft + t_cwg) * i_wg; // Eq. 3.3
-        let a_em = (t_em - shaft - p.c_em * w_em) * i_em; // Eq. 3.4
-        let a_r = (p.k_r * s - p.c_r * v_r) * i_r; // Eq. 3.5 (F_r = 0)
+        let a_sw = wheel.on_wheel * i_sw; // Eq. 3.1
+        let a_ww = (wheel.on_column + rack.on_column + column + mesh.on_wheel) * i_ww; // Eq. 3.2
+        let a_wg = (shaft.on_worm + mesh.on_worm) * i_wg; // Eq. 3.3
+        let a_em = shaft.on_motor * i_em; // Eq. 3.4
+        let a_r = rack.on_rack * i_r; // Eq. 3.5
         [
             w_sw,
             w_ww,
@@ -425,13 +469,15 @@ impl<R: Real> Emulation<R> {
     /// instant (the module doc's inverse): `x` the EPS state, `dx` its derivative.
     #[inline(always)]
     pub fn inverse(&self, x: &[R; 10], dx: &EpsRates<R>) -> R {
-        let (p, h) = (&self.eps, &self.hwa);
+        let h = &self.hwa;
+        let zero = R::zero();
         let (y, y1, y2) = (x[0], x[5], dx[5]);
         let (w_ww, a_ww) = (x[6], dx[6]);
         let i_sw = self.inv_inertia[0];
         // Eq. 3.1 differentiated: y''' and y'''' from the EPS's rates and accelerations.
-        let y3 = (-p.k_tb * (y1 - w_ww) - p.c_sw * y2) * i_sw;
-        let y4 = (-p.k_tb * (y2 - a_ww) - p.c_sw * y3) * i_sw;
+        // (Eq. 3.1 is linear: its row at the rates gives the derivative of its acceleration.)
+        let y3 = self.hand_wheel.torques(y1 - w_ww, y2, zero).on_wheel * i_sw;
+        let y4 = self.hand_wheel.torques(y2 - a_ww, y3, zero).on_wheel * i_sw;
         // Eq. 3.6 solved for the HWA column angle, and its two derivatives.
         let th = y + (h.j_sw * y2 + h.c_sw * y1) * self.inv_k_tb_hwa;
         let om = y1 + (h.j_sw * y3 + h.c_sw * y2) * self.inv_k_tb_hwa;
@@ -444,8 +490,8 @@ impl<R: Real> Emulation<R> {
         let w_em = x[8] + w_wg;
         let a_em = dx[8] + a_wg;
         // Eqs. 3.22 to 3.28 solved for the flank force F_C: piecewise linear, monotone.
-        let v = h.r_wg * w_wg * h.cos_gamma + h.r_ww * om * h.sin_gamma;
-        let mu = h.mu_max * (h.sharpness * v).tanh();
+        let g = &self.hwa_geometry;
+        let mu = g.friction_coefficient(g.sliding_velocity(w_wg, om)); // Eq. 3.26
         let a = h.cos_gamma * h.cos_beta;
         let b = mu * h.sin_gamma;
         let target = t_cww * self.inv_r_ww_hwa;
@@ -457,8 +503,8 @@ impl<R: Real> Emulation<R> {
             f_c = target / (a + b); // flank 2 alone: F_N = -F_C
         }
         let f_n = f_c.abs().max(fn0);
-        let t_cwg = h.r_wg * (-f_c * h.sin_gamma * h.cos_beta - mu * f_n * h.cos_gamma); // Eqs. 3.24, 3.27
-                                                                                         // Eqs. 3.8 + 3.9 with the shaft torque eliminated.
+        let t_cwg = g.torques(f_c, f_n, mu).on_worm; // Eqs. 3.24, 3.27
+                                                     // Eqs. 3.8 + 3.9 with the shaft torque eliminated.
         h.j_em * a_em + h.j_wg * a_wg + h.c_em * w_em - t_cwg
     }
 }

@@ -48,6 +48,13 @@ impl Eps {
 }
 
 impl<F: FrictionModel> Eps<F> {
+    /// The torsion bar torque `k_tb (theta_sw - theta_ww)` at the state `x` [N m] (Eqs. 3.1,
+    /// 3.2): what the assist's torque sensor reads.
+    #[inline(always)]
+    pub fn torsion_bar_torque(&self, x: &[f64]) -> f64 {
+        self.hand_wheel.torsion_bar_torque(x)
+    }
+
     /// The EPS with its parameters and the friction law `friction` at its worm contact.
     pub fn with_friction(params: EpsParams, friction: F) -> Self {
         let inertia = [

@@ -44,6 +44,13 @@ impl Hwa {
 }
 
 impl<F: FrictionModel> Hwa<F> {
+    /// The torsion bar torque `k_tb' (theta_sw' - theta_ww')` at the state `x` [N m] (Eqs. 3.6,
+    /// 3.7): what the HWA's torque sensor reads.
+    #[inline(always)]
+    pub fn torsion_bar_torque(&self, x: &[f64]) -> f64 {
+        self.hand_wheel.torsion_bar_torque(x)
+    }
+
     /// The HWA with its parameters and the friction law `friction` at its worm contact.
     pub fn with_friction(params: HwaParams, friction: F) -> Self {
         let inertia = [

@@ -13,6 +13,7 @@ mod hwa;
 mod kind;
 pub(crate) mod lugre;
 pub(crate) mod parts;
+pub(crate) mod rows;
 mod rwa;
 pub(crate) mod worm;
 
@@ -20,6 +21,7 @@ pub use eps::Eps;
 pub use friction::{FrictionModel, TanhFriction};
 pub use hwa::Hwa;
 pub use kind::SystemKind;
+pub use rows::{ColumnRows, HandWheelRows, HandWheelTorques, MotorShaftRows, MotorShaftTorques, RackForces, RackRows};
 pub use rwa::Rwa;
 
 /// Implements [`crate::System`] and [`crate::EnergyAudit`] of a model struct `$model<F>` for

@@ -1,6 +1,7 @@
-//! The physical parts the three models are made of, each with its rows written once: the
-//! generalised forces it puts on its degrees of freedom, their Jacobian, its stored energy, the
-//! power it dissipates and the power its input port delivers.
+//! The physical parts the three models are made of, each placing its rows ([`super::rows`], the
+//! one definition of each equation's terms) on its degrees of freedom of a host model's state,
+//! with their Jacobian, its stored energy, the power it dissipates and the power its input port
+//! delivers.
 //!
 //! A model (see [`super`]) adds its parts' forces into one array `f` indexed by degree of freedom
 //! (the index of its angle or position in the state), then divides by the inertias:
@@ -8,6 +9,7 @@
 //! drive), so each sum is formed as the paper writes it.
 
 use crate::model::friction::TanhFriction;
+use crate::model::rows::{ColumnRows, HandWheelRows, MotorShaftRows, RackRows};
 use crate::model::worm::WormContact;
 use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar, WormDrive};
 use crate::ports::{Port, PortValues};
@@ -67,6 +69,12 @@ impl<const SW: usize, const WW: usize, const V: usize> HandWheel<SW, WW, V> {
     pub fn new(wheel: SteeringWheel, bar: TorsionBar) -> Self {
         Self { wheel, bar }
     }
+
+    /// The torsion bar torque `k_tb (theta_sw - theta_ww)` at the state `x` [N m].
+    #[inline(always)]
+    pub fn torsion_bar_torque(&self, x: &[f64]) -> f64 {
+        HandWheelRows::new(&self.wheel, &self.bar).torsion_bar_torque(x[Self::STEERING_WHEEL] - x[Self::COLUMN])
+    }
 }
 
 impl<const N: usize, U: PortValues, const SW: usize, const WW: usize, const V: usize> Part<N, U>
@@ -75,11 +83,13 @@ impl<const N: usize, U: PortValues, const SW: usize, const WW: usize, const V: u
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
         let (sw, ww) = (Self::STEERING_WHEEL, Self::COLUMN);
-        let torsion = self.bar.stiffness * (x[sw] - x[ww]);
-        // Eq. 3.1 / 3.6: -k_tb (theta_sw - theta_ww) - c_sw omega_sw + T_dr
-        f[sw] = -torsion - self.wheel.damping * x[sw + Self::RATE] + port(u, Port::DriverTorque);
-        // Eq. 3.2 / 3.7: + k_tb (theta_sw - theta_ww)
-        f[ww] += torsion;
+        let t = HandWheelRows::new(&self.wheel, &self.bar).torques(
+            x[sw] - x[ww],
+            x[sw + Self::RATE],
+            port(u, Port::DriverTorque),
+        );
+        f[sw] = t.on_wheel; // Eq. 3.1 / 3.6
+        f[ww] += t.on_column; // Eq. 3.2 / 3.7
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
@@ -142,13 +152,13 @@ impl<const N: usize, U: PortValues, const WW: usize, const XR: usize, const V: u
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let r = &self.rack;
-        let stretch = self.stretch(x);
-        // Eq. 3.2 / 3.10: - r_p k_r (C_f theta_ww - x_r)
-        f[Self::COLUMN] -= r.pinion_radius * r.stiffness * stretch;
-        // Eq. 3.5 / 3.13: k_r (C_f theta_ww - x_r) - c_r v_r - F_r
-        f[Self::POSITION] =
-            r.stiffness * stretch - r.damping * x[Self::POSITION + Self::RATE] - port(u, Port::RackForce);
+        let r = RackRows::new(&self.rack).forces(
+            self.stretch(x),
+            x[Self::POSITION + Self::RATE],
+            port(u, Port::RackForce),
+        );
+        f[Self::COLUMN] += r.on_column; // Eq. 3.2 / 3.10
+        f[Self::POSITION] = r.on_rack; // Eq. 3.5 / 3.13
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
@@ -206,7 +216,8 @@ impl<const WW: usize, const V: usize> ColumnDamping<WW, V> {
 impl<const N: usize, U: PortValues, const WW: usize, const V: usize> Part<N, U> for ColumnDamping<WW, V> {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
-        f[Self::COLUMN] -= self.params.damping * x[Self::COLUMN + Self::RATE];
+        // Eqs. 3.2, 3.7, 3.10: - c_ww omega_ww
+        f[Self::COLUMN] += ColumnRows::new(&self.params).torque(x[Self::COLUMN + Self::RATE]);
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
@@ -250,13 +261,14 @@ impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: u
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
         let (wg, em, v) = (Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
-        let m = &self.motor;
-        // k_ms (theta_em - theta_wg) + c_ms (omega_em - omega_wg)
-        let shaft = m.shaft_stiffness * (x[em] - x[wg]) + m.shaft_damping * (x[em + v] - x[wg + v]);
-        // Eq. 3.3 / 3.8 / 3.11: the shaft's torque on the worm (the contact's is added after)
-        f[wg] = shaft;
-        // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
-        f[em] = port(u, Port::MotorTorque) - shaft - m.damping * x[em + v];
+        let t = MotorShaftRows::new(&self.motor).torques(
+            x[em] - x[wg],
+            x[em + v] - x[wg + v],
+            x[em + v],
+            port(u, Port::MotorTorque),
+        );
+        f[wg] = t.on_worm; // Eq. 3.3 / 3.8 / 3.11 (the contact's torque is added after)
+        f[em] = t.on_motor; // Eq. 3.4 / 3.9 / 3.12
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {

@@ -53,9 +53,10 @@ fn count(op: Op) {
     });
 }
 
-/// An f64 that counts the operations done on it.
+/// An `f64` that counts the operations done on it (per thread): the ECU form run in it gives the
+/// `f64` numbers bit for bit (the same operations, `tanh` included) and its cost.
 #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
-struct Counted(f64);
+pub struct Counted(pub f64);
 
 impl Add for Counted {
     type Output = Self;
@@ -100,7 +101,22 @@ impl Real for Counted {
     }
     fn exp(self) -> Self {
         count(Op::Exponential);
-        Counted(self.0.exp())
+        Counted(Real::exp(self.0))
+    }
+    // Sign and comparison operations are bit operations on an ECU: not counted.
+    fn abs(self) -> Self {
+        Counted(Real::abs(self.0))
+    }
+    fn max(self, other: Self) -> Self {
+        Counted(Real::max(self.0, other.0))
+    }
+    fn copysign(self, sign: Self) -> Self {
+        Counted(Real::copysign(self.0, sign.0))
+    }
+    /// `f64`'s `tanh`, counted as one exponential (what the ECU's one-`exp` form costs).
+    fn tanh(self) -> Self {
+        count(Op::Exponential);
+        Counted(Real::tanh(self.0))
     }
 }
 
