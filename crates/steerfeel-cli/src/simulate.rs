@@ -7,8 +7,7 @@ use anyhow::Result;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::ValueEnum;
 use steerfeel::{
-    simulate, simulate_kind, CoreError, EndStopped, Eps, Inputs, Port, Rwa, Sampling, Signal, SystemKind, Table,
-    Trajectory,
+    simulate_end_stopped, simulate_kind, CoreError, Inputs, Port, Sampling, Signal, SystemKind, Table, Trajectory,
 };
 
 use crate::limits::LimitArgs;
@@ -257,11 +256,7 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
         (true, SystemKind::Hwa) => {
             return Err(BadInput("--end-stops: the HWA has no rack (it applies to eps and rwa)".into()).into())
         }
-        (true, kind) => {
-            // The end-stopped models are the tanh ones (Eq. 3.26).
-            params.require_tanh("simulate --end-stops", &[kind])?;
-            Some(args.car.load()?.end_stop)
-        }
+        (true, _) => Some(args.car.load()?.end_stop),
         (false, _) if args.car.car.is_some() => {
             return Err(BadInput("--car applies with --end-stops only".into()).into())
         }
@@ -293,14 +288,9 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
     };
     args.limits.check(&choice.first(), sampling)?;
     let run_on = |solver| -> steerfeel::Result<Trajectory> {
-        match (end_stop, args.system) {
-            (Some(stop), SystemKind::Eps) => {
-                simulate(&EndStopped::eps(Eps::new(params.eps), &stop), &inputs, solver, sampling)
-            }
-            (Some(stop), SystemKind::Rwa) => {
-                simulate(&EndStopped::rwa(Rwa::new(params.rwa), &stop), &inputs, solver, sampling)
-            }
-            _ => simulate_kind(args.system, &params, &inputs, solver, sampling),
+        match &end_stop {
+            Some(stop) => simulate_end_stopped(args.system, &params, stop, &inputs, solver, sampling),
+            None => simulate_kind(args.system, &params, &inputs, solver, sampling),
         }
     };
     let run = choice.run(run_on);

@@ -472,8 +472,8 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
 }
 
 /// `friction_law = "lugre"`: `simulate` runs the LuGre model (its bristle deflection `z` the last
-/// column with `--velocities`), `params` writes the law back, and the tanh-only commands
-/// (`match`, `scaling`) exit 2 naming the key.
+/// column), with `--end-stops` too, `params` writes the law back, and the commands that refuse
+/// it (`match`, `scaling predict`) exit 2 naming the key.
 #[test]
 fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
     let dir = tempfile::tempdir().unwrap();
@@ -509,6 +509,28 @@ fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
     assert_eq!(
         read(&out).lines().next(),
         Some("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em,z")
+    );
+    // With the rack's end stops too: the end-stopped RWA is the LuGre one.
+    let stopped = dir.path().join("rwa.csv");
+    let o = steerfeel(&[
+        "simulate",
+        "--system",
+        "rwa",
+        "--params",
+        p,
+        "--end-stops",
+        "--amplitude",
+        "1",
+        "--t-end",
+        "0.05",
+        "--velocities",
+        "--out",
+        stopped.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        read(&stopped).lines().next(),
+        Some("t,theta_ww,theta_wg,theta_em,x_r,omega_ww,omega_wg,omega_em,v_r,z")
     );
     let o = steerfeel(&["params", "--params", p]);
     let written = String::from_utf8(o.stdout).unwrap();

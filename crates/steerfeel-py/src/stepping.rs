@@ -67,7 +67,6 @@ impl PySimulator {
     ) -> PyResult<Self> {
         let kind = system_kind(system)?;
         let params = params_arg(params)?;
-        params.require_tanh("the stepwise Simulator", &[kind]).py()?;
         let solver = options::solver(solver, dt, rtol, atol)?;
         Ok(Self {
             inner: params.simulator(kind, solver),

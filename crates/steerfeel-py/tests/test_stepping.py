@@ -10,10 +10,10 @@ INTERVAL = 1e-3
 SAMPLES = 501  # 0 to 0.5 s
 
 
-def stepped(system, torque, **solver):
+def stepped(system, torque, params=None, **solver):
     """The states of a Simulator stepped one sample at a time, the torque's value at the start
     of each interval held over it (the paper's pulse does not switch inside an interval)."""
-    sim = sf.Simulator(system, **solver)
+    sim = sf.Simulator(system, params, **solver)
     rows = [sim.state]
     for k in range(1, SAMPLES):
         t0, t1 = (k - 1) * INTERVAL, k * INTERVAL
@@ -98,3 +98,25 @@ def test_a_diverging_step_raises_simulation_error():
             eps.advance(k * 5e-3)
     eps.reset()
     assert eps.time == 0.0 and not eps.state.any()
+
+
+def lugre_params():
+    """The embedded set with the LuGre law at every worm contact (its default [eps.lugre])."""
+    text = sf.Parameters().to_toml()
+    assert "[eps.worm_drive]\n" in text
+    return sf.Parameters.from_toml(text.replace("[eps.worm_drive]\n", '[eps.worm_drive]\nfriction_law = "lugre"\n', 1))
+
+
+@pytest.mark.parametrize("system", ["eps", "hwa", "rwa"])
+def test_a_lugre_set_steps_its_lugre_model_as_simulate_does(system):
+    # The Simulator runs the set's friction law, the bristle deflection z its last state, and
+    # stepped per sample with held inputs it is simulate() bit for bit (RK4; at 1 us, as the
+    # bristles' stiffness sigma_0 needs: 10 us diverges).
+    params = lugre_params()
+    pulse = sf.Signal.pulse(4.5, duration=0.125)
+    sim, rows = stepped(system, pulse, params, dt=1e-6)
+    assert sim.state_names[-1] == "z"
+    traj = sf.simulate(system, pulse, params=params, t_end=0.5, dt=1e-6)
+    assert sim.state_names == [k for k in traj if k != "t"]
+    np.testing.assert_array_equal(rows, np.column_stack([traj[k] for k in sim.state_names]))
+    assert np.abs(rows[:, -1]).max() > 0.0, "the bristles must deflect"

@@ -4,7 +4,7 @@
 //! EPS's free rack some 360 mm); `steerfeel simulate --end-stops` runs with them.
 
 use crate::car::road::{EndStop, RackEndStop};
-use crate::model::{Eps, Rwa};
+use crate::model::{Eps, FrictionModel, Rwa};
 use crate::ports::{Port, PortValues};
 use crate::system::System;
 
@@ -18,9 +18,10 @@ pub struct EndStopped<M> {
     rack: (usize, usize),
 }
 
-impl EndStopped<Eps> {
-    /// The EPS with end stops on its rack.
-    pub fn eps(model: Eps, stop: &EndStop) -> Self {
+impl<F: FrictionModel> EndStopped<Eps<F>> {
+    /// The EPS (with either friction law: its rack's states come before a bristle state) with
+    /// end stops on its rack.
+    pub fn eps(model: Eps<F>, stop: &EndStop) -> Self {
         Self {
             model,
             stop: RackEndStop::new(stop),
@@ -29,9 +30,9 @@ impl EndStopped<Eps> {
     }
 }
 
-impl EndStopped<Rwa> {
-    /// The RWA with end stops on its rack.
-    pub fn rwa(model: Rwa, stop: &EndStop) -> Self {
+impl<F: FrictionModel> EndStopped<Rwa<F>> {
+    /// The RWA (with either friction law) with end stops on its rack.
+    pub fn rwa(model: Rwa<F>, stop: &EndStop) -> Self {
         Self {
             model,
             stop: RackEndStop::new(stop),

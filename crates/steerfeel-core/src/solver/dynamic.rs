@@ -5,10 +5,11 @@
 use crate::error::CoreError;
 use crate::input::{Held, Linear};
 use crate::model::{Eps, Hwa, Rwa, SystemKind};
-use crate::params::{EpsParams, HwaParams, RwaParams};
+use crate::params::{ContactFriction, EpsParams, FrictionLaw, HwaParams, RwaParams};
 use crate::ports::{Port, PortValues};
 use crate::solver::{AnyStepper, SolverConfig, SolverStats, Stepper};
 use crate::system::System;
+use crate::LuGreFriction;
 
 /// A model with its stepper and its current inputs, driven step by step through slices.
 pub trait DynSimulator {
@@ -204,25 +205,62 @@ pub enum AnySimulator {
     Hwa(Simulator<Hwa, 8>),
     /// The RWA.
     Rwa(Simulator<Rwa, 8>),
+    /// The EPS with LuGre friction at its worm (the bristle deflection z last).
+    EpsLuGre(Simulator<Eps<LuGreFriction>, 11>),
+    /// The HWA with LuGre friction.
+    HwaLuGre(Simulator<Hwa<LuGreFriction>, 9>),
+    /// The RWA with LuGre friction.
+    RwaLuGre(Simulator<Rwa<LuGreFriction>, 9>),
 }
 
 impl AnySimulator {
     /// The model of `kind` built from its parameters (only the kind's own set is used), stepped
     /// by `solver`.
     pub fn new(kind: SystemKind, eps: &EpsParams, hwa: &HwaParams, rwa: &RwaParams, solver: SolverConfig) -> Self {
-        match kind {
-            SystemKind::Eps => Self::Eps(Simulator::new(Eps::new(*eps), solver)),
-            SystemKind::Hwa => Self::Hwa(Simulator::new(Hwa::new(*hwa), solver)),
-            SystemKind::Rwa => Self::Rwa(Simulator::new(Rwa::new(*rwa), solver)),
+        Self::with_friction(kind, eps, hwa, rwa, &ContactFriction::default(), solver)
+    }
+
+    /// The model of `kind` with the friction law `friction` at its worm contact (tanh, Eq. 3.26,
+    /// or LuGre with its parameters).
+    pub fn with_friction(
+        kind: SystemKind,
+        eps: &EpsParams,
+        hwa: &HwaParams,
+        rwa: &RwaParams,
+        friction: &ContactFriction,
+        solver: SolverConfig,
+    ) -> Self {
+        let lugre = LuGreFriction::new(&friction.lugre);
+        match (kind, friction.law) {
+            (SystemKind::Eps, FrictionLaw::Tanh) => Self::Eps(Simulator::new(Eps::new(*eps), solver)),
+            (SystemKind::Hwa, FrictionLaw::Tanh) => Self::Hwa(Simulator::new(Hwa::new(*hwa), solver)),
+            (SystemKind::Rwa, FrictionLaw::Tanh) => Self::Rwa(Simulator::new(Rwa::new(*rwa), solver)),
+            (SystemKind::Eps, FrictionLaw::LuGre) => {
+                Self::EpsLuGre(Simulator::new(Eps::with_friction(*eps, lugre), solver))
+            }
+            (SystemKind::Hwa, FrictionLaw::LuGre) => {
+                Self::HwaLuGre(Simulator::new(Hwa::with_friction(*hwa, lugre), solver))
+            }
+            (SystemKind::Rwa, FrictionLaw::LuGre) => {
+                Self::RwaLuGre(Simulator::new(Rwa::with_friction(*rwa, lugre), solver))
+            }
         }
     }
 
     /// Which model this is.
     pub fn kind(&self) -> SystemKind {
         match self {
-            Self::Eps(_) => SystemKind::Eps,
-            Self::Hwa(_) => SystemKind::Hwa,
-            Self::Rwa(_) => SystemKind::Rwa,
+            Self::Eps(_) | Self::EpsLuGre(_) => SystemKind::Eps,
+            Self::Hwa(_) | Self::HwaLuGre(_) => SystemKind::Hwa,
+            Self::Rwa(_) | Self::RwaLuGre(_) => SystemKind::Rwa,
+        }
+    }
+
+    /// The friction law of its worm contact.
+    pub fn friction_law(&self) -> FrictionLaw {
+        match self {
+            Self::Eps(_) | Self::Hwa(_) | Self::Rwa(_) => FrictionLaw::Tanh,
+            Self::EpsLuGre(_) | Self::HwaLuGre(_) | Self::RwaLuGre(_) => FrictionLaw::LuGre,
         }
     }
 
@@ -231,6 +269,9 @@ impl AnySimulator {
             Self::Eps(s) => s,
             Self::Hwa(s) => s,
             Self::Rwa(s) => s,
+            Self::EpsLuGre(s) => s,
+            Self::HwaLuGre(s) => s,
+            Self::RwaLuGre(s) => s,
         }
     }
 
@@ -239,6 +280,9 @@ impl AnySimulator {
             Self::Eps(s) => s,
             Self::Hwa(s) => s,
             Self::Rwa(s) => s,
+            Self::EpsLuGre(s) => s,
+            Self::HwaLuGre(s) => s,
+            Self::RwaLuGre(s) => s,
         }
     }
 }

@@ -2,8 +2,8 @@
 //! from rest or a given state.
 
 use steerfeel_core::{
-    integrate, AnySimulator, Eps, FrictionLaw, Hwa, InputSource, LuGreFriction, Rwa, Sampling, SolverConfig, System,
-    SystemKind,
+    integrate, AnySimulator, EndStop, EndStopped, Eps, FrictionLaw, Hwa, InputSource, LuGreFriction, Rwa, Sampling,
+    SolverConfig, System, SystemKind,
 };
 
 use crate::input::Inputs;
@@ -160,11 +160,50 @@ pub fn simulate_kind(
     }
 }
 
+/// Simulates the model of `kind` (the EPS or the RWA: the models with a rack) built from `params`
+/// with its friction law and the end stops `stop` on its rack ([`EndStopped`]), under `inputs`
+/// from rest. The HWA has no rack: an [`Error::InvalidSetting`].
+pub fn simulate_end_stopped(
+    kind: SystemKind,
+    params: &Parameters,
+    stop: &EndStop,
+    inputs: &Inputs,
+    solver: impl Into<SolverConfig>,
+    sampling: Sampling,
+) -> Result<Trajectory> {
+    let lugre = LuGreFriction::new(&params.friction(kind).lugre);
+    match (kind, params.friction_law(kind)) {
+        (SystemKind::Eps, FrictionLaw::Tanh) => {
+            simulate(&EndStopped::eps(Eps::new(params.eps), stop), inputs, solver, sampling)
+        }
+        (SystemKind::Rwa, FrictionLaw::Tanh) => {
+            simulate(&EndStopped::rwa(Rwa::new(params.rwa), stop), inputs, solver, sampling)
+        }
+        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
+            &EndStopped::eps(Eps::with_friction(params.eps, lugre), stop),
+            inputs,
+            solver,
+            sampling,
+        ),
+        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
+            &EndStopped::rwa(Rwa::with_friction(params.rwa, lugre), stop),
+            inputs,
+            solver,
+            sampling,
+        ),
+        (SystemKind::Hwa, _) => Err(Error::InvalidSetting {
+            name: "system".into(),
+            value: kind.name().into(),
+            expected: "eps or rwa: end stops are on a rack, and the HWA has none".into(),
+        }),
+    }
+}
+
 impl Parameters {
-    /// The model of `kind` built from these parameters, at rest at t = 0 with zero inputs, for
-    /// stepping through [`steerfeel_core::DynSimulator`]: the tanh model (Eq. 3.26) whatever
-    /// the friction law (a front end that steps it checks [`Parameters::require_tanh`]).
+    /// The model of `kind` built from these parameters, with its friction law (tanh, Eq. 3.26,
+    /// or LuGre and its bristle state), at rest at t = 0 with zero inputs, for stepping through
+    /// [`steerfeel_core::DynSimulator`].
     pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
-        AnySimulator::new(kind, &self.eps, &self.hwa, &self.rwa, solver)
+        AnySimulator::with_friction(kind, &self.eps, &self.hwa, &self.rwa, self.friction(kind), solver)
     }
 }
