@@ -163,7 +163,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
-        let (ww, wg) = (Self::COLUMN, Self::WORM);
+        let (ww, wg) = (WW, WG);
         let lugre = self.friction.evaluate(self.sliding_velocity(x), x[N - 1]);
         // Eqs. 3.22 to 3.28 with the LuGre coefficient in place of sgn(v) mu of Eq. 3.26.
         let tc = self.contact.torques_with_friction(x[wg], x[ww], lugre.coefficient);
@@ -174,7 +174,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, N - 1);
+        let (ww, wg, v, z) = (WW, WG, V, N - 1);
         let (lugre, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
         let (_, cj, by_mu) = self
             .contact
@@ -202,7 +202,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+        self.contact.stored_energy(x[WG], x[WW])
     }
 
     /// The power the LuGre friction takes from the mechanics, `mu F_N v`: the bristles give
@@ -211,8 +211,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
         let sliding = self.sliding_velocity(x);
         let mu = self.friction.evaluate(sliding, x[N - 1]).coefficient;
-        self.contact
-            .friction_power_with(x[Self::WORM], x[Self::COLUMN], sliding, mu)
+        self.contact.friction_power_with(x[WG], x[WW], sliding, mu)
     }
 
     #[inline(always)]
@@ -224,7 +223,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn internal_jacobian(&self, x: &[f64; N], jac: &mut [[f64; N]; N]) {
-        let (ww, wg, v, z) = (Self::COLUMN, Self::WORM, Self::RATE, N - 1);
+        let (ww, wg, v, z) = (WW, WG, V, N - 1);
         let (_, d) = self.friction.evaluate_with_partials(self.sliding_velocity(x), x[z]);
         let (p, q) = self.velocity_levers();
         jac[z] = [0.0; N];

@@ -24,17 +24,73 @@ pub use kind::SystemKind;
 pub use rows::{ColumnRows, HandWheelRows, HandWheelTorques, MotorShaftRows, MotorShaftTorques, RackForces, RackRows};
 pub use rwa::Rwa;
 
-/// Implements [`crate::System`] and [`crate::EnergyAudit`] of a model struct `$model<F>` for
-/// each friction law listed (`Law: number of states, "name"`), from its fields `params`,
-/// `inertia` and `inv_inertia` (one entry per degree of freedom) and the listed part fields,
-/// whose rows are summed in the order given (the mesh last among them); and its `params()` and
-/// `contact()` accessors.
+/// Declares a steering model `$model<F = TanhFriction>` whole: the struct (its parameters, its
+/// parts, the inertias of its degrees of freedom and their reciprocals), `new` (the tanh law)
+/// and `with_friction`, its drive (the column's damping, the motor shaft and the worm mesh at
+/// the column's, the worm's and the motor's state indices) after the parts listed, its state layout (`N`, `STATE_NAMES`, `BRISTLE_DEFLECTION`: z after the
+/// tanh model's states), the accessors, and [`crate::System`] and [`crate::EnergyAudit`] for
+/// each friction law, the parts' rows summed in the order listed (the mesh last).
 macro_rules! steering_model {
     (
-        $model:ident, $params:ty, $ports:ty, $parts:tt,
-        $($law:ty: $n:literal, $name:literal, $names:expr);+ $(;)?
+        $(#[$doc:meta])*
+        $model:ident($params:ty, $ports:ty, $name:literal),
+        inertia: [$($inertia:ident . $inertia_field:ident),+ $(,)?],
+        parts: { $($part:ident: $part_ty:ty = $part_new:ident { $($part_field:ident: $arg:ident),+ }),+ $(,)? },
+        drive: (column $ww:literal, worm $wg:literal, motor $em:literal),
+        states: [$($state:literal),+ $(,)?],
+        sizes: ($n:literal, $n_lugre:literal),
+        $(index: $index:ident = $index_value:literal ($index_doc:literal),)?
+        $(torsion_bar: $sensor:ident,)?
     ) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct $model<F = $crate::TanhFriction> {
+            params: $params,
+            $( $part: $part_ty, )+
+            column: $crate::model::parts::ColumnDamping<$ww, { $n / 2 }>,
+            shaft: $crate::model::parts::MotorShaft<$wg, $em, { $n / 2 }>,
+            mesh: $crate::model::parts::WormMesh<$ww, $wg, { $n / 2 }, F>,
+            /// The inertia (or mass) of each degree of freedom, in state order [kg m^2, kg].
+            inertia: [f64; { $n / 2 }],
+            /// Their reciprocals (multiplying is cheaper than dividing in the right-hand side).
+            inv_inertia: [f64; { $n / 2 }],
+        }
+
+        impl $model {
+            /// Number of state variables (with the tanh law).
+            pub const N: usize = $n;
+            /// Names of the state variables (with the tanh law).
+            pub const STATE_NAMES: [&'static str; $n] = [$($state),+];
+            /// Index of the bristle deflection z in the state of the model with
+            /// [`crate::LuGreFriction`] (after the tanh model's states).
+            pub const BRISTLE_DEFLECTION: usize = $n;
+            $(
+                #[doc = concat!("Index of the ", $index_doc, " in the state.")]
+                pub const $index: usize = $index_value;
+            )?
+
+            /// The model with its parameters and the paper's friction law (the worm contact and
+            /// the inertias' reciprocals are derived here, once).
+            pub fn new(params: $params) -> Self {
+                Self::with_friction(params, $crate::TanhFriction)
+            }
+        }
+
         impl<F: $crate::model::friction::FrictionModel> $model<F> {
+            /// The model with its parameters and the friction law `friction` at its worm contact.
+            pub fn with_friction(params: $params, friction: F) -> Self {
+                let inertia = [$(params.$inertia.$inertia_field),+];
+                Self {
+                    $( $part: $crate::model::parts::$part_new { $($part_field: params.$arg),+ }, )+
+                    column: $crate::model::parts::ColumnDamping { params: params.column },
+                    shaft: $crate::model::parts::MotorShaft { motor: params.motor },
+                    mesh: $crate::model::parts::WormMesh::new(&params.worm_drive, friction),
+                    inertia,
+                    inv_inertia: $crate::model::parts::reciprocals(inertia),
+                    params,
+                }
+            }
+
             /// The parameters the model was built with.
             pub fn params(&self) -> &$params {
                 &self.params
@@ -49,11 +105,24 @@ macro_rules! steering_model {
             pub fn friction(&self) -> &F {
                 &self.mesh.friction
             }
+
+            $(
+                /// The torsion bar torque `k_tb (theta_sw - theta_ww)` at the state `x` [N m]
+                /// (Eqs. 3.1, 3.2 / 3.6, 3.7): what the torque sensor on the torsion bar reads.
+                #[inline(always)]
+                pub fn torsion_bar_torque(&self, x: &[f64]) -> f64 {
+                    self.$sensor.torsion_bar_torque(x)
+                }
+            )?
         }
 
-        $( $crate::model::steering_model!(@law $model, $law, $n, $params, $ports, $name, $names, $parts); )+
+        $crate::model::steering_model!(@law $model, $crate::TanhFriction, $n, $params, $ports, $name,
+            $model::STATE_NAMES, [$($part),+, column, shaft, mesh]);
+        $crate::model::steering_model!(@law $model, $crate::LuGreFriction, $n_lugre, $params, $ports,
+            concat!($name, " (LuGre)"), $crate::model::with_bristle_deflection($model::STATE_NAMES),
+            [$($part),+, column, shaft, mesh]);
     };
-    (@law $model:ident, $law:ty, $n:literal, $params:ty, $ports:ty, $name:literal, $names:expr, [$($part:ident),+]) => {
+    (@law $model:ident, $law:ty, $n:literal, $params:ty, $ports:ty, $name:expr, $names:expr, [$($part:ident),+]) => {
         impl $crate::System<$n> for $model<$law> {
             type Input = $ports;
 

@@ -61,19 +61,10 @@ pub(crate) struct HandWheel<const SW: usize, const WW: usize, const V: usize> {
 }
 
 impl<const SW: usize, const WW: usize, const V: usize> HandWheel<SW, WW, V> {
-    const STEERING_WHEEL: usize = SW;
-    const COLUMN: usize = WW;
-    const RATE: usize = V;
-
-    /// The part with its parameters.
-    pub fn new(wheel: SteeringWheel, bar: TorsionBar) -> Self {
-        Self { wheel, bar }
-    }
-
     /// The torsion bar torque `k_tb (theta_sw - theta_ww)` at the state `x` [N m].
     #[inline(always)]
     pub fn torsion_bar_torque(&self, x: &[f64]) -> f64 {
-        HandWheelRows::new(&self.wheel, &self.bar).torsion_bar_torque(x[Self::STEERING_WHEEL] - x[Self::COLUMN])
+        HandWheelRows::new(&self.wheel, &self.bar).torsion_bar_torque(x[SW] - x[WW])
     }
 }
 
@@ -82,41 +73,37 @@ impl<const N: usize, U: PortValues, const SW: usize, const WW: usize, const V: u
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (sw, ww) = (Self::STEERING_WHEEL, Self::COLUMN);
-        let t = HandWheelRows::new(&self.wheel, &self.bar).torques(
-            x[sw] - x[ww],
-            x[sw + Self::RATE],
-            port(u, Port::DriverTorque),
-        );
+        let (sw, ww) = (SW, WW);
+        let t =
+            HandWheelRows::new(&self.wheel, &self.bar).torques(x[sw] - x[ww], x[sw + V], port(u, Port::DriverTorque));
         f[sw] = t.on_wheel; // Eq. 3.1 / 3.6
         f[ww] += t.on_column; // Eq. 3.2 / 3.7
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (sw, ww, k) = (Self::STEERING_WHEEL, Self::COLUMN, self.bar.stiffness);
+        let (sw, ww, k) = (SW, WW, self.bar.stiffness);
         jf[sw][sw] -= k;
         jf[sw][ww] += k;
-        jf[sw][sw + Self::RATE] -= self.wheel.damping;
+        jf[sw][sw + V] -= self.wheel.damping;
         jf[ww][sw] += k;
         jf[ww][ww] -= k;
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[Self::STEERING_WHEEL] += port(du, Port::DriverTorque);
+        f[SW] += port(du, Port::DriverTorque);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let twist = x[Self::STEERING_WHEEL] - x[Self::COLUMN];
-        0.5 * self.bar.stiffness * twist * twist
+        spring_energy(self.bar.stiffness, x[SW] - x[WW])
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let w = x[Self::STEERING_WHEEL + Self::RATE];
+        let w = x[SW + V];
         self.wheel.damping * w * w
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        port(u, Port::DriverTorque) * x[Self::STEERING_WHEEL + Self::RATE]
+        port(u, Port::DriverTorque) * x[SW + V]
     }
 }
 
@@ -131,19 +118,10 @@ pub(crate) struct RackLink<const WW: usize, const XR: usize, const V: usize> {
 }
 
 impl<const WW: usize, const XR: usize, const V: usize> RackLink<WW, XR, V> {
-    const COLUMN: usize = WW;
-    const POSITION: usize = XR;
-    const RATE: usize = V;
-
-    /// The part with its parameters.
-    pub fn new(rack: Rack) -> Self {
-        Self { rack }
-    }
-
     /// The rack's stretch `C_f theta_ww - x_r` [m].
     #[inline(always)]
     fn stretch<const N: usize>(&self, x: &[f64; N]) -> f64 {
-        self.rack.c_factor * x[Self::COLUMN] - x[Self::POSITION]
+        self.rack.c_factor * x[WW] - x[XR]
     }
 }
 
@@ -152,46 +130,41 @@ impl<const N: usize, U: PortValues, const WW: usize, const XR: usize, const V: u
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let r = RackRows::new(&self.rack).forces(
-            self.stretch(x),
-            x[Self::POSITION + Self::RATE],
-            port(u, Port::RackForce),
-        );
-        f[Self::COLUMN] += r.on_column; // Eq. 3.2 / 3.10
-        f[Self::POSITION] = r.on_rack; // Eq. 3.5 / 3.13
+        let r = RackRows::new(&self.rack).forces(self.stretch(x), x[XR + V], port(u, Port::RackForce));
+        f[WW] += r.on_column; // Eq. 3.2 / 3.10
+        f[XR] = r.on_rack; // Eq. 3.5 / 3.13
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, xr, r) = (Self::COLUMN, Self::POSITION, &self.rack);
+        let (ww, xr, r) = (WW, XR, &self.rack);
         jf[ww][ww] -= r.pinion_radius * r.stiffness * r.c_factor;
         jf[ww][xr] += r.pinion_radius * r.stiffness;
         jf[xr][ww] += r.stiffness * r.c_factor;
         jf[xr][xr] -= r.stiffness;
-        jf[xr][xr + Self::RATE] -= r.damping;
+        jf[xr][xr + V] -= r.damping;
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[Self::POSITION] -= port(du, Port::RackForce);
+        f[XR] -= port(du, Port::RackForce);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let s = self.stretch(x);
-        0.5 * self.rack.stiffness * s * s
+        spring_energy(self.rack.stiffness, self.stretch(x))
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = x[Self::POSITION + Self::RATE];
+        let v = x[XR + V];
         self.rack.damping * v * v
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        -port(u, Port::RackForce) * x[Self::POSITION + Self::RATE]
+        -port(u, Port::RackForce) * x[XR + V]
     }
 
     fn coupling_power(&self, x: &[f64; N]) -> f64 {
         // Eq. 3.2 uses r_p where energy conservation needs C_f: the difference does work.
         let r = &self.rack;
-        (r.c_factor - r.pinion_radius) * r.stiffness * self.stretch(x) * x[Self::COLUMN + Self::RATE]
+        (r.c_factor - r.pinion_radius) * r.stiffness * self.stretch(x) * x[WW + V]
     }
 }
 
@@ -203,25 +176,15 @@ pub(crate) struct ColumnDamping<const WW: usize, const V: usize> {
     pub params: Column,
 }
 
-impl<const WW: usize, const V: usize> ColumnDamping<WW, V> {
-    const COLUMN: usize = WW;
-    const RATE: usize = V;
-
-    /// The part with its parameters.
-    pub fn new(params: Column) -> Self {
-        Self { params }
-    }
-}
-
 impl<const N: usize, U: PortValues, const WW: usize, const V: usize> Part<N, U> for ColumnDamping<WW, V> {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
         // Eqs. 3.2, 3.7, 3.10: - c_ww omega_ww
-        f[Self::COLUMN] += ColumnRows::new(&self.params).torque(x[Self::COLUMN + Self::RATE]);
+        f[WW] += ColumnRows::new(&self.params).torque(x[WW + V]);
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        jf[Self::COLUMN][Self::COLUMN + Self::RATE] -= self.params.damping;
+        jf[WW][WW + V] -= self.params.damping;
     }
 
     fn potential_energy(&self, _x: &[f64; N]) -> f64 {
@@ -229,7 +192,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const V: usize> Part<N, U> 
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let w = x[Self::COLUMN + Self::RATE];
+        let w = x[WW + V];
         self.params.damping * w * w
     }
 }
@@ -244,23 +207,12 @@ pub(crate) struct MotorShaft<const WG: usize, const EM: usize, const V: usize> {
     pub motor: Motor,
 }
 
-impl<const WG: usize, const EM: usize, const V: usize> MotorShaft<WG, EM, V> {
-    const WORM: usize = WG;
-    const MOTOR_ANGLE: usize = EM;
-    const RATE: usize = V;
-
-    /// The part with its parameters.
-    pub fn new(motor: Motor) -> Self {
-        Self { motor }
-    }
-}
-
 impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: usize> Part<N, U>
     for MotorShaft<WG, EM, V>
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], u: &U, f: &mut [f64; N]) {
-        let (wg, em, v) = (Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
+        let (wg, em, v) = (WG, EM, V);
         let t = MotorShaftRows::new(&self.motor).torques(
             x[em] - x[wg],
             x[em + v] - x[wg + v],
@@ -272,7 +224,7 @@ impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: u
     }
 
     fn force_jacobian(&self, _x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (wg, em, v) = (Self::WORM, Self::MOTOR_ANGLE, Self::RATE);
+        let (wg, em, v) = (WG, EM, V);
         let (kms, cms) = (self.motor.shaft_stiffness, self.motor.shaft_damping);
         // Eqs. 3.3, 3.8, 3.11
         jf[wg][wg] += -kms;
@@ -287,23 +239,22 @@ impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: u
     }
 
     fn input_rate(&self, du: &U, f: &mut [f64; N]) {
-        f[Self::MOTOR_ANGLE] += port(du, Port::MotorTorque);
+        f[EM] += port(du, Port::MotorTorque);
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        let twist = x[Self::MOTOR_ANGLE] - x[Self::WORM];
-        0.5 * self.motor.shaft_stiffness * twist * twist
+        spring_energy(self.motor.shaft_stiffness, x[EM] - x[WG])
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = Self::RATE;
-        let (w_wg, w_em) = (x[Self::WORM + v], x[Self::MOTOR_ANGLE + v]);
+        let v = V;
+        let (w_wg, w_em) = (x[WG + v], x[EM + v]);
         let slip = w_em - w_wg;
         self.motor.shaft_damping * slip * slip + self.motor.damping * w_em * w_em
     }
 
     fn input_power(&self, x: &[f64; N], u: &U) -> f64 {
-        port(u, Port::MotorTorque) * x[Self::MOTOR_ANGLE + Self::RATE]
+        port(u, Port::MotorTorque) * x[EM + V]
     }
 }
 
@@ -320,10 +271,6 @@ pub(crate) struct WormMesh<const WW: usize, const WG: usize, const V: usize, F> 
 }
 
 impl<const WW: usize, const WG: usize, const V: usize, F> WormMesh<WW, WG, V, F> {
-    pub(crate) const COLUMN: usize = WW;
-    pub(crate) const WORM: usize = WG;
-    pub(crate) const RATE: usize = V;
-
     /// The part with its parameters; the contact is derived from `worm_drive` here, once.
     pub fn new(worm_drive: &WormDrive, friction: F) -> Self {
         Self {
@@ -335,8 +282,7 @@ impl<const WW: usize, const WG: usize, const V: usize, F> WormMesh<WW, WG, V, F>
     /// The sliding velocity along the thread at `x` [m/s] (the velocity of Eq. 3.26).
     #[inline(always)]
     pub(crate) fn sliding_velocity<const N: usize>(&self, x: &[f64; N]) -> f64 {
-        self.contact
-            .sliding_velocity(x[Self::WORM + Self::RATE], x[Self::COLUMN + Self::RATE])
+        self.contact.sliding_velocity(x[WG + V], x[WW + V])
     }
 }
 
@@ -345,7 +291,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
 {
     #[inline(always)]
     fn forces(&self, x: &[f64; N], _u: &U, f: &mut [f64; N]) {
-        let (ww, wg, v) = (Self::COLUMN, Self::WORM, Self::RATE);
+        let (ww, wg, v) = (WW, WG, V);
         let tc = self.contact.torques(x[wg], x[ww], x[wg + v], x[ww + v]);
         // Eq. 3.2 / 3.7 / 3.10: + T_cww
         f[ww] += tc.on_wheel;
@@ -354,7 +300,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn force_jacobian(&self, x: &[f64; N], jf: &mut [[f64; N]; N]) {
-        let (ww, wg, v) = (Self::COLUMN, Self::WORM, Self::RATE);
+        let (ww, wg, v) = (WW, WG, V);
         let (_, cj) = self.contact.torques_with_jacobian(x[wg], x[ww], x[wg + v], x[ww + v]);
         let [wg_a, ww_a, wg_r, ww_r] = cj.on_worm; // d T_cwg / d(theta_wg, theta_ww, omega_wg, omega_ww)
         let [wg_b, ww_b, wg_s, ww_s] = cj.on_wheel; // d T_cww / d(...)
@@ -371,14 +317,19 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn potential_energy(&self, x: &[f64; N]) -> f64 {
-        self.contact.stored_energy(x[Self::WORM], x[Self::COLUMN])
+        self.contact.stored_energy(x[WG], x[WW])
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = Self::RATE;
-        self.contact
-            .friction_power(x[Self::WORM], x[Self::COLUMN], x[Self::WORM + v], x[Self::COLUMN + v])
+        let v = V;
+        self.contact.friction_power(x[WG], x[WW], x[WG + v], x[WW + v])
     }
+}
+
+/// The energy `k d^2 / 2` of a linear spring of stiffness `k` at deflection `d` [J].
+#[inline(always)]
+fn spring_energy(stiffness: f64, deflection: f64) -> f64 {
+    0.5 * stiffness * deflection * deflection
 }
 
 /// `dx/dt` from the summed forces: each angle or position moves with its rate, each rate with

@@ -12,6 +12,33 @@
 use crate::params::{Column, Motor, Rack, SteeringWheel, TorsionBar};
 use crate::real::Real;
 
+/// Declares a rows struct generic over the number type: its constants (each with its doc and the
+/// parameter struct's field it is read from), `new` from that parameter struct (`f64`) and `cast`
+/// to another number type.
+macro_rules! rows {
+    ($(#[$doc:meta])* $name:ident from $param:ident { $($(#[$fdoc:meta])* $field:ident = $source:ident),+ $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct $name<R = f64> {
+            $( $(#[$fdoc])* pub $field: R, )+
+        }
+
+        impl $name {
+            #[doc = concat!("The rows of a [`", stringify!($param), "`].")]
+            pub fn new(p: &$param) -> Self {
+                Self { $( $field: p.$source, )+ }
+            }
+        }
+
+        impl<R: Real> $name<R> {
+            /// The same rows in another number type (each constant rounded once).
+            pub fn cast<S: Real>(&self) -> $name<S> {
+                $name { $( $field: S::from_f64(self.$field.to_f64()), )+ }
+            }
+        }
+    };
+}
+
 /// The steering wheel on its torsion bar: Eq. 3.1 / 3.6 and the torsion bar's torque on the
 /// column in Eq. 3.2 / 3.7.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,17 +98,18 @@ impl<R: Real> HandWheelRows<R> {
     }
 }
 
-/// The rack and pinion: Eq. 3.5 / 3.13 on the rack and the rack's torque
-/// `-r_p C_f k_r (theta_ww - x_r / C_f) = -r_p k_r (C_f theta_ww - x_r)` on the column in
-/// Eq. 3.2 / 3.10.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RackRows<R = f64> {
-    /// Rack stiffness k_r [N/m].
-    pub stiffness: R,
-    /// Rack damping c_r [N s/m].
-    pub damping: R,
-    /// Pinion radius r_p of Eq. 3.2 [m].
-    pub pinion_radius: R,
+rows! {
+    /// The rack and pinion: Eq. 3.5 / 3.13 on the rack and the rack's torque
+    /// `-r_p C_f k_r (theta_ww - x_r / C_f) = -r_p k_r (C_f theta_ww - x_r)` on the column in
+    /// Eq. 3.2 / 3.10.
+    RackRows from Rack {
+        /// Rack stiffness k_r [N/m].
+        stiffness = stiffness,
+        /// Rack damping c_r [N s/m].
+        damping = damping,
+        /// Pinion radius r_p of Eq. 3.2 [m].
+        pinion_radius = pinion_radius,
+    }
 }
 
 /// The forces of [`RackRows`]: the torque on the column [N m] and the force on the rack [N].
@@ -91,17 +119,6 @@ pub struct RackForces<R> {
     pub on_column: R,
     /// `k_r (C_f theta_ww - x_r) - c_r v_r - F_r` (Eq. 3.5 / 3.13).
     pub on_rack: R,
-}
-
-impl RackRows {
-    /// The rows of a rack.
-    pub fn new(rack: &Rack) -> Self {
-        Self {
-            stiffness: rack.stiffness,
-            damping: rack.damping,
-            pinion_radius: rack.pinion_radius,
-        }
-    }
 }
 
 impl<R: Real> RackRows<R> {
@@ -116,30 +133,13 @@ impl<R: Real> RackRows<R> {
             on_rack: self.stiffness * stretch - self.damping * rack_rate - rack_force,
         }
     }
-
-    /// The same rows in another number type (each constant rounded once).
-    pub fn cast<S: Real>(&self) -> RackRows<S> {
-        RackRows {
-            stiffness: S::from_f64(self.stiffness.to_f64()),
-            damping: S::from_f64(self.damping.to_f64()),
-            pinion_radius: S::from_f64(self.pinion_radius.to_f64()),
-        }
-    }
 }
 
-/// The column's viscous damping `-c_ww omega_ww` in Eqs. 3.2, 3.7 and 3.10.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ColumnRows<R = f64> {
-    /// Column damping c_ww [N m s/rad].
-    pub damping: R,
-}
-
-impl ColumnRows {
-    /// The row of a column.
-    pub fn new(column: &Column) -> Self {
-        Self {
-            damping: column.damping,
-        }
+rows! {
+    /// The column's viscous damping `-c_ww omega_ww` in Eqs. 3.2, 3.7 and 3.10.
+    ColumnRows from Column {
+        /// Column damping c_ww [N m s/rad].
+        damping = damping,
     }
 }
 
@@ -149,25 +149,19 @@ impl<R: Real> ColumnRows<R> {
     pub fn torque(&self, column_rate: R) -> R {
         -(self.damping * column_rate)
     }
-
-    /// The same row in another number type.
-    pub fn cast<S: Real>(&self) -> ColumnRows<S> {
-        ColumnRows {
-            damping: S::from_f64(self.damping.to_f64()),
-        }
-    }
 }
 
-/// The motor and its shaft onto the worm: Eq. 3.4 / 3.9 / 3.12 on the motor and the shaft's
-/// torque in Eq. 3.3 / 3.8 / 3.11 on the worm.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MotorShaftRows<R = f64> {
-    /// Motor shaft stiffness k_ms [N m/rad].
-    pub shaft_stiffness: R,
-    /// Motor shaft damping c_ms [N m s/rad].
-    pub shaft_damping: R,
-    /// Motor damping c_em [N m s/rad].
-    pub motor_damping: R,
+rows! {
+    /// The motor and its shaft onto the worm: Eq. 3.4 / 3.9 / 3.12 on the motor and the shaft's
+    /// torque in Eq. 3.3 / 3.8 / 3.11 on the worm.
+    MotorShaftRows from Motor {
+        /// Motor shaft stiffness k_ms [N m/rad].
+        shaft_stiffness = shaft_stiffness,
+        /// Motor shaft damping c_ms [N m s/rad].
+        shaft_damping = shaft_damping,
+        /// Motor damping c_em [N m s/rad].
+        motor_damping = damping,
+    }
 }
 
 /// The torques of [`MotorShaftRows`] [N m].
@@ -178,17 +172,6 @@ pub struct MotorShaftTorques<R> {
     /// `T_em - k_ms (theta_em - theta_wg) - c_ms (omega_em - omega_wg) - c_em omega_em` on the
     /// motor (Eq. 3.4 / 3.9 / 3.12).
     pub on_motor: R,
-}
-
-impl MotorShaftRows {
-    /// The rows of a motor.
-    pub fn new(motor: &Motor) -> Self {
-        Self {
-            shaft_stiffness: motor.shaft_stiffness,
-            shaft_damping: motor.shaft_damping,
-            motor_damping: motor.damping,
-        }
-    }
 }
 
 impl<R: Real> MotorShaftRows<R> {
@@ -203,15 +186,6 @@ impl<R: Real> MotorShaftRows<R> {
             on_worm: shaft,
             // Eq. 3.4 / 3.9 / 3.12: T_em - shaft - c_em omega_em
             on_motor: motor_torque - shaft - self.motor_damping * motor_rate,
-        }
-    }
-
-    /// The same rows in another number type (each constant rounded once).
-    pub fn cast<S: Real>(&self) -> MotorShaftRows<S> {
-        MotorShaftRows {
-            shaft_stiffness: S::from_f64(self.shaft_stiffness.to_f64()),
-            shaft_damping: S::from_f64(self.shaft_damping.to_f64()),
-            motor_damping: S::from_f64(self.motor_damping.to_f64()),
         }
     }
 }

@@ -295,6 +295,18 @@ impl<R: Real> WormContact<R> {
 }
 
 impl WormContact {
+    /// `[F_C, F_N, dF_C/d dh, dF_N/d dh]` at the flank displacement `dh` (Eqs. 3.18 to 3.23);
+    /// the one-sided contacts differentiated as `d max(x, 0)/dx = 1` for `x > 0`, else 0.
+    #[inline(always)]
+    fn flank_forces_with_slopes(&self, dh: f64) -> [f64; 4] {
+        let h0 = self.preload_compression;
+        let k = self.contact_stiffness;
+        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
+        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
+        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
+        [n1 - n2, n1 + n2, dn1 - dn2, dn1 + dn2] // Eqs. 3.22, 3.23
+    }
+
     /// The reaction torques and their partial derivatives with respect to
     /// `(worm_angle, wheel_angle, worm_rate, wheel_rate)` (the Jacobian of Eqs. 3.17 to 3.28).
     ///
@@ -310,16 +322,7 @@ impl WormContact {
         wheel_rate: f64,
     ) -> (ContactTorques, ContactJacobian) {
         let (sg, cg, cb) = (self.geometry.sin_gamma, self.geometry.cos_gamma, self.geometry.cos_beta);
-        let dh = self.displacement(worm_angle, wheel_angle); // Eq. 3.17
-        let h0 = self.preload_compression;
-        let k = self.contact_stiffness;
-        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
-        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
-        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
-        let f_c = n1 - n2; // Eq. 3.22
-        let f_n = n1 + n2; // Eq. 3.23
-        let dfc = dn1 - dn2;
-        let dfn = dn1 + dn2;
+        let [f_c, f_n, dfc, dfn] = self.flank_forces_with_slopes(self.displacement(worm_angle, wheel_angle));
         let v = self.sliding_velocity(worm_rate, wheel_rate);
         let (mu, dmu) = if self.geometry.friction_max == 0.0 {
             (0.0, 0.0)
@@ -330,12 +333,8 @@ impl WormContact {
                 self.geometry.friction_max * self.geometry.friction_sharpness * (1.0 - th * th),
             )
         };
-        let mu_f_n = mu * f_n;
         // Eqs. 3.24, 3.25 and their derivatives by dh and by v.
-        let f_x = -f_c * sg * cb - mu_f_n * cg;
-        let f_y = f_c * cg * cb - mu_f_n * sg;
-        let dfx_dh = -dfc * sg * cb - mu * dfn * cg;
-        let dfy_dh = dfc * cg * cb - mu * dfn * sg;
+        let [f_x, f_y, dfx_dh, dfy_dh] = flank_components_with_slopes([sg, cg, cb], [f_c, f_n, dfc, dfn], mu);
         let dfx_dv = -dmu * f_n * cg;
         let dfy_dv = -dmu * f_n * sg;
         // dh = a theta_wg - b theta_ww (Eq. 3.17), v = p omega_wg + q omega_ww.
@@ -367,22 +366,9 @@ impl WormContact {
         mu: f64,
     ) -> (ContactTorques, ContactJacobian, ContactTorques) {
         let (sg, cg, cb) = (self.geometry.sin_gamma, self.geometry.cos_gamma, self.geometry.cos_beta);
-        let dh = self.displacement(worm_angle, wheel_angle); // Eq. 3.17
-        let h0 = self.preload_compression;
-        let k = self.contact_stiffness;
-        let (n1, n2) = self.normal_forces(dh); // Eqs. 3.18, 3.19
-        let dn1 = if h0 + dh > 0.0 { k } else { 0.0 };
-        let dn2 = if h0 - dh > 0.0 { -k } else { 0.0 };
-        let f_c = n1 - n2; // Eq. 3.22
-        let f_n = n1 + n2; // Eq. 3.23
-        let dfc = dn1 - dn2;
-        let dfn = dn1 + dn2;
-        let mu_f_n = mu * f_n;
-        // Eqs. 3.24, 3.25 and their derivatives by dh and by mu.
-        let f_x = -f_c * sg * cb - mu_f_n * cg;
-        let f_y = f_c * cg * cb - mu_f_n * sg;
-        let dfx_dh = -dfc * sg * cb - mu * dfn * cg;
-        let dfy_dh = dfc * cg * cb - mu * dfn * sg;
+        let [f_c, f_n, dfc, dfn] = self.flank_forces_with_slopes(self.displacement(worm_angle, wheel_angle));
+        // Eqs. 3.24, 3.25 and their derivatives by dh (and, below, by mu).
+        let [f_x, f_y, dfx_dh, dfy_dh] = flank_components_with_slopes([sg, cg, cb], [f_c, f_n, dfc, dfn], mu);
         let (a, b) = (self.geometry.worm_radius * sg, self.geometry.wheel_radius * cg);
         let (rw, rv) = (self.geometry.worm_radius, self.geometry.wheel_radius);
         (
@@ -441,6 +427,20 @@ impl WormContact {
         let a = self.geometry.worm_radius * self.geometry.sin_gamma;
         2.0 * self.contact_stiffness * self.geometry.cos_beta * a * a
     }
+}
+
+/// `[F^x_cwg, F^y_cww, dF^x_cwg/d dh, dF^y_cww/d dh]` (Eqs. 3.24, 3.25) from
+/// `[sin(gamma), cos(gamma), cos(beta)]`, `[F_C, F_N]` with their slopes by dh, and the signed
+/// friction coefficient `mu` held fixed.
+#[inline(always)]
+fn flank_components_with_slopes([sg, cg, cb]: [f64; 3], [f_c, f_n, dfc, dfn]: [f64; 4], mu: f64) -> [f64; 4] {
+    let mu_f_n = mu * f_n;
+    [
+        -f_c * sg * cb - mu_f_n * cg,
+        f_c * cg * cb - mu_f_n * sg,
+        -dfc * sg * cb - mu * dfn * cg,
+        dfc * cg * cb - mu * dfn * sg,
+    ]
 }
 
 /// `tanh(x)` within 2 ulp of `f64::tanh`, faster: exactly +-1 where `tanh` rounds to it, and

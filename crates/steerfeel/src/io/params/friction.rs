@@ -1,6 +1,6 @@
 //! The worm contacts' friction law in a parameter file: the string key `friction_law` of
 //! `[*.worm_drive]` (`"tanh"`, the default, or `"lugre"`), inherited from eps by hwa/rwa like
-//! every other key, and the check of front ends that have the tanh models only.
+//! every other key, and the check of the front ends that run the tanh models only.
 
 use steerfeel_core::{ContactFriction, FrictionLaw, SystemKind};
 
@@ -90,7 +90,8 @@ impl Parameters {
                     value: format!("\"{law}\""),
                     expected: format!(
                         "\"tanh\": {front_end} has the tanh friction law (Eq. 3.26) only \
-                         (the LuGre models run in simulate without --end-stops, paper and calibrate)"
+                         (the LuGre models run in simulate, with --end-stops too, paper, calibrate \
+                         and Python's Simulator)"
                     ),
                 });
             }

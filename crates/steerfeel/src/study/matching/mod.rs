@@ -372,7 +372,14 @@ impl MatchConfig {
 /// The emulation's ECU data for `params` at `rate_hz` (the tanh friction law only: a set
 /// that selects another is refused).
 pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData> {
-    params.require_tanh("the ECU emulation", &[SystemKind::Eps, SystemKind::Hwa])?;
+    // The inverse solves the HWA's contact (Eqs. 3.22-3.28) with the friction a function of the
+    // sliding velocity; under LuGre it depends on the bristle deflection z, which no HWA sensor
+    // measures: there is no inverse from what the ECU has.
+    params.require_tanh(
+        "the ECU emulation (its inverse needs the friction as a function of the sliding velocity; \
+         LuGre's depends on the unmeasured bristle deflection)",
+        &[SystemKind::Eps, SystemKind::Hwa],
+    )?;
     Ok(EmulationData::new(&params.eps, &params.hwa, rate_hz)?)
 }
 
@@ -383,8 +390,12 @@ pub fn match_eps(
     strategies: &[Strategy],
     config: &MatchConfig,
 ) -> Result<Matching> {
-    // The strategies and their models are the tanh ones (Eq. 3.26).
-    params.require_tanh("the matching study (match)", &[SystemKind::Eps, SystemKind::Hwa])?;
+    // The default strategy (emulation) has no inverse under LuGre (see `emulation_data`), and
+    // the comparison runs every strategy.
+    params.require_tanh(
+        "the matching study (match: its default strategy, emulation, inverts the HWA's contact)",
+        &[SystemKind::Eps, SystemKind::Hwa],
+    )?;
     config.validate(params)?;
     reference.validate("reference")?;
     let scaling = scaling_coefficient(
