@@ -4,10 +4,12 @@
 //! searched s* (`steerfeel::scaling_coefficient`).
 //!
 //! The derivation (the rigid-body limit, Eq. 4.4 as a weighted median, the torsion-bar mode's
-//! friction drag, the reduced models, the fitted correction) is [`predict_scaling`]'s
-//! documentation; this module's files: `rigid.rs` (sections 1, 2: the closed form), `reduced.rs`
-//! and `linalg.rs` (section 4), `minimise.rs` (the Eq. 4.4 iterations), the correction's data in
-//! `crates/steerfeel-core/data/scaling_correction.rs` (section 5).
+//! friction drag, the reduced models, the fitted correction) is the document
+//! [`docs/scaling-prediction.md`](../../../../docs/scaling-prediction.md) at the repository's
+//! root; its sections are the ones this module's docs cite. The files: `rigid.rs` (sections 1,
+//! 2: the closed form), `reduced.rs` and `linalg.rs` (section 4), `minimise.rs` (the Eq. 4.4
+//! iterations), the correction's data in `crates/steerfeel-core/data/scaling_correction.rs`
+//! (section 5).
 
 mod linalg;
 mod minimise;
@@ -124,7 +126,7 @@ pub struct CorrectionTerm {
 }
 
 /// The fitted correction of the reduced models' value: `ln(s* / s_0) = sum of its terms`, a
-/// low-order polynomial in the log-ratios (Eq. F1 of [`predict_scaling`]).
+/// low-order polynomial in the log-ratios (Eq. F1 of the derivation, [`predict_scaling`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScalingCorrection {
     /// Version of the fitted data (raised by every refit that changes it).
@@ -207,15 +209,15 @@ pub struct ScalingPrediction {
     pub scaling_coefficient: f64,
     /// The predicted HWA pulse amplitude, `scaling_coefficient * T_max` [N m].
     pub amplitude: f64,
-    /// s_0, the reduced models alone (section 4 of [`predict_scaling`]).
+    /// s_0, the reduced models alone (section 4 of the derivation, [`predict_scaling`]).
     pub uncorrected: f64,
     /// The fitted correction factor, `scaling_coefficient / uncorrected`.
     pub correction: f64,
     /// The rigid bodies' closed form: the amplitude ratio minimising Eq. 4.4 between the two
-    /// rigid-body responses (sections 1 and 2 of [`predict_scaling`]).
+    /// rigid-body responses (sections 1 and 2 of the derivation, [`predict_scaling`]).
     pub rigid_body: f64,
     /// The amplitude ratio at which the rigid HWA settles where the rigid EPS does (Eq. R3 with
-    /// friction; `c' / c` without; [`predict_scaling`], section 1).
+    /// friction; `c' / c` without; section 1 of the derivation, [`predict_scaling`]).
     pub settled_angle_ratio: f64,
     /// tau_HWA of the reduced HWA at the uncorrected amplitude [s].
     pub tau_hwa: f64,
@@ -241,162 +243,15 @@ pub struct ScalingPrediction {
 
 /// The predicted scaling coefficient s_EPS2HWA of the HWA `hwa` against the EPS `eps` under the
 /// experiment's pulse `excitation` (amplitude T_max, duration tau): Eq. 4.4 minimised between
-/// the reduced models (sections 2 and 4 below), times the fitted correction
+/// the reduced models (sections 2 and 4 of the derivation), times the fitted correction
 /// [`SCALING_CORRECTION`] (section 5). No allocation; about 5 ms on a host.
 ///
-/// # Derivation
+/// The derivation, section by section (the rigid-body limit R1-R3, Eq. 4.4 as a weighted median
+/// M1, the torsion-bar mode's friction drag T1-T2, the reduced models P1-P2, the fitted correction
+/// F1, and which ratios matter), is the document [`docs/scaling-prediction.md`][derivation] at the
+/// repository's root.
 ///
-/// Notation: the HWA's parameters are primed; N = r_ww / (r_wg tan gamma) is the worm ratio
-/// ([`crate::WormContact::ratio`]); J_m = J_wg + J_em and c_m = c_em are the motor side's inertia
-/// and damping, J_w = J_sw + J_ww and c_w = c_sw + c_ww the wheel side's; the pulse is
-/// `T_em = A (1(t) - 1(t - tau))` (Eqs. 4.5, 4.6), `A = T_max` for the EPS.
-///
-/// ## 1. The rigid-body limit
-///
-/// Both systems are free (F_r = 0, T_dr = 0, no spring to ground). With the torsion bar, the
-/// shaft and the mesh rigid (`theta_sw = theta_ww`, `theta_em = theta_wg = N theta_ww`), Eqs. 3.1
-/// to 3.5 (3.6 to 3.9) add up to one body at the steering wheel:
-///
-/// ```text
-/// (R1)  J theta'' = N T_em - c theta' - T_f
-///       J = J_sw + J_ww + N^2 (J_wg + J_em)  [+ r_p C_f m_r]     (EPS: x_r = C_f theta, Eqs. 3.2, 3.5)
-///       c = c_sw + c_ww + N^2 c_em           [+ r_p C_f c_r]
-/// ```
-///
-/// k_tb, k_ms and c_ms drop out (nothing moves across them). The flank friction's generalised
-/// force on theta is `T_f = mu(v) F_N r_ww / sin(gamma)` (Eqs. 3.24, 3.25, 3.27, 3.28 with the
-/// mesh rigid; `v = r_ww theta' / sin(gamma)` the sliding velocity of Eq. 3.26).
-///
-/// Friction linearised about rest, `mu(v) = mu_kmax C v`, is a viscous damper
-/// `mu_kmax C F_N0 (r_ww / sin gamma)^2` (F_N0 = F_0 / sin(beta), the preload's normal force,
-/// Eqs. 3.16 to 3.19): 1.43 N m s/rad on the default set, ten times c itself (0.142 for the
-/// HWA, 0.230 for the EPS), and it would predict `s = (c' + 1.43) / (c + 1.43) = 0.95`. But the
-/// tanh saturates at `C v ~ 1`, `theta' ~ 0.05 rad/s`, while the pulse drives the wheel at
-/// ~50 rad/s: friction must be kept Coulomb, `mu = mu_kmax sgn v`, for all but the last instant.
-/// Its normal force is `F_N = max(|F_C|, F_N0)` (Eqs. 3.18, 3.19, 3.22, 3.23): under load one
-/// flank lifts and the drive works with the efficiency `eta_f = (cos b - mu tan g) / (cos b + mu
-/// cot g)` forward, `eta_b = (cos b - mu cot g) / (cos b + mu tan g)` backward; with both flanks
-/// in contact the preload's Coulomb torque `T_c = mu_kmax F_N0 r_ww / sin(gamma)` (0.075 N m)
-/// acts. Three regimes, each first order:
-///
-/// ```text
-/// (R2)  forward  (F_C >= F_N0):   (J_w + eta_f N^2 J_m) theta'' = eta_f N T_em - (c_w + eta_f N^2 c_m) theta'
-///       preload (|F_C| < F_N0):   J theta'' = N T_em - c theta' - T_c
-///       backward (F_C <= -F_N0):  (eta_b J_w + N^2 J_m) theta'' = N T_em - (eta_b c_w + N^2 c_m) theta'
-/// ```
-///
-/// the regime set by the load the mesh passes to the wheel side, `L = J_w theta'' + c_w theta'`,
-/// against the lift-off thresholds `r_ww F_N0 (cos g cos b -+ mu sin g)`. Under the pulse every
-/// piece is an exponential of time constant J_r / c_r, and the motion stops where the preload
-/// regime's rate reaches zero: the response is a sum of closed-form segments (`rigid.rs`).
-/// Without friction the settled angle is the impulse through the ratio over the damping,
-///
-/// ```text
-/// (R3)  theta(inf) = N A tau / c        (independent of the inertia)
-/// ```
-///
-/// so matching the settled angles alone gives `s = c' / c`: 0.615 on the default set (0.627 with
-/// the friction of R2), against s* = 0.7251. The rise matters: the EPS, damped by its rack,
-/// rises with `J / c = 0.82 s`, the HWA with `J' / c' = 1.25 s`, and Eq. 4.4 weighs every sample
-/// of [0, 5 tau_HWA] by `1 / |theta_EPS|`.
-///
-/// ## 2. Eq. 4.4 between two model responses: a weighted median
-///
-/// With theta_k the EPS angle and theta'_k(A) the HWA's at the samples t_k, Eq. 4.4 is
-/// `sum_k |theta'_k(A) - theta_k| / |theta_k|`. Linearised in A about a, `theta'_k(A) =
-/// theta'_k(a) + (A - a) d_k`, it is `sum_k w_k |A - c_k|` with
-///
-/// ```text
-/// (M1)  c_k = a - (theta'_k(a) - theta_k) / d_k,    w_k = |d_k / theta_k|
-/// ```
-///
-/// minimised by the weighted median of the c_k (the argument of `steerfeel::scaling_coefficient`),
-/// iterated to one fixed point with tau_HWA (the first time theta' reaches 1 - 1/e of its value
-/// at 5 tau_HWA, the experiment's definition) and the window [0, 5 tau_HWA] it sets. For a
-/// response proportional to A (no Coulomb term) this is `s = weighted median over t in
-/// (0, 5 tau_HWA] of theta(t) / theta'_1(t), with weights theta'_1(t) / theta(t)` (theta'_1 the
-/// HWA's response to a unit pulse). Between the rigid bodies of section 1 it gives
-/// [`ScalingPrediction::rigid_body`]: 0.6495 on the default set (-10 %), and over the nine
-/// ratios in [0.5, 2] it misses s* by 11 % RMS, 35 % at worst. The rigid body is not enough.
-///
-/// ## 3. What the rigid body misses: the torsion-bar mode drags through the friction
-///
-/// The pulse's two edges set the steering wheel swinging on the torsion bar against the rest,
-///
-/// ```text
-/// (T1)  omega_t^2 = k_tb (1 / J_sw + 1 / (J_ww + N^2 J_m))      (63 rad/s: a 100 ms period, near tau = 125 ms)
-/// (T2)  amplitude ~ |1 - e^(i omega_t tau)| = 2 |sin(omega_t tau / 2)|
-/// ```
-///
-/// Its torque passes through the mesh to the motor side: ±800 N of flank force in the HWA after
-/// the pulse, decaying over ~2.5 s (only c_sw and the reflected c_em damp it). The friction,
-/// `mu F_N >= mu |F_C|`, does not damp that oscillation (its direction is the mean motion's) but
-/// drags the mean motion: about 1 N m, thirteen times T_c, and the HWA settles 21 % short of
-/// the rigid body. In the EPS the rack's damping ends the oscillation within ~0.5 s (4 % short).
-/// This is why s* depends on k_tb and J_sw, and not monotonically (s* = 0.630 at k_tb' = 0.6 k_tb
-/// and 0.767 at 1.67 k_tb, where the rigid body gives 0.649 for both).
-///
-/// ## 4. The reduced models
-///
-/// So the prediction keeps the torsion bar (and the EPS's rack spring) and makes only the mesh
-/// and the shaft rigid (`reduced.rs`):
-///
-/// ```text
-/// (P1)  q = (theta_sw, theta_ww [, x_r]),   M q'' + C q' + K q = e_ww (N T_em - D)
-///       M = diag(J_sw, J_ww + N^2 J_m [, m_r]),   C = diag(c_sw, c_ww + N^2 c_em [, c_r])
-///       K: k_tb between theta_sw and theta_ww (Eqs. 3.1, 3.2 / 3.6, 3.7);
-///          r_p k_r (C_f theta_ww - x_r) on the column, k_r (C_f theta_ww - x_r) on the rack (Eqs. 3.2, 3.5)
-/// (P2)  D = mu_kmax tanh(C v) F_N r_ww / sin(gamma),   v = r_ww theta_ww' / sin(gamma)   (Eq. 3.26)
-///       F_N = max(|F_C|, F_N0),   r_wg (F_C sin g cos b + mu(v) F_N cos g) = T_em - N J_m theta_ww'' - N c_em theta_ww'
-///                                                               (Eqs. 3.3, 3.4, 3.24, 3.27, shaft rigid)
-/// ```
-///
-/// Linear but for D. The linear part is integrated exactly, `x_(k+1) = e^(A h) x_k + Gamma_T T +
-/// Gamma_D D` (the matrix exponential, h <= 1 ms, the pulse's end on a step boundary), with D
-/// held over each step and implicit in the column's rate (one monotone scalar equation per step,
-/// stable however sharp the tanh). With the mesh and the shaft made stiff (k_c, k_ms x 100) the
-/// full model follows the reduced one to 0.02 %; with the paper's values, to ~1 % (the flank
-/// contact's own compliance is what is left). The weighted median of section 2 between the
-/// reduced EPS and the reduced HWA (500 samples over [0, 5 tau_HWA], a forward difference for
-/// d_k) is [`ScalingPrediction::uncorrected`], s_0.
-///
-/// ## 5. The fitted correction
-///
-/// What the reduced models leave out, mainly the flank contact's compliance, through which the
-/// torsion oscillation's changes of flank excite the motor-against-wheel mode, is a small smooth
-/// function of the ratios:
-///
-/// ```text
-/// (F1)  s = s_0 exp(sum_j beta_j phi_j(ln r)),   phi: 1, the nine ln r_i, and the few products ln r_i ln r_j that matter
-/// ```
-///
-/// fitted by least squares on ln(s* / s_0) over a Latin hypercube of the nine ratios in [0.5, 2]
-/// by `crates/steerfeel/examples/fit_scaling.rs` ([`SCALING_CORRECTION`], compiled in from
-/// `crates/steerfeel-core/data/scaling_correction.rs`, whose header gives its version, what it
-/// was fitted on, its held-out accuracy and the command that refits it). Each ln r is clamped to
-/// the fit range before the polynomial is evaluated. The correction is fitted on the embedded
-/// EPS; for another EPS the physics of sections 1 to 4 carries the prediction and the correction
-/// is a small bias term.
-///
-/// Accuracy of the version-1 fit on held-out points (`|s_pred / s* - 1|`; the data file has the
-/// current numbers): over [0.5, 2], RMS 0.28 %, max 0.96 % (uncorrected 0.35 % / 1.26 %; rigid
-/// body 11.5 % / 35 %); over [0.25, 4], RMS 0.86 %, max 5.6 % (uncorrected 0.82 % / 6.1 %). EPS
-/// rack, pulse and friction changes at equal HWA/EPS ratios: within 0.35 %.
-///
-/// ## Which ratios matter
-///
-/// Shares of the variance of ln s* over the design (each ratio with its quadratic and
-/// interaction terms), and one ratio at a time over [0.5, 2] with the others at 1:
-///
-/// * c_em' / c_em: 72 % (elasticity +0.51, the damping of section 1); s from 0.52 to 1.03.
-/// * J_sw': 8 % and k_tb': 3 %, the torsion mode of section 3, not monotone: s between 0.636 and
-///   0.726 over J_sw' (highest at the default), between 0.627 and 0.777 over k_tb'.
-/// * c_sw': 6 % (s from 0.68 to 0.82); J_em': 3 % (the rise; 0.674 to 0.732, highest inside).
-/// * J_wg', J_ww', k_ms', c_ms': 0.1 % or less (under 0.3 % one at a time).
-///
-/// A full quadratic in the log-ratios explains only 92 % of that variance (the torsion mode is
-/// not quadratic); as a predictor without the models it misses s* by 6.9 % RMS, 24 % at worst, on
-/// held-out points: the physics carries the prediction, the fitted correction trims it.
+/// [derivation]: ../../../../docs/scaling-prediction.md
 ///
 /// # Example
 ///
