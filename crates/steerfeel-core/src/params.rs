@@ -129,6 +129,72 @@ macro_rules! section {
 
 pub(crate) use section;
 
+/// Declares a struct of parameter tables (one [`Section`] per field) from one list of its tables
+/// (field, section type, and the table's name where it is not the field's), so the struct, the
+/// table names and the by-name access cannot disagree. The systems' structs ([`EpsParams`],
+/// [`HwaParams`], [`RwaParams`]) and the car's ([`crate::CarParams`]) are declared with it; every
+/// front end (the TOML reader and writer, Python, the FMUs) iterates their `TABLES`.
+macro_rules! tables {
+    ($(#[doc = $doc:literal])* $name:ident in $system:literal { $($body:tt)* }) => {
+        $crate::params::tables!(@ $system "." $(#[doc = $doc])* $name { $($body)* });
+    };
+    ($(#[doc = $doc:literal])* $name:ident { $($body:tt)* }) => {
+        $crate::params::tables!(@ "" "" $(#[doc = $doc])* $name { $($body)* });
+    };
+    (
+        @ $system:literal $dot:literal
+        $(#[doc = $doc:literal])*
+        $name:ident { $($field:ident: $ty:ty $(= $table:literal)?),* $(,)? }
+    ) => {
+        $(#[doc = $doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct $name {
+            $(
+                #[doc = concat!("`[", $system, $dot, $crate::params::table_name!($field $(, $table)?), "]`")]
+                pub $field: $ty,
+            )*
+        }
+
+        impl $name {
+            /// The tables, as the file writes them (after the system's name, if any), in file order.
+            pub const TABLES: &'static [&'static str] = &[$($crate::params::table_name!($field $(, $table)?)),*];
+
+            /// Every table with its name, in file order.
+            pub fn sections(&self) -> [(&'static str, &dyn Section); Self::TABLES.len()] {
+                [$(($crate::params::table_name!($field $(, $table)?), &self.$field as &dyn Section)),*]
+            }
+
+            /// The section of the table named `table` (one of `TABLES`).
+            pub fn section(&self, table: &str) -> Option<&dyn Section> {
+                match table {
+                    $($crate::params::table_name!($field $(, $table)?) => Some(&self.$field),)*
+                    _ => None,
+                }
+            }
+
+            /// Mutable access to the section of the table named `table`.
+            pub fn section_mut(&mut self, table: &str) -> Option<&mut dyn Section> {
+                match table {
+                    $($crate::params::table_name!($field $(, $table)?) => Some(&mut self.$field),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+/// The name of a [`tables!`] field's table: the one given, else the field's.
+macro_rules! table_name {
+    ($field:ident) => {
+        stringify!($field)
+    };
+    ($field:ident, $table:literal) => {
+        $table
+    };
+}
+
+pub(crate) use {table_name, tables};
+
 section! {
     /// The steering wheel (Eqs. 3.1, 3.6).
     SteeringWheel {
@@ -297,53 +363,23 @@ section! {
     }
 }
 
-/// Parameters of the column EPS, 5 degrees of freedom (Eqs. 3.1 to 3.5).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct EpsParams {
-    /// `[eps.steering_wheel]`
-    pub steering_wheel: SteeringWheel,
-    /// `[eps.torsion_bar]`
-    pub torsion_bar: TorsionBar,
-    /// `[eps.column]`
-    pub column: Column,
-    /// `[eps.worm]`
-    pub worm: Worm,
-    /// `[eps.motor]`
-    pub motor: Motor,
-    /// `[eps.worm_drive]`
-    pub worm_drive: WormDrive,
-    /// `[eps.rack]`
-    pub rack: Rack,
+tables! {
+    /// Parameters of the column EPS, 5 degrees of freedom (Eqs. 3.1 to 3.5).
+    EpsParams in "eps" {
+        steering_wheel: SteeringWheel, torsion_bar: TorsionBar, column: Column, worm: Worm, motor: Motor,
+        worm_drive: WormDrive, rack: Rack,
+    }
 }
 
-/// Parameters of the SBW hand wheel actuator, 4 degrees of freedom (Eqs. 3.6 to 3.9).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct HwaParams {
-    /// `[hwa.steering_wheel]`
-    pub steering_wheel: SteeringWheel,
-    /// `[hwa.torsion_bar]`
-    pub torsion_bar: TorsionBar,
-    /// `[hwa.column]`
-    pub column: Column,
-    /// `[hwa.worm]`
-    pub worm: Worm,
-    /// `[hwa.motor]`
-    pub motor: Motor,
-    /// `[hwa.worm_drive]`
-    pub worm_drive: WormDrive,
+tables! {
+    /// Parameters of the SBW hand wheel actuator, 4 degrees of freedom (Eqs. 3.6 to 3.9).
+    HwaParams in "hwa" {
+        steering_wheel: SteeringWheel, torsion_bar: TorsionBar, column: Column, worm: Worm, motor: Motor,
+        worm_drive: WormDrive,
+    }
 }
 
-/// Parameters of the SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RwaParams {
-    /// `[rwa.column]`
-    pub column: Column,
-    /// `[rwa.worm]`
-    pub worm: Worm,
-    /// `[rwa.motor]`
-    pub motor: Motor,
-    /// `[rwa.worm_drive]`
-    pub worm_drive: WormDrive,
-    /// `[rwa.rack]`
-    pub rack: Rack,
+tables! {
+    /// Parameters of the SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
+    RwaParams in "rwa" { column: Column, worm: Worm, motor: Motor, worm_drive: WormDrive, rack: Rack }
 }

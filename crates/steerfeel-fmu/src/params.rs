@@ -35,84 +35,24 @@ impl SystemParams {
         }
     }
 
-    /// The model's TOML sections with their names, in file order.
-    ///
-    /// The destructuring names every field (no `..`): a section added to a parameter struct in
-    /// steerfeel-core does not compile here until the FMU exposes it too.
+    /// The model's TOML sections with their names, in file order: the tables steerfeel-core
+    /// declares for the model's struct ([`EpsParams::TABLES`], ...), so a section added there is
+    /// an FMU parameter here too.
     pub fn sections(&self) -> Vec<(&'static str, &dyn Section)> {
         match self {
-            Self::Eps(EpsParams {
-                steering_wheel,
-                torsion_bar,
-                column,
-                worm,
-                motor,
-                worm_drive,
-                rack,
-            }) => vec![
-                ("steering_wheel", steering_wheel),
-                ("torsion_bar", torsion_bar),
-                ("column", column),
-                ("worm", worm),
-                ("motor", motor),
-                ("worm_drive", worm_drive),
-                ("rack", rack),
-            ],
-            Self::Hwa(HwaParams {
-                steering_wheel,
-                torsion_bar,
-                column,
-                worm,
-                motor,
-                worm_drive,
-            }) => vec![
-                ("steering_wheel", steering_wheel),
-                ("torsion_bar", torsion_bar),
-                ("column", column),
-                ("worm", worm),
-                ("motor", motor),
-                ("worm_drive", worm_drive),
-            ],
-            Self::Rwa(RwaParams {
-                column,
-                worm,
-                motor,
-                worm_drive,
-                rack,
-            }) => vec![
-                ("column", column),
-                ("worm", worm),
-                ("motor", motor),
-                ("worm_drive", worm_drive),
-                ("rack", rack),
-            ],
+            Self::Eps(p) => p.sections().to_vec(),
+            Self::Hwa(p) => p.sections().to_vec(),
+            Self::Rwa(p) => p.sections().to_vec(),
         }
     }
 
     /// The section called `name`, mutably.
     pub fn section_mut(&mut self, name: &str) -> Option<&mut dyn Section> {
-        let section: &mut dyn Section = match (self, name) {
-            (Self::Eps(p), "steering_wheel") => &mut p.steering_wheel,
-            (Self::Eps(p), "torsion_bar") => &mut p.torsion_bar,
-            (Self::Eps(p), "column") => &mut p.column,
-            (Self::Eps(p), "worm") => &mut p.worm,
-            (Self::Eps(p), "motor") => &mut p.motor,
-            (Self::Eps(p), "worm_drive") => &mut p.worm_drive,
-            (Self::Eps(p), "rack") => &mut p.rack,
-            (Self::Hwa(p), "steering_wheel") => &mut p.steering_wheel,
-            (Self::Hwa(p), "torsion_bar") => &mut p.torsion_bar,
-            (Self::Hwa(p), "column") => &mut p.column,
-            (Self::Hwa(p), "worm") => &mut p.worm,
-            (Self::Hwa(p), "motor") => &mut p.motor,
-            (Self::Hwa(p), "worm_drive") => &mut p.worm_drive,
-            (Self::Rwa(p), "column") => &mut p.column,
-            (Self::Rwa(p), "worm") => &mut p.worm,
-            (Self::Rwa(p), "motor") => &mut p.motor,
-            (Self::Rwa(p), "worm_drive") => &mut p.worm_drive,
-            (Self::Rwa(p), "rack") => &mut p.rack,
-            _ => return None,
-        };
-        Some(section)
+        match self {
+            Self::Eps(p) => p.section_mut(name),
+            Self::Hwa(p) => p.section_mut(name),
+            Self::Rwa(p) => p.section_mut(name),
+        }
     }
 
     /// The value of `section.key`, if the model has it.

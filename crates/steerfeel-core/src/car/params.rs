@@ -4,7 +4,7 @@
 //! [`super::road`]. [`CarParams`] gathers them as the `params/car.toml` file does.
 
 use crate::car::road::{EndStop, RoadParams, Standstill, Vehicle};
-use crate::params::{section, Constraint, FieldSpec, Section};
+use crate::params::{section, tables, Constraint, FieldSpec, Section};
 
 section! {
     /// The EPS's assist law, the boost curve (`[eps.assist]`): the motor torque from the torsion
@@ -120,54 +120,20 @@ section! {
     }
 }
 
-/// Declares [`CarParams`] from one list of its tables (field, type, TOML table), so the struct,
-/// the table names and the by-name access cannot disagree.
-macro_rules! car_params {
-    ($($field:ident: $ty:ty = $table:literal,)*) => {
-        /// Every parameter of the closed-loop cars beside the steering systems'
-        /// (`params/car.toml`).
-        #[derive(Debug, Clone, Copy, PartialEq, Default)]
-        pub struct CarParams {
-            $(
-                #[doc = concat!("`[", $table, "]`")]
-                pub $field: $ty,
-            )*
-        }
-
-        impl CarParams {
-            /// The tables, as the file writes them (`eps.assist`, `vehicle`, ...), in file order.
-            pub const TABLES: &'static [&'static str] = &[$($table),*];
-
-            /// The section of the table named `table` (one of [`CarParams::TABLES`]).
-            pub fn section(&self, table: &str) -> Option<&dyn Section> {
-                match table {
-                    $($table => Some(&self.$field),)*
-                    _ => None,
-                }
-            }
-
-            /// Mutable access to the section of the table named `table`.
-            pub fn section_mut(&mut self, table: &str) -> Option<&mut dyn Section> {
-                match table {
-                    $($table => Some(&mut self.$field),)*
-                    _ => None,
-                }
-            }
-        }
-    };
-}
-
-car_params! {
-    assist: Assist = "eps.assist",
-    vehicle: Vehicle = "vehicle",
-    standstill: Standstill = "standstill",
-    end_stop: EndStop = "end_stop",
-    ratio: Ratio = "sbw.ratio",
-    bus: Bus = "sbw.bus",
-    hwa_controller: HwaController = "sbw.hwa_controller",
-    rwa_controller: RwaController = "sbw.rwa_controller",
-    rack_force_feedback: RackForceFeedback = "sbw.rack_force_feedback",
-    driver: Driver = "driver",
+tables! {
+    /// Every parameter of the closed-loop cars beside the steering systems' (`params/car.toml`).
+    CarParams {
+        assist: Assist = "eps.assist",
+        vehicle: Vehicle,
+        standstill: Standstill,
+        end_stop: EndStop,
+        ratio: Ratio = "sbw.ratio",
+        bus: Bus = "sbw.bus",
+        hwa_controller: HwaController = "sbw.hwa_controller",
+        rwa_controller: RwaController = "sbw.rwa_controller",
+        rack_force_feedback: RackForceFeedback = "sbw.rack_force_feedback",
+        driver: Driver,
+    }
 }
 
 impl CarParams {
