@@ -32,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
     assert_eq!(back, car, "the documented file parses back to another set");
 
     let params = Parameters::embedded();
-    let Ok(mut plan) = ManoeuvrePlan::new(Manoeuvre::Weave, &params.eps, &car) else {
+    let Ok(mut plan) = ManoeuvrePlan::new(Manoeuvre::Weave, params.eps(), &car) else {
         return;
     };
     plan.duration = 0.02;

@@ -49,14 +49,14 @@ fuzz_target!(|data: &[u8]| {
         .unwrap_or_else(|e| panic!("the documented file does not parse back: {e}\n{written}"));
     assert_eq!(back, params, "the documented file parses back to another set");
 
-    let (eps, hwa, rwa) = (Eps::new(params.eps), Hwa::new(params.hwa), Rwa::new(params.rwa));
+    let (eps, hwa, rwa) = (Eps::new(*params.eps()), Hwa::new(*params.hwa()), Rwa::new(*params.rwa()));
     check_rest(&eps, EpsPorts::default());
     check_rest(&hwa, HwaPorts::default());
     check_rest(&rwa, RwaPorts::default());
 
     let pulse = Inputs::motor(Signal::pulse(
-        params.excitation.reference_amplitude,
-        params.excitation.duration,
+        params.excitation().reference_amplitude,
+        params.excitation().duration,
     ));
     let solver = SolverConfig::DEFAULT;
     for trajectory in [

@@ -62,7 +62,7 @@ fuzz_target!(|data: &[u8]| {
         "mirroring twice is the identity"
     );
 
-    let eps = Eps::new(Parameters::embedded().eps);
+    let eps = Eps::new(*Parameters::embedded().eps());
     for inputs in [
         Inputs::motor(signal.clone()),
         Inputs {

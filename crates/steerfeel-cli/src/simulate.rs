@@ -268,7 +268,7 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
         (false, _) => None,
     };
     let inputs = Inputs {
-        motor_torque: motor_signal(args, params.excitation.duration)?,
+        motor_torque: motor_signal(args, params.excitation().duration)?,
         driver_torque: table_signal(args.driver_torque.as_ref())?,
         rack_force: table_signal(args.rack_force.as_ref())?,
     };
@@ -294,12 +294,18 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
     args.limits.check(&choice.first(), sampling)?;
     let run_on = |solver| -> steerfeel::Result<Trajectory> {
         match (end_stop, args.system) {
-            (Some(stop), SystemKind::Eps) => {
-                simulate(&EndStopped::eps(Eps::new(params.eps), &stop), &inputs, solver, sampling)
-            }
-            (Some(stop), SystemKind::Rwa) => {
-                simulate(&EndStopped::rwa(Rwa::new(params.rwa), &stop), &inputs, solver, sampling)
-            }
+            (Some(stop), SystemKind::Eps) => simulate(
+                &EndStopped::eps(Eps::new(*params.eps()), &stop),
+                &inputs,
+                solver,
+                sampling,
+            ),
+            (Some(stop), SystemKind::Rwa) => simulate(
+                &EndStopped::rwa(Rwa::new(*params.rwa()), &stop),
+                &inputs,
+                solver,
+                sampling,
+            ),
             _ => simulate_kind(args.system, &params, &inputs, solver, sampling),
         }
     };

@@ -427,9 +427,9 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
     assert!(o.status.success(), "{}", stderr(&o));
     let fitted = steerfeel::Parameters::from_file(&out).unwrap();
     assert!(
-        (fitted.eps.rack.damping - 1000.0).abs() < 10.0,
+        (fitted.eps().rack.damping - 1000.0).abs() < 10.0,
         "{}",
-        fitted.eps.rack.damping
+        fitted.eps().rack.damping
     );
     let text = read(&report);
     assert!(
@@ -452,9 +452,9 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
     assert!(o.status.success(), "{}", stderr(&o));
     let fitted = steerfeel::Parameters::from_file(&out).unwrap();
     assert!(
-        (fitted.eps.rack.damping - 1000.0).abs() < 10.0,
+        (fitted.eps().rack.damping - 1000.0).abs() < 10.0,
         "{}",
-        fitted.eps.rack.damping
+        fitted.eps().rack.damping
     );
     let o = calibrate_with(&["--solver", "dopri5", "--dt", "1e-5"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));

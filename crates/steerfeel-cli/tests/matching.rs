@@ -50,14 +50,14 @@ fn match_writes_a_torque_that_meets_the_targets_when_read_back() {
         interval: 1e-3,
     };
     let hwa = simulate(
-        &Hwa::new(p.hwa),
+        &Hwa::new(*p.hwa()),
         &Inputs::motor(Signal::Table(table)),
         SolverConfig::Rk4(Rk4 { dt: 2e-5 }),
         sampling,
     )
     .unwrap();
     let eps = simulate(
-        &Eps::new(p.eps),
+        &Eps::new(*p.eps()),
         &Inputs::motor(Signal::pulse(4.5, 0.125)),
         SolverConfig::default(),
         sampling,

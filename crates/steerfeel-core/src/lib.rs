@@ -75,7 +75,7 @@ pub use params::{
 pub use ports::{CarPorts, EpsPorts, HwaPorts, Port, PortValues, RwaPorts, SbwPorts};
 pub use scaling::{
     predict_scaling, scaling_ratios, CorrectionTerm, PredictionError, ScalingCorrection, ScalingPrediction,
-    ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION, SCALING_RATIOS,
+    ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION,
 };
 pub use solver::{
     integrate, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5, Dopri5Stepper, DynSimulator, Rk4,

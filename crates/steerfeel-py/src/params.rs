@@ -165,8 +165,8 @@ impl PyParameters {
         format!(
             "<steerfeel.Parameters: {} keys, {overridden} hwa/rwa overrides, T_max = {} N m, tau = {} s>",
             Parameters::paths().len(),
-            self.inner.excitation.reference_amplitude,
-            self.inner.excitation.duration
+            self.inner.excitation().reference_amplitude,
+            self.inner.excitation().duration
         )
     }
 

@@ -170,7 +170,7 @@ impl PySignal {
     /// The value at each time of ``t`` (a number or an array), as the simulation sees it. A
     /// pulse of the parameter set's duration is taken with the default 0.125 s.
     fn __call__(&self, py: Python<'_>, t: &Bound<'_, PyAny>) -> PyResult<Py<PyAny>> {
-        let signal = self.resolve(steerfeel::Parameters::embedded().excitation.duration)?;
+        let signal = self.resolve(steerfeel::Parameters::embedded().excitation().duration)?;
         if let Ok(x) = t.extract::<f64>() {
             return Ok(signal.value(x).into_pyobject(py)?.into_any().unbind());
         }

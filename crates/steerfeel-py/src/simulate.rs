@@ -54,7 +54,7 @@ pub fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let kind = system_kind(system)?;
     let params = params_arg(params)?;
-    let duration = params.excitation.duration;
+    let duration = params.excitation().duration;
     let inputs = Inputs {
         motor_torque: port_signal("motor_torque", motor_torque)?.resolve(duration)?,
         driver_torque: port_signal("driver_torque", driver_torque)?.resolve(duration)?,

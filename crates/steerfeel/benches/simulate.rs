@@ -13,7 +13,7 @@ use steerfeel::{simulate, Eps, Hwa, Inputs, Parameters, Rwa, Sampling, Signal, S
 fn models(c: &mut Criterion) {
     let p = Parameters::embedded();
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
-    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
+    let (eps, hwa, rwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()));
     let s = Sampling {
         t_end: 1.0,
         interval: 1e-3,

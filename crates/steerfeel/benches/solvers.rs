@@ -17,7 +17,7 @@ use steerfeel::{
 };
 
 fn eps() -> Eps {
-    Eps::new(Parameters::embedded().eps)
+    Eps::new(*Parameters::embedded().eps())
 }
 
 fn pulse() -> Inputs {
@@ -132,7 +132,7 @@ fn runs(c: &mut Criterion) {
     // mode holds the explicit solvers nearer their stability limit.
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/literature.toml");
     let literature = Parameters::from_file(std::path::Path::new(path)).unwrap();
-    let eps_literature = Eps::new(literature.eps);
+    let eps_literature = Eps::new(*literature.eps());
     for (name, solver) in [
         ("literature_rk4_dt1e-4", SolverConfig::Rk4(Rk4 { dt: 1e-4 })),
         ("literature_dopri5_default_rtol1e-6_atol1e-8", SolverConfig::default()),

@@ -8,9 +8,9 @@ use steerfeel::{Dopri5, Inputs, Parameters, Rwa, Signal, Stepper};
 
 fn main() {
     let p = Parameters::embedded();
-    let inputs = Inputs::motor(Signal::pulse(3.0, p.excitation.duration));
+    let inputs = Inputs::motor(Signal::pulse(3.0, p.excitation().duration));
     let mut s = Dopri5::new(1e-6, 1e-8).unwrap().stepper();
-    if let Err(e) = s.advance_to(&Rwa::new(p.rwa), &inputs, 0.1) {
+    if let Err(e) = s.advance_to(&Rwa::new(*p.rwa()), &inputs, 0.1) {
         println!("error: {e}");
     }
     let state: Vec<String> = s.state().iter().map(|v| format!("{v:e}")).collect();

@@ -9,7 +9,7 @@ fn main() {
         Some(path) => Parameters::from_file(std::path::Path::new(&path)).unwrap(),
         None => Parameters::embedded(),
     };
-    let eps = Eps::new(p.eps);
+    let eps = Eps::new(*p.eps());
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
     let s = Sampling {
         t_end: 5.0,

@@ -37,7 +37,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use steerfeel::{
-    predict_scaling, scaling_coefficient, CorrectionTerm, Parameters, ScalingConfig, ScalingCorrection, SCALING_RATIOS,
+    predict_scaling, scaling_coefficient, CorrectionTerm, Parameters, ScalingConfig, ScalingCorrection, ScalingRatio,
 };
 
 #[path = "shared/splitmix.rs"]
@@ -82,9 +82,8 @@ fn latin_hypercube(n: usize, spread: f64, seed: u64) -> Vec<Ratios> {
 /// The embedded parameter set with the HWA's nine parameters at `ratios` times the EPS's.
 fn with_ratios(base: &Parameters, ratios: &Ratios) -> Parameters {
     let mut p = base.clone();
-    for (spec, r) in SCALING_RATIOS.iter().zip(ratios) {
-        let eps = base.get(spec.eps_path).expect("an eps path");
-        p.set(spec.hwa_path, eps * r).expect("an admissible value");
+    for (ratio, r) in ScalingRatio::ALL.into_iter().zip(ratios) {
+        p.set_ratio(ratio, *r).expect("an admissible value");
     }
     p
 }
@@ -195,7 +194,7 @@ fn term_value(f: &Factors, x: &[f64; 9]) -> f64 {
 
 /// A term's name, e.g. `ln(J_em)`, `ln(k_tb)^2`, `ln(J_sw) ln(k_tb)`.
 fn term_name(f: &Factors) -> String {
-    let name = |i: u8| format!("ln({})", SCALING_RATIOS[usize::from(i)].symbol);
+    let name = |i: u8| format!("ln({})", ScalingRatio::ALL[usize::from(i)].symbol());
     match f {
         [None, _] => "1".into(),
         [Some(i), None] => name(*i),
@@ -332,7 +331,7 @@ fn accuracy(
             continue;
         };
         let p = with_ratios(base, r);
-        match predict_scaling(&p.eps, &p.hwa, &p.excitation) {
+        match predict_scaling(&p.eps(), &p.hwa(), &p.excitation()) {
             Ok(pr) => {
                 acc.n += 1;
                 acc.add(0, pr.rigid_body / s - 1.0);
@@ -441,7 +440,7 @@ fn main() {
         .filter_map(|(r, o)| {
             let Outcome::Ok(s) = o else { return None };
             let p = with_ratios(&base, r);
-            let pr = predict_scaling(&p.eps, &p.hwa, &p.excitation).ok()?;
+            let pr = predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).ok()?;
             Some((r.map(f64::ln), (s / pr.uncorrected).ln()))
         })
         .collect();
@@ -601,7 +600,7 @@ fn main() {
         let _ = writeln!(
             report,
             "  {:>5} | {:+.4} | {:>5.1} % | {:>5.1} % | {:+.5}",
-            SCALING_RATIOS[k].symbol,
+            ScalingRatio::ALL[k].symbol(),
             el[k + 1],
             100.0 * share,
             100.0 * total,
@@ -632,7 +631,7 @@ fn main() {
                 let mut r = [1.0; 9];
                 r[i] = v;
                 let p = with_ratios(&base, &r);
-                predict_scaling(&p.eps, &p.hwa, &p.excitation).map_or(f64::NAN, |pr| pr.scaling_coefficient)
+                predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).map_or(f64::NAN, |pr| pr.scaling_coefficient)
             })
             .collect();
         let (lo, hi) = s_at
@@ -645,7 +644,7 @@ fn main() {
         let _ = writeln!(
             report,
             "  {:>5} | {:.4} / {:.4} / {:.4} | min {:.4} max {:.4} | s* {} / {}",
-            SCALING_RATIOS[i].symbol,
+            ScalingRatio::ALL[i].symbol(),
             s_at[0],
             s_at[12],
             s_at[24],

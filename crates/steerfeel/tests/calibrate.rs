@@ -17,8 +17,8 @@ fn write_measurement(path: &std::path::Path, params: &Parameters, system: &str) 
     };
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
     let traj = match system {
-        "eps" => simulate(&Eps::new(params.eps), &inputs, rk4, sampling).unwrap(),
-        _ => simulate(&Hwa::new(params.hwa), &inputs, rk4, sampling).unwrap(),
+        "eps" => simulate(&Eps::new(*params.eps()), &inputs, rk4, sampling).unwrap(),
+        _ => simulate(&Hwa::new(*params.hwa()), &inputs, rk4, sampling).unwrap(),
     };
     let mut text = String::from("t,theta_sw\n");
     for k in 0..traj.len() {
@@ -79,20 +79,21 @@ fn recovers_known_dampings_from_trajectories() {
     );
     check_rel(
         "c_r",
-        result.params.eps.rack.damping,
+        result.params.eps().rack.damping,
         1000.0,
         1e-3,
         "noise-free synthetic data",
     );
     check_rel(
         "c_sw",
-        result.params.eps.steering_wheel.damping,
+        result.params.eps().steering_wheel.damping,
         0.12,
         1e-3,
         "noise-free synthetic data",
     );
     assert_eq!(
-        result.params.hwa.steering_wheel.damping, result.params.eps.steering_wheel.damping,
+        result.params.hwa().steering_wheel.damping,
+        result.params.eps().steering_wheel.damping,
         "inherited"
     );
     // Same spec, same answer, bit for bit, also on another thread (other thread-locals, other
@@ -165,7 +166,7 @@ fn recovers_a_parameter_from_experiment_targets() {
     let result = calibrate(&Parameters::embedded(), &spec, &NoProgress).unwrap();
     check_rel(
         "c_ww",
-        result.params.eps.column.damping,
+        result.params.eps().column.damping,
         0.04,
         2e-3,
         "noise-free targets, 60 evaluations",

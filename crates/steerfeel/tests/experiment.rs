@@ -348,14 +348,14 @@ fn members_carry_their_grid_index_torque_trajectory_and_error() {
         ..ExperimentConfig::default()
     };
     let r = run_experiment(&p, &config, &NoProgress).unwrap();
-    let duration = p.excitation.duration;
+    let duration = p.excitation().duration;
     let sampling = Sampling {
         t_end: *r.reference.times().last().unwrap(),
         interval: config.sample_interval,
     };
     assert_eq!(
         r.reference_torque,
-        Signal::pulse(p.excitation.reference_amplitude, duration)
+        Signal::pulse(p.excitation().reference_amplitude, duration)
     );
     assert_eq!(r.reference, reference_trajectory(&p, &config.solver, sampling).unwrap());
     let reference = r.reference.column(0);

@@ -83,7 +83,7 @@ fn steady_sliding_gives_coulomb_plus_viscous_friction() {
     }
     // The same coefficient through the contact: the tanh law's torques at C v = 50 (tanh = 1).
     let p = Parameters::embedded();
-    let contact = WormContact::new(&p.hwa.worm_drive);
+    let contact = WormContact::new(&p.hwa().worm_drive);
     let law = LuGreFriction::new(&LuGre::default());
     let (worm_rate, wheel_rate) = (60.0, 1.0);
     let v = contact.sliding_velocity(worm_rate, wheel_rate);
@@ -119,7 +119,7 @@ fn steady_sliding_gives_coulomb_plus_viscous_friction() {
 fn below_breakaway_the_lugre_worm_sticks_and_the_tanh_worm_creeps() {
     let lugre = LuGre::default();
     let p = lugre_params(lugre);
-    let contact = WormContact::new(&p.hwa.worm_drive);
+    let contact = WormContact::new(&p.hwa().worm_drive);
     let t_b = breakaway_torque(&contact, lugre.static_friction);
     let torque = Inputs::motor(Signal::Ramp {
         rate: 0.5 * t_b,
@@ -131,8 +131,8 @@ fn below_breakaway_the_lugre_worm_sticks_and_the_tanh_worm_creeps() {
         interval: 1e-3,
     };
     let solver = Dopri5::new(1e-8, 1e-12).unwrap();
-    let stuck = simulate(&HwaLuGre::new(p.hwa, lugre), &torque, solver, sampling).unwrap();
-    let creeping = simulate(&Hwa::new(p.hwa), &torque, solver, sampling).unwrap();
+    let stuck = simulate(&HwaLuGre::new(*p.hwa(), lugre), &torque, solver, sampling).unwrap();
+    let creeping = simulate(&Hwa::new(*p.hwa()), &torque, solver, sampling).unwrap();
     let z_max = lugre.static_friction / lugre.bristle_stiffness;
     // The column turns with the presliding along the thread, plus the flank compliance under
     // F_C = mu F_N tan(gamma) / cos(beta) (dh = F_C / 2 k_c, 1e-8 m here): 10 % margin.
@@ -166,7 +166,7 @@ fn below_breakaway_the_lugre_worm_sticks_and_the_tanh_worm_creeps() {
 fn a_slow_ramp_breaks_away_near_the_static_friction() {
     let lugre = LuGre::default();
     let p = lugre_params(lugre);
-    let model = HwaLuGre::new(p.hwa, lugre);
+    let model = HwaLuGre::new(*p.hwa(), lugre);
     let contact = *model.contact();
     let t_b = breakaway_torque(&contact, lugre.static_friction);
     let rate = t_b / 2.0; // 2 s from 0 to the breakaway torque: quasi-static for these modes
@@ -253,16 +253,16 @@ fn without_friction_the_lugre_models_are_the_tanh_models() {
     ] {
         let pairs = [
             (
-                simulate(&Eps::new(p.eps), &inputs, solver, sampling).unwrap(),
-                simulate(&EpsLuGre::new(p.eps, off), &inputs, solver, sampling).unwrap(),
+                simulate(&Eps::new(*p.eps()), &inputs, solver, sampling).unwrap(),
+                simulate(&EpsLuGre::new(*p.eps(), off), &inputs, solver, sampling).unwrap(),
             ),
             (
-                simulate(&Hwa::new(p.hwa), &hwa_inputs, solver, sampling).unwrap(),
-                simulate(&HwaLuGre::new(p.hwa, off), &hwa_inputs, solver, sampling).unwrap(),
+                simulate(&Hwa::new(*p.hwa()), &hwa_inputs, solver, sampling).unwrap(),
+                simulate(&HwaLuGre::new(*p.hwa(), off), &hwa_inputs, solver, sampling).unwrap(),
             ),
             (
-                simulate(&Rwa::new(p.rwa), &rwa_inputs, solver, sampling).unwrap(),
-                simulate(&RwaLuGre::new(p.rwa, off), &rwa_inputs, solver, sampling).unwrap(),
+                simulate(&Rwa::new(*p.rwa()), &rwa_inputs, solver, sampling).unwrap(),
+                simulate(&RwaLuGre::new(*p.rwa(), off), &rwa_inputs, solver, sampling).unwrap(),
             ),
         ];
         for (tanh, lugre) in &pairs {
@@ -326,7 +326,7 @@ fn random_state<const N: usize>(
     rack: Option<usize>,
     lugre: &LuGre,
 ) -> [f64; N] {
-    let c = WormContact::new(&Parameters::embedded().eps.worm_drive);
+    let c = WormContact::new(&Parameters::embedded().eps().worm_drive);
     let dofs = N / 2;
     let mut x = [0.0; N];
     for v in x.iter_mut().take(dofs) {
@@ -363,9 +363,9 @@ fn analytic_jacobians_match_finite_differences() {
     };
     for lugre in [LuGre::default(), stiff] {
         let (eps, hwa, rwa) = (
-            EpsLuGre::new(p.eps, lugre),
-            HwaLuGre::new(p.hwa, lugre),
-            RwaLuGre::new(p.rwa, lugre),
+            EpsLuGre::new(*p.eps(), lugre),
+            HwaLuGre::new(*p.hwa(), lugre),
+            RwaLuGre::new(*p.rwa(), lugre),
         );
         let z_max = lugre.static_friction / lugre.bristle_stiffness;
         for _ in 0..100 {
@@ -395,7 +395,7 @@ fn the_lugre_eps_balances_its_energy() {
         },
         rack_force: Signal::Zero,
     };
-    let model = EpsLuGre::new(p.eps, LuGre::default());
+    let model = EpsLuGre::new(*p.eps(), LuGre::default());
     let audited: Audited<'_, EpsLuGre, Inputs, 11, 14> = Audited::new(&model, &inputs);
     let x = audited.run(Rk4::new(2e-6).unwrap(), 0.3);
     let mut state = [0.0; 11];

@@ -30,7 +30,7 @@ fn recheck(params: &Parameters, m: &Matching, strategy: Strategy) -> matching::E
         interval: m.config.sample_interval,
     };
     let hwa = simulate(
-        &Hwa::new(params.hwa),
+        &Hwa::new(*params.hwa()),
         &Inputs::motor(Signal::Table(table)),
         CHECK_SOLVER,
         sampling,
@@ -56,7 +56,7 @@ fn differing_sets() -> Vec<(String, Parameters)> {
         .map(|(name, ratios)| {
             let mut p = base.clone();
             for (r, v) in Ratio::ALL.iter().zip(ratios) {
-                r.apply(&mut p, *v).unwrap();
+                p.set_ratio(*r, *v).unwrap();
             }
             (name.to_string(), p)
         })
@@ -230,11 +230,11 @@ fn optimal_meets_its_targets_on_the_default_set_in_another_integrator() {
     let target = Target {
         eps_angle: &m.eps_angle,
         sample_interval: m.config.sample_interval,
-        excitation: p.excitation.duration,
+        excitation: p.excitation().duration,
         tau_hwa: m.scaling.tau_hwa,
         reference: &pulse,
     };
-    let found = optimal_torque(&Hwa::new(p.hwa), &target, m.config.solver, &m.config.optimal).unwrap();
+    let found = optimal_torque(&Hwa::new(*p.hwa()), &target, m.config.solver, &m.config.optimal).unwrap();
     let h = &found.cost_history;
     assert!(h.len() >= 3 && h.windows(2).all(|w| w[1] < w[0]), "{h:?}");
     assert!(h[1] < 0.1 * h[0], "{h:?}");
@@ -435,7 +435,7 @@ fn the_ecu_form_is_the_std_path_bit_for_bit_in_f64_and_close_in_f32() {
 #[test]
 fn the_filter_responds_as_f_on_a_grid_of_frequencies() {
     let p = Parameters::embedded();
-    let f = ModelMatchingFilter::new(&p.eps, &p.hwa, 1000.0).unwrap();
+    let f = ModelMatchingFilter::new(&p.eps(), &p.hwa(), 1000.0).unwrap();
     // Tustin's map warps frequency by (2 pi f h)^2 / 12 relative: 1e-4 at 20 Hz, 8e-4 at 100 Hz;
     // next to the lightly damped rack and torsion modes (8 to 13 Hz, damping ratio ~0.05) the
     // response is up to 1 / (2 zeta) times as sensitive, so that band is left out of this check.
@@ -461,10 +461,10 @@ fn the_filter_responds_as_f_on_a_grid_of_frequencies() {
     // F's DC gain from first principles: under a steady torque both systems turn at torque gain
     // over total damping reflected to the column, eta N / (c_sw + c_ww + eta N^2 c_em [+ r_p c_r C_f]),
     // so F(0) is the ratio of the two dampings (equal drives).
-    let n = steerfeel::WormContact::new(&p.eps.worm_drive).ratio();
-    let eta = steerfeel::forward_efficiency(&p.eps.worm_drive, p.eps.worm_drive.friction_max);
-    let c_h = p.hwa.steering_wheel.damping + p.hwa.column.damping + eta * n * n * p.hwa.motor.damping;
-    let c_e = c_h + p.eps.rack.pinion_radius * p.eps.rack.damping * p.eps.rack.c_factor;
+    let n = steerfeel::WormContact::new(&p.eps().worm_drive).ratio();
+    let eta = steerfeel::forward_efficiency(&p.eps().worm_drive, p.eps().worm_drive.friction_max);
+    let c_h = p.hwa().steering_wheel.damping + p.hwa().column.damping + eta * n * n * p.hwa().motor.damping;
+    let c_e = c_h + p.eps().rack.pinion_radius * p.eps().rack.damping * p.eps().rack.c_factor;
     check_rel("F(0)", f.gain, c_h / c_e, 1e-9, "the damping ratio, exactly");
     check_rel("|F(0.001 Hz)|", f.responses(1e-3)[0].0, c_h / c_e, 1e-3, "near DC");
     // Stable sections: every pole inside the unit circle (|a2| < 1, |a1| < 1 + a2).
@@ -500,17 +500,17 @@ fn bad_settings_are_refused_with_what_was_expected() {
         Err(Error::InvalidSetting { expected, .. }) => assert!(expected.contains("emulation"), "{expected}"),
         other => panic!("{other:?}"),
     }
-    let _ = EmulationData::new(&p.eps, &p.hwa, 0.0).expect_err("a zero rate");
+    let _ = EmulationData::new(&p.eps(), &p.hwa(), 0.0).expect_err("a zero rate");
 }
 
 #[test]
 fn the_ecu_eps_is_the_core_eps_in_relative_coordinates() {
     use steerfeel::{Eps, EpsPorts, System, WormContact};
     let p = Parameters::embedded();
-    let eps = Eps::new(p.eps);
+    let eps = Eps::new(*p.eps());
     let ecu = Emulation::<f64>::new(&matching::emulation_data(&p, 1000.0).unwrap());
-    let n = WormContact::new(&p.eps.worm_drive).ratio();
-    let cf = p.eps.rack.c_factor;
+    let n = WormContact::new(&p.eps().worm_drive).ratio();
+    let cf = p.eps().rack.c_factor;
     // States with the flanks compressed both ways, the worm sliding both ways and near rest.
     let states = [
         [

@@ -52,23 +52,23 @@ fn hwa_and_rwa_inherit_eps_values_when_not_given() {
     let end = at + text[at..].find('\n').unwrap();
     text.replace_range(at..end, "inertia = 0.05");
     let p = Parameters::from_toml_str(&text, "t").unwrap();
-    assert_eq!(p.eps.steering_wheel.inertia, 0.05);
-    assert_eq!(p.hwa.steering_wheel.inertia, 0.05, "hwa inherits eps");
+    assert_eq!(p.eps().steering_wheel.inertia, 0.05);
+    assert_eq!(p.hwa().steering_wheel.inertia, 0.05, "hwa inherits eps");
     let text = format!("{EMBEDDED_TOML}\n[hwa.column]\ndamping = 0.5\n");
     let p = Parameters::from_toml_str(&text, "t").unwrap();
-    assert_eq!(p.hwa.column.damping, 0.5);
-    assert_eq!(p.hwa.column.inertia, p.eps.column.inertia);
-    assert_eq!(p.rwa.column.damping, p.eps.column.damping);
+    assert_eq!(p.hwa().column.damping, 0.5);
+    assert_eq!(p.hwa().column.inertia, p.eps().column.inertia);
+    assert_eq!(p.rwa().column.damping, p.eps().column.damping);
 }
 
 #[test]
 fn set_on_eps_follows_into_inheriting_hwa() {
     let mut p = Parameters::default();
     p.set("eps.column.damping", 0.3).unwrap();
-    assert_eq!(p.hwa.column.damping, 0.3);
+    assert_eq!(p.hwa().column.damping, 0.3);
     p.set("hwa.column.damping", 0.1).unwrap();
     p.set("eps.column.damping", 0.2).unwrap();
-    assert_eq!(p.hwa.column.damping, 0.1, "an overridden hwa key keeps its value");
+    assert_eq!(p.hwa().column.damping, 0.1, "an overridden hwa key keeps its value");
     assert!(matches!(
         p.set("eps.rack.dampin", 1.0),
         Err(Error::UnknownParameter { .. })

@@ -30,9 +30,9 @@ fn zero_torque_gives_exactly_zero_motion() {
     let rk4 = Rk4::default();
     let none = Inputs::motor(Signal::pulse(0.0, 0.125));
     let trajectories = [
-        simulate(&Eps::new(p.eps), &none, rk4, SHORT).unwrap(),
-        simulate(&Hwa::new(p.hwa), &none, rk4, SHORT).unwrap(),
-        simulate(&Rwa::new(p.rwa), &none, rk4, SHORT).unwrap(),
+        simulate(&Eps::new(*p.eps()), &none, rk4, SHORT).unwrap(),
+        simulate(&Hwa::new(*p.hwa()), &none, rk4, SHORT).unwrap(),
+        simulate(&Rwa::new(*p.rwa()), &none, rk4, SHORT).unwrap(),
     ];
     for t in &trajectories {
         for k in 0..t.len() {
@@ -72,7 +72,7 @@ fn mirror_image_torque_gives_mirror_image_trajectory() {
         driver_torque: Signal::Zero,
         ..i.clone()
     };
-    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
+    let (eps, hwa, rwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()));
     let pairs = [
         (
             simulate(&eps, &inputs, rk4, SHORT).unwrap(),
@@ -144,8 +144,8 @@ fn energy_in_equals_stored_plus_dissipated() {
         driver_torque: Signal::Zero,
         ..inputs.clone()
     };
-    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
-    let mut unequal = p.eps;
+    let (eps, hwa, rwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()));
+    let mut unequal = *p.eps();
     unequal.rack.pinion_radius = 1.3 * unequal.rack.c_factor; // Eq. 3.2 as printed, r_p != C_f
     let eps_unequal = Eps::new(unequal);
     let results = [
@@ -177,7 +177,7 @@ proptest! {
     fn friction_never_adds_energy(
         worm in -50.0f64..50.0, wheel in -5.0f64..5.0, worm_rate in -300.0f64..300.0, wheel_rate in -30.0f64..30.0,
     ) {
-        let c = WormContact::new(&params().eps.worm_drive);
+        let c = WormContact::new(&params().eps().worm_drive);
         prop_assert!(c.friction_power(worm, wheel, worm_rate, wheel_rate) >= 0.0);
         // and the friction part of the contact torques does non-positive work
         let full = c.torques(worm, wheel, worm_rate, wheel_rate);
@@ -191,7 +191,7 @@ proptest! {
 /// (this is where cos(beta) belongs), in both regimes: both flanks loaded and one lifted off.
 #[test]
 fn contact_forces_derive_from_the_stored_energy() {
-    let c = WormContact::new(&params().eps.worm_drive).without_friction();
+    let c = WormContact::new(&params().eps().worm_drive).without_friction();
     let h0 = c.preload_compression();
     for &dh in &[0.3 * h0, -0.7 * h0, 3.0 * h0, -5.0 * h0] {
         let worm = dh / (c.worm_radius() * 12.5f64.to_radians().sin());
@@ -219,7 +219,7 @@ fn contact_forces_derive_from_the_stored_energy() {
 
 /// Simulates the HWA under a constant motor torque until the motion is steady.
 fn steady_hwa(motor: f64, driver: f64, motor_damping: f64) -> ([f64; 8], Hwa) {
-    let mut p = params().hwa;
+    let mut p = *params().hwa();
     p.steering_wheel.damping = 2.0; // settles the speed within a fraction of a second
     p.motor.damping = motor_damping; // the load when back-driven
     let hwa = Hwa::new(p);
@@ -252,7 +252,7 @@ fn steady_hwa(motor: f64, driver: f64, motor_damping: f64) -> ([f64; 8], Hwa) {
 /// In steady motion the worm turns r_ww / (r_wg tan gamma) times per wheel turn.
 #[test]
 fn worm_ratio_matches_closed_form() {
-    let (x, hwa) = steady_hwa(2.0, 0.0, params().hwa.motor.damping);
+    let (x, hwa) = steady_hwa(2.0, 0.0, params().hwa().motor.damping);
     let wd = &hwa.params().worm_drive;
     let closed_form = wd.wheel_radius / (wd.worm_radius * wd.lead_angle_deg.to_radians().tan());
     check_rel(
@@ -293,7 +293,7 @@ fn steady_efficiency_matches_closed_form() {
         check_rel("mesh efficiency", got, want, 1e-6, "steady to 1e-6 after 4 s");
     }
     // The reference file's figures: beta 20, gamma 12.5, mu 0.06 give about 0.77 and 0.70.
-    let mut wd = params().eps.worm_drive;
+    let mut wd = params().eps().worm_drive;
     wd.pressure_angle_deg = 20.0;
     wd.lead_angle_deg = 12.5;
     check(
@@ -328,15 +328,17 @@ fn rk4_converges_at_order_four_across_the_pulse_edge() {
     // out of the asymptotic range this test was set up for.
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../params/literature.toml");
     let mut p = Parameters::from_file(std::path::Path::new(path)).unwrap();
-    p.eps.worm_drive.friction_max = 0.0;
-    p.eps.worm_drive.preload = 5000.0;
-    p.eps.worm.inertia = 1e-4;
-    p.eps.motor.shaft_stiffness = 200.0;
-    p.eps.worm_drive.contact_stiffness = 1e6;
-    p.hwa.worm_drive = p.eps.worm_drive;
+    p.update_eps(|e| {
+        e.worm_drive.friction_max = 0.0;
+        e.worm_drive.preload = 5000.0;
+        e.worm.inertia = 1e-4;
+        e.motor.shaft_stiffness = 200.0;
+        e.worm_drive.contact_stiffness = 1e6;
+    })
+    .unwrap(); // the HWA inherits every one of these (the file gives no [hwa.*])
     for duration in [0.125, 0.123_457] {
         let inputs = Inputs::motor(Signal::pulse(0.5, duration));
-        let (eps, hwa) = (Eps::new(p.eps), Hwa::new(p.hwa));
+        let (eps, hwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()));
         // Both flanks loaded at the end (the motion is monotone, so throughout): linear model.
         let h0 = eps.contact().preload_compression();
         order_against_expm::<_, 10>(&eps, &inputs, duration, |x| {
@@ -412,7 +414,7 @@ const EPS_RK4_AT_HALF_A_SECOND: [f64; 10] = [
 #[test]
 fn runs_depend_on_their_inputs_only_and_match_the_golden_numbers() {
     let p = params();
-    let eps = Eps::new(p.eps);
+    let eps = Eps::new(*p.eps());
     let alone = simulate(&eps, &pulse(), Rk4::default(), SHORT).unwrap();
     let last = alone.row(alone.len() - 1);
     for (i, (&got, want)) in last.iter().zip(EPS_RK4_AT_HALF_A_SECOND).enumerate() {
@@ -429,10 +431,10 @@ fn runs_depend_on_their_inputs_only_and_match_the_golden_numbers() {
             .map(|k| {
                 scope.spawn(move || {
                     // Something else first, different on each thread.
-                    let hwa = Hwa::new(params().hwa);
+                    let hwa = Hwa::new(*params().hwa());
                     let other = Inputs::motor(Signal::pulse(1.0 + k as f64, 0.05));
                     simulate(&hwa, &other, Rk4::default(), SHORT).unwrap();
-                    simulate(&Eps::new(params().eps), &pulse(), Rk4::default(), SHORT).unwrap()
+                    simulate(&Eps::new(*params().eps()), &pulse(), Rk4::default(), SHORT).unwrap()
                 })
             })
             .collect();
@@ -455,7 +457,7 @@ fn runs_depend_on_their_inputs_only_and_match_the_golden_numbers() {
 #[test]
 fn divergence_stops_with_time_variable_and_step() {
     let p = params();
-    let eps = Eps::new(p.eps);
+    let eps = Eps::new(*p.eps());
     let mut seen_non_finite = false;
     let mut last_seen = 0.0;
     let err = integrate(

@@ -112,9 +112,9 @@ const SOLVERS: [SolverConfig; 3] = [
 /// The three models of `p` under `inputs` (each given the ports it has) with `solver`.
 fn all_three(p: &Parameters, inputs: &Inputs, solver: SolverConfig) -> [Trajectory; 3] {
     [
-        simulate(&Eps::new(p.eps), inputs, solver, RUN).unwrap(),
-        simulate(&Hwa::new(p.hwa), &for_hwa(inputs), solver, RUN).unwrap(),
-        simulate(&Rwa::new(p.rwa), &for_rwa(inputs), solver, RUN).unwrap(),
+        simulate(&Eps::new(*p.eps()), inputs, solver, RUN).unwrap(),
+        simulate(&Hwa::new(*p.hwa()), &for_hwa(inputs), solver, RUN).unwrap(),
+        simulate(&Rwa::new(*p.rwa()), &for_rwa(inputs), solver, RUN).unwrap(),
     ]
 }
 
@@ -218,9 +218,9 @@ proptest! {
     #[test]
     fn energy_in_equals_stored_plus_dissipated(p in parameter_set(), i in inputs()) {
         let results = [
-            ("eps", energy_residual::<_, _, 10, 13>(&Eps::new(p.eps), &i, ENERGY_TOL)),
-            ("hwa", energy_residual::<_, _, 8, 11>(&Hwa::new(p.hwa), &for_hwa(&i), ENERGY_TOL)),
-            ("rwa", energy_residual::<_, _, 8, 11>(&Rwa::new(p.rwa), &for_rwa(&i), ENERGY_TOL)),
+            ("eps", energy_residual::<_, _, 10, 13>(&Eps::new(*p.eps()), &i, ENERGY_TOL)),
+            ("hwa", energy_residual::<_, _, 8, 11>(&Hwa::new(*p.hwa()), &for_hwa(&i), ENERGY_TOL)),
+            ("rwa", energy_residual::<_, _, 8, 11>(&Rwa::new(*p.rwa()), &for_rwa(&i), ENERGY_TOL)),
         ];
         for (name, (residual, scale)) in results {
             prop_assert!(scale > 1e-6, "{}: the inputs must do work", name);
@@ -362,8 +362,8 @@ proptest! {
         i in inputs(),
         random_cuts in proptest::collection::vec(0.0f64..0.3, 1..40),
     ) {
-        check_cuts(&Eps::new(p.eps), &i, &random_cuts)?;
-        check_cuts(&Hwa::new(p.hwa), &for_hwa(&i), &random_cuts)?;
-        check_cuts(&Rwa::new(p.rwa), &for_rwa(&i), &random_cuts)?;
+        check_cuts(&Eps::new(*p.eps()), &i, &random_cuts)?;
+        check_cuts(&Hwa::new(*p.hwa()), &for_hwa(&i), &random_cuts)?;
+        check_cuts(&Rwa::new(*p.rwa()), &for_rwa(&i), &random_cuts)?;
     }
 }

@@ -5,7 +5,7 @@
 //! changes at equal ratios, which no fit saw.
 
 use rayon::prelude::*;
-use steerfeel::{predict_scaling, scaling_coefficient, Parameters, ScalingConfig, SCALING_CORRECTION, SCALING_RATIOS};
+use steerfeel::{predict_scaling, scaling_coefficient, Parameters, ScalingConfig, ScalingRatio, SCALING_CORRECTION};
 
 #[path = "../examples/shared/splitmix.rs"]
 mod splitmix;
@@ -37,9 +37,8 @@ fn latin_hypercube(n: usize, seed: u64) -> Vec<[f64; 9]> {
 /// The embedded set with the HWA's nine parameters at `ratios` times the EPS's.
 fn with_ratios(ratios: &[f64; 9]) -> Parameters {
     let mut p = Parameters::embedded();
-    for (spec, r) in SCALING_RATIOS.iter().zip(ratios) {
-        let eps = p.get(spec.eps_path).expect("an eps path");
-        p.set(spec.hwa_path, eps * r).expect("an admissible value");
+    for (ratio, r) in ScalingRatio::ALL.into_iter().zip(ratios) {
+        p.set_ratio(ratio, *r).expect("an admissible value");
     }
     p
 }
@@ -49,7 +48,7 @@ fn errors(p: &Parameters) -> (f64, f64) {
     let s = scaling_coefficient(p, &ScalingConfig::default())
         .expect("s*")
         .scaling_coefficient;
-    let pred = predict_scaling(&p.eps, &p.hwa, &p.excitation).expect("a prediction");
+    let pred = predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).expect("a prediction");
     (pred.scaling_coefficient / s - 1.0, pred.uncorrected / s - 1.0)
 }
 

@@ -58,7 +58,7 @@ struct Layout {
 /// both flanks touching (|dh| < h0) or one flank lifted off (|dh| > h0), with sliding speeds in
 /// the steep (|C v| < 1) or in the saturated part of the tanh.
 fn random_state<const N: usize>(rng: &mut Rng, lifted: bool, l: &Layout) -> [f64; N] {
-    let c = steerfeel::WormContact::new(&Parameters::embedded().eps.worm_drive);
+    let c = steerfeel::WormContact::new(&Parameters::embedded().eps().worm_drive);
     let h0 = c.preload_compression();
     let mut x = [0.0; N];
     let th_ww = 0.5 * rng.next();
@@ -93,7 +93,7 @@ fn random_state<const N: usize>(rng: &mut Rng, lifted: bool, l: &Layout) -> [f64
 fn analytic_jacobians_match_finite_differences() {
     let p = Parameters::embedded();
     let inputs = Inputs::motor(Signal::pulse(4.5, 0.125));
-    let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
+    let (eps, hwa, rwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()));
     // The inputs at t = 0.05 s, inside the pulse (the Jacobian does not depend on them: the
     // models are linear in their inputs).
     let (u_eps, u_hwa, u_rwa) = (inputs.value(0.05), inputs.value(0.05), inputs.value(0.05));
@@ -211,7 +211,7 @@ fn check_against_rk4<S: System<N>, const N: usize>(sys: &S, inputs: &Inputs, wha
 
 fn models() -> (Eps, Hwa, Rwa) {
     let p = Parameters::embedded();
-    (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa))
+    (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()))
 }
 
 /// The paper's reference pulse (EPS, RWA).

@@ -21,7 +21,7 @@ fn example(name: &str) -> PathBuf {
 /// The state RK4 at 1e-5 s gives after 0.1 s under the examples' pulse.
 fn rk4_state<S: System<8>>(model: &S) -> [f64; 8] {
     let p = Parameters::embedded();
-    let inputs = Inputs::motor(Signal::pulse(3.0, p.excitation.duration));
+    let inputs = Inputs::motor(Signal::pulse(3.0, p.excitation().duration));
     let mut s = Rk4::new(1e-5).unwrap().stepper();
     s.advance_to(model, &inputs, 0.1).unwrap();
     *s.state()
@@ -49,10 +49,16 @@ fn check(name: &str, reference: [f64; 8]) {
 
 #[test]
 fn dopri5_advances_every_state_of_the_hwa_in_a_small_program() {
-    check("codegen_dopri5_hwa", rk4_state(&Hwa::new(Parameters::embedded().hwa)));
+    check(
+        "codegen_dopri5_hwa",
+        rk4_state(&Hwa::new(*Parameters::embedded().hwa())),
+    );
 }
 
 #[test]
 fn dopri5_advances_every_state_of_the_rwa_in_a_small_program() {
-    check("codegen_dopri5_rwa", rk4_state(&Rwa::new(Parameters::embedded().rwa)));
+    check(
+        "codegen_dopri5_rwa",
+        rk4_state(&Rwa::new(*Parameters::embedded().rwa())),
+    );
 }

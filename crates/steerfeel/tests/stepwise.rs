@@ -31,9 +31,9 @@ fn params() -> Parameters {
 fn simulate_kind(kind: SystemKind, inputs: &Inputs, solver: SolverConfig, sampling: Sampling) -> Trajectory {
     let p = params();
     match kind {
-        SystemKind::Eps => simulate(&Eps::new(p.eps), inputs, solver, sampling),
-        SystemKind::Hwa => simulate(&Hwa::new(p.hwa), inputs, solver, sampling),
-        SystemKind::Rwa => simulate(&Rwa::new(p.rwa), inputs, solver, sampling),
+        SystemKind::Eps => simulate(&Eps::new(*p.eps()), inputs, solver, sampling),
+        SystemKind::Hwa => simulate(&Hwa::new(*p.hwa()), inputs, solver, sampling),
+        SystemKind::Rwa => simulate(&Rwa::new(*p.rwa()), inputs, solver, sampling),
     }
     .unwrap()
 }
@@ -41,7 +41,7 @@ fn simulate_kind(kind: SystemKind, inputs: &Inputs, solver: SolverConfig, sampli
 /// The model of `kind` behind `DynSimulator`, at rest.
 fn simulator(kind: SystemKind, solver: SolverConfig) -> AnySimulator {
     let p = params();
-    AnySimulator::new(kind, &p.eps, &p.hwa, &p.rwa, solver)
+    AnySimulator::new(kind, &p.eps(), &p.hwa(), &p.rwa(), solver)
 }
 
 /// Steps `sim` from rest one sample interval at a time, holding over each interval the motor
@@ -166,7 +166,7 @@ fn typed_adaptive_steppers_between_breakpoints_are_simulate_bit_for_bit() {
     ] {
         for held in [false, true] {
             let what = format!("{solver}, held {held}");
-            let (eps, hwa, rwa) = (Eps::new(p.eps), Hwa::new(p.hwa), Rwa::new(p.rwa));
+            let (eps, hwa, rwa) = (Eps::new(*p.eps()), Hwa::new(*p.hwa()), Rwa::new(*p.rwa()));
             let reference = simulate(&eps, &inputs, solver, HALF_SECOND).unwrap();
             assert_rows_bitwise(
                 &reference,
@@ -261,7 +261,7 @@ fn a_port_the_model_lacks_is_an_error_naming_it() {
         },
         ..Inputs::motor(torque())
     };
-    match simulate(&Hwa::new(params().hwa), &with_rack_force, rk4, HALF_SECOND) {
+    match simulate(&Hwa::new(*params().hwa()), &with_rack_force, rk4, HALF_SECOND) {
         Err(
             err @ Error::Stepping(CoreError::NoSuchPort {
                 system: "HWA",
@@ -286,7 +286,7 @@ fn a_port_the_model_lacks_is_an_error_naming_it() {
         ..Inputs::default()
     };
     assert!(matches!(
-        simulate(&Rwa::new(params().rwa), &with_driver, rk4, HALF_SECOND),
+        simulate(&Rwa::new(*params().rwa()), &with_driver, rk4, HALF_SECOND),
         Err(Error::Stepping(CoreError::NoSuchPort {
             port: Port::DriverTorque,
             ..
@@ -392,7 +392,7 @@ fn set_state_reset_and_misuse() {
     );
 
     // The typed stepper refuses to go backwards too.
-    let eps = Eps::new(params().eps);
+    let eps = Eps::new(*params().eps());
     let mut stepper = Rk4 { dt: 1e-5 }.stepper::<10>();
     stepper.advance_to(&eps, &Held(EpsPorts::default()), 0.01).unwrap();
     assert!(matches!(
@@ -578,7 +578,7 @@ fn a_user_defined_system_runs_under_every_solver_and_matches_its_closed_form() {
 /// (measured 1.4e-5, in the flank chatter; see the bounds of the co-simulation test above).
 #[test]
 fn a_closure_input_gives_the_trajectory_of_the_equivalent_signal() {
-    let hwa = Hwa::new(params().hwa);
+    let hwa = Hwa::new(*params().hwa());
     let rate = 10.0; // N m/s
     let signal = Inputs::motor(Signal::Ramp {
         rate,

@@ -55,7 +55,7 @@ mod tests {
     #[test]
     fn trajectory_figure_has_one_panel_per_position() {
         let trajectory = simulate(
-            &Eps::new(Parameters::embedded().eps),
+            &Eps::new(*Parameters::embedded().eps()),
             &Inputs::motor(Signal::pulse(4.5, 0.125)),
             SolverConfig::default(),
             Sampling {

@@ -106,7 +106,7 @@ impl MatchArgs {
             kind_flag: "--reference",
             kind: self.reference.unwrap_or(InputKind::Pulse),
             amplitude: self.amplitude,
-            default_amplitude: Some(params.excitation.reference_amplitude),
+            default_amplitude: Some(params.excitation().reference_amplitude),
             duration: self.duration,
             start: self.start,
             frequency: self.frequency,
@@ -114,7 +114,7 @@ impl MatchArgs {
             rate_flag: "--ramp-rate",
             table: self.table.as_deref(),
         };
-        signal_from(&options, params.excitation.duration)
+        signal_from(&options, params.excitation().duration)
     }
 }
 

@@ -92,7 +92,7 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
         return run_without_family(args, global);
     }
     let params = args.params.load()?;
-    let (config, solver) = config(args, params.excitation.reference_amplitude)?;
+    let (config, solver) = config(args, params.excitation().reference_amplitude)?;
     if let Some(dir) = &args.out {
         check_output_dir("--out", dir)?; // before the run, not after it
     }

@@ -137,7 +137,10 @@ pub fn scaling_text(r: &ScalingResult, params: &Parameters, c: &ScalingConfig) -
     let _ = writeln!(
         s,
         "steerfeel paper --no-family: EPS reference pulse T_max = {} N m for tau = {} s; {}; samples every {} s",
-        params.excitation.reference_amplitude, params.excitation.duration, c.solver, c.sample_interval
+        params.excitation().reference_amplitude,
+        params.excitation().duration,
+        c.solver,
+        c.sample_interval
     );
     summary_table(&mut s, r);
     let _ = writeln!(

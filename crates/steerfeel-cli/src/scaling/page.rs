@@ -66,7 +66,7 @@ pub fn study_html(page: &StudyPage<'_>) -> String {
             s,
             "<tr><td>{}</td><td><code>{}</code></td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
             escape(&f.label()),
-            escape(f.path()),
+            escape(&f.path()),
             design.ranges[i].lower,
             design.ranges[i].upper,
             design.base_values[i]

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use anyhow::Result;
 use serde_json::json;
-use steerfeel::{predict_scaling, scaling_coefficient, ScalingConfig, SCALING_CORRECTION, SCALING_RATIOS};
+use steerfeel::{predict_scaling, scaling_coefficient, ScalingConfig, ScalingRatio, SCALING_CORRECTION};
 
 use crate::params::ParamsArg;
 use crate::progress::GlobalOptions;
@@ -40,7 +40,7 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     // The closed form (Eq. 5.3 answered for the tanh models) knows no other friction law.
     p.require_tanh("the scaling prediction", &steerfeel::SystemKind::ALL)?;
     let choice = args.solver.choice()?;
-    let prediction = predict_scaling(&p.eps, &p.hwa, &p.excitation)?;
+    let prediction = predict_scaling(&p.eps(), &p.hwa(), &p.excitation())?;
     let (searched, used) = if args.verify {
         let run = choice.run(|solver| {
             let config = ScalingConfig {
@@ -54,10 +54,10 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     } else {
         (None, None)
     };
-    let ratios: serde_json::Map<String, serde_json::Value> = SCALING_RATIOS
+    let ratios: serde_json::Map<String, serde_json::Value> = ScalingRatio::ALL
         .iter()
         .zip(prediction.ratios)
-        .map(|(r, v)| (r.symbol.to_string(), json!(v)))
+        .map(|(r, v)| (r.symbol().to_string(), json!(v)))
         .collect();
     if args.json {
         let mut out = json!({
@@ -108,10 +108,10 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
         "  rigid bodies: {:.4}; settled angles alone: {:.4}",
         prediction.rigid_body, prediction.settled_angle_ratio
     );
-    let listed: Vec<String> = SCALING_RATIOS
+    let listed: Vec<String> = ScalingRatio::ALL
         .iter()
         .zip(prediction.ratios)
-        .map(|(r, v)| format!("{}'/{} = {v:.4}", r.symbol, r.symbol))
+        .map(|(r, v)| format!("{}'/{} = {v:.4}", r.symbol(), r.symbol()))
         .collect();
     let _ = writeln!(s, "  ratios: {}", listed.join(", "));
     if let Some(r) = &searched {

@@ -25,101 +25,115 @@ use minimise::{reduced_minimiser, rigid_minimiser, settled_match};
 use reduced::ReducedModel;
 use rigid::{PulseResponse, RigidDrive};
 
-/// One HWA/EPS ratio of Eq. 5.3: the parameter's symbol, its name and its HWA and EPS paths
-/// (the one table of the nine ratios; the `steerfeel` study's `Ratio` reads it too).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ScalingRatio {
-    /// The paper's symbol of the parameter, e.g. `J_em`.
-    pub symbol: &'static str,
-    /// The snake_case name, e.g. `motor_inertia`.
-    pub name: &'static str,
-    /// The HWA parameter path, e.g. `hwa.motor.inertia`.
-    pub hwa_path: &'static str,
-    /// The EPS parameter path, e.g. `eps.motor.inertia`.
-    pub eps_path: &'static str,
+/// Declares [`ScalingRatio`] from one table (variant, the paper's symbol, the field it is of), so
+/// its names, its order and its field accessors cannot disagree.
+macro_rules! scaling_ratios {
+    ($($(#[doc = $doc:literal])* $variant:ident = $symbol:literal, $section:ident . $key:ident;)*) => {
+        /// One of the nine HWA/EPS parameter ratios of Eq. 5.3 (HWA value over EPS value): a
+        /// typed key of the field it is of, in [`EpsParams`] and [`HwaParams`] alike (both
+        /// systems have the section). The TOML path (`hwa.motor.inertia`) is the front ends' to
+        /// form, from [`ScalingRatio::section`] and [`ScalingRatio::key`].
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub enum ScalingRatio {
+            $($(#[doc = $doc])* $variant,)*
+        }
+
+        impl ScalingRatio {
+            /// The nine ratios in the order of Eq. 5.3 (of [`ScalingPrediction::ratios`] and of the
+            /// correction's factor indices).
+            pub const ALL: [ScalingRatio; 9] = [$(ScalingRatio::$variant),*];
+
+            /// The paper's symbol of the parameter, e.g. `J_em` (the ratio is `J_em'/J_em`).
+            pub const fn symbol(self) -> &'static str {
+                match self {
+                    $(ScalingRatio::$variant => $symbol,)*
+                }
+            }
+
+            /// The snake_case name, the section's and the key's, e.g. `motor_inertia`.
+            pub const fn name(self) -> &'static str {
+                match self {
+                    $(ScalingRatio::$variant => concat!(stringify!($section), "_", stringify!($key)),)*
+                }
+            }
+
+            /// The section (TOML table within the system) of the parameter, e.g. `motor`.
+            pub const fn section(self) -> &'static str {
+                match self {
+                    $(ScalingRatio::$variant => stringify!($section),)*
+                }
+            }
+
+            /// The parameter's key within its section, e.g. `inertia`.
+            pub const fn key(self) -> &'static str {
+                match self {
+                    $(ScalingRatio::$variant => stringify!($key),)*
+                }
+            }
+
+            /// The EPS value of the parameter.
+            pub const fn eps(self, eps: &EpsParams) -> f64 {
+                match self {
+                    $(ScalingRatio::$variant => eps.$section.$key,)*
+                }
+            }
+
+            /// The HWA value of the parameter.
+            pub const fn hwa(self, hwa: &HwaParams) -> f64 {
+                match self {
+                    $(ScalingRatio::$variant => hwa.$section.$key,)*
+                }
+            }
+
+            /// The HWA value of the parameter, to set.
+            pub fn hwa_mut(self, hwa: &mut HwaParams) -> &mut f64 {
+                match self {
+                    $(ScalingRatio::$variant => &mut hwa.$section.$key,)*
+                }
+            }
+        }
+    };
 }
 
-/// The nine ratios of Eq. 5.3, in the order of [`ScalingPrediction::ratios`] and of the
-/// correction's factor indices.
-pub const SCALING_RATIOS: [ScalingRatio; 9] = [
-    ScalingRatio {
-        symbol: "J_em",
-        name: "motor_inertia",
-        hwa_path: "hwa.motor.inertia",
-        eps_path: "eps.motor.inertia",
-    },
-    ScalingRatio {
-        symbol: "J_wg",
-        name: "worm_inertia",
-        hwa_path: "hwa.worm.inertia",
-        eps_path: "eps.worm.inertia",
-    },
-    ScalingRatio {
-        symbol: "J_ww",
-        name: "column_inertia",
-        hwa_path: "hwa.column.inertia",
-        eps_path: "eps.column.inertia",
-    },
-    ScalingRatio {
-        symbol: "J_sw",
-        name: "steering_wheel_inertia",
-        hwa_path: "hwa.steering_wheel.inertia",
-        eps_path: "eps.steering_wheel.inertia",
-    },
-    ScalingRatio {
-        symbol: "k_ms",
-        name: "motor_shaft_stiffness",
-        hwa_path: "hwa.motor.shaft_stiffness",
-        eps_path: "eps.motor.shaft_stiffness",
-    },
-    ScalingRatio {
-        symbol: "k_tb",
-        name: "torsion_bar_stiffness",
-        hwa_path: "hwa.torsion_bar.stiffness",
-        eps_path: "eps.torsion_bar.stiffness",
-    },
-    ScalingRatio {
-        symbol: "c_em",
-        name: "motor_damping",
-        hwa_path: "hwa.motor.damping",
-        eps_path: "eps.motor.damping",
-    },
-    ScalingRatio {
-        symbol: "c_ms",
-        name: "motor_shaft_damping",
-        hwa_path: "hwa.motor.shaft_damping",
-        eps_path: "eps.motor.shaft_damping",
-    },
-    ScalingRatio {
-        symbol: "c_sw",
-        name: "steering_wheel_damping",
-        hwa_path: "hwa.steering_wheel.damping",
-        eps_path: "eps.steering_wheel.damping",
-    },
-];
+scaling_ratios! {
+    /// J_em'/J_em, the motor rotor inertia.
+    MotorInertia = "J_em", motor.inertia;
+    /// J_wg'/J_wg, the worm inertia.
+    WormInertia = "J_wg", worm.inertia;
+    /// J_ww'/J_ww, the column and worm wheel inertia.
+    ColumnInertia = "J_ww", column.inertia;
+    /// J_sw'/J_sw, the steering wheel inertia.
+    SteeringWheelInertia = "J_sw", steering_wheel.inertia;
+    /// k_ms'/k_ms, the motor shaft stiffness.
+    MotorShaftStiffness = "k_ms", motor.shaft_stiffness;
+    /// k_tb'/k_tb, the torsion bar stiffness.
+    TorsionBarStiffness = "k_tb", torsion_bar.stiffness;
+    /// c_em'/c_em, the motor damping.
+    MotorDamping = "c_em", motor.damping;
+    /// c_ms'/c_ms, the motor shaft damping.
+    MotorShaftDamping = "c_ms", motor.shaft_damping;
+    /// c_sw'/c_sw, the steering wheel damping.
+    SteeringWheelDamping = "c_sw", steering_wheel.damping;
+}
 
-/// The ratios HWA value / EPS value of Eq. 5.3, in [`SCALING_RATIOS`] order (1 where both
+/// The ratios HWA value / EPS value of Eq. 5.3, in [`ScalingRatio::ALL`] order (1 where both
 /// values are equal, zero included; +inf where only the EPS value is zero).
 pub fn scaling_ratios(eps: &EpsParams, hwa: &HwaParams) -> [f64; 9] {
-    [
-        (eps.motor.inertia, hwa.motor.inertia),
-        (eps.worm.inertia, hwa.worm.inertia),
-        (eps.column.inertia, hwa.column.inertia),
-        (eps.steering_wheel.inertia, hwa.steering_wheel.inertia),
-        (eps.motor.shaft_stiffness, hwa.motor.shaft_stiffness),
-        (eps.torsion_bar.stiffness, hwa.torsion_bar.stiffness),
-        (eps.motor.damping, hwa.motor.damping),
-        (eps.motor.shaft_damping, hwa.motor.shaft_damping),
-        (eps.steering_wheel.damping, hwa.steering_wheel.damping),
-    ]
-    .map(|(e, h)| if e == h { 1.0 } else { h / e })
+    ScalingRatio::ALL.map(|r| {
+        let (e, h) = (r.eps(eps), r.hwa(hwa));
+        if e == h {
+            1.0
+        } else {
+            h / e
+        }
+    })
 }
 
 /// One term of the fitted correction: its coefficient times the product of the log-ratios
 /// `ln(HWA / EPS)` it names (none: the constant; one: a first-order term; two: a second-order one).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CorrectionTerm {
-    /// Indices into [`SCALING_RATIOS`] of the log-ratios multiplied.
+    /// Indices into [`ScalingRatio::ALL`] of the log-ratios multiplied.
     pub factors: [Option<u8>; 2],
     /// The term's coefficient in `ln(s* / s_0)`.
     pub coefficient: f64,
@@ -146,7 +160,7 @@ pub struct ScalingCorrection {
 }
 
 impl ScalingCorrection {
-    /// `ln(s* / s_0)` at the ratios (HWA / EPS, [`SCALING_RATIOS`] order), each clamped to
+    /// `ln(s* / s_0)` at the ratios (HWA / EPS, [`ScalingRatio::ALL`] order), each clamped to
     /// [`ScalingCorrection::clamp_range`] first (a ratio of 0 or +inf to its ends).
     pub fn log_factor(&self, ratios: &[f64; 9]) -> f64 {
         let (lo, hi) = (math::ln(self.clamp_range[0]), math::ln(self.clamp_range[1]));
@@ -234,7 +248,7 @@ pub struct ScalingPrediction {
     pub hwa_torsion_frequency: f64,
     /// How strongly the pulse excites it, `2 |sin(omega_t tau / 2)|` of Eq. T2 (0 to 2).
     pub hwa_torsion_excitation: f64,
-    /// The nine ratios HWA / EPS of Eq. 5.3 ([`SCALING_RATIOS`] order).
+    /// The nine ratios HWA / EPS of Eq. 5.3 ([`ScalingRatio::ALL`] order).
     pub ratios: [f64; 9],
     /// Whether every ratio lies in the correction's fit range (outside it the correction is
     /// evaluated at the range's ends).

@@ -136,12 +136,18 @@ pub fn simulate_kind(
 ) -> Result<Trajectory> {
     let lugre = params.friction(kind).lugre;
     match (kind, params.friction_law(kind)) {
-        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(params.eps), inputs, solver, sampling),
-        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
-        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
-        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(&EpsLuGre::new(params.eps, lugre), inputs, solver, sampling),
-        (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(&HwaLuGre::new(params.hwa, lugre), inputs, solver, sampling),
-        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(&RwaLuGre::new(params.rwa, lugre), inputs, solver, sampling),
+        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(*params.eps()), inputs, solver, sampling),
+        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(*params.hwa()), inputs, solver, sampling),
+        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(*params.rwa()), inputs, solver, sampling),
+        (SystemKind::Eps, FrictionLaw::LuGre) => {
+            simulate(&EpsLuGre::new(*params.eps(), lugre), inputs, solver, sampling)
+        }
+        (SystemKind::Hwa, FrictionLaw::LuGre) => {
+            simulate(&HwaLuGre::new(*params.hwa(), lugre), inputs, solver, sampling)
+        }
+        (SystemKind::Rwa, FrictionLaw::LuGre) => {
+            simulate(&RwaLuGre::new(*params.rwa(), lugre), inputs, solver, sampling)
+        }
     }
 }
 
@@ -150,6 +156,6 @@ impl Parameters {
     /// stepping through [`steerfeel_core::DynSimulator`]: the tanh model (Eq. 3.26) whatever
     /// the friction law (a front end that steps it checks [`Parameters::require_tanh`]).
     pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
-        AnySimulator::new(kind, &self.eps, &self.hwa, &self.rwa, solver)
+        AnySimulator::new(kind, &self.eps(), &self.hwa(), &self.rwa(), solver)
     }
 }

@@ -9,7 +9,9 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use steerfeel_core::{Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, HwaParams, RwaParams, Section};
+use steerfeel_core::{
+    Constraint, ContactFriction, EpsParams, Excitation, FieldSpec, HwaParams, RwaParams, Section, SystemKind,
+};
 
 pub(crate) mod friction;
 pub(crate) mod read;
@@ -29,16 +31,19 @@ pub(crate) fn describe(constraint: Constraint, unit: &str) -> String {
 ///
 /// `hwa` and `rwa` keys not given in the file take the `eps` value (the paper's special case of
 /// equal parameters, section 4); [`Parameters::set`] keeps that link for keys never overridden.
+/// The values are read through [`Parameters::eps`], [`Parameters::hwa`], ... and changed only
+/// through [`Parameters::set`] (by path) or [`Parameters::update_eps`], [`Parameters::update_hwa`],
+/// ... (by field), which check and record every change alike.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Parameters {
     /// The reference EPS.
-    pub eps: EpsParams,
+    eps: EpsParams,
     /// The SBW hand wheel actuator.
-    pub hwa: HwaParams,
+    hwa: HwaParams,
     /// The SBW road wheel actuator.
-    pub rwa: RwaParams,
+    rwa: RwaParams,
     /// The experiment's pulse.
-    pub excitation: Excitation,
+    excitation: Excitation,
     /// The worm contacts' friction of eps, hwa, rwa (`friction_law` of `[*.worm_drive]`,
     /// `[*.lugre]`): read through [`Parameters::friction`], set through
     /// [`Parameters::set_friction_law`] and the `*.lugre.*` paths, so inheritance holds.
@@ -47,61 +52,39 @@ pub struct Parameters {
     overrides: BTreeSet<String>,
 }
 
-/// The top-level tables of a parameter file.
-pub const SYSTEMS: [&str; 4] = ["eps", "hwa", "rwa", "excitation"];
-const EPS_SECTIONS: [&str; 7] = [
-    "steering_wheel",
-    "torsion_bar",
-    "column",
-    "worm",
-    "motor",
-    "worm_drive",
-    "rack",
-];
-const HWA_SECTIONS: [&str; 6] = ["steering_wheel", "torsion_bar", "column", "worm", "motor", "worm_drive"];
-const RWA_SECTIONS: [&str; 5] = ["column", "worm", "motor", "worm_drive", "rack"];
+/// The table of the experiment's pulse.
+const EXCITATION: &str = "excitation";
 
-fn section_names(system: &str) -> &'static [&'static str] {
-    match system {
-        "eps" => &EPS_SECTIONS,
-        "hwa" => &HWA_SECTIONS,
-        "rwa" => &RWA_SECTIONS,
-        _ => &[],
+/// The top-level tables of a parameter file: the systems', then the excitation's.
+pub const SYSTEMS: [&str; 4] = [
+    SystemKind::Eps.name(),
+    SystemKind::Hwa.name(),
+    SystemKind::Rwa.name(),
+    EXCITATION,
+];
+
+/// The tables of `kind`'s parameter struct, as steerfeel-core declares them, in file order.
+fn struct_tables(kind: SystemKind) -> &'static [&'static str] {
+    match kind {
+        SystemKind::Eps => EpsParams::TABLES,
+        SystemKind::Hwa => HwaParams::TABLES,
+        SystemKind::Rwa => RwaParams::TABLES,
     }
 }
 
-/// The optional section of each system: the LuGre law's `[*.lugre]` (absent: its defaults).
-const LUGRE_SECTION: &str = "lugre";
-const EPS_ALL_SECTIONS: [&str; 8] = [
-    "steering_wheel",
-    "torsion_bar",
-    "column",
-    "worm",
-    "motor",
-    "worm_drive",
-    LUGRE_SECTION,
-    "rack",
-];
-const HWA_ALL_SECTIONS: [&str; 7] = [
-    "steering_wheel",
-    "torsion_bar",
-    "column",
-    "worm",
-    "motor",
-    "worm_drive",
-    LUGRE_SECTION,
-];
-const RWA_ALL_SECTIONS: [&str; 6] = ["column", "worm", "motor", "worm_drive", LUGRE_SECTION, "rack"];
+/// The table of the worm contact, which holds `friction_law` and which `[*.lugre]` follows.
+pub(crate) const WORM_DRIVE: &str = "worm_drive";
 
-/// Every section of a system in file order: [`section_names`] with the optional `lugre` after
+/// The optional table of each system: the LuGre law's `[*.lugre]` (absent: its defaults), held
+/// with the friction law beside the system's struct ([`Parameters::friction`]).
+const LUGRE_SECTION: &str = "lugre";
+
+/// Every table of a system in file order: [`struct_tables`] with the optional `lugre` after
 /// `worm_drive`.
-fn all_sections(system: &str) -> &'static [&'static str] {
-    match system {
-        "eps" => &EPS_ALL_SECTIONS,
-        "hwa" => &HWA_ALL_SECTIONS,
-        "rwa" => &RWA_ALL_SECTIONS,
-        _ => &[],
-    }
+fn all_sections(kind: SystemKind) -> impl Iterator<Item = &'static str> {
+    struct_tables(kind)
+        .iter()
+        .flat_map(|&t| std::iter::once(t).chain((t == WORM_DRIVE).then_some(LUGRE_SECTION)))
 }
 
 /// The name used in messages for the embedded default parameter file.
@@ -109,37 +92,6 @@ pub const EMBEDDED_NAME: &str = "<embedded params/paper.toml>";
 
 /// The embedded default parameter file, as shipped in `params/paper.toml`.
 pub const EMBEDDED_TOML: &str = include_str!("../../../../../params/paper.toml");
-
-/// `&` (or `&mut` with a trailing `mut`) of the section named `(system, section)`.
-macro_rules! section_of {
-    ($p:expr, $system:expr, $section:expr $(, $m:ident)?) => {
-        Some(match ($system, $section) {
-            ("eps", "steering_wheel") => &$($m)? $p.eps.steering_wheel,
-            ("eps", "torsion_bar") => &$($m)? $p.eps.torsion_bar,
-            ("eps", "column") => &$($m)? $p.eps.column,
-            ("eps", "worm") => &$($m)? $p.eps.worm,
-            ("eps", "motor") => &$($m)? $p.eps.motor,
-            ("eps", "worm_drive") => &$($m)? $p.eps.worm_drive,
-            ("eps", "lugre") => &$($m)? $p.friction[0].lugre,
-            ("eps", "rack") => &$($m)? $p.eps.rack,
-            ("hwa", "steering_wheel") => &$($m)? $p.hwa.steering_wheel,
-            ("hwa", "torsion_bar") => &$($m)? $p.hwa.torsion_bar,
-            ("hwa", "column") => &$($m)? $p.hwa.column,
-            ("hwa", "worm") => &$($m)? $p.hwa.worm,
-            ("hwa", "motor") => &$($m)? $p.hwa.motor,
-            ("hwa", "worm_drive") => &$($m)? $p.hwa.worm_drive,
-            ("hwa", "lugre") => &$($m)? $p.friction[1].lugre,
-            ("rwa", "column") => &$($m)? $p.rwa.column,
-            ("rwa", "worm") => &$($m)? $p.rwa.worm,
-            ("rwa", "motor") => &$($m)? $p.rwa.motor,
-            ("rwa", "worm_drive") => &$($m)? $p.rwa.worm_drive,
-            ("rwa", "lugre") => &$($m)? $p.friction[2].lugre,
-            ("rwa", "rack") => &$($m)? $p.rwa.rack,
-            ("excitation", "") => &$($m)? $p.excitation,
-            _ => return None,
-        })
-    };
-}
 
 impl Parameters {
     /// The embedded default set (`params/paper.toml`), parsed and validated.
@@ -157,14 +109,104 @@ impl Parameters {
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
-    /// The section `system.section` (e.g. `("eps", "rack")`), if it exists.
+    /// The section `system.section` (e.g. `("eps", "rack")`, `("excitation", "")`), if it exists.
     pub fn section(&self, system: &str, section: &str) -> Option<&dyn Section> {
-        section_of!(self, system, section)
+        let Ok(kind) = system.parse() else {
+            return (system == EXCITATION && section.is_empty()).then_some(&self.excitation as &dyn Section);
+        };
+        if section == LUGRE_SECTION {
+            return Some(&self.friction(kind).lugre);
+        }
+        match kind {
+            SystemKind::Eps => self.eps.section(section),
+            SystemKind::Hwa => self.hwa.section(section),
+            SystemKind::Rwa => self.rwa.section(section),
+        }
     }
 
-    /// Mutable access to the section `system.section`.
-    pub fn section_mut(&mut self, system: &str, section: &str) -> Option<&mut dyn Section> {
-        section_of!(self, system, section, mut)
+    /// Mutable access to the section `system.section`, for the reader: a change through it is not
+    /// recorded (the public ways to change a value are [`Parameters::set`] and the `update_*`).
+    pub(crate) fn section_mut(&mut self, system: &str, section: &str) -> Option<&mut dyn Section> {
+        let Ok(kind) = system.parse() else {
+            return (system == EXCITATION && section.is_empty()).then_some(&mut self.excitation as &mut dyn Section);
+        };
+        if section == LUGRE_SECTION {
+            return Some(&mut self.friction_mut(kind).lugre);
+        }
+        match kind {
+            SystemKind::Eps => self.eps.section_mut(section),
+            SystemKind::Hwa => self.hwa.section_mut(section),
+            SystemKind::Rwa => self.rwa.section_mut(section),
+        }
+    }
+
+    /// The reference EPS's parameters.
+    pub fn eps(&self) -> &EpsParams {
+        &self.eps
+    }
+
+    /// The SBW hand wheel actuator's parameters.
+    pub fn hwa(&self) -> &HwaParams {
+        &self.hwa
+    }
+
+    /// The SBW road wheel actuator's parameters.
+    pub fn rwa(&self) -> &RwaParams {
+        &self.rwa
+    }
+
+    /// The experiment's pulse.
+    pub fn excitation(&self) -> &Excitation {
+        &self.excitation
+    }
+
+    /// Changes the EPS's parameters by field: `change` edits a copy, then every value it changed
+    /// is set as [`Parameters::set`] sets it (checked against its constraint; the `hwa`/`rwa`
+    /// keys that inherit it move with it). A rejected value is an error and changes nothing.
+    pub fn update_eps(&mut self, change: impl FnOnce(&mut EpsParams)) -> Result<()> {
+        let mut next = self.eps;
+        change(&mut next);
+        self.commit(SystemKind::Eps.name(), &next.sections())
+    }
+
+    /// Changes the HWA's parameters by field, as [`Parameters::update_eps`]: every value `change`
+    /// changed is marked overridden (no longer inherited from `eps`), as by [`Parameters::set`].
+    pub fn update_hwa(&mut self, change: impl FnOnce(&mut HwaParams)) -> Result<()> {
+        let mut next = self.hwa;
+        change(&mut next);
+        self.commit(SystemKind::Hwa.name(), &next.sections())
+    }
+
+    /// Changes the RWA's parameters by field, as [`Parameters::update_hwa`].
+    pub fn update_rwa(&mut self, change: impl FnOnce(&mut RwaParams)) -> Result<()> {
+        let mut next = self.rwa;
+        change(&mut next);
+        self.commit(SystemKind::Rwa.name(), &next.sections())
+    }
+
+    /// Changes the experiment's pulse by field, each changed value checked as by
+    /// [`Parameters::set`].
+    pub fn update_excitation(&mut self, change: impl FnOnce(&mut Excitation)) -> Result<()> {
+        let mut next = self.excitation;
+        change(&mut next);
+        self.commit(EXCITATION, &[("", &next)])
+    }
+
+    /// Sets every value of the tables `next` (of `system`) that differs from this set's, as
+    /// [`Parameters::set`] does; all or nothing.
+    fn commit(&mut self, system: &'static str, next: &[(&'static str, &dyn Section)]) -> Result<()> {
+        let mut out = self.clone();
+        for &(table, section) in next {
+            let now = self.section(system, table).expect("own table");
+            for spec in section.fields() {
+                let value = section.get(spec.key).expect("own key");
+                if value.to_bits() != now.get(spec.key).expect("own key").to_bits() {
+                    out.assign(system, table, spec, value)?;
+                }
+            }
+        }
+        *self = out;
+        Ok(())
     }
 
     /// Every parameter path (`eps.rack.damping`, `excitation.duration`, …) in file order (the
@@ -172,15 +214,15 @@ impl Parameters {
     pub fn paths() -> Vec<String> {
         let p = Parameters::default();
         let mut out = Vec::new();
-        for system in ["eps", "hwa", "rwa"] {
-            for &section in all_sections(system) {
-                for f in p.section(system, section).expect("section").fields() {
-                    out.push(format!("{system}.{section}.{}", f.key));
+        for kind in SystemKind::ALL {
+            for section in all_sections(kind) {
+                for f in p.section(kind.name(), section).expect("section").fields() {
+                    out.push(format!("{kind}.{section}.{}", f.key));
                 }
             }
         }
         for f in Excitation::FIELDS {
-            out.push(format!("excitation.{}", f.key));
+            out.push(format!("{EXCITATION}.{}", f.key));
         }
         out
     }
@@ -189,7 +231,7 @@ impl Parameters {
         let parts: Vec<&str> = path.split('.').collect();
         match parts.as_slice() {
             [system, section, key] => Some((system, section, key)),
-            ["excitation", key] => Some(("excitation", "", key)),
+            [EXCITATION, key] => Some((EXCITATION, "", key)),
             _ => None,
         }
     }
@@ -223,34 +265,46 @@ impl Parameters {
     /// the paper's equal-parameter case stays equal. Setting an `hwa`/`rwa` key marks it overridden.
     pub fn set(&mut self, path: &str, value: f64) -> Result<()> {
         let spec = Self::spec(path)?;
+        let (sys, sec, _) = Self::split_path(path).expect("checked by spec");
+        self.assign(sys, sec, &spec, value)
+    }
+
+    /// Sets the key `spec` of the table `system.section` (both known to exist) to `value` after
+    /// checking its constraint, with the inheritance and the record of [`Parameters::set`].
+    fn assign(&mut self, system: &str, section: &str, spec: &FieldSpec, value: f64) -> Result<()> {
+        let path = match section {
+            "" => format!("{system}.{}", spec.key),
+            _ => format!("{system}.{section}.{}", spec.key),
+        };
         if !spec.constraint.admits(value) {
             return Err(Error::InvalidValue {
                 file: "<set>".into(),
-                key: path.into(),
+                key: path,
                 value: value.to_string(),
                 expected: describe(spec.constraint, spec.unit),
             });
         }
-        let (sys, sec, key) = Self::split_path(path).expect("checked by spec");
         *self
-            .section_mut(sys, sec)
-            .and_then(|s| s.get_mut(key))
-            .expect("checked") = value;
-        match sys {
-            "eps" => {
-                for other in ["hwa", "rwa"] {
-                    let p = format!("{other}.{sec}.{key}");
-                    if !self.overrides.contains(&p) {
-                        if let Some(v) = self.section_mut(other, sec).and_then(|s| s.get_mut(key)) {
+            .section_mut(system, section)
+            .and_then(|s| s.get_mut(spec.key))
+            .expect("an own key") = value;
+        match system.parse() {
+            Ok(SystemKind::Eps) => {
+                for other in [SystemKind::Hwa, SystemKind::Rwa] {
+                    if !self.overrides.contains(&format!("{other}.{section}.{}", spec.key)) {
+                        if let Some(v) = self
+                            .section_mut(other.name(), section)
+                            .and_then(|s| s.get_mut(spec.key))
+                        {
                             *v = value;
                         }
                     }
                 }
             }
-            "hwa" | "rwa" => {
-                self.overrides.insert(path.to_string());
+            Ok(SystemKind::Hwa | SystemKind::Rwa) => {
+                self.overrides.insert(path);
             }
-            _ => {}
+            Err(_) => {}
         }
         Ok(())
     }
@@ -332,5 +386,55 @@ mod tests {
             2e-3,
             "a rejected value changes nothing"
         );
+    }
+
+    #[test]
+    fn a_change_by_field_is_recorded_and_written_like_one_by_path() {
+        let by_path = {
+            let mut p = Parameters::embedded();
+            p.set("hwa.motor.inertia", 1e-3).unwrap();
+            p.set("eps.rack.mass", 150.0).unwrap();
+            p.set("excitation.duration", 0.1).unwrap();
+            p
+        };
+        let mut by_field = Parameters::embedded();
+        by_field.update_hwa(|h| h.motor.inertia = 1e-3).unwrap();
+        by_field.update_eps(|e| e.rack.mass = 150.0).unwrap();
+        by_field.update_excitation(|x| x.duration = 0.1).unwrap();
+        assert!(by_field.is_overridden("hwa.motor.inertia"));
+        assert!(
+            !by_field.is_overridden("rwa.rack.mass"),
+            "an eps change overrides nothing"
+        );
+        assert_eq!(by_field.rwa().rack.mass, 150.0, "the rwa inherits the eps change");
+        assert_eq!(by_field, by_path);
+        let toml = by_field.to_documented_toml();
+        assert_eq!(toml, by_path.to_documented_toml());
+        assert!(toml.contains("\n[hwa.motor]\ninertia              = 0.001 "), "{toml}");
+        // Values a change leaves as they were are not marked.
+        let mut same = Parameters::embedded();
+        same.update_hwa(|h| h.motor.damping = Parameters::embedded().eps().motor.damping)
+            .unwrap();
+        assert!(!same.is_overridden("hwa.motor.damping"));
+        assert_eq!(same, Parameters::embedded());
+    }
+
+    #[test]
+    fn a_rejected_change_by_field_is_an_error_naming_the_key_and_changes_nothing() {
+        let mut p = Parameters::embedded();
+        let e = p
+            .update_hwa(|h| {
+                h.column.inertia = 1e-3;
+                h.motor.inertia = -1.0;
+            })
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("hwa.motor.inertia") && e.contains("> 0"), "{e}");
+        assert_eq!(
+            p,
+            Parameters::embedded(),
+            "the valid part of the change is not kept either"
+        );
+        assert!(!p.is_overridden("hwa.column.inertia"));
     }
 }

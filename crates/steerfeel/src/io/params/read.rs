@@ -4,7 +4,7 @@
 use steerfeel_core::{Section, SystemKind};
 
 use super::friction::{law_path, split_law};
-use super::{all_sections, describe, Parameters, LUGRE_SECTION, SYSTEMS};
+use super::{all_sections, describe, Parameters, EXCITATION, LUGRE_SECTION, SYSTEMS, WORM_DRIVE};
 use crate::error::{did_you_mean, Error, Result};
 
 impl Parameters {
@@ -33,17 +33,17 @@ impl Parameters {
 
         // eps and excitation: every key required (but the optional [eps.lugre] table, whose
         // keys are all required when it is given, and friction_law, default tanh).
-        let eps = get_table("eps");
-        check_section_names(file, "eps", eps)?;
-        for &section in all_sections("eps") {
-            let prefix = format!("eps.{section}");
-            let sub = sub_table(file, "eps", section, eps)?;
+        let eps = get_table(SystemKind::Eps.name());
+        check_section_names(file, SystemKind::Eps, eps)?;
+        for section in all_sections(SystemKind::Eps) {
+            let prefix = format!("{}.{section}", SystemKind::Eps);
+            let sub = sub_table(file, SystemKind::Eps.name(), section, eps)?;
             if section == LUGRE_SECTION && sub.is_none() {
                 continue;
             }
             let numeric;
             let sub = match sub {
-                Some(t) if section == "worm_drive" => {
+                Some(t) if section == WORM_DRIVE => {
                     let (law, rest) = split_law(file, &prefix, t)?;
                     params.friction_mut(SystemKind::Eps).law = law.unwrap_or_default();
                     numeric = rest;
@@ -51,33 +51,35 @@ impl Parameters {
                 }
                 other => other,
             };
-            let target = params.section_mut("eps", section).expect("eps section");
+            let target = params
+                .section_mut(SystemKind::Eps.name(), section)
+                .expect("eps section");
             read_section(file, &prefix, sub, target, true)?;
         }
-        let exc = get_table("excitation");
-        read_section(file, "excitation", Some(exc), &mut params.excitation, true)?;
-        if !table.contains_key("excitation") {
+        let exc = get_table(EXCITATION);
+        read_section(file, EXCITATION, Some(exc), &mut params.excitation, true)?;
+        if !table.contains_key(EXCITATION) {
             return Err(Error::MissingKey {
                 file: file.into(),
-                key: "excitation".into(),
+                key: EXCITATION.into(),
                 expected: "the [excitation] table".into(),
             });
         }
 
         // hwa and rwa: inherit from eps, then override.
         params.inherit_from_eps();
-        for system in ["hwa", "rwa"] {
+        for kind in [SystemKind::Hwa, SystemKind::Rwa] {
+            let system = kind.name();
             let t = get_table(system);
-            check_section_names(file, system, t)?;
-            for &section in all_sections(system) {
+            check_section_names(file, kind, t)?;
+            for section in all_sections(kind) {
                 let sub = sub_table(file, system, section, t)?;
                 if let Some(sub) = sub {
                     let prefix = format!("{system}.{section}");
                     let numeric;
-                    let sub = if section == "worm_drive" {
+                    let sub = if section == WORM_DRIVE {
                         let (law, rest) = split_law(file, &prefix, sub)?;
                         if let Some(law) = law {
-                            let kind: SystemKind = system.parse().expect("hwa or rwa");
                             params.friction_mut(kind).law = law;
                             params.overrides.insert(law_path(kind));
                         }
@@ -105,15 +107,17 @@ impl Parameters {
                 self.friction_mut(kind).law = self.friction_law(SystemKind::Eps);
             }
         }
-        for system in ["hwa", "rwa"] {
-            for &section in all_sections(system) {
-                let fields = self.section("eps", section).expect("eps").fields();
+        let eps = SystemKind::Eps.name();
+        for kind in [SystemKind::Hwa, SystemKind::Rwa] {
+            let system = kind.name();
+            for section in all_sections(kind) {
+                let fields = self.section(eps, section).expect("eps").fields();
                 for f in fields {
                     let path = format!("{system}.{section}.{}", f.key);
                     if self.overrides.contains(&path) {
                         continue;
                     }
-                    let v = self.section("eps", section).and_then(|s| s.get(f.key)).expect("key");
+                    let v = self.section(eps, section).and_then(|s| s.get(f.key)).expect("key");
                     *self
                         .section_mut(system, section)
                         .and_then(|s| s.get_mut(f.key))
@@ -132,16 +136,15 @@ pub(crate) fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<I
     }
 }
 
-fn check_section_names(file: &str, system: &str, t: &toml::Table) -> Result<()> {
-    let names = all_sections(system);
+fn check_section_names(file: &str, kind: SystemKind, t: &toml::Table) -> Result<()> {
     for (name, v) in t {
-        if !names.contains(&name.as_str()) {
-            return Err(unknown(file, &format!("{system}.{name}"), names.iter().copied()));
+        if !all_sections(kind).any(|s| s == name) {
+            return Err(unknown(file, &format!("{kind}.{name}"), all_sections(kind)));
         }
         if v.as_table().is_none() {
             return Err(Error::InvalidValue {
                 file: file.into(),
-                key: format!("{system}.{name}"),
+                key: format!("{kind}.{name}"),
                 value: v.to_string(),
                 expected: "a table".into(),
             });

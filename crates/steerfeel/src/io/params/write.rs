@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use steerfeel_core::{Excitation, FieldSpec, FrictionLaw, LuGre, Section, SystemKind};
 
 use super::friction::{law_path, FRICTION_LAW_KEY};
-use super::{all_sections, section_names, Parameters, LUGRE_SECTION};
+use super::{all_sections, struct_tables, Parameters, LUGRE_SECTION, WORM_DRIVE};
 
 impl Parameters {
     /// The parameter set as a documented TOML file: every key with its meaning, unit and symbol.
@@ -24,21 +24,22 @@ impl Parameters {
              # [hwa.*] and [rwa.*] keys that are not given take the [eps.*] value: the paper's\n\
              # special case of equal EPS and HWA parameters (section 4).\n",
         );
-        for system in ["eps", "hwa", "rwa"] {
-            let kind: SystemKind = system.parse().expect("a system");
-            for &section in all_sections(system) {
-                if system == "eps" && section == LUGRE_SECTION && self.friction(kind).lugre == LuGre::default() {
+        for kind in SystemKind::ALL {
+            let system = kind.name();
+            let eps = kind == SystemKind::Eps;
+            for section in all_sections(kind) {
+                if eps && section == LUGRE_SECTION && self.friction(kind).lugre == LuGre::default() {
                     continue;
                 }
                 let sec = self.section(system, section).expect("section");
                 let given: Vec<&FieldSpec> = sec
                     .fields()
                     .iter()
-                    .filter(|f| system == "eps" || self.overrides.contains(&format!("{system}.{section}.{}", f.key)))
+                    .filter(|f| eps || self.overrides.contains(&format!("{system}.{section}.{}", f.key)))
                     .collect();
                 let law = self.friction_law(kind);
-                let write_law = section == "worm_drive"
-                    && if system == "eps" {
+                let write_law = section == WORM_DRIVE
+                    && if eps {
                         law != FrictionLaw::Tanh
                     } else {
                         self.overrides.contains(&law_path(kind))
@@ -59,8 +60,8 @@ impl Parameters {
                     );
                 }
             }
-            if system != "eps" && !self.overrides.iter().any(|p| p.starts_with(&format!("{system}."))) {
-                let sections = section_names(system).join(", ");
+            if !eps && !self.overrides.iter().any(|p| p.starts_with(&format!("{system}."))) {
+                let sections = struct_tables(kind).join(", ");
                 let _ = writeln!(
                     s,
                     "\n# [{system}.*] ({sections}): not given, every key takes the [eps.*] value."

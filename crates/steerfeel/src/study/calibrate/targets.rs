@@ -66,7 +66,7 @@ pub(super) fn bad(file: &str, key: String, value: String, expected: &str) -> Err
 pub(super) fn check_targets(base: &Parameters, spec: &CalibrationSpec) -> Result<Weighted> {
     let file = "calibration spec";
     let mut targets = Vec::new();
-    let t_max = base.excitation.reference_amplitude;
+    let t_max = base.excitation().reference_amplitude;
     for (i, t) in spec.targets.iter().enumerate() {
         let key = |k: &str| format!("target[{i}].{k}");
         let finite = |k: &str, v: f64| {
@@ -149,7 +149,7 @@ pub(super) fn check_targets(base: &Parameters, spec: &CalibrationSpec) -> Result
                 })?;
                 let motor = match input_table {
                     Some(p) => Signal::Table(Table::from_csv_path(p)?),
-                    None => Signal::pulse(*amplitude, duration.unwrap_or(base.excitation.duration)),
+                    None => Signal::pulse(*amplitude, duration.unwrap_or(base.excitation().duration)),
                 };
                 motor.validate(&key("input"))?;
                 let (times, values) = read_measured(

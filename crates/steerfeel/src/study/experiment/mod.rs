@@ -45,7 +45,7 @@ pub const MAX_HORIZON: f64 = 600.0;
 /// fixed point 5 tau_HWA therefore lies after the pulse's end, beyond the longest run. Without
 /// this check such a set was simulated for minutes (a 4 072 s pulse: 83 s) before that failure.
 pub(crate) fn check_pulse_fits_horizon(params: &Parameters, tau_fraction: f64) -> Result<()> {
-    let duration = params.excitation.duration;
+    let duration = params.excitation().duration;
     if tau_fraction >= 0.5 && duration > MAX_HORIZON {
         return Err(Error::InvalidSetting {
             name: "excitation.duration".into(),
@@ -213,7 +213,7 @@ impl ExperimentConfig {
 
 /// The reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5) of `params.excitation`.
 fn reference_pulse(params: &Parameters) -> Signal {
-    Signal::pulse(params.excitation.reference_amplitude, params.excitation.duration)
+    Signal::pulse(params.excitation().reference_amplitude, params.excitation().duration)
 }
 
 /// Stage a: the EPS steering wheel trajectory under the reference pulse (Eq. 4.5), with the
@@ -222,8 +222,8 @@ pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling
     let pulse = Inputs::motor(reference_pulse(params));
     let friction = params.friction(SystemKind::Eps);
     match friction.law {
-        FrictionLaw::Tanh => simulate(&Eps::new(params.eps), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(&EpsLuGre::new(params.eps, friction.lugre), &pulse, *solver, sampling),
+        FrictionLaw::Tanh => simulate(&Eps::new(*params.eps()), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(&EpsLuGre::new(*params.eps(), friction.lugre), &pulse, *solver, sampling),
     }
 }
 
@@ -235,11 +235,11 @@ pub fn hwa_trajectory(
     solver: &SolverConfig,
     sampling: Sampling,
 ) -> Result<Trajectory> {
-    let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation.duration));
+    let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation().duration));
     let friction = params.friction(SystemKind::Hwa);
     match friction.law {
-        FrictionLaw::Tanh => simulate(&Hwa::new(params.hwa), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(&HwaLuGre::new(params.hwa, friction.lugre), &pulse, *solver, sampling),
+        FrictionLaw::Tanh => simulate(&Hwa::new(*params.hwa()), &pulse, *solver, sampling),
+        FrictionLaw::LuGre => simulate(&HwaLuGre::new(*params.hwa(), friction.lugre), &pulse, *solver, sampling),
     }
 }
 
@@ -379,7 +379,7 @@ fn run_with_horizon(
     let hwa_simulations = cache.runs.len();
     let best = cache.get(best_amplitude)?;
     let momentary = momentary_relative_error(&ref_angle[..window], &best.angle[..window]);
-    let excitation_samples = samples_up_to(params.excitation.duration, interval).min(window);
+    let excitation_samples = samples_up_to(params.excitation().duration, interval).min(window);
     let excitation_window_error_pct =
         mean_relative_error(&ref_angle, &best.angle, 0..excitation_samples).ok_or_else(|| Error::TimeConstant {
             reason: "the EPS reference stays at 0 over the excitation window [0, tau]: its relative error is undefined"
@@ -387,7 +387,7 @@ fn run_with_horizon(
         })?;
     let best_trajectory = best.trajectory.clone();
     let errors = grid_errors(&cache.runs[..total], &ref_angle, window);
-    let duration = params.excitation.duration;
+    let duration = params.excitation().duration;
     let family = cache
         .runs
         .into_iter()
@@ -402,7 +402,7 @@ fn run_with_horizon(
         .collect::<Vec<_>>();
     Ok(Outcome::Done(Box::new(ExperimentResult {
         config: config.clone(),
-        reference_amplitude: params.excitation.reference_amplitude,
+        reference_amplitude: params.excitation().reference_amplitude,
         pulse_duration: duration,
         reference_torque: reference_pulse(params),
         reference,
@@ -427,7 +427,7 @@ fn run_with_horizon(
                 });
             best_amplitude < lo || best_amplitude > hi
         },
-        scaling_coefficient: best_amplitude / params.excitation.reference_amplitude,
+        scaling_coefficient: best_amplitude / params.excitation().reference_amplitude,
         criterion_met: best_error <= config.criterion_pct,
         iterations,
         hwa_simulations,

@@ -210,8 +210,8 @@ impl Targets {
 
 /// Whether every HWA section equals the EPS's.
 fn hwa_equals_eps(p: &Parameters) -> bool {
-    let e = &p.eps;
-    p.hwa
+    let e = p.eps();
+    *p.hwa()
         == HwaParams {
             steering_wheel: e.steering_wheel,
             torsion_bar: e.torsion_bar,
@@ -334,7 +334,7 @@ impl Matching {
 /// models (the filter's poles and zeros, which are also what the emulation's inverse
 /// differentiates: the steering wheels on their torsion bars, the rigid-body lags, the rack).
 pub fn fastest_kept_mode_hz(params: &Parameters) -> Result<f64> {
-    Ok(ModelMatchingFilter::new(&params.eps, &params.hwa, 1000.0)?.fastest_mode_hz())
+    Ok(ModelMatchingFilter::new(&params.eps(), &params.hwa(), 1000.0)?.fastest_mode_hz())
 }
 
 impl MatchConfig {
@@ -373,7 +373,7 @@ impl MatchConfig {
 /// that selects another is refused).
 pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData> {
     params.require_tanh("the ECU emulation", &[SystemKind::Eps, SystemKind::Hwa])?;
-    Ok(EmulationData::new(&params.eps, &params.hwa, rate_hz)?)
+    Ok(EmulationData::new(&params.eps(), &params.hwa(), rate_hz)?)
 }
 
 /// Runs `strategies` on `params` for the EPS reference torque `reference` and judges each.
@@ -405,14 +405,14 @@ pub fn match_eps(
         interval: config.sample_interval,
     };
     let eps = simulate(
-        &Eps::new(params.eps),
+        &Eps::new(*params.eps()),
         &Inputs::motor(reference.clone()),
         config.solver,
         sampling,
     )?;
     let eps_angle = eps.column(Eps::STEERING_WHEEL_ANGLE);
     let window_samples = eps_angle.len();
-    let excitation_samples = samples_up_to(params.excitation.duration, config.sample_interval).min(window_samples);
+    let excitation_samples = samples_up_to(params.excitation().duration, config.sample_interval).min(window_samples);
     let held = sample_reference(reference, period, periods);
     let targets = Targets::for_params(params);
     let context = Context {
@@ -427,7 +427,7 @@ pub fn match_eps(
     for &strategy in strategies {
         let (torque, cost) = run_strategy(strategy, &context)?;
         debug_assert!(torque.end() >= window_end.min(t_end) - 1e-9);
-        let hwa = simulate(&Hwa::new(params.hwa), &torque, config.solver, sampling)?;
+        let hwa = simulate(&Hwa::new(*params.hwa()), &torque, config.solver, sampling)?;
         let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
         let errors = errors(&eps_angle, &angle, excitation_samples, config.sample_interval)?;
         let status = judge(&errors, targets.limits(strategy));
@@ -487,7 +487,7 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
             (held.iter().map(|t| s * t).collect(), cost)
         }
         Strategy::Filter => {
-            let filter = ModelMatchingFilter::new(&params.eps, &params.hwa, rate_hz)?;
+            let filter = ModelMatchingFilter::new(&params.eps(), &params.hwa(), rate_hz)?;
             let mut runner = filter.runner();
             let cost = Cost {
                 multiply_adds: filter.multiply_adds(),
@@ -544,11 +544,11 @@ fn optimal_command(c: &Context<'_>) -> Result<(TorqueCommand, Cost)> {
     let target = Target {
         eps_angle: c.eps_angle,
         sample_interval: c.config.sample_interval,
-        excitation: params.excitation.duration,
+        excitation: params.excitation().duration,
         tau_hwa: c.scaling.tau_hwa,
         reference: c.reference,
     };
-    let found = optimal_torque(&Hwa::new(params.hwa), &target, c.config.solver, &c.config.optimal)?;
+    let found = optimal_torque(&Hwa::new(*params.hwa()), &target, c.config.solver, &c.config.optimal)?;
     // Offline: the ECU plays a stored table back, one multiply-add per sample (the value
     // plus the segment's slope times the time into it).
     let cost = Cost {

@@ -491,8 +491,8 @@ mod tests {
         assert_eq!(d.points[4].block, Block::Sweep(1));
         assert!(d.points.iter().enumerate().all(|(i, p)| p.index == i));
         let p = d.parameters(&base, 2).unwrap();
-        assert_eq!(p.hwa.motor.inertia, 4.0 * base.eps.motor.inertia);
-        assert_eq!(p.hwa.torsion_bar.stiffness, base.hwa.torsion_bar.stiffness);
+        assert_eq!(p.hwa().motor.inertia, 4.0 * base.eps().motor.inertia);
+        assert_eq!(p.hwa().torsion_bar.stiffness, base.hwa().torsion_bar.stiffness);
         assert_eq!(d.parameters(&base, 1).unwrap(), base, "the base point is the base set");
         assert_eq!(Block::parse("k_tb", &d.kind, &d.factors), Some(Block::Sweep(1)));
     }

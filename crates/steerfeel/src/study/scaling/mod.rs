@@ -210,7 +210,7 @@ fn search(
         t_end: horizon,
         interval,
     };
-    let t_max = params.excitation.reference_amplitude;
+    let t_max = params.excitation().reference_amplitude;
     let run = |amplitude: f64| -> Result<Run> {
         let t = hwa_trajectory(params, amplitude, &config.solver, sampling)?;
         Ok(Run {
@@ -274,7 +274,7 @@ fn search(
                 reason: "the EPS reference stays at 0 over the error window: Eq. 4.4 is undefined".into(),
             };
             let error = mean_relative_error(&reference, &nearest.angle, 0..window).ok_or_else(undefined)?;
-            let excitation = samples_up_to(params.excitation.duration, interval).min(window);
+            let excitation = samples_up_to(params.excitation().duration, interval).min(window);
             let excitation_error =
                 mean_relative_error(&reference, &nearest.angle, 0..excitation).ok_or_else(undefined)?;
             return Ok(Ok(ScalingResult {

@@ -17,93 +17,47 @@
 use std::fmt;
 use std::str::FromStr;
 
-use steerfeel_core::{ScalingRatio, SCALING_RATIOS};
+use steerfeel_core::SystemKind;
 
 use crate::error::{did_you_mean, Error, Result};
 use crate::io::Parameters;
 
-/// One of the nine HWA/EPS parameter ratios of Eq. 5.3 (HWA value over EPS value).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Ratio {
-    /// J_em'/J_em, the motor rotor inertia (`hwa.motor.inertia`).
-    MotorInertia,
-    /// J_wg'/J_wg, the worm inertia (`hwa.worm.inertia`).
-    WormInertia,
-    /// J_ww'/J_ww, the column and worm wheel inertia (`hwa.column.inertia`).
-    ColumnInertia,
-    /// J_sw'/J_sw, the steering wheel inertia (`hwa.steering_wheel.inertia`).
-    SteeringWheelInertia,
-    /// k_ms'/k_ms, the motor shaft stiffness (`hwa.motor.shaft_stiffness`).
-    MotorShaftStiffness,
-    /// k_tb'/k_tb, the torsion bar stiffness (`hwa.torsion_bar.stiffness`).
-    TorsionBarStiffness,
-    /// c_em'/c_em, the motor damping (`hwa.motor.damping`).
-    MotorDamping,
-    /// c_ms'/c_ms, the motor shaft damping (`hwa.motor.shaft_damping`).
-    MotorShaftDamping,
-    /// c_sw'/c_sw, the steering wheel damping (`hwa.steering_wheel.damping`).
-    SteeringWheelDamping,
+/// One of the nine HWA/EPS parameter ratios of Eq. 5.3 (HWA value over EPS value): the core's
+/// typed key of the parameter, whose field it reads and writes in both systems.
+pub use steerfeel_core::ScalingRatio as Ratio;
+
+/// The dotted TOML path of `ratio`'s parameter in `kind`, e.g. `hwa.motor.inertia` (for the
+/// files, the command line and messages; the library reaches the field through the key).
+pub fn ratio_path(ratio: Ratio, kind: SystemKind) -> String {
+    format!("{kind}.{}.{}", ratio.section(), ratio.key())
 }
 
-impl Ratio {
-    /// The nine ratios in the order of Eq. 5.3.
-    pub const ALL: [Ratio; 9] = [
-        Ratio::MotorInertia,
-        Ratio::WormInertia,
-        Ratio::ColumnInertia,
-        Ratio::SteeringWheelInertia,
-        Ratio::MotorShaftStiffness,
-        Ratio::TorsionBarStiffness,
-        Ratio::MotorDamping,
-        Ratio::MotorShaftDamping,
-        Ratio::SteeringWheelDamping,
-    ];
-
-    /// The ratio's row of the core's table [`SCALING_RATIOS`] (same order as [`Ratio::ALL`]).
-    const fn row(self) -> &'static ScalingRatio {
-        &SCALING_RATIOS[self as usize]
-    }
-
-    /// The paper's symbol of the parameter, e.g. `J_em` (the ratio is `J_em'/J_em`).
-    pub const fn symbol(self) -> &'static str {
-        self.row().symbol
-    }
-
-    /// The snake_case name, e.g. `motor_inertia`.
-    pub const fn name(self) -> &'static str {
-        self.row().name
-    }
-
-    /// The HWA parameter path the ratio sets, e.g. `hwa.motor.inertia`.
-    pub const fn hwa_path(self) -> &'static str {
-        self.row().hwa_path
-    }
-
-    /// The EPS parameter path the ratio is taken of, e.g. `eps.motor.inertia`.
-    pub const fn eps_path(self) -> &'static str {
-        self.row().eps_path
-    }
-
-    /// The ratio of `params`: its HWA value over its EPS value (1 when the HWA inherits it).
-    pub fn of(self, params: &Parameters) -> Result<f64> {
-        let (hwa, eps) = (params.get(self.hwa_path())?, params.get(self.eps_path())?);
+impl Parameters {
+    /// The ratio `ratio` of this set: its HWA value over its EPS value (1 when the HWA inherits
+    /// it).
+    pub fn ratio(&self, ratio: Ratio) -> Result<f64> {
+        let (hwa, eps) = (ratio.hwa(self.hwa()), ratio.eps(self.eps()));
         if hwa == eps {
             Ok(1.0)
         } else if eps == 0.0 {
             Err(Error::InvalidSetting {
-                name: self.hwa_path().into(),
+                name: ratio_path(ratio, SystemKind::Hwa),
                 value: hwa.to_string(),
-                expected: format!("a value with a ratio to `{}` = 0 (none has)", self.eps_path()),
+                expected: format!(
+                    "a value with a ratio to `{}` = 0 (none has)",
+                    ratio_path(ratio, SystemKind::Eps)
+                ),
             })
         } else {
             Ok(hwa / eps)
         }
     }
 
-    /// Sets the HWA value to `ratio` times the EPS value.
-    pub fn apply(self, params: &mut Parameters, ratio: f64) -> Result<()> {
-        let eps = params.get(self.eps_path())?;
-        params.set(self.hwa_path(), ratio * eps)
+    /// Sets the HWA value of `ratio`'s parameter to `value` times the EPS value (marked
+    /// overridden, as [`Parameters::update_hwa`] marks it).
+    pub fn set_ratio(&mut self, ratio: Ratio, value: f64) -> Result<()> {
+        let eps = ratio.eps(self.eps());
+        self.update_hwa(|hwa| *ratio.hwa_mut(hwa) = value * eps)
     }
 }
 
@@ -188,15 +142,16 @@ impl Factor {
         }
     }
 
-    /// The parameter path the factor sets: the HWA path of a ratio, the EPS or excitation path
-    /// of the others.
-    pub const fn path(self) -> &'static str {
+    /// The dotted TOML path of the parameter the factor sets: the HWA path of a ratio, the EPS
+    /// or excitation path of the others (for the files and messages; [`Factor::apply`] sets the
+    /// field).
+    pub fn path(self) -> String {
         match self {
-            Factor::Ratio(r) => r.hwa_path(),
-            Factor::ReferenceAmplitude => "excitation.reference_amplitude",
-            Factor::RackMass => "eps.rack.mass",
-            Factor::RackStiffness => "eps.rack.stiffness",
-            Factor::RackDamping => "eps.rack.damping",
+            Factor::Ratio(r) => ratio_path(r, SystemKind::Hwa),
+            Factor::ReferenceAmplitude => "excitation.reference_amplitude".into(),
+            Factor::RackMass => "eps.rack.mass".into(),
+            Factor::RackStiffness => "eps.rack.stiffness".into(),
+            Factor::RackDamping => "eps.rack.damping".into(),
         }
     }
 
@@ -208,7 +163,7 @@ impl Factor {
     /// The factor's value in `base`: a ratio's HWA/EPS value, 1 for the multiples.
     pub fn base_value(self, base: &Parameters) -> Result<f64> {
         match self {
-            Factor::Ratio(r) => r.of(base),
+            Factor::Ratio(r) => base.ratio(r),
             _ => Ok(1.0),
         }
     }
@@ -228,9 +183,15 @@ impl Factor {
         if value == self.base_value(base)? {
             return Ok(());
         }
+        let (eps, excitation) = (*base.eps(), *base.excitation());
         match self {
-            Factor::Ratio(r) => r.apply(params, value),
-            other => params.set(other.path(), value * base.get(other.path())?),
+            Factor::Ratio(r) => params.set_ratio(r, value),
+            Factor::ReferenceAmplitude => {
+                params.update_excitation(|x| x.reference_amplitude = value * excitation.reference_amplitude)
+            }
+            Factor::RackMass => params.update_eps(|e| e.rack.mass = value * eps.rack.mass),
+            Factor::RackStiffness => params.update_eps(|e| e.rack.stiffness = value * eps.rack.stiffness),
+            Factor::RackDamping => params.update_eps(|e| e.rack.damping = value * eps.rack.damping),
         }
     }
 
@@ -277,7 +238,7 @@ impl FromStr for Factor {
         let norm = |x: &str| x.trim().to_ascii_lowercase().replace('-', "_");
         let word = norm(s);
         let found = Factor::ALL.into_iter().find(|f| {
-            [f.symbol(), f.name(), f.path(), f.label().as_str()]
+            [f.symbol(), f.name(), f.path().as_str(), f.label().as_str()]
                 .iter()
                 .any(|n| norm(n) == word)
                 || (*f == Factor::ReferenceAmplitude && word == "t_em")
@@ -310,7 +271,7 @@ mod tests {
                 assert_eq!(word.parse::<Factor>().unwrap(), f, "{word}");
             }
             assert_eq!(f.symbol().to_uppercase().parse::<Factor>().unwrap(), f);
-            Parameters::spec(f.path()).unwrap();
+            Parameters::spec(&f.path()).unwrap();
         }
         assert_eq!("T_em".parse::<Factor>().unwrap(), Factor::ReferenceAmplitude);
         assert_eq!(
@@ -334,10 +295,35 @@ mod tests {
                 })
                 .collect();
             assert_eq!(r.name(), snake, "{r:?}");
-            let spec = Parameters::spec(r.eps_path()).unwrap();
+            let spec = Parameters::spec(&ratio_path(r, SystemKind::Eps)).unwrap();
             assert_eq!(spec.symbol, r.symbol(), "the symbol is the schema's");
-            assert_eq!(r.hwa_path().strip_prefix("hwa."), r.eps_path().strip_prefix("eps."));
         }
+    }
+
+    #[test]
+    fn each_ratio_reads_and_writes_the_field_its_path_names() {
+        // Every ratio's HWA and EPS parameter set by path to its own value: the typed key reads
+        // exactly that value back (so no two keys share a field, and none reads another's).
+        let mut p = Parameters::embedded();
+        for (i, r) in Ratio::ALL.into_iter().enumerate() {
+            p.set(&ratio_path(r, SystemKind::Eps), 10.0 + i as f64).unwrap();
+            p.set(&ratio_path(r, SystemKind::Hwa), 20.0 + i as f64).unwrap();
+        }
+        for (i, r) in Ratio::ALL.into_iter().enumerate() {
+            assert_eq!(r.eps(p.eps()), 10.0 + i as f64, "{r:?}");
+            assert_eq!(r.hwa(p.hwa()), 20.0 + i as f64, "{r:?}");
+            let mut hwa = *p.hwa();
+            *r.hwa_mut(&mut hwa) = 30.0;
+            assert_eq!(r.hwa(&hwa), 30.0, "{r:?}");
+        }
+        // Set through the key, read through the path.
+        let mut q = Parameters::embedded();
+        q.set_ratio(Ratio::TorsionBarStiffness, 2.0).unwrap();
+        assert_eq!(
+            q.get("hwa.torsion_bar.stiffness").unwrap(),
+            2.0 * q.get("eps.torsion_bar.stiffness").unwrap()
+        );
+        assert!(q.is_overridden("hwa.torsion_bar.stiffness"));
     }
 
     #[test]
@@ -372,7 +358,7 @@ mod tests {
             p.get("eps.motor.inertia").unwrap(),
             base.get("eps.motor.inertia").unwrap()
         );
-        assert_eq!(Ratio::MotorInertia.of(&p).unwrap(), 2.0);
+        assert_eq!(p.ratio(Ratio::MotorInertia).unwrap(), 2.0);
         Factor::RackMass.apply(&mut p, &base, 0.5).unwrap();
         assert_eq!(
             p.get("eps.rack.mass").unwrap(),
@@ -380,8 +366,8 @@ mod tests {
         );
         Factor::ReferenceAmplitude.apply(&mut p, &base, 2.0).unwrap();
         assert_eq!(
-            p.excitation.reference_amplitude,
-            2.0 * base.excitation.reference_amplitude
+            p.excitation().reference_amplitude,
+            2.0 * base.excitation().reference_amplitude
         );
         // At the base value nothing moves.
         let mut q = base.clone();
