@@ -15,7 +15,7 @@ use steerfeel::{embedded_car_params, Parameters, SolverConfig};
 fn weave(c: &mut Criterion) {
     let p = Parameters::embedded();
     let car = embedded_car_params();
-    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, &p.eps(), &car).unwrap();
+    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
     let mut g = c.benchmark_group("weave_20s");
     g.sample_size(10).measurement_time(Duration::from_secs(8));
     g.bench_function("eps_car", |b| {

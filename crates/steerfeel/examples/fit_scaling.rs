@@ -331,7 +331,7 @@ fn accuracy(
             continue;
         };
         let p = with_ratios(base, r);
-        match predict_scaling(&p.eps(), &p.hwa(), &p.excitation()) {
+        match predict_scaling(p.eps(), p.hwa(), p.excitation()) {
             Ok(pr) => {
                 acc.n += 1;
                 acc.add(0, pr.rigid_body / s - 1.0);
@@ -440,7 +440,7 @@ fn main() {
         .filter_map(|(r, o)| {
             let Outcome::Ok(s) = o else { return None };
             let p = with_ratios(&base, r);
-            let pr = predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).ok()?;
+            let pr = predict_scaling(p.eps(), p.hwa(), p.excitation()).ok()?;
             Some((r.map(f64::ln), (s / pr.uncorrected).ln()))
         })
         .collect();
@@ -631,7 +631,7 @@ fn main() {
                 let mut r = [1.0; 9];
                 r[i] = v;
                 let p = with_ratios(&base, &r);
-                predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).map_or(f64::NAN, |pr| pr.scaling_coefficient)
+                predict_scaling(p.eps(), p.hwa(), p.excitation()).map_or(f64::NAN, |pr| pr.scaling_coefficient)
             })
             .collect();
         let (lo, hi) = s_at

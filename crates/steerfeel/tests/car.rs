@@ -36,7 +36,7 @@ fn with_the_controllers_off_and_no_road_the_sbw_plant_is_the_open_loop_hwa_and_r
     // half of the plant is its open-loop model, and RK4 does the same arithmetic on it.
     let p = Parameters::embedded();
     let car = embedded_car_params();
-    let plant = SbwPlant::new(&p.hwa(), &p.rwa(), TORQUE_DRIVER, Road::unloaded(&car.road()));
+    let plant = SbwPlant::new(p.hwa(), p.rwa(), TORQUE_DRIVER, Road::unloaded(&car.road()));
     let whole = FromFn(|t: f64| SbwPorts {
         hwa_motor_torque: 0.2 * (7.0 * t).sin(),
         rwa_motor_torque: 0.15 * (5.0 * t).sin(),
@@ -78,7 +78,7 @@ fn with_no_assist_no_road_and_a_torque_driver_the_eps_car_is_the_open_loop_eps_b
         gain: 0.0,
         ..car.assist
     };
-    let model = EpsCar::new(&p.eps(), assist, TORQUE_DRIVER, Road::unloaded(&car.road()));
+    let model = EpsCar::new(p.eps(), assist, TORQUE_DRIVER, Road::unloaded(&car.road()));
     let u = |t: f64| (0.2 * (7.0 * t).sin(), 0.5 * (3.0 * t).cos());
     let in_car = FromFn(|t: f64| CarPorts {
         motor_torque: u(t).0,
@@ -100,7 +100,7 @@ fn with_no_assist_no_road_and_a_torque_driver_the_eps_car_is_the_open_loop_eps_b
 fn weave() -> (Parameters, CarParams, ManoeuvrePlan) {
     let p = Parameters::embedded();
     let car = embedded_car_params();
-    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, &p.eps(), &car).unwrap();
+    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
     (p, car, plan)
 }
 
@@ -167,7 +167,7 @@ fn the_end_stop_holds_the_rack_within_its_travel_plus_its_compliance() {
     let p = Parameters::embedded();
     let car = embedded_car_params();
     let road = Road::new(&car.road(), 0.0).unwrap();
-    let model = EpsCar::new(&p.eps(), car.assist, TORQUE_DRIVER, road);
+    let model = EpsCar::new(p.eps(), car.assist, TORQUE_DRIVER, road);
     let hold = FromFn(|_t: f64| CarPorts {
         driver_torque: 10.0,
         ..CarPorts::default()

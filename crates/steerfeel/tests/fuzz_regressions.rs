@@ -120,7 +120,7 @@ fn signal_table_refuses_rows_whose_slope_is_not_finite() {
 fn predict_scaling_on_a_slow_set_keeps_its_answer() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/predict_scaling_slow.toml");
     let p = Parameters::from_file(&path).expect("the set reads");
-    let prediction = steerfeel::predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).expect("a prediction");
+    let prediction = steerfeel::predict_scaling(p.eps(), p.hwa(), p.excitation()).expect("a prediction");
     let s_fine = 0.977_712_310_605_423_1;
     let tau_fine = 636.805_130_374_096_3;
     assert!(

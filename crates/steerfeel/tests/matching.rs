@@ -435,7 +435,7 @@ fn the_ecu_form_is_the_std_path_bit_for_bit_in_f64_and_close_in_f32() {
 #[test]
 fn the_filter_responds_as_f_on_a_grid_of_frequencies() {
     let p = Parameters::embedded();
-    let f = ModelMatchingFilter::new(&p.eps(), &p.hwa(), 1000.0).unwrap();
+    let f = ModelMatchingFilter::new(p.eps(), p.hwa(), 1000.0).unwrap();
     // Tustin's map warps frequency by (2 pi f h)^2 / 12 relative: 1e-4 at 20 Hz, 8e-4 at 100 Hz;
     // next to the lightly damped rack and torsion modes (8 to 13 Hz, damping ratio ~0.05) the
     // response is up to 1 / (2 zeta) times as sensitive, so that band is left out of this check.
@@ -500,7 +500,7 @@ fn bad_settings_are_refused_with_what_was_expected() {
         Err(Error::InvalidSetting { expected, .. }) => assert!(expected.contains("emulation"), "{expected}"),
         other => panic!("{other:?}"),
     }
-    let _ = EmulationData::new(&p.eps(), &p.hwa(), 0.0).expect_err("a zero rate");
+    let _ = EmulationData::new(p.eps(), p.hwa(), 0.0).expect_err("a zero rate");
 }
 
 #[test]

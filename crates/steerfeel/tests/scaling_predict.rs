@@ -48,7 +48,7 @@ fn errors(p: &Parameters) -> (f64, f64) {
     let s = scaling_coefficient(p, &ScalingConfig::default())
         .expect("s*")
         .scaling_coefficient;
-    let pred = predict_scaling(&p.eps(), &p.hwa(), &p.excitation()).expect("a prediction");
+    let pred = predict_scaling(p.eps(), p.hwa(), p.excitation()).expect("a prediction");
     (pred.scaling_coefficient / s - 1.0, pred.uncorrected / s - 1.0)
 }
 

@@ -41,7 +41,7 @@ fn simulate_kind(kind: SystemKind, inputs: &Inputs, solver: SolverConfig, sampli
 /// The model of `kind` behind `DynSimulator`, at rest.
 fn simulator(kind: SystemKind, solver: SolverConfig) -> AnySimulator {
     let p = params();
-    AnySimulator::new(kind, &p.eps(), &p.hwa(), &p.rwa(), solver)
+    AnySimulator::new(kind, p.eps(), p.hwa(), p.rwa(), solver)
 }
 
 /// Steps `sim` from rest one sample interval at a time, holding over each interval the motor

@@ -165,7 +165,7 @@ pub fn run(args: &FeelArgs) -> Result<()> {
         strategy: args.strategy,
         solver: args.solver.config()?,
     };
-    let plan = ManoeuvrePlan::new(config.manoeuvre, &params.eps(), &car)?;
+    let plan = ManoeuvrePlan::new(config.manoeuvre, params.eps(), &car)?;
     args.limits.check(
         &config.solver,
         Sampling {

@@ -40,7 +40,7 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     // The closed form (Eq. 5.3 answered for the tanh models) knows no other friction law.
     p.require_tanh("the scaling prediction", &steerfeel::SystemKind::ALL)?;
     let choice = args.solver.choice()?;
-    let prediction = predict_scaling(&p.eps(), &p.hwa(), &p.excitation())?;
+    let prediction = predict_scaling(p.eps(), p.hwa(), p.excitation())?;
     let (searched, used) = if args.verify {
         let run = choice.run(|solver| {
             let config = ScalingConfig {

@@ -156,6 +156,6 @@ impl Parameters {
     /// stepping through [`steerfeel_core::DynSimulator`]: the tanh model (Eq. 3.26) whatever
     /// the friction law (a front end that steps it checks [`Parameters::require_tanh`]).
     pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
-        AnySimulator::new(kind, &self.eps(), &self.hwa(), &self.rwa(), solver)
+        AnySimulator::new(kind, self.eps(), self.hwa(), self.rwa(), solver)
     }
 }

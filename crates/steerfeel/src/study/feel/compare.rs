@@ -298,7 +298,7 @@ pub fn sized_plan(
     manoeuvre: Manoeuvre,
     solver: SolverConfig,
 ) -> Result<(ManoeuvrePlan, CarHistory)> {
-    let mut plan = ManoeuvrePlan::new(manoeuvre, &params.eps(), car)?;
+    let mut plan = ManoeuvrePlan::new(manoeuvre, params.eps(), car)?;
     let mut history = run_eps_car(params, car, &plan, solver)?;
     if let Some(aim) = plan.lateral_acceleration {
         for _ in 0..SIZING_PASSES {

@@ -131,7 +131,7 @@ pub fn run_eps_car(
     solver: SolverConfig,
 ) -> Result<CarHistory> {
     let road = Road::new(&car.road(), plan.speed)?;
-    let model = EpsCar::new(&params.eps(), car.assist, car.driver, road);
+    let model = EpsCar::new(params.eps(), car.assist, car.driver, road);
     let traj = simulate(&model, &plan.target, solver, sampling(plan))?;
     let mut h = CarHistory::default();
     for (k, &t) in traj.times().iter().enumerate() {
@@ -152,9 +152,9 @@ pub fn run_sbw_car(
     options: &SbwOptions,
 ) -> Result<(CarHistory, LoopOutcome)> {
     let road = Road::new(&car.road(), plan.speed)?;
-    let plant = SbwPlant::new(&params.hwa(), &params.rwa(), car.driver, road);
-    let hwa = HwaControl::new(&params.eps(), &params.hwa(), car, options.strategy, plan.speed);
-    let rwa = RwaControl::new(&params.rwa(), car, plan.speed);
+    let plant = SbwPlant::new(params.hwa(), params.rwa(), car.driver, road);
+    let hwa = HwaControl::new(params.eps(), params.hwa(), car, options.strategy, plan.speed);
+    let rwa = RwaControl::new(params.rwa(), car, plan.speed);
     let mut sbw = SbwLoop::new(
         plant,
         options.solver,

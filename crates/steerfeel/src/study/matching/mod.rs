@@ -334,7 +334,7 @@ impl Matching {
 /// models (the filter's poles and zeros, which are also what the emulation's inverse
 /// differentiates: the steering wheels on their torsion bars, the rigid-body lags, the rack).
 pub fn fastest_kept_mode_hz(params: &Parameters) -> Result<f64> {
-    Ok(ModelMatchingFilter::new(&params.eps(), &params.hwa(), 1000.0)?.fastest_mode_hz())
+    Ok(ModelMatchingFilter::new(params.eps(), params.hwa(), 1000.0)?.fastest_mode_hz())
 }
 
 impl MatchConfig {
@@ -373,7 +373,7 @@ impl MatchConfig {
 /// that selects another is refused).
 pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData> {
     params.require_tanh("the ECU emulation", &[SystemKind::Eps, SystemKind::Hwa])?;
-    Ok(EmulationData::new(&params.eps(), &params.hwa(), rate_hz)?)
+    Ok(EmulationData::new(params.eps(), params.hwa(), rate_hz)?)
 }
 
 /// Runs `strategies` on `params` for the EPS reference torque `reference` and judges each.
@@ -487,7 +487,7 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
             (held.iter().map(|t| s * t).collect(), cost)
         }
         Strategy::Filter => {
-            let filter = ModelMatchingFilter::new(&params.eps(), &params.hwa(), rate_hz)?;
+            let filter = ModelMatchingFilter::new(params.eps(), params.hwa(), rate_hz)?;
             let mut runner = filter.runner();
             let cost = Cost {
                 multiply_adds: filter.multiply_adds(),

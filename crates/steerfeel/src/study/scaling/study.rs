@@ -194,7 +194,7 @@ pub fn run_design(
         .map(|&index| {
             let params = design.parameters(base, index);
             let predicted = params.as_ref().ok().and_then(|p| {
-                predict_scaling(&p.eps(), &p.hwa(), &p.excitation())
+                predict_scaling(p.eps(), p.hwa(), p.excitation())
                     .ok()
                     .map(|x| x.scaling_coefficient)
             });
