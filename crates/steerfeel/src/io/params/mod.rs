@@ -93,6 +93,19 @@ pub const EMBEDDED_NAME: &str = "<embedded params/paper.toml>";
 /// The embedded default parameter file, as shipped in `params/paper.toml`.
 pub const EMBEDDED_TOML: &str = include_str!("../../../../../params/paper.toml");
 
+/// Declares the `update_*` methods of [`Parameters`], one a part (its field, type, table name and
+/// tables): the copy that `change` edits is committed table by table (`Parameters::commit`).
+macro_rules! updates {
+    ($($(#[doc = $doc:literal])* $name:ident($field:ident: $ty:ty) = $system:expr, $next:ident => $tables:expr;)*) => {$(
+        $(#[doc = $doc])*
+        pub fn $name(&mut self, change: impl FnOnce(&mut $ty)) -> Result<()> {
+            let mut $next = self.$field;
+            change(&mut $next);
+            self.commit($system, &$tables)
+        }
+    )*};
+}
+
 impl Parameters {
     /// The embedded default set (`params/paper.toml`), parsed and validated.
     pub fn embedded() -> Self {
@@ -160,36 +173,21 @@ impl Parameters {
         &self.excitation
     }
 
-    /// Changes the EPS's parameters by field: `change` edits a copy, then every value it changed
-    /// is set as [`Parameters::set`] sets it (checked against its constraint; the `hwa`/`rwa`
-    /// keys that inherit it move with it). A rejected value is an error and changes nothing.
-    pub fn update_eps(&mut self, change: impl FnOnce(&mut EpsParams)) -> Result<()> {
-        let mut next = self.eps;
-        change(&mut next);
-        self.commit(SystemKind::Eps.name(), &next.sections())
-    }
-
-    /// Changes the HWA's parameters by field, as [`Parameters::update_eps`]: every value `change`
-    /// changed is marked overridden (no longer inherited from `eps`), as by [`Parameters::set`].
-    pub fn update_hwa(&mut self, change: impl FnOnce(&mut HwaParams)) -> Result<()> {
-        let mut next = self.hwa;
-        change(&mut next);
-        self.commit(SystemKind::Hwa.name(), &next.sections())
-    }
-
-    /// Changes the RWA's parameters by field, as [`Parameters::update_hwa`].
-    pub fn update_rwa(&mut self, change: impl FnOnce(&mut RwaParams)) -> Result<()> {
-        let mut next = self.rwa;
-        change(&mut next);
-        self.commit(SystemKind::Rwa.name(), &next.sections())
-    }
-
-    /// Changes the experiment's pulse by field, each changed value checked as by
-    /// [`Parameters::set`].
-    pub fn update_excitation(&mut self, change: impl FnOnce(&mut Excitation)) -> Result<()> {
-        let mut next = self.excitation;
-        change(&mut next);
-        self.commit(EXCITATION, &[("", &next)])
+    updates! {
+        /// Changes the EPS's parameters by field: `change` edits a copy, then every value it
+        /// changed is set as [`Parameters::set`] sets it (checked against its constraint; the
+        /// `hwa`/`rwa` keys that inherit it move with it). A rejected value is an error and changes
+        /// nothing.
+        update_eps(eps: EpsParams) = SystemKind::Eps.name(), next => next.sections();
+        /// Changes the HWA's parameters by field, as [`Parameters::update_eps`]: every value
+        /// `change` changed is marked overridden (no longer inherited from `eps`), as by
+        /// [`Parameters::set`].
+        update_hwa(hwa: HwaParams) = SystemKind::Hwa.name(), next => next.sections();
+        /// Changes the RWA's parameters by field, as [`Parameters::update_hwa`].
+        update_rwa(rwa: RwaParams) = SystemKind::Rwa.name(), next => next.sections();
+        /// Changes the experiment's pulse by field, each changed value checked as by
+        /// [`Parameters::set`].
+        update_excitation(excitation: Excitation) = EXCITATION, next => [("", &next as &dyn Section)];
     }
 
     /// Sets every value of the tables `next` (of `system`) that differs from this set's, as

@@ -79,37 +79,32 @@ pub enum Factor {
 }
 
 impl Factor {
-    /// Every factor: the nine ratios, T_max, then the rack's mass, stiffness and damping.
-    pub const ALL: [Factor; 13] = [
-        Factor::Ratio(Ratio::MotorInertia),
-        Factor::Ratio(Ratio::WormInertia),
-        Factor::Ratio(Ratio::ColumnInertia),
-        Factor::Ratio(Ratio::SteeringWheelInertia),
-        Factor::Ratio(Ratio::MotorShaftStiffness),
-        Factor::Ratio(Ratio::TorsionBarStiffness),
-        Factor::Ratio(Ratio::MotorDamping),
-        Factor::Ratio(Ratio::MotorShaftDamping),
-        Factor::Ratio(Ratio::SteeringWheelDamping),
-        Factor::ReferenceAmplitude,
-        Factor::RackMass,
-        Factor::RackStiffness,
-        Factor::RackDamping,
-    ];
+    /// Every factor: the nine ratios ([`Ratio::ALL`]), T_max, then the rack's mass, stiffness and
+    /// damping.
+    pub const ALL: [Factor; 13] = {
+        let mut all = [Factor::ReferenceAmplitude; 13];
+        let mut i = 0;
+        while i < Ratio::ALL.len() {
+            all[i] = Factor::Ratio(Ratio::ALL[i]);
+            i += 1;
+        }
+        all[10] = Factor::RackMass;
+        all[11] = Factor::RackStiffness;
+        all[12] = Factor::RackDamping;
+        all
+    };
 
-    /// The arguments of Eq. 5.3: the nine ratios and T_max (for T_em'/T_em). The default set of
-    /// factors of a study.
-    pub const EQ_5_3: [Factor; 10] = [
-        Factor::Ratio(Ratio::MotorInertia),
-        Factor::Ratio(Ratio::WormInertia),
-        Factor::Ratio(Ratio::ColumnInertia),
-        Factor::Ratio(Ratio::SteeringWheelInertia),
-        Factor::Ratio(Ratio::MotorShaftStiffness),
-        Factor::Ratio(Ratio::TorsionBarStiffness),
-        Factor::Ratio(Ratio::MotorDamping),
-        Factor::Ratio(Ratio::MotorShaftDamping),
-        Factor::Ratio(Ratio::SteeringWheelDamping),
-        Factor::ReferenceAmplitude,
-    ];
+    /// The arguments of Eq. 5.3: the nine ratios and T_max (for T_em'/T_em), the first ten of
+    /// [`Factor::ALL`]. The default set of factors of a study.
+    pub const EQ_5_3: [Factor; 10] = {
+        let mut eq = [Factor::ReferenceAmplitude; 10];
+        let mut i = 0;
+        while i < eq.len() {
+            eq[i] = Factor::ALL[i];
+            i += 1;
+        }
+        eq
+    };
 
     /// The symbol: the parameter's (`J_em`, `T_max`, `m_r`, `k_r`, `c_r`). It names the factor's
     /// column in the study's CSV.
@@ -274,6 +269,12 @@ mod tests {
             Parameters::spec(&f.path()).unwrap();
         }
         assert_eq!("T_em".parse::<Factor>().unwrap(), Factor::ReferenceAmplitude);
+        let symbols = |fs: &[Factor]| fs.iter().map(|f| f.symbol()).collect::<Vec<_>>().join(",");
+        assert_eq!(
+            symbols(&Factor::ALL),
+            "J_em,J_wg,J_ww,J_sw,k_ms,k_tb,c_em,c_ms,c_sw,T_max,m_r,k_r,c_r"
+        );
+        assert_eq!(symbols(&Factor::EQ_5_3), symbols(&Factor::ALL[..10]));
         assert_eq!(
             "motor-inertia".parse::<Factor>().unwrap(),
             Factor::Ratio(Ratio::MotorInertia)
