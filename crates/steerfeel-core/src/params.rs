@@ -1,6 +1,7 @@
 //! The parameters of the EPS, HWA and RWA models as plain data: one struct per physical part,
 //! each key with its meaning, SI unit, the paper's symbol, its constraint and its default,
-//! declared once in the `section!` tables below. Reading and writing TOML is the `steerfeel`
+//! declared once in the `section!` tables below, and one struct per system whose tables (the
+//! section list every front end iterates) are declared once by `tables!`. Reading and writing TOML is the `steerfeel`
 //! crate's; the schema here is what every front end (TOML, FMU, Python) documents.
 //!
 //! Angles are in degrees only where the key ends in `_deg`; they are converted to radians once,

@@ -37,7 +37,7 @@
 //! ```
 //! use steerfeel::{simulate, Eps, EpsPorts, FromFn, Inputs, Parameters, Sampling, Signal, SolverConfig};
 //! let p = Parameters::embedded();
-//! let eps = Eps::new(p.eps);
+//! let eps = Eps::new(*p.eps());
 //! let sampling = Sampling { t_end: 0.2, interval: 1e-3 };
 //! let pulse = Inputs::motor(Signal::pulse(4.5, 0.125));
 //! let traj = simulate(&eps, &pulse, SolverConfig::default(), sampling).unwrap();
@@ -55,7 +55,7 @@
 //! ```
 //! use steerfeel::{AnySimulator, DynSimulator, Parameters, Port, SolverConfig, SystemKind};
 //! let p = Parameters::embedded();
-//! let mut hwa = AnySimulator::new(SystemKind::Hwa, &p.eps, &p.hwa, &p.rwa, SolverConfig::default());
+//! let mut hwa = AnySimulator::new(SystemKind::Hwa, p.eps(), p.hwa(), p.rwa(), SolverConfig::default());
 //! for k in 1..=200 {
 //!     let torque = if k <= 125 { 3.26 } else { 0.0 }; // held over each 1 ms step
 //!     hwa.set_input(Port::MotorTorque, torque).unwrap();

@@ -1,10 +1,13 @@
 //! A whole parameter file ([`Parameters`]): TOML loading with validation and eps→hwa/rwa
-//! inheritance, dotted-path get/set, and the documented TOML writer.
+//! inheritance, dotted-path get/set for the edges (files, the command line, Python), typed
+//! change by field for the library (`update_*`, recorded as a set by path is), and the
+//! documented TOML writer.
 //!
 //! The schema (every key's meaning, SI unit, the paper's symbol, constraint and default) is
-//! steerfeel-core's `section!` tables; the documented default file (`steerfeel params`), the
-//! rustdoc and the validation all come from them. Angles are in degrees only where the key ends
-//! in `_deg`.
+//! steerfeel-core's `section!` tables, and the tables of each system are the ones its `tables!`
+//! struct declares (`EpsParams::TABLES`, ...); the documented default file (`steerfeel params`),
+//! the rustdoc and the validation all come from them. Angles are in degrees only where the key
+//! ends in `_deg`.
 
 use std::collections::BTreeSet;
 use std::path::Path;

@@ -211,7 +211,7 @@ impl ExperimentConfig {
     }
 }
 
-/// The reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5) of `params.excitation`.
+/// The reference pulse T_max (1(t) - 1(t - tau)) (Eq. 4.5) of `params.excitation()`.
 fn reference_pulse(params: &Parameters) -> Signal {
     Signal::pulse(params.excitation().reference_amplitude, params.excitation().duration)
 }

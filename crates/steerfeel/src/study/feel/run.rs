@@ -123,7 +123,7 @@ fn sampling(plan: &ManoeuvrePlan) -> Sampling {
     }
 }
 
-/// Runs the manoeuvre on the EPS car (the steering system of `params.eps`).
+/// Runs the manoeuvre on the EPS car (the steering system of `params.eps()`).
 pub fn run_eps_car(
     params: &Parameters,
     car: &CarParams,
@@ -142,8 +142,8 @@ pub fn run_eps_car(
     Ok(h)
 }
 
-/// Runs the manoeuvre on the SBW car (the HWA of `params.hwa`, the RWA of `params.rwa`, the
-/// HWA's controller emulating the EPS of `params.eps`). A loop that loses stability ends the run
+/// Runs the manoeuvre on the SBW car (the HWA of `params.hwa()`, the RWA of `params.rwa()`, the
+/// HWA's controller emulating the EPS of `params.eps()`). A loop that loses stability ends the run
 /// with [`LoopOutcome::Unstable`] and the history up to then.
 pub fn run_sbw_car(
     params: &Parameters,
