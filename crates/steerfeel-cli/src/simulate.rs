@@ -263,7 +263,7 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
         (false, _) => None,
     };
     let inputs = Inputs {
-        motor_torque: motor_signal(args, params.excitation.duration)?,
+        motor_torque: motor_signal(args, params.excitation().duration)?,
         driver_torque: table_signal(args.driver_torque.as_ref())?,
         rack_force: table_signal(args.rack_force.as_ref())?,
     };

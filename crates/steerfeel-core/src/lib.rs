@@ -87,7 +87,7 @@ pub use ports::{CarPorts, EpsPorts, HwaPorts, Port, PortValues, RwaPorts, SbwPor
 pub use real::Real;
 pub use scaling::{
     predict_scaling, scaling_ratios, CorrectionTerm, PredictionError, ScalingCorrection, ScalingPrediction,
-    ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION, SCALING_RATIOS,
+    ScalingRatio, PREDICTION_TAU_FRACTION, SCALING_CORRECTION,
 };
 pub use solver::{
     integrate, rk4_step, rk4_step_from, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5,

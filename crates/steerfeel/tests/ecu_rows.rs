@@ -84,8 +84,8 @@ fn ecu_rates<R: Real>(data: &EmulationData, x: &[f64; 10], t_em: f64) -> [f64; 1
 #[test]
 fn the_eps_rows_agree_in_f64_f32_and_the_counting_type_with_the_host_model() {
     let p = Parameters::embedded();
-    let eps = Eps::new(p.eps);
-    let data = EmulationData::new(&p.eps, &p.hwa, 1000.0).unwrap();
+    let eps = Eps::new(*p.eps());
+    let data = EmulationData::new(p.eps(), p.hwa(), 1000.0).unwrap();
     let (ratio, c_f) = (data.eps.ratio, data.eps.c_f);
     let states = states(eps.contact());
     let t_em = [0.0, 4.5, -2.0];

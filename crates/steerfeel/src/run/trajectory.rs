@@ -136,23 +136,23 @@ pub fn simulate_kind(
 ) -> Result<Trajectory> {
     let lugre = params.friction(kind).lugre;
     match (kind, params.friction_law(kind)) {
-        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(params.eps), inputs, solver, sampling),
-        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(params.hwa), inputs, solver, sampling),
-        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(params.rwa), inputs, solver, sampling),
+        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(*params.eps()), inputs, solver, sampling),
+        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(*params.hwa()), inputs, solver, sampling),
+        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(*params.rwa()), inputs, solver, sampling),
         (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
-            &Eps::with_friction(params.eps, LuGreFriction::new(&lugre)),
+            &Eps::with_friction(*params.eps(), LuGreFriction::new(&lugre)),
             inputs,
             solver,
             sampling,
         ),
         (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(
-            &Hwa::with_friction(params.hwa, LuGreFriction::new(&lugre)),
+            &Hwa::with_friction(*params.hwa(), LuGreFriction::new(&lugre)),
             inputs,
             solver,
             sampling,
         ),
         (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
-            &Rwa::with_friction(params.rwa, LuGreFriction::new(&lugre)),
+            &Rwa::with_friction(*params.rwa(), LuGreFriction::new(&lugre)),
             inputs,
             solver,
             sampling,
@@ -173,20 +173,26 @@ pub fn simulate_end_stopped(
 ) -> Result<Trajectory> {
     let lugre = LuGreFriction::new(&params.friction(kind).lugre);
     match (kind, params.friction_law(kind)) {
-        (SystemKind::Eps, FrictionLaw::Tanh) => {
-            simulate(&EndStopped::eps(Eps::new(params.eps), stop), inputs, solver, sampling)
-        }
-        (SystemKind::Rwa, FrictionLaw::Tanh) => {
-            simulate(&EndStopped::rwa(Rwa::new(params.rwa), stop), inputs, solver, sampling)
-        }
+        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(
+            &EndStopped::eps(Eps::new(*params.eps()), stop),
+            inputs,
+            solver,
+            sampling,
+        ),
+        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(
+            &EndStopped::rwa(Rwa::new(*params.rwa()), stop),
+            inputs,
+            solver,
+            sampling,
+        ),
         (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
-            &EndStopped::eps(Eps::with_friction(params.eps, lugre), stop),
+            &EndStopped::eps(Eps::with_friction(*params.eps(), lugre), stop),
             inputs,
             solver,
             sampling,
         ),
         (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
-            &EndStopped::rwa(Rwa::with_friction(params.rwa, lugre), stop),
+            &EndStopped::rwa(Rwa::with_friction(*params.rwa(), lugre), stop),
             inputs,
             solver,
             sampling,
@@ -204,6 +210,6 @@ impl Parameters {
     /// or LuGre and its bristle state), at rest at t = 0 with zero inputs, for stepping through
     /// [`steerfeel_core::DynSimulator`].
     pub fn simulator(&self, kind: SystemKind, solver: SolverConfig) -> AnySimulator {
-        AnySimulator::with_friction(kind, &self.eps, &self.hwa, &self.rwa, self.friction(kind), solver)
+        AnySimulator::with_friction(kind, self.eps(), self.hwa(), self.rwa(), self.friction(kind), solver)
     }
 }
