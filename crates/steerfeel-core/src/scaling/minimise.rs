@@ -128,6 +128,46 @@ fn rigid_time_constant(response: &PulseResponse, start: f64) -> Option<f64> {
     None
 }
 
+/// One round of an amplitude iteration, as the model's side computes it at `(a, tau)`.
+enum Round {
+    /// The round's linearised terms are the first `count` points; `tau` is tau_HWA of the round
+    /// (the one it is judged settled with) and `next_tau` the one the next round starts from.
+    Terms { count: usize, tau: f64, next_tau: f64 },
+    /// The samples fell short of the time constant: the round again, from this tau_HWA.
+    Retry { tau: f64 },
+}
+
+/// The fixed point of the amplitude and tau_HWA from `start` and `tau_start`, whichever models
+/// give the responses: `round(a, tau, points)` writes the linearised terms of Eq. 4.4 at `a`
+/// into `points` ([`linearised_terms`]); their weighted median is the next amplitude, until
+/// [`settled`].
+fn amplitude_fixed_point(
+    start: f64,
+    tau_start: f64,
+    mut round: impl FnMut(f64, f64, &mut [(f64, f64); NODES]) -> Result<Round, PredictionError>,
+) -> Result<(f64, f64), PredictionError> {
+    let (mut a, mut tau) = (start, tau_start);
+    let mut points = [(0.0, 0.0); NODES];
+    let mut previous = (f64::NAN, f64::NAN);
+    for _ in 0..MAX_ITERATIONS {
+        let (count, current, next_tau) = match round(a, tau, &mut points)? {
+            Round::Terms { count, tau, next_tau } => (count, tau, next_tau),
+            Round::Retry { tau: longer } => {
+                tau = longer;
+                continue;
+            }
+        };
+        let next =
+            continuous_weighted_median(&mut points[..count]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        if let Some(done) = settled(previous, (a, current), (next, next_tau)) {
+            return Ok(done);
+        }
+        previous = (a, current);
+        (a, tau) = (next, next_tau);
+    }
+    Err(PredictionError::NotConverged)
+}
+
 /// The HWA amplitude minimising Eq. 4.4 between the rigid HWA (`hwa_at`) and the rigid EPS
 /// (`reference`) over [0, 5 tau_HWA], with tau_HWA that of the minimiser, and that tau_HWA.
 pub(crate) fn rigid_minimiser(
@@ -136,13 +176,9 @@ pub(crate) fn rigid_minimiser(
     start: f64,
     tau_start: f64,
 ) -> Result<(f64, f64), PredictionError> {
-    let (mut a, mut tau_guess) = (start, tau_start);
-    let mut points = [(0.0, 0.0); NODES];
-    let mut previous = (f64::NAN, f64::NAN);
-    for _ in 0..MAX_ITERATIONS {
+    amplitude_fixed_point(start, tau_start, |a, tau_guess, points| {
         let h = hwa_at(a);
         let tau = rigid_time_constant(&h, tau_guess).ok_or(PredictionError::NoMotion { system: "HWA" })?;
-        tau_guess = tau;
         let delta = 1e-6 * a.abs().max(1e-9);
         let (hi, lo) = (hwa_at(a + delta), hwa_at(a - delta));
         let samples = (1..=NODES).map(|k| {
@@ -153,15 +189,13 @@ pub(crate) fn rigid_minimiser(
                 (hi.angle(t) - lo.angle(t)) / (2.0 * delta),
             )
         });
-        let n = linearised_terms(a, samples, &mut points);
-        let next = continuous_weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
-        if let Some(done) = settled(previous, (a, tau), (next, tau)) {
-            return Ok(done);
-        }
-        previous = (a, tau);
-        a = next;
-    }
-    Err(PredictionError::NotConverged)
+        let count = linearised_terms(a, samples, points);
+        Ok(Round::Terms {
+            count,
+            tau,
+            next_tau: tau,
+        })
+    })
 }
 
 /// The steering wheel angles of one pass at the nodes `t_k = k W / NODES`, k = 1..=NODES: the
@@ -318,10 +352,7 @@ pub(crate) fn reduced_minimiser(
     start: f64,
     tau_start: f64,
 ) -> Result<(f64, f64), PredictionError> {
-    let (mut a, mut tau) = (start, tau_start);
-    let mut points = [(0.0, 0.0); NODES];
-    let mut previous = (f64::NAN, f64::NAN);
-    for _ in 0..MAX_ITERATIONS {
+    amplitude_fixed_point(start, tau_start, |a, tau, points| {
         let window = 5.0 * tau * WINDOW_MARGIN;
         let spacing = window / NODES as f64;
         let delta = 1e-4 * a.abs().max(1e-9);
@@ -329,22 +360,13 @@ pub(crate) fn reduced_minimiser(
         let next_tau = match sampled_time_constant(&p.hwa, spacing, tau) {
             Ok(Some(t)) => t,
             Ok(None) => return Err(PredictionError::NoMotion { system: "HWA" }),
-            Err(needed) => {
-                tau = needed / 5.0;
-                continue;
-            }
+            Err(needed) => return Ok(Round::Retry { tau: needed / 5.0 }),
         };
         let used = (math::floor(5.0 * next_tau / spacing * (1.0 + 1e-12)) as usize).min(NODES);
         let samples = (0..used).map(|k| (p.eps[k], p.hwa[k], (p.up[k] - p.hwa[k]) / delta));
-        let n = linearised_terms(a, samples, &mut points);
-        let next = continuous_weighted_median(&mut points[..n]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
-        if let Some(done) = settled(previous, (a, tau), (next, next_tau)) {
-            return Ok(done);
-        }
-        previous = (a, tau);
-        (a, tau) = (next, next_tau);
-    }
-    Err(PredictionError::NotConverged)
+        let count = linearised_terms(a, samples, points);
+        Ok(Round::Terms { count, tau, next_tau })
+    })
 }
 
 #[cfg(test)]
