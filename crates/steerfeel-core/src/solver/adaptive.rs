@@ -75,6 +75,58 @@ macro_rules! adaptive_solver {
 }
 pub(crate) use adaptive_solver;
 
+/// The ODE an advance steps, as an error-controlled method sees it: `dx/dt = f(t, x)`, the system
+/// under its inputs, no stage later than [`Derivative::t_cap`].
+pub trait Derivative<const N: usize> {
+    /// Writes `f(t, x)` into `dx`.
+    fn at(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
+
+    /// The latest time a stage may be evaluated at: just below the advance's end (the inputs are
+    /// right-continuous, the next piece starts there).
+    fn t_cap(&self) -> f64;
+
+    /// Writes `df/dx` into `jac` and the total time derivative of `f` along the inputs into `dfdt`,
+    /// at `(t, x)`.
+    fn linearise(&self, t: f64, x: &[f64; N], jac: &mut [[f64; N]; N], dfdt: &mut [f64; N]);
+}
+
+/// A system under its inputs over one advance, as a [`Derivative`].
+struct Rhs<'a, S, I> {
+    sys: &'a S,
+    input: &'a I,
+    t_cap: f64,
+}
+
+impl<S: System<N>, I: InputSource<S::Input>, const N: usize> Derivative<N> for Rhs<'_, S, I> {
+    #[inline(always)]
+    fn at(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
+        self.sys.rhs(t, x, &self.input.value(t), dx);
+    }
+
+    #[inline(always)]
+    fn t_cap(&self) -> f64 {
+        self.t_cap
+    }
+
+    #[inline(always)]
+    fn linearise(&self, t: f64, x: &[f64; N], jac: &mut [[f64; N]; N], dfdt: &mut [f64; N]) {
+        let u = self.input.value(t);
+        self.sys.jacobian(t, x, &u, jac);
+        self.sys.input_rate(t, x, &u, &self.input.slope(t), dfdt);
+    }
+}
+
+/// A point of the solution: the time, the state and its derivative there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Point<const N: usize> {
+    /// The time [s].
+    pub t: f64,
+    /// The state.
+    pub x: [f64; N],
+    /// Its derivative `f(t, x)`.
+    pub f: [f64; N],
+}
+
 /// One error-controlled method, as seen by the stepper.
 pub trait Method<const N: usize> {
     /// Order used in the step-size exponent (the lower order of the embedded pair, plus one).
@@ -84,76 +136,54 @@ pub trait Method<const N: usize> {
     /// Largest step growth factor.
     const GROW: f64;
 
-    /// Attempts a step of size `h` from `(t, x)` with `f0 = f(t, x, u(t))`; stages are evaluated
-    /// at times clamped to `t_cap`. Writes the new state into `x1` and returns the weighted RMS
-    /// error estimate (non-finite if the trial blew up).
-    #[allow(clippy::too_many_arguments)]
-    fn attempt<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        t: f64,
-        h: f64,
-        t_cap: f64,
-        x: &[f64; N],
-        f0: &[f64; N],
-        tol: &Tolerances,
-        x1: &mut [f64; N],
-    ) -> f64;
+    /// Attempts a step of size `h` from `from`: writes the new state into `x1` and returns its
+    /// error estimate (the embedded pair's difference), or `None` if the step cannot be formed
+    /// (a singular stage matrix).
+    fn attempt(&mut self, f: &impl Derivative<N>, from: &Point<N>, h: f64, x1: &mut [f64; N]) -> Option<[f64; N]>;
 
-    /// The step was accepted: write `f(t1, x1)` into `f1` (FSAL methods copy their last stage).
-    fn accept<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        t1: f64,
-        x1: &[f64; N],
-        f1: &mut [f64; N],
-    );
+    /// The step to `(t1, x1)` was accepted: `f(t1, x1)` (FSAL methods have it as their last stage).
+    fn accept(&mut self, f: &impl Derivative<N>, t1: f64, x1: &[f64; N]) -> [f64; N];
 
-    /// Dense output at `theta` in `(0, 1)` of the last accepted step from `(x0, f0)` to `(x1, f1)`.
-    #[allow(clippy::too_many_arguments)]
-    fn dense(&self, theta: f64, h: f64, x0: &[f64; N], x1: &[f64; N], f0: &[f64; N], f1: &[f64; N], out: &mut [f64; N]);
+    /// Dense output at `theta` in `(0, 1)` of the last accepted step, of `h`, from `from` to `to`.
+    fn dense(&self, theta: f64, h: f64, from: &Point<N>, to: &Point<N>, out: &mut [f64; N]);
 }
 
-/// Weighted RMS norm of an error vector: `sqrt(mean((e_i / (atol + rtol max(|x_i|, |y_i|)))^2))`.
-#[inline(always)]
+/// `sum((v_i / (atol + rtol max(|x_i|, |y_i|)))^2)`, in order.
 ///
 /// The sum is carried through [`core::hint::black_box`]: rustc 1.95's LLVM SLP vectorizer
 /// miscompiled this reduction over 8 states in small programs (the fourth state's update was
-/// lost; `crates/steerfeel/tests/stepper_codegen.rs`). The barrier keeps the sum scalar and in order, the same
-/// numbers as before, for about 4 % of a paper run's instructions.
-pub(crate) fn error_norm<const N: usize>(e: &[f64; N], x: &[f64; N], y: &[f64; N], tol: &Tolerances) -> f64 {
+/// lost; `crates/steerfeel/tests/stepper_codegen.rs`). The barrier keeps the sum scalar and in
+/// order, the same numbers as before, for about 4 % of a paper run's instructions.
+#[inline(always)]
+fn scaled_sum_of_squares<const N: usize>(v: &[f64; N], x: &[f64; N], y: &[f64; N], tol: &Tolerances) -> f64 {
     let mut s = 0.0;
     for i in 0..N {
         let sc = tol.atol + tol.rtol * x[i].abs().max(y[i].abs());
-        let r = e[i] / sc;
+        let r = v[i] / sc;
         s = core::hint::black_box(s + r * r);
     }
-    math::sqrt(s / N as f64)
+    s
 }
 
-/// Hairer's initial step guess (explicit Euler probe), at most `h_max`.
-#[allow(clippy::too_many_arguments)]
-fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
-    sys: &S,
-    input: &I,
-    t: f64,
-    t_cap: f64,
-    x: &[f64; N],
-    f0: &[f64; N],
+/// Weighted RMS norm of a step's error estimate `e` from `x` to `y`:
+/// `sqrt(mean((e_i / (atol + rtol max(|x_i|, |y_i|)))^2))`.
+#[inline(always)]
+fn error_norm<const N: usize>(e: &[f64; N], x: &[f64; N], y: &[f64; N], tol: &Tolerances) -> f64 {
+    math::sqrt(scaled_sum_of_squares(e, x, y, tol) / N as f64)
+}
+
+/// Hairer's initial step guess (explicit Euler probe) from `from`, at most `h_max`. Its norms
+/// weigh by `atol + rtol |x_i|` (the [`error_norm`] weights at `x` alone).
+fn initial_step<const N: usize>(
+    f: &impl Derivative<N>,
+    from: &Point<N>,
     tol: &Tolerances,
     order: f64,
     h_max: f64,
 ) -> f64 {
-    let (mut dnf, mut dny) = (0.0, 0.0);
-    for i in 0..N {
-        let sk = tol.atol + tol.rtol * x[i].abs();
-        let (a, b) = (f0[i] / sk, x[i] / sk);
-        // The same barrier as in `error_norm` (once per advance: no cost to speak of).
-        dnf = core::hint::black_box(dnf + a * a);
-        dny = core::hint::black_box(dny + b * b);
-    }
+    let (x, f0) = (&from.x, &from.f);
+    let dnf = scaled_sum_of_squares(f0, x, x, tol);
+    let dny = scaled_sum_of_squares(x, x, x, tol);
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
         1e-6
     } else {
@@ -165,15 +195,12 @@ fn initial_step<S: System<N>, I: InputSource<S::Input>, const N: usize>(
         y[i] = x[i] + h * f0[i];
     }
     let mut f1 = [0.0; N];
-    let t1 = (t + h).min(t_cap);
-    sys.rhs(t1, &y, &input.value(t1), &mut f1);
-    let mut der2 = 0.0;
+    f.at((from.t + h).min(f.t_cap()), &y, &mut f1);
+    let mut change = [0.0; N];
     for i in 0..N {
-        let sk = tol.atol + tol.rtol * x[i].abs();
-        let d = (f1[i] - f0[i]) / sk;
-        der2 = core::hint::black_box(der2 + d * d);
+        change[i] = f1[i] - f0[i];
     }
-    let der2 = math::sqrt(der2) / h;
+    let der2 = math::sqrt(scaled_sum_of_squares(&change, x, x, tol)) / h;
     let der12 = der2.max(math::sqrt(dnf));
     let h1 = if der12.is_nan() || der12 <= 1e-15 {
         (h * 1e-3).max(1e-6)
@@ -285,23 +312,32 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
         }
         let names = sys.state_names();
         let tol = self.tol;
-        let t_cap = b.next_down();
-        let (mut t, mut x) = (self.t, self.x);
-        let (mut f0, mut f1, mut x1, mut out) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N]);
-        sys.rhs(t, &x, &input.value(t), &mut f0);
-        if let Some(j) = first_non_finite(&f0) {
-            return Err(diverged(&names, t, 0.0, &f0, j));
+        let f = Rhs {
+            sys,
+            input,
+            t_cap: b.next_down(),
+        };
+        let mut from = Point {
+            t: self.t,
+            x: self.x,
+            f: [0.0; N],
+        };
+        f.at(from.t, &from.x, &mut from.f);
+        if let Some(j) = first_non_finite(&from.f) {
+            return Err(diverged(&names, from.t, 0.0, &from.f, j));
         }
+        let (mut to, mut out) = (from, [0.0; N]);
         let expo = 1.0 / M::Q - 0.75 * M::BETA;
-        let mut h = initial_step(sys, input, t, t_cap, &x, &f0, &tol, M::Q, b - t);
+        let mut h = initial_step(&f, &from, &tol, M::Q, b - from.t);
         let mut ln_err_old = math::ln(1e-4);
         let mut rejected = false;
-        let (start, budget) = (t, step_budget(t, b, min_mean_step(&tol, M::Q)));
+        let (start, budget) = (from.t, step_budget(from.t, b, min_mean_step(&tol, M::Q)));
         let mut steps: u64 = 0;
-        while t < b {
+        while from.t < b {
+            let t = from.t;
             steps += 1;
             if steps > budget {
-                self.set_state(t, x);
+                self.set_state(t, from.x);
                 return Err(CoreError::StepBudget {
                     start,
                     time: t,
@@ -314,41 +350,43 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
                 h = b - t;
                 last = true;
             }
-            let err = self.method.attempt(sys, input, t, h, t_cap, &x, &f0, &tol, &mut x1);
-            if !(err.is_finite() && first_non_finite(&x1).is_none()) {
-                self.stats.rejected += 1;
-                if h <= 1e-14 * t.abs().max(1e-3) {
-                    // Name the variable whose slope is not finite, if one is (an implicit solve
-                    // spreads a NaN over the whole state), else the first non-finite one.
-                    let ts = (t + h).min(t_cap);
-                    sys.rhs(ts, &x, &input.value(ts), &mut out);
-                    self.set_state(t, x);
-                    if let Some(j) = first_non_finite(&out) {
-                        return Err(diverged(&names, t + h, h, &out, j));
+            let trial = self.method.attempt(&f, &from, h, &mut to.x);
+            let err = match trial.map(|e| error_norm(&e, &from.x, &to.x, &tol)) {
+                Some(err) if err.is_finite() && first_non_finite(&to.x).is_none() => err,
+                _ => {
+                    self.stats.rejected += 1;
+                    if h <= 1e-14 * t.abs().max(1e-3) {
+                        // Name the variable whose slope is not finite, if one is (an implicit solve
+                        // spreads a NaN over the whole state), else the first non-finite one.
+                        f.at((t + h).min(f.t_cap), &from.x, &mut out);
+                        self.set_state(t, from.x);
+                        if let Some(j) = first_non_finite(&out) {
+                            return Err(diverged(&names, t + h, h, &out, j));
+                        }
+                        return Err(diverged(&names, t + h, h, &to.x, 0));
                     }
-                    return Err(diverged(&names, t + h, h, &x1, 0));
+                    h *= 0.1;
+                    rejected = true;
+                    continue;
                 }
-                h *= 0.1;
-                rejected = true;
-                continue;
-            }
+            };
             if err <= 1.0 {
                 self.stats.accepted += 1;
-                let t1 = if last { b } else { t + h };
-                self.method.accept(sys, input, t1.min(t_cap), &x1, &mut f1);
-                if let Some(j) = first_non_finite(&f1) {
-                    self.set_state(t, x);
-                    return Err(diverged(&names, t1, h, &f1, j));
+                to.t = if last { b } else { t + h };
+                to.f = self.method.accept(&f, to.t.min(f.t_cap), &to.x);
+                if let Some(j) = first_non_finite(&to.f) {
+                    self.set_state(t, from.x);
+                    return Err(diverged(&names, to.t, h, &to.f, j));
                 }
-                let tiny = slack(t1);
+                let tiny = slack(to.t);
                 while let Some((k, ts)) = samples.peek() {
-                    if ts > t1 + tiny {
+                    if ts > to.t + tiny {
                         break;
                     }
-                    if ts >= t1 - tiny {
-                        observe(k, ts, &x1);
+                    if ts >= to.t - tiny {
+                        observe(k, ts, &to.x);
                     } else {
-                        self.method.dense((ts - t) / h, h, &x, &x1, &f0, &f1, &mut out);
+                        self.method.dense((ts - t) / h, h, &from, &to, &mut out);
                         observe(k, ts, &out);
                     }
                     samples.advance();
@@ -363,21 +401,19 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
                 }
                 ln_err_old = ln_err.max(math::ln(1e-4));
                 rejected = false;
-                x = x1;
-                f0 = f1;
-                t = t1;
+                from = to;
                 h = h_new;
             } else {
                 self.stats.rejected += 1;
                 if h <= 1e-14 * t.abs().max(1e-3) {
-                    self.set_state(t, x);
-                    return Err(diverged(&names, t + h, h, &x1, 0));
+                    self.set_state(t, from.x);
+                    return Err(diverged(&names, t + h, h, &to.x, 0));
                 }
                 h /= (math::powf(err, 1.0 / M::Q) / 0.9).min(5.0);
                 rejected = true;
             }
         }
-        self.set_state(b, x);
+        self.set_state(b, from.x);
         Ok(())
     }
 }

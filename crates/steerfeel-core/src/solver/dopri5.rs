@@ -6,9 +6,7 @@
 //! tolerance. See [`crate::Rodas4`] for the stiff alternative.
 
 use crate::error::CoreError;
-use crate::input::InputSource;
-use crate::solver::adaptive::{adaptive_solver, error_norm, AdaptiveStepper, Method, Tolerances};
-use crate::system::System;
+use crate::solver::adaptive::{adaptive_solver, AdaptiveStepper, Derivative, Method, Point, Tolerances};
 
 adaptive_solver!(
     /// The Dormand-Prince 5(4) solver's settings.
@@ -81,63 +79,35 @@ impl<const N: usize> Method<N> for Stages<N> {
     const GROW: f64 = 10.0;
 
     #[inline(always)]
-    fn attempt<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        t: f64,
-        h: f64,
-        t_cap: f64,
-        x: &[f64; N],
-        k1: &[f64; N],
-        tol: &Tolerances,
-        x1: &mut [f64; N],
-    ) -> f64 {
+    fn attempt(&mut self, f: &impl Derivative<N>, from: &Point<N>, h: f64, x1: &mut [f64; N]) -> Option<[f64; N]> {
+        let (t, x, k1) = (from.t, &from.x, &from.f);
         let mut y = [0.0; N];
         let mut k2 = [0.0; N];
         for i in 0..N {
             y[i] = x[i] + h * A21 * k1[i];
         }
-        {
-            let ts = t + C2 * h;
-            sys.rhs(ts, &y, &input.value(ts), &mut k2);
-        }
+        f.at(t + C2 * h, &y, &mut k2);
         for i in 0..N {
             y[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
         }
-        {
-            let ts = t + C3 * h;
-            sys.rhs(ts, &y, &input.value(ts), &mut self.k3);
-        }
+        f.at(t + C3 * h, &y, &mut self.k3);
         for i in 0..N {
             y[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * self.k3[i]);
         }
-        {
-            let ts = t + C4 * h;
-            sys.rhs(ts, &y, &input.value(ts), &mut self.k4);
-        }
+        f.at(t + C4 * h, &y, &mut self.k4);
         for i in 0..N {
             y[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * self.k3[i] + A54 * self.k4[i]);
         }
-        {
-            let ts = (t + C5 * h).min(t_cap);
-            sys.rhs(ts, &y, &input.value(ts), &mut self.k5);
-        }
+        f.at((t + C5 * h).min(f.t_cap()), &y, &mut self.k5);
         for i in 0..N {
             y[i] = x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * self.k3[i] + A64 * self.k4[i] + A65 * self.k5[i]);
         }
-        {
-            let ts = (t + h).min(t_cap);
-            sys.rhs(ts, &y, &input.value(ts), &mut self.k6);
-        }
+        f.at((t + h).min(f.t_cap()), &y, &mut self.k6);
         for i in 0..N {
             x1[i] =
                 x[i] + h * (A71 * k1[i] + A73 * self.k3[i] + A74 * self.k4[i] + A75 * self.k5[i] + A76 * self.k6[i]);
         }
-        {
-            let ts = (t + h).min(t_cap);
-            sys.rhs(ts, x1, &input.value(ts), &mut self.k7);
-        }
+        f.at((t + h).min(f.t_cap()), x1, &mut self.k7);
         let mut e = [0.0; N];
         for i in 0..N {
             e[i] = h
@@ -148,31 +118,16 @@ impl<const N: usize> Method<N> for Stages<N> {
                     + E6 * self.k6[i]
                     + E7 * self.k7[i]);
         }
-        error_norm(&e, x, x1, tol)
+        Some(e)
     }
 
     #[inline(always)]
-    fn accept<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        _sys: &S,
-        _input: &I,
-        _t1: f64,
-        _x1: &[f64; N],
-        f1: &mut [f64; N],
-    ) {
-        *f1 = self.k7; // FSAL: the last stage is f(t1, x1)
+    fn accept(&mut self, _f: &impl Derivative<N>, _t1: f64, _x1: &[f64; N]) -> [f64; N] {
+        self.k7 // FSAL: the last stage is f(t1, x1)
     }
 
-    fn dense(
-        &self,
-        theta: f64,
-        h: f64,
-        x0: &[f64; N],
-        x1: &[f64; N],
-        f0: &[f64; N],
-        f1: &[f64; N],
-        out: &mut [f64; N],
-    ) {
+    fn dense(&self, theta: f64, h: f64, from: &Point<N>, to: &Point<N>, out: &mut [f64; N]) {
+        let (x0, f0, x1, f1) = (&from.x, &from.f, &to.x, &to.f);
         // Hairer's CONTD5: y0 + th (r2 + th1 (r3 + th (r4 + th1 r5))), r5 = h sum D_i k_i (the
         // stages of the last accepted step are still held: only computed when a sample needs it).
         let th1 = 1.0 - theta;

@@ -7,10 +7,8 @@
 //! come from the cubic Hermite interpolant of the step's end values and derivatives.
 
 use crate::error::CoreError;
-use crate::input::InputSource;
 use crate::linalg::{lu_factor, lu_solve};
-use crate::solver::adaptive::{adaptive_solver, error_norm, AdaptiveStepper, Method, Tolerances};
-use crate::system::System;
+use crate::solver::adaptive::{adaptive_solver, AdaptiveStepper, Derivative, Method, Point, Tolerances};
 
 adaptive_solver!(
     /// The Rodas4 solver's settings.
@@ -78,21 +76,9 @@ impl<const N: usize> Method<N> for Stages<N> {
     const GROW: f64 = 6.0;
 
     #[inline(always)]
-    fn attempt<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        t: f64,
-        h: f64,
-        t_cap: f64,
-        x: &[f64; N],
-        f0: &[f64; N],
-        tol: &Tolerances,
-        x1: &mut [f64; N],
-    ) -> f64 {
-        let u0 = input.value(t);
-        sys.jacobian(t, x, &u0, &mut self.jac);
-        sys.input_rate(t, x, &u0, &input.slope(t), &mut self.dfdt);
+    fn attempt(&mut self, f: &impl Derivative<N>, from: &Point<N>, h: f64, x1: &mut [f64; N]) -> Option<[f64; N]> {
+        let (t, x, f0) = (from.t, &from.x, &from.f);
+        f.linearise(t, x, &mut self.jac, &mut self.dfdt);
         let fac = 1.0 / (h * GAMMA);
         for i in 0..N {
             for j in 0..N {
@@ -101,7 +87,7 @@ impl<const N: usize> Method<N> for Stages<N> {
             self.jac[i][i] += fac;
         }
         if !lu_factor(&mut self.jac, &mut self.piv) {
-            return f64::NAN;
+            return None;
         }
         let (lu, piv, ft) = (&self.jac, &self.piv, &self.dfdt);
         let inv_h = 1.0 / h;
@@ -116,7 +102,7 @@ impl<const N: usize> Method<N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A21 * k1[i];
         }
-        sys.rhs(t + C2 * h, &y, &input.value(t + C2 * h), &mut dy);
+        f.at(t + C2 * h, &y, &mut dy);
         for i in 0..N {
             k2[i] = dy[i] + inv_h * C21 * k1[i] + h * D2 * ft[i];
         }
@@ -124,7 +110,7 @@ impl<const N: usize> Method<N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A31 * k1[i] + A32 * k2[i];
         }
-        sys.rhs(t + C3 * h, &y, &input.value(t + C3 * h), &mut dy);
+        f.at(t + C3 * h, &y, &mut dy);
         for i in 0..N {
             k3[i] = dy[i] + inv_h * (C31 * k1[i] + C32 * k2[i]) + h * D3 * ft[i];
         }
@@ -132,7 +118,7 @@ impl<const N: usize> Method<N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
         }
-        sys.rhs(t + C4 * h, &y, &input.value(t + C4 * h), &mut dy);
+        f.at(t + C4 * h, &y, &mut dy);
         for i in 0..N {
             k4[i] = dy[i] + inv_h * (C41 * k1[i] + C42 * k2[i] + C43 * k3[i]) + h * D4 * ft[i];
         }
@@ -140,8 +126,8 @@ impl<const N: usize> Method<N> for Stages<N> {
         for i in 0..N {
             y[i] = x[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
         }
-        let t1 = (t + h).min(t_cap);
-        sys.rhs(t1, &y, &input.value(t1), &mut dy);
+        let t1 = (t + h).min(f.t_cap());
+        f.at(t1, &y, &mut dy);
         for i in 0..N {
             k5[i] = dy[i] + inv_h * (C51 * k1[i] + C52 * k2[i] + C53 * k3[i] + C54 * k4[i]);
         }
@@ -149,7 +135,7 @@ impl<const N: usize> Method<N> for Stages<N> {
         for i in 0..N {
             y[i] += k5[i];
         }
-        sys.rhs(t1, &y, &input.value(t1), &mut dy);
+        f.at(t1, &y, &mut dy);
         for i in 0..N {
             k6[i] = dy[i] + inv_h * (C61 * k1[i] + C62 * k2[i] + C63 * k3[i] + C64 * k4[i] + C65 * k5[i]);
         }
@@ -158,31 +144,18 @@ impl<const N: usize> Method<N> for Stages<N> {
             x1[i] = y[i] + k6[i];
         }
         // The embedded (3rd-order) solution is y; their difference k6 is the error estimate.
-        error_norm(&k6, x, x1, tol)
+        Some(k6)
     }
 
     #[inline(always)]
-    fn accept<S: System<N>, I: InputSource<S::Input>>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        t1: f64,
-        x1: &[f64; N],
-        f1: &mut [f64; N],
-    ) {
-        sys.rhs(t1, x1, &input.value(t1), f1);
+    fn accept(&mut self, f: &impl Derivative<N>, t1: f64, x1: &[f64; N]) -> [f64; N] {
+        let mut f1 = [0.0; N];
+        f.at(t1, x1, &mut f1);
+        f1
     }
 
-    fn dense(
-        &self,
-        theta: f64,
-        h: f64,
-        x0: &[f64; N],
-        x1: &[f64; N],
-        f0: &[f64; N],
-        f1: &[f64; N],
-        out: &mut [f64; N],
-    ) {
+    fn dense(&self, theta: f64, h: f64, from: &Point<N>, to: &Point<N>, out: &mut [f64; N]) {
+        let (x0, f0, x1, f1) = (&from.x, &from.f, &to.x, &to.f);
         // Cubic Hermite interpolation of (x0, f0) and (x1, f1).
         let t2 = theta * theta;
         let t3 = t2 * theta;
