@@ -33,16 +33,20 @@ pub enum Rk4Stage {
 /// The step of [`Rk4`] (on a [`System`]), of the ECU's emulation and of the car's emulated EPS:
 /// every fixed-step RK4 of the crate is this one, with the same operations in the same order.
 ///
+/// Give a closure that evaluates a model `#[inline(always)]`: called four times, it is otherwise
+/// compiled out of line, with its stage matched at run time (22 % more instructions on an RK4
+/// run of the HWA, measured with callgrind).
+///
 /// ```
 /// use steerfeel_core::{rk4_step, Rk4Stage};
 /// // dx/dt = -x: one step of 0.1 from x = 1 gives e^-0.1 to within h^5/120 (8.3e-8).
 /// let mut x = [1.0_f64];
 /// rk4_step(&mut x, 0.1, |y, _stage: Rk4Stage| [-y[0]]);
 /// assert!((x[0] - (-0.1_f64).exp()).abs() < 1e-7);
-/// // The same step in f32, with an input that the stage picks (t, t + h/2, t + h):
+/// // In f32, with an input the stage picks (t, t + h/2, t + h): dz/dt = t, exact for RK4.
 /// let mut z = [0.0_f32];
 /// let u = |stage| match stage { Rk4Stage::Start => 0.0, Rk4Stage::Middle => 0.05, Rk4Stage::End => 0.1 };
-/// rk4_step(&mut z, 0.1_f32, |_, stage| [u(stage)]); // dz/dt = t: z(0.1) = 0.005, exactly for RK4
+/// rk4_step(&mut z, 0.1_f32, #[inline(always)] |_, stage| [u(stage)]);
 /// assert!((z[0] - 0.005).abs() < 1e-8);
 /// ```
 #[inline(always)]
@@ -129,15 +133,22 @@ impl Rk4 {
     ) {
         let t_mid = t + 0.5 * h;
         let u_mid = input.value(t_mid);
-        rk4_step(x, h, |y, stage| {
-            let mut k = [0.0; N];
-            match stage {
-                Rk4Stage::Start => system.rhs(t, y, &input.value(t), &mut k),
-                Rk4Stage::Middle => system.rhs(t_mid, y, &u_mid, &mut k),
-                Rk4Stage::End => system.rhs(t_last, y, &input.value(t_last), &mut k),
-            }
-            k
-        });
+        // Inlined at its four stages, the stage's match folds away (a closure called four times
+        // is otherwise kept out of line: 22 % more instructions on an RK4 run).
+        rk4_step(
+            x,
+            h,
+            #[inline(always)]
+            |y, stage| {
+                let mut k = [0.0; N];
+                match stage {
+                    Rk4Stage::Start => system.rhs(t, y, &input.value(t), &mut k),
+                    Rk4Stage::Middle => system.rhs(t_mid, y, &u_mid, &mut k),
+                    Rk4Stage::End => system.rhs(t_last, y, &input.value(t_last), &mut k),
+                }
+                k
+            },
+        );
     }
 }
 
