@@ -103,57 +103,9 @@ impl<S: EnergyAudit<N>, I, const N: usize, const M: usize> System<M> for Audited
 /// Dense square matrix as rows, for reference solutions in tests.
 pub type Mat = Vec<Vec<f64>>;
 
-fn mat_mul(a: &Mat, b: &Mat) -> Mat {
-    let n = a.len();
-    let mut c = vec![vec![0.0; n]; n];
-    for i in 0..n {
-        for k in 0..n {
-            let aik = a[i][k];
-            if aik != 0.0 {
-                for j in 0..n {
-                    c[i][j] += aik * b[k][j];
-                }
-            }
-        }
-    }
-    c
-}
-
-/// The matrix exponential by scaling and squaring with a degree-24 Taylor series
-/// (the scaled matrix has 1-norm <= 1/8, so the truncation error is below 1e-40).
-pub fn expm(a: &Mat) -> Mat {
-    let n = a.len();
-    let norm = (0..n)
-        .map(|j| (0..n).map(|i| a[i][j].abs()).sum::<f64>())
-        .fold(0.0, f64::max);
-    let mut s = 0;
-    while norm / 2f64.powi(s) > 0.125 {
-        s += 1;
-    }
-    let scale = 2f64.powi(-s);
-    let x: Mat = a.iter().map(|r| r.iter().map(|v| v * scale).collect()).collect();
-    let mut result: Mat = (0..n)
-        .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
-        .collect();
-    let mut term = result.clone();
-    for k in 1..=24 {
-        term = mat_mul(&term, &x);
-        for r in term.iter_mut() {
-            for v in r.iter_mut() {
-                *v /= k as f64;
-            }
-        }
-        for i in 0..n {
-            for j in 0..n {
-                result[i][j] += term[i][j];
-            }
-        }
-    }
-    for _ in 0..s {
-        result = mat_mul(&result, &result);
-    }
-    result
-}
+/// The largest augmented matrix [`linear_step`] exponentiates (a system's states and its
+/// constant term), the rest zero (which leaves the exponential's leading block bit for bit).
+const MAX_AUGMENTED: usize = 16;
 
 /// For a linear system `x' = A x + b(u)`, returns `A` and the constant term `b` under the input
 /// values `u`, read off the right-hand side with perturbations of 1e-3 (small enough to stay in
@@ -176,18 +128,19 @@ pub fn linearise<S: System<N>, const N: usize>(system: &S, u: &S::Input) -> (Mat
     (a, b.to_vec())
 }
 
-/// Exact solution of `x' = A x + b` over a time `h` from `x0`, via the exponential of the
+/// Exact solution of `x' = A x + b` over a time `h` from `x0`, via the exponential (`expm`) of the
 /// augmented matrix `[[A, b], [0, 0]]` (works for singular `A`, e.g. a free rotation).
 pub fn linear_step(a: &Mat, b: &[f64], x0: &[f64], h: f64) -> Vec<f64> {
     let n = a.len();
-    let mut aug = vec![vec![0.0; n + 1]; n + 1];
+    assert!(n < MAX_AUGMENTED, "{n} states: at most {} here", MAX_AUGMENTED - 1);
+    let mut aug = [[0.0; MAX_AUGMENTED]; MAX_AUGMENTED];
     for i in 0..n {
         for j in 0..n {
             aug[i][j] = a[i][j] * h;
         }
         aug[i][n] = b[i] * h;
     }
-    let e = expm(&aug);
+    let e = steerfeel::expm(&aug);
     (0..n)
         .map(|i| (0..n).map(|j| e[i][j] * x0[j]).sum::<f64>() + e[i][n])
         .collect()
