@@ -75,11 +75,16 @@ impl EmulatedEps {
         let n = math::ceil(period / MAX_SUBSTEP).max(1.0);
         let h = period / n;
         for _ in 0..n as u64 {
-            rk4_step(x, h, |y, _held| {
-                let mut k = [0.0; 9];
-                self.rates(y, torsion_bar_torque, rack_force, &mut k);
-                k
-            });
+            rk4_step(
+                x,
+                h,
+                #[inline(always)]
+                |y, _held| {
+                    let mut k = [0.0; 9];
+                    self.rates(y, torsion_bar_torque, rack_force, &mut k);
+                    k
+                },
+            );
         }
     }
 }

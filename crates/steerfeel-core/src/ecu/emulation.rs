@@ -416,14 +416,20 @@ impl<R: Real> Emulation<R> {
     /// and `end` at its end.
     fn rk4(&mut self, start: R, mid: R, end: R, k1: &EpsRates<R>) {
         let mut x = self.x;
-        rk4_step_from(&mut x, self.dt, k1, |y, stage| {
-            let t_em = match stage {
-                Rk4Stage::Start => start,
-                Rk4Stage::Middle => mid,
-                Rk4Stage::End => end,
-            };
-            self.rates(y, t_em)
-        });
+        rk4_step_from(
+            &mut x,
+            self.dt,
+            k1,
+            #[inline(always)]
+            |y, stage| {
+                let t_em = match stage {
+                    Rk4Stage::Start => start,
+                    Rk4Stage::Middle => mid,
+                    Rk4Stage::End => end,
+                };
+                self.rates(y, t_em)
+            },
+        );
         self.x = x;
     }
 
