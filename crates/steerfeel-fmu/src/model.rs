@@ -250,16 +250,7 @@ impl<K: FmuKind> SteeringFmu<K> {
     /// The state derivatives at the held state and inputs (Eqs. 3.1-3.5, 3.6-3.9, 3.10-3.13 via
     /// the model's `System::rhs`), into `dx` (one value per state).
     fn derivatives(&self, dx: &mut [f64]) -> Result<(), Fmi3Error> {
-        fn rhs<S: System<N>, const N: usize>(sim: &Simulator<S, N>, t: f64, dx: &mut [f64]) -> Result<(), Fmi3Error> {
-            let dx: &mut [f64; N] = dx.try_into().map_err(|_| Fmi3Error::Error)?;
-            sim.system().rhs(t, sim.state_array(), sim.inputs(), dx);
-            Ok(())
-        }
-        match &self.sim {
-            AnySimulator::Eps(s) => rhs(s, self.time, dx),
-            AnySimulator::Hwa(s) => rhs(s, self.time, dx),
-            AnySimulator::Rwa(s) => rhs(s, self.time, dx),
-        }
+        self.sim.derivatives(dx).map_err(|_| Fmi3Error::Error)
     }
 
     fn float64_value(&self, v: &Variable, context: &dyn Context<Self>) -> Result<f64, Fmi3Error> {

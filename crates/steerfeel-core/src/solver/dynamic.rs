@@ -25,6 +25,9 @@ pub trait DynSimulator {
     fn state(&self) -> &[f64];
     /// Replaces the state and its time; `x` must have one value per state variable.
     fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), CoreError>;
+    /// The state's time derivative at the held state and inputs (the model's
+    /// [`System::rhs`]), into `dx`, which must have one value per state variable.
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), CoreError>;
     /// Back to rest at t = 0 with zero inputs.
     fn reset(&mut self);
     /// The value held at `port`.
@@ -134,6 +137,17 @@ impl<S: System<N>, const N: usize> DynSimulator for Simulator<S, N> {
             got: x.len(),
         })?;
         self.stepper.set_state(t, x);
+        Ok(())
+    }
+
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), CoreError> {
+        let got = dx.len();
+        let dx: &mut [f64; N] = dx.try_into().map_err(|_| CoreError::Length {
+            what: "derivatives",
+            expected: N,
+            got,
+        })?;
+        self.system.rhs(DynSimulator::time(self), self.state_array(), &self.input, dx);
         Ok(())
     }
 
@@ -305,6 +319,9 @@ impl DynSimulator for AnySimulator {
     }
     fn set_state(&mut self, t: f64, x: &[f64]) -> Result<(), CoreError> {
         self.inner_mut().set_state(t, x)
+    }
+    fn derivatives(&self, dx: &mut [f64]) -> Result<(), CoreError> {
+        self.inner().derivatives(dx)
     }
     fn reset(&mut self) {
         self.inner_mut().reset()

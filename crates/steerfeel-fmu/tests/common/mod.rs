@@ -347,6 +347,7 @@ pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
             s.inputs(),
             (&mut expected[..]).try_into().unwrap(),
         ),
+        other => panic!("the FMUs run the tanh models, not {}", other.name()),
     }
     for (i, name) in fmu.state_names().iter().enumerate() {
         assert_eq!(dx[i].to_bits(), expected[i].to_bits(), "d{name}/dt");
