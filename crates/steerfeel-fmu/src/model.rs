@@ -19,8 +19,7 @@ use fmi_export::fmi3::{
     CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelLoggingCategory, ModelState, UserModel,
 };
 use steerfeel_core::{
-    AnySimulator, Dopri5, DynSimulator, Rk4, Rodas4, Simulator, SolverConfig, System, SystemKind, Tolerances,
-    SOLVER_NAMES,
+    AnySimulator, Dopri5, DynSimulator, Rk4, Rodas4, SolverConfig, SystemKind, Tolerances, SOLVER_NAMES,
 };
 
 use crate::params::SystemParams;

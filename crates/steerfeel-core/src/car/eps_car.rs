@@ -117,27 +117,6 @@ impl EpsCar {
             road,
         }
     }
-
-    /// What the car shows at `(t, x, u)`.
-    pub fn outputs(&self, t: f64, x: &[f64; 14], u: &CarPorts) -> CarOutputs {
-        let mut dx = [0.0; 14];
-        self.evaluate(t, x, u, &mut dx)
-    }
 }
 
-impl System<14> for EpsCar {
-    type Input = CarPorts;
-
-    fn name(&self) -> &'static str {
-        "EPS car"
-    }
-
-    fn state_names(&self) -> [&'static str; 14] {
-        Self::STATE_NAMES
-    }
-
-    #[inline(always)]
-    fn rhs(&self, t: f64, x: &[f64; 14], u: &CarPorts, dx: &mut [f64; 14]) {
-        self.evaluate(t, x, u, dx);
-    }
-}
+evaluated_system!(EpsCar, 14, CarPorts, CarOutputs, "EPS car");

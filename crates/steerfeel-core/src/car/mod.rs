@@ -10,6 +10,38 @@
 //! * [`Road`] loads the rack: the single-track model while driving, the tyres' torsion and scrub
 //!   at standstill, and the rack's end stops.
 
+/// `outputs(t, x, u)` and [`crate::System`] of a car whose private
+/// `evaluate(t, x, u, dx) -> $outputs` writes its derivatives and returns what it shows: the
+/// right-hand side and the outputs from one evaluation.
+macro_rules! evaluated_system {
+    ($car:ident, $n:literal, $ports:ty, $outputs:ty, $name:literal) => {
+        impl $car {
+            /// What the car shows at `(t, x, u)`.
+            pub fn outputs(&self, t: f64, x: &[f64; $n], u: &$ports) -> $outputs {
+                let mut dx = [0.0; $n];
+                self.evaluate(t, x, u, &mut dx)
+            }
+        }
+
+        impl $crate::System<$n> for $car {
+            type Input = $ports;
+
+            fn name(&self) -> &'static str {
+                $name
+            }
+
+            fn state_names(&self) -> [&'static str; $n] {
+                Self::STATE_NAMES
+            }
+
+            #[inline(always)]
+            fn rhs(&self, t: f64, x: &[f64; $n], u: &$ports, dx: &mut [f64; $n]) {
+                self.evaluate(t, x, u, dx);
+            }
+        }
+    };
+}
+
 mod assist;
 pub(crate) mod bus;
 mod control;

@@ -133,27 +133,6 @@ impl SbwPlant {
             pinion_angle: r[0],
         }
     }
-
-    /// What the plant shows at `(t, x, u)`.
-    pub fn outputs(&self, t: f64, x: &[f64; 19], u: &SbwPorts) -> SbwOutputs {
-        let mut dx = [0.0; 19];
-        self.evaluate(t, x, u, &mut dx)
-    }
 }
 
-impl System<19> for SbwPlant {
-    type Input = SbwPorts;
-
-    fn name(&self) -> &'static str {
-        "SBW car"
-    }
-
-    fn state_names(&self) -> [&'static str; 19] {
-        Self::STATE_NAMES
-    }
-
-    #[inline(always)]
-    fn rhs(&self, t: f64, x: &[f64; 19], u: &SbwPorts, dx: &mut [f64; 19]) {
-        self.evaluate(t, x, u, dx);
-    }
-}
+evaluated_system!(SbwPlant, 19, SbwPorts, SbwOutputs, "SBW car");

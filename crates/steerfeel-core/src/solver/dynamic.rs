@@ -147,7 +147,8 @@ impl<S: System<N>, const N: usize> DynSimulator for Simulator<S, N> {
             expected: N,
             got,
         })?;
-        self.system.rhs(DynSimulator::time(self), self.state_array(), &self.input, dx);
+        self.system
+            .rhs(DynSimulator::time(self), self.state_array(), &self.input, dx);
         Ok(())
     }
 
@@ -227,6 +228,20 @@ pub enum AnySimulator {
     RwaLuGre(Simulator<Rwa<LuGreFriction>, 9>),
 }
 
+/// `$body` with `$s` bound to the simulator inside whichever variant `$self` is.
+macro_rules! each_model {
+    ($self:expr, $s:ident => $body:expr) => {
+        match $self {
+            AnySimulator::Eps($s) => $body,
+            AnySimulator::Hwa($s) => $body,
+            AnySimulator::Rwa($s) => $body,
+            AnySimulator::EpsLuGre($s) => $body,
+            AnySimulator::HwaLuGre($s) => $body,
+            AnySimulator::RwaLuGre($s) => $body,
+        }
+    };
+}
+
 impl AnySimulator {
     /// The model of `kind` built from its parameters (only the kind's own set is used), stepped
     /// by `solver`.
@@ -279,25 +294,11 @@ impl AnySimulator {
     }
 
     fn inner(&self) -> &dyn DynSimulator {
-        match self {
-            Self::Eps(s) => s,
-            Self::Hwa(s) => s,
-            Self::Rwa(s) => s,
-            Self::EpsLuGre(s) => s,
-            Self::HwaLuGre(s) => s,
-            Self::RwaLuGre(s) => s,
-        }
+        each_model!(self, s => s)
     }
 
     fn inner_mut(&mut self) -> &mut dyn DynSimulator {
-        match self {
-            Self::Eps(s) => s,
-            Self::Hwa(s) => s,
-            Self::Rwa(s) => s,
-            Self::EpsLuGre(s) => s,
-            Self::HwaLuGre(s) => s,
-            Self::RwaLuGre(s) => s,
-        }
+        each_model!(self, s => s)
     }
 }
 
