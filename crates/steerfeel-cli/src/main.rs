@@ -1,6 +1,7 @@
 //! `steerfeel`: the command-line program (thin layer over the steerfeel library).
 //!
-//! Exit codes, mapped in one place ([`exit_code`]): 0 success, 1 the run failed, 2 bad usage or input.
+//! Exit codes, mapped in one place ([`exit_code`]) from the library's [`ErrorClass`]: 0 success,
+//! 1 the run failed, 2 bad usage or input, 3 an output that could not be written, 130 interrupted.
 
 mod calibrate;
 mod feel;
@@ -23,6 +24,7 @@ mod testing;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use steerfeel::ErrorClass;
 
 /// Steering feel simulator: column EPS and steer-by-wire (HWA, RWA) models, and the paper's
 /// experiment that finds the HWA motor torque matching the EPS steering wheel motion.
@@ -68,43 +70,31 @@ impl std::fmt::Display for BadInput {
     }
 }
 
-/// The exit code for an error: 2 for bad usage or input, 1 for a run that failed, 3 for an output
-/// that could not be written after the run (the README's table).
-fn exit_code(err: &anyhow::Error) -> u8 {
-    for cause in err.chain() {
-        if cause.downcast_ref::<BadInput>().is_some() {
-            return 2;
-        }
-        if cause.downcast_ref::<output::WriteFailed>().is_some() {
-            return 3;
-        }
-        let library = cause
-            .downcast_ref::<steerfeel::Error>()
-            .or_else(|| cause.downcast_ref::<solver::DivergedRun>().map(|d| &d.error));
-        if let Some(e) = library {
-            use steerfeel::Error as E;
-            return match e {
-                E::Diverged { .. }
-                | E::TimeConstant { .. }
-                | E::Optimizer(_)
-                | E::Analysis { .. }
-                | E::StrategyFailed { .. }
-                | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => 1,
-                E::Io { .. }
-                | E::ParamsSyntax { .. }
-                | E::UnknownKey { .. }
-                | E::MissingKey { .. }
-                | E::InvalidValue { .. }
-                | E::UnknownParameter { .. }
-                | E::Signal { .. }
-                | E::Malformed { .. }
-                | E::TooLarge { .. }
-                | E::InvalidSetting { .. }
-                | E::Stepping(_) => 2,
-            };
-        }
+/// The class of one error of a chain: the CLI's own [`BadInput`] and [`output::WriteFailed`], and
+/// the library's errors by [`steerfeel::Error::class`] (a [`solver::DivergedRun`] is its library
+/// error with a hint); `None` for an error that is none of these (a context message).
+fn class_of(cause: &(dyn std::error::Error + 'static)) -> Option<ErrorClass> {
+    if cause.downcast_ref::<BadInput>().is_some() {
+        return Some(ErrorClass::BadInput);
     }
-    1
+    if cause.downcast_ref::<output::WriteFailed>().is_some() {
+        return Some(ErrorClass::OutputFailed);
+    }
+    cause
+        .downcast_ref::<steerfeel::Error>()
+        .or_else(|| cause.downcast_ref::<solver::DivergedRun>().map(|d| &d.error))
+        .map(steerfeel::Error::class)
+}
+
+/// The exit code for an error: 2 for bad usage or input, 1 for a run that failed, 3 for an output
+/// that could not be written after the run (the README's table). The outermost error of the chain
+/// that has a class decides; an error of none is a run that failed.
+fn exit_code(err: &anyhow::Error) -> u8 {
+    match err.chain().find_map(class_of) {
+        Some(ErrorClass::BadInput) => 2,
+        Some(ErrorClass::RunFailed) | None => 1,
+        Some(ErrorClass::OutputFailed) => 3,
+    }
 }
 
 fn run(cli: Cli) -> anyhow::Result<()> {
@@ -150,64 +140,261 @@ fn main() -> ExitCode {
 
 #[cfg(test)]
 mod exit_code_tests {
+    use steerfeel::{CoreError, Error};
+
     use super::*;
 
-    /// The README's exit-code table, row by row: what kind of error gets which code.
-    #[test]
-    fn each_kind_of_error_gets_the_code_of_the_readme_table() {
-        let diverged = steerfeel::Error::Diverged {
-            time: 1.0,
-            variable: "omega_wg",
-            value: f64::NAN,
-            step: 1e-5,
-        };
-        let out_of_steps = steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget {
-            start: 0.0,
-            time: 1e-9,
-            end: 1.0,
-            steps: 10_000,
-        });
-        let too_large = steerfeel::Error::TooLarge {
-            what: "1e9 s".into(),
-            needed: 1e12,
-            unit: "samples",
-            limit: 1e7,
-            setting: "max_samples",
-        };
-        let cases: Vec<(anyhow::Error, u8)> = vec![
-            (anyhow::Error::new(diverged), 1),
-            (anyhow::Error::new(out_of_steps), 1),
-            (anyhow::Error::new(steerfeel::Error::Optimizer("no".into())), 1),
+    /// The name of a library error's variant (of the core's, for a stepping error). No `_` arm: a
+    /// new variant does not compile until it is named here, and then the test below asks for
+    /// its row.
+    fn variant(e: &Error) -> &'static str {
+        match e {
+            Error::Io { .. } => "Io",
+            Error::ParamsSyntax { .. } => "ParamsSyntax",
+            Error::UnknownKey { .. } => "UnknownKey",
+            Error::MissingKey { .. } => "MissingKey",
+            Error::InvalidValue { .. } => "InvalidValue",
+            Error::UnknownParameter { .. } => "UnknownParameter",
+            Error::Signal { .. } => "Signal",
+            Error::TooLarge { .. } => "TooLarge",
+            Error::Malformed { .. } => "Malformed",
+            Error::InvalidSetting { .. } => "InvalidSetting",
+            Error::Diverged { .. } => "Diverged",
+            Error::Stepping(CoreError::Diverged { .. }) => "Stepping(Diverged)",
+            Error::Stepping(CoreError::InvalidSetting { .. }) => "Stepping(InvalidSetting)",
+            Error::Stepping(CoreError::NoSuchPort { .. }) => "Stepping(NoSuchPort)",
+            Error::Stepping(CoreError::Length { .. }) => "Stepping(Length)",
+            Error::Stepping(CoreError::StepBudget { .. }) => "Stepping(StepBudget)",
+            Error::Stepping(CoreError::Backwards { .. }) => "Stepping(Backwards)",
+            Error::TimeConstant { .. } => "TimeConstant",
+            Error::Analysis { .. } => "Analysis",
+            Error::StrategyFailed { .. } => "StrategyFailed",
+            Error::Optimizer(_) => "Optimizer",
+        }
+    }
+
+    /// Every variant of [`variant`], in its order.
+    const ALL: [&str; 21] = [
+        "Io",
+        "ParamsSyntax",
+        "UnknownKey",
+        "MissingKey",
+        "InvalidValue",
+        "UnknownParameter",
+        "Signal",
+        "TooLarge",
+        "Malformed",
+        "InvalidSetting",
+        "Diverged",
+        "Stepping(Diverged)",
+        "Stepping(InvalidSetting)",
+        "Stepping(NoSuchPort)",
+        "Stepping(Length)",
+        "Stepping(StepBudget)",
+        "Stepping(Backwards)",
+        "TimeConstant",
+        "Analysis",
+        "StrategyFailed",
+        "Optimizer",
+    ];
+
+    /// One error of every variant of the library's (and the core's stepping) errors, each with
+    /// the exit code of the README's table.
+    fn library_table() -> Vec<(Error, u8)> {
+        let text = || String::from("x");
+        vec![
             (
-                anyhow::Error::new(steerfeel::Error::StrategyFailed {
+                Error::Io {
+                    path: "a.toml".into(),
+                    source: std::io::Error::from(std::io::ErrorKind::NotFound),
+                },
+                2,
+            ),
+            (
+                Error::ParamsSyntax {
+                    file: text(),
+                    message: text(),
+                },
+                2,
+            ),
+            (
+                Error::UnknownKey {
+                    file: text(),
+                    key: "eps.rack.dampin".into(),
+                    hint: Some(steerfeel::Suggestion("damping".into())),
+                },
+                2,
+            ),
+            (
+                Error::MissingKey {
+                    file: text(),
+                    key: text(),
+                    expected: text(),
+                },
+                2,
+            ),
+            (
+                Error::InvalidValue {
+                    file: text(),
+                    key: text(),
+                    value: text(),
+                    expected: text(),
+                },
+                2,
+            ),
+            (
+                Error::UnknownParameter {
+                    path: "eps.x".into(),
+                    hint: None,
+                },
+                2,
+            ),
+            (
+                Error::Signal {
+                    source_name: text(),
+                    message: text(),
+                },
+                2,
+            ),
+            (
+                Error::TooLarge {
+                    what: "1e9 s".into(),
+                    needed: 1e12,
+                    unit: "samples",
+                    limit: 1e7,
+                    setting: "max_samples",
+                },
+                2,
+            ),
+            (
+                Error::Malformed {
+                    file: text(),
+                    message: text(),
+                },
+                2,
+            ),
+            (
+                Error::InvalidSetting {
+                    name: "dt".into(),
+                    value: "0".into(),
+                    expected: text(),
+                },
+                2,
+            ),
+            (
+                Error::Diverged {
+                    time: 1.0,
+                    variable: "omega_wg",
+                    value: f64::NAN,
+                    step: 1e-5,
+                },
+                1,
+            ),
+            (
+                Error::Stepping(CoreError::Diverged {
+                    time: 1.0,
+                    variable: "omega_wg",
+                    value: f64::NAN,
+                    step: 1e-5,
+                }),
+                1,
+            ),
+            (
+                Error::Stepping(CoreError::InvalidSetting {
+                    name: "dt",
+                    value: 0.0,
+                    expected: "> 0",
+                }),
+                2,
+            ),
+            (
+                Error::Stepping(CoreError::NoSuchPort {
+                    system: "HWA",
+                    port: steerfeel::Port::RackForce,
+                    ports: &[],
+                }),
+                2,
+            ),
+            (
+                Error::Stepping(CoreError::Length {
+                    what: "state of the EPS",
+                    expected: 4,
+                    got: 3,
+                }),
+                2,
+            ),
+            (
+                Error::Stepping(CoreError::StepBudget {
+                    start: 0.0,
+                    time: 1e-9,
+                    end: 1.0,
+                    steps: 10_000,
+                }),
+                1,
+            ),
+            (
+                Error::Stepping(CoreError::Backwards {
+                    time: 1.0,
+                    requested: 0.5,
+                }),
+                2,
+            ),
+            (Error::TimeConstant { reason: text() }, 1),
+            (
+                Error::Analysis {
+                    what: "weave analysis".into(),
+                    reason: "fewer than one full cycle".into(),
+                },
+                1,
+            ),
+            (
+                Error::StrategyFailed {
                     strategy: "emulation",
                     time: 0.005,
                     value: f64::NAN,
                     reason: "no",
-                }),
+                },
                 1,
             ),
-            (
-                anyhow::Error::new(steerfeel::Error::Analysis {
-                    what: "weave analysis".into(),
-                    reason: "fewer than one full cycle".into(),
-                }),
-                1,
-            ),
+            (Error::Optimizer("no".into()), 1),
+        ]
+    }
+
+    /// Every library error variant gets the code of the README's table (under a context), and so
+    /// does one with a divergence hint.
+    #[test]
+    fn every_library_error_gets_the_code_of_the_readme_table() {
+        let table = library_table();
+        let named: Vec<&str> = table.iter().map(|(e, _)| variant(e)).collect();
+        assert_eq!(named, ALL, "one row per variant, in order");
+        for (e, code) in table {
+            let name = variant(&e);
+            let wrapped = anyhow::Error::new(e).context("while reading");
+            assert_eq!(exit_code(&wrapped), code, "{name}: {wrapped:#}");
+        }
+        let hinted = anyhow::Error::new(solver::DivergedRun {
+            error: Error::Stepping(CoreError::StepBudget {
+                start: 0.0,
+                time: 1e-9,
+                end: 1.0,
+                steps: 10_000,
+            }),
+            hint: "try --solver rodas4".into(),
+        });
+        assert_eq!(exit_code(&hinted), 1, "{hinted:#}");
+    }
+
+    /// The command line's own errors, under a context too, and an error of no class.
+    #[test]
+    fn the_command_lines_errors_get_their_codes() {
+        let cases: Vec<(anyhow::Error, u8)> = vec![
             (anyhow::Error::new(BadInput("--range 4,1".into())), 2),
-            (anyhow::Error::new(too_large), 2),
-            (
-                anyhow::Error::new(steerfeel::Error::UnknownParameter {
-                    path: "eps.x".into(),
-                    hint: String::new(),
-                }),
-                2,
-            ),
             (
                 anyhow::Error::new(output::WriteFailed("out.csv: cannot write".into())),
                 3,
             ),
             (anyhow::Error::new(BadInput("inner".into())).context("outer"), 2),
+            (anyhow::anyhow!("an error of no class"), 1),
         ];
         for (err, code) in cases {
             assert_eq!(exit_code(&err), code, "{err:#}");

@@ -1,10 +1,14 @@
-//! The package's exceptions and the one place a library error becomes one: bad input is a
-//! `SteerfeelError` (a `ValueError`), a run that failed (diverged, no time constant, a search
-//! that did not settle) a `SimulationError` (a `RuntimeError`), each with the library's message.
+//! The package's exceptions and the one place a library error becomes one, by the library's
+//! [`steerfeel::ErrorClass`] (the classes the command line's exit codes follow): bad input is a
+//! `SteerfeelError` (a `ValueError`), a run that failed (diverged, out of steps, no time constant,
+//! a strategy's model or an analysis that failed, a search that did not settle) a
+//! `SimulationError` (a `RuntimeError`), an output that could not be written an `OSError`; each
+//! with the library's message.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::PyErr;
+use steerfeel::ErrorClass;
 
 create_exception!(
     steerfeel,
@@ -20,21 +24,20 @@ create_exception!(
     SimulationError,
     PyRuntimeError,
     "A run that failed on valid input: the simulation diverged (a non-finite state, with the \
-     time, the variable and the step), the time constant was not found, or the amplitude \
-     search did not settle. A RuntimeError; the message is the library's."
+     time, the variable and the step) or used up its step budget, the time constant was not \
+     found, a matching strategy's model failed, the histories could not be analysed, or the \
+     amplitude search did not settle. A RuntimeError; the message is the library's."
 );
 
-/// The Python exception of a library error: [`SimulationError`] for a failed run, else
-/// [`SteerfeelError`] (the command line's exit codes 1 and 2).
+/// The Python exception of a library error, by its [`ErrorClass`]: [`SteerfeelError`] for bad
+/// input, [`SimulationError`] for a failed run, `OSError` for an output not written (the command
+/// line's exit codes 2, 1 and 3).
 pub fn to_py(e: steerfeel::Error) -> PyErr {
-    use steerfeel::Error as E;
     let message = with_sources(&e);
-    match e {
-        E::Diverged { .. }
-        | E::TimeConstant { .. }
-        | E::Optimizer(_)
-        | E::Stepping(steerfeel::CoreError::StepBudget { .. }) => SimulationError::new_err(message),
-        _ => SteerfeelError::new_err(message),
+    match e.class() {
+        ErrorClass::BadInput => SteerfeelError::new_err(message),
+        ErrorClass::RunFailed => SimulationError::new_err(message),
+        ErrorClass::OutputFailed => PyOSError::new_err(message),
     }
 }
 

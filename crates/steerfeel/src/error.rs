@@ -25,14 +25,14 @@ pub enum Error {
         message: String,
     },
     /// A parameter file has a key the schema does not know.
-    #[error("{file}: unknown key `{key}`{hint}")]
+    #[error("{file}: unknown key `{key}`{}", Hint(hint))]
     UnknownKey {
         /// The file.
         file: String,
         /// The full dotted key, e.g. `eps.rack.dampin`.
         key: String,
-        /// ", did you mean `…`?" or empty.
-        hint: String,
+        /// The known key closest to it, if one is close.
+        hint: Option<Suggestion>,
     },
     /// A required parameter is missing.
     #[error("{file}: missing key `{key}` ({expected})")]
@@ -57,12 +57,12 @@ pub enum Error {
         expected: String,
     },
     /// A parameter path (as used by `set`) does not exist.
-    #[error("unknown parameter path `{path}`{hint}")]
+    #[error("unknown parameter path `{path}`{}", Hint(hint))]
     UnknownParameter {
         /// The dotted path asked for.
         path: String,
-        /// ", did you mean `…`?" or empty.
-        hint: String,
+        /// The known path closest to it, if one is close.
+        hint: Option<Suggestion>,
     },
     /// An input signal is ill-formed (bad table, bad numbers).
     #[error("{source_name}: {message}")]
@@ -161,6 +161,80 @@ pub enum Error {
     Optimizer(String),
 }
 
+/// What kind of failure an error is: the one classification that the command line's exit codes
+/// and Python's exceptions follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorClass {
+    /// What was given cannot work: a file that cannot be read, a key, a value, a setting, a
+    /// signal, a run larger than its limits (exit code 2; Python's `SteerfeelError`).
+    BadInput,
+    /// A run on valid input failed: it diverged, ran out of steps, found no time constant, a
+    /// strategy's model failed, an analysis of its histories or a search failed (exit code 1;
+    /// Python's `SimulationError`).
+    RunFailed,
+    /// The run went well but its output could not be written (exit code 3; Python's `OSError`).
+    /// No library error is of this class: the front ends write the files.
+    OutputFailed,
+}
+
+impl Error {
+    /// The error's class ([`ErrorClass`]).
+    pub fn class(&self) -> ErrorClass {
+        match self {
+            Error::Io { .. }
+            | Error::ParamsSyntax { .. }
+            | Error::UnknownKey { .. }
+            | Error::MissingKey { .. }
+            | Error::InvalidValue { .. }
+            | Error::UnknownParameter { .. }
+            | Error::Signal { .. }
+            | Error::TooLarge { .. }
+            | Error::Malformed { .. }
+            | Error::InvalidSetting { .. } => ErrorClass::BadInput,
+            Error::Diverged { .. }
+            | Error::TimeConstant { .. }
+            | Error::Analysis { .. }
+            | Error::StrategyFailed { .. }
+            | Error::Optimizer(_) => ErrorClass::RunFailed,
+            Error::Stepping(core) => core_class(core),
+        }
+    }
+}
+
+/// The class of a core error: a divergence or a used-up step budget is a run that failed; a bad
+/// setting, port, length or a step backwards is bad input.
+pub fn core_class(e: &CoreError) -> ErrorClass {
+    match e {
+        CoreError::Diverged { .. } | CoreError::StepBudget { .. } => ErrorClass::RunFailed,
+        CoreError::InvalidSetting { .. }
+        | CoreError::NoSuchPort { .. }
+        | CoreError::Length { .. }
+        | CoreError::Backwards { .. } => ErrorClass::BadInput,
+    }
+}
+
+/// The known name closest to one that is not known, printed as ", did you mean `name`?".
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Suggestion(pub String);
+
+impl std::fmt::Display for Suggestion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, ", did you mean `{}`?", self.0)
+    }
+}
+
+/// An optional [`Suggestion`] in a message: nothing when there is none.
+struct Hint<'a>(&'a Option<Suggestion>);
+
+impl std::fmt::Display for Hint<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.0 {
+            Some(s) => s.fmt(f),
+            None => Ok(()),
+        }
+    }
+}
+
 impl From<CoreError> for Error {
     fn from(e: CoreError) -> Self {
         match e {
@@ -188,8 +262,9 @@ impl From<CoreError> for Error {
 /// Short for `std::result::Result<T, steerfeel::Error>`.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
-/// The closest candidate to `word` by edit distance, as ", did you mean `x`?" (empty if none is close).
-pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+/// The closest candidate to `word` by edit distance, if one is close (at most 3 edits, or a
+/// third of the word's length).
+pub(crate) fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<Suggestion> {
     let mut best: Option<(usize, &str)> = None;
     for c in candidates {
         let d = levenshtein(word, c);
@@ -197,10 +272,13 @@ pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = 
             best = Some((d, c));
         }
     }
-    match best {
-        Some((d, c)) if d <= 3.max(word.len() / 3) => format!(", did you mean `{c}`?"),
-        _ => String::new(),
-    }
+    best.filter(|&(d, _)| d <= 3.max(word.len() / 3))
+        .map(|(_, c)| Suggestion(c.to_string()))
+}
+
+/// [`closest`] as the tail of a message: ", did you mean `x`?", or nothing.
+pub(crate) fn did_you_mean<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    Hint(&closest(word, candidates)).to_string()
 }
 
 fn levenshtein(a: &str, b: &str) -> usize {

@@ -15,7 +15,7 @@ pub(crate) mod friction;
 pub(crate) mod read;
 pub(crate) mod write;
 
-use crate::error::{did_you_mean, Error, Result};
+use crate::error::{closest, Error, Result};
 
 /// What a key admits, with its unit: "a finite number > 0 (kg m^2)".
 pub(crate) fn describe(constraint: Constraint, unit: &str) -> String {
@@ -198,7 +198,7 @@ impl Parameters {
         let all = Self::paths();
         Error::UnknownParameter {
             path: path.to_string(),
-            hint: did_you_mean(path, all.iter().map(String::as_str)),
+            hint: closest(path, all.iter().map(String::as_str)),
         }
     }
 

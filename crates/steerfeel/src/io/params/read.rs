@@ -5,7 +5,7 @@ use steerfeel_core::{Section, SystemKind};
 
 use super::friction::{law_path, split_law};
 use super::{all_sections, describe, Parameters, LUGRE_SECTION, SYSTEMS};
-use crate::error::{did_you_mean, Error, Result};
+use crate::error::{closest, Error, Result};
 
 impl Parameters {
     /// Parses and validates parameter TOML; `file` names the source in error messages.
@@ -128,7 +128,7 @@ pub(crate) fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<I
     Error::UnknownKey {
         file: file.into(),
         key: key.into(),
-        hint: did_you_mean(key.rsplit('.').next().unwrap_or(key), candidates),
+        hint: closest(key.rsplit('.').next().unwrap_or(key), candidates),
     }
 }
 
