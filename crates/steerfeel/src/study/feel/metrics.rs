@@ -8,6 +8,8 @@
 
 use std::ops::Range;
 
+use rustfft::num_complex::Complex;
+use rustfft::FftPlanner;
 use serde::Serialize;
 use steerfeel_core::Num;
 
@@ -551,54 +553,21 @@ fn pearson(x: &[f64], y: &[f64], lag: isize) -> f64 {
     }
 }
 
-/// c(lag) = sum_k x_k y_{k+lag} for |lag| < len, by FFT (zero-padded, so not circular).
+/// c(lag) = sum_k x_k y_{k+lag} for |lag| < len, by FFT (rustfft; zero-padded, so not circular).
 fn cross_correlation(x: &[f64], y: &[f64]) -> impl Fn(isize) -> f64 {
     let m = (2 * x.len()).next_power_of_two();
-    let padded = |s: &[f64]| {
-        let mut re = s.to_vec();
-        re.resize(m, 0.0);
-        let mut im = vec![0.0; m];
-        fft(&mut re, &mut im);
-        (re, im)
+    let mut planner = FftPlanner::<f64>::new();
+    let (forward, inverse) = (planner.plan_fft_forward(m), planner.plan_fft_inverse(m));
+    let spectrum = |s: &[f64]| {
+        let mut v: Vec<Complex<f64>> = s.iter().map(|&re| Complex::new(re, 0.0)).collect();
+        v.resize(m, Complex::new(0.0, 0.0));
+        forward.process(&mut v);
+        v
     };
-    let ((xr, xi), (yr, yi)) = (padded(x), padded(y));
-    // C = conj(X) Y; c = ifft(C) = conj(fft(conj(C))) / m, whose real part is re(fft(conj(C))) / m.
-    let mut re: Vec<f64> = (0..m).map(|k| xr[k] * yr[k] + xi[k] * yi[k]).collect();
-    let mut im: Vec<f64> = (0..m).map(|k| -(xr[k] * yi[k] - xi[k] * yr[k])).collect();
-    fft(&mut re, &mut im);
-    move |lag: isize| re[lag.rem_euclid(m as isize) as usize] / m as f64
-}
-
-/// In-place radix-2 forward FFT, X_k = sum_j x_j exp(-2 pi i j k / n); n a power of two.
-fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        for k in 0..len / 2 {
-            let (wi, wr) = (-2.0 * std::f64::consts::PI * k as f64 / len as f64).sin_cos();
-            for a in (k..n).step_by(len) {
-                let b = a + len / 2;
-                let (tr, ti) = (re[b] * wr - im[b] * wi, re[b] * wi + im[b] * wr);
-                (re[b], im[b]) = (re[a] - tr, im[a] - ti);
-                re[a] += tr;
-                im[a] += ti;
-            }
-        }
-        len <<= 1;
-    }
+    // C = conj(X) Y; c = ifft(C), rustfft's inverse transform being unnormalised (a factor m).
+    let mut c: Vec<Complex<f64>> = spectrum(x).iter().zip(&spectrum(y)).map(|(a, b)| a.conj() * b).collect();
+    inverse.process(&mut c);
+    move |lag: isize| c[lag.rem_euclid(m as isize) as usize].re / m as f64
 }
 
 #[cfg(test)]
@@ -866,6 +835,27 @@ mod tests {
         close("rms", same.rms, 0.01, 1e-9);
         close("max", same.max, 0.01, 1e-9);
         assert!(same.delay.abs() < 1e-6, "{same:?}");
+    }
+
+    /// The FFT's cross-correlation against the direct sum at every lag, on 37 samples of an
+    /// irregular signal (not a power of two, so the zero padding matters): equal to 1e-12 of the
+    /// largest |c|, rounding of a 128-point transform.
+    #[test]
+    fn cross_correlation_is_the_direct_sum() {
+        let x: Vec<f64> = (0..37).map(|k| (0.7 * k as f64).sin() + 0.1 * (k % 5) as f64).collect();
+        let y: Vec<f64> = (0..37).map(|k| (1.3 * k as f64).cos() - 0.05 * k as f64).collect();
+        let c = cross_correlation(&x, &y);
+        let n = x.len() as isize;
+        let direct = |lag: isize| -> f64 {
+            (0..n)
+                .filter(|&k| (0..n).contains(&(k + lag)))
+                .map(|k| x[k as usize] * y[(k + lag) as usize])
+                .sum()
+        };
+        let scale = (-n + 1..n).map(|l| direct(l).abs()).fold(0.0, f64::max);
+        for lag in -n + 1..n {
+            assert!((c(lag) - direct(lag)).abs() <= 1e-12 * scale, "lag {lag}: {} vs {}", c(lag), direct(lag));
+        }
     }
 
     #[test]
