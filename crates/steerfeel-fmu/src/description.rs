@@ -12,7 +12,7 @@ use fmi::schema::fmi3::{
 };
 use fmi_export::fmi3::ModelLoggingCategory;
 
-use crate::model::LogCategory;
+use crate::log::LogCategory;
 use crate::units::{unit_definition, UNITS};
 use crate::variables::{Layout, Role, Variable, VariableType};
 

@@ -24,6 +24,7 @@
 
 pub mod description;
 pub mod export;
+pub mod log;
 pub mod model;
 pub mod params;
 pub mod units;
