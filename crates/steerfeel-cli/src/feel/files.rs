@@ -3,9 +3,9 @@
 //! named with its SI unit) and, with a sweep, `latency_sweep.csv` (one row per latency).
 
 use anyhow::Result;
-use steerfeel::feel::{CarHistory, RackTracking, SbwComparison};
+use steerfeel::feel::{comparison_rows, largest_difference, CarHistory, RackTracking, SbwComparison};
 
-use super::{comparison_rows, largest_difference, FeelOutcome};
+use super::FeelOutcome;
 use crate::output::Csv;
 
 /// The JSON report.

@@ -12,8 +12,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use steerfeel::feel::{
-    latency_periods, latency_sweep, run_feel, Differences, FeelConfig, FeelReport, Figures, Manoeuvre, ManoeuvrePlan,
-    SbwComparison,
+    latency_periods, latency_sweep, run_feel, FeelConfig, FeelReport, Manoeuvre, ManoeuvrePlan, SbwComparison,
 };
 use steerfeel::{CarParams, HwaStrategy, Num, Sampling};
 
@@ -22,9 +21,6 @@ use crate::output::{check_output_dir, check_output_files, write_all_atomic};
 use crate::params::{CarArg, ParamsArg};
 use crate::solver::{HintDivergence as _, SolverArgs};
 use crate::{figures, plot, BadInput};
-
-/// A figure whose |difference| exceeds this is marked in the table and the sweep [%].
-pub const MARKED_DIFFERENCE_PCT: f64 = 10.0;
 
 /// `--manoeuvre weave|transition|parking`.
 fn manoeuvre_parser() -> impl TypedValueParser<Value = Manoeuvre> {
@@ -223,207 +219,6 @@ pub fn run(args: &FeelArgs) -> Result<()> {
     Ok(())
 }
 
-/// The rows of one figure table: each figure's EPS value, SBW value and difference.
-#[allow(clippy::type_complexity)]
-fn rows_of<F, D>(
-    table: &[(&'static str, &'static str, fn(&F) -> Option<f64>, fn(&D) -> Option<f64>)],
-    eps: &F,
-    sbw: Option<&F>,
-    difference: Option<&D>,
-) -> Vec<FigureRow> {
-    table
-        .iter()
-        .map(|&(name, unit, value, diff)| FigureRow {
-            name,
-            unit,
-            eps: value(eps),
-            sbw: sbw.and_then(value),
-            difference: difference.and_then(diff),
-        })
-        .collect()
-}
-
-/// One figure of a car: its name (the JSON key), unit, each car's value and their difference.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FigureRow {
-    /// The JSON key.
-    pub name: &'static str,
-    /// The SI unit.
-    pub unit: &'static str,
-    /// The EPS car's value (`None` where the figure does not exist).
-    pub eps: Option<f64>,
-    /// The SBW car's value (`None` where it does not exist or the loop lost stability).
-    pub sbw: Option<f64>,
-    /// 100 (sbw - eps) / |eps| [%] (`None` below the figure's floor, or without the SBW's).
-    pub difference: Option<f64>,
-}
-
-impl FigureRow {
-    /// Whether |difference| exceeds [`MARKED_DIFFERENCE_PCT`].
-    pub fn marked(&self) -> bool {
-        self.difference.is_some_and(|d| d.abs() > MARKED_DIFFERENCE_PCT)
-    }
-}
-
-/// The figures of a manoeuvre, in the order of the JSON, each with its values.
-pub fn figure_rows(eps: &Figures, sbw: Option<&Figures>, difference: Option<&Differences>) -> Vec<FigureRow> {
-    use steerfeel::feel::{FigureDifferences as WD, SweepDifferences as SD, SweepFigures as SF, WeaveFigures as WF};
-    type Weave = (
-        &'static str,
-        &'static str,
-        fn(&WF) -> Option<f64>,
-        fn(&WD) -> Option<f64>,
-    );
-    type Sweep = (
-        &'static str,
-        &'static str,
-        fn(&SF) -> Option<f64>,
-        fn(&SD) -> Option<f64>,
-    );
-    const GRADIENT: &str = "N m/(m/s^2)";
-    let weave: [Weave; 12] = [
-        ("torque_at_0g", "N m", |f| Some(f.torque_at_0g), |d| d.torque_at_0g),
-        (
-            "torque_dead_band",
-            "N m",
-            |f| Some(f.torque_dead_band),
-            |d| d.torque_dead_band,
-        ),
-        (
-            "torque_gradient_0g",
-            GRADIENT,
-            |f| Some(f.torque_gradient_0g),
-            |d| d.torque_gradient_0g,
-        ),
-        (
-            "torque_gradient_01g",
-            GRADIENT,
-            |f| f.torque_gradient_01g,
-            |d| d.torque_gradient_01g,
-        ),
-        (
-            "lateral_acceleration_at_0nm",
-            "m/s^2",
-            |f| Some(f.lateral_acceleration_at_0nm),
-            |d| d.lateral_acceleration_at_0nm,
-        ),
-        (
-            "steering_stiffness",
-            "N m/rad",
-            |f| Some(f.steering_stiffness),
-            |d| d.steering_stiffness,
-        ),
-        (
-            "torque_hysteresis",
-            "N m",
-            |f| Some(f.torque_hysteresis),
-            |d| d.torque_hysteresis,
-        ),
-        (
-            "angle_hysteresis",
-            "rad",
-            |f| Some(f.angle_hysteresis),
-            |d| d.angle_hysteresis,
-        ),
-        (
-            "friction_torque",
-            "N m",
-            |f| Some(f.friction_torque),
-            |d| d.friction_torque,
-        ),
-        (
-            "peak_lateral_acceleration",
-            "m/s^2",
-            |f| Some(f.peak_lateral_acceleration),
-            |d| d.peak_lateral_acceleration,
-        ),
-        (
-            "peak_steering_wheel_torque",
-            "N m",
-            |f| Some(f.peak_steering_wheel_torque),
-            |d| d.peak_steering_wheel_torque,
-        ),
-        (
-            "peak_steering_wheel_angle",
-            "rad",
-            |f| Some(f.peak_steering_wheel_angle),
-            |d| d.peak_steering_wheel_angle,
-        ),
-    ];
-    let sweep: [Sweep; 5] = [
-        (
-            "peak_steering_wheel_torque",
-            "N m",
-            |f| Some(f.peak_steering_wheel_torque),
-            |d| d.peak_steering_wheel_torque,
-        ),
-        (
-            "peak_steering_wheel_angle",
-            "rad",
-            |f| Some(f.peak_steering_wheel_angle),
-            |d| d.peak_steering_wheel_angle,
-        ),
-        (
-            "peak_lateral_acceleration",
-            "m/s^2",
-            |f| Some(f.peak_lateral_acceleration),
-            |d| d.peak_lateral_acceleration,
-        ),
-        (
-            "torque_gradient",
-            GRADIENT,
-            |f| f.torque_gradient,
-            |d| d.torque_gradient,
-        ),
-        (
-            "steering_stiffness",
-            "N m/rad",
-            |f| Some(f.steering_stiffness),
-            |d| d.steering_stiffness,
-        ),
-    ];
-    match eps {
-        Figures::Weave(e) => {
-            let s = match sbw {
-                Some(Figures::Weave(s)) => Some(s),
-                _ => None,
-            };
-            let d = match difference {
-                Some(Differences::Weave(d)) => Some(d),
-                _ => None,
-            };
-            rows_of(&weave, e, s, d)
-        }
-        Figures::Sweep(e) => {
-            let s = match sbw {
-                Some(Figures::Sweep(s)) => Some(s),
-                _ => None,
-            };
-            let d = match difference {
-                Some(Differences::Sweep(d)) => Some(d),
-                _ => None,
-            };
-            rows_of(&sweep, e, s, d)
-        }
-    }
-}
-
-/// The rows of one SBW comparison against the EPS car's figures.
-pub fn comparison_rows(eps: &Figures, sbw: &SbwComparison) -> Vec<FigureRow> {
-    figure_rows(eps, sbw.sbw.as_ref(), sbw.difference_pct.as_ref())
-}
-
-/// The figure with the largest |difference| of `rows`, and that difference [%].
-pub fn largest_difference(rows: &[FigureRow]) -> Option<(&'static str, f64)> {
-    rows.iter().filter_map(|r| r.difference.map(|d| (r.name, d))).fold(
-        None,
-        |best: Option<(&'static str, f64)>, (name, d)| match best {
-            Some((_, b)) if b.abs() >= d.abs() => best,
-            _ => Some((name, d)),
-        },
-    )
-}
-
 #[cfg(test)]
 mod tests {
     use steerfeel::embedded_car_params;
@@ -445,25 +240,5 @@ mod tests {
         assert!(message(&[-1.0]).contains("a latency >= 0 s"), "{}", message(&[-1.0]));
         assert!(message(&[10.0, 5.0]).contains("expected increasing latencies"));
         assert!(message(&[5.0, 5.0]).contains("each once"));
-    }
-
-    #[test]
-    fn the_largest_difference_is_by_magnitude_whatever_its_sign() {
-        let row = |name, difference| FigureRow {
-            name,
-            unit: "N m",
-            eps: Some(1.0),
-            sbw: Some(1.0),
-            difference,
-        };
-        let rows = [
-            row("a", Some(3.0)),
-            row("b", Some(-12.0)),
-            row("c", None),
-            row("d", Some(11.0)),
-        ];
-        assert_eq!(largest_difference(&rows), Some(("b", -12.0)));
-        assert!(rows[1].marked() && rows[3].marked() && !rows[0].marked() && !rows[2].marked());
-        assert_eq!(largest_difference(&rows[2..3]), None);
     }
 }

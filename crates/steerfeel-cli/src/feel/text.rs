@@ -4,10 +4,13 @@
 
 use std::fmt::Write as _;
 
-use steerfeel::feel::{Manoeuvre, RackTracking, SbwComparison, Stability};
+use steerfeel::feel::{
+    comparison_rows, largest_difference, FigureRow, Manoeuvre, RackTracking, SbwComparison, Stability,
+    MARKED_DIFFERENCE_PCT,
+};
 use steerfeel::Num;
 
-use super::{comparison_rows, largest_difference, FeelOutcome, FigureRow, MARKED_DIFFERENCE_PCT};
+use super::FeelOutcome;
 
 /// `v` with 4 significant digits (an exponent outside [1e-3, 1e5)).
 fn sig(v: f64) -> String {

@@ -3,10 +3,9 @@
 //! histories of both cars, and with a sweep the |difference| of the main figures against the
 //! bus latency, the latencies where the loop lost stability marked.
 
-use steerfeel::feel::{CarHistory, FeelReport, Manoeuvre, SbwComparison};
+use steerfeel::feel::{comparison_rows, CarHistory, FeelReport, Manoeuvre, SbwComparison, MARKED_DIFFERENCE_PCT};
 
 use super::{Figure, Panel, Role, Series, XAxis};
-use crate::feel::{comparison_rows, MARKED_DIFFERENCE_PCT};
 
 /// Steering wheel torque against steering wheel angle.
 pub const TORQUE_ANGLE: &str = "torque_angle";

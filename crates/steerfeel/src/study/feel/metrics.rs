@@ -565,7 +565,11 @@ fn cross_correlation(x: &[f64], y: &[f64]) -> impl Fn(isize) -> f64 {
         v
     };
     // C = conj(X) Y; c = ifft(C), rustfft's inverse transform being unnormalised (a factor m).
-    let mut c: Vec<Complex<f64>> = spectrum(x).iter().zip(&spectrum(y)).map(|(a, b)| a.conj() * b).collect();
+    let mut c: Vec<Complex<f64>> = spectrum(x)
+        .iter()
+        .zip(&spectrum(y))
+        .map(|(a, b)| a.conj() * b)
+        .collect();
     inverse.process(&mut c);
     move |lag: isize| c[lag.rem_euclid(m as isize) as usize].re / m as f64
 }
@@ -854,7 +858,12 @@ mod tests {
         };
         let scale = (-n + 1..n).map(|l| direct(l).abs()).fold(0.0, f64::max);
         for lag in -n + 1..n {
-            assert!((c(lag) - direct(lag)).abs() <= 1e-12 * scale, "lag {lag}: {} vs {}", c(lag), direct(lag));
+            assert!(
+                (c(lag) - direct(lag)).abs() <= 1e-12 * scale,
+                "lag {lag}: {} vs {}",
+                c(lag),
+                direct(lag)
+            );
         }
     }
 
