@@ -122,4 +122,8 @@ pub mod scaling {
         Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor, FactorIndices, FactorSweep, Outcome, PointResult,
         PointRow, PredictionAccuracy, Range, Ratio, SaltelliOutputs, Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
     };
+    /// The `study.json` format of a study's folder.
+    pub use crate::study::scaling::{
+        parse_study_json, study_json, BootstrapSettings, Settings, Study, StudyKind, FORMAT, STUDY_JSON,
+    };
 }

@@ -5,11 +5,10 @@
 //! `indices` (the indices of a study folder again).
 //!
 //! Every run writes into `--out DIR`: `points.csv` ([`points`]), `study.json` (the study,
-//! [`manifest`], and its summary, [`report`]); a whole sweep also `scaling_sweep.{svg,png}`, a
+//! the library's [`steerfeel::scaling::Study`], and its summary, [`report`]); a whole sweep also `scaling_sweep.{svg,png}`, a
 //! whole design `indices.csv`, `indices.json` and `sobol_indices.{svg,png}`. Every input is
 //! checked before the first simulation (exit code 2).
 
-mod manifest;
 mod page;
 mod points;
 mod predict;
@@ -19,7 +18,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use steerfeel::scaling::{
-    merge_shards, run_design, study_indices, Bootstrap, Design, Factor, Range, Shard, SobolIndices,
+    merge_shards, parse_study_json, run_design, study_indices, study_json, Bootstrap, Design, Factor, Range, Shard,
+    SobolIndices, Study, StudyKind, STUDY_JSON,
 };
 use steerfeel::{Parameters, ScalingConfig};
 
@@ -29,7 +29,6 @@ use crate::progress::{GlobalOptions, StudyBar};
 use crate::search::SearchArgs;
 use crate::solver::divergence_hint;
 use crate::{figures, plot, BadInput};
-use manifest::Study;
 
 /// Options of `steerfeel scaling`.
 #[derive(Debug, clap::Args)]
@@ -383,12 +382,9 @@ fn write_outputs(
         &dir.join("points.csv"),
         &steerfeel::scaling::points_csv(design, results)?,
     )?;
-    let doc = serde_json::json!({
-        "study": study,
-        "summary": report::summary_json(design, results, indices),
-    });
-    write_atomic(&dir.join("study.json"), serde_json::to_string_pretty(&doc)?.as_bytes())?;
-    if study.shard != Shard::WHOLE.to_string() {
+    let text = study_json(study, &report::summary_json(design, results, indices))?;
+    write_atomic(&dir.join(STUDY_JSON), text.as_bytes())?;
+    if study.shard != Shard::WHOLE {
         return Ok(());
     }
     write_pages(dir, study, design, results, indices)
@@ -465,7 +461,7 @@ struct Folder {
 
 /// Reads `dir/study.json`.
 fn read_study(dir: &Path) -> Result<Study> {
-    let path = dir.join("study.json");
+    let path = dir.join(STUDY_JSON);
     let text = std::fs::read_to_string(&path).map_err(|e| {
         BadInput(format!(
             "{}: cannot read ({e}); is {} the --out of a scaling run?",
@@ -473,22 +469,7 @@ fn read_study(dir: &Path) -> Result<Study> {
             dir.display()
         ))
     })?;
-    #[derive(serde::Deserialize)]
-    struct Doc {
-        study: Study,
-    }
-    let doc: Doc = serde_json::from_str(&text)
-        .map_err(|e| BadInput(format!("{}: not a scaling study.json: {e}", path.display())))?;
-    if doc.study.format != manifest::FORMAT {
-        return Err(BadInput(format!(
-            "{}: format `{}`, expected `{}`",
-            path.display(),
-            doc.study.format,
-            manifest::FORMAT
-        ))
-        .into());
-    }
-    Ok(doc.study)
+    Ok(parse_study_json(&text, &path.display().to_string())?)
 }
 
 /// Runs `steerfeel scaling merge`.
@@ -501,7 +482,7 @@ fn merge(args: &MergeArgs) -> Result<()> {
     }
     let first = studies[0].1.clone();
     for (dir, study, _) in &studies[1..] {
-        if study.identity() != first.identity() {
+        if !study.same_study(&first) {
             return Err(BadInput(format!(
                 "{} and {} hold shards of different studies (design, ranges, settings or parameters differ)",
                 args.shards[0].display(),
@@ -517,7 +498,7 @@ fn merge(args: &MergeArgs) -> Result<()> {
     let mut shards = Vec::new();
     let mut given: Vec<Option<Vec<f64>>> = vec![None; first.design_points];
     for (dir, study, rows) in &studies {
-        let shard = study.shard()?;
+        let shard = study.shard;
         for row in rows {
             if let Some(slot) = given.get_mut(row.index) {
                 *slot = Some(row.values.clone());
@@ -530,22 +511,22 @@ fn merge(args: &MergeArgs) -> Result<()> {
         .map(|(shard, _, rows)| (*shard, rows.iter().map(|r| r.result.clone()).collect()))
         .collect();
     let results = merge_shards(first.design_points, parts).context("merge")?;
-    let values = (first.kind == "given").then(|| given.into_iter().flatten().collect());
+    let values = (first.kind == StudyKind::Given).then(|| given.into_iter().flatten().collect());
     let design = first.design(&base, values)?;
     for (_, dir, rows) in &shards {
         points::check_against(rows, &design, &dir.join("points.csv"))?;
     }
     let rebuilt = Study {
-        shard: Shard::WHOLE.to_string(),
+        shard: Shard::WHOLE,
         bootstrap: first.bootstrap.map(|_| bootstrap.into()),
         ..first.clone()
     };
-    let described = Study::new(&design, &base, "", &config_of(&first)?, None, Shard::WHOLE);
+    let described = Study::new(&design, &base, "", &first.settings.config()?, None, Shard::WHOLE);
     let same = Study {
         bootstrap: rebuilt.bootstrap,
         ..described
     };
-    if rebuilt.identity() != same.identity() {
+    if !rebuilt.same_study(&same) {
         return Err(BadInput("the shards' study.json does not describe their points".into()).into());
     }
     let folder = Folder {
@@ -573,26 +554,13 @@ fn merge(args: &MergeArgs) -> Result<()> {
     )
 }
 
-/// The search configuration a study records.
-fn config_of(study: &Study) -> Result<ScalingConfig> {
-    let s = &study.settings;
-    Ok(ScalingConfig {
-        solver: s.solver()?,
-        sample_interval: s.sample,
-        tau_fraction: s.tau_fraction,
-        tolerance: s.refine_tol,
-        horizon: s.horizon,
-        criterion_pct: s.criterion_pct,
-    })
-}
-
 /// Runs `steerfeel scaling indices`.
 fn indices(args: &IndicesArgs) -> Result<()> {
     let study = read_study(&args.dir)?;
     let bootstrap = args
         .bootstrap
         .bootstrap(study.bootstrap.map_or(Bootstrap::default(), Into::into))?;
-    if study.shard()? != Shard::WHOLE {
+    if study.shard != Shard::WHOLE {
         return Err(BadInput(format!(
             "{} holds shard {} only: merge the shards first",
             args.dir.display(),
@@ -603,7 +571,7 @@ fn indices(args: &IndicesArgs) -> Result<()> {
     let path = args.dir.join("points.csv");
     let rows = points::read(&path, &study.factors)?;
     let base = study.base()?;
-    let values = (study.kind == "given").then(|| rows.iter().map(|r| r.values.clone()).collect());
+    let values = (study.kind == StudyKind::Given).then(|| rows.iter().map(|r| r.values.clone()).collect());
     let design = study.design(&base, values)?;
     points::check_against(&rows, &design, &path)?;
     let results: Vec<_> = rows.into_iter().map(|r| r.result).collect();

@@ -4,10 +4,9 @@
 
 use std::fmt::Write as _;
 
-use steerfeel::scaling::{prediction_accuracy, Design, PointResult, SobolIndices};
+use steerfeel::scaling::{prediction_accuracy, Design, PointResult, Settings, SobolIndices, Study};
 use steerfeel::Parameters;
 
-use super::manifest::Study;
 use super::report::text;
 use crate::figures::Figure;
 use crate::html::{escape, figures_section, parameters_section, STYLE};
@@ -108,7 +107,7 @@ pub fn study_html(page: &StudyPage<'_>) -> String {
 }
 
 /// The solver and its step or tolerances, as a user would write them.
-fn solver_text(st: &super::manifest::Settings) -> String {
+fn solver_text(st: &Settings) -> String {
     match (st.dt, st.rtol, st.atol) {
         (Some(dt), _, _) => format!("{} (dt {dt} s)", st.solver),
         (_, Some(rtol), Some(atol)) => format!("{} (rtol {rtol}, atol {atol})", st.solver),
