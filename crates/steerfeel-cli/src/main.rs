@@ -235,7 +235,7 @@ mod exit_code_tests {
             ),
             (
                 Error::InvalidValue {
-                    file: text(),
+                    file: steerfeel::ValueOrigin::SetByPath,
                     key: text(),
                     value: text(),
                     expected: text(),

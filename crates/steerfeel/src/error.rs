@@ -47,8 +47,8 @@ pub enum Error {
     /// A parameter has a value outside what the physics allows.
     #[error("{file}: key `{key}` = {value}: expected {expected}")]
     InvalidValue {
-        /// The file.
-        file: String,
+        /// Where the value came from: a file, or set by its path.
+        file: ValueOrigin,
         /// The full dotted key.
         key: String,
         /// The value as written.
@@ -159,6 +159,37 @@ pub enum Error {
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),
+}
+
+/// Where a parameter's value came from, as an error names it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum ValueOrigin {
+    /// Read from this file (or a description such as `<embedded params/paper.toml>`).
+    File(String),
+    /// Set by its dotted path in code ([`crate::Parameters::set`]: a `--set`, Python, a study's
+    /// base set), not read from a file.
+    SetByPath,
+}
+
+impl std::fmt::Display for ValueOrigin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ValueOrigin::File(file) => f.write_str(file),
+            ValueOrigin::SetByPath => f.write_str("set by path"),
+        }
+    }
+}
+
+impl From<&str> for ValueOrigin {
+    fn from(file: &str) -> Self {
+        ValueOrigin::File(file.into())
+    }
+}
+
+impl From<String> for ValueOrigin {
+    fn from(file: String) -> Self {
+        ValueOrigin::File(file)
+    }
 }
 
 /// What kind of failure an error is: the one classification that the command line's exit codes

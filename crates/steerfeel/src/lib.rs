@@ -86,7 +86,7 @@ mod io;
 mod run;
 mod study;
 
-pub use error::{core_class, Error, ErrorClass, Result, Suggestion};
+pub use error::{core_class, Error, ErrorClass, Result, Suggestion, ValueOrigin};
 pub use input::{Inputs, Signal, Table};
 pub use io::{
     car_params_from_toml_str, car_params_toml, embedded_car_params, number_text, read_car_params, NumberText,

@@ -225,7 +225,7 @@ impl Parameters {
         let spec = Self::spec(path)?;
         if !spec.constraint.admits(value) {
             return Err(Error::InvalidValue {
-                file: "<set>".into(),
+                file: crate::error::ValueOrigin::SetByPath,
                 key: path.into(),
                 value: value.to_string(),
                 expected: describe(spec.constraint, spec.unit),

@@ -55,7 +55,7 @@ pub(super) type Weighted = Vec<(Target, f64)>;
 
 pub(super) fn bad(file: &str, key: String, value: String, expected: &str) -> Error {
     Error::InvalidValue {
-        file: file.to_string(),
+        file: file.into(),
         key,
         value,
         expected: expected.to_string(),
