@@ -394,7 +394,7 @@ fn params_car_prints_the_documented_default_car_file() {
     let o = steerfeel(&["params", "--car", file.to_str().unwrap()]);
     assert!(o.status.success(), "{}", stderr(&o));
     let printed = steerfeel::car_params_from_toml_str(&String::from_utf8(o.stdout).unwrap(), "stdout").unwrap();
-    assert_eq!(printed.bus.latency, 3.0);
+    assert_eq!(printed.bus.latency, 3);
     let o = steerfeel(&["params", "--car", "--params", "params/paper.toml"]);
     assert_eq!(o.status.code(), Some(2), "one file at a time");
 }

@@ -67,8 +67,15 @@ pub trait Section {
     fn fields(&self) -> &'static [FieldSpec];
     /// The value of `key`, if the section has it.
     fn get(&self, key: &str) -> Option<f64>;
-    /// A mutable reference to the value of `key`, if the section has it.
+    /// A mutable reference to the value of `key`, if the section has it (and stores it as an
+    /// `f64`).
     fn get_mut(&mut self, key: &str) -> Option<&mut f64>;
+    /// Sets `key` to `value`, already checked against the key's constraint; `None` if the
+    /// section has no such key. A section that stores a key as a whole number converts here.
+    fn set(&mut self, key: &str, value: f64) -> Option<()> {
+        *self.get_mut(key)? = value;
+        Some(())
+    }
 }
 
 macro_rules! section {

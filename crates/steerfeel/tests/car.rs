@@ -279,7 +279,7 @@ fn a_latency_that_destabilises_the_loop_is_reported_with_its_time_not_written_as
     // the bus in the emulation; 10 ms each way turns the delayed rack force into negative
     // damping, and the oscillation grows until the rack leaves its target.
     let (p, mut car, plan) = weave();
-    car.bus.latency = 10.0;
+    car.bus.latency = 10;
     let (h, outcome) = run_sbw_car(&p, &car, &plan, &SbwOptions::default()).unwrap();
     let LoopOutcome::Unstable { time, reason } = outcome else {
         panic!("10 ms destabilises the default loop");
@@ -334,7 +334,7 @@ fn a_bounded_oscillation_from_latency_is_reported_as_unstable_too() {
     // steering wheel torque no longer repeats with the weave's 5 s period. A settled loop repeats
     // it to 0.02 % (zero latency); this one changes by more than OSCILLATION_LIMIT of its RMS.
     let (p, mut car, plan) = weave();
-    car.bus.latency = 8.0;
+    car.bus.latency = 8;
     let (_, outcome) = run_sbw_car(&p, &car, &plan, &SbwOptions::default()).unwrap();
     let LoopOutcome::Unstable { reason, .. } = outcome else {
         panic!("8 ms leaves a sustained oscillation");
@@ -343,4 +343,39 @@ fn a_bounded_oscillation_from_latency_is_reported_as_unstable_too() {
         reason.contains("does not repeat with the target's 5 s period"),
         "{reason}"
     );
+}
+
+/// The bus's counts are whole numbers, stored as such: the file may write them `3` or `3.0`,
+/// the written file keeps the `3.0` form it always had, and a fraction or a latency beyond what a
+/// link holds is refused.
+#[test]
+fn the_bus_counts_read_as_whole_numbers_in_either_spelling() {
+    let embedded = steerfeel::EMBEDDED_CAR_TOML;
+    let with = |latency: &str, seed: &str| {
+        let text = embedded
+            .lines()
+            .map(|l| match l.split('=').next().map(str::trim) {
+                Some("latency") => format!("latency = {latency}"),
+                Some("loss_seed") => format!("loss_seed = {seed}"),
+                _ => l.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        steerfeel::car_params_from_toml_str(&text, "test.toml")
+    };
+    for (latency, seed) in [("3", "42"), ("3.0", "42.0")] {
+        let car = with(latency, seed).unwrap();
+        assert_eq!((car.bus.latency, car.bus.loss_seed), (3, 42), "{latency}, {seed}");
+        let written = steerfeel::car_params_toml(&car);
+        assert!(written.contains("latency              = 3.0 "), "{written}");
+        assert!(written.contains("loss_seed            = 42.0 "), "{written}");
+    }
+    assert!(with("2.5", "1")
+        .unwrap_err()
+        .to_string()
+        .contains("a whole number >= 0"));
+    assert!(with("1001", "1")
+        .unwrap_err()
+        .to_string()
+        .contains("at most 1000 periods"));
 }

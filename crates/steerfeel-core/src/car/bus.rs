@@ -2,11 +2,8 @@
 //! sender, quantised, delayed by a whole number of periods, lost at random (the receiver holds
 //! the last value it had). No allocation: the frames in flight live in a fixed ring.
 
-use crate::car::params::Bus;
+use crate::car::params::{Bus, MAX_LATENCY};
 use crate::math;
-
-/// The longest latency a link holds [periods of its sender].
-pub const MAX_LATENCY: usize = 1000;
 
 /// Frames in flight at most: those sent in the last `MAX_LATENCY` periods, and the one sent now.
 const CAPACITY: usize = MAX_LATENCY + 1;
@@ -38,10 +35,10 @@ impl BusLink {
     /// sequences apart (each link draws its own from the bus's seed).
     pub fn new(bus: &Bus, quantised: bool, stream: u64) -> Self {
         Self {
-            latency: bus.latency as u64,
+            latency: bus.latency,
             resolution: if quantised { bus.angle_resolution } else { 0.0 },
             frame_loss: bus.frame_loss,
-            rng: (bus.loss_seed as u64) ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15),
+            rng: bus.loss_seed ^ stream.wrapping_mul(0x9E37_79B9_7F4A_7C15),
             frames: [Frame::default(); CAPACITY],
             head: 0,
             len: 0,
@@ -114,7 +111,7 @@ impl BusLink {
 mod tests {
     use super::*;
 
-    fn bus(latency: f64, frame_loss: f64) -> Bus {
+    fn bus(latency: u64, frame_loss: f64) -> Bus {
         Bus {
             latency,
             frame_loss,
@@ -124,7 +121,7 @@ mod tests {
 
     #[test]
     fn a_frame_arrives_a_whole_number_of_periods_later() {
-        let mut link = BusLink::new(&bus(3.0, 0.0), false, 0);
+        let mut link = BusLink::new(&bus(3, 0.0), false, 0);
         let h = 1e-3;
         let mut got = [0.0; 8];
         for k in 0..8u64 {
@@ -137,7 +134,7 @@ mod tests {
 
     #[test]
     fn frame_loss_holds_the_last_value_and_loses_the_asked_share() {
-        let mut link = BusLink::new(&bus(0.0, 0.3), false, 7);
+        let mut link = BusLink::new(&bus(0, 0.3), false, 7);
         let h = 1e-3;
         let mut previous = 0.0;
         for k in 0..20_000u64 {

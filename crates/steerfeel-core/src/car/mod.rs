@@ -21,12 +21,12 @@ mod sbw_loop;
 mod sbw_plant;
 
 pub use assist::driver_torque;
-pub use bus::{BusLink, MAX_LATENCY};
+pub use bus::BusLink;
 pub use control::{EmulatedEps, HwaControl, HwaMeasurement, HwaStrategy, RwaCommand, RwaControl, RwaMeasurement};
 pub use end_stopped::EndStopped;
 pub use eps_car::{CarOutputs, EpsCar};
 pub use params::{
-    Assist, Bus, CarParams, CarParamsError, Driver, HwaController, RackForceFeedback, Ratio, RwaController,
+    Assist, Bus, CarParams, CarParamsError, Driver, HwaController, RackForceFeedback, Ratio, RwaController, MAX_LATENCY,
 };
 pub use road::{
     EndStop, RackEndStop, Road, RoadMode, RoadOutputs, RoadParams, ScrubContact, SingleTrack, Standstill, Vehicle,

@@ -41,19 +41,109 @@ section! {
     }
 }
 
-section! {
-    /// The bus between the HWA and the RWA (`[sbw.bus]`): each side sends one frame per period of
-    /// its controller; a frame arrives a whole number of periods later, or is lost (the receiver
-    /// holds the last value it had).
-    Bus {
-        angle_resolution = 0.0, "rad", "q_theta", NonNegative,
-            "Quantisation step of the sampled HWA steering wheel angle; 0 is an ideal sensor";
-        latency = 0.0, "periods", "L", WholeNumber,
-            "Transport delay of every frame, in whole periods of its sender's controller (at most 1000)";
-        frame_loss = 0.0, "-", "p_loss", Fraction,
-            "Probability that a frame is lost";
-        loss_seed = 1.0, "-", "-", WholeNumber,
-            "Seed of the frame-loss sequence (the same seed loses the same frames)";
+/// The longest latency a bus link holds [periods of its sender].
+pub const MAX_LATENCY: usize = 1000;
+
+/// The bus between the HWA and the RWA (`[sbw.bus]`): each side sends one frame per period of
+/// its controller; a frame arrives a whole number of periods later, or is lost (the receiver
+/// holds the last value it had). Written out rather than by `section!`: its counts are whole
+/// numbers, stored as such (the file may write them `3` or `3.0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bus {
+    /// Quantisation step of the sampled HWA steering wheel angle; 0 is an ideal sensor.
+    ///
+    /// Unit: rad. Paper symbol: `q_theta`. Default: `0.0`.
+    pub angle_resolution: f64,
+    /// Transport delay of every frame, in whole periods of its sender's controller (at most
+    /// [`MAX_LATENCY`]).
+    ///
+    /// Unit: periods. Paper symbol: `L`. Default: `0`.
+    pub latency: u64,
+    /// Probability that a frame is lost.
+    ///
+    /// Unit: -. Default: `0.0`.
+    pub frame_loss: f64,
+    /// Seed of the frame-loss sequence (the same seed loses the same frames).
+    ///
+    /// Unit: -. Default: `1`.
+    pub loss_seed: u64,
+}
+
+impl Default for Bus {
+    fn default() -> Self {
+        Self {
+            angle_resolution: 0.0,
+            latency: 0,
+            frame_loss: 0.0,
+            loss_seed: 1,
+        }
+    }
+}
+
+impl Bus {
+    /// The schema of this section: one entry per key, in file order.
+    pub const FIELDS: &'static [FieldSpec] = &[
+        FieldSpec {
+            key: "angle_resolution",
+            unit: "rad",
+            symbol: "q_theta",
+            meaning: "Quantisation step of the sampled HWA steering wheel angle; 0 is an ideal sensor",
+            constraint: Constraint::NonNegative,
+        },
+        FieldSpec {
+            key: "latency",
+            unit: "periods",
+            symbol: "L",
+            meaning: "Transport delay of every frame, in whole periods of its sender's controller (at most 1000)",
+            constraint: Constraint::WholeNumber,
+        },
+        FieldSpec {
+            key: "frame_loss",
+            unit: "-",
+            symbol: "p_loss",
+            meaning: "Probability that a frame is lost",
+            constraint: Constraint::Fraction,
+        },
+        FieldSpec {
+            key: "loss_seed",
+            unit: "-",
+            symbol: "-",
+            meaning: "Seed of the frame-loss sequence (the same seed loses the same frames)",
+            constraint: Constraint::WholeNumber,
+        },
+    ];
+}
+
+impl Section for Bus {
+    fn fields(&self) -> &'static [FieldSpec] {
+        Self::FIELDS
+    }
+    fn get(&self, key: &str) -> Option<f64> {
+        match key {
+            "angle_resolution" => Some(self.angle_resolution),
+            "latency" => Some(self.latency as f64),
+            "frame_loss" => Some(self.frame_loss),
+            "loss_seed" => Some(self.loss_seed as f64),
+            _ => None,
+        }
+    }
+    /// The real-valued keys only: the counts are set by [`Section::set`].
+    fn get_mut(&mut self, key: &str) -> Option<&mut f64> {
+        match key {
+            "angle_resolution" => Some(&mut self.angle_resolution),
+            "frame_loss" => Some(&mut self.frame_loss),
+            _ => None,
+        }
+    }
+    /// A count from a whole number (its [`Constraint::WholeNumber`] checked by the caller: >= 0
+    /// and below 2^53, so the conversion is exact).
+    fn set(&mut self, key: &str, value: f64) -> Option<()> {
+        match key {
+            "latency" => self.latency = value as u64,
+            "loss_seed" => self.loss_seed = value as u64,
+            _ => *self.get_mut(key)? = value,
+        }
+        Some(())
     }
 }
 
@@ -190,10 +280,10 @@ impl CarParams {
                 expected: "a speed greater than sbw.ratio.low_speed",
             });
         }
-        if self.bus.latency > crate::car::bus::MAX_LATENCY as f64 {
+        if self.bus.latency > MAX_LATENCY as u64 {
             return Err(CarParamsError {
                 key: "sbw.bus.latency",
-                value: self.bus.latency,
+                value: self.bus.latency as f64,
                 expected: "at most 1000 periods",
             });
         }

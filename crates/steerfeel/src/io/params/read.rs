@@ -208,7 +208,7 @@ pub(crate) fn read_section(
                 expected,
             });
         }
-        *target.get_mut(key).expect("key in schema") = v;
+        target.set(key, v).expect("key in schema");
     }
     if required {
         for f in fields {

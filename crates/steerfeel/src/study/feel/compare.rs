@@ -258,7 +258,7 @@ fn compare_sbw(
         solver: config.solver,
     };
     let (history, outcome) = run_sbw_car(params, car, plan, &options)?;
-    let latency = car.bus.latency * car.hwa_controller.period;
+    let latency = car.bus.latency as f64 * car.hwa_controller.period;
     if outcome != LoopOutcome::Stable {
         return Ok(SbwComparison {
             latency,
@@ -341,7 +341,7 @@ pub fn run_feel(params: &Parameters, car: &CarParams, config: &FeelConfig) -> Re
 
 /// The bus latency `latency` [s] in whole periods of the HWA controller (the frames' sender in
 /// both directions runs at its own period; the latency is asked of both).
-pub fn latency_periods(car: &CarParams, latency: f64) -> Result<f64> {
+pub fn latency_periods(car: &CarParams, latency: f64) -> Result<u64> {
     let bad = |expected: String| Error::InvalidSetting {
         name: "latency".into(),
         value: format!("{} s", crate::Num(latency)),
@@ -368,7 +368,8 @@ pub fn latency_periods(car: &CarParams, latency: f64) -> Result<f64> {
     if n > steerfeel_core::MAX_LATENCY as f64 {
         return Err(bad(format!("at most {} periods", steerfeel_core::MAX_LATENCY)));
     }
-    Ok(n)
+    // A whole number in [0, MAX_LATENCY]: exact as an integer.
+    Ok(n as u64)
 }
 
 /// The SBW car at each latency [s] of `latencies`, compared with the EPS car of `report` (runs
