@@ -466,10 +466,12 @@ impl PyDesign {
         let py = slf.py();
         let this = slf.get();
         let d = &this.design;
+        // A sweep's points per factor, a Saltelli design's samples and seed; `None` where the
+        // kind has none (a given design is its points).
         let (count, seed) = match d.kind {
-            DesignKind::Sweep { points } => (points, 0),
-            DesignKind::Saltelli { samples, seed } => (samples, seed),
-            DesignKind::Given => (0, 0),
+            DesignKind::Sweep { points } => (Some(points), None),
+            DesignKind::Saltelli { samples, seed } => (Some(samples), Some(seed)),
+            DesignKind::Given => (None, None),
         };
         let values: Option<Vec<Vec<f64>>> =
             matches!(d.kind, DesignKind::Given).then(|| d.points.iter().map(|p| p.values.clone()).collect());
@@ -496,8 +498,8 @@ pub fn restore_design(
     kind: &str,
     factors: Vec<String>,
     ranges: Vec<(f64, f64)>,
-    count: usize,
-    seed: u32,
+    count: Option<usize>,
+    seed: Option<u32>,
     values: Option<Vec<Vec<f64>>>,
     params: PyRef<'_, PyParameters>,
 ) -> PyResult<PyDesign> {
@@ -510,11 +512,16 @@ pub fn restore_design(
             .map(|(f, r)| Ok((*f, range_arg(*r)?)))
             .collect()
     };
-    let design = match (kind, values) {
-        ("sweep", _) => Design::sweep(&base, &with_ranges()?, count).py()?,
-        ("design", _) => Design::saltelli(&base, &with_ranges()?, count, seed).py()?,
-        ("given", Some(values)) => Design::given(&base, &factors, values).py()?,
-        _ => return Err(bad_input(format!("a pickled design of unknown kind `{kind}`"))),
+    let design = match (kind, count, seed, values) {
+        ("sweep", Some(points), _, _) => Design::sweep(&base, &with_ranges()?, points).py()?,
+        ("design", Some(samples), Some(seed), _) => Design::saltelli(&base, &with_ranges()?, samples, seed).py()?,
+        ("given", _, _, Some(values)) => Design::given(&base, &factors, values).py()?,
+        _ => {
+            return Err(bad_input(format!(
+                "a pickled design of kind `{kind}` without what that kind needs (points per factor, samples \
+                 and seed, or the points)"
+            )))
+        }
     };
     Ok(PyDesign { design, base })
 }

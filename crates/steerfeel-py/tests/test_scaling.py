@@ -136,6 +136,9 @@ def test_designs_pickle_as_their_recipe():
         assert (copy.kind, copy.factors, copy.ranges, copy.blocks) == (design.kind, design.factors, design.ranges, design.blocks)
         np.testing.assert_array_equal(copy.values, design.values)
     assert len(Design.saltelli(samples=4)) == 4 * (10 + 2)
+    # The recipe's count and seed are None where the kind has none, not a stand-in 0.
+    recipes = [d.__reduce__()[1][3:5] for d in (Design.saltelli(samples=4, seed=7), Design.sweep(points=2), Design.given([[1.0] * 9]))]
+    assert recipes == [(4, 7), (2, None), (None, None)]
 
 
 def test_bad_designs_raise_steerfeel_error():

@@ -307,8 +307,8 @@ def _restore_design(
     kind: str,
     factors: list[str],
     ranges: list[tuple[float, float]],
-    count: int,
-    seed: int,
+    count: Optional[int],
+    seed: Optional[int],
     values: Optional[list[list[float]]],
     params: Parameters,
 ) -> Design: ...
