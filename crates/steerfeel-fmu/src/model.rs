@@ -15,9 +15,7 @@
 use std::marker::PhantomData;
 
 use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
-use fmi_export::fmi3::{
-    CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelLoggingCategory, ModelState, UserModel,
-};
+use fmi_export::fmi3::{CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelState, UserModel};
 use steerfeel_core::{
     AnySimulator, Dopri5, DynSimulator, Rk4, Rodas4, Simulator, SolverConfig, System, SystemKind, Tolerances,
     SOLVER_NAMES,
