@@ -334,3 +334,85 @@ pub fn parse_study_json(text: &str, file: &str) -> Result<Study> {
     }
     Ok(doc.study)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::scaling::Factor;
+
+    /// A sweep of two factors over three points on the embedded set, shard 2/3.
+    fn sweep_study() -> (Study, Design, Parameters) {
+        let base = Parameters::embedded();
+        let ranges = [
+            (Factor::ALL[0], Range::new(0.5, 2.0).unwrap()),
+            (Factor::ALL[1], Range::new(0.8, 1.25).unwrap()),
+        ];
+        let design = Design::sweep(&base, &ranges, 3).unwrap();
+        let shard = Shard::new(2, 3).unwrap();
+        let study = Study::new(
+            &design,
+            &base,
+            "params/paper.toml",
+            &ScalingConfig::default(),
+            Some(Bootstrap::default()),
+            shard,
+        );
+        (study, design, base)
+    }
+
+    /// What `study_json` writes, `parse_study_json` reads back equal; the shard is its text
+    /// `K/N`, the kind its name; and the design and the base set are rebuilt from it.
+    #[test]
+    fn a_study_reads_back_as_written_and_rebuilds_its_design() {
+        let (study, design, base) = sweep_study();
+        let text = study_json(&study, &serde_json::json!({"points": 6})).unwrap();
+        assert!(
+            text.contains("\"shard\": \"2/3\"") && text.contains("\"kind\": \"sweep\""),
+            "{text}"
+        );
+        assert!(text.contains("\"summary\": {\n    \"points\": 6\n  }"), "{text}");
+        let back = parse_study_json(&text, "a/study.json").unwrap();
+        assert_eq!(back, study);
+        assert_eq!(back.design(&back.base().unwrap(), None).unwrap().points, design.points);
+        assert_eq!(back.base().unwrap(), base);
+        assert_eq!(back.settings.config().unwrap(), ScalingConfig::default());
+    }
+
+    /// Shards of one study agree but for the shard and where the parameters came from; a
+    /// change of a setting makes another study.
+    #[test]
+    fn shards_are_the_same_study_and_a_setting_makes_another() {
+        let (study, ..) = sweep_study();
+        let other_shard = Study {
+            shard: Shard::WHOLE,
+            params_source: "elsewhere.toml".into(),
+            ..study.clone()
+        };
+        assert!(study.same_study(&other_shard) && other_shard.same_study(&study));
+        let mut other_settings = study.clone();
+        other_settings.settings.criterion_pct *= 2.0;
+        assert!(!study.same_study(&other_settings));
+    }
+
+    #[test]
+    fn a_foreign_or_older_file_is_malformed() {
+        let (study, ..) = sweep_study();
+        let text = study_json(&study, &serde_json::Value::Null).unwrap();
+        let older = text.replace(FORMAT, "steerfeel-scaling-study/1");
+        let message = |t: &str| match parse_study_json(t, "d/study.json") {
+            Err(e @ Error::Malformed { .. }) => e.to_string(),
+            other => panic!("expected a malformed file, got {other:?}"),
+        };
+        assert_eq!(
+            message(&older),
+            "d/study.json: format `steerfeel-scaling-study/1`, expected `steerfeel-scaling-study/2`"
+        );
+        assert!(message("{}").starts_with("d/study.json: not a scaling study.json: missing field `study`"));
+        let bad_shard = text.replace("\"2/3\"", "\"4/3\"");
+        assert!(
+            message(&bad_shard).contains("K/N with whole numbers 1 <= K <= N"),
+            "{}",
+            message(&bad_shard)
+        );
+    }
+}
