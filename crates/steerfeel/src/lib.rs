@@ -86,7 +86,7 @@ mod io;
 mod run;
 mod study;
 
-pub use error::{Error, Result};
+pub use error::{core_class, Error, ErrorClass, Result, Suggestion, ValueOrigin};
 pub use input::{Inputs, Signal, Table};
 pub use io::{
     car_params_from_toml_str, car_params_toml, embedded_car_params, number_text, read_car_params, NumberText,
@@ -121,5 +121,9 @@ pub mod scaling {
         read_points, run_design, saltelli_unit_points, sobol_indices, study_indices, sweeps, total_order, Block,
         Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor, FactorIndices, FactorSweep, Outcome, PointResult,
         PointRow, PredictionAccuracy, Range, Ratio, SaltelliOutputs, Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
+    };
+    /// The `study.json` format of a study's folder.
+    pub use crate::study::scaling::{
+        parse_study_json, study_json, BootstrapSettings, Settings, Study, StudyKind, FORMAT, STUDY_JSON,
     };
 }

@@ -20,7 +20,7 @@ pub(crate) mod friction;
 pub(crate) mod read;
 pub(crate) mod write;
 
-use crate::error::{did_you_mean, Error, Result};
+use crate::error::{closest, Error, Result};
 
 /// What a key admits, with its unit: "a finite number > 0 (kg m^2)".
 pub(crate) fn describe(constraint: Constraint, unit: &str) -> String {
@@ -241,7 +241,7 @@ impl Parameters {
         let all = Self::paths();
         Error::UnknownParameter {
             path: path.to_string(),
-            hint: did_you_mean(path, all.iter().map(String::as_str)),
+            hint: closest(path, all.iter().map(String::as_str)),
         }
     }
 
@@ -279,7 +279,7 @@ impl Parameters {
         };
         if !spec.constraint.admits(value) {
             return Err(Error::InvalidValue {
-                file: "<set>".into(),
+                file: crate::error::ValueOrigin::SetByPath,
                 key: path,
                 value: value.to_string(),
                 expected: describe(spec.constraint, spec.unit),

@@ -5,7 +5,7 @@ use steerfeel_core::{Section, SystemKind};
 
 use super::friction::{law_path, split_law};
 use super::{all_sections, describe, Parameters, EXCITATION, LUGRE_SECTION, SYSTEMS, WORM_DRIVE};
-use crate::error::{did_you_mean, Error, Result};
+use crate::error::{closest, Error, Result};
 
 impl Parameters {
     /// Parses and validates parameter TOML; `file` names the source in error messages.
@@ -132,7 +132,7 @@ pub(crate) fn unknown<'a>(file: &str, key: &str, candidates: impl IntoIterator<I
     Error::UnknownKey {
         file: file.into(),
         key: key.into(),
-        hint: did_you_mean(key.rsplit('.').next().unwrap_or(key), candidates),
+        hint: closest(key.rsplit('.').next().unwrap_or(key), candidates),
     }
 }
 
@@ -211,7 +211,7 @@ pub(crate) fn read_section(
                 expected,
             });
         }
-        *target.get_mut(key).expect("key in schema") = v;
+        target.set(key, v).expect("key in schema");
     }
     if required {
         for f in fields {
