@@ -203,6 +203,23 @@ mod tests {
         check_table(&SWEEP_FIGURES, &sweep);
     }
 
+    /// The definitions' table in [`WeaveFigures`]'s documentation (metrics.rs) has a row per
+    /// figure of [`WEAVE_FIGURES`], in its order, with its unit.
+    #[test]
+    fn the_documented_weave_table_is_this_table() {
+        let source = include_str!("metrics.rs");
+        let rows: Vec<(&str, &str)> = source
+            .lines()
+            .filter_map(|l| l.trim_start().strip_prefix("/// | `"))
+            .filter_map(|l| {
+                let (name, rest) = l.split_once("` | ")?;
+                Some((name, rest.split(" | ").next()?))
+            })
+            .collect();
+        let table: Vec<(&str, &str)> = WEAVE_FIGURES.iter().map(|s| (s.name, s.unit)).collect();
+        assert_eq!(rows, table);
+    }
+
     #[test]
     fn the_largest_difference_is_by_magnitude_whatever_its_sign() {
         let row = |name, difference| FigureRow {
