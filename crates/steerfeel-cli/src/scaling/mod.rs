@@ -292,8 +292,12 @@ fn prepare(run: &RunArgs) -> Result<(Parameters, ScalingConfig, Shard)> {
     let shard = run.shard()?;
     let config = run.config()?;
     let params = run.params.load()?;
-    // study.json records the numeric keys only, so a LuGre study could not be resumed or merged.
-    params.require_tanh("the scaling study", &steerfeel::SystemKind::ALL)?;
+    // Each point carries the closed-form prediction, derived for the tanh law, and study.json
+    // records the numeric keys only, so a LuGre study could not be resumed or merged.
+    params.require_tanh(
+        "the scaling study (its points carry the tanh law's closed-form prediction)",
+        &steerfeel::SystemKind::ALL,
+    )?;
     Ok((params, config, shard))
 }
 

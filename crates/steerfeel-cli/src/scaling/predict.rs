@@ -38,7 +38,10 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     }
     let p = args.params.load()?;
     // The closed form (Eq. 5.3 answered for the tanh models) knows no other friction law.
-    p.require_tanh("the scaling prediction", &steerfeel::SystemKind::ALL)?;
+    p.require_tanh(
+        "the scaling prediction (its reduced models are derived for the tanh law)",
+        &steerfeel::SystemKind::ALL,
+    )?;
     let choice = args.solver.choice()?;
     let prediction = predict_scaling(p.eps(), p.hwa(), p.excitation())?;
     let (searched, used) = if args.verify {
