@@ -490,46 +490,33 @@ fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
     );
     std::fs::write(&params, text).unwrap();
     let p = params.to_str().unwrap();
-    let out = dir.path().join("hwa.csv");
-    let o = steerfeel(&[
-        "simulate",
-        "--system",
-        "hwa",
-        "--params",
-        p,
-        "--amplitude",
-        "1",
-        "--t-end",
-        "0.05",
-        "--velocities",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    // The first CSV line of `simulate --system <system> <extra>` on the LuGre file, with velocities.
+    let header = |system: &str, extra: &[&str]| {
+        let out = dir.path().join(format!("{system}.csv"));
+        let mut args = vec![
+            "simulate",
+            "--system",
+            system,
+            "--params",
+            p,
+            "--amplitude",
+            "1",
+            "--t-end",
+            "0.05",
+        ];
+        args.extend_from_slice(extra);
+        args.extend(["--velocities", "--out", out.to_str().unwrap()]);
+        let o = steerfeel(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        read(&out).lines().next().map(str::to_string)
+    };
     assert_eq!(
-        read(&out).lines().next(),
+        header("hwa", &[]).as_deref(),
         Some("t,theta_sw,theta_ww,theta_wg,theta_em,omega_sw,omega_ww,omega_wg,omega_em,z")
     );
     // With the rack's end stops too: the end-stopped RWA is the LuGre one.
-    let stopped = dir.path().join("rwa.csv");
-    let o = steerfeel(&[
-        "simulate",
-        "--system",
-        "rwa",
-        "--params",
-        p,
-        "--end-stops",
-        "--amplitude",
-        "1",
-        "--t-end",
-        "0.05",
-        "--velocities",
-        "--out",
-        stopped.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(
-        read(&stopped).lines().next(),
+        header("rwa", &["--end-stops"]).as_deref(),
         Some("t,theta_ww,theta_wg,theta_em,x_r,omega_ww,omega_wg,omega_em,v_r,z")
     );
     let o = steerfeel(&["params", "--params", p]);
