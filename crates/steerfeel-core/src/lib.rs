@@ -46,6 +46,16 @@
 #[cfg(any(feature = "std", test))]
 extern crate std;
 
+/// `$body` with `$s` bound to the value inside `$self`, whichever of the one-field variants of
+/// `$enum` listed it is: the one dispatch of the run-time choices (`AnyStepper`, `AnySimulator`).
+macro_rules! each_variant {
+    ($self:expr, $enum:ident [$($variant:ident),+ $(,)?], $s:ident => $body:expr) => {
+        match $self {
+            $( $enum::$variant($s) => $body, )+
+        }
+    };
+}
+
 mod car;
 pub mod ecu;
 mod error;

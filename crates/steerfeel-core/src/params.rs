@@ -387,6 +387,21 @@ tables! {
     }
 }
 
+impl EpsParams {
+    /// The EPS above its rack as an HWA parameter set: Eqs. 3.1 to 3.4 are Eqs. 3.6 to 3.9 on
+    /// these parameters but for the rack's torque on the column (Eq. 3.2 against 3.7).
+    pub fn above_rack(&self) -> HwaParams {
+        HwaParams {
+            steering_wheel: self.steering_wheel,
+            torsion_bar: self.torsion_bar,
+            column: self.column,
+            worm: self.worm,
+            motor: self.motor,
+            worm_drive: self.worm_drive,
+        }
+    }
+}
+
 tables! {
     /// Parameters of the SBW road wheel actuator, 4 degrees of freedom (Eqs. 3.10 to 3.13).
     RwaParams in "rwa" { column: Column, worm: Worm, motor: Motor, worm_drive: WormDrive, rack: Rack }

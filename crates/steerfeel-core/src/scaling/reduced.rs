@@ -67,19 +67,17 @@ type Body = [f64; 2];
 impl ReducedModel {
     /// The HWA reduced (Eqs. 3.6 to 3.9 with the mesh and the shaft rigid).
     pub fn hwa(p: &HwaParams) -> Self {
-        Self::new(
-            [p.steering_wheel.inertia, p.steering_wheel.damping],
-            p.torsion_bar.stiffness,
-            [p.column.inertia, p.column.damping],
-            p.worm.inertia,
-            &p.motor,
-            &WormContact::new(&p.worm_drive),
-            None,
-        )
+        Self::with_rack(p, None)
     }
 
-    /// The EPS reduced (Eqs. 3.1 to 3.5 with the mesh and the shaft rigid).
+    /// The EPS reduced (Eqs. 3.1 to 3.5 with the mesh and the shaft rigid): the HWA's reduction
+    /// of its parts above the rack, with the rack.
     pub fn eps(p: &EpsParams) -> Self {
+        Self::with_rack(&p.above_rack(), Some(&p.rack))
+    }
+
+    /// The reduced model of an HWA-like set, with `rack` on its column where there is one.
+    fn with_rack(p: &HwaParams, rack: Option<&Rack>) -> Self {
         Self::new(
             [p.steering_wheel.inertia, p.steering_wheel.damping],
             p.torsion_bar.stiffness,
@@ -87,7 +85,7 @@ impl ReducedModel {
             p.worm.inertia,
             &p.motor,
             &WormContact::new(&p.worm_drive),
-            Some(&p.rack),
+            rack,
         )
     }
 

@@ -10,7 +10,9 @@ use crate::error::CoreError;
 use crate::input::InputSource;
 use crate::math;
 use crate::solver::sampling::slack;
-use crate::solver::{check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper};
+use crate::solver::{
+    advance_sampled, check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper,
+};
 use crate::system::System;
 
 /// Relative and absolute tolerances of an error-controlled solver.
@@ -291,19 +293,8 @@ fn diverged<const N: usize>(names: &[&'static str; N], time: f64, h: f64, x: &[f
 impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
     held_state_accessors!();
 
-    fn advance_sampled<S, I, F>(
-        &mut self,
-        sys: &S,
-        input: &I,
-        b: f64,
-        samples: &mut SampleCursor,
-        mut observe: F,
-    ) -> Result<(), CoreError>
-    where
-        S: System<N>,
-        I: InputSource<S::Input>,
-        F: FnMut(usize, f64, &[f64; N]),
-    {
+    advance_sampled!(self, sys, input, b, samples, observe, {
+        let mut observe = observe;
         check_forward(self.t, b)?;
         let slack_b = slack(b);
         if b - self.t <= slack_b {
@@ -415,5 +406,5 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
         }
         self.set_state(b, from.x);
         Ok(())
-    }
+    });
 }

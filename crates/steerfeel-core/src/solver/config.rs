@@ -7,7 +7,7 @@ use crate::error::CoreError;
 use crate::input::InputSource;
 use crate::solver::adaptive::Tolerances;
 use crate::solver::{
-    Dopri5, Dopri5Stepper, Rk4, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, SolverStats, Stepper,
+    advance_sampled, Dopri5, Dopri5Stepper, Rk4, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, SolverStats, Stepper,
 };
 use crate::system::System;
 
@@ -151,11 +151,7 @@ pub enum AnyStepper<const N: usize> {
 /// `$body` with `$s` bound to the stepper inside `$self`, whichever it is.
 macro_rules! each_stepper {
     ($self:expr, $s:ident => $body:expr) => {
-        match $self {
-            AnyStepper::Rk4($s) => $body,
-            AnyStepper::Dopri5($s) => $body,
-            AnyStepper::Rodas4($s) => $body,
-        }
+        each_variant!($self, AnyStepper[Rk4, Dopri5, Rodas4], $s => $body)
     };
 }
 
@@ -180,20 +176,14 @@ impl<const N: usize> Stepper<N> for AnyStepper<N> {
         each_stepper!(self, s => s.reset())
     }
 
-    #[inline]
-    fn advance_sampled<S, I, F>(
-        &mut self,
-        system: &S,
-        input: &I,
-        t_next: f64,
-        samples: &mut SampleCursor,
-        observe: F,
-    ) -> Result<(), CoreError>
-    where
-        S: System<N>,
-        I: InputSource<S::Input>,
-        F: FnMut(usize, f64, &[f64; N]),
-    {
-        each_stepper!(self, s => s.advance_sampled(system, input, t_next, samples, observe))
-    }
+    advance_sampled!(
+        #[inline]
+        self,
+        system,
+        input,
+        t_next,
+        samples,
+        observe,
+        { each_stepper!(self, s => s.advance_sampled(system, input, t_next, samples, observe)) }
+    );
 }

@@ -231,14 +231,7 @@ pub enum AnySimulator {
 /// `$body` with `$s` bound to the simulator inside whichever variant `$self` is.
 macro_rules! each_model {
     ($self:expr, $s:ident => $body:expr) => {
-        match $self {
-            AnySimulator::Eps($s) => $body,
-            AnySimulator::Hwa($s) => $body,
-            AnySimulator::Rwa($s) => $body,
-            AnySimulator::EpsLuGre($s) => $body,
-            AnySimulator::HwaLuGre($s) => $body,
-            AnySimulator::RwaLuGre($s) => $body,
-        }
+        each_variant!($self, AnySimulator[Eps, Hwa, Rwa, EpsLuGre, HwaLuGre, RwaLuGre], $s => $body)
     };
 }
 

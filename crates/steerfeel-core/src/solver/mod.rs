@@ -58,21 +58,12 @@ pub trait Stepper<const N: usize> {
     /// runs: `set_state` and [`integrate`] leave them).
     fn stats(&self) -> SolverStats;
 
-    /// Advances to `t_next` under `input`, reporting every sample of `samples` whose time falls
-    /// in `(time(), t_next]` to `observe(k, t_k, x(t_k))` (from the method's dense output, or the
-    /// end state for a sample at `t_next`).
-    fn advance_sampled<S, I, F>(
-        &mut self,
-        system: &S,
-        input: &I,
-        t_next: f64,
-        samples: &mut SampleCursor,
-        observe: F,
-    ) -> Result<(), CoreError>
-    where
-        S: System<N>,
-        I: InputSource<S::Input>,
-        F: FnMut(usize, f64, &[f64; N]);
+    advance_sampled!(
+        /// Advances to `t_next` under `input`, reporting every sample of `samples` whose time
+        /// falls in `(time(), t_next]` to `observe(k, t_k, x(t_k))` (from the method's dense
+        /// output, or the end state for a sample at `t_next`).
+        self, system, input, t_next, samples, observe, ;
+    );
 
     /// Advances to `t_next` under `input`.
     fn advance_to<S, I>(&mut self, system: &S, input: &I, t_next: f64) -> Result<(), CoreError>
@@ -83,6 +74,28 @@ pub trait Stepper<const N: usize> {
         self.advance_sampled(system, input, t_next, &mut SampleCursor::none(), |_, _, _| {})
     }
 }
+
+/// `Stepper::advance_sampled` with its one signature, in the trait (`$body` = `;`) and in each
+/// impl (`$body` the block; the parameter names are the caller's).
+macro_rules! advance_sampled {
+    ($(#[$attr:meta])* $self_:ident, $system:ident, $input:ident, $t_next:ident, $samples:ident, $observe:ident, $body:tt) => {
+        $(#[$attr])*
+        fn advance_sampled<S, I, F>(
+            &mut $self_,
+            $system: &S,
+            $input: &I,
+            $t_next: f64,
+            $samples: &mut SampleCursor,
+            $observe: F,
+        ) -> Result<(), CoreError>
+        where
+            S: System<N>,
+            I: InputSource<S::Input>,
+            F: FnMut(usize, f64, &[f64; N]),
+        $body
+    };
+}
+pub(crate) use advance_sampled;
 
 /// The accessors and `reset` of a stepper that keeps its time, state and counts in fields `t`, `x`
 /// and `stats`, for inside its `impl Stepper` block.

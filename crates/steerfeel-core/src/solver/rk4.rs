@@ -11,7 +11,9 @@ use crate::input::InputSource;
 use crate::math;
 use crate::real::Real;
 use crate::solver::sampling::slack;
-use crate::solver::{check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper};
+use crate::solver::{
+    advance_sampled, check_forward, first_non_finite, held_state_accessors, SampleCursor, SolverStats, Stepper,
+};
 use crate::system::System;
 
 /// Where in a classical RK4 step a stage's derivative is wanted; the caller of [`rk4_step`] maps
@@ -199,19 +201,8 @@ impl<const N: usize> Rk4Stepper<N> {
 impl<const N: usize> Stepper<N> for Rk4Stepper<N> {
     held_state_accessors!();
 
-    fn advance_sampled<S, I, F>(
-        &mut self,
-        system: &S,
-        input: &I,
-        t_next: f64,
-        samples: &mut SampleCursor,
-        mut observe: F,
-    ) -> Result<(), CoreError>
-    where
-        S: System<N>,
-        I: InputSource<S::Input>,
-        F: FnMut(usize, f64, &[f64; N]),
-    {
+    advance_sampled!(self, system, input, t_next, samples, observe, {
+        let mut observe = observe;
         check_forward(self.t, t_next)?;
         loop {
             // Cut at the next sample inside the advance; a sample within round-off of its end
@@ -230,7 +221,7 @@ impl<const N: usize> Stepper<N> for Rk4Stepper<N> {
                 return Ok(());
             }
         }
-    }
+    });
 }
 
 #[cfg(test)]
