@@ -39,7 +39,8 @@ fn states(contact: &WormContact) -> Vec<[f64; 10]> {
 }
 
 /// The host's absolute state of an ECU state, and the host's derivative in ECU coordinates.
-fn host_rates(eps: &Eps, ratio: f64, c_f: f64, x: &[f64; 10], t_em: f64) -> [f64; 10] {
+fn host_rates(eps: &Eps, data: &EmulationData, x: &[f64; 10], t_em: f64) -> [f64; 10] {
+    let (ratio, c_f) = (data.eps.ratio, data.eps.c_f);
     let [th_sw, th_ww, q, e, s, w_sw, w_ww, dq, de, ds] = *x;
     let (th_wg, w_wg) = (q + ratio * th_ww, dq + ratio * w_ww);
     let absolute = [
@@ -61,19 +62,7 @@ fn host_rates(eps: &Eps, ratio: f64, c_f: f64, x: &[f64; 10], t_em: f64) -> [f64
         rack_force: 0.0,
     };
     eps.rhs(0.0, &absolute, &ports, &mut d);
-    let (a_ww, a_wg, a_em, a_r) = (d[6], d[7], d[8], d[9]);
-    [
-        d[0],
-        d[1],
-        d[2] - ratio * d[1],
-        d[3] - d[2],
-        c_f * d[1] - d[4],
-        d[5],
-        a_ww,
-        a_wg - ratio * a_ww,
-        a_em - a_wg,
-        c_f * a_ww - a_r,
-    ]
+    data.ecu_coordinates(&d)
 }
 
 fn ecu_rates<R: Real>(data: &EmulationData, x: &[f64; 10], t_em: f64) -> [f64; 10] {
@@ -86,13 +75,12 @@ fn the_eps_rows_agree_in_f64_f32_and_the_counting_type_with_the_host_model() {
     let p = Parameters::embedded();
     let eps = Eps::new(*p.eps());
     let data = EmulationData::new(p.eps(), p.hwa(), 1000.0).unwrap();
-    let (ratio, c_f) = (data.eps.ratio, data.eps.c_f);
     let states = states(eps.contact());
     let t_em = [0.0, 4.5, -2.0];
     let mut want = Vec::new();
     for x in &states {
         for &u in &t_em {
-            want.push((x, u, host_rates(&eps, ratio, c_f, x, u)));
+            want.push((x, u, host_rates(&eps, &data, x, u)));
         }
     }
     // Each row's scale: its largest magnitude over the design.

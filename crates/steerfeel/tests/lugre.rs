@@ -253,6 +253,7 @@ fn without_friction_the_lugre_models_are_the_tanh_models() {
         t_end: 0.5,
         interval: 1e-3,
     };
+    let off_law = LuGreFriction::new(&off);
     for solver in [
         SolverConfig::from(Rk4::new(1e-5).unwrap()),
         SolverConfig::from(Dopri5::new(1e-10, 1e-12).unwrap()),
@@ -260,33 +261,15 @@ fn without_friction_the_lugre_models_are_the_tanh_models() {
         let pairs = [
             (
                 simulate(&Eps::new(*p.eps()), &inputs, solver, sampling).unwrap(),
-                simulate(
-                    &Eps::with_friction(*p.eps(), LuGreFriction::new(&off)),
-                    &inputs,
-                    solver,
-                    sampling,
-                )
-                .unwrap(),
+                simulate(&Eps::with_friction(*p.eps(), off_law), &inputs, solver, sampling).unwrap(),
             ),
             (
                 simulate(&Hwa::new(*p.hwa()), &hwa_inputs, solver, sampling).unwrap(),
-                simulate(
-                    &Hwa::with_friction(*p.hwa(), LuGreFriction::new(&off)),
-                    &hwa_inputs,
-                    solver,
-                    sampling,
-                )
-                .unwrap(),
+                simulate(&Hwa::with_friction(*p.hwa(), off_law), &hwa_inputs, solver, sampling).unwrap(),
             ),
             (
                 simulate(&Rwa::new(*p.rwa()), &rwa_inputs, solver, sampling).unwrap(),
-                simulate(
-                    &Rwa::with_friction(*p.rwa(), LuGreFriction::new(&off)),
-                    &rwa_inputs,
-                    solver,
-                    sampling,
-                )
-                .unwrap(),
+                simulate(&Rwa::with_friction(*p.rwa(), off_law), &rwa_inputs, solver, sampling).unwrap(),
             ),
         ];
         for (tanh, lugre) in &pairs {

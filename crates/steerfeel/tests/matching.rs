@@ -510,7 +510,8 @@ fn the_ecu_eps_is_the_core_eps_in_relative_coordinates() {
     use steerfeel::{Eps, EpsPorts, System, WormContact};
     let p = Parameters::embedded();
     let eps = Eps::new(*p.eps());
-    let ecu = Emulation::<f64>::new(&matching::emulation_data(&p, 1000.0).unwrap());
+    let data = matching::emulation_data(&p, 1000.0).unwrap();
+    let ecu = Emulation::<f64>::new(&data);
     let n = WormContact::new(&p.eps().worm_drive).ratio();
     let cf = p.eps().rack.c_factor;
     // States with the flanks compressed both ways, the worm sliding both ways and near rest.
@@ -564,31 +565,8 @@ fn the_ecu_eps_is_the_core_eps_in_relative_coordinates() {
             },
             &mut dx,
         );
-        let rel = [
-            x[0],
-            x[1],
-            x[2] - n * x[1],
-            x[3] - x[2],
-            cf * x[1] - x[4],
-            x[5],
-            x[6],
-            x[7] - n * x[6],
-            x[8] - x[7],
-            cf * x[6] - x[9],
-        ];
-        let d = ecu.rates(&rel, 2.0);
-        let want = [
-            dx[0],
-            dx[1],
-            dx[2] - n * dx[1],
-            dx[3] - dx[2],
-            cf * dx[1] - dx[4],
-            dx[5],
-            dx[6],
-            dx[7] - n * dx[6],
-            dx[8] - dx[7],
-            cf * dx[6] - dx[9],
-        ];
+        let d = ecu.rates(&data.ecu_coordinates(&x), 2.0);
+        let want = data.ecu_coordinates(&dx);
         for i in 0..10 {
             // The same equations in other coordinates: equal to rounding (the worm's acceleration
             // is ~1e5 rad/s^2, formed from forces of ~1e2 N, so 1e-9 relative of the largest term).

@@ -243,6 +243,17 @@ impl EmulationData {
     pub fn period(&self) -> f64 {
         1.0 / self.rate_hz
     }
+
+    /// A host EPS state `[theta_sw, theta_ww, theta_wg, theta_em, x_r, omega_sw, ..., v_r]` in
+    /// the ECU's coordinates `[theta_sw, theta_ww, q, e, s, omega_sw, omega_ww, q', e', s']` (the
+    /// module doc: `q = theta_wg - N theta_ww`, `e = theta_em - theta_wg`,
+    /// `s = C_f theta_ww - x_r`). The map is linear, so it takes a state's derivative too.
+    pub fn ecu_coordinates(&self, host: &[f64; 10]) -> [f64; 10] {
+        let (n, c_f) = (self.eps.ratio, self.eps.c_f);
+        let half = |x: &[f64]| [x[0], x[1], x[2] - n * x[1], x[3] - x[2], c_f * x[1] - x[4]];
+        let (positions, rates) = (half(&host[..5]), half(&host[5..]));
+        core::array::from_fn(|i| if i < 5 { positions[i] } else { rates[i - 5] })
+    }
 }
 
 /// The emulated EPS's state derivative in the ECU's coordinates:
@@ -253,7 +264,9 @@ pub type EpsRates<R> = [R; 10];
 /// [`Emulation::step`] once per ECU period. No allocation; the state is the emulated EPS's.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Emulation<R> {
-    eps: EpsConstants<R>,
+    /// The EPS's worm ratio N and C-factor C_f: its coordinates' transform (the module doc).
+    ratio: R,
+    c_f: R,
     hwa: HwaConstants<R>,
     /// The EPS's rows (the host models' own, [`crate::model::rows`]): Eqs. 3.1, 3.2 (torsion).
     hand_wheel: HandWheelRows<R>,
@@ -292,7 +305,8 @@ impl<R: Real> Emulation<R> {
         let substeps = data.substeps.max(1);
         let h = &data.hwa;
         Self {
-            eps: e.cast(),
+            ratio: R::from_f64(e.ratio),
+            c_f: R::from_f64(e.c_f),
             hwa: h.cast(),
             hand_wheel: HandWheelRows {
                 wheel_damping: e.c_sw,
@@ -438,16 +452,17 @@ impl<R: Real> Emulation<R> {
     /// ([`crate::model::rows`], [`WormContact`]) at the deflections the coordinates hold.
     #[inline(always)]
     pub fn rates(&self, x: &[R; 10], t_em: R) -> EpsRates<R> {
-        let p = &self.eps;
+        let (ratio, c_f) = (self.ratio, self.c_f);
         let [th_sw, th_ww, q, e, s, w_sw, w_ww, dq, de, ds] = *x;
         let zero = R::zero();
-        let w_wg = dq + p.ratio * w_ww;
+        let w_wg = dq + ratio * w_ww;
         let w_em = de + w_wg;
-        let v_r = p.c_f * w_ww - ds;
-        let wheel = self.hand_wheel.torques(th_sw - th_ww, w_sw, zero); // Eqs. 3.1, 3.2
-        let rack = self.rack.forces(s, v_r, zero); // Eqs. 3.2, 3.5 (F_r = 0)
-        let column = self.column.torque(w_ww); // Eq. 3.2
-                                               // Eq. 3.17 (total form): dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma) = r_wg sin(gamma) q
+        let v_r = c_f * w_ww - ds;
+        // Eqs. 3.1, 3.2 (torsion bar), 3.2 and 3.5 (rack, F_r = 0), 3.2 (column damping)
+        let wheel = self.hand_wheel.torques(th_sw - th_ww, w_sw, zero);
+        let rack = self.rack.forces(s, v_r, zero);
+        let column = self.column.torque(w_ww);
+        // Eq. 3.17 (total form): dh = r_wg theta_wg sin(gamma) - r_ww theta_ww cos(gamma) = r_wg sin(gamma) q
         let dh = self.lever * q;
         let mesh = self.contact.torques_at(dh, self.contact.sliding_velocity(w_wg, w_ww)); // Eqs. 3.18 to 3.28
         let shaft = self.shaft.torques(e, de, w_em, t_em); // Eqs. 3.3, 3.4
@@ -465,9 +480,9 @@ impl<R: Real> Emulation<R> {
             ds,
             a_sw,
             a_ww,
-            a_wg - p.ratio * a_ww,
+            a_wg - ratio * a_ww,
             a_em - a_wg,
-            p.c_f * a_ww - a_r,
+            c_f * a_ww - a_r,
         ]
     }
 
@@ -498,8 +513,8 @@ impl<R: Real> Emulation<R> {
         // Eqs. 3.22 to 3.28 solved for the flank force F_C: piecewise linear, monotone.
         let g = &self.hwa_geometry;
         let mu = g.friction_coefficient(g.sliding_velocity(w_wg, om)); // Eq. 3.26
-        let a = h.cos_gamma * h.cos_beta;
-        let b = mu * h.sin_gamma;
+        let a = g.cos_gamma * g.cos_beta;
+        let b = mu * g.sin_gamma;
         let target = t_cww * self.inv_r_ww_hwa;
         let fn0 = h.preload_normal;
         let mut f_c = (target + b * fn0) / a; // both flanks: F_N = F_N0

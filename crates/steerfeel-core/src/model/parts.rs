@@ -247,8 +247,7 @@ impl<const N: usize, U: PortValues, const WG: usize, const EM: usize, const V: u
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = V;
-        let (w_wg, w_em) = (x[WG + v], x[EM + v]);
+        let (w_wg, w_em) = (x[WG + V], x[EM + V]);
         let slip = w_em - w_wg;
         self.motor.shaft_damping * slip * slip + self.motor.damping * w_em * w_em
     }
@@ -321,8 +320,7 @@ impl<const N: usize, U: PortValues, const WW: usize, const WG: usize, const V: u
     }
 
     fn dissipated_power(&self, x: &[f64; N]) -> f64 {
-        let v = V;
-        self.contact.friction_power(x[WG], x[WW], x[WG + v], x[WW + v])
+        self.contact.friction_power(x[WG], x[WW], x[WG + V], x[WW + V])
     }
 }
 

@@ -157,11 +157,6 @@ impl<R: Real> WormContact<R> {
         }
     }
 
-    /// The geometry and friction law (the constants the torques and the sliding velocity need).
-    pub fn geometry(&self) -> &WormGeometry<R> {
-        &self.geometry
-    }
-
     /// Worm pitch radius r_wg [m].
     pub fn worm_radius(&self) -> R {
         self.geometry.worm_radius
@@ -279,9 +274,10 @@ impl<R: Real> WormContact<R> {
     /// Eq. 3.26, at the worm's and the wheel's angles and rates.
     #[inline(always)]
     pub fn torques(&self, worm_angle: R, wheel_angle: R, worm_rate: R, wheel_rate: R) -> ContactTorques<R> {
-        let v = self.sliding_velocity(worm_rate, wheel_rate);
-        let mu = self.tanh_coefficient(v);
-        self.torques_with_friction(worm_angle, wheel_angle, mu)
+        self.torques_at(
+            self.displacement(worm_angle, wheel_angle),
+            self.sliding_velocity(worm_rate, wheel_rate),
+        )
     }
 
     /// Reaction torques on worm and wheel (Eqs. 3.22 to 3.28) under the signed friction

@@ -278,14 +278,6 @@ impl AnySimulator {
         }
     }
 
-    /// The friction law of its worm contact.
-    pub fn friction_law(&self) -> FrictionLaw {
-        match self {
-            Self::Eps(_) | Self::Hwa(_) | Self::Rwa(_) => FrictionLaw::Tanh,
-            Self::EpsLuGre(_) | Self::HwaLuGre(_) | Self::RwaLuGre(_) => FrictionLaw::LuGre,
-        }
-    }
-
     fn inner(&self) -> &dyn DynSimulator {
         each_model!(self, s => s)
     }
