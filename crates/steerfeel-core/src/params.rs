@@ -400,6 +400,18 @@ impl EpsParams {
             worm_drive: self.worm_drive,
         }
     }
+
+    /// The EPS below its torsion bar as an RWA parameter set: Eqs. 3.2 to 3.5 are Eqs. 3.10 to
+    /// 3.13 on these parameters but for the torsion bar's torque on the column.
+    pub fn below_torsion_bar(&self) -> RwaParams {
+        RwaParams {
+            column: self.column,
+            worm: self.worm,
+            motor: self.motor,
+            worm_drive: self.worm_drive,
+            rack: self.rack,
+        }
+    }
 }
 
 tables! {

@@ -35,15 +35,8 @@ pub struct EmulatedEps {
 impl EmulatedEps {
     /// The emulated EPS with its assist law at `speed` [m/s].
     pub fn new(eps: &EpsParams, assist: Assist, speed: f64) -> Self {
-        let rwa = RwaParams {
-            column: eps.column,
-            worm: eps.worm,
-            motor: eps.motor,
-            worm_drive: eps.worm_drive,
-            rack: eps.rack,
-        };
         Self {
-            below_torsion_bar: Rwa::new(rwa),
+            below_torsion_bar: Rwa::new(eps.below_torsion_bar()),
             inv_column_inertia: 1.0 / eps.column.inertia,
             assist,
             speed,

@@ -2,8 +2,8 @@
 //! from rest or a given state.
 
 use steerfeel_core::{
-    integrate, AnySimulator, EndStop, EndStopped, Eps, FrictionLaw, Hwa, InputSource, LuGreFriction, Rwa, Sampling,
-    SolverConfig, System, SystemKind,
+    integrate, AnySimulator, EndStop, EndStopped, Eps, EpsPorts, FrictionLaw, FrictionModel, Hwa, HwaPorts,
+    InputSource, LuGreFriction, Rwa, RwaPorts, Sampling, SolverConfig, System, SystemKind, TanhFriction,
 };
 
 use crate::input::Inputs;
@@ -134,29 +134,37 @@ pub fn simulate_kind(
     solver: impl Into<SolverConfig>,
     sampling: Sampling,
 ) -> Result<Trajectory> {
-    let lugre = params.friction(kind).lugre;
-    match (kind, params.friction_law(kind)) {
-        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(&Eps::new(*params.eps()), inputs, solver, sampling),
-        (SystemKind::Hwa, FrictionLaw::Tanh) => simulate(&Hwa::new(*params.hwa()), inputs, solver, sampling),
-        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(&Rwa::new(*params.rwa()), inputs, solver, sampling),
-        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
-            &Eps::with_friction(*params.eps(), LuGreFriction::new(&lugre)),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Hwa, FrictionLaw::LuGre) => simulate(
-            &Hwa::with_friction(*params.hwa(), LuGreFriction::new(&lugre)),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
-            &Rwa::with_friction(*params.rwa(), LuGreFriction::new(&lugre)),
-            inputs,
-            solver,
-            sampling,
-        ),
+    let solver = solver.into();
+    let friction = params.friction(kind);
+    match friction.law {
+        FrictionLaw::Tanh => simulate_with::<_, 10, 8, 8>(kind, params, TanhFriction, inputs, solver, sampling),
+        FrictionLaw::LuGre => {
+            let law = LuGreFriction::new(&friction.lugre);
+            simulate_with::<_, 11, 9, 9>(kind, params, law, inputs, solver, sampling)
+        }
+    }
+}
+
+/// [`simulate_kind`] under the friction law `friction` (`E`, `H`, `R`: the EPS's, the HWA's
+/// and the RWA's numbers of states under it).
+fn simulate_with<F, const E: usize, const H: usize, const R: usize>(
+    kind: SystemKind,
+    params: &Parameters,
+    friction: F,
+    inputs: &Inputs,
+    solver: SolverConfig,
+    sampling: Sampling,
+) -> Result<Trajectory>
+where
+    F: FrictionModel,
+    Eps<F>: System<E, Input = EpsPorts>,
+    Hwa<F>: System<H, Input = HwaPorts>,
+    Rwa<F>: System<R, Input = RwaPorts>,
+{
+    match kind {
+        SystemKind::Eps => simulate(&Eps::with_friction(*params.eps(), friction), inputs, solver, sampling),
+        SystemKind::Hwa => simulate(&Hwa::with_friction(*params.hwa(), friction), inputs, solver, sampling),
+        SystemKind::Rwa => simulate(&Rwa::with_friction(*params.rwa(), friction), inputs, solver, sampling),
     }
 }
 
@@ -171,33 +179,43 @@ pub fn simulate_end_stopped(
     solver: impl Into<SolverConfig>,
     sampling: Sampling,
 ) -> Result<Trajectory> {
-    let lugre = LuGreFriction::new(&params.friction(kind).lugre);
-    match (kind, params.friction_law(kind)) {
-        (SystemKind::Eps, FrictionLaw::Tanh) => simulate(
-            &EndStopped::eps(Eps::new(*params.eps()), stop),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Rwa, FrictionLaw::Tanh) => simulate(
-            &EndStopped::rwa(Rwa::new(*params.rwa()), stop),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Eps, FrictionLaw::LuGre) => simulate(
-            &EndStopped::eps(Eps::with_friction(*params.eps(), lugre), stop),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Rwa, FrictionLaw::LuGre) => simulate(
-            &EndStopped::rwa(Rwa::with_friction(*params.rwa(), lugre), stop),
-            inputs,
-            solver,
-            sampling,
-        ),
-        (SystemKind::Hwa, _) => Err(Error::InvalidSetting {
+    let solver = solver.into();
+    let friction = params.friction(kind);
+    match friction.law {
+        FrictionLaw::Tanh => end_stopped_with::<_, 10, 8>(kind, params, TanhFriction, stop, inputs, solver, sampling),
+        FrictionLaw::LuGre => {
+            let law = LuGreFriction::new(&friction.lugre);
+            end_stopped_with::<_, 11, 9>(kind, params, law, stop, inputs, solver, sampling)
+        }
+    }
+}
+
+/// [`simulate_end_stopped`] under the friction law `friction` (`E`, `R`: the EPS's and the
+/// RWA's numbers of states under it).
+fn end_stopped_with<F, const E: usize, const R: usize>(
+    kind: SystemKind,
+    params: &Parameters,
+    friction: F,
+    stop: &EndStop,
+    inputs: &Inputs,
+    solver: SolverConfig,
+    sampling: Sampling,
+) -> Result<Trajectory>
+where
+    F: FrictionModel,
+    Eps<F>: System<E, Input = EpsPorts>,
+    Rwa<F>: System<R, Input = RwaPorts>,
+{
+    match kind {
+        SystemKind::Eps => {
+            let model = EndStopped::eps(Eps::with_friction(*params.eps(), friction), stop);
+            simulate(&model, inputs, solver, sampling)
+        }
+        SystemKind::Rwa => {
+            let model = EndStopped::rwa(Rwa::with_friction(*params.rwa(), friction), stop);
+            simulate(&model, inputs, solver, sampling)
+        }
+        SystemKind::Hwa => Err(Error::InvalidSetting {
             name: "system".into(),
             value: kind.name().into(),
             expected: "eps or rwa: end stops are on a rack, and the HWA has none".into(),

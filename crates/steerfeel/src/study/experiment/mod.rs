@@ -16,11 +16,11 @@ pub(crate) mod refine;
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
-use steerfeel_core::{samples_up_to, Eps, FrictionLaw, Hwa, LuGreFriction, Sampling, SolverConfig, SystemKind};
+use steerfeel_core::{samples_up_to, Eps, Sampling, SolverConfig, SystemKind};
 
 use crate::input::{Inputs, Signal};
 use crate::io::Parameters;
-use crate::run::{simulate, Trajectory};
+use crate::run::{simulate_kind, Trajectory};
 use crate::study::metric::{
     mean_relative_error, momentary_relative_error, time_constant, TimeConstantFailure, DEFAULT_TAU_FRACTION,
 };
@@ -220,20 +220,11 @@ fn reference_pulse(params: &Parameters) -> Signal {
 /// EPS's friction law ([`Eps`], or `Eps<LuGreFriction>` whose extra bristle column comes last).
 pub fn reference_trajectory(params: &Parameters, solver: &SolverConfig, sampling: Sampling) -> Result<Trajectory> {
     let pulse = Inputs::motor(reference_pulse(params));
-    let friction = params.friction(SystemKind::Eps);
-    match friction.law {
-        FrictionLaw::Tanh => simulate(&Eps::new(*params.eps()), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(
-            &Eps::with_friction(*params.eps(), LuGreFriction::new(&friction.lugre)),
-            &pulse,
-            *solver,
-            sampling,
-        ),
-    }
+    simulate_kind(SystemKind::Eps, params, &pulse, *solver, sampling)
 }
 
 /// Stage b: one HWA family member under the pulse of amplitude `amplitude` (Eq. 4.6), with the
-/// HWA's friction law ([`Hwa`], or `Hwa<LuGreFriction>` whose extra bristle column comes last).
+/// HWA's friction law (`Hwa`, or `Hwa<LuGreFriction>` whose extra bristle column comes last).
 pub fn hwa_trajectory(
     params: &Parameters,
     amplitude: f64,
@@ -241,16 +232,7 @@ pub fn hwa_trajectory(
     sampling: Sampling,
 ) -> Result<Trajectory> {
     let pulse = Inputs::motor(Signal::pulse(amplitude, params.excitation().duration));
-    let friction = params.friction(SystemKind::Hwa);
-    match friction.law {
-        FrictionLaw::Tanh => simulate(&Hwa::new(*params.hwa()), &pulse, *solver, sampling),
-        FrictionLaw::LuGre => simulate(
-            &Hwa::with_friction(*params.hwa(), LuGreFriction::new(&friction.lugre)),
-            &pulse,
-            *solver,
-            sampling,
-        ),
-    }
+    simulate_kind(SystemKind::Hwa, params, &pulse, *solver, sampling)
 }
 
 /// Runs the whole experiment of section 4 on `params`.
