@@ -233,7 +233,7 @@ fn a_strategy_whose_real_time_model_diverges_is_a_failed_run() {
     let o = steerfeel(&["-q", "match", "--params", path.to_str().unwrap(), "--solver", "auto"]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("the emulation strategy failed at t = ") && stderr(&o).contains("NaN"),
+        stderr(&o).contains("the tracking strategy failed at t = ") && stderr(&o).contains("NaN"),
         "{}",
         stderr(&o)
     );

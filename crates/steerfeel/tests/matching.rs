@@ -207,11 +207,13 @@ fn optimal_meets_its_targets_on_the_default_set_in_another_integrator() {
             },
         );
     }
-    // The lower bound lies below the real-time default, and its rate is the others' (the
-    // first value from rest over one period, 4.5 N m / 1 ms; 2 % for the knot's small overshoot).
-    let d = recheck(&p, &m, Strategy::DEFAULT);
+    // The lower bound of the open-loop strategies lies below the open-loop emulation, and its
+    // rate is the others' (the first value from rest over one period, 4.5 N m / 1 ms; 2 % for
+    // the knot's small overshoot). (The default, tracking, sees the HWA: over the whole window
+    // it comes below this optimum of torques with knots every 2.5 ms in the window.)
+    let d = recheck(&p, &m, Strategy::Emulation);
     assert!(e.window_pct < d.window_pct && e.whole_window_pct < d.whole_window_pct);
-    let rd = m.result(Strategy::DEFAULT).unwrap();
+    let rd = m.result(Strategy::Emulation).unwrap();
     assert!(
         r.peak_torque_rate <= 1.02 * rd.peak_torque_rate,
         "{} vs {}",
@@ -252,7 +254,15 @@ fn the_default_is_chosen_among_real_time_strategies_only() {
     assert!(!Strategy::Optimal.is_real_time());
     assert_eq!("optimal".parse::<Strategy>().unwrap(), Strategy::Optimal);
     let real_time: Vec<Strategy> = Strategy::ALL.into_iter().filter(|s| s.is_real_time()).collect();
-    assert_eq!(real_time, [Strategy::Scale, Strategy::Filter, Strategy::Emulation]);
+    assert_eq!(
+        real_time,
+        [
+            Strategy::Scale,
+            Strategy::Filter,
+            Strategy::Emulation,
+            Strategy::Tracking
+        ]
+    );
 }
 
 /// A piecewise-linear torque from 0 with knots every 50 ms at pseudo-random levels in
@@ -330,7 +340,7 @@ fn emulation_matches_the_systems_not_one_input() {
 }
 
 #[test]
-fn emulation_is_the_default_because_it_meets_more_sets_than_the_filter() {
+fn emulation_meets_more_sets_than_the_filter() {
     let mut sets = vec![("default".to_string(), Parameters::embedded())];
     sets.extend(differing_sets());
     let (mut emulation, mut filter) = (0, 0);
@@ -339,7 +349,6 @@ fn emulation_is_the_default_because_it_meets_more_sets_than_the_filter() {
         emulation += usize::from(m.result(Strategy::Emulation).unwrap().status == Status::Meets);
         filter += usize::from(m.result(Strategy::Filter).unwrap().status == Status::Meets);
     }
-    assert_eq!(Strategy::DEFAULT, Strategy::Emulation);
     assert!(
         emulation >= filter,
         "emulation meets {emulation} sets, the filter {filter}"

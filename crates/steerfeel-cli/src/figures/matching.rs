@@ -1,8 +1,10 @@
 //! The figures of `steerfeel match`: the paper's Fig. 6 (momentary error inside the excitation
 //! window) and Fig. 5 (over [0, 5 tau_HWA]) with one curve per strategy, and the torques over
-//! [0, 4 tau].
+//! [0, 4 tau]; and the study's errors over a design of HWAs.
 
-use steerfeel::matching::Matching;
+use steerfeel::matching::study::{self, MatchStudy, StrategyOutcome};
+use steerfeel::matching::{Errors, Matching, Strategy};
+use steerfeel::scaling::Ratio;
 
 use super::{Figure, Panel, Role, Series, XAxis};
 
@@ -95,5 +97,73 @@ fn reference_series(m: &Matching, t_end: f64) -> Series {
         role: Role::Reference,
         x,
         y,
+    }
+}
+
+/// The study's figure: each strategy's whole-window and window errors against the two ratios
+/// the default strategy's error rides on most (|Spearman's rho|), one panel per ratio and error.
+pub fn study_figure(study: &MatchStudy) -> Figure {
+    let mut influence = study::influence(study, Strategy::DEFAULT);
+    influence.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let top: Vec<(usize, f64)> = influence
+        .iter()
+        .take(2)
+        .map(|(r, rho)| (Ratio::ALL.iter().position(|x| x == r).unwrap_or(0), *rho))
+        .collect();
+    let mut panels = Vec::new();
+    for &(d, rho) in &top {
+        let ratio = Ratio::ALL[d];
+        for (label, pick) in [
+            ("whole window", (|e: &Errors| e.whole_window_pct) as fn(&Errors) -> f64),
+            ("window", |e: &Errors| e.window_pct),
+        ] {
+            let series = study
+                .config
+                .strategies
+                .iter()
+                .enumerate()
+                .map(|(k, s)| {
+                    let (x, y): (Vec<f64>, Vec<f64>) = study
+                        .points
+                        .iter()
+                        .filter_map(|p| match &p.outcomes[k] {
+                            StrategyOutcome::Judged { errors, .. } => Some((p.ratios[d], pick(errors))),
+                            StrategyOutcome::Failed(_) => None,
+                        })
+                        .unzip();
+                    Series {
+                        label: s.name().into(),
+                        role: Role::Points(k),
+                        x,
+                        y,
+                    }
+                })
+                .collect();
+            panels.push(Panel {
+                y_label: format!(
+                    "{label} error [%] vs {}'/{} (|rho| {rho:.2})",
+                    ratio.symbol(),
+                    ratio.symbol()
+                ),
+                series,
+                y_from_zero: true,
+            });
+        }
+    }
+    Figure {
+        stem: "match_study_errors".into(),
+        title: "Matching errors over a random design of HWAs, per strategy".into(),
+        caption: format!(
+            "Mean momentary error over [0, tau] and mean relative error over [0, 5 tau_HWA] of each strategy on each of \
+             {} HWAs (every Eq. 5.3 ratio log-uniform in [{}, {}]; model error {}), against the two ratios the default \
+             strategy's error correlates with most.",
+            study.points.len(),
+            study.config.ratio_range.lower,
+            study.config.ratio_range.upper,
+            study.config.model_error
+        ),
+        x_label: "ratio HWA / EPS [-]".into(),
+        x_axis: XAxis::Log2,
+        panels,
     }
 }

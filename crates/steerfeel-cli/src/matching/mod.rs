@@ -4,13 +4,19 @@
 //! Writes `DIR/torque.csv` (`t,T_em`: the chosen strategy's torque as piecewise-linear rows:
 //! a held torque's step corners, the emulation's ramps under `--hold first`, the optimum's
 //! knots), `DIR/comparison.csv`, the figures, and the emulation's ECU data
-//! (`DIR/ecu/emulation.toml`, `.json` and `steerfeel_emulation.h`); `--json` prints the
-//! comparison as JSON instead of text.
+//! (`DIR/ecu/emulation.toml`, `.json` and `steerfeel_emulation.h`, the tracking gains in
+//! `DIR/ecu/tracking.toml` and `steerfeel_tracking.h`), and the tracking ECU's log
+//! (`DIR/ecu_log.csv`); `--json` prints the comparison as JSON instead of text. `--model FILE`
+//! gives the ECU's models another parameter set than the plant's. `steerfeel match study`
+//! ([`study`]) judges every strategy over a random design of HWAs.
+
+mod study;
 
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use steerfeel::matching::closed_loop::Sensors;
 use steerfeel::matching::{self, ecu_files, Hold, MatchConfig, Matching, Strategy};
 use steerfeel::Signal;
 
@@ -27,7 +33,10 @@ fn strategy_parser() -> impl TypedValueParser<Value = Strategy> {
         PossibleValue::new(s.name()).help(match s {
             Strategy::Scale => "Eq. 5.2 with the searched s* (the paper's; the baseline)",
             Strategy::Filter => "the model-matching filter G_HWA^-1 G_EPS as second-order sections",
-            Strategy::Emulation => "the EPS emulated on the ECU, the HWA's dynamics inverted (the default)",
+            Strategy::Emulation => "the EPS emulated on the ECU, the HWA's dynamics inverted, open loop",
+            Strategy::Tracking => {
+                "the emulation's inverse fed forward, feedback on the HWA motor encoder (the default)"
+            }
             Strategy::Optimal => "offline, not real time: the least-squares piecewise-linear torque (the lower bound)",
         })
     }))
@@ -50,15 +59,59 @@ fn hold_parser() -> impl TypedValueParser<Value = Hold> {
     })
 }
 
+/// The HWA's sensors as the tracking strategy reads them.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct SensorArgs {
+    /// Steering wheel angle sensor resolution [rad] (0: ideal).
+    #[arg(long, allow_negative_numbers = true, default_value_t = Sensors::default().steering_wheel_angle)]
+    pub angle_resolution: f64,
+    /// Motor encoder resolution [rad] (0: ideal).
+    #[arg(long, allow_negative_numbers = true, default_value_t = Sensors::default().motor_angle)]
+    pub encoder_resolution: f64,
+    /// Torsion bar torque sensor resolution [N m] (0: ideal).
+    #[arg(long, allow_negative_numbers = true, default_value_t = Sensors::default().torsion_bar_torque)]
+    pub torque_resolution: f64,
+}
+
+impl SensorArgs {
+    /// The sensors.
+    pub fn sensors(&self) -> Sensors {
+        Sensors {
+            steering_wheel_angle: self.angle_resolution,
+            motor_angle: self.encoder_resolution,
+            torsion_bar_torque: self.torque_resolution,
+        }
+    }
+}
+
+/// `steerfeel match` subcommands.
+#[derive(Debug, clap::Subcommand)]
+pub enum MatchCommand {
+    /// Every strategy over a scrambled Sobol' design of HWAs (the nine Eq. 5.3 ratios), optionally
+    /// with the ECU's model off: the share that meets the targets, the median and the worst.
+    Study(study::StudyArgs),
+}
+
 /// Options of `steerfeel match`.
 #[derive(Debug, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct MatchArgs {
-    /// The strategy whose torque is written [default: emulation, the best real-time one].
+    /// A study over a design instead of one set.
+    #[command(subcommand)]
+    pub command: Option<MatchCommand>,
+    /// The strategy whose torque is written [default: tracking, the real-time one that meets the targets on most HWAs].
     #[arg(long, value_parser = strategy_parser())]
     pub strategy: Option<Strategy>,
-    /// The parameter set.
+    /// The parameter set: the true plant, simulated and judged.
     #[command(flatten)]
     pub params: ParamsArg,
+    /// The parameter set the ECU's models assume (the EPS it emulates, the HWA it inverts)
+    /// [default: the --params set].
+    #[arg(long, value_name = "FILE")]
+    pub model: Option<PathBuf>,
+    /// The HWA's sensors.
+    #[command(flatten)]
+    pub sensors: SensorArgs,
     /// Shape of the EPS reference torque T_em(t) [default: the paper's pulse, excitation.reference_amplitude for excitation.duration].
     #[arg(long, value_enum)]
     pub reference: Option<InputKind>,
@@ -120,7 +173,14 @@ impl MatchArgs {
 
 /// Runs `steerfeel match`.
 pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
+    if let Some(MatchCommand::Study(study)) = &args.command {
+        return study::run(study, global);
+    }
     let params = args.params.load()?;
+    let model = match &args.model {
+        Some(path) => steerfeel::Parameters::from_file(path)?,
+        None => params.clone(),
+    };
     let reference = args.reference_signal(&params)?;
     let solver = args.solver.choice()?;
     let config = MatchConfig {
@@ -128,18 +188,45 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
         solver: solver.first(),
         sample_interval: args.sample,
         hold: args.hold,
+        sensors: args.sensors.sensors(),
         ..MatchConfig::default()
     };
     let strategy = args.strategy.unwrap_or(Strategy::DEFAULT);
-    let run = solver
-        .run(|solver| matching::match_eps(&params, &reference, &Strategy::ALL, &MatchConfig { solver, ..config }));
+    let run = solver.run(|solver| {
+        matching::match_eps_with_model(
+            &params,
+            &model,
+            &reference,
+            &Strategy::ALL,
+            &MatchConfig { solver, ..config },
+        )
+    });
     let (result, used) = finish_run(run, solver, global)?;
+    if let Some(failed) = result.failures.iter().find(|f| f.strategy == strategy) {
+        anyhow::bail!(
+            "the {} strategy (the one to write) failed on this set: {}",
+            strategy.name(),
+            failed.reason
+        );
+    }
     std::fs::create_dir_all(args.out.join("ecu"))
         .with_context(|| format!("{}: cannot create the output folder", args.out.display()))?;
     write_torque(&result, strategy, &args.out.join("torque.csv"))?;
     write_comparison(&result, &args.out.join("comparison.csv"))?;
-    let data = matching::emulation_data(&params, args.rate)?;
+    let data = matching::tracking_data(&model, args.rate)?;
+    if let Some(log) = result.result(Strategy::Tracking).and_then(|r| r.ecu_log.as_deref()) {
+        write_ecu_log(log, &args.out.join("ecu_log.csv"))?;
+    }
     let ecu = args.out.join("ecu");
+    write_atomic(
+        &ecu.join("tracking.toml"),
+        ecu_files::tracking_to_toml(&data.gains).as_bytes(),
+    )?;
+    write_atomic(
+        &ecu.join("steerfeel_tracking.h"),
+        ecu_files::tracking_to_c_header(&data.gains).as_bytes(),
+    )?;
+    let data = data.emulation;
     write_atomic(&ecu.join("emulation.toml"), ecu_files::to_toml(&data).as_bytes())?;
     write_atomic(&ecu.join("emulation.json"), ecu_files::to_json(&data).as_bytes())?;
     write_atomic(
@@ -162,6 +249,34 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
         crate::output::out!("{}", comparison_text(&result, strategy, &args.params.source()))?;
     }
     Ok(())
+}
+
+/// `ecu_log.csv`: per ECU period, what the tracking ECU read (the reference ramp, the sensors
+/// one period old) and the torque ramp it commanded.
+fn write_ecu_log(log: &[steerfeel::matching::closed_loop::EcuLogRow], path: &std::path::Path) -> Result<()> {
+    let mut csv = Csv::new(&[
+        "t",
+        "T_em_start",
+        "T_em_end",
+        "theta_sw_measured",
+        "theta_em_measured",
+        "torsion_bar_torque_measured",
+        "T_em_hwa_start",
+        "T_em_hwa_end",
+    ])?;
+    for r in log {
+        csv.row([
+            Some(r.time),
+            Some(r.reference.0),
+            Some(r.reference.1),
+            Some(r.measured.steering_wheel_angle),
+            Some(r.measured.motor_angle),
+            Some(r.measured.torsion_bar_torque),
+            Some(r.command.0),
+            Some(r.command.1),
+        ])?;
+    }
+    csv.write_to(path)
 }
 
 /// `torque.csv`: the torque's piecewise-linear rows (`t,T_em`): a held torque's step corners or
@@ -205,6 +320,12 @@ fn write_comparison(m: &Matching, path: &std::path::Path) -> Result<()> {
             r.cost.exponentials.to_string(),
             r.status.text(),
         ])?;
+    }
+    for f in &m.failures {
+        let mut fields = vec![f.strategy.name().to_string()];
+        fields.extend((1..COLUMNS.len() - 1).map(|_| String::new()));
+        fields.push(format!("failed: {}", f.reason));
+        csv.record(fields)?;
     }
     csv.write_to(path)
 }
@@ -250,6 +371,11 @@ fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
             "whole_window_points": a,
         })),
         "strategies": rows,
+        "failed": m.failures.iter().map(|f| serde_json::json!({
+            "strategy": f.strategy.name(),
+            "reason": f.reason,
+        })).collect::<Vec<_>>(),
+        "model_is_plant": m.model_is_plant,
     })
 }
 
@@ -302,6 +428,9 @@ fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
             r.status.text(),
             if r.strategy == strategy { "  (written)" } else { "" }
         );
+    }
+    for f in &m.failures {
+        out += &format!("{:<10} failed: {}\n", f.strategy.name(), f.reason);
     }
     if let Some((w, a)) = distance_from_optimal(m) {
         out += &format!(

@@ -260,6 +260,31 @@ impl EmulationData {
 /// `[theta_sw, theta_ww, q, e, s, omega_sw, omega_ww, q', e', s']'` (see the module doc).
 pub type EpsRates<R> = [R; 10];
 
+/// The HWA's column motion the inverse asks for at one instant (Eq. 3.6 solved for the column).
+#[derive(Debug, Clone, Copy)]
+struct ColumnMotion<R> {
+    /// The EPS steering wheel angle y [rad].
+    wheel: R,
+    /// theta_ww'* [rad].
+    angle: R,
+    /// Its rate [rad/s].
+    rate: R,
+    /// Its acceleration [rad/s^2].
+    acceleration: R,
+}
+
+/// Where the HWA should be at one instant for its steering wheel to move as the emulated EPS's
+/// ([`Emulation::hwa_targets`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HwaTargets<R> {
+    /// The emulated EPS's steering wheel angle, the HWA's reference [rad].
+    pub steering_wheel_angle: R,
+    /// The HWA column angle theta_ww'* that Eq. 3.6 asks for it [rad].
+    pub column_angle: R,
+    /// The HWA motor angle theta_em'* that goes with it [rad].
+    pub motor_angle: R,
+}
+
 /// The ECU form of the emulation strategy in the number type `R` (`f64` or `f32`): call
 /// [`Emulation::step`] once per ECU period. No allocation; the state is the emulated EPS's.
 #[derive(Debug, Clone, PartialEq)]
@@ -486,10 +511,11 @@ impl<R: Real> Emulation<R> {
         ]
     }
 
-    /// The HWA motor torque that makes the HWA's steering wheel move as the EPS's at this
-    /// instant (the module doc's inverse): `x` the EPS state, `dx` its derivative.
+    /// What the HWA's column and motor must do at this instant for its steering wheel to move as
+    /// the EPS's (the module doc's inverse, Eq. 3.6 solved for the column): `x` the EPS state,
+    /// `dx` its derivative.
     #[inline(always)]
-    pub fn inverse(&self, x: &[R; 10], dx: &EpsRates<R>) -> R {
+    fn column_motion(&self, x: &[R; 10], dx: &EpsRates<R>) -> ColumnMotion<R> {
         let h = &self.hwa;
         let zero = R::zero();
         let (y, y1, y2) = (x[0], x[5], dx[5]);
@@ -500,9 +526,41 @@ impl<R: Real> Emulation<R> {
         let y3 = self.hand_wheel.torques(y1 - w_ww, y2, zero).on_wheel * i_sw;
         let y4 = self.hand_wheel.torques(y2 - a_ww, y3, zero).on_wheel * i_sw;
         // Eq. 3.6 solved for the HWA column angle, and its two derivatives.
-        let th = y + (h.j_sw * y2 + h.c_sw * y1) * self.inv_k_tb_hwa;
-        let om = y1 + (h.j_sw * y3 + h.c_sw * y2) * self.inv_k_tb_hwa;
-        let al = y2 + (h.j_sw * y4 + h.c_sw * y3) * self.inv_k_tb_hwa;
+        ColumnMotion {
+            wheel: y,
+            angle: y + (h.j_sw * y2 + h.c_sw * y1) * self.inv_k_tb_hwa,
+            rate: y1 + (h.j_sw * y3 + h.c_sw * y2) * self.inv_k_tb_hwa,
+            acceleration: y2 + (h.j_sw * y4 + h.c_sw * y3) * self.inv_k_tb_hwa,
+        }
+    }
+
+    /// Where the HWA should be now, for the EPS reference motor torque `t_em` [N m] held at the
+    /// emulated EPS's current state: its steering wheel at the EPS's, its column at the angle
+    /// Eq. 3.6 asks for that, and its motor at N' times that plus the EPS drive's relative
+    /// motion (the inverse's own construction, the module doc). What a feedback law compares the
+    /// HWA's sensors with ([`crate::ecu::Tracking`]).
+    pub fn hwa_targets(&self, t_em: R) -> HwaTargets<R> {
+        let rates = self.rates(&self.x, t_em);
+        let column = self.column_motion(&self.x, &rates);
+        HwaTargets {
+            steering_wheel_angle: column.wheel,
+            column_angle: column.angle,
+            // theta_em' = theta_wg' + e = (q + N' theta_ww') + e
+            motor_angle: self.x[2] + self.x[3] + self.hwa.ratio * column.angle,
+        }
+    }
+
+    /// The HWA motor torque that makes the HWA's steering wheel move as the EPS's at this
+    /// instant (the module doc's inverse): `x` the EPS state, `dx` its derivative.
+    #[inline(always)]
+    pub fn inverse(&self, x: &[R; 10], dx: &EpsRates<R>) -> R {
+        let h = &self.hwa;
+        let ColumnMotion {
+            wheel: y,
+            angle: th,
+            rate: om,
+            acceleration: al,
+        } = self.column_motion(x, dx);
         // Eq. 3.7 solved for the contact torque on the HWA column.
         let t_cww = h.j_ww * al + h.c_ww * om - h.k_tb * (y - th);
         // The HWA drive: the EPS's relative motion plus N' times the HWA column's.

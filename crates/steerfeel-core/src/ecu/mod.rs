@@ -9,11 +9,16 @@
 //! [`EmulationData`]; the `steerfeel` crate writes it as TOML, JSON and a C header and runs the
 //! same code in `f64` for its offline path (so the two agree bit for bit).
 //!
+//! The tracking strategy ([`Tracking`]) feeds the emulation's inverse forward and closes two
+//! loops on what an HWA measures (its motor encoder, its steering wheel angle): see [`tracking`].
+//!
 //! The arithmetic is generic over [`Real`] (implemented for `f32` and `f64`), so one source gives
 //! both precisions.
 
 pub mod emulation;
 mod real;
+pub mod tracking;
 
-pub use emulation::{Emulation, EmulationData, EpsConstants, EpsRates, HwaConstants, MIN_RATE_HZ};
+pub use emulation::{Emulation, EmulationData, EpsConstants, EpsRates, HwaConstants, HwaTargets, MIN_RATE_HZ};
 pub use real::Real;
+pub use tracking::{HwaMeasured, Tracking, TrackingData, TrackingGains};

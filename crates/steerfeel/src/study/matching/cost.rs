@@ -1,10 +1,10 @@
-//! The ECU cost of the emulation per sample, counted rather than estimated: the ECU code runs in
+//! The ECU cost of the emulation and tracking strategies per sample, counted rather than estimated: the ECU code runs in
 //! a number type that counts its operations.
 
 use std::cell::Cell;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use steerfeel_core::ecu::{Emulation, EmulationData, Real};
+use steerfeel_core::ecu::{Emulation, EmulationData, HwaMeasured, Real, Tracking, TrackingData};
 
 /// Operations per ECU sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -154,4 +154,21 @@ fn count_mean(samples: usize, run: impl FnOnce()) -> OperationCount {
         divisions: total.divisions.div_ceil(n),
         exponentials: total.exponentials.div_ceil(n),
     }
+}
+
+/// The operations of one tracking step ([`Tracking::step`]: the emulation's first-order-hold step,
+/// the targets and the two loops), the mean over one run under the ramps `inputs` with the
+/// measurements `measured` (the run's own log).
+pub fn tracking_cost(data: &TrackingData, inputs: &[(f64, f64)], measured: &[HwaMeasured<f64>]) -> OperationCount {
+    let mut ecu = Tracking::<Counted>::new(data);
+    count_mean(inputs.len(), || {
+        for (&(a, b), m) in inputs.iter().zip(measured) {
+            let m = HwaMeasured {
+                steering_wheel_angle: Counted(m.steering_wheel_angle),
+                motor_angle: Counted(m.motor_angle),
+                torsion_bar_torque: Counted(m.torsion_bar_torque),
+            };
+            ecu.step(Counted(a), Counted(b), &m);
+        }
+    })
 }

@@ -9,7 +9,10 @@
 //! * `filter` — the model-matching filter F = G_HWA^-1 G_EPS of the linearised, reduced models
 //!   as second-order sections ([`filter`]).
 //! * `emulation` — the EPS model run on the ECU and the HWA's dynamics inverted from its state
-//!   (the core's [`steerfeel_core::ecu::Emulation`], the ECU form): the default.
+//!   (the core's [`steerfeel_core::ecu::Emulation`], the ECU form), open loop.
+//! * `tracking` — the emulation's inverse fed forward, with feedback on what the HWA measures
+//!   (its motor encoder, quantised, one sample old): the core's
+//!   [`steerfeel_core::ecu::Tracking`], run against the true HWA ([`closed_loop`]).
 //! * `optimal` — offline, not real time: the piecewise-linear torque that minimises Eq. 4.2 by
 //!   least squares knowing the whole reference ([`optimal`]): the lower bound.
 //!
@@ -17,25 +20,33 @@
 //! (Eq. 4.2 momentary, its mean over the excitation window [0, tau], Eq. 4.4 over
 //! [0, 5 tau_HWA] with tau_HWA of the paper's run on the same parameters), checked against the
 //! targets ([`Targets`]) with a status that says when a target is missed.
+//!
+//! The ECU's models (the EPS it emulates, the HWA it inverts, the filter's and s*'s sets) come
+//! from a *model* parameter set, which may differ from the true one (`--params`, the plant that
+//! is simulated and judged): [`match_eps_with_model`]. A real ECU has its HWA's parameters from
+//! a bench identification, within some per cent.
 
+pub mod closed_loop;
 pub mod cost;
 pub mod ecu_files;
 pub mod filter;
 pub mod optimal;
 pub mod reference;
+pub mod study;
 
 use std::str::FromStr;
 
-use steerfeel_core::ecu::{Emulation, EmulationData};
-use steerfeel_core::{samples_up_to, Eps, Hwa, HwaParams, Sampling, SolverConfig, SystemKind};
+use steerfeel_core::ecu::{Emulation, EmulationData, TrackingData};
+use steerfeel_core::{samples_up_to, FrictionLaw, Hwa, HwaParams, LuGreFriction, Sampling, SolverConfig, SystemKind};
 
 use crate::error::{did_you_mean, Error, Result};
 use crate::input::{Inputs, Signal};
 use crate::io::Parameters;
-use crate::run::simulate;
+use crate::run::{simulate, simulate_kind, Trajectory};
 use crate::study::metric::{mean_relative_error, momentary_relative_error};
 use crate::study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
-use cost::{emulation_cost, emulation_ramp_cost, OperationCount};
+use closed_loop::{run_tracking, EcuLogRow, Sensors};
+use cost::{emulation_cost, emulation_ramp_cost, tracking_cost, OperationCount};
 use filter::ModelMatchingFilter;
 use optimal::{optimal_torque, OptimalConfig, Target};
 use reference::{ramps_to_table, sample_reference, sample_reference_ramps, HeldTorque, TorqueCommand};
@@ -47,8 +58,11 @@ pub enum Strategy {
     Scale,
     /// The model-matching filter F = G_HWA^-1 G_EPS as second-order sections.
     Filter,
-    /// The EPS model on the ECU and the HWA's dynamics inverted from its state.
+    /// The EPS model on the ECU and the HWA's dynamics inverted from its state, open loop.
     Emulation,
+    /// The emulation's inverse fed forward, and feedback on the HWA's motor encoder and
+    /// steering wheel angle ([`steerfeel_core::ecu::Tracking`]).
+    Tracking,
     /// Offline, not real time: the piecewise-linear torque that minimises Eq. 4.2 by least
     /// squares over [0, 5 tau_HWA], knowing the whole reference (the lower bound).
     Optimal,
@@ -56,25 +70,27 @@ pub enum Strategy {
 
 impl Strategy {
     /// Every strategy, in the order of the comparison.
-    pub const ALL: [Strategy; 4] = [
+    pub const ALL: [Strategy; 5] = [
         Strategy::Scale,
         Strategy::Filter,
         Strategy::Emulation,
+        Strategy::Tracking,
         Strategy::Optimal,
     ];
 
     /// The default: the real-time strategy that meets the targets on more parameter sets
-    /// (emulation; the tests compare it with the filter), and the one the ECU form implements.
+    /// (tracking: `match study` compares them over a random design of HWAs, exact and with the
+    /// ECU's model off; the tests hold it), and the one the ECU form implements.
     /// Only a real-time strategy can be the default ([`Strategy::is_real_time`], checked when
     /// the crate is compiled): `optimal` needs the whole reference in advance, so it is the
     /// bound the default is measured against, never the default.
-    pub const DEFAULT: Strategy = Strategy::Emulation;
+    pub const DEFAULT: Strategy = Strategy::Tracking;
 
     /// Whether an ECU can run the strategy as the reference arrives, sample by sample with
     /// nothing known of the future (every strategy but `optimal`).
     pub const fn is_real_time(self) -> bool {
         match self {
-            Strategy::Scale | Strategy::Filter | Strategy::Emulation => true,
+            Strategy::Scale | Strategy::Filter | Strategy::Emulation | Strategy::Tracking => true,
             Strategy::Optimal => false,
         }
     }
@@ -85,6 +101,7 @@ impl Strategy {
             Strategy::Scale => "scale",
             Strategy::Filter => "filter",
             Strategy::Emulation => "emulation",
+            Strategy::Tracking => "tracking",
             Strategy::Optimal => "optimal",
         }
     }
@@ -149,8 +166,10 @@ pub struct MatchConfig {
     /// How the `optimal` strategy searches its torque (default [`OptimalConfig::default`]).
     pub optimal: OptimalConfig,
     /// The emulation's hold (default [`Hold::FirstOrder`]); `scale` and `filter` hold their
-    /// output over each period either way.
+    /// output over each period either way, `tracking` ramps it.
     pub hold: Hold,
+    /// The HWA's sensors, as the tracking strategy reads them (default [`Sensors::default`]).
+    pub sensors: Sensors,
 }
 
 impl Default for MatchConfig {
@@ -161,6 +180,7 @@ impl Default for MatchConfig {
             sample_interval: 1e-3,
             optimal: OptimalConfig::default(),
             hold: Hold::default(),
+            sensors: Sensors::default(),
         }
     }
 }
@@ -296,6 +316,8 @@ pub struct StrategyResult {
     pub cost: Cost,
     /// Against the targets.
     pub status: Status,
+    /// What the ECU read and commanded each period (the strategies with feedback: `tracking`).
+    pub ecu_log: Option<Vec<EcuLogRow>>,
 }
 
 /// The comparison of the strategies on one parameter set and one reference.
@@ -319,8 +341,22 @@ pub struct Matching {
     pub eps_angle: Vec<f64>,
     /// The targets for this set.
     pub targets: Targets,
-    /// One result per strategy asked for, in the order asked.
+    /// One result per strategy asked for that ran, in the order asked.
     pub results: Vec<StrategyResult>,
+    /// The strategies asked for that failed on this set, in the order asked.
+    pub failures: Vec<StrategyFailure>,
+    /// Whether the ECU's models were the plant's own parameters.
+    pub model_is_plant: bool,
+}
+
+/// A strategy whose run failed on a set (its model diverged, a run ran out of steps): the
+/// others are judged all the same.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrategyFailure {
+    /// The strategy.
+    pub strategy: Strategy,
+    /// Why (the run's error).
+    pub reason: String,
 }
 
 impl Matching {
@@ -383,29 +419,50 @@ pub fn emulation_data(params: &Parameters, rate_hz: f64) -> Result<EmulationData
     Ok(EmulationData::new(params.eps(), params.hwa(), rate_hz)?)
 }
 
-/// Runs `strategies` on `params` for the EPS reference torque `reference` and judges each.
+/// Runs `strategies` on `params` for the EPS reference torque `reference` and judges each, the
+/// ECU's models exact ([`match_eps_with_model`] with `params` as the model too).
 pub fn match_eps(
     params: &Parameters,
     reference: &Signal,
     strategies: &[Strategy],
     config: &MatchConfig,
 ) -> Result<Matching> {
+    match_eps_with_model(params, params, reference, strategies, config)
+}
+
+/// Runs `strategies` with the ECU's models from `model` (the EPS it emulates, the HWA it
+/// inverts, the filter's and s*'s sets, the optimum's HWA) on the true `plant` (the EPS whose
+/// steering wheel angle is the reference, the HWA each torque is judged on) for the EPS
+/// reference torque `reference`, and judges each.
+pub fn match_eps_with_model(
+    plant: &Parameters,
+    model: &Parameters,
+    reference: &Signal,
+    strategies: &[Strategy],
+    config: &MatchConfig,
+) -> Result<Matching> {
     // The default strategy (emulation) has no inverse under LuGre (see `emulation_data`), and
-    // the comparison runs every strategy.
-    params.require_tanh(
-        "the matching study (match: its default strategy, emulation, inverts the HWA's contact)",
+    // the comparison runs every strategy. The plant may have either law: a model with the other
+    // law than the plant is a mismatch like any other.
+    model.require_tanh(
+        "the matching study's model (match --model: its default strategy inverts the HWA's contact)",
         &[SystemKind::Eps, SystemKind::Hwa],
     )?;
-    config.validate(params)?;
+    config.validate(model)?;
+    config.sensors.validate()?;
     reference.validate("reference")?;
-    let scaling = scaling_coefficient(
-        params,
-        &ScalingConfig {
-            solver: config.solver,
-            sample_interval: config.sample_interval,
-            ..ScalingConfig::default()
-        },
-    )?;
+    let scaling_config = ScalingConfig {
+        solver: config.solver,
+        sample_interval: config.sample_interval,
+        ..ScalingConfig::default()
+    };
+    let scaling = scaling_coefficient(plant, &scaling_config)?;
+    let model_is_plant = model == plant;
+    let model_scaling = if model_is_plant {
+        scaling
+    } else {
+        scaling_coefficient(model, &scaling_config)?
+    };
     let window_end = 5.0 * scaling.tau_hwa;
     let period = 1.0 / config.rate_hz;
     // Periods covering at least [0, 5 tau_HWA], and one more so the last sample lies inside.
@@ -415,44 +472,72 @@ pub fn match_eps(
         t_end: window_end,
         interval: config.sample_interval,
     };
-    let eps = simulate(
-        &Eps::new(*params.eps()),
-        &Inputs::motor(reference.clone()),
-        config.solver,
-        sampling,
-    )?;
-    let eps_angle = eps.column(Eps::STEERING_WHEEL_ANGLE);
+    let eps_run = |p: &Parameters| {
+        simulate_kind(
+            SystemKind::Eps,
+            p,
+            &Inputs::motor(reference.clone()),
+            config.solver,
+            sampling,
+        )
+    };
+    let eps = eps_run(plant)?;
+    let eps_angle = eps.column(0);
+    let model_eps_angle =
+        if model.eps() == plant.eps() && model.friction(SystemKind::Eps) == plant.friction(SystemKind::Eps) {
+            eps_angle.clone()
+        } else {
+            eps_run(model)?.column(0)
+        };
     let window_samples = eps_angle.len();
-    let excitation_samples = samples_up_to(params.excitation().duration, config.sample_interval).min(window_samples);
+    let excitation_samples = samples_up_to(plant.excitation().duration, config.sample_interval).min(window_samples);
     let held = sample_reference(reference, period, periods);
-    let targets = Targets::for_params(params);
+    let targets = Targets::for_params(plant);
     let context = Context {
-        params,
-        scaling: &scaling,
+        plant,
+        model,
+        scaling: &model_scaling,
         held: &held,
         config,
         reference,
-        eps_angle: &eps_angle,
+        eps_angle: &model_eps_angle,
     };
     let mut results = Vec::with_capacity(strategies.len());
+    let mut failures = Vec::new();
     for &strategy in strategies {
-        let (torque, cost) = run_strategy(strategy, &context)?;
-        debug_assert!(torque.end() >= window_end.min(t_end) - 1e-9);
-        let hwa = simulate(&Hwa::new(*params.hwa()), &torque, config.solver, sampling)?;
-        let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
-        let errors = errors(&eps_angle, &angle, excitation_samples, config.sample_interval)?;
-        let status = judge(&errors, targets.limits(strategy));
-        results.push(StrategyResult {
-            strategy,
-            peak_torque: torque.peak(),
-            peak_torque_rate: torque.peak_rate(period),
-            momentary_error_pct: momentary_relative_error(&eps_angle, &angle),
-            torque,
-            angle,
-            errors,
-            cost,
-            status,
+        // Each strategy is judged apart: one whose model fails on this set (a run failure, not
+        // bad input) is reported as failed and the others go on.
+        let judged = run_strategy(strategy, &context).and_then(|run| {
+            let torque = run.torque;
+            debug_assert!(torque.end() >= window_end.min(t_end) - 1e-9);
+            let hwa = simulate_plant_hwa(plant, &torque, config.solver, sampling)?;
+            let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
+            let errors = errors(&eps_angle, &angle, excitation_samples, config.sample_interval)?;
+            let status = judge(&errors, targets.limits(strategy));
+            Ok(StrategyResult {
+                strategy,
+                peak_torque: torque.peak(),
+                peak_torque_rate: torque.peak_rate(period),
+                momentary_error_pct: momentary_relative_error(&eps_angle, &angle),
+                torque,
+                angle,
+                errors,
+                cost: run.cost,
+                status,
+                ecu_log: run.ecu_log,
+            })
         });
+        match judged {
+            Ok(result) => results.push(result),
+            // A strategy's own model failing (its real-time model diverged, its search found no
+            // optimum) fails that strategy; a run out of steps is the set's stiffness, which
+            // `--solver auto` answers by running the whole comparison again on Rodas4.
+            Err(e @ (Error::StrategyFailed { .. } | Error::Optimizer(_))) => failures.push(StrategyFailure {
+                strategy,
+                reason: e.to_string(),
+            }),
+            Err(e) => return Err(e),
+        }
     }
     Ok(Matching {
         reference: reference.clone(),
@@ -465,26 +550,63 @@ pub fn match_eps(
         eps_angle,
         targets,
         results,
+        failures,
+        model_is_plant,
     })
+}
+
+/// The true HWA of `plant`, under its own friction law, under `torque` from rest.
+fn simulate_plant_hwa(
+    plant: &Parameters,
+    torque: &TorqueCommand,
+    solver: SolverConfig,
+    sampling: Sampling,
+) -> Result<Trajectory> {
+    let friction = plant.friction(SystemKind::Hwa);
+    match friction.law {
+        FrictionLaw::Tanh => simulate(&Hwa::new(*plant.hwa()), torque, solver, sampling),
+        FrictionLaw::LuGre => simulate(
+            &Hwa::with_friction(*plant.hwa(), LuGreFriction::new(&friction.lugre)),
+            torque,
+            solver,
+            sampling,
+        ),
+    }
 }
 
 /// What the strategies are run on.
 struct Context<'a> {
-    params: &'a Parameters,
+    /// The true parameters (the HWA the feedback strategies run against).
+    plant: &'a Parameters,
+    /// The ECU's models.
+    model: &'a Parameters,
+    /// The paper's run on the model (s* of `scale`).
     scaling: &'a ScalingResult,
     /// The reference held over each ECU period.
     held: &'a [f64],
     config: &'a MatchConfig,
     /// The reference as given (`optimal` knows all of it).
     reference: &'a Signal,
-    /// The EPS steering wheel angle at the error samples (what `optimal` fits).
+    /// The model EPS's steering wheel angle at the error samples (what `optimal` fits).
     eps_angle: &'a [f64],
 }
 
+/// One strategy's command, its ECU cost and (with feedback) its log.
+struct StrategyRun {
+    torque: TorqueCommand,
+    cost: Cost,
+    ecu_log: Option<Vec<EcuLogRow>>,
+}
+
 /// The HWA torque of `strategy` for the reference, and its ECU cost.
-fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, Cost)> {
-    let (params, held, rate_hz) = (c.params, c.held, c.config.rate_hz);
+fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<StrategyRun> {
+    let (model, held, rate_hz) = (c.model, c.held, c.config.rate_hz);
     let period = 1.0 / rate_hz;
+    let open_loop = |torque, cost| StrategyRun {
+        torque,
+        cost,
+        ecu_log: None,
+    };
     let held_torque = |values: Vec<f64>| TorqueCommand::Held(HeldTorque { period, values });
     let (values, cost) = match strategy {
         Strategy::Scale => {
@@ -498,7 +620,7 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
             (held.iter().map(|t| s * t).collect(), cost)
         }
         Strategy::Filter => {
-            let filter = ModelMatchingFilter::new(params.eps(), params.hwa(), rate_hz)?;
+            let filter = ModelMatchingFilter::new(model.eps(), model.hwa(), rate_hz)?;
             let mut runner = filter.runner();
             let cost = Cost {
                 multiply_adds: filter.multiply_adds(),
@@ -508,7 +630,7 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
             (held.iter().map(|&t| runner.step(t)).collect(), cost)
         }
         Strategy::Emulation if c.config.hold == Hold::FirstOrder => {
-            let data = emulation_data(params, rate_hz)?;
+            let data = emulation_data(model, rate_hz)?;
             let mut ecu = Emulation::<f64>::new(&data);
             let ramps = sample_reference_ramps(c.reference, period, held.len());
             let out: Vec<(f64, f64)> = ramps.iter().map(|&(a, b)| ecu.step_ramp(a, b)).collect();
@@ -518,19 +640,60 @@ fn run_strategy(strategy: Strategy, c: &Context<'_>) -> Result<(TorqueCommand, C
                 period,
             )?;
             let cost = emulation_ramp_cost(&data, &ramps[..ramps.len().min(200)]).into();
-            return Ok((TorqueCommand::PiecewiseLinear(ramps_to_table(&out, period)?), cost));
+            return Ok(open_loop(
+                TorqueCommand::PiecewiseLinear(ramps_to_table(&out, period)?),
+                cost,
+            ));
         }
         Strategy::Emulation => {
-            let data = emulation_data(params, rate_hz)?;
+            let data = emulation_data(model, rate_hz)?;
             let mut ecu = Emulation::<f64>::new(&data);
             let values: Vec<f64> = held.iter().map(|&t| ecu.step(t)).collect();
             let sample = &held[..held.len().min(200)];
             (values, emulation_cost(&data, sample).into())
         }
-        Strategy::Optimal => return optimal_command(c),
+        Strategy::Tracking => {
+            let data = tracking_data(model, rate_hz)?;
+            let ramps = sample_reference_ramps(c.reference, period, held.len());
+            // The feedforward is the emulation's: where its real-time model diverges (fixed
+            // substeps on a set stiffer than they resolve), tracking fails as it does, before
+            // a diverging command is put on the plant.
+            let mut feedforward = Emulation::<f64>::new(&data.emulation);
+            first_non_finite(
+                strategy,
+                ramps.iter().map(|&(a, b)| {
+                    let (a, b) = feedforward.step_ramp(a, b);
+                    if a.is_finite() {
+                        b
+                    } else {
+                        a
+                    }
+                }),
+                period,
+            )?;
+            let run = run_tracking::<f64>(c.plant, &data, &ramps, &c.config.sensors, c.config.solver)?;
+            let n = ramps.len().min(200);
+            let measured: Vec<_> = run.log[..n].iter().map(|r| r.measured).collect();
+            let cost = tracking_cost(&data, &ramps[..n], &measured).into();
+            return Ok(StrategyRun {
+                torque: TorqueCommand::PiecewiseLinear(ramps_to_table(&run.ramps, period)?),
+                cost,
+                ecu_log: Some(run.log),
+            });
+        }
+        Strategy::Optimal => {
+            let (torque, cost) = optimal_command(c)?;
+            return Ok(open_loop(torque, cost));
+        }
     };
     first_non_finite(strategy, values.iter().copied(), period)?;
-    Ok((held_torque(values), cost))
+    Ok(open_loop(held_torque(values), cost))
+}
+
+/// The tracking strategy's ECU data for the model `params` at `rate_hz` (the emulation's, with
+/// the gains [`steerfeel_core::ecu::TrackingGains::for_hwa`] derives).
+pub fn tracking_data(params: &Parameters, rate_hz: f64) -> Result<TrackingData> {
+    Ok(TrackingData::new(emulation_data(params, rate_hz)?))
 }
 
 /// A run failure for the first non-finite HWA torque of a command held over periods of
@@ -551,7 +714,7 @@ fn first_non_finite(strategy: Strategy, torques: impl Iterator<Item = f64>, peri
 
 /// The `optimal` strategy's torque and its playback cost.
 fn optimal_command(c: &Context<'_>) -> Result<(TorqueCommand, Cost)> {
-    let params = c.params;
+    let params = c.model;
     let target = Target {
         eps_angle: c.eps_angle,
         sample_interval: c.config.sample_interval,
