@@ -51,10 +51,10 @@ fn tracking_is_the_default_and_meets_the_default_set_targets_in_another_integrat
     let m = tracking(&p, &Signal::pulse(4.5, 0.125));
     let e = recheck(&p, &m, Strategy::Tracking);
     // The targets on the default set: <= 2 % in [0, tau], <= 1 % over [0, 5 tau_HWA]
-    // (measured 0.186 % and 0.006 %: the inverse's feedforward is exact here, the PD holds the
-    // drift the open-loop emulation has, 0.154 %).
+    // (measured 0.068 % and 0.002 %: the inverse's feedforward is exact here, and the PD holds
+    // the drift the open-loop emulation has, 0.170 % and 0.154 %).
     assert!(e.window_pct <= 2.0 && e.whole_window_pct <= 1.0, "{e:?}");
-    assert!(e.whole_window_pct < 0.05, "{e:?}");
+    assert!(e.window_pct < 0.15 && e.whole_window_pct < 0.05, "{e:?}");
     let r = m.result(Strategy::Tracking).unwrap();
     for (got, want, name) in [
         (e.window_pct, r.errors.window_pct, "window"),
@@ -144,21 +144,22 @@ fn design_counts(model_error: f64) -> (usize, usize, f64) {
 
 #[test]
 fn tracking_meets_more_random_hwas_than_the_open_loop_inverse() {
-    // Exact model: measured tracking 31/32, emulation 28/32 (the open loop drifts over 5 tau_HWA
-    // where the drives differ; the one set tracking misses is 5.3 % in the window, the wheel's
-    // transient, at 2 % over the whole window).
+    // Exact model: measured tracking 32/32 (the target: 99 % of a 256-point design),
+    // emulation 27/32 (the open loop drifts over 5 tau_HWA where the drives differ); tracking's
+    // worst whole-window error 0.14 %.
     let (t, e, worst) = design_counts(0.0);
     assert!(t > e, "exact model: tracking {t}, emulation {e}");
-    assert!(t >= 30, "exact model: tracking meets {t} of 32");
-    assert!(worst <= 2.0, "exact model: worst whole-window error {worst} %");
+    assert_eq!(t, 32, "exact model: tracking meets {t} of 32");
+    assert!(worst <= 0.5, "exact model: worst whole-window error {worst} %");
     // The ECU's model of the HWA off by up to 10 % per parameter: the PD holds every whole-window
-    // error within the 2 % target (measured worst 0.99 %); the window target is missed where the
-    // wheel's own inertia, damping or torsion bar is off (the column target of Eq. 3.6 is the
-    // model's): measured tracking 20/32, emulation 4/32.
+    // error well within the 2 % target (measured worst 0.49 %); the window target is missed where
+    // the wheel's own inertia, damping or torsion bar is off (the column target of Eq. 3.6 is the
+    // model's; with only the drive's parameters off, 59 of 60 meet): measured tracking 21/32,
+    // emulation 4/32. The target (95 %) is not met: see the README's matching section.
     let (t, e, worst) = design_counts(0.1);
-    assert!(t >= 3 * e.max(1), "10 % model error: tracking {t}, emulation {e}");
-    assert!(t >= 18, "10 % model error: tracking meets {t} of 32");
-    assert!(worst <= 2.0, "10 % model error: worst whole-window error {worst} %");
+    assert!(t >= 4 * e.max(1), "10 % model error: tracking {t}, emulation {e}");
+    assert!(t >= 19, "10 % model error: tracking meets {t} of 32");
+    assert!(worst <= 1.0, "10 % model error: worst whole-window error {worst} %");
 }
 
 #[test]
@@ -183,7 +184,7 @@ fn the_ecu_step_replays_its_log_bit_for_bit_in_f64_and_meets_the_same_errors_in_
     // not tell (the emulated EPS's absolute angles, tens of radians, drift by f32 rounding over
     // thousands of RK4 substeps, and the PD then pulls the replayed command away from a plant
     // that never followed it); in closed loop the HWA follows the f32 emulation, and its errors
-    // against the EPS stay those of f64 within 0.05 points (measured 1e-5 and 0.002).
+    // against the EPS stay those of f64 within 0.05 points (measured: thousandths of a point).
     let ramps = sample_reference_ramps(&Signal::pulse(4.5, 0.125), 1e-3, log.len());
     let run32 = closed_loop::run_tracking::<f32>(&p, &data, &ramps, &Sensors::default(), MatchConfig::default().solver)
         .unwrap();

@@ -139,6 +139,8 @@ constants! {
         cos_gamma: "-", "cos of the lead angle gamma'";
         cos_beta: "-", "cos of the pressure angle beta'";
         preload_normal: "N", "Normal force of the preload F_N0' = F_0' / sin(beta')";
+        k_c: "N/m", "Flank contact stiffness k_c'";
+        k_ms: "N m/rad", "Motor shaft stiffness k_ms'";
         mu_max: "-", "Maximum kinetic friction coefficient mu_kmax'";
         sharpness: "s/m", "tanh sharpness C'";
         ratio: "-", "Worm ratio N'";
@@ -198,6 +200,8 @@ impl HwaConstants<f64> {
             cos_gamma: c.cos_gamma(),
             cos_beta: c.cos_beta(),
             preload_normal: c.preload_normal_force(),
+            k_c: c.contact_stiffness(),
+            k_ms: p.motor.shaft_stiffness,
             mu_max: c.friction_max(),
             sharpness: c.friction_sharpness(),
             ratio: c.ratio(),
@@ -273,6 +277,23 @@ struct ColumnMotion<R> {
     acceleration: R,
 }
 
+/// What the inverse solved at one instant.
+#[derive(Debug, Clone, Copy)]
+struct HwaSolution<R> {
+    /// T_em' [N m].
+    motor_torque: R,
+    /// The EPS steering wheel angle y [rad].
+    wheel: R,
+    /// theta_ww'* [rad].
+    column_angle: R,
+    /// F_C' [N].
+    flank_force: R,
+    /// The HWA worm's acceleration [rad/s^2].
+    worm_acceleration: R,
+    /// T_cwg' [N m].
+    contact_torque_on_worm: R,
+}
+
 /// Where the HWA should be at one instant for its steering wheel to move as the emulated EPS's
 /// ([`Emulation::hwa_targets`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -309,6 +330,11 @@ pub struct Emulation<R> {
     inv_inertia: [R; 5],
     /// 1 / k_tb' (formed in f64, then rounded).
     inv_k_tb_hwa: R,
+    /// 1 / k_c', 1 / k_ms', 1 / (r_wg' sin(gamma')) (formed in f64): the HWA's deflections in
+    /// [`Emulation::hwa_targets`].
+    inv_k_c_hwa: R,
+    inv_k_ms_hwa: R,
+    inv_lever_hwa: R,
     /// The contact's flank force per unit of the HWA wheel torque target: 1 / r_ww'.
     inv_r_ww_hwa: R,
     /// `r_wg sin(gamma)`: flank displacement per radian of q [m].
@@ -377,6 +403,9 @@ impl<R: Real> Emulation<R> {
             .cast(),
             inv_inertia: [e.j_sw, e.j_ww, e.j_wg, e.j_em, e.m_r].map(|j| R::from_f64(1.0 / j)),
             inv_k_tb_hwa: R::from_f64(1.0 / data.hwa.k_tb),
+            inv_k_c_hwa: R::from_f64(1.0 / data.hwa.k_c),
+            inv_k_ms_hwa: R::from_f64(1.0 / data.hwa.k_ms),
+            inv_lever_hwa: R::from_f64(1.0 / (data.hwa.r_wg * data.hwa.sin_gamma)),
             inv_r_ww_hwa: R::from_f64(1.0 / data.hwa.r_ww),
             lever: R::from_f64(e.r_wg * e.sin_gamma),
             substeps,
@@ -536,17 +565,31 @@ impl<R: Real> Emulation<R> {
 
     /// Where the HWA should be now, for the EPS reference motor torque `t_em` [N m] held at the
     /// emulated EPS's current state: its steering wheel at the EPS's, its column at the angle
-    /// Eq. 3.6 asks for that, and its motor at N' times that plus the EPS drive's relative
-    /// motion (the inverse's own construction, the module doc). What a feedback law compares the
+    /// Eq. 3.6 asks for that, and its motor at N' times that plus the HWA's own mesh and shaft
+    /// deflections under the torques the inverse solves for. What a feedback law compares the
     /// HWA's sensors with ([`crate::ecu::Tracking`]).
     pub fn hwa_targets(&self, t_em: R) -> HwaTargets<R> {
+        let h = &self.hwa;
         let rates = self.rates(&self.x, t_em);
-        let column = self.column_motion(&self.x, &rates);
+        let s = self.solve_hwa(&self.x, &rates);
+        // The HWA's own mesh deflection under the flank force it needs (Eqs. 3.18 to 3.20
+        // solved for the flank displacement: both flanks F_C = 2 k_c' dh, one flank
+        // F_C = k_c' (dh +- h0')), as a worm angle against the column (Eq. 3.17).
+        let half = R::from_f64(0.5);
+        let dh = if s.flank_force.abs() <= h.preload_normal {
+            half * s.flank_force * self.inv_k_c_hwa
+        } else {
+            s.flank_force * self.inv_k_c_hwa - half * h.preload_normal * self.inv_k_c_hwa.copysign(s.flank_force)
+        };
+        let mesh = dh * self.inv_lever_hwa;
+        // Its shaft twist under the shaft torque of Eq. 3.8, J_wg' a_wg - T_cwg' (quasi-static:
+        // the shaft damping's share left out).
+        let twist = (h.j_wg * s.worm_acceleration - s.contact_torque_on_worm) * self.inv_k_ms_hwa;
         HwaTargets {
-            steering_wheel_angle: column.wheel,
-            column_angle: column.angle,
-            // theta_em' = theta_wg' + e = (q + N' theta_ww') + e
-            motor_angle: self.x[2] + self.x[3] + self.hwa.ratio * column.angle,
+            steering_wheel_angle: s.wheel,
+            column_angle: s.column_angle,
+            // theta_em' = theta_wg' + e' = (N' theta_ww' + q') + e'
+            motor_angle: h.ratio * s.column_angle + mesh + twist,
         }
     }
 
@@ -554,6 +597,13 @@ impl<R: Real> Emulation<R> {
     /// instant (the module doc's inverse): `x` the EPS state, `dx` its derivative.
     #[inline(always)]
     pub fn inverse(&self, x: &[R; 10], dx: &EpsRates<R>) -> R {
+        self.solve_hwa(x, dx).motor_torque
+    }
+
+    /// The inverse with what it solved on the way: the HWA's column motion, its flank force, the
+    /// worm's acceleration and the contact torque on it.
+    #[inline(always)]
+    fn solve_hwa(&self, x: &[R; 10], dx: &EpsRates<R>) -> HwaSolution<R> {
         let h = &self.hwa;
         let ColumnMotion {
             wheel: y,
@@ -583,7 +633,14 @@ impl<R: Real> Emulation<R> {
         }
         let f_n = f_c.abs().max(fn0);
         let t_cwg = g.torques(f_c, f_n, mu).on_worm; // Eqs. 3.24, 3.27
-                                                     // Eqs. 3.8 + 3.9 with the shaft torque eliminated.
-        h.j_em * a_em + h.j_wg * a_wg + h.c_em * w_em - t_cwg
+        HwaSolution {
+            // Eqs. 3.8 + 3.9 with the shaft torque eliminated.
+            motor_torque: h.j_em * a_em + h.j_wg * a_wg + h.c_em * w_em - t_cwg,
+            wheel: y,
+            column_angle: th,
+            flank_force: f_c,
+            worm_acceleration: a_wg,
+            contact_torque_on_worm: t_cwg,
+        }
     }
 }

@@ -24,8 +24,8 @@
 //!   the default set, damping ratio 0.007) made the loop unstable (torques above 1 000 N m on the
 //!   default set); a gain low enough to stay stable (below 0.06 Hz) is too slow to matter within
 //!   5 tau_HWA;
-//! - a higher inner bandwidth (40 Hz): no smaller window error (that error is the wheel's), a
-//!   larger whole-window error on some sets (less phase margin against the delay);
+//! - a higher bandwidth (40 Hz): no smaller window error (that error is the wheel's), a larger
+//!   whole-window error on some sets (less phase margin against the delay);
 //! - a disturbance observer on the drive does what the PD does at the cost of the drive's
 //!   nominal model in the loop (the model that is off); adapting the model's parameters needs a
 //!   persistent excitation that a pulse does not give.
@@ -33,10 +33,18 @@
 //! # Gains
 //!
 //! From the model's HWA ([`TrackingGains::for_hwa`]): a second-order response of
-//! `f = min(25 Hz, rate / 40)` with damping ratio 0.7 on the drive's inertia seen at the motor,
-//! `J = J_em' + J_wg' + J_ww' / N'^2`: `K_p = J (2 pi f)^2`, `K_d = 2 0.7 J (2 pi f)`. With a
-//! measurement one period old and the command held over the next, the loop's phase margin at
-//! 25 Hz and 1 kHz is above 45 degrees.
+//! `f = min(25 Hz, rate / 40)` with damping ratio 0.35 on the drive's inertia seen at the motor,
+//! `J = J_em' + J_wg' + J_ww' / N'^2`: `K_p = J (2 pi f)^2`, `K_d = 2 0.35 J (2 pi f)`. The
+//! damping ratio is low on purpose: the derivative is a backward difference of a quantised
+//! encoder one period old, and at 0.7 its kicks (K_d / h per count) set up a limit cycle with the
+//! contact's friction on some HWAs (measured: one of 120 random HWAs drifted to 22 % over
+//! 5 tau_HWA at 0.7, none at 0.35 or 0.25); the feedforward carries the motion, the loop only
+//! what the model misses.
+//!
+//! The motor angle target includes the HWA's own deflections under the torques the inverse
+//! solves for (its mesh under the flank force, Eqs. 3.18 to 3.20, its shaft under Eq. 3.8's
+//! shaft torque), not the EPS's: the EPS's mesh carries the rack's load too, so its deflection
+//! (up to a tenth of a radian at the motor) is no target for an HWA.
 //!
 //! # Timing
 //!
@@ -53,7 +61,7 @@ use crate::real::Real;
 const BANDWIDTH_HZ: f64 = 25.0;
 const BANDWIDTH_OF_RATE: f64 = 1.0 / 40.0;
 /// The loop's damping ratio.
-const DAMPING_RATIO: f64 = 0.7;
+const DAMPING_RATIO: f64 = 0.35;
 
 /// The tracking strategy's feedback gains (plain data).
 #[derive(Debug, Clone, Copy, PartialEq)]
