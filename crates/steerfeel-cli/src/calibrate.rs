@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Result;
 use steerfeel::{calibrate, CalibrationResult, CalibrationSpec};
 
-use crate::output::{check_output_files, write_all_atomic};
+use crate::output::OutputPlan;
 use crate::params::ParamsArg;
 use crate::progress::{FitBar, GlobalOptions};
 use crate::solver::{HintDivergence as _, SolverArgs};
@@ -81,9 +81,15 @@ pub fn report_text(r: &CalibrationResult) -> String {
 pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     let base = args.params.load()?;
     let mut spec = CalibrationSpec::from_file(&args.spec)?;
-    let mut outputs = vec![("--out", args.out.as_path())];
-    outputs.extend(args.report.as_deref().map(|p| ("--report", p)));
-    check_output_files(&outputs)?; // before the fit, not after it
+    // Before the fit, not after it: the outputs, apart from each other and from the inputs.
+    let mut plan = OutputPlan::new()
+        .input("--spec", &args.spec)
+        .input_if("--params", args.params.params.as_deref())
+        .file("--out", &args.out);
+    if let Some(report) = &args.report {
+        plan = plan.file("--report", report);
+    }
+    let mut tx = plan.begin()?;
     if args.solver.any_given() {
         spec.settings.solver = args.solver.config()?;
     }
@@ -99,9 +105,11 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
     );
     // The fitted file and the report are written together, or neither.
     let fitted = format!("{header}{}", result.params.to_documented_toml());
-    let mut files = vec![(args.out.as_path(), fitted.as_bytes())];
-    files.extend(args.report.as_deref().map(|p| (p, report.as_bytes())));
-    write_all_atomic(&files)?;
+    tx.write(&args.out, fitted.as_bytes())?;
+    if let Some(path) = &args.report {
+        tx.write(path, report.as_bytes())?;
+    }
+    tx.commit()?;
     crate::output::out!("{report}")?;
     Ok(())
 }

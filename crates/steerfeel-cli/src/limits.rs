@@ -29,6 +29,7 @@ impl LimitArgs {
         let limits = RunLimits {
             max_samples: self.max_samples,
             max_steps: self.max_steps,
+            ..RunLimits::default()
         };
         limits.check(solver, sampling).map_err(|e| {
             let flag = match &e {

@@ -11,7 +11,7 @@ use steerfeel::{
 };
 
 use crate::limits::LimitArgs;
-use crate::output::{check_output_dir, check_output_files, write_all_atomic, Csv};
+use crate::output::{Csv, OutputPlan};
 use crate::params::{CarArg, ParamsArg};
 use crate::progress::GlobalOptions;
 use crate::solver::{finish_run, SolverArgs};
@@ -270,17 +270,23 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
     if let Some(path) = &args.plot {
         plot::Format::of(path)?; // fail before the run, not after it
     }
-    let mut outputs = vec![("--out", args.out.as_path())];
-    outputs.extend(args.plot.as_deref().map(|p| ("--plot", p)));
-    let dir_files = args
-        .plot_dir
-        .as_ref()
-        .map(|dir| ["svg", "png"].map(|ext| dir.join(format!("{}.{ext}", figures::TRAJECTORY_STEM))));
-    if let Some(dir) = &args.plot_dir {
-        check_output_dir("--plot-dir", dir)?;
+    // The outputs, apart from each other and from the inputs, before the run.
+    let mut plan = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .input_if("--car", args.car.car.as_deref())
+        .input_if("--table", args.table.as_deref())
+        .input_if("--driver-torque", args.driver_torque.as_deref())
+        .input_if("--rack-force", args.rack_force.as_deref())
+        .file("--out", &args.out);
+    if let Some(path) = &args.plot {
+        plan = plan.file("--plot", path);
     }
-    outputs.extend(dir_files.iter().flatten().map(|p| ("--plot-dir", p.as_path())));
-    check_output_files(&outputs)?;
+    if let Some(dir) = &args.plot_dir {
+        for ext in ["svg", "png"] {
+            plan = plan.file_in_new_folder("--plot-dir", &dir.join(format!("{}.{ext}", figures::TRAJECTORY_STEM)));
+        }
+    }
+    let mut tx = plan.begin()?;
     let choice = args.solver.choice()?;
     let sampling = Sampling {
         t_end: args.t_end,
@@ -302,9 +308,11 @@ pub fn run(args: &SimulateArgs, global: GlobalOptions) -> Result<()> {
     // The CSV and the plots are written together, or none of them.
     let csv = trajectory_csv(&trajectory, args.velocities)?;
     let plots = plot_files(args, &trajectory)?;
-    let mut files = vec![(args.out.as_path(), csv.as_slice())];
-    files.extend(plots.iter().map(|(path, bytes)| (path.as_path(), bytes.as_slice())));
-    write_all_atomic(&files)
+    tx.write(&args.out, &csv)?;
+    for (path, bytes) in &plots {
+        tx.write(path, bytes)?;
+    }
+    tx.commit()
 }
 
 /// The plot files asked for (`--plot FILE`, `--plot-dir DIR`) and their bytes.

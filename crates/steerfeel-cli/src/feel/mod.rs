@@ -7,7 +7,7 @@
 mod files;
 mod text;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
@@ -17,7 +17,7 @@ use steerfeel::feel::{
 use steerfeel::{CarParams, HwaStrategy, Num, Sampling};
 
 use crate::limits::LimitArgs;
-use crate::output::{check_output_dir, check_output_files, write_all_atomic};
+use crate::output::{OutputPlan, OwnFiles};
 use crate::params::{CarArg, ParamsArg};
 use crate::solver::{HintDivergence as _, SolverArgs};
 use crate::{figures, plot, BadInput};
@@ -134,18 +134,18 @@ pub struct FeelOutcome {
     pub car_source: String,
 }
 
-/// The output files of `--out DIR` for `manoeuvre` (with or without the sweep's), in the order
-/// they are written. The figures are `STEM.svg` and `STEM.png`.
-fn output_files(dir: &Path, manoeuvre: Manoeuvre, sweep: bool) -> Vec<PathBuf> {
-    let mut names: Vec<String> = vec![files::JSON.into(), files::EPS_CSV.into(), files::SBW_CSV.into()];
-    if sweep {
-        names.push(files::SWEEP_CSV.into());
+/// Every file a `feel --out DIR` may write, for any manoeuvre, with or without a sweep: the
+/// folder's own files ([`OwnFiles`]). The figures are `STEM.svg` and `STEM.png`.
+fn own_files() -> OwnFiles {
+    let mut stems: Vec<&str> = Vec::new();
+    for m in Manoeuvre::ALL {
+        for stem in figures::feel::stems(m, true) {
+            if !stems.contains(&stem) {
+                stems.push(stem);
+            }
+        }
     }
-    for stem in figures::feel::stems(manoeuvre, sweep) {
-        names.push(format!("{stem}.svg"));
-        names.push(format!("{stem}.png"));
-    }
-    names.into_iter().map(|n| dir.join(n)).collect()
+    OwnFiles::new(&[files::JSON, files::EPS_CSV, files::SBW_CSV, files::SWEEP_CSV], &stems)
 }
 
 /// Runs `steerfeel feel`.
@@ -169,17 +169,13 @@ pub fn run(args: &FeelArgs) -> Result<()> {
             interval: plan.interval,
         },
     )?;
-    let sweeping = matches!(request, LatencyRequest::Sweep(_));
-    let outputs = match &args.out {
-        Some(dir) => {
-            check_output_dir("--out", dir)?;
-            let paths = output_files(dir, config.manoeuvre, sweeping);
-            let named: Vec<(&str, &Path)> = paths.iter().map(|p| ("--out", p.as_path())).collect();
-            check_output_files(&named)?;
-            Some(paths)
-        }
-        None => None,
-    };
+    let mut plan = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .input_if("--car", args.car.car.as_deref());
+    if let Some(dir) = &args.out {
+        plan = plan.folder("--out", dir, own_files());
+    }
+    let mut tx = plan.begin()?;
     let report = run_feel(&params, &car, &config).hint_divergence(&config.solver)?;
     let sweep = match &request {
         LatencyRequest::Sweep(latencies) => {
@@ -194,23 +190,15 @@ pub fn run(args: &FeelArgs) -> Result<()> {
         car_source: args.car.source(),
     };
     let json = files::json_text(&outcome)?;
-    if let (Some(dir), Some(paths)) = (&args.out, outputs) {
-        let mut contents = files::contents(&outcome, &json)?;
+    if let Some(dir) = &args.out {
+        for (name, bytes) in files::contents(&outcome, &json)? {
+            tx.write(&dir.join(name), &bytes)?;
+        }
         for fig in figures::feel::feel_figures(&outcome.report, outcome.sweep.as_deref()) {
-            contents.push((format!("{}.svg", fig.stem), plot::render_svg(&fig)?.into_bytes()));
-            contents.push((format!("{}.png", fig.stem), plot::render_png(&fig)?));
+            plot::stage_figure(&fig, dir, &mut tx)?;
         }
-        let written: Vec<PathBuf> = contents.iter().map(|(name, _)| dir.join(name)).collect();
-        if written != paths {
-            anyhow::bail!("internal error: the files made ({written:?}) are not the files checked ({paths:?})");
-        }
-        let set: Vec<(&Path, &[u8])> = written
-            .iter()
-            .zip(&contents)
-            .map(|(p, (_, b))| (p.as_path(), b.as_slice()))
-            .collect();
-        write_all_atomic(&set)?;
     }
+    tx.commit()?;
     if args.json {
         crate::output::out!("{json}\n")?;
     } else {

@@ -139,6 +139,16 @@ pub fn error_vs_amplitude_series(r: &ExperimentResult) -> Vec<Series> {
     ]
 }
 
+/// The stems of the figures of `steerfeel paper --out`, in report order.
+pub const STEMS: [&str; 6] = [
+    "fig4a_torques",
+    "fig4b_angles_deg",
+    "fig4b_angles_normalised",
+    "fig5_error_window",
+    "fig6_error_excitation",
+    "table1_error_vs_amplitude",
+];
+
 /// The figures of `steerfeel paper --out`, in report order.
 pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure> {
     let time = "t [s]".to_string();
@@ -147,7 +157,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
     let members = choice.describe();
     vec![
         Figure {
-            stem: "fig4a_torques".into(),
+            stem: STEMS[0].into(),
             title: "Fig. 4a  Driving torques T_em (EPS) and T_em′ (HWA)".into(),
             caption: format!(
                 "Fig. 4a. The EPS reference driving torque T_em(t) (pulse of {:.4} N m for τ = {} s, Eq. 4.5) \
@@ -166,7 +176,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             }],
         },
         Figure {
-            stem: "fig4b_angles_deg".into(),
+            stem: STEMS[1].into(),
             title: "Fig. 4b  Steering wheel angles θ_sw (EPS) and θ_sw′ (HWA)".into(),
             caption: format!(
                 "Fig. 4b (raw). Steering wheel angle of the EPS under the reference torque and of the HWA \
@@ -181,7 +191,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             }],
         },
         Figure {
-            stem: "fig4b_angles_normalised".into(),
+            stem: STEMS[2].into(),
             title: "Fig. 4b  Steering wheel angles, normalised".into(),
             caption: format!(
                 "Fig. 4b (normalised, as in the paper). The same angles, each divided by the EPS reference \
@@ -198,7 +208,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             }],
         },
         Figure {
-            stem: "fig5_error_window".into(),
+            stem: STEMS[3].into(),
             title: "Fig. 5  Momentary relative error until the steady state".into(),
             caption: format!(
                 "Fig. 5. Momentary relative error δθ_sw′(t) = |θ_sw′ − θ_sw| / |θ_sw| · 100 % (Eq. 4.2) of the \
@@ -217,7 +227,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             }],
         },
         Figure {
-            stem: "fig6_error_excitation".into(),
+            stem: STEMS[4].into(),
             title: "Fig. 6  Momentary relative error during the excitation".into(),
             caption: format!(
                 "Fig. 6. The same error over the excitation window [0, τ] = [0, {} s]; its mean is {:.1} % \
@@ -235,7 +245,7 @@ pub fn paper_figures(r: &ExperimentResult, choice: &MemberChoice) -> Vec<Figure>
             }],
         },
         Figure {
-            stem: "table1_error_vs_amplitude".into(),
+            stem: STEMS[5].into(),
             title: "Table 1  Mean relative error against HWA amplitude".into(),
             caption: format!(
                 "Table 1 as a curve. Mean relative error of θ_sw′ (Eq. 4.4) over {window} for each family \

@@ -7,6 +7,9 @@ use steerfeel::scaling::{prediction_accuracy, sweeps, Design, PointResult, Sobol
 
 use super::{Figure, Panel, Role, Series, XAxis};
 
+/// The stems of the scaling study's figures: the sweep, the Sobol' indices, the prediction.
+pub const STEMS: [&str; 3] = ["scaling_sweep", "sobol_indices", "scaling_prediction"];
+
 /// The sweep figure: for each factor a panel of s* against the factor's value (log axis); failed
 /// points are left out of the curve, the base value is marked.
 pub fn sweep_figure(design: &Design, results: &[PointResult]) -> Figure {
@@ -43,7 +46,7 @@ pub fn sweep_figure(design: &Design, results: &[PointResult]) -> Figure {
         })
         .collect();
     Figure {
-        stem: "scaling_sweep".into(),
+        stem: STEMS[0].into(),
         title: "Scaling coefficient s* = T_em'Amp / T_max, one factor at a time".into(),
         caption: "The scaling coefficient s* (Eq. 5.1) against each factor, the others at their base values: \
                   a ratio is the HWA parameter over the EPS one (1 = equal), T_max and the rack factors are \
@@ -87,7 +90,7 @@ pub fn indices_figure(design: &Design, indices: &SobolIndices) -> Figure {
     }
     let level = indices.bootstrap.confidence * 100.0;
     Figure {
-        stem: "sobol_indices".into(),
+        stem: STEMS[1].into(),
         title: format!(
             "Sobol' indices of s* (N = {}{}, {level} % bootstrap intervals)",
             indices.samples,
@@ -154,7 +157,7 @@ pub fn prediction_figure(results: &[PointResult]) -> Option<Figure> {
         }
     }
     Some(Figure {
-        stem: "scaling_prediction".into(),
+        stem: STEMS[2].into(),
         title: format!(
             "Predicted against searched s* ({} points: RMS {:.2} %, max {:.2} %)",
             accuracy.points,

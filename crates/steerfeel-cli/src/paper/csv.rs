@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::Result;
 use steerfeel::{paper_figures, Eps, ExperimentResult, Hwa, Member};
 
-use crate::output::Csv;
+use crate::output::{Csv, Transaction};
 
 /// The family members in grid order, then the refined best, each with its column label
 /// (`j0`, `j1`, ..., `best`) and its grid index (`None` for the best).
@@ -77,12 +77,21 @@ pub fn momentary_error(r: &ExperimentResult) -> Result<Csv> {
     Ok(csv)
 }
 
-/// Writes the four CSV files into `dir` (which exists), each whole or not at all.
-pub fn write_all(r: &ExperimentResult, dir: &Path) -> Result<()> {
-    angles(r)?.write_to(&dir.join("angles.csv"))?;
-    torques(r)?.write_to(&dir.join("torques.csv"))?;
-    table(r)?.write_to(&dir.join("table.csv"))?;
-    momentary_error(r)?.write_to(&dir.join("momentary_error.csv"))
+/// The four CSV files' names.
+pub const ANGLES: &str = "angles.csv";
+/// See [`ANGLES`].
+pub const TORQUES: &str = "torques.csv";
+/// See [`ANGLES`].
+pub const TABLE: &str = "table.csv";
+/// See [`ANGLES`].
+pub const MOMENTARY_ERROR: &str = "momentary_error.csv";
+
+/// Writes the four CSV files into `dir`, a folder of the output transaction `tx`.
+pub fn write_all(r: &ExperimentResult, dir: &Path, tx: &mut Transaction) -> Result<()> {
+    tx.write(&dir.join(ANGLES), &angles(r)?.into_bytes()?)?;
+    tx.write(&dir.join(TORQUES), &torques(r)?.into_bytes()?)?;
+    tx.write(&dir.join(TABLE), &table(r)?.into_bytes()?)?;
+    tx.write(&dir.join(MOMENTARY_ERROR), &momentary_error(r)?.into_bytes()?)
 }
 
 #[cfg(test)]

@@ -10,14 +10,14 @@ mod text;
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use steerfeel::{
     run_experiment, scaling_coefficient, ExperimentConfig, ExperimentResult, Parameters, ScalingConfig, SolverChoice,
 };
 
 use crate::figures::MemberChoice;
 use crate::html::command_line;
-use crate::output::{check_output_dir, write_atomic};
+use crate::output::{OutputPlan, OwnFiles, Transaction};
 use crate::params::ParamsArg;
 use crate::progress::{Bar, GlobalOptions};
 use crate::search::SearchArgs;
@@ -93,9 +93,12 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     }
     let params = args.params.load()?;
     let (config, solver) = config(args, params.excitation().reference_amplitude)?;
+    // Before the run, not after it.
+    let mut plan = OutputPlan::new().input_if("--params", args.params.params.as_deref());
     if let Some(dir) = &args.out {
-        check_output_dir("--out", dir)?; // before the run, not after it
+        plan = plan.folder("--out", dir, own_files());
     }
+    let mut tx = plan.begin()?;
     // Checked before the long run, so a bad --members fails at once.
     let choice = MemberChoice::new(args.members.as_deref(), config.amplitudes.len())?;
     let bar = Bar::new(global);
@@ -112,15 +115,16 @@ pub fn run(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     bar.finish();
     let (result, used) = finish_run(run, solver, global)?;
     if let Some(dir) = &args.out {
-        write_outputs(&result, &used, dir)?;
+        write_outputs(&result, &used, dir, &mut tx)?;
         let report = ReportOptions {
             choice: &choice,
             params: &params,
             params_source: &args.params.source(),
             command_line: &command_line(std::env::args()),
         };
-        write_figures_and_report(&result, &report, dir)?;
+        write_figures_and_report(&result, &report, dir, &mut tx)?;
     }
+    tx.commit()?;
     if args.json {
         crate::output::out!(
             "{}\n",
@@ -153,16 +157,27 @@ fn run_without_family(args: &PaperArgs, global: GlobalOptions) -> Result<()> {
     Ok(())
 }
 
-/// Creates `dir` if needed.
-fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))
+/// The CSV files and `summary.json` of `--out`.
+const DATA_FILES: [&str; 5] = [
+    csv::ANGLES,
+    csv::TORQUES,
+    csv::TABLE,
+    csv::MOMENTARY_ERROR,
+    "summary.json",
+];
+
+/// Every file `paper --out DIR` writes ([`OwnFiles`]): the data, the figures, `report.html`.
+fn own_files() -> OwnFiles {
+    let mut names = DATA_FILES.to_vec();
+    names.push("report.html");
+    OwnFiles::new(&names, &figures::paper::STEMS)
 }
 
-/// Writes `angles.csv`, `torques.csv`, `table.csv`, `momentary_error.csv` and `summary.json`.
-pub fn write_outputs(r: &ExperimentResult, solver: &SolverUsed, dir: &Path) -> Result<()> {
-    create_dir(dir)?;
-    csv::write_all(r, dir)?;
-    write_atomic(
+/// Writes `angles.csv`, `torques.csv`, `table.csv`, `momentary_error.csv` and `summary.json`
+/// into `dir` (a folder of the transaction `tx`).
+pub fn write_outputs(r: &ExperimentResult, solver: &SolverUsed, dir: &Path, tx: &mut Transaction) -> Result<()> {
+    csv::write_all(r, dir, tx)?;
+    tx.write(
         &dir.join("summary.json"),
         serde_json::to_string_pretty(&json::with_solver(r, solver))?.as_bytes(),
     )
@@ -180,12 +195,17 @@ pub struct ReportOptions<'a> {
     pub command_line: &'a str,
 }
 
-/// Writes each figure as `STEM.svg` and `STEM.png`, then `report.html`, into `dir`.
-pub fn write_figures_and_report(r: &ExperimentResult, options: &ReportOptions<'_>, dir: &Path) -> Result<()> {
-    create_dir(dir)?;
+/// Writes each figure as `STEM.svg` and `STEM.png`, then `report.html`, into `dir` (a folder of
+/// the transaction `tx`).
+pub fn write_figures_and_report(
+    r: &ExperimentResult,
+    options: &ReportOptions<'_>,
+    dir: &Path,
+    tx: &mut Transaction,
+) -> Result<()> {
     let mut drawn = Vec::new();
     for fig in figures::paper_figures(r, options.choice) {
-        let svg = plot::write_figure(&fig, dir)?;
+        let svg = plot::stage_figure(&fig, dir, tx)?;
         drawn.push((fig, svg));
     }
     let html = report_html(&ReportInput {
@@ -195,5 +215,5 @@ pub fn write_figures_and_report(r: &ExperimentResult, options: &ReportOptions<'_
         command_line: options.command_line,
         figures: &drawn,
     });
-    write_atomic(&dir.join("report.html"), html.as_bytes())
+    tx.write(&dir.join("report.html"), html.as_bytes())
 }

@@ -23,7 +23,7 @@ use steerfeel::scaling::{
 };
 use steerfeel::{Parameters, ScalingConfig};
 
-use crate::output::{check_output_dir, write_atomic};
+use crate::output::{OutputPlan, OwnFiles, Transaction};
 use crate::params::ParamsArg;
 use crate::progress::{GlobalOptions, StudyBar};
 use crate::search::SearchArgs;
@@ -156,20 +156,22 @@ pub struct BootstrapArgs {
 }
 
 impl BootstrapArgs {
-    /// The bootstrap: the options given, the others from `defaults`.
-    fn bootstrap(&self, defaults: Bootstrap) -> Result<Bootstrap> {
+    /// The bootstrap of `samples` base samples: the options given, the others from
+    /// `defaults`, checked before any work ([`Bootstrap::check`]; the message names the option).
+    fn bootstrap(&self, defaults: Bootstrap, samples: usize) -> Result<Bootstrap> {
         let b = Bootstrap {
             resamples: self.resamples.unwrap_or(defaults.resamples),
             confidence: self.confidence.unwrap_or(defaults.confidence),
             seed: self.bootstrap_seed.unwrap_or(defaults.seed),
         };
-        if !(b.confidence > 0.0 && b.confidence < 1.0) {
-            return Err(BadInput(format!(
-                "--confidence {}: expected a level strictly between 0 and 1",
-                b.confidence
-            ))
-            .into());
-        }
+        b.check(samples)
+            .with_context(|| match (self.resamples, self.confidence) {
+                (Some(r), _) if r < 2 || b.confidence.is_finite() && b.confidence > 0.0 && b.confidence < 1.0 => {
+                    format!("--resamples {r}")
+                }
+                (_, Some(c)) => format!("--confidence {}", steerfeel::Num(c)),
+                _ => "the bootstrap".to_string(),
+            })?;
         Ok(b)
     }
 }
@@ -266,20 +268,24 @@ pub fn run(args: &ScalingArgs, global: GlobalOptions) -> Result<()> {
             let (base, config, shard) = prepare(&a.run)?;
             let design = Design::sweep(&base, &a.factors.factors()?, a.points)
                 .with_context(|| format!("--points {}", a.points))?;
-            evaluate(&design, &base, &config, shard, &a.run, None, global)
+            let tx = begin(&a.run, OutputPlan::new())?;
+            evaluate(&design, &base, &config, shard, &a.run, None, tx, global)
         }
         ScalingCommand::Design(a) => {
             let (base, config, shard) = prepare(&a.run)?;
-            let bootstrap = a.bootstrap.bootstrap(Bootstrap::default())?;
+            let bootstrap = a.bootstrap.bootstrap(Bootstrap::default(), a.samples)?;
             let design = Design::saltelli(&base, &a.factors.factors()?, a.samples, a.seed)
                 .with_context(|| format!("--samples {}", a.samples))?;
-            evaluate(&design, &base, &config, shard, &a.run, Some(bootstrap), global)
+            let tx = begin(&a.run, OutputPlan::new())?;
+            evaluate(&design, &base, &config, shard, &a.run, Some(bootstrap), tx, global)
         }
         ScalingCommand::Eval(a) => {
             let (base, config, shard) = prepare(&a.run)?;
-            let bootstrap = a.bootstrap.bootstrap(Bootstrap::default())?;
+            let tx = begin(&a.run, OutputPlan::new().input("--points", &a.points))?;
             let design = given_design(&a.points, &base)?;
-            evaluate(&design, &base, &config, shard, &a.run, Some(bootstrap), global)
+            let samples = design.saltelli_samples().unwrap_or(0);
+            let bootstrap = a.bootstrap.bootstrap(Bootstrap::default(), samples)?;
+            evaluate(&design, &base, &config, shard, &a.run, Some(bootstrap), tx, global)
         }
         ScalingCommand::Merge(a) => merge(a),
         ScalingCommand::Indices(a) => indices(a),
@@ -331,12 +337,36 @@ fn given_design(path: &Path, base: &Parameters) -> Result<Design> {
     Design::given(base, &factors, values).with_context(|| path.display().to_string())
 }
 
-/// Creates `dir` if needed.
-fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create the output folder", dir.display()))
+/// The files a study writes into its folder, any study ([`OwnFiles`]).
+fn own_files() -> OwnFiles {
+    OwnFiles::new(
+        &["points.csv", STUDY_JSON, "indices.csv", "indices.json", "report.html"],
+        &figures::scaling::STEMS,
+    )
 }
 
-/// Evaluates the design's points of `shard`, writes the outputs and prints the summary.
+/// The files `scaling indices` adds to a study's folder ([`OwnFiles`]; never its points or
+/// study).
+fn page_files() -> OwnFiles {
+    OwnFiles::new(
+        &["indices.csv", "indices.json", "report.html"],
+        &figures::scaling::STEMS,
+    )
+}
+
+/// The output transaction of a run: `inputs` (the command's own, `eval --points`), the
+/// parameter file and the `--out` folder, checked before any work.
+fn begin(run: &RunArgs, inputs: OutputPlan) -> Result<Transaction> {
+    let mut plan = inputs.input_if("--params", run.params.params.as_deref());
+    if let Some(dir) = &run.out {
+        plan = plan.folder("--out", dir, own_files());
+    }
+    plan.begin()
+}
+
+/// Evaluates the design's points of `shard` and writes the outputs through `tx` (from
+/// [`begin`]), then prints the summary.
+#[allow(clippy::too_many_arguments)]
 fn evaluate(
     design: &Design,
     base: &Parameters,
@@ -344,11 +374,9 @@ fn evaluate(
     shard: Shard,
     run: &RunArgs,
     bootstrap: Option<Bootstrap>,
+    mut tx: Transaction,
     global: GlobalOptions,
 ) -> Result<()> {
-    if let Some(dir) = &run.out {
-        check_output_dir("--out", dir)?; // before the run, not after it
-    }
     let bar = StudyBar::new(global);
     let results = run_design(base, design, config, shard, &bar)?;
     bar.finish();
@@ -360,8 +388,9 @@ fn evaluate(
         _ => None,
     };
     if let Some(dir) = &run.out {
-        write_outputs(dir, &study, design, &results, indices.as_ref())?;
+        write_outputs(dir, &study, design, &results, indices.as_ref(), &mut tx)?;
     }
+    tx.commit()?;
     print_summary(&study, design, &results, indices.as_ref(), run.json)?;
     let diverged = results.iter().any(|r| match &r.outcome {
         steerfeel::scaling::Outcome::Failed(reason) => reason.contains("diverged"),
@@ -380,38 +409,38 @@ fn write_outputs(
     design: &Design,
     results: &[steerfeel::scaling::PointResult],
     indices: Option<&Result<SobolIndices>>,
+    tx: &mut Transaction,
 ) -> Result<()> {
-    create_dir(dir)?;
-    write_atomic(
+    tx.write(
         &dir.join("points.csv"),
         &steerfeel::scaling::points_csv(design, results)?,
     )?;
     let text = study_json(study, &report::summary_json(design, results, indices))?;
-    write_atomic(&dir.join(STUDY_JSON), text.as_bytes())?;
+    tx.write(&dir.join(STUDY_JSON), text.as_bytes())?;
     if study.shard != Shard::WHOLE {
         return Ok(());
     }
-    write_pages(dir, study, design, results, indices)
+    write_pages(dir, study, design, results, indices, tx)
 }
 
 /// Writes a whole study's figures (`scaling_sweep` for a sweep, `sobol_indices` with
 /// `indices.csv` and `indices.json` for a design, `scaling_prediction` for either, each as SVG
-/// and PNG) and `report.html` into `dir`.
+/// and PNG) and `report.html` into `dir`, a folder of the transaction `tx`.
 fn write_pages(
     dir: &Path,
     study: &Study,
     design: &Design,
     results: &[steerfeel::scaling::PointResult],
     indices: Option<&Result<SobolIndices>>,
+    tx: &mut Transaction,
 ) -> Result<()> {
-    create_dir(dir)?;
     let mut figures = Vec::new();
     if matches!(design.kind, steerfeel::scaling::DesignKind::Sweep { .. }) {
         figures.push(figures::scaling::sweep_figure(design, results));
     }
     if let Some(Ok(i)) = indices {
-        write_atomic(&dir.join("indices.csv"), &report::indices_csv(design, i)?)?;
-        write_atomic(
+        tx.write(&dir.join("indices.csv"), &report::indices_csv(design, i)?)?;
+        tx.write(
             &dir.join("indices.json"),
             serde_json::to_string_pretty(&report::indices_json(design, i))?.as_bytes(),
         )?;
@@ -420,7 +449,7 @@ fn write_pages(
     figures.extend(figures::scaling::prediction_figure(results));
     let mut drawn = Vec::new();
     for fig in figures {
-        let svg = plot::write_figure(&fig, dir)?;
+        let svg = plot::stage_figure(&fig, dir, tx)?;
         drawn.push((fig, svg));
     }
     let html = page::study_html(&page::StudyPage {
@@ -432,7 +461,7 @@ fn write_pages(
         command_line: &crate::html::command_line(std::env::args()),
         figures: &drawn,
     });
-    write_atomic(&dir.join("report.html"), html.as_bytes())
+    tx.write(&dir.join("report.html"), html.as_bytes())
 }
 
 /// Prints the summary: text, or with `json` the study (without its parameter list) and summary.
@@ -476,8 +505,22 @@ fn read_study(dir: &Path) -> Result<Study> {
     Ok(parse_study_json(&text, &path.display().to_string())?)
 }
 
+/// The base samples of a study's Saltelli design (its points over k + 2), 0 for a sweep.
+fn base_samples(study: &Study) -> usize {
+    match study.kind {
+        StudyKind::Sweep => 0,
+        _ => study.design_points / (study.factors.len() + 2),
+    }
+}
+
 /// Runs `steerfeel scaling merge`.
 fn merge(args: &MergeArgs) -> Result<()> {
+    // Before any reading: the output is none of the shards (`--out A A B` once overwrote A).
+    let mut plan = OutputPlan::new();
+    for dir in &args.shards {
+        plan = plan.input("SHARD_DIR", dir);
+    }
+    let mut tx = plan.folder("--out", &args.out, own_files()).begin()?;
     let mut studies = Vec::new();
     for dir in &args.shards {
         let study = read_study(dir)?;
@@ -495,9 +538,10 @@ fn merge(args: &MergeArgs) -> Result<()> {
             .into());
         }
     }
-    let bootstrap = args
-        .bootstrap
-        .bootstrap(first.bootstrap.map_or(Bootstrap::default(), Into::into))?;
+    let bootstrap = args.bootstrap.bootstrap(
+        first.bootstrap.map_or(Bootstrap::default(), Into::into),
+        base_samples(&first),
+    )?;
     let base = first.base()?;
     let mut shards = Vec::new();
     let mut given: Vec<Option<Vec<f64>>> = vec![None; first.design_points];
@@ -548,7 +592,9 @@ fn merge(args: &MergeArgs) -> Result<()> {
         &folder.design,
         &folder.results,
         indices.as_ref(),
+        &mut tx,
     )?;
+    tx.commit()?;
     print_summary(
         &folder.study,
         &folder.design,
@@ -560,10 +606,22 @@ fn merge(args: &MergeArgs) -> Result<()> {
 
 /// Runs `steerfeel scaling indices`.
 fn indices(args: &IndicesArgs) -> Result<()> {
+    // Before any work: into DIR itself its pages are added (its points and study kept), into
+    // another folder they replace it.
+    let out = args.out.as_deref().unwrap_or(&args.dir);
+    let in_place = std::fs::canonicalize(out).ok() == std::fs::canonicalize(&args.dir).ok();
+    let plan = OutputPlan::new().input("DIR", &args.dir);
+    let mut tx = if in_place {
+        plan.folder_update("--out", out, page_files())
+    } else {
+        plan.folder("--out", out, page_files())
+    }
+    .begin()?;
     let study = read_study(&args.dir)?;
-    let bootstrap = args
-        .bootstrap
-        .bootstrap(study.bootstrap.map_or(Bootstrap::default(), Into::into))?;
+    let bootstrap = args.bootstrap.bootstrap(
+        study.bootstrap.map_or(Bootstrap::default(), Into::into),
+        base_samples(&study),
+    )?;
     if study.shard != Shard::WHOLE {
         return Err(BadInput(format!(
             "{} holds shard {} only: merge the shards first",
@@ -580,13 +638,8 @@ fn indices(args: &IndicesArgs) -> Result<()> {
     points::check_against(&rows, &design, &path)?;
     let results: Vec<_> = rows.into_iter().map(|r| r.result).collect();
     let indices: Result<SobolIndices> = Ok(study_indices(&design, &results, &bootstrap)?);
-    write_pages(
-        args.out.as_deref().unwrap_or(&args.dir),
-        &study,
-        &design,
-        &results,
-        Some(&indices),
-    )?;
+    write_pages(out, &study, &design, &results, Some(&indices), &mut tx)?;
+    tx.commit()?;
     match (&indices, args.json) {
         (Ok(i), true) => crate::output::out!("{}\n", serde_json::to_string_pretty(&report::indices_json(&design, i))?)?,
         _ => crate::output::out!("{}", report::text(&design, &results, Some(&indices)))?,

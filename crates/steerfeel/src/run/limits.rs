@@ -16,6 +16,12 @@ pub struct RunLimits {
     /// Most fixed (RK4) steps one run may take. Default 1 000 000 000: 1 000 s at dt = 1 us,
     /// about two minutes at 125 ns a step.
     pub max_steps: u64,
+    /// Most points one scaling study may hold (each one search: an EPS run and a few HWA runs).
+    /// Default 1 000 000: about six hours on two cores at 40 ms a point.
+    pub max_points: u64,
+    /// Most bootstrap draws (resamples times base samples) of the Sobol' indices' intervals.
+    /// Default 100 000 000: 0.8 GB of drawn indices.
+    pub max_draws: u64,
 }
 
 impl Default for RunLimits {
@@ -23,6 +29,8 @@ impl Default for RunLimits {
         Self {
             max_samples: 10_000_000,
             max_steps: 1_000_000_000,
+            max_points: 1_000_000,
+            max_draws: 100_000_000,
         }
     }
 }
@@ -64,6 +72,37 @@ impl RunLimits {
         }
         Ok(())
     }
+
+    /// Checks a study of `points` points (`what` describes it, e.g. `1 factor x 4294967297
+    /// values`) against [`RunLimits::max_points`]: `Error::TooLarge` with the figure.
+    pub fn check_points(&self, what: String, points: f64) -> Result<()> {
+        Self::check_count(what, points, "points", self.max_points, "max_points")
+    }
+
+    /// Checks a bootstrap of `resamples` resamples of `samples` base samples against
+    /// [`RunLimits::max_draws`]: `Error::TooLarge` with the figure.
+    pub fn check_draws(&self, resamples: usize, samples: usize) -> Result<()> {
+        Self::check_count(
+            format!("{resamples} bootstrap resamples of {samples} base samples"),
+            resamples as f64 * samples as f64,
+            "draws",
+            self.max_draws,
+            "max_draws",
+        )
+    }
+
+    fn check_count(what: String, needed: f64, unit: &'static str, limit: u64, setting: &'static str) -> Result<()> {
+        if needed.is_nan() || needed > limit as f64 {
+            return Err(Error::TooLarge {
+                what,
+                needed,
+                unit,
+                limit: limit as f64,
+                setting,
+            });
+        }
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -96,5 +135,19 @@ mod tests {
             interval: 1e-3,
         };
         assert!(limits.check(&SolverConfig::DEFAULT, nan).is_err(), "NaN is no size");
+    }
+
+    #[test]
+    fn studies_and_bootstraps_beyond_the_limits_are_refused_with_their_figures() {
+        let limits = RunLimits::default();
+        limits.check_points("a sweep".into(), 90.0).unwrap();
+        let e = limits
+            .check_points("a sweep".into(), 4294967297.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("4.295e9 points") && e.contains("limit of 1e6"), "{e}");
+        limits.check_draws(1000, 64).unwrap();
+        let e = limits.check_draws(1 << 20, 1 << 16).unwrap_err().to_string();
+        assert!(e.contains("6.872e10 draws") && e.contains("limit of 1e8"), "{e}");
     }
 }

@@ -11,6 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::io::Parameters;
+use crate::run::RunLimits;
 
 use super::ratios::Factor;
 
@@ -268,8 +269,14 @@ impl Design {
     /// One-at-a-time sweeps: for each factor in turn, the values of [`Range::log_spaced`] over
     /// its range (`points` of them, and 1 if it lies inside and they miss it), every other
     /// factor at its base value.
+    /// A sweep larger than [`RunLimits::max_points`] (the default) is refused before any point
+    /// is made.
     pub fn sweep(base: &Parameters, factors: &[(Factor, Range)], points: usize) -> Result<Design> {
         let (factors_only, ranges) = Self::split(factors)?;
+        RunLimits::default().check_points(
+            format!("a sweep of {} factor(s) x {points} values", factors.len()),
+            factors.len() as f64 * points as f64,
+        )?;
         let base_values = Self::base_values(base, &factors_only)?;
         let mut out = Vec::new();
         for (position, range) in ranges.iter().enumerate() {

@@ -15,6 +15,7 @@
 //! z the normal quantile of the confidence level) and as the percentile interval.
 
 use crate::error::{Error, Result};
+use crate::run::RunLimits;
 
 /// The outputs of Saltelli's design, split by block: `a[j]`, `b[j]` and `ab[i][j]` for base
 /// sample j and factor i.
@@ -93,7 +94,7 @@ pub struct FactorIndices {
 /// How the confidence intervals are found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bootstrap {
-    /// Bootstrap resamples (0: no intervals, they equal the estimate). Default 1000.
+    /// Bootstrap resamples, at least 2 (fewer give no interval). Default 1000.
     pub resamples: usize,
     /// Confidence level, strictly between 0 and 1. Default 0.95.
     pub confidence: f64,
@@ -108,6 +109,29 @@ impl Default for Bootstrap {
             confidence: 0.95,
             seed: 0,
         }
+    }
+}
+
+impl Bootstrap {
+    /// Checks the bootstrap of `samples` base samples before any work: at least 2 resamples
+    /// (fewer give zero-width intervals), a confidence strictly between 0 and 1, and no more
+    /// draws than [`RunLimits::max_draws`] (the default).
+    pub fn check(&self, samples: usize) -> Result<()> {
+        if self.resamples < 2 {
+            return Err(Error::InvalidSetting {
+                name: "resamples".into(),
+                value: self.resamples.to_string(),
+                expected: "at least 2 bootstrap resamples (fewer give zero-width intervals)".into(),
+            });
+        }
+        if !(self.confidence > 0.0 && self.confidence < 1.0) {
+            return Err(Error::InvalidSetting {
+                name: "confidence".into(),
+                value: crate::Num(self.confidence).to_string(),
+                expected: "a level strictly between 0 and 1".into(),
+            });
+        }
+        RunLimits::default().check_draws(self.resamples, samples)
     }
 }
 
@@ -255,13 +279,7 @@ pub fn sobol_indices(outputs: &SaltelliOutputs, bootstrap: &Bootstrap) -> Result
             ),
         });
     }
-    if !(bootstrap.confidence > 0.0 && bootstrap.confidence < 1.0) {
-        return Err(Error::InvalidSetting {
-            name: "confidence".into(),
-            value: bootstrap.confidence.to_string(),
-            expected: "a level strictly between 0 and 1".into(),
-        });
-    }
+    bootstrap.check(n)?;
     // Centre on the mean of every output used (SALib standardises Y; the scale cancels).
     let all = outputs.a.iter().chain(&outputs.b).chain(outputs.ab.iter().flatten());
     let count = (n * (outputs.ab.len() + 2)) as f64;
