@@ -170,11 +170,12 @@ mod exit_code_tests {
             Error::Analysis { .. } => "Analysis",
             Error::StrategyFailed { .. } => "StrategyFailed",
             Error::Optimizer(_) => "Optimizer",
+            Error::InCar { .. } => "InCar",
         }
     }
 
     /// Every variant of [`variant`], in its order.
-    const ALL: [&str; 21] = [
+    const ALL: [&str; 22] = [
         "Io",
         "ParamsSyntax",
         "UnknownKey",
@@ -196,6 +197,7 @@ mod exit_code_tests {
         "Analysis",
         "StrategyFailed",
         "Optimizer",
+        "InCar",
     ];
 
     /// One error of every variant of the library's (and the core's stepping) errors, each with
@@ -357,6 +359,13 @@ mod exit_code_tests {
                 1,
             ),
             (Error::Optimizer("no".into()), 1),
+            (
+                Error::InCar {
+                    car: "SBW",
+                    source: Box::new(Error::Optimizer("no".into())),
+                },
+                1,
+            ),
         ]
     }
 

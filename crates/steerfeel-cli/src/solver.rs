@@ -104,7 +104,7 @@ pub fn finish_run<T>(run: ChosenRun<T>, choice: SolverChoice, global: GlobalOpti
     if let (Some(switch), false) = (&run.switch, global.quiet) {
         eprintln!("steerfeel: note: --solver auto: {switch}");
     }
-    let value = run.result.hint_divergence(&run.solver)?;
+    let value = hinted(run.result, &run.solver, Auto::Taken)?;
     Ok((
         value,
         SolverUsed {
@@ -134,16 +134,30 @@ pub fn divergence_hint(solver: &SolverConfig) -> String {
     }
 }
 
+/// Whether the command takes `--solver auto` (a hint names only options the command takes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Auto {
+    /// It does (simulate, paper, match, scaling predict).
+    Taken,
+    /// It refuses it (calibrate, feel: their runs are compared with each other).
+    Refused,
+}
+
 /// What to try after an adaptive run used up its step budget ([`steerfeel::CoreError::StepBudget`]):
-/// the stiff solver for Dopri5; for Rodas4 (which steps over stiff modes) a look at the inputs.
-pub fn step_budget_hint(solver: &SolverConfig) -> String {
-    match solver {
-        SolverConfig::Rodas4(_) => "even the stiff solver cannot follow it: check the inputs (amplitude, frequency, \
-                                    table) and the parameter file for values far outside their usual range"
+/// the stiff solver for Dopri5 (and `auto` where the command takes it); for Rodas4 (which steps
+/// over stiff modes) a look at the inputs.
+pub fn step_budget_hint(solver: &SolverConfig, auto: Auto) -> String {
+    match (solver, auto) {
+        (SolverConfig::Rodas4(_), _) => "even the stiff solver cannot follow it: check the inputs (amplitude, \
+                                         frequency, table) and the parameter file for values far outside their \
+                                         usual range"
             .into(),
-        _ => "if the parameter set is stiff (a mode faster than the explicit method can follow), try \
-              --solver rodas4 (or --solver auto, which switches to it when this happens); if the inputs are \
-              very large or very fast, check them"
+        (_, Auto::Taken) => "if the parameter set is stiff (a mode faster than the explicit method can follow), try \
+                             --solver rodas4 (or --solver auto, which switches to it when this happens); if the \
+                             inputs are very large or very fast, check them"
+            .into(),
+        (_, Auto::Refused) => "if the parameter set is stiff (a mode faster than the explicit method can follow), \
+                               try --solver rodas4; if the inputs are very large or very fast, check them"
             .into(),
     }
 }
@@ -177,8 +191,8 @@ impl std::fmt::Display for DivergedRun {
     }
 }
 
-/// Adds the divergence hint to a library result run with a given solver (other errors pass as
-/// they are).
+/// Adds the divergence hint to a library result run with a given solver by a command that
+/// refuses `--solver auto` (other errors pass as they are).
 pub trait HintDivergence<T> {
     /// The result, a [`steerfeel::Error::Diverged`] turned into a [`DivergedRun`] for `solver`.
     fn hint_divergence(self, solver: &SolverConfig) -> Result<T>;
@@ -186,20 +200,23 @@ pub trait HintDivergence<T> {
 
 impl<T> HintDivergence<T> for steerfeel::Result<T> {
     fn hint_divergence(self, solver: &SolverConfig) -> Result<T> {
-        self.map_err(|error| match error {
-            steerfeel::Error::Diverged { step, .. } => DivergedRun {
-                hint: divergence_hint_at(solver, step),
-                error,
-            }
-            .into(),
-            steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget { .. }) => DivergedRun {
-                error,
-                hint: step_budget_hint(solver),
-            }
-            .into(),
-            other => other.into(),
-        })
+        hinted(self, solver, Auto::Refused)
     }
+}
+
+/// A diverged run or one out of steps (also under [`steerfeel::Error::InCar`]) with its hint.
+fn hinted<T>(result: steerfeel::Result<T>, solver: &SolverConfig, auto: Auto) -> Result<T> {
+    result.map_err(|error| {
+        let hint = match error.root() {
+            steerfeel::Error::Diverged { step, .. } => Some(divergence_hint_at(solver, *step)),
+            steerfeel::Error::Stepping(steerfeel::CoreError::StepBudget { .. }) => Some(step_budget_hint(solver, auto)),
+            _ => None,
+        };
+        match hint {
+            Some(hint) => DivergedRun { error, hint }.into(),
+            None => error.into(),
+        }
+    })
 }
 
 #[cfg(test)]

@@ -57,14 +57,7 @@ pub enum CoreError {
     /// An error-controlled solver used up its step budget before the end of an advance: its
     /// steps shrank to a mean below [`crate::MIN_MEAN_STEP`], which on these models means a
     /// stiff set at an explicit method's stability limit (or inputs too large or too fast).
-    #[error(
-        "the solver took {steps} steps from t = {} s to {} s without reaching {} s (mean step {} s): \
-         the system is too stiff here for its step control (or its inputs too large or too fast)",
-        Num(*start),
-        Num(*time),
-        Num(*end),
-        Num((*time - *start) / *steps as f64)
-    )]
+    #[error("{}", BudgetText { start: *start, time: *time, end: *end, steps: *steps })]
     StepBudget {
         /// Where the advance started [s].
         start: f64,
@@ -83,6 +76,47 @@ pub enum CoreError {
         /// The end asked for [s].
         requested: f64,
     },
+}
+
+/// The message of [`CoreError::StepBudget`]: how far the steps got, or, where they got nowhere
+/// (the step fell to nothing at once), where they stuck.
+struct BudgetText {
+    start: f64,
+    time: f64,
+    end: f64,
+    steps: u64,
+}
+
+impl fmt::Display for BudgetText {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let BudgetText {
+            start,
+            time,
+            end,
+            steps,
+        } = *self;
+        let advanced = time - start;
+        // Nothing that shows in four digits: "from t = 0 s to 0 s (mean step 0 s)" says nothing.
+        if !(advanced > 1e-4 * (end - start).abs()) {
+            write!(
+                f,
+                "the solver took {steps} steps at t = {} s and got no nearer to {} s (its step shrank to \
+                 nothing at once)",
+                Num(time),
+                Num(end)
+            )?;
+        } else {
+            write!(
+                f,
+                "the solver took {steps} steps from t = {} s to {} s without reaching {} s (mean step {} s)",
+                Num(start),
+                Num(time),
+                Num(end),
+                Num(advanced / steps.max(1) as f64)
+            )?;
+        }
+        f.write_str(": the system is too stiff here for its step control (or its inputs too large or too fast)")
+    }
 }
 
 /// Port names joined by commas, for messages.

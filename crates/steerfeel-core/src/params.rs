@@ -20,6 +20,9 @@ pub enum Constraint {
     WholeNumber,
     /// A probability: a number >= 0 and < 1.
     Fraction,
+    /// A controller's sampling period [s], from 1e-5 s to 1 s (100 kHz to 1 Hz): a shorter one
+    /// makes a run of millions of controller steps a second, a longer one no controller.
+    ControllerPeriod,
 }
 
 impl Constraint {
@@ -32,6 +35,7 @@ impl Constraint {
                 Constraint::AngleDeg => v > 0.0 && v < 90.0,
                 Constraint::WholeNumber => v >= 0.0 && v == crate::math::floor(v) && v < 9.007_199_254_740_992e15,
                 Constraint::Fraction => (0.0..1.0).contains(&v),
+                Constraint::ControllerPeriod => (1e-5..=1.0).contains(&v),
             }
     }
 
@@ -43,6 +47,7 @@ impl Constraint {
             Constraint::AngleDeg => "an angle in degrees strictly between 0 and 90",
             Constraint::WholeNumber => "a whole number >= 0",
             Constraint::Fraction => "a number >= 0 and < 1",
+            Constraint::ControllerPeriod => "a controller period from 1e-5 s to 1 s (100 kHz to 1 Hz)",
         }
     }
 }

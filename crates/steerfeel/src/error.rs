@@ -159,6 +159,14 @@ pub enum Error {
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),
+    /// A run of one of `feel`'s closed-loop cars failed: which car, and its error.
+    #[error("the {car} car: {source}")]
+    InCar {
+        /// `EPS` or `SBW`.
+        car: &'static str,
+        /// The car's error.
+        source: Box<Error>,
+    },
 }
 
 /// Where a parameter's value came from, as an error names it.
@@ -228,6 +236,15 @@ impl Error {
             | Error::StrategyFailed { .. }
             | Error::Optimizer(_) => ErrorClass::RunFailed,
             Error::Stepping(core) => core_class(core),
+            Error::InCar { source, .. } => source.class(),
+        }
+    }
+
+    /// The error itself, under any [`Error::InCar`] naming where it happened.
+    pub fn root(&self) -> &Error {
+        match self {
+            Error::InCar { source, .. } => source.root(),
+            other => other,
         }
     }
 }
@@ -282,7 +299,7 @@ impl From<CoreError> for Error {
             },
             CoreError::InvalidSetting { name, value, expected } => Error::InvalidSetting {
                 name: name.into(),
-                value: value.to_string(),
+                value: crate::number_text(value),
                 expected: expected.into(),
             },
             other => Error::Stepping(other),

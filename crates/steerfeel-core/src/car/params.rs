@@ -151,7 +151,7 @@ section! {
     /// The HWA's controller (`[sbw.hwa_controller]`): its period, the motor tracking gains of
     /// the emulation strategy and the paper's scaling coefficient for the scale strategy.
     HwaController {
-        period = 0.001, "s", "h'", Positive,
+        period = 0.001, "s", "h'", ControllerPeriod,
             "Sampling period of the HWA controller, and of its frames on the bus";
         tracking_stiffness = 25.0, "N m/rad", "K_p'", NonNegative,
             "Emulation: stiffness pulling the HWA motor onto the emulated EPS motor (at the motor)";
@@ -167,7 +167,7 @@ section! {
     /// over a PI velocity loop, the motor torque limited with anti-windup, and the rack force
     /// estimate it sends back to the HWA.
     RwaController {
-        period = 0.001, "s", "h''", Positive,
+        period = 0.001, "s", "h''", ControllerPeriod,
             "Sampling period of the RWA controller, and of its frames on the bus";
         position_gain = 50.0, "1/s", "K_x", NonNegative,
             "Rack velocity asked per metre of rack position error (the position loop's bandwidth)";

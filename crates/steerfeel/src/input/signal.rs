@@ -8,7 +8,7 @@
 
 use std::path::Path;
 
-use steerfeel_core::{interp, InputSource, Port, PortValues};
+use steerfeel_core::{interp, InputSource, Num, Port, PortValues};
 
 use crate::error::{Error, Result};
 use crate::io::csv::{csv_error, NumericCsv};
@@ -310,8 +310,11 @@ impl Signal {
             } => {
                 if !finite(&[*amplitude, *start, *duration]) || *duration <= 0.0 || *start < 0.0 {
                     bad(format!(
-                        "pulse amplitude {amplitude}, start {start} s, duration {duration} s: expected finite \
-                         numbers, start >= 0 and duration > 0"
+                        "pulse amplitude {} N m, start {} s, duration {} s: expected finite numbers, start >= 0 \
+                         and duration > 0",
+                        Num(*amplitude),
+                        Num(*start),
+                        Num(*duration)
                     ))
                 } else {
                     Ok(())
@@ -320,16 +323,22 @@ impl Signal {
             Signal::Step { amplitude, start } => {
                 if !finite(&[*amplitude, *start]) || *start < 0.0 {
                     bad(format!(
-                        "step amplitude {amplitude}, start {start} s: expected finite numbers, start >= 0"
+                        "step amplitude {} N m, start {} s: expected finite numbers, start >= 0",
+                        Num(*amplitude),
+                        Num(*start)
                     ))
                 } else {
                     Ok(())
                 }
             }
             Signal::Ramp { rate, start, end } => {
-                if !finite(&[*rate, *start]) || *start < 0.0 || end.is_nan() || *end <= *start {
+                if !rate.is_finite() {
+                    bad(format!("ramp rate {} N m/s: expected a finite rate", Num(*rate)))
+                } else if !start.is_finite() || *start < 0.0 || end.is_nan() || *end <= *start {
                     bad(format!(
-                        "ramp rate {rate}, start {start} s, end {end} s: expected 0 <= start < end"
+                        "ramp start {} s, end {} s (start plus the ramp's length): expected 0 <= start < end",
+                        Num(*start),
+                        Num(*end)
                     ))
                 } else {
                     Ok(())
@@ -342,8 +351,11 @@ impl Signal {
             } => {
                 if !finite(&[*amplitude, *frequency, *start]) || *frequency <= 0.0 || *start < 0.0 {
                     bad(format!(
-                        "sine amplitude {amplitude}, frequency {frequency} Hz, start {start} s: expected \
-                         finite numbers, frequency > 0, start >= 0"
+                        "sine amplitude {} N m, frequency {} Hz, start {} s: expected finite numbers, frequency > \
+                         0, start >= 0",
+                        Num(*amplitude),
+                        Num(*frequency),
+                        Num(*start)
                     ))
                 } else {
                     Ok(())

@@ -163,7 +163,7 @@ pub fn solver_choice_from_options(
     if let Some(dt) = dt {
         return Err(Error::InvalidSetting {
             name: format!("{key_prefix}dt"),
-            value: dt.to_string(),
+            value: crate::number_text(dt),
             expected: "no dt with the auto solver (it takes rtol/atol; dt is rk4's step)".into(),
         });
     }

@@ -43,7 +43,7 @@ pub fn solver_from_options(
     let mismatch = |key: &str, value: f64, expected: String| {
         Err(Error::InvalidSetting {
             name: format!("{key_prefix}{key}"),
-            value: value.to_string(),
+            value: crate::number_text(value),
             expected,
         })
     };

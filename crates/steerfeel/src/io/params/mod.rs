@@ -25,7 +25,7 @@ use crate::error::{closest, Error, Result};
 /// What a key admits, with its unit: "a finite number > 0 (kg m^2)".
 pub(crate) fn describe(constraint: Constraint, unit: &str) -> String {
     match constraint {
-        Constraint::AngleDeg => constraint.expected().to_string(),
+        Constraint::AngleDeg | Constraint::ControllerPeriod => constraint.expected().to_string(),
         _ => format!("{} ({unit})", constraint.expected()),
     }
 }
@@ -281,7 +281,7 @@ impl Parameters {
             return Err(Error::InvalidValue {
                 file: crate::error::ValueOrigin::SetByPath,
                 key: path,
-                value: value.to_string(),
+                value: crate::number_text(value),
                 expected: describe(spec.constraint, spec.unit),
             });
         }

@@ -207,7 +207,7 @@ pub(crate) fn read_section(
             return Err(Error::InvalidValue {
                 file: file.into(),
                 key: full,
-                value: value.to_string(),
+                value: crate::number_text(v),
                 expected,
             });
         }

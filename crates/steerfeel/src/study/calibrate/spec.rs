@@ -95,7 +95,7 @@ impl FitSettingsFile {
         let bad = |key: &str, value: f64, expected: &str| {
             Err(Error::InvalidSetting {
                 name: format!("settings.{key}"),
-                value: value.to_string(),
+                value: crate::number_text(value),
                 expected: expected.into(),
             })
         };

@@ -257,7 +257,7 @@ fn compare_sbw(
         strategy: config.strategy,
         solver: config.solver,
     };
-    let (history, outcome) = run_sbw_car(params, car, plan, &options)?;
+    let (history, outcome) = run_sbw_car(params, car, plan, &options).map_err(|e| in_car("SBW", e))?;
     let latency = car.bus.latency as f64 * car.hwa_controller.period;
     if outcome != LoopOutcome::Stable {
         return Ok(SbwComparison {
@@ -299,7 +299,7 @@ pub fn sized_plan(
     solver: SolverConfig,
 ) -> Result<(ManoeuvrePlan, CarHistory)> {
     let mut plan = ManoeuvrePlan::new(manoeuvre, params.eps(), car)?;
-    let mut history = run_eps_car(params, car, &plan, solver)?;
+    let mut history = run_eps_car(params, car, &plan, solver).map_err(|e| in_car("EPS", e))?;
     if let Some(aim) = plan.lateral_acceleration {
         for _ in 0..SIZING_PASSES {
             let reached = (0..history.time.len())
@@ -313,10 +313,22 @@ pub fn sized_plan(
                 });
             }
             plan = plan.scaled(aim / reached);
-            history = run_eps_car(params, car, &plan, solver)?;
+            history = run_eps_car(params, car, &plan, solver).map_err(|e| in_car("EPS", e))?;
         }
     }
     Ok((plan, history))
+}
+
+/// `e` as an error of the `car` car ([`Error::InCar`]); an input error stays as it is (it names
+/// its own file and key).
+fn in_car(car: &'static str, e: Error) -> Error {
+    match e.class() {
+        crate::ErrorClass::BadInput => e,
+        _ => Error::InCar {
+            car,
+            source: Box::new(e),
+        },
+    }
 }
 
 /// Runs `config.manoeuvre` on the EPS car and on the SBW car and compares them (the target

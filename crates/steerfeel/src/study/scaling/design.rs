@@ -50,7 +50,7 @@ impl Range {
         let bad = |expected: &str| {
             Err(Error::InvalidSetting {
                 name: "range".into(),
-                value: format!("{},{}", self.lower, self.upper),
+                value: format!("{},{}", crate::number_text(self.lower), crate::number_text(self.upper)),
                 expected: expected.into(),
             })
         };

@@ -42,7 +42,7 @@ impl Parameters {
         } else if eps == 0.0 {
             Err(Error::InvalidSetting {
                 name: ratio_path(ratio, SystemKind::Hwa),
-                value: hwa.to_string(),
+                value: crate::number_text(hwa),
                 expected: format!(
                     "a value with a ratio to `{}` = 0 (none has)",
                     ratio_path(ratio, SystemKind::Eps)
@@ -171,7 +171,7 @@ impl Factor {
         if !(value.is_finite() && value > 0.0) {
             return Err(Error::InvalidSetting {
                 name: self.symbol().into(),
-                value: value.to_string(),
+                value: crate::number_text(value),
                 expected: "a factor value > 0".into(),
             });
         }
