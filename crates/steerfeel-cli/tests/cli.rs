@@ -230,7 +230,7 @@ fn an_adaptive_run_out_of_steps_exits_1_at_once_with_the_stiff_solver_named() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let e = stderr(&o);
     assert!(
-        e.contains("steps from t = 0 s") && e.contains("try --solver rodas4"),
+        e.contains("steps at t = 0 s") && e.contains("try --solver rodas4"),
         "{e}"
     );
     assert!(!out.exists());

@@ -209,9 +209,44 @@ pub enum PredictionError {
         /// `EPS` or `HWA`.
         system: &'static str,
     },
+    /// The system's pulse response leaves floating-point range (a damping or inertia of many
+    /// orders of magnitude, `1e300`): it is damped, but its numbers cannot be formed.
+    #[error(
+        "the {system}'s pulse response is out of floating-point range (its damping or inertia is extreme, e.g. \
+         1e300): no scaling coefficient"
+    )]
+    OutOfRange {
+        /// `EPS` or `HWA`.
+        system: &'static str,
+    },
     /// An amplitude iteration did not settle in its rounds.
     #[error("the predicted amplitude did not settle (Eq. 4.4's minimum and tau_HWA)")]
     NotConverged,
+}
+
+/// Why the rigid `drive`'s pulse response does not settle: no damping (a total damping of 0), or
+/// numbers out of range (a damping or inertia so large or small that the response overflows).
+fn unsettled(drive: &RigidDrive, system: &'static str) -> PredictionError {
+    if drive.damping() == 0.0 {
+        PredictionError::NoSettling { system }
+    } else {
+        PredictionError::OutOfRange { system }
+    }
+}
+
+/// The smallest settled angle the prediction resolves [rad]: below it a response is out of
+/// floating-point range for the amplitude search (a damping of 1e300).
+const RESOLVED_ANGLE: f64 = 1e-200;
+
+/// Why the rigid `drive` does not move under a pulse of `impulse` [N m s]: friction holds it,
+/// or its damping is so large that even without friction its angle, `impulse / c`, is below
+/// [`RESOLVED_ANGLE`].
+fn unmoved(drive: &RigidDrive, impulse: f64, system: &'static str) -> PredictionError {
+    if impulse.abs() / drive.damping() < RESOLVED_ANGLE {
+        PredictionError::OutOfRange { system }
+    } else {
+        PredictionError::NoMotion { system }
+    }
 }
 
 /// The predicted scaling coefficient and what goes with it.
@@ -299,17 +334,20 @@ pub fn predict_scaling(
     let reference = PulseResponse::new(&eps_rigid, t_max, duration);
     let settled = reference.settled_angle();
     if !settled.is_finite() {
-        return Err(PredictionError::NoSettling { system: "EPS" });
+        return Err(unsettled(&eps_rigid, "EPS"));
     }
     if settled == 0.0 {
-        return Err(PredictionError::NoMotion { system: "EPS" });
+        return Err(unmoved(&eps_rigid, t_max * duration, "EPS"));
     }
     let hwa_at = |a: f64| PulseResponse::new(&hwa_rigid, a, duration);
     if !hwa_at(t_max).settled_angle().is_finite() {
-        return Err(PredictionError::NoSettling { system: "HWA" });
+        return Err(unsettled(&hwa_rigid, "HWA"));
     }
-    let settled_amplitude =
-        settled_match(&hwa_at, settled, t_max).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+    let settled_amplitude = settled_match(&hwa_at, settled, t_max).ok_or(if settled.abs() < RESOLVED_ANGLE {
+        PredictionError::OutOfRange { system: "EPS" } // the angle the HWA is to reach
+    } else {
+        unmoved(&hwa_rigid, t_max * duration, "HWA")
+    })?;
     let hwa_time_constant = hwa_rigid.inertia() / hwa_rigid.damping();
     let (rigid_amplitude, rigid_tau) = rigid_minimiser(&reference, &hwa_at, settled_amplitude, hwa_time_constant)?;
     // Section 4: the reduced models.

@@ -149,6 +149,21 @@ fn predictions_that_cannot_exist_are_errors() {
     assert_eq!(e, Err(PredictionError::NoMotion { system: "EPS" }));
 }
 
+/// A damping of 1e300 is damping: the response leaves floating-point range, and the error says
+/// so rather than "no damping".
+#[test]
+fn an_extreme_damping_is_out_of_range_not_undamped() {
+    for system in ["EPS", "HWA"] {
+        let (mut eps, mut hwa) = (EpsParams::default(), HwaParams::default());
+        match system {
+            "EPS" => eps.column.damping = 1e300,
+            _ => hwa.column.damping = 1e300,
+        }
+        let e = predict_scaling(&eps, &hwa, &Excitation::default());
+        assert_eq!(e, Err(PredictionError::OutOfRange { system }), "{system}");
+    }
+}
+
 /// The correction's polynomial, its clamping and its range check.
 #[test]
 fn correction_evaluates_its_terms_with_the_ratios_clamped() {
