@@ -112,7 +112,7 @@ const CASES: &[Case] = &[
     Case {
         args: &["simulate", "--system", "hwa", "--amplitude", "1e150", "--out", "OUT"],
         code: 1,
-        message: "steps from t = 0 s",
+        message: "steps at t = 0 s",
     },
     Case {
         args: &[
