@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The mutation run of issue 14: N mutated parameter files run through the release binary.
+"""The mutation runs of issues 14 and 20: N mutated parameter or car files through the release binary.
 
 Makes N (default 1000) parameter files from params/paper.toml, each with a few mutations:
 a value scaled by 10^U(-6, 6), a sign flipped, a key deleted or a key duplicated (TOML
@@ -16,6 +16,11 @@ or non-finite output kept beside it (kept/), and every run's exit code and time 
 
     cargo build --release -p steerfeel-cli
     python3 scripts/mutate_params.py --binary target/release/steerfeel [--count 1000] [--seed 1]
+
+With `--input car` (issue 20) the files are mutated car files (`steerfeel params --car`), each run
+through `steerfeel feel --manoeuvre parking --car F --json`; with `--commands match` the parameter
+files go through `steerfeel match --params F --json --out DIR` instead (`--commands` picks any of
+simulate, paper, match for parameter files).
 
 Python 3.11 standard library only. Same seed, same files.
 """
@@ -121,7 +126,9 @@ def main() -> int:
     ap.add_argument("--count", type=int, default=1000, help="mutated files (default 1000)")
     ap.add_argument("--seed", type=int, default=1, help="seed of the mutations (default 1)")
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds per run (default 30)")
-    ap.add_argument("--base", type=Path, default=REPO / "params" / "paper.toml")
+    ap.add_argument("--base", type=Path, default=None, help="the file mutated (default: params/paper.toml, params/car.toml)")
+    ap.add_argument("--input", choices=("params", "car"), default="params", help="what is mutated (default params)")
+    ap.add_argument("--commands", default=None, help="comma separated: simulate,paper,match (params); feel (car)")
     ap.add_argument(
         "--summary-dir",
         type=Path,
@@ -137,6 +144,8 @@ def main() -> int:
         print("--count must be >= 1 and --timeout > 0", file=sys.stderr)
         return 2
 
+    if args.base is None:
+        args.base = REPO / "params" / ("car.toml" if args.input == "car" else "paper.toml")
     base = args.base.read_text().splitlines()
     rng = random.Random(args.seed)
     out_dir = args.summary_dir
@@ -152,7 +161,16 @@ def main() -> int:
             *("--params", str(f), "--t-end", "1", "--out", str(o)),
         ],
         "paper": lambda f, o: [str(binary), "paper", "--params", str(f), "--no-family", "--json"],
+        "match": lambda f, o: [str(binary), "match", "-q", "--params", str(f), "--json", "--out", str(o) + ".d"],
+        "feel": lambda f, o: [str(binary), "feel", "--manoeuvre", "parking", "--car", str(f), "--json"],
     }
+    default = "feel" if args.input == "car" else "simulate,paper"
+    chosen = (args.commands or default).split(",")
+    unknown = [c for c in chosen if c not in commands]
+    if unknown:
+        print(f"--commands: unknown {unknown}; expected some of {sorted(commands)}", file=sys.stderr)
+        return 2
+    commands = {name: commands[name] for name in chosen}
     exits = {name: Counter() for name in commands}
     aborts, timeouts, lies, records = [], [], [], []
     slowest = {name: (0.0, None) for name in commands}
@@ -161,7 +179,7 @@ def main() -> int:
         tmp = Path(tmp)
         for n in range(args.count):
             lines, done = mutate(base, rng)
-            name = f"mutant-{n:04d}.toml"
+            name = f"{args.input}-mutant-{n:04d}.toml"
             params = tmp / name
             header = [f"# mutant {n} of {args.base.name}, seed {args.seed}: " + "; ".join(done)]
             params.write_text("\n".join(header + lines) + "\n")
@@ -207,9 +225,16 @@ def main() -> int:
         "seed": args.seed,
         "timeout_s": args.timeout,
         "binary": str(binary),
+        "input": args.input,
         "commands": {
-            "simulate": "simulate --system eps --amplitude 4.5 --params F --t-end 1 --out F.csv",
-            "paper": "paper --params F --no-family --json",
+            name: text
+            for name, text in {
+                "simulate": "simulate --system eps --amplitude 4.5 --params F --t-end 1 --out F.csv",
+                "paper": "paper --params F --no-family --json",
+                "match": "match -q --params F --json --out DIR",
+                "feel": "feel --manoeuvre parking --car F --json",
+            }.items()
+            if name in commands
         },
         "exit_codes": {k: dict(sorted(v.items())) for k, v in exits.items()},
         "aborts": [{"file": f, "command": c, "exit": e, "stderr_tail": s} for f, c, e, s in aborts],

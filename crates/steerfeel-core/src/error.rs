@@ -96,16 +96,10 @@ impl fmt::Display for BudgetText {
             steps,
         } = *self;
         let advanced = time - start;
-        // Nothing that shows in four digits: "from t = 0 s to 0 s (mean step 0 s)" says nothing.
-        if !(advanced > 1e-4 * (end - start).abs()) {
-            write!(
-                f,
-                "the solver took {steps} steps at t = {} s and got no nearer to {} s (its step shrank to \
-                 nothing at once)",
-                Num(time),
-                Num(end)
-            )?;
-        } else {
+        // NaN or nothing that shows in four digits is no progress: "from t = 0 s to 0 s (mean
+        // step 0 s)" says nothing.
+        let moved = advanced > 1e-4 * (end - start).abs();
+        if moved {
             write!(
                 f,
                 "the solver took {steps} steps from t = {} s to {} s without reaching {} s (mean step {} s)",
@@ -113,6 +107,14 @@ impl fmt::Display for BudgetText {
                 Num(time),
                 Num(end),
                 Num(advanced / steps.max(1) as f64)
+            )?;
+        } else {
+            write!(
+                f,
+                "the solver took {steps} steps at t = {} s and got no nearer to {} s (its step shrank to \
+                 nothing at once)",
+                Num(time),
+                Num(end)
             )?;
         }
         f.write_str(": the system is too stiff here for its step control (or its inputs too large or too fast)")
