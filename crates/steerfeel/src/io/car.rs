@@ -157,7 +157,7 @@ mod tests {
             ),
             (
                 good.replace("lag                  = 0.0", "lag = nan"),
-                "key `eps.assist.lag` = nan",
+                "key `eps.assist.lag` = NaN",
             ),
         ];
         for (text, want) in cases {
