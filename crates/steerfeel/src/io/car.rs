@@ -137,7 +137,7 @@ mod tests {
             (good.replace("[vehicle]", "[vehicles]"), "unknown key `vehicles`"),
             (
                 good.replace("mass                 = 1500.0", "mass = -1.0"),
-                "key `vehicle.mass` = -1.0: expected a finite number > 0",
+                "key `vehicle.mass` = -1: expected a finite number > 0",
             ),
             (
                 good.replace("latency              = 0.0", "latency = 2.5"),
