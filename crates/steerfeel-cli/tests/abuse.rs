@@ -669,3 +669,24 @@ fn a_failed_rerun_keeps_the_old_complete_result() {
     assert_eq!(std::fs::read(out.join("feel.json")).unwrap(), json);
     assert!(leftovers(dir.path()).is_empty(), "{:?}", leftovers(dir.path()));
 }
+
+/// A short row in `scaling eval --points` once exited 1 after reading (`merge` said 2): it is the
+/// file's fault, exit 2, naming the file and the row, before any point runs.
+#[test]
+fn a_short_points_row_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let points = dir.path().join("short.csv");
+    std::fs::write(&points, "c_em,k_tb\n1,1\n2\n").unwrap();
+    let out = dir.path().join("out");
+    let o = bin()
+        .args(["scaling", "eval", "--points"])
+        .arg(&points)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("short.csv: row 2"), "{stderr}");
+    assert!(!out.exists() && leftovers(dir.path()).is_empty());
+}

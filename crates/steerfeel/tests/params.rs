@@ -123,7 +123,7 @@ fn bad_files_give_errors_naming_file_key_and_value() {
         },
         BadCase {
             edit: |t| replace_line(t, "duration", "duration = nan"),
-            must_contain: &["excitation.duration", "nan", "finite"],
+            must_contain: &["excitation.duration", "NaN", "finite"],
         },
         BadCase {
             edit: |t| replace_line(t, "duration", "duration = \"fast\""),

@@ -688,3 +688,200 @@ fn exchange(a: &Path, b: &Path, aside: &Path) -> std::io::Result<()> {
     }
     std::fs::rename(aside, a)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .map(|d| {
+                d.flatten()
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+
+    fn own() -> OwnFiles {
+        OwnFiles::new(&["a.csv", "b.csv", "sub/c.csv"], &["fig"])
+    }
+
+    fn is_bad_input(e: &anyhow::Error) -> bool {
+        e.downcast_ref::<BadInput>().is_some()
+    }
+
+    /// The target holds the old complete result or the new complete one: nothing appears before
+    /// the commit, a commit replaces the folder whole, a failed run leaves the old one.
+    #[test]
+    fn a_folder_is_replaced_whole_at_the_commit_or_not_at_all() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let mut tx = OutputPlan::new().folder("--out", &out, own()).begin().unwrap();
+        tx.write(&out.join("a.csv"), b"1").unwrap();
+        tx.write(&out.join("sub/c.csv"), b"3").unwrap();
+        assert!(!out.exists(), "no folder before the commit");
+        drop(tx);
+        assert_eq!(names(dir.path()), Vec::<String>::new(), "a failed run leaves nothing");
+
+        let mut tx = OutputPlan::new().folder("--out", &out, own()).begin().unwrap();
+        tx.write(&out.join("a.csv"), b"1").unwrap();
+        tx.write(&out.join("sub/c.csv"), b"3").unwrap();
+        tx.commit().unwrap();
+        assert_eq!(names(&out), ["a.csv", "sub"]);
+
+        let mut tx = OutputPlan::new().folder("--out", &out, own()).begin().unwrap();
+        tx.write(&out.join("b.csv"), b"2").unwrap();
+        drop(tx);
+        assert_eq!(names(&out), ["a.csv", "sub"], "the old result stays whole");
+
+        let mut tx = OutputPlan::new().folder("--out", &out, own()).begin().unwrap();
+        tx.write(&out.join("b.csv"), b"2").unwrap();
+        tx.commit().unwrap();
+        assert_eq!(names(&out), ["b.csv"], "the new result alone, no mix");
+        assert_eq!(names(dir.path()), ["out"], "no staging, old result or lock left");
+    }
+
+    /// An update keeps the folder's other files and never writes through to the old ones.
+    #[test]
+    fn an_update_keeps_the_other_files_and_replaces_its_own() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir(&out).unwrap();
+        std::fs::write(out.join("points.csv"), b"kept").unwrap();
+        std::fs::write(out.join("a.csv"), b"old").unwrap();
+        let mut tx = OutputPlan::new()
+            .input("DIR", &out)
+            .folder_update("--out", &out, own())
+            .begin()
+            .unwrap();
+        tx.write(&out.join("a.csv"), b"new").unwrap();
+        assert_eq!(
+            std::fs::read(out.join("a.csv")).unwrap(),
+            b"old",
+            "not through a hard link"
+        );
+        tx.commit().unwrap();
+        assert_eq!(std::fs::read(out.join("a.csv")).unwrap(), b"new");
+        assert_eq!(std::fs::read(out.join("points.csv")).unwrap(), b"kept");
+        assert_eq!(names(dir.path()), ["out"]);
+    }
+
+    /// An output that is an input, a folder that holds a user's file, two outputs on one path, a
+    /// missing folder: each an input error before any work.
+    #[test]
+    fn conflicts_are_refused_before_any_work() {
+        let dir = tempfile::tempdir().unwrap();
+        let table = dir.path().join("t.csv");
+        std::fs::write(&table, b"t,T_em\n").unwrap();
+        let e = OutputPlan::new()
+            .input("--table", &table)
+            .file("--out", &table)
+            .begin()
+            .unwrap_err();
+        assert!(
+            is_bad_input(&e) && e.to_string().contains("would replace the input --table"),
+            "{e}"
+        );
+
+        let out = dir.path().join("out");
+        std::fs::create_dir(&out).unwrap();
+        std::fs::write(out.join("a.csv"), b"x").unwrap();
+        let e = OutputPlan::new()
+            .input("--points", &out.join("a.csv"))
+            .folder("--out", &out, own())
+            .begin()
+            .unwrap_err();
+        assert!(
+            is_bad_input(&e) && e.to_string().contains("would replace the input --points"),
+            "{e}"
+        );
+        let e = OutputPlan::new()
+            .input("SHARD_DIR", &out)
+            .folder("--out", &out, own())
+            .begin()
+            .unwrap_err();
+        assert!(is_bad_input(&e), "{e}");
+
+        std::fs::write(out.join("notes.txt"), b"mine").unwrap();
+        let e = OutputPlan::new().folder("--out", &out, own()).begin().unwrap_err();
+        assert!(is_bad_input(&e) && e.to_string().contains("holds notes.txt"), "{e}");
+
+        let same = dir.path().join("same.svg");
+        let e = OutputPlan::new()
+            .file("--out", &same)
+            .file("--plot", &same)
+            .begin()
+            .unwrap_err();
+        assert!(e.to_string().contains("is also the file of --out"), "{e}");
+        let e = OutputPlan::new()
+            .file("--out", &dir.path().join("nowhere/x.csv"))
+            .begin()
+            .unwrap_err();
+        assert!(e.to_string().contains("does not exist"), "{e}");
+        assert_eq!(names(dir.path()), ["out", "t.csv"], "no lock or staging left");
+    }
+
+    /// A second writer of the same output is refused while the first holds it (here the same
+    /// process: it runs); a dead writer's lock is taken over.
+    #[test]
+    fn a_second_writer_is_refused_and_a_dead_writers_lock_taken_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out.csv");
+        let first = OutputPlan::new().file("--out", &out).begin().unwrap();
+        let e = OutputPlan::new().file("--out", &out).begin().unwrap_err();
+        assert!(e.to_string().contains("another steerfeel run"), "{e}");
+        drop(first);
+        let lock = dir.path().join(".out.csv.steerfeel.lock");
+        std::fs::write(&lock, b"4194303\n").unwrap();
+        let mut tx = OutputPlan::new().file("--out", &out).begin().unwrap();
+        tx.write(&out, b"1").unwrap();
+        tx.commit().unwrap();
+        assert_eq!(names(dir.path()), ["out.csv"]);
+    }
+
+    /// What a killed run left: its staging and temporary files are removed, an old result whose
+    /// output is missing (killed between the two renames) is put back.
+    #[test]
+    fn a_killed_runs_leftovers_are_removed_or_put_back() {
+        let dir = tempfile::tempdir().unwrap();
+        let dead = 4_194_303;
+        let staging = dir.path().join(format!(".out{TEMP_MARK}{dead}.staging"));
+        std::fs::create_dir(&staging).unwrap();
+        std::fs::write(staging.join("a.csv"), b"part").unwrap();
+        let old = dir.path().join(format!(".kept{TEMP_MARK}{dead}.old"));
+        std::fs::create_dir(&old).unwrap();
+        std::fs::write(dir.path().join(format!(".x.csv{TEMP_MARK}{dead}.tmp")), b"part").unwrap();
+        let alive = dir.path().join(format!(".y.csv{TEMP_MARK}{}.tmp", std::process::id()));
+        std::fs::write(&alive, b"mine").unwrap();
+        OutputPlan::new()
+            .folder("--out", &dir.path().join("out"), own())
+            .begin()
+            .unwrap();
+        let mut left = names(dir.path());
+        left.retain(|n| n != &alive.file_name().unwrap().to_string_lossy().into_owned());
+        assert_eq!(
+            left,
+            ["kept"],
+            "staging and temporary file removed, the old result put back"
+        );
+    }
+
+    /// Files whose folder is missing are created with it at the commit, not before.
+    #[test]
+    fn a_file_in_a_new_folder_appears_at_the_commit() {
+        let dir = tempfile::tempdir().unwrap();
+        let svg = dir.path().join("plots/a/trajectory.svg");
+        let mut tx = OutputPlan::new()
+            .file_in_new_folder("--plot-dir", &svg)
+            .begin()
+            .unwrap();
+        tx.write(&svg, b"<svg/>").unwrap();
+        assert!(!dir.path().join("plots").exists());
+        tx.commit().unwrap();
+        assert_eq!(std::fs::read(&svg).unwrap(), b"<svg/>");
+        assert_eq!(names(dir.path()), ["plots"]);
+    }
+}

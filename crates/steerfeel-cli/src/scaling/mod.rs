@@ -315,7 +315,7 @@ fn given_design(path: &Path, base: &Parameters) -> Result<Design> {
         .from_reader(text.as_slice());
     let header = reader
         .headers()
-        .with_context(|| format!("{}: no CSV header", path.display()))?
+        .map_err(|e| BadInput(format!("{}: no CSV header ({e})", path.display())))?
         .clone();
     let factors = header
         .iter()
@@ -324,7 +324,8 @@ fn given_design(path: &Path, base: &Parameters) -> Result<Design> {
         .with_context(|| format!("{}: header", path.display()))?;
     let mut values = Vec::new();
     for (line, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{}: row {}", path.display(), line + 1))?;
+        // A short or long row is the file's fault (exit 2), as in `merge`.
+        let record = record.map_err(|e| BadInput(format!("{}: row {}: {e}", path.display(), line + 1)))?;
         let row = record
             .iter()
             .map(|v| {
