@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Result;
-use steerfeel::{calibrate, CalibrationResult, CalibrationSpec};
+use steerfeel::{calibrate, CalibrationResult, CalibrationSpec, TargetSpec};
 
 use crate::output::OutputPlan;
 use crate::params::ParamsArg;
@@ -86,6 +86,13 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
         .input("--spec", &args.spec)
         .input_if("--params", args.params.params.as_deref())
         .file("--out", &args.out);
+    for target in &spec.targets {
+        if let TargetSpec::Trajectory { csv, input_table, .. } = target {
+            plan = plan
+                .input("a [[target]] csv of --spec", csv)
+                .input_if("a [[target]] input_table of --spec", input_table.as_deref());
+        }
+    }
     if let Some(report) = &args.report {
         plan = plan.file("--report", report);
     }
