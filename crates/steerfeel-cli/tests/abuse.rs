@@ -54,189 +54,173 @@ struct Row {
     /// The families whose value the command takes (exit 0), with why: a tiny latency is 0
     /// periods, a tiny confidence a confidence.
     accepted: &'static [&'static str],
-    /// A run whose output is one of its inputs (`OUT/params.toml` is a parameter file inside
-    /// `OUT`, `OUT/points.csv` the points CSV there).
+    /// A run whose output is one of its inputs (`RUN` is `run`'s arguments, `OUT/params.toml` a
+    /// parameter file inside `OUT`, `OUT/car.toml` a car file, `OUT/points.csv` a points CSV).
     same: Option<&'static [&'static str]>,
     /// Not yet strict (see the module docs).
     pending: bool,
 }
 
 const ROWS: &[Row] = &[
-    Row {
-        name: "paper",
-        run: &["paper", "-q", "--out", "OUT"],
-        out: Out::Folder,
-        input: Input::None,
-        number: Some("--sample"),
-        accepted: &[],
-        same: Some(&["paper", "-q", "--params", "OUT/params.toml", "--out", "OUT"]),
-        pending: false,
-    },
-    Row {
-        name: "simulate",
-        run: &["simulate", "--system", "eps", "--amplitude", "1", "--out", "OUT"],
-        out: Out::File,
-        input: Input::Table,
-        number: Some("--t-end"),
-        accepted: &[],
-        same: Some(&[
+    row(
+        "paper",
+        &["paper", "-q", "--out", "OUT"],
+        Out::Folder,
+        Input::None,
+        Some("--sample"),
+        PARAMS_IN_OUT,
+    ),
+    row(
+        "simulate",
+        &["simulate", "--system", "eps", "--amplitude", "1", "--out", "OUT"],
+        Out::File,
+        Input::Table,
+        Some("--t-end"),
+        Some(&[
             "simulate", "--system", "eps", "--input", "table", "--table", "IN", "--out", "IN",
         ]),
-        pending: false,
-    },
-    Row {
-        name: "calibrate",
-        run: &["calibrate", "-q", "--spec", "IN", "--out", "OUT"],
-        out: Out::File,
-        input: Input::Spec,
-        number: Some("--rtol"),
-        accepted: &[],
-        same: Some(&["calibrate", "-q", "--spec", "IN", "--out", "IN"]),
-        pending: false,
-    },
-    Row {
-        name: "params",
-        run: &["params"],
-        out: Out::Stdout,
-        input: Input::None,
-        number: None,
-        accepted: &[],
-        same: None,
-        pending: false,
-    },
-    Row {
-        name: "scaling sweep",
-        run: &[
-            "scaling",
-            "sweep",
-            "-q",
-            "--factors",
-            "c_em",
-            "--points",
-            "2",
-            "--out",
-            "OUT",
-        ],
-        out: Out::Folder,
-        input: Input::None,
-        number: Some("--points"),
-        accepted: &[],
-        same: Some(&[
-            "scaling",
-            "sweep",
-            "--factors",
-            "c_em",
-            "--points",
-            "2",
-            "--params",
-            "OUT/params.toml",
-            "--out",
-            "OUT",
-        ]),
-        pending: false,
-    },
-    Row {
-        name: "scaling design",
-        run: &[
-            "scaling",
-            "design",
-            "-q",
-            "--factors",
-            "c_em",
-            "--samples",
-            "2",
-            "--out",
-            "OUT",
-        ],
-        out: Out::Folder,
-        input: Input::None,
-        number: Some("--samples"),
-        accepted: &[],
-        same: Some(&[
-            "scaling",
-            "design",
-            "--factors",
-            "c_em",
-            "--samples",
-            "2",
-            "--params",
-            "OUT/params.toml",
-            "--out",
-            "OUT",
-        ]),
-        pending: false,
-    },
-    Row {
-        name: "scaling eval",
-        run: &["scaling", "eval", "-q", "--points", "IN", "--out", "OUT"],
-        out: Out::Folder,
-        input: Input::Points,
-        number: Some("--confidence"),
-        accepted: &["tiny"],
-        same: Some(&["scaling", "eval", "--points", "OUT/points.csv", "--out", "OUT"]),
-        pending: false,
-    },
-    Row {
-        name: "scaling merge",
-        run: &["scaling", "merge", "--out", "OUT", "IN"],
-        out: Out::Folder,
-        input: Input::Study,
-        number: Some("--resamples"),
-        accepted: &[],
-        same: Some(&["scaling", "merge", "--out", "IN", "IN"]),
-        pending: false,
-    },
-    Row {
-        name: "scaling indices",
-        run: &["scaling", "indices", "IN", "--out", "OUT"],
-        out: Out::Folder,
-        input: Input::Study,
-        number: Some("--resamples"),
-        accepted: &[],
-        // Into its own folder `indices` adds its pages (an update, not a conflict).
-        same: None,
-        pending: false,
-    },
-    Row {
-        name: "scaling predict",
-        run: &["scaling", "predict"],
-        out: Out::Stdout,
-        input: Input::None,
-        number: Some("--rtol"),
-        accepted: &[],
-        same: None,
-        pending: false,
-    },
-    Row {
-        name: "feel",
-        run: &["feel", "--manoeuvre", "parking", "--out", "OUT"],
-        out: Out::Folder,
-        input: Input::None,
-        number: Some("--latency"),
-        accepted: &["tiny", "zero"],
-        same: Some(&[
-            "feel",
-            "--manoeuvre",
-            "parking",
-            "--car",
-            "OUT/car.toml",
-            "--out",
-            "OUT",
-        ]),
-        pending: false,
-    },
+    ),
+    row(
+        "calibrate",
+        &["calibrate", "-q", "--spec", "IN", "--out", "OUT"],
+        Out::File,
+        Input::Spec,
+        Some("--rtol"),
+        Some(&["calibrate", "-q", "--spec", "IN", "--out", "IN"]),
+    ),
+    row("params", &["params"], Out::Stdout, Input::None, None, None),
+    row(
+        "scaling sweep",
+        SWEEP,
+        Out::Folder,
+        Input::None,
+        Some("--points"),
+        PARAMS_IN_OUT,
+    ),
+    row(
+        "scaling design",
+        DESIGN,
+        Out::Folder,
+        Input::None,
+        Some("--samples"),
+        PARAMS_IN_OUT,
+    ),
+    row(
+        "scaling eval",
+        &["scaling", "eval", "-q", "--points", "IN", "--out", "OUT"],
+        Out::Folder,
+        Input::Points,
+        Some("--confidence"),
+        Some(&["scaling", "eval", "--points", "OUT/points.csv", "--out", "OUT"]),
+    )
+    .accepting(&["tiny"]),
+    row(
+        "scaling merge",
+        &["scaling", "merge", "--out", "OUT", "IN"],
+        Out::Folder,
+        Input::Study,
+        Some("--resamples"),
+        Some(&["scaling", "merge", "--out", "IN", "IN"]),
+    ),
+    // Into its own folder `indices` adds its pages (an update, not a conflict): no `same`.
+    row(
+        "scaling indices",
+        &["scaling", "indices", "IN", "--out", "OUT"],
+        Out::Folder,
+        Input::Study,
+        Some("--resamples"),
+        None,
+    ),
+    row(
+        "scaling predict",
+        &["scaling", "predict"],
+        Out::Stdout,
+        Input::None,
+        Some("--rtol"),
+        None,
+    ),
+    row(
+        "feel",
+        &["feel", "--manoeuvre", "parking", "--out", "OUT"],
+        Out::Folder,
+        Input::None,
+        Some("--latency"),
+        Some(&["RUN", "--car", "OUT/car.toml"]),
+    )
+    .accepting(&["tiny", "zero"]),
     // match: pending the matching rebuild
-    Row {
-        name: "match",
-        run: &["match", "-q", "--out", "OUT"],
-        out: Out::Folder,
-        input: Input::None,
-        number: Some("--rate"),
-        accepted: &[],
-        same: Some(&["match", "-q", "--params", "OUT/params.toml", "--out", "OUT"]),
-        pending: true,
-    },
+    row(
+        "match",
+        &["match", "-q", "--out", "OUT"],
+        Out::Folder,
+        Input::None,
+        Some("--rate"),
+        PARAMS_IN_OUT,
+    )
+    .pending(),
 ];
+
+/// The `same` of a command whose parameter file may lie in its output folder.
+const PARAMS_IN_OUT: Option<&[&str]> = Some(&["RUN", "--params", "OUT/params.toml"]);
+
+/// A sweep of one factor at two values.
+const SWEEP: &[&str] = &[
+    "scaling",
+    "sweep",
+    "-q",
+    "--factors",
+    "c_em",
+    "--points",
+    "2",
+    "--out",
+    "OUT",
+];
+
+/// A design of one factor and two base samples.
+const DESIGN: &[&str] = &[
+    "scaling",
+    "design",
+    "-q",
+    "--factors",
+    "c_em",
+    "--samples",
+    "2",
+    "--out",
+    "OUT",
+];
+
+/// A row of a command that takes every number family as an input error and is strict.
+const fn row(
+    name: &'static str,
+    run: &'static [&'static str],
+    out: Out,
+    input: Input,
+    number: Option<&'static str>,
+    same: Option<&'static [&'static str]>,
+) -> Row {
+    Row {
+        name,
+        run,
+        out,
+        input,
+        number,
+        accepted: &[],
+        same,
+        pending: false,
+    }
+}
+
+impl Row {
+    /// The row with families whose value the command takes.
+    const fn accepting(self, accepted: &'static [&'static str]) -> Row {
+        Row { accepted, ..self }
+    }
+
+    /// The row marked pending (see the module docs).
+    const fn pending(self) -> Row {
+        Row { pending: true, ..self }
+    }
+}
 
 /// The number families: name and value.
 const NUMBERS: [(&str, &str); 6] = [
@@ -255,11 +239,12 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_steerfeel"))
 }
 
-/// The arguments with `OUT` and `IN` (and `OUT/...`) put in.
-fn args(template: &[&str], out: &Path, input: &Path) -> Vec<String> {
+/// The arguments with `OUT` and `IN` (and `OUT/...`) put in, and `RUN` replaced by `run`.
+fn args_of(template: &[&str], run: &[&str], out: &Path, input: &Path) -> Vec<String> {
     template
         .iter()
-        .map(|a| match *a {
+        .flat_map(|a| if *a == "RUN" { run.to_vec() } else { vec![*a] })
+        .map(|a| match a {
             "OUT" => out.display().to_string(),
             "IN" => input.display().to_string(),
             other => match other.strip_prefix("OUT/") {
@@ -271,6 +256,11 @@ fn args(template: &[&str], out: &Path, input: &Path) -> Vec<String> {
 }
 
 /// Runs `args` in `dir` with standard output to `stdout`; the output and the time taken.
+/// [`args_of`] of a template without `RUN`.
+fn args(template: &[&str], out: &Path, input: &Path) -> Vec<String> {
+    args_of(template, &[], out, input)
+}
+
 fn run(args: &[String], dir: &Path, stdout: Stdio) -> (Output, Duration) {
     let start = Instant::now();
     let o = bin()
@@ -341,20 +331,7 @@ fn make_input(input: Input, dir: &Path) -> PathBuf {
         }
         Input::Study => {
             let p = dir.join("study");
-            let o = bin()
-                .args([
-                    "scaling",
-                    "design",
-                    "-q",
-                    "--factors",
-                    "c_em",
-                    "--samples",
-                    "2",
-                    "--out",
-                ])
-                .arg(&p)
-                .output()
-                .unwrap();
+            let o = bin().args(args(DESIGN, &p, &p)).output().unwrap();
             assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
             p
         }
@@ -485,7 +462,7 @@ fn every_subcommand_takes_the_same_bad_options_the_same_way() {
                 std::fs::write(out.join(file), text).unwrap();
             }
             let inside = listing(dir.path());
-            let (o, took) = run(&args(same, &out, &input), dir.path(), Stdio::null());
+            let (o, took) = run(&args_of(same, row.run, &out, &input), dir.path(), Stdio::null());
             let words = ["would replace the input", "which this command does not write"];
             refused(
                 &mut tally,
