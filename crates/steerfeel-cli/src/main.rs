@@ -122,7 +122,7 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    let outcome = run(cli);
+    let outcome = run(cli).map_err(params::name_the_file);
     match &outcome {
         Err(err) if !err.chain().any(|c| c.downcast_ref::<output::StdoutClosed>().is_some()) => output::discard(),
         _ => output::finish(),

@@ -14,9 +14,13 @@ pub struct ParamsArg {
     pub params: Option<PathBuf>,
 }
 
+/// The parameter file the command loaded ([`ParamsArg::load`]), for [`name_the_file`].
+static LOADED: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+
 impl ParamsArg {
     /// Loads and validates `--params FILE`, or the embedded default set.
     pub fn load(&self) -> Result<Parameters> {
+        let _ = LOADED.set(self.source());
         Ok(match &self.params {
             Some(path) => Parameters::from_file(path)?,
             None => Parameters::embedded(),
@@ -28,6 +32,23 @@ impl ParamsArg {
         self.params
             .as_ref()
             .map_or(steerfeel::EMBEDDED_NAME.to_string(), |p| p.display().to_string())
+    }
+}
+
+/// `err` with the parameter file it is about in front, when its library error is a check of a
+/// parameter's value made after reading (`invalid setting `excitation.duration` = 4072`, from
+/// the search's horizon) and the command loaded a parameter file: such checks know the key, not
+/// the file. Every error goes through here once, in `main`, so no command can skip it.
+pub fn name_the_file(err: anyhow::Error) -> anyhow::Error {
+    let about_a_key = err.chain().any(|cause| {
+        matches!(
+            cause.downcast_ref::<steerfeel::Error>().map(steerfeel::Error::root),
+            Some(steerfeel::Error::InvalidSetting { name, .. }) if Parameters::spec(name).is_ok()
+        )
+    });
+    match LOADED.get() {
+        Some(file) if about_a_key && !format!("{err:#}").contains(file.as_str()) => err.context(file.clone()),
+        _ => err,
     }
 }
 

@@ -667,3 +667,31 @@ fn a_short_points_row_is_bad_input() {
     assert!(stderr.contains("short.csv: row 2"), "{stderr}");
     assert!(!out.exists() && leftovers(dir.path()).is_empty());
 }
+
+/// A check of a parameter's value made after reading (the search's longest pulse) once named the
+/// key and not the file: it names both.
+#[test]
+fn a_late_parameter_check_names_the_file_and_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = String::from_utf8(bin().arg("params").output().unwrap().stdout).unwrap();
+    let long = dir.path().join("long.toml");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("duration "))
+        .expect("the pulse's duration");
+    std::fs::write(&long, text.replace(line, "duration = 4072")).unwrap();
+    let o = bin()
+        .args(["paper", "--no-family", "--params"])
+        .arg(&long)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "{}: invalid setting `excitation.duration` = 4072",
+            long.display()
+        )),
+        "{stderr}"
+    );
+}
