@@ -695,3 +695,29 @@ fn a_late_parameter_check_names_the_file_and_the_key() {
         "{stderr}"
     );
 }
+
+/// A failed `feel` once suggested `--solver auto`, which `feel` refuses, and did not say which
+/// car failed (a mutated car file: a steering arm of 0.6 um, a stiff EPS car for Dopri5).
+#[test]
+fn a_feel_failure_names_the_car_and_only_options_feel_takes() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = String::from_utf8(bin().args(["params", "--car"]).output().unwrap().stdout).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("steering_arm "))
+        .expect("the steering arm");
+    let car = dir.path().join("car.toml");
+    std::fs::write(&car, text.replace(line, "steering_arm = 6.258e-7")).unwrap();
+    let o = bin()
+        .args(["feel", "--manoeuvre", "parking", "--car"])
+        .arg(&car)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("the EPS car: the solver took"), "{stderr}");
+    assert!(
+        stderr.contains("--solver rodas4") && !stderr.contains("--solver auto"),
+        "{stderr}"
+    );
+}
