@@ -6,12 +6,10 @@ mod cleanup;
 mod transaction;
 
 use std::io::Write as _;
-use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 
 pub use cleanup::{discard, finish, remove_unfinished_and_exit};
-use cleanup::{forget, with_unfinished, Entry, TEMP_MARK};
 pub use transaction::{OutputPlan, OwnFiles, Transaction};
 
 /// Standard output was closed by its reader (`steerfeel paper --json | head`): not an error;
@@ -63,78 +61,6 @@ impl std::fmt::Display for WriteFailed {
     }
 }
 
-/// The temporary file beside `path` that this process writes first.
-fn temp_path(path: &Path) -> Result<std::path::PathBuf> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file path", path.display()))?;
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    Ok(dir.join(format!(
-        ".{}{TEMP_MARK}{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    )))
-}
-
-/// Writes `bytes` to `path` whole or not at all: a temporary file beside it, then a rename.
-/// A failure is a [`WriteFailed`] (exit code 3). The per-file path of the commands not yet on
-/// the [`Transaction`] (`match`); a command's set of files goes through the transaction.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    write_all_atomic(&[(path, bytes)])
-}
-
-/// Writes several files as one: each to a temporary file beside it, and only when every one is
-/// written, all renamed into place; on a failure no file of the set is left (temporary ones
-/// included), and the files stay registered until the command ends ([`finish`]), so a signal
-/// or a later failure removes them all. A failure is a [`WriteFailed`] (exit code 3).
-fn write_all_atomic(files: &[(&Path, &[u8])]) -> Result<()> {
-    let mut temps = Vec::with_capacity(files.len());
-    for &(path, _) in files {
-        temps.push(temp_path(path)?);
-    }
-    let failed = |e: std::io::Error, path: &Path, temps: &[std::path::PathBuf]| {
-        for t in temps {
-            let _ = std::fs::remove_file(t);
-        }
-        let entries: Vec<Entry> = temps.iter().cloned().map(Entry::File).collect();
-        with_unfinished(|list| forget(list, &entries));
-        WriteFailed(format!("{}: cannot write: {e}", path.display()))
-    };
-    for (i, (&(path, bytes), tmp)) in files.iter().zip(&temps).enumerate() {
-        let created = with_unfinished(|list| {
-            list.push(Entry::File(tmp.clone()));
-            std::fs::File::create(tmp)
-        });
-        let result = created.and_then(|mut f| {
-            f.write_all(bytes)?;
-            f.sync_all()
-        });
-        if let Err(e) = result {
-            return Err(failed(e, path, &temps[..=i]).into());
-        }
-    }
-    for (i, (&(path, _), tmp)) in files.iter().zip(&temps).enumerate() {
-        let renamed = with_unfinished(|list| {
-            list.push(Entry::File(path.to_path_buf()));
-            std::fs::rename(tmp, path)
-        });
-        if let Err(e) = renamed {
-            let finals: Vec<Entry> = files[..=i].iter().map(|(p, _)| Entry::File(p.to_path_buf())).collect();
-            for done in &files[..i] {
-                let _ = std::fs::remove_file(done.0);
-            }
-            with_unfinished(|list| forget(list, &finals));
-            return Err(failed(e, path, &temps[i..]).into());
-        }
-    }
-    let entries: Vec<Entry> = temps.into_iter().map(Entry::File).collect();
-    with_unfinished(|list| forget(list, &entries));
-    Ok(())
-}
-
 /// A CSV document built in memory (header first), written atomically.
 pub struct Csv {
     writer: csv::Writer<Vec<u8>>,
@@ -175,10 +101,5 @@ impl Csv {
     /// The document's bytes.
     pub fn into_bytes(self) -> Result<Vec<u8>> {
         self.writer.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
-    }
-
-    /// Writes the document to `path` atomically ([`write_atomic`]).
-    pub fn write_to(self, path: &Path) -> Result<()> {
-        write_atomic(path, &self.into_bytes()?)
     }
 }

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle, RGBColor};
 
 use crate::figures::{Figure, Panel, Role, XAxis};
-use crate::output::{write_atomic, Transaction};
+use crate::output::Transaction;
 use crate::BadInput;
 
 /// The bundled font (see `assets/DejaVu-LICENSE.txt`).
@@ -420,15 +420,6 @@ pub fn stage_figure(fig: &Figure, dir: &Path, tx: &mut Transaction) -> Result<St
     let svg = render_svg(fig)?;
     tx.write(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
     tx.write(&dir.join(format!("{}.png", fig.stem)), &render_png(fig)?)?;
-    Ok(svg)
-}
-
-/// Draws `fig` as `DIR/STEM.svg` and `DIR/STEM.png`, each file on its own ([`write_atomic`]:
-/// `match`, until it moves onto the output transaction, [`stage_figure`]); returns the SVG text.
-pub fn write_figure(fig: &Figure, dir: &Path) -> Result<String> {
-    let svg = render_svg(fig)?;
-    write_atomic(&dir.join(format!("{}.svg", fig.stem)), svg.as_bytes())?;
-    write_atomic(&dir.join(format!("{}.png", fig.stem)), &render_png(fig)?)?;
     Ok(svg)
 }
 

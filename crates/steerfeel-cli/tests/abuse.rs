@@ -148,7 +148,6 @@ const ROWS: &[Row] = &[
         Some(&["RUN", "--car", "OUT/car.toml"]),
     )
     .accepting(&["tiny", "zero"]),
-    // match: pending the matching rebuild
     row(
         "match",
         &["match", "-q", "--out", "OUT"],
@@ -156,8 +155,7 @@ const ROWS: &[Row] = &[
         Input::None,
         Some("--rate"),
         PARAMS_IN_OUT,
-    )
-    .pending(),
+    ),
 ];
 
 /// The `same` of a command whose parameter file may lie in its output folder.

@@ -179,7 +179,8 @@ fn bad_match_study_options_exit_2_before_any_run() {
 #[test]
 fn bad_match_options_exit_2_with_a_clear_message() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().to_str().unwrap();
+    let out_dir = dir.path().join("out");
+    let out = out_dir.to_str().unwrap();
     let table = dir.path().join("backwards.csv");
     std::fs::write(&table, "t,T_em\n0,0\n0.2,1\n0.1,2\n").unwrap();
     let missing = dir.path().join("no-such-model.toml");

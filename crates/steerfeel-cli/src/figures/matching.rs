@@ -28,11 +28,17 @@ fn error_series(m: &Matching, end: usize) -> Vec<Series> {
         .collect()
 }
 
+/// The stems of [`matching_figures`]'s figures.
+pub const STEMS: [&str; 3] = ["fig6_matching_window", "fig5_matching_error", "matching_torques"];
+
+/// The stem of [`study_figure`].
+pub const STUDY_STEM: &str = "match_study_errors";
+
 /// The three figures.
 pub fn matching_figures(m: &Matching) -> Vec<Figure> {
     let tau = m.excitation_samples;
     let fig6 = Figure {
-        stem: "fig6_matching_window".into(),
+        stem: STEMS[0].into(),
         title: "Momentary error inside the excitation window, per strategy (cf. Fig. 6)".into(),
         caption:
             "Momentary relative error of the HWA steering wheel angle (Eq. 4.2) over [0, tau], one curve per strategy."
@@ -46,7 +52,7 @@ pub fn matching_figures(m: &Matching) -> Vec<Figure> {
         }],
     };
     let fig5 = Figure {
-        stem: "fig5_matching_error".into(),
+        stem: STEMS[1].into(),
         title: "Momentary error until the steady state, per strategy (cf. Fig. 5)".into(),
         caption: "Momentary relative error (Eq. 4.2) over [0, 5 tau_HWA], one curve per strategy.".into(),
         x_label: "t [s]".into(),
@@ -70,7 +76,7 @@ pub fn matching_figures(m: &Matching) -> Vec<Figure> {
         });
     }
     let fig_t = Figure {
-        stem: "matching_torques".into(),
+        stem: STEMS[2].into(),
         title: "EPS reference torque and the HWA torque of each strategy".into(),
         caption: "T_em(t) of the EPS and T_em'(t) of each strategy (held at the ECU rate; optimal piecewise linear between its knots) over [0, 4 tau].".into(),
         x_label: "t [s]".into(),
@@ -151,7 +157,7 @@ pub fn study_figure(study: &MatchStudy) -> Figure {
         }
     }
     Figure {
-        stem: "match_study_errors".into(),
+        stem: STUDY_STEM.into(),
         title: "Matching errors over a random design of HWAs, per strategy".into(),
         caption: format!(
             "Mean momentary error over [0, tau] and mean relative error over [0, 5 tau_HWA] of each strategy on each of \

@@ -14,13 +14,13 @@ mod study;
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use steerfeel::matching::closed_loop::Sensors;
 use steerfeel::matching::{self, ecu_files, Hold, MatchConfig, Matching, Strategy};
 use steerfeel::Signal;
 
-use crate::output::{write_atomic, Csv};
+use crate::output::{Csv, OutputPlan, OwnFiles};
 use crate::params::ParamsArg;
 use crate::progress::GlobalOptions;
 use crate::simulate::{signal_from, InputKind, SignalOptions};
@@ -192,6 +192,12 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
         ..MatchConfig::default()
     };
     let strategy = args.strategy.unwrap_or(Strategy::DEFAULT);
+    let mut tx = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .input_if("--model", args.model.as_deref())
+        .input_if("--table", args.table.as_deref())
+        .folder("--out", &args.out, own_files())
+        .begin()?;
     let run = solver.run(|solver| {
         matching::match_eps_with_model(
             &params,
@@ -209,33 +215,33 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
             failed.reason
         );
     }
-    std::fs::create_dir_all(args.out.join("ecu"))
-        .with_context(|| format!("{}: cannot create the output folder", args.out.display()))?;
-    write_torque(&result, strategy, &args.out.join("torque.csv"))?;
-    write_comparison(&result, &args.out.join("comparison.csv"))?;
+    let out = &args.out;
+    tx.write(&out.join("torque.csv"), &torque_csv(&result, strategy)?)?;
+    tx.write(&out.join("comparison.csv"), &comparison_csv(&result)?)?;
     let data = matching::tracking_data(&model, args.rate)?;
     if let Some(log) = result.result(Strategy::Tracking).and_then(|r| r.ecu_log.as_deref()) {
-        write_ecu_log(log, &args.out.join("ecu_log.csv"))?;
+        tx.write(&out.join("ecu_log.csv"), &ecu_log_csv(log)?)?;
     }
-    let ecu = args.out.join("ecu");
-    write_atomic(
+    let ecu = out.join("ecu");
+    tx.write(
         &ecu.join("tracking.toml"),
         ecu_files::tracking_to_toml(&data.gains).as_bytes(),
     )?;
-    write_atomic(
+    tx.write(
         &ecu.join("steerfeel_tracking.h"),
         ecu_files::tracking_to_c_header(&data.gains).as_bytes(),
     )?;
     let data = data.emulation;
-    write_atomic(&ecu.join("emulation.toml"), ecu_files::to_toml(&data).as_bytes())?;
-    write_atomic(&ecu.join("emulation.json"), ecu_files::to_json(&data).as_bytes())?;
-    write_atomic(
+    tx.write(&ecu.join("emulation.toml"), ecu_files::to_toml(&data).as_bytes())?;
+    tx.write(&ecu.join("emulation.json"), ecu_files::to_json(&data).as_bytes())?;
+    tx.write(
         &ecu.join("steerfeel_emulation.h"),
         ecu_files::to_c_header(&data).as_bytes(),
     )?;
     for fig in figures::matching::matching_figures(&result) {
-        plot::write_figure(&fig, &args.out)?;
+        plot::stage_figure(&fig, out, &mut tx)?;
     }
+    tx.commit()?;
     if args.json {
         crate::output::out!(
             "{}\n",
@@ -253,7 +259,7 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
 
 /// `ecu_log.csv`: per ECU period, what the tracking ECU read (the reference ramp, the sensors
 /// one period old) and the torque ramp it commanded.
-fn write_ecu_log(log: &[steerfeel::matching::closed_loop::EcuLogRow], path: &std::path::Path) -> Result<()> {
+fn ecu_log_csv(log: &[steerfeel::matching::closed_loop::EcuLogRow]) -> Result<Vec<u8>> {
     let mut csv = Csv::new(&[
         "t",
         "T_em_start",
@@ -276,19 +282,36 @@ fn write_ecu_log(log: &[steerfeel::matching::closed_loop::EcuLogRow], path: &std
             Some(r.command.1),
         ])?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
+}
+
+/// Every file `match` may write into its folder (the figures by their stems).
+fn own_files() -> OwnFiles {
+    OwnFiles::new(
+        &[
+            "torque.csv",
+            "comparison.csv",
+            "ecu_log.csv",
+            "ecu/emulation.toml",
+            "ecu/emulation.json",
+            "ecu/steerfeel_emulation.h",
+            "ecu/tracking.toml",
+            "ecu/steerfeel_tracking.h",
+        ],
+        &figures::matching::STEMS,
+    )
 }
 
 /// `torque.csv`: the torque's piecewise-linear rows (`t,T_em`): a held torque's step corners or
 /// the optimum's knots.
-fn write_torque(m: &Matching, strategy: Strategy, path: &std::path::Path) -> Result<()> {
+fn torque_csv(m: &Matching, strategy: Strategy) -> Result<Vec<u8>> {
     let r = m.result(strategy).expect("every strategy is run");
     let (times, values) = r.torque.corners();
     let mut csv = Csv::new(&["t", "T_em"])?;
     for (t, v) in times.into_iter().zip(values) {
         csv.row([Some(t), Some(v)])?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
 }
 
 /// The comparison's columns.
@@ -305,7 +328,7 @@ const COLUMNS: [&str; 10] = [
     "status",
 ];
 
-fn write_comparison(m: &Matching, path: &std::path::Path) -> Result<()> {
+fn comparison_csv(m: &Matching) -> Result<Vec<u8>> {
     let mut csv = Csv::new(&COLUMNS)?;
     for r in &m.results {
         csv.record([
@@ -327,7 +350,7 @@ fn write_comparison(m: &Matching, path: &std::path::Path) -> Result<()> {
         fields.push(format!("failed: {}", f.reason));
         csv.record(fields)?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
 }
 
 fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {

@@ -11,7 +11,7 @@ use steerfeel::scaling::{Range, Ratio};
 use steerfeel::Signal;
 
 use super::SensorArgs;
-use crate::output::Csv;
+use crate::output::{Csv, OutputPlan, OwnFiles};
 use crate::params::ParamsArg;
 use crate::progress::{GlobalOptions, StudyBar};
 use crate::solver::SolverArgs;
@@ -105,15 +105,22 @@ pub fn run(args: &StudyArgs, global: GlobalOptions) -> Result<()> {
         start: 0.0,
         duration: e.duration,
     };
+    let mut tx = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .folder(
+            "--out",
+            &args.out,
+            OwnFiles::new(&["points.csv", "summary.csv"], &[figures::matching::STUDY_STEM]),
+        )
+        .begin()?;
     let bar = StudyBar::new(global);
     let study = run_match_study(&base, &reference, &config, &bar);
     bar.finish();
     let study = study?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create the output folder: {e}", args.out.display()))?;
-    write_points(&study, &args.out.join("points.csv"))?;
-    write_summary(&study, &args.out.join("summary.csv"))?;
-    plot::write_figure(&figures::matching::study_figure(&study), &args.out)?;
+    tx.write(&args.out.join("points.csv"), &points_csv(&study)?)?;
+    tx.write(&args.out.join("summary.csv"), &summary_csv(&study)?)?;
+    plot::stage_figure(&figures::matching::study_figure(&study), &args.out, &mut tx)?;
+    tx.commit()?;
     if args.json {
         crate::output::out!("{}\n", serde_json::to_string_pretty(&summary_json(&study))?)?;
     } else {
@@ -122,7 +129,7 @@ pub fn run(args: &StudyArgs, global: GlobalOptions) -> Result<()> {
     Ok(())
 }
 
-fn write_points(study: &MatchStudy, path: &std::path::Path) -> Result<()> {
+fn points_csv(study: &MatchStudy) -> Result<Vec<u8>> {
     let mut header: Vec<String> = vec!["index".into()];
     header.extend(Ratio::ALL.iter().map(|r| format!("ratio_{}", r.name())));
     header.extend(
@@ -154,7 +161,7 @@ fn write_points(study: &MatchStudy, path: &std::path::Path) -> Result<()> {
         }
         csv.record(fields)?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
 }
 
 const SUMMARY_COLUMNS: [&str; 8] = [
@@ -168,7 +175,7 @@ const SUMMARY_COLUMNS: [&str; 8] = [
     "whole_window_error_worst_pct",
 ];
 
-fn write_summary(study: &MatchStudy, path: &std::path::Path) -> Result<()> {
+fn summary_csv(study: &MatchStudy) -> Result<Vec<u8>> {
     let mut csv = Csv::new(&SUMMARY_COLUMNS)?;
     for s in &study.summaries {
         csv.record([
@@ -182,7 +189,7 @@ fn write_summary(study: &MatchStudy, path: &std::path::Path) -> Result<()> {
             s.whole_window_pct.1.to_string(),
         ])?;
     }
-    csv.write_to(path)
+    csv.into_bytes()
 }
 
 fn summary_json(study: &MatchStudy) -> serde_json::Value {

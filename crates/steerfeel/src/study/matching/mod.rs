@@ -42,7 +42,7 @@ use steerfeel_core::{samples_up_to, FrictionLaw, Hwa, HwaParams, LuGreFriction, 
 use crate::error::{did_you_mean, Error, Result};
 use crate::input::{Inputs, Signal};
 use crate::io::Parameters;
-use crate::run::{simulate, simulate_kind, Trajectory};
+use crate::run::{simulate, simulate_kind, RunLimits, Trajectory};
 use crate::study::metric::{mean_relative_error, momentary_relative_error};
 use crate::study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
 use closed_loop::{run_tracking, EcuLogRow, Sensors};
@@ -152,6 +152,13 @@ impl Hold {
         }
     }
 }
+
+/// The highest ECU rate accepted [Hz]: a period of 10 us, the cars' shortest controller period.
+pub const MAX_RATE_HZ: f64 = 1e5;
+/// The shortest and the longest interval between the error samples [s].
+pub const MIN_SAMPLE_INTERVAL: f64 = 1e-5;
+/// See [`MIN_SAMPLE_INTERVAL`].
+pub const MAX_SAMPLE_INTERVAL: f64 = 0.1;
 
 /// How the strategies are run and judged.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -376,11 +383,15 @@ pub fn fastest_kept_mode_hz(params: &Parameters) -> Result<f64> {
 impl MatchConfig {
     /// Checks the settings (the rate against the modes the strategies keep on `params`).
     pub fn validate(&self, params: &Parameters) -> Result<()> {
-        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0) {
+        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0 && self.rate_hz <= MAX_RATE_HZ) {
             return Err(Error::InvalidSetting {
                 name: "rate".into(),
-                value: self.rate_hz.to_string(),
-                expected: "an ECU rate > 0 Hz".into(),
+                value: crate::io::number_text(self.rate_hz),
+                expected: format!(
+                    "an ECU rate > 0 Hz and at most {} Hz (a period of at least 10 us, the shortest \
+                     controller period of the cars)",
+                    crate::io::number_text(MAX_RATE_HZ)
+                ),
             });
         }
         let fastest = fastest_kept_mode_hz(params)?;
@@ -394,11 +405,18 @@ impl MatchConfig {
                 ),
             });
         }
-        if !(self.sample_interval.is_finite() && self.sample_interval > 0.0) {
+        if !(self.sample_interval.is_finite()
+            && (MIN_SAMPLE_INTERVAL..=MAX_SAMPLE_INTERVAL).contains(&self.sample_interval))
+        {
             return Err(Error::InvalidSetting {
                 name: "sample".into(),
-                value: self.sample_interval.to_string(),
-                expected: "an interval > 0 s".into(),
+                value: crate::io::number_text(self.sample_interval),
+                expected: format!(
+                    "an interval in [{}, {}] s (the errors are means over [0, 5 tau_HWA], a few \
+                     seconds)",
+                    crate::io::number_text(MIN_SAMPLE_INTERVAL),
+                    crate::io::number_text(MAX_SAMPLE_INTERVAL)
+                ),
             });
         }
         Ok(self.solver.validate()?)
@@ -456,6 +474,15 @@ pub fn match_eps_with_model(
         sample_interval: config.sample_interval,
         ..ScalingConfig::default()
     };
+    // The run plan, before any run: the s* search's first horizon, then (below) the window.
+    let limits = RunLimits::default();
+    limits.check(
+        &config.solver,
+        Sampling {
+            t_end: scaling_config.horizon,
+            interval: config.sample_interval,
+        },
+    )?;
     let scaling = scaling_coefficient(plant, &scaling_config)?;
     let model_is_plant = model == plant;
     let model_scaling = if model_is_plant {
@@ -472,6 +499,14 @@ pub fn match_eps_with_model(
         t_end: window_end,
         interval: config.sample_interval,
     };
+    // Every strategy runs `periods` ECU periods and samples the window: both within the limits.
+    limits.check(
+        &config.solver,
+        Sampling {
+            t_end,
+            interval: period.min(config.sample_interval),
+        },
+    )?;
     let eps_run = |p: &Parameters| {
         simulate_kind(
             SystemKind::Eps,
