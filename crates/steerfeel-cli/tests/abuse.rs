@@ -4,10 +4,6 @@
 //! output to a full disk; a signal mid-run — each checked for its exit code, its time (under
 //! 20 s), the folder it leaves behind (as it was, or complete) and its message. A new
 //! subcommand is covered by adding its row to [`ROWS`].
-//!
-//! `match` is being rebuilt: its rows are marked `pending` (`// match: pending the matching
-//! rebuild`); a pending row's failures are printed, not failed, and the list of them is printed
-//! at the end, so the table is complete and the rows turn strict by dropping the mark.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -57,8 +53,6 @@ struct Row {
     /// A run whose output is one of its inputs (`RUN` is `run`'s arguments, `OUT/params.toml` a
     /// parameter file inside `OUT`, `OUT/car.toml` a car file, `OUT/points.csv` a points CSV).
     same: Option<&'static [&'static str]>,
-    /// Not yet strict (see the module docs).
-    pending: bool,
 }
 
 const ROWS: &[Row] = &[
@@ -204,7 +198,6 @@ const fn row(
         number,
         accepted: &[],
         same,
-        pending: false,
     }
 }
 
@@ -212,11 +205,6 @@ impl Row {
     /// The row with families whose value the command takes.
     const fn accepting(self, accepted: &'static [&'static str]) -> Row {
         Row { accepted, ..self }
-    }
-
-    /// The row marked pending (see the module docs).
-    const fn pending(self) -> Row {
-        Row { pending: true, ..self }
     }
 }
 
@@ -336,11 +324,10 @@ fn make_input(input: Input, dir: &Path) -> PathBuf {
     }
 }
 
-/// The outcome of the cases: failures of strict rows, failures of pending ones.
+/// The outcome of the cases: the failed ones.
 #[derive(Default)]
 struct Tally {
     failed: Vec<String>,
-    pending: Vec<String>,
     cases: usize,
 }
 
@@ -350,13 +337,7 @@ impl Tally {
         if ok {
             return;
         }
-        let line = format!("{} [{case}]: {}", row.name, why());
-        if row.pending {
-            eprintln!("match: pending the matching rebuild: {line}");
-            self.pending.push(line);
-        } else {
-            self.failed.push(line);
-        }
+        self.failed.push(format!("{} [{case}]: {}", row.name, why()));
     }
 }
 
@@ -553,13 +534,6 @@ fn every_subcommand_takes_the_same_bad_options_the_same_way() {
                 format!("leftovers {:?}", leftovers(dir.path()))
             });
         }
-    }
-    if !tally.pending.is_empty() {
-        eprintln!(
-            "{} pending case(s) of the matching rebuild:\n  {}",
-            tally.pending.len(),
-            tally.pending.join("\n  ")
-        );
     }
     assert!(
         tally.failed.is_empty(),
