@@ -7,6 +7,7 @@ mod calibrate;
 mod feel;
 mod figures;
 mod html;
+mod identify;
 mod limits;
 mod matching;
 mod output;
@@ -45,6 +46,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Fit parameters to the paper's published results or to measured trajectories.
     Calibrate(calibrate::CalibrateArgs),
+    /// Identify parameters from bench logs with their uncertainty (and s* for an HWA), or write
+    /// the bench protocol.
+    Identify(identify::IdentifyArgs),
     /// Print a parameter set as a documented TOML file (default: the embedded set).
     Params(params::ParamsArgs),
     /// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios, one at a time or over
@@ -102,6 +106,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Paper(args) => paper::run(&args, cli.global),
         Command::Simulate(args) => simulate::run(&args, cli.global),
         Command::Calibrate(args) => calibrate::run(&args, cli.global),
+        Command::Identify(args) => identify::run(&args),
         Command::Params(args) => params::run(&args),
         Command::Scaling(args) => scaling::run(&args, cli.global),
         Command::Match(args) => matching::run(&args, cli.global),
@@ -170,11 +175,15 @@ mod exit_code_tests {
             Error::Analysis { .. } => "Analysis",
             Error::StrategyFailed { .. } => "StrategyFailed",
             Error::Optimizer(_) => "Optimizer",
+            Error::BenchLog { .. } => "BenchLog",
+            Error::FreeParameter { .. } => "FreeParameter",
+            Error::TooFewSamples { .. } => "TooFewSamples",
+            Error::Identification { .. } => "Identification",
         }
     }
 
     /// Every variant of [`variant`], in its order.
-    const ALL: [&str; 21] = [
+    const ALL: [&str; 25] = [
         "Io",
         "ParamsSyntax",
         "UnknownKey",
@@ -196,6 +205,10 @@ mod exit_code_tests {
         "Analysis",
         "StrategyFailed",
         "Optimizer",
+        "BenchLog",
+        "FreeParameter",
+        "TooFewSamples",
+        "Identification",
     ];
 
     /// One error of every variant of the library's (and the core's stepping) errors, each with
@@ -357,6 +370,24 @@ mod exit_code_tests {
                 1,
             ),
             (Error::Optimizer("no".into()), 1),
+            (
+                Error::BenchLog {
+                    file: "bench.csv".into(),
+                    line: Some(3),
+                    column: Some("t".into()),
+                    reason: text(),
+                },
+                2,
+            ),
+            (
+                Error::FreeParameter {
+                    path: "eps.rack.mass".into(),
+                    reason: text(),
+                },
+                2,
+            ),
+            (Error::TooFewSamples { values: 2, free: 3 }, 2),
+            (Error::Identification { reason: text() }, 1),
         ]
     }
 

@@ -159,6 +159,58 @@ pub enum Error {
     /// The 1-D optimiser failed.
     #[error("amplitude refinement failed: {0}")]
     Optimizer(String),
+    /// A bench log of `identify` that cannot be fitted: no `t` column, times that do not
+    /// increase, a column the model does not have, too few rows.
+    #[error("{file}: {}{reason}", Where(*line, column))]
+    BenchLog {
+        /// The data file.
+        file: String,
+        /// The line of the file (1-based), where one row is at fault.
+        line: Option<u64>,
+        /// The column at fault, by its header name.
+        column: Option<String>,
+        /// What is wrong and what was expected.
+        reason: String,
+    },
+    /// A free parameter of `identify` that cannot be fitted: given twice, not a parameter of the
+    /// model identified, or a start the log-parameter fit cannot take.
+    #[error("free parameter `{path}`: {reason}")]
+    FreeParameter {
+        /// The dotted path, e.g. `hwa.motor.damping`.
+        path: String,
+        /// Why it cannot be fitted, and what would do.
+        reason: String,
+    },
+    /// An identification with fewer measured values than free parameters.
+    #[error("{values} measured values for {free} free parameters: expected more values than parameters")]
+    TooFewSamples {
+        /// Measured values (rows times measured columns, over every log).
+        values: usize,
+        /// Free parameters.
+        free: usize,
+    },
+    /// An identification whose fit cannot go on: every trial step failed, or the data do not
+    /// determine the parameters at all (a singular normal matrix).
+    #[error("identification failed: {reason}")]
+    Identification {
+        /// What happened, with the parameters concerned.
+        reason: String,
+    },
+}
+
+/// The row and column of a [`Error::BenchLog`], as the head of its message.
+struct Where<'a>(Option<u64>, &'a Option<String>);
+
+impl std::fmt::Display for Where<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(line) = self.0 {
+            write!(f, "line {line}: ")?;
+        }
+        if let Some(column) = self.1 {
+            write!(f, "column `{column}`: ")?;
+        }
+        Ok(())
+    }
 }
 
 /// Where a parameter's value came from, as an error names it.
@@ -221,8 +273,12 @@ impl Error {
             | Error::Signal { .. }
             | Error::TooLarge { .. }
             | Error::Malformed { .. }
-            | Error::InvalidSetting { .. } => ErrorClass::BadInput,
+            | Error::InvalidSetting { .. }
+            | Error::BenchLog { .. }
+            | Error::FreeParameter { .. }
+            | Error::TooFewSamples { .. } => ErrorClass::BadInput,
             Error::Diverged { .. }
+            | Error::Identification { .. }
             | Error::TimeConstant { .. }
             | Error::Analysis { .. }
             | Error::StrategyFailed { .. }

@@ -109,6 +109,8 @@ pub use study::experiment::{
 /// The transient phase: HWA torques that match the EPS inside the excitation window too
 /// (strategies `scale`, `filter`, `emulation`; see [`matching::match_eps`]).
 pub use study::feel;
+pub use study::identify;
+pub use study::identify::{identify, BenchLog, Identification, IdentifyConfig};
 pub use study::matching;
 pub use study::matching::{match_eps, MatchConfig, Matching, Strategy};
 pub use study::metric;
