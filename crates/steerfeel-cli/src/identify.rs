@@ -246,6 +246,7 @@ fn run_protocol(args: &IdentifyArgs, kind: SystemKind, params: &Parameters) -> R
                 table.times(),
                 &BenchNoise::bench(kind),
                 args.seed,
+                IdentifyConfig::default().tolerances,
             )?
             .to_csv(),
         ),

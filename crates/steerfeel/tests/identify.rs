@@ -29,8 +29,8 @@ fn free(paths: &[&str]) -> Vec<String> {
 }
 
 const TIGHT: Tolerances = Tolerances {
-    rtol: 1e-10,
-    atol: 1e-12,
+    rtol: 1e-11,
+    atol: 1e-13,
 };
 
 /// `d y / d ln p` of the sensitivity equations against a central difference of whole
@@ -45,7 +45,7 @@ fn sensitivities_match_finite_differences_of_whole_trajectories() {
         ("theta_em".into(), 0.0),
         (TORSION_BAR_TORQUE.into(), 0.0),
     ]);
-    let log = simulate_bench(SystemKind::Hwa, &base, &inputs, &times[..2001], &noise, 0).unwrap();
+    let log = simulate_bench(SystemKind::Hwa, &base, &inputs, &times[..2001], &noise, 0, TIGHT).unwrap();
     let logs = [log];
     let paths = free(&[
         "hwa.motor.inertia",
@@ -87,7 +87,7 @@ fn a_known_set_is_recovered_from_noise_free_logs() {
     ];
     let truth = moved(&changes);
     let noise = BenchNoise(vec![("theta_sw".into(), 0.0), ("theta_em".into(), 0.0)]);
-    let log = simulate_bench(SystemKind::Hwa, &truth, &inputs, &times[..3001], &noise, 0).unwrap();
+    let log = simulate_bench(SystemKind::Hwa, &truth, &inputs, &times[..3001], &noise, 0, TIGHT).unwrap();
     let config = IdentifyConfig {
         free: changes.iter().map(|c| c.0.to_string()).collect(),
         tolerances: TIGHT,
@@ -168,6 +168,7 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
             &times[..4001],
             &BenchNoise::bench(SystemKind::Hwa),
             seed,
+            IdentifyConfig::default().tolerances,
         )
         .unwrap();
         let fit = identify(SystemKind::Hwa, &Parameters::embedded(), &[log], &config).unwrap();

@@ -9,9 +9,9 @@
 //! level `sigma_c`, given or estimated from its residuals (again after every successful step),
 //! and weights its residuals by `1 / sigma_c^2`; columns of the same name in several logs are
 //! one sensor. A free body's angles drift without bound away from a wrong set, so the whole log
-//! is far from linear in the parameters at the start: the fit runs on the logs' first second,
-//! then on twice as much, and so on up to the whole logs, each from the last (a growing
-//! horizon). The covariance of `ln p` is the
+//! is far from linear in the parameters at the start, and a lightly damped mode's ringing puts
+//! a minimum at every cycle slipped: the fit runs on the logs' first 0.3 s, then on 1.5 times
+//! as much, and so on up to the whole logs, each from the last (a growing horizon). The covariance of `ln p` is the
 //! Gauss-Newton one, `s^2 (J^T W J)^-1` with `s^2` the weighted residual variance
 //! `sum (r / sigma)^2 / (n - P)`; intervals are `p e^{+-1.96 se}` (symmetric in `ln p`).
 //!
@@ -55,7 +55,7 @@ pub struct IdentifyConfig {
     /// Dopri5's tolerances for the model and its sensitivities [the library's, rtol 1e-6,
     /// atol 1e-8].
     pub tolerances: Tolerances,
-    /// Most Levenberg iterations (trial steps), over every horizon [100].
+    /// Most Levenberg iterations (trial steps), over every horizon [200].
     pub max_iterations: usize,
     /// The fit has converged when no `ln p` moves by more than this in a step [1e-7] ...
     pub step_tolerance: f64,
@@ -77,7 +77,7 @@ impl Default for IdentifyConfig {
                 rtol: SolverConfig::DEFAULT_RTOL,
                 atol: SolverConfig::DEFAULT_ATOL,
             },
-            max_iterations: 100,
+            max_iterations: 200,
             step_tolerance: 1e-7,
             decrement_tolerance: 1e-6,
             scaling_check: Some(ScalingCheck::default()),
@@ -363,11 +363,20 @@ fn estimated_noise((sum, count, measured): (f64, usize, f64)) -> f64 {
     rms.max(floor).max(f64::MIN_POSITIVE)
 }
 
-/// The first horizon of the growing-horizon fit [s].
-const FIRST_HORIZON: f64 = 1.0;
+/// The first horizon of the growing-horizon fit [s]: a few cycles of the torsion bar's lightly
+/// damped mode after the protocol's first step (0.2 s), so that a wrong stiffness or inertia
+/// cannot slip by a whole cycle of it (the cost would have a minimum per cycle slipped).
+const FIRST_HORIZON: f64 = 0.3;
+
+/// The factor of each next horizon.
+const HORIZON_GROWTH: f64 = 1.5;
 
 /// Most iterations of the fit on one prefix of the logs.
 const PREFIX_ITERATIONS: usize = 15;
+
+/// The decrement tolerance of the fit on a prefix (it only brings the next one near its
+/// minimum: a tenth of a standard error).
+const PREFIX_DECREMENT: f64 = 1e-2;
 
 /// The state of a fit: the logs' sensors and noise given, the current `ln p`, the iterations.
 struct Fit<'a> {
@@ -378,6 +387,8 @@ struct Fit<'a> {
     given: &'a [Option<f64>],
     theta: Vec<f64>,
     iterations: usize,
+    /// The damping, carried from one horizon to the next.
+    lambda: f64,
 }
 
 impl Fit<'_> {
@@ -394,15 +405,16 @@ impl Fit<'_> {
     /// noise levels re-estimated from the residuals after every step that lowers the cost (a
     /// trial is compared with the current point at the same levels). Returns the evaluation at
     /// the end, the noise levels and whether the fit converged.
-    fn run(&mut self, logs: &[BenchLog], budget: usize) -> Result<(Evaluation, Vec<f64>, bool)> {
+    fn run(&mut self, logs: &[BenchLog], budget: usize, decrement: f64) -> Result<(Evaluation, Vec<f64>, bool)> {
         let (free, p, config) = (&self.config.free, self.config.free.len(), self.config);
         let set = apply(self.start, free, &self.theta)?;
         let mut eval = evaluate(self.kind, &set, free, logs, config.tolerances)?;
         let mut sigma = self.noise(logs, &eval);
         let mut normal_eq = normal(logs, self.sensors, &eval, &sigma, p);
-        let mut lambda = 1e-3;
+        let mut lambda = self.lambda;
         while self.iterations < budget {
-            if normal_eq.decrement().is_some_and(|d| d < config.decrement_tolerance) {
+            if normal_eq.decrement().is_some_and(|d| d < decrement) {
+                self.lambda = lambda;
                 return Ok((eval, sigma, true));
             }
             let Some(delta) = normal_eq.step(lambda) else {
@@ -426,17 +438,22 @@ impl Fit<'_> {
                     normal_eq = normal(logs, self.sensors, &eval, &sigma, p);
                     lambda = (lambda / 3.0).max(1e-12);
                     if small {
+                        self.lambda = lambda;
                         return Ok((eval, sigma, true));
                     }
                 }
                 // No descent left at the step tolerance: the minimum, to it.
-                Ok(_) if small => return Ok((eval, sigma, true)),
+                Ok(_) if small => {
+                    self.lambda = lambda;
+                    return Ok((eval, sigma, true));
+                }
                 _ => lambda *= 4.0,
             }
             if lambda > MAX_DAMPING {
                 break;
             }
         }
+        self.lambda = lambda.min(1.0);
         Ok((eval, sigma, false))
     }
 }
@@ -471,6 +488,7 @@ pub fn identify(
         given: &given,
         theta: free.iter().map(|f| start.get(f).map(f64::ln)).collect::<Result<_>>()?,
         iterations: 0,
+        lambda: 1e-3,
     };
     // The growing horizon (the module documentation).
     let span = logs
@@ -481,10 +499,10 @@ pub fn identify(
     while horizon < span {
         let prefix: Vec<BenchLog> = logs.iter().map(|l| l.until(l.times[0] + horizon)).collect();
         let budget = (fit.iterations + PREFIX_ITERATIONS).min(config.max_iterations);
-        fit.run(&prefix, budget)?;
-        horizon *= 2.0;
+        fit.run(&prefix, budget, PREFIX_DECREMENT)?;
+        horizon *= HORIZON_GROWTH;
     }
-    let (eval, sigma, converged) = fit.run(logs, config.max_iterations)?;
+    let (eval, sigma, converged) = fit.run(logs, config.max_iterations, config.decrement_tolerance)?;
     let Fit { theta, iterations, .. } = fit;
     let fitted = apply(start, free, &theta)?;
     let normal_eq = normal(logs, &sensors, &eval, &sigma, p);

@@ -22,7 +22,7 @@
 
 use rand_xoshiro::rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
-use steerfeel_core::SystemKind;
+use steerfeel_core::{SystemKind, Tolerances};
 
 use super::data::{BenchLog, Measured, Output, TORSION_BAR_TORQUE};
 use super::normal_draw;
@@ -193,7 +193,7 @@ impl BenchNoise {
 /// A synthetic bench log: the model of `kind` built from `params` run from rest under `inputs`,
 /// at `times` (strictly increasing), its outputs of `noise`'s columns
 /// with Gaussian noise of their levels added (Xoshiro256++ seeded by `seed`; a level of 0 gives
-/// the model's values exactly).
+/// the model's values exactly), Dopri5 at `tolerances` (`identify`'s default: the library's).
 pub fn simulate_bench(
     kind: SystemKind,
     params: &Parameters,
@@ -201,6 +201,7 @@ pub fn simulate_bench(
     times: &[f64],
     noise: &BenchNoise,
     seed: u64,
+    tolerances: Tolerances,
 ) -> Result<BenchLog> {
     let mut measured = Vec::new();
     for (name, sigma) in &noise.0 {
@@ -236,7 +237,6 @@ pub fn simulate_bench(
             expected: "at least 2 strictly increasing times".into(),
         });
     }
-    let tolerances = super::IdentifyConfig::default().tolerances;
     let eval = evaluate(kind, params, &[], std::slice::from_ref(&log), tolerances)?;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     for (c, m) in log.measured.iter_mut().enumerate() {
