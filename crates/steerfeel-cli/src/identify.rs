@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use steerfeel::identify::{
-    bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ScalingCheck, PARTS,
+    bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ScalingCheck,
+    BENCH_TOLERANCES, PARTS,
 };
 use steerfeel::{identify, BenchLog, Identification, IdentifyConfig, Parameters, SystemKind};
 
@@ -100,13 +101,13 @@ pub fn report_text(r: &Identification) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<30} {:>12} {:>12} {:>11} {:>12} {:>12}",
+        "{:<30} {:>12} {:>14} {:>10} {:>14} {:>14}",
         "parameter", "start", "estimate", "std", "ci95 lo", "ci95 hi"
     );
     for p in &r.parameters {
         let _ = writeln!(
             s,
-            "{:<30} {:>12.5e} {:>12.5e} {:>11.3e} {:>12.5e} {:>12.5e}",
+            "{:<30} {:>12.5e} {:>14.7e} {:>10.3e} {:>14.7e} {:>14.7e}",
             p.path, p.start, p.estimate, p.std, p.ci95[0], p.ci95[1]
         );
     }
@@ -129,13 +130,13 @@ pub fn report_text(r: &Identification) -> String {
     if let Some(sc) = &r.scaling {
         let _ = writeln!(
             s,
-            "\nscaling coefficient s* {:.5}, 95 % interval [{:.5}, {:.5}] (propagated)",
+            "\nscaling coefficient s* {:.6}, 95 % interval [{:.6}, {:.6}] (propagated)",
             sc.estimate, sc.ci95[0], sc.ci95[1]
         );
         if let Some(check) = &sc.sampled {
             let _ = writeln!(
                 s,
-                "  by sampling: [{:.5}, {:.5}] over {} sets drawn from the covariance ({} failed)",
+                "  by sampling: [{:.6}, {:.6}] over {} sets drawn from the covariance ({} failed)",
                 check.ci95[0], check.ci95[1], check.samples, check.failed
             );
         }
@@ -246,7 +247,7 @@ fn run_protocol(args: &IdentifyArgs, kind: SystemKind, params: &Parameters) -> R
                 table.times(),
                 &BenchNoise::bench(kind),
                 args.seed,
-                IdentifyConfig::default().tolerances,
+                BENCH_TOLERANCES,
             )?
             .to_csv(),
         ),

@@ -3,14 +3,17 @@
 //! noise, identified with the nine ratio parameters free from the default set; counts how often
 //! the true value lies inside its 95 % interval, per parameter.
 //!
-//! `cargo run --release -p steerfeel --example identify_coverage -- [SETS] [SEEDS]` (default 10
-//! sets of 5 noise seeds: 50 benches); prints one row per fit, then the coverage table.
+//! `cargo run --release -p steerfeel --example identify_coverage -- [SETS] [SEEDS] [9|6]` (default
+//! 10 sets of 5 noise seeds: 50 benches, nine free; `6`: the motor shaft's three at their
+//! defaults, the other six drawn and free); prints one row per fit, then the coverage table.
 
 use std::time::Instant;
 
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use steerfeel::identify::{bench_protocol, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ScalingCheck};
+use steerfeel::identify::{
+    bench_protocol, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ScalingCheck, BENCH_TOLERANCES,
+};
 use steerfeel::{identify, scaling_coefficient, IdentifyConfig, Parameters, ScalingConfig, ScalingRatio, SystemKind};
 
 fn main() {
@@ -20,7 +23,19 @@ fn main() {
     let base = Parameters::embedded();
     let table = bench_protocol(&base, &ProtocolConfig::for_params(&base)).unwrap();
     let inputs = protocol_inputs(&table);
-    let free: Vec<String> = ScalingRatio::ALL
+    // `six`: the motor shaft's mode (k_ms, c_ms, J_wg; near 850 Hz) lies above what a 1 kHz log
+    // resolves: their ratios stay 1 and the other six are drawn and freed.
+    let six = args.get(2) == Some(&6);
+    let shaft = [
+        ScalingRatio::MotorShaftStiffness,
+        ScalingRatio::MotorShaftDamping,
+        ScalingRatio::WormInertia,
+    ];
+    let varied: Vec<ScalingRatio> = ScalingRatio::ALL
+        .into_iter()
+        .filter(|r| !six || !shaft.contains(r))
+        .collect();
+    let free: Vec<String> = varied
         .iter()
         .map(|r| format!("hwa.{}.{}", r.section(), r.key()))
         .collect();
@@ -38,7 +53,7 @@ fn main() {
     );
     for set in 0..sets {
         let mut truth = base.clone();
-        for r in ScalingRatio::ALL {
+        for &r in &varied {
             let u = (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
             truth.set_ratio(r, (2f64.ln() * (2.0 * u - 1.0)).exp()).unwrap();
         }
@@ -54,7 +69,7 @@ fn main() {
                 table.times(),
                 &noise,
                 (100 * set + seed) as u64,
-                config.tolerances,
+                BENCH_TOLERANCES,
             )
             .unwrap();
             let t0 = Instant::now();

@@ -3,7 +3,8 @@
 //! of the 95 % intervals on a fixed small study of noisy synthetic benches.
 
 use steerfeel::identify::{
-    bench_protocol, evaluate, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, TORSION_BAR_TORQUE,
+    bench_protocol, evaluate, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, BENCH_TOLERANCES,
+    TORSION_BAR_TORQUE,
 };
 use steerfeel::{identify, BenchLog, Error, IdentifyConfig, Inputs, Parameters, SystemKind, Tolerances};
 
@@ -168,7 +169,7 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
             &times[..4001],
             &BenchNoise::bench(SystemKind::Hwa),
             seed,
-            IdentifyConfig::default().tolerances,
+            BENCH_TOLERANCES,
         )
         .unwrap();
         let fit = identify(SystemKind::Hwa, &Parameters::embedded(), &[log], &config).unwrap();

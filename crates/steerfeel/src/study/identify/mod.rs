@@ -29,11 +29,12 @@ pub(crate) mod sensitivity;
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
-use steerfeel_core::{predict_scaling, SolverConfig, SystemKind, Tolerances};
+use steerfeel_core::{predict_scaling, SystemKind, Tolerances};
 
 pub use data::{BenchLog, Measured, Output, TIME_COLUMN, TORSION_BAR_TORQUE};
 pub use protocol::{
-    bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ProtocolPart, PARTS,
+    bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ProtocolPart,
+    BENCH_TOLERANCES, PARTS,
 };
 pub use sensitivity::{evaluate, Evaluation, LOG_STEP, MAX_FREE};
 
@@ -52,8 +53,11 @@ pub struct IdentifyConfig {
     /// Noise levels given per measured column, in the column's unit (`theta_sw` 1e-3 rad); the
     /// others are estimated from their residuals [none given].
     pub noise: Vec<(String, f64)>,
-    /// Dopri5's tolerances for the model and its sensitivities [the library's, rtol 1e-6,
-    /// atol 1e-8].
+    /// Dopri5's tolerances for the model and its sensitivities [rtol 1e-8, atol 1e-10: the
+    /// integration error must stay below the sensors' noise on angles of a thousand radians
+    /// (the motor after the paper's pulse): 1e-8 of 1300 rad is 1.3e-5 rad against the motor
+    /// encoder's 2e-4; at the library's 1e-6 it would be 1.3e-3, a bias of six standard errors
+    /// on the motor damping].
     pub tolerances: Tolerances,
     /// Most Levenberg iterations (trial steps), over every horizon [200].
     pub max_iterations: usize,
@@ -74,8 +78,8 @@ impl Default for IdentifyConfig {
             free: Vec::new(),
             noise: Vec::new(),
             tolerances: Tolerances {
-                rtol: SolverConfig::DEFAULT_RTOL,
-                atol: SolverConfig::DEFAULT_ATOL,
+                rtol: 1e-8,
+                atol: 1e-10,
             },
             max_iterations: 200,
             step_tolerance: 1e-7,

@@ -193,7 +193,8 @@ impl BenchNoise {
 /// A synthetic bench log: the model of `kind` built from `params` run from rest under `inputs`,
 /// at `times` (strictly increasing), its outputs of `noise`'s columns
 /// with Gaussian noise of their levels added (Xoshiro256++ seeded by `seed`; a level of 0 gives
-/// the model's values exactly), Dopri5 at `tolerances` (`identify`'s default: the library's).
+/// the model's values exactly), Dopri5 at `tolerances` ([`BENCH_TOLERANCES`] for a log that
+/// stands for a real bench's, whose numbers have no integration error).
 pub fn simulate_bench(
     kind: SystemKind,
     params: &Parameters,
@@ -247,6 +248,13 @@ pub fn simulate_bench(
     }
     Ok(log)
 }
+
+/// The tolerances of a synthetic bench: a hundred times tighter than `identify`'s default, so
+/// the log's own integration error is far below the fit's and the sensors' noise.
+pub const BENCH_TOLERANCES: Tolerances = Tolerances {
+    rtol: 1e-10,
+    atol: 1e-12,
+};
 
 /// The protocol `table` as the motor torque input, with the rest zero.
 pub fn protocol_inputs(table: &Table) -> Inputs {
