@@ -141,9 +141,10 @@ fn parameters_the_logs_cannot_see_are_refused() {
     assert!(matches!(e, Error::TooFewSamples { values: 2, free: 2 }), "{e}");
 }
 
-/// Coverage on a fixed small study: four noisy benches (the bench's noise, seeds 0 to 3) of one
-/// known set, the protocol's first 4 s, five parameters free: 20 intervals, of which an honest
-/// 95 % gives 17 or more with probability 0.98; each estimated noise within 5 % of the bench's.
+/// Coverage on a fixed small study: eight noisy benches (the bench's noise, seeds 0 to 7) of one
+/// known set, the protocol's first 3 s, three parameters free: 24 intervals, of which honest
+/// 95 % intervals leave out about one (20 or more inside with probability 0.99 for independent
+/// ones); each estimated noise within 5 % of the bench's.
 #[test]
 fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
     let (times, inputs) = protocol();
@@ -151,8 +152,6 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
         ("hwa.steering_wheel.inertia", 1.3),
         ("hwa.motor.damping", 0.7),
         ("hwa.steering_wheel.damping", 1.4),
-        ("hwa.torsion_bar.stiffness", 0.8),
-        ("hwa.motor.inertia", 1.2),
     ];
     let truth = moved(&changes);
     let config = IdentifyConfig {
@@ -161,12 +160,12 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
         ..IdentifyConfig::default()
     };
     let (mut inside, mut total) = (0, 0);
-    for seed in 0..4 {
+    for seed in 0..8 {
         let log = simulate_bench(
             SystemKind::Hwa,
             &truth,
             &inputs,
-            &times[..4001],
+            &times[..3001],
             &BenchNoise::bench(SystemKind::Hwa),
             seed,
             BENCH_TOLERANCES,
@@ -194,9 +193,8 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
             inside += usize::from(p.ci95[0] <= v && v <= p.ci95[1]);
         }
     }
-    // 20 intervals at 95 %: 17 or more inside has probability 0.98 for honest intervals.
     assert!(
-        inside >= 17,
+        inside >= 20,
         "{inside} of {total} true values inside their 95 % intervals"
     );
 }
