@@ -130,7 +130,7 @@ fn the_protocol_is_within_the_torque_limit_and_a_fit_writes_a_whole_set_and_the_
         .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
         .collect();
     assert_eq!(torques.len(), 10_001);
-    assert!(torques.iter().all(|t| t.abs() <= 3.0) && torques.iter().any(|t| *t == 3.0));
+    assert!(torques.iter().all(|t| t.abs() <= 3.0) && torques.contains(&3.0));
     std::fs::write(d.join("good.csv"), good_log(d)).unwrap();
     let o = steerfeel(
         d,

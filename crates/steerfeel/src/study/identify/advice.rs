@@ -58,7 +58,7 @@ pub(super) fn warnings(
     }
     for p in parameters {
         let width = p.ci95[1] - p.ci95[0];
-        if !(width <= p.estimate) {
+        if width > p.estimate || width.is_nan() {
             out.push(format!(
                 "`{}` is not determined by these logs (95 % interval [{:.4e}, {:.4e}] is wider than the \
                  estimate {:.4e}): it needs {}",

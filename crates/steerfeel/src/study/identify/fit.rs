@@ -95,7 +95,7 @@ pub(crate) fn cholesky(a: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
             let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
             if i == j {
                 let d = a[i][i] - s;
-                if !(d > 1e-13 * a[i][i].abs()) || !d.is_finite() {
+                if d.is_nan() || d <= 1e-13 * a[i][i].abs() || !d.is_finite() {
                     return None;
                 }
                 l[i][i] = d.sqrt();
@@ -152,9 +152,9 @@ mod tests {
             assert!((ax - [1.0, 2.0, 3.0][i]).abs() < 1e-12);
         }
         let inv = inverse(&l);
-        for i in 0..3 {
+        for (i, row) in a.iter().enumerate() {
             for j in 0..3 {
-                let e: f64 = (0..3).map(|k| a[i][k] * inv[k][j]).sum();
+                let e: f64 = row.iter().zip(&inv).map(|(a, r)| a * r[j]).sum();
                 assert!((e - f64::from(u8::from(i == j))).abs() < 1e-12);
             }
         }
