@@ -118,13 +118,11 @@ pub fn report_text(r: &Identification) -> String {
     }
     let _ = writeln!(s, "\n{:<22} {:>12} {:>12}", "column", "residual RMS", "noise");
     for c in &r.columns {
+        let origin = if c.noise_given { "given" } else { "estimated" };
         let _ = writeln!(
             s,
-            "{:<22} {:>12.4e} {:>12.4e} {}",
-            c.name,
-            c.residual_rms,
-            c.noise,
-            if c.noise_given { "given" } else { "estimated" }
+            "{:<22} {:>12.4e} {:>12.4e} {origin}",
+            c.name, c.residual_rms, c.noise
         );
     }
     if let Some(sc) = &r.scaling {

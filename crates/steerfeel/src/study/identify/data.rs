@@ -118,6 +118,8 @@ impl BenchLog {
                 format!("no time column `{TIME_COLUMN}` (columns: {})", header.join(", ")),
             )
         })?;
+        let system = kind.name().to_uppercase();
+        let symbols: Vec<&str> = kind.ports().iter().map(|p| p.symbol()).collect();
         let mut ports: Vec<(usize, Port)> = Vec::new();
         let mut outputs: Vec<(usize, Output)> = Vec::new();
         for (i, name) in header.iter().enumerate() {
@@ -126,30 +128,22 @@ impl BenchLog {
             }
             if let Some(&port) = Port::ALL.iter().find(|p| p.symbol() == name) {
                 if !kind.ports().contains(&port) {
-                    return Err(bad(
-                        Some(1),
-                        Some(name),
-                        format!(
-                            "an input the {} does not have (its inputs: {})",
-                            kind.name().to_uppercase(),
-                            kind.ports().iter().map(|p| p.symbol()).collect::<Vec<_>>().join(", ")
-                        ),
-                    ));
+                    let reason = format!(
+                        "an input the {system} does not have (its inputs: {})",
+                        symbols.join(", ")
+                    );
+                    return Err(bad(Some(1), Some(name), reason));
                 }
                 ports.push((i, port));
             } else if let Some(output) = Output::of(kind, name) {
                 outputs.push((i, output));
             } else {
-                return Err(bad(
-                    Some(1),
-                    Some(name),
-                    format!(
-                        "neither an input nor an output of the {} (inputs: {}; outputs: {})",
-                        kind.name().to_uppercase(),
-                        kind.ports().iter().map(|p| p.symbol()).collect::<Vec<_>>().join(", "),
-                        Output::names(kind).join(", ")
-                    ),
-                ));
+                let reason = format!(
+                    "neither an input nor an output of the {system} (inputs: {}; outputs: {})",
+                    symbols.join(", "),
+                    Output::names(kind).join(", ")
+                );
+                return Err(bad(Some(1), Some(name), reason));
             }
         }
         if outputs.is_empty() {

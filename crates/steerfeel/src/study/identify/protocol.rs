@@ -53,28 +53,36 @@ impl ProtocolConfig {
     }
 
     fn validate(&self) -> Result<()> {
-        let bad = |name: &str, value: f64, expected: &str| {
-            Err(Error::InvalidSetting {
+        let [f0, f1] = self.chirp;
+        // (setting, value, whether it is good, what is expected)
+        let checks = [
+            (
+                "torque_limit",
+                self.torque_limit,
+                self.torque_limit.is_finite() && self.torque_limit > 0.0,
+                "a torque > 0 N m",
+            ),
+            (
+                "sample",
+                self.sample_interval,
+                self.sample_interval.is_finite() && self.sample_interval > 0.0 && self.sample_interval <= 0.01,
+                "an interval in (0, 0.01] s",
+            ),
+            (
+                "chirp",
+                f1,
+                f0 > 0.0 && f1 > f0 && f1.is_finite() && f1 * self.sample_interval < 0.25,
+                "0 < first < last frequency, the last below a quarter of the sample rate",
+            ),
+        ];
+        match checks.iter().find(|c| !c.2) {
+            Some(&(name, value, _, expected)) => Err(Error::InvalidSetting {
                 name: name.into(),
                 value: value.to_string(),
                 expected: expected.into(),
-            })
-        };
-        if !(self.torque_limit.is_finite() && self.torque_limit > 0.0) {
-            return bad("torque_limit", self.torque_limit, "a torque > 0 N m");
+            }),
+            None => Ok(()),
         }
-        if !(self.sample_interval.is_finite() && self.sample_interval > 0.0 && self.sample_interval <= 0.01) {
-            return bad("sample", self.sample_interval, "an interval in (0, 0.01] s");
-        }
-        let [f0, f1] = self.chirp;
-        if !(f0 > 0.0 && f1 > f0 && f1.is_finite() && f1 * self.sample_interval < 0.25) {
-            return bad(
-                "chirp",
-                f1,
-                "0 < first < last frequency, the last below a quarter of the sample rate",
-            );
-        }
-        Ok(())
     }
 }
 
