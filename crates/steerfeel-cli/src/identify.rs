@@ -13,7 +13,7 @@ use steerfeel::identify::{
 };
 use steerfeel::{identify, BenchLog, Identification, IdentifyConfig, Parameters, SystemKind};
 
-use crate::output::{check_output_files, write_all_atomic};
+use crate::output::OutputPlan;
 use crate::params::ParamsArg;
 use crate::BadInput;
 
@@ -188,9 +188,17 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
     if args.protocol {
         return run_protocol(args, kind, &start);
     }
-    let mut outputs = vec![("--out", args.out.as_path())];
-    outputs.extend(args.report.as_deref().map(|p| ("--report", p)));
-    check_output_files(&outputs)?; // before the fit, not after it
+    // Before the fit, not after it: the outputs checked, none of them an input.
+    let mut plan = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .file("--out", &args.out);
+    for data in &args.data {
+        plan = plan.input("--data", data);
+    }
+    if let Some(report) = &args.report {
+        plan = plan.file("--report", report);
+    }
+    let mut tx = plan.begin()?;
     let logs = args
         .data
         .iter()
@@ -214,9 +222,11 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
         config.free.join(", ")
     );
     let fitted = format!("{header}{}", result.params.to_documented_toml());
-    let mut written = vec![(args.out.as_path(), fitted.as_bytes())];
-    written.extend(args.report.as_deref().map(|p| (p, report.as_bytes())));
-    write_all_atomic(&written)?;
+    tx.write(&args.out, fitted.as_bytes())?;
+    if let Some(path) = &args.report {
+        tx.write(path, report.as_bytes())?;
+    }
+    tx.commit()?;
     if args.json {
         crate::output::out!("{}\n", serde_json::to_string_pretty(&report_json(&result))?)?;
     } else {
@@ -227,9 +237,13 @@ pub fn run(args: &IdentifyArgs) -> Result<()> {
 
 /// `--protocol`: the table, and with `--simulate` a synthetic bench log under it.
 fn run_protocol(args: &IdentifyArgs, kind: SystemKind, params: &Parameters) -> Result<()> {
-    let mut outputs = vec![("--out", args.out.as_path())];
-    outputs.extend(args.simulate.as_deref().map(|p| ("--simulate", p)));
-    check_output_files(&outputs)?;
+    let mut plan = OutputPlan::new()
+        .input_if("--params", args.params.params.as_deref())
+        .file("--out", &args.out);
+    if let Some(path) = &args.simulate {
+        plan = plan.file("--simulate", path);
+    }
+    let mut tx = plan.begin()?;
     let mut config = ProtocolConfig::for_params(params);
     if let Some(limit) = args.torque_limit {
         config.torque_limit = limit;
@@ -251,11 +265,11 @@ fn run_protocol(args: &IdentifyArgs, kind: SystemKind, params: &Parameters) -> R
         ),
         None => None,
     };
-    let mut files = vec![(args.out.as_path(), csv.as_bytes())];
+    tx.write(&args.out, csv.as_bytes())?;
     if let (Some(path), Some(log)) = (&args.simulate, &log) {
-        files.push((path.as_path(), log.as_bytes()));
+        tx.write(path, log.as_bytes())?;
     }
-    write_all_atomic(&files)?;
+    tx.commit()?;
     let mut s = format!(
         "bench protocol: {} rows, 0 to {} s, |T_em| <= {} N m\n",
         table.times().len(),

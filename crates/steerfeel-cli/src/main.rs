@@ -379,6 +379,7 @@ mod exit_code_tests {
                 },
                 1,
             ),
+            (
                 Error::BenchLog {
                     file: "bench.csv".into(),
                     line: Some(3),

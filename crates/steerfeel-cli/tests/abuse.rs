@@ -150,6 +150,25 @@ const ROWS: &[Row] = &[
         Some("--rate"),
         PARAMS_IN_OUT,
     ),
+    row(
+        "match study",
+        &[
+            "match",
+            "study",
+            "-q",
+            "--points",
+            "2",
+            "--strategies",
+            "tracking",
+            "--out",
+            "OUT",
+        ],
+        Out::Folder,
+        Input::None,
+        Some("--model-error"),
+        PARAMS_IN_OUT,
+    )
+    .accepting(&["tiny", "zero"]),
 ];
 
 /// The `same` of a command whose parameter file may lie in its output folder.

@@ -106,13 +106,14 @@ pub use study::experiment::{
     hwa_trajectory, reference_trajectory, run_experiment, ExperimentConfig, ExperimentResult, Member, NoProgress,
     Progress, MAX_HORIZON, PAPER_AMPLITUDES,
 };
-/// The transient phase: HWA torques that match the EPS inside the excitation window too
-/// (strategies `scale`, `filter`, `emulation`; see [`matching::match_eps`]).
 pub use study::feel;
 pub use study::identify;
 pub use study::identify::{identify, BenchLog, Identification, IdentifyConfig};
+/// The transient phase: HWA torques that match the EPS inside the excitation window too
+/// (strategies `scale`, `filter`, `emulation`, `tracking`, `optimal`; see
+/// [`matching::match_eps`], [`matching::match_eps_with_model`] and [`matching::study`]).
 pub use study::matching;
-pub use study::matching::{match_eps, MatchConfig, Matching, Strategy};
+pub use study::matching::{match_eps, match_eps_with_model, MatchConfig, Matching, Strategy};
 pub use study::metric;
 pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
 /// The scaling study of Eq. 5.3: s* over the HWA/EPS parameter ratios and the EPS-side factors,

@@ -106,63 +106,56 @@ fn reference_series(m: &Matching, t_end: f64) -> Series {
     }
 }
 
-/// The study's figure: each strategy's whole-window and window errors against the two ratios
-/// the default strategy's error rides on most (|Spearman's rho|), one panel per ratio and error.
+/// The study's figure: each strategy's window error against the ratio the default strategy's
+/// window error rides on most (|Spearman's rho|), and its whole-window error against the ratio
+/// the default's whole-window error rides on most.
 pub fn study_figure(study: &MatchStudy) -> Figure {
-    let mut influence = study::influence(study, Strategy::DEFAULT);
-    influence.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let top: Vec<(usize, f64)> = influence
-        .iter()
-        .take(2)
-        .map(|(r, rho)| (Ratio::ALL.iter().position(|x| x == r).unwrap_or(0), *rho))
-        .collect();
+    let window = (|e: &Errors| e.window_pct) as fn(&Errors) -> f64;
+    let whole = (|e: &Errors| e.whole_window_pct) as fn(&Errors) -> f64;
     let mut panels = Vec::new();
-    for &(d, rho) in &top {
+    for (label, pick) in [("window", window), ("whole window", whole)] {
+        let influence = study::influence(study, Strategy::DEFAULT, pick);
+        let (d, rho) = influence
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+            .map_or((0, 0.0), |(d, (_, rho))| (d, *rho));
         let ratio = Ratio::ALL[d];
-        for (label, pick) in [
-            ("whole window", (|e: &Errors| e.whole_window_pct) as fn(&Errors) -> f64),
-            ("window", |e: &Errors| e.window_pct),
-        ] {
-            let series = study
-                .config
-                .strategies
-                .iter()
-                .enumerate()
-                .map(|(k, s)| {
-                    let (x, y): (Vec<f64>, Vec<f64>) = study
-                        .points
-                        .iter()
-                        .filter_map(|p| match &p.outcomes[k] {
-                            StrategyOutcome::Judged { errors, .. } => Some((p.ratios[d], pick(errors))),
-                            StrategyOutcome::Failed(_) => None,
-                        })
-                        .unzip();
-                    Series {
-                        label: s.name().into(),
-                        role: Role::Points(k),
-                        x,
-                        y,
-                    }
-                })
-                .collect();
-            panels.push(Panel {
-                y_label: format!(
-                    "{label} error [%] vs {}'/{} (|rho| {rho:.2})",
-                    ratio.symbol(),
-                    ratio.symbol()
-                ),
-                series,
-                y_from_zero: true,
-            });
-        }
+        let series = study
+            .config
+            .strategies
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let (x, y): (Vec<f64>, Vec<f64>) = study
+                    .points
+                    .iter()
+                    .filter_map(|p| match &p.outcomes[k] {
+                        StrategyOutcome::Judged { errors, .. } => Some((p.ratios[d], pick(errors))),
+                        StrategyOutcome::Failed(_) => None,
+                    })
+                    .unzip();
+                Series {
+                    label: s.name().into(),
+                    role: Role::Points(k),
+                    x,
+                    y,
+                }
+            })
+            .collect();
+        panels.push(Panel {
+            y_label: format!("{label} % ({}'/{}, rho {rho:.2})", ratio.symbol(), ratio.symbol()),
+            series,
+            y_from_zero: true,
+        });
     }
     Figure {
         stem: STUDY_STEM.into(),
         title: "Matching errors over a random design of HWAs, per strategy".into(),
         caption: format!(
-            "Mean momentary error over [0, tau] and mean relative error over [0, 5 tau_HWA] of each strategy on each of \
-             {} HWAs (every Eq. 5.3 ratio log-uniform in [{}, {}]; model error {}), against the two ratios the default \
-             strategy's error correlates with most.",
+            "Mean momentary error over [0, tau] (top) and mean relative error over [0, 5 tau_HWA] (bottom) of each \
+             strategy on each of {} HWAs (every Eq. 5.3 ratio log-uniform in [{}, {}]; model error {}), against the \
+             ratio the default strategy's error correlates with most (|Spearman's rho|).",
             study.points.len(),
             study.config.ratio_range.lower,
             study.config.ratio_range.upper,

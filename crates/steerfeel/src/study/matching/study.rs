@@ -315,8 +315,9 @@ fn summarise<'a>(strategy: Strategy, outcomes: impl Iterator<Item = &'a Strategy
 }
 
 /// |Spearman's rank correlation| of each ratio (in [`Ratio::ALL`] order) with `strategy`'s
-/// whole-window error over the points where it ran: which ratios the error rides on.
-pub fn influence(study: &MatchStudy, strategy: Strategy) -> Vec<(Ratio, f64)> {
+/// error `error` picks (the window's or the whole window's) over the points where it ran: which
+/// ratios the error rides on.
+pub fn influence(study: &MatchStudy, strategy: Strategy, error: fn(&Errors) -> f64) -> Vec<(Ratio, f64)> {
     let Some(k) = study.config.strategies.iter().position(|&s| s == strategy) else {
         return Vec::new();
     };
@@ -324,7 +325,7 @@ pub fn influence(study: &MatchStudy, strategy: Strategy) -> Vec<(Ratio, f64)> {
         .points
         .iter()
         .filter_map(|p| match &p.outcomes[k] {
-            StrategyOutcome::Judged { errors, .. } => Some((p, errors.whole_window_pct)),
+            StrategyOutcome::Judged { errors, .. } => Some((p, error(errors))),
             StrategyOutcome::Failed(_) => None,
         })
         .collect();
