@@ -166,14 +166,7 @@ fn bad_match_study_options_exit_2_before_any_run() {
         (&["--range", "2,0.5"], "range"),
         (&["--strategies", "best"], "strategy"),
     ];
-    for (extra, message) in cases {
-        let mut args = vec!["-q", "match", "study", "--out", out];
-        args.extend_from_slice(extra);
-        let o = steerfeel(&args);
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{extra:?}: {stderr}");
-        assert!(stderr.contains(message), "{extra:?}: {stderr}");
-    }
+    each_exits_2(&["-q", "match", "study", "--out", out], &cases);
 }
 
 #[test]
@@ -196,8 +189,13 @@ fn bad_match_options_exit_2_with_a_clear_message() {
         ),
         (&["--reference", "ramp"], "--ramp-rate"),
     ];
+    each_exits_2(&["match", "--out", out], &cases);
+}
+
+/// Runs `base` with each case's options added: exit 2, and a message that names what is wrong.
+fn each_exits_2(base: &[&str], cases: &[(&[&str], &str)]) {
     for (extra, message) in cases {
-        let mut args = vec!["match", "--out", out];
+        let mut args = base.to_vec();
         args.extend_from_slice(extra);
         let o = steerfeel(&args);
         let stderr = String::from_utf8_lossy(&o.stderr);

@@ -156,8 +156,9 @@ pub enum Error {
         /// Why, and what to try.
         reason: &'static str,
     },
-    /// The 1-D optimiser failed.
-    #[error("amplitude refinement failed: {0}")]
+    /// A search failed: the amplitude refinement's optimiser, a calibration fit, the optimal
+    /// matching torque.
+    #[error("the search failed: {0}")]
     Optimizer(String),
     /// A run of one of `feel`'s closed-loop cars failed: which car, and its error.
     #[error("the {car} car: {source}")]

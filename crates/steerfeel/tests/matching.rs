@@ -4,40 +4,16 @@
 
 mod common;
 
-use common::{check, check_rel, Expect};
+use common::{check, check_rel, recheck, Expect};
 use steerfeel::ecu::{Emulation, EmulationData};
 use steerfeel::matching::{
     self, ecu_files, filter::ModelMatchingFilter, Hold, MatchConfig, Matching, Status, Strategy,
 };
 use steerfeel::scaling::Ratio;
-use steerfeel::{simulate, Dopri5, Eps, Error, Hwa, Inputs, Parameters, Rk4, Sampling, Signal, SolverConfig, Table};
-
-/// RK4 at 20 us: the HWA's stiffest mode (~1 kHz) is resolved with ~50 steps per period, so its
-/// angle agrees with Dopri5 at rtol 1e-6 to well under 0.01 % of the errors judged here.
-const CHECK_SOLVER: SolverConfig = SolverConfig::Rk4(Rk4 { dt: 2e-5 });
+use steerfeel::{simulate, Dopri5, Eps, Error, Hwa, Inputs, Parameters, Sampling, Signal, SolverConfig, Table};
 
 fn run(params: &Parameters, reference: &Signal, strategies: &[Strategy]) -> Matching {
     matching::match_eps(params, reference, strategies, &MatchConfig::default()).expect("the strategies run")
-}
-
-/// The errors of `strategy`'s torque re-simulated from its table of corners with RK4.
-fn recheck(params: &Parameters, m: &Matching, strategy: Strategy) -> matching::Errors {
-    let r = m.result(strategy).expect("run");
-    let (times, values) = r.torque.corners();
-    let table = Table::new(times, values, "torque.csv").expect("corners increase");
-    let sampling = Sampling {
-        t_end: m.window_end,
-        interval: m.config.sample_interval,
-    };
-    let hwa = simulate(
-        &Hwa::new(*params.hwa()),
-        &Inputs::motor(Signal::Table(table)),
-        CHECK_SOLVER,
-        sampling,
-    )
-    .expect("the HWA runs");
-    let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
-    matching::errors(&m.eps_angle, &angle, m.excitation_samples, m.config.sample_interval).expect("defined")
 }
 
 /// Parameter sets whose HWA differs from the EPS, every Eq. 5.3 ratio in [0.5, 2]: all at 2, all

@@ -6,39 +6,15 @@
 
 mod common;
 
-use common::{check, Expect};
+use common::{check, recheck, Expect, CHECK_SOLVER};
 use steerfeel::ecu::Tracking;
 use steerfeel::matching::closed_loop::{self, Sensors};
 use steerfeel::matching::reference::{ramps_to_table, sample_reference_ramps};
 use steerfeel::matching::study::{run_match_study, MatchStudyConfig, StrategyOutcome};
 use steerfeel::matching::{self, MatchConfig, Matching, Status, Strategy};
 use steerfeel::{
-    simulate, Error, FrictionLaw, Hwa, Inputs, NoProgress, Parameters, Rk4, Sampling, Signal, SolverConfig, SystemKind,
-    Table,
+    simulate, Error, FrictionLaw, Hwa, Inputs, NoProgress, Parameters, Sampling, Signal, SystemKind, Table,
 };
-
-/// RK4 at 20 us (as in the matching tests): another integrator than the Dopri5 inside.
-const CHECK_SOLVER: SolverConfig = SolverConfig::Rk4(Rk4 { dt: 2e-5 });
-
-/// The errors of `strategy`'s torque re-simulated from its table of corners with RK4.
-fn recheck(params: &Parameters, m: &Matching, strategy: Strategy) -> matching::Errors {
-    let r = m.result(strategy).expect("run");
-    let (times, values) = r.torque.corners();
-    let table = Table::new(times, values, "torque.csv").expect("corners increase");
-    let sampling = Sampling {
-        t_end: m.window_end,
-        interval: m.config.sample_interval,
-    };
-    let hwa = simulate(
-        &Hwa::new(*params.hwa()),
-        &Inputs::motor(Signal::Table(table)),
-        CHECK_SOLVER,
-        sampling,
-    )
-    .expect("the HWA runs");
-    let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
-    matching::errors(&m.eps_angle, &angle, m.excitation_samples, m.config.sample_interval).expect("defined")
-}
 
 fn tracking(params: &Parameters, reference: &Signal) -> Matching {
     matching::match_eps(params, reference, &[Strategy::Tracking], &MatchConfig::default()).expect("runs")

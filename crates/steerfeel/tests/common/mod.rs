@@ -145,3 +145,34 @@ pub fn linear_step(a: &Mat, b: &[f64], x0: &[f64], h: f64) -> Vec<f64> {
         .map(|i| (0..n).map(|j| e[i][j] * x0[j]).sum::<f64>() + e[i][n])
         .collect()
 }
+
+/// RK4 at 20 us: the HWA's stiffest mode (~1 kHz) is resolved with ~50 steps per period, so its
+/// angle agrees with Dopri5 at rtol 1e-6 to well under 0.01 % of the errors the matching tests
+/// judge; an integrator other than the Dopri5 used inside.
+pub const CHECK_SOLVER: SolverConfig = SolverConfig::Rk4(steerfeel::Rk4 { dt: 2e-5 });
+
+/// The errors of `strategy`'s torque in `m`, re-simulated on `params`'s HWA from its table of
+/// corners (the way `torque.csv` is read) with [`CHECK_SOLVER`].
+pub fn recheck(
+    params: &steerfeel::Parameters,
+    m: &steerfeel::Matching,
+    strategy: steerfeel::Strategy,
+) -> steerfeel::matching::Errors {
+    use steerfeel::{matching, simulate, Hwa, Inputs, Signal, Table};
+    let r = m.result(strategy).expect("run");
+    let (times, values) = r.torque.corners();
+    let table = Table::new(times, values, "torque.csv").expect("corners increase");
+    let sampling = Sampling {
+        t_end: m.window_end,
+        interval: m.config.sample_interval,
+    };
+    let hwa = simulate(
+        &Hwa::new(*params.hwa()),
+        &Inputs::motor(Signal::Table(table)),
+        CHECK_SOLVER,
+        sampling,
+    )
+    .expect("the HWA runs");
+    let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
+    matching::errors(&m.eps_angle, &angle, m.excitation_samples, m.config.sample_interval).expect("defined")
+}

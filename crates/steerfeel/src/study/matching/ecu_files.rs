@@ -97,15 +97,22 @@ pub fn to_c_header(data: &EmulationData) -> String {
     out
 }
 
-/// Reads the data back from [`to_toml`]'s form; `source` names it in errors.
-pub fn from_toml(text: &str, source: &str) -> Result<EmulationData> {
-    let bad = |message: String| Error::Malformed {
-        file: source.to_string(),
+/// An ECU file's TOML table, and the error of a malformed one from `source`.
+fn parse_table(text: &str, source: &str) -> Result<(toml::Table, impl Fn(String) -> Error)> {
+    let file = source.to_string();
+    let bad = move |message: String| Error::Malformed {
+        file: file.clone(),
         message,
     };
-    let table: toml::Table = text
+    let table = text
         .parse()
         .map_err(|e: toml::de::Error| bad(e.message().to_string()))?;
+    Ok((table, bad))
+}
+
+/// Reads the data back from [`to_toml`]'s form; `source` names it in errors.
+pub fn from_toml(text: &str, source: &str) -> Result<EmulationData> {
+    let (table, bad) = parse_table(text, source)?;
     let num = |t: &toml::Table, key: &str| -> Option<f64> {
         match t.get(key)? {
             toml::Value::Float(f) => Some(*f),
@@ -204,13 +211,7 @@ pub fn tracking_to_c_header(gains: &TrackingGains) -> String {
 
 /// Reads the gains back from [`tracking_to_toml`]'s form; `source` names it in errors.
 pub fn tracking_from_toml(text: &str, source: &str) -> Result<TrackingGains> {
-    let bad = |message: String| Error::Malformed {
-        file: source.to_string(),
-        message,
-    };
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| bad(e.message().to_string()))?;
+    let (table, bad) = parse_table(text, source)?;
     let section = table
         .get("tracking")
         .and_then(|v| v.as_table())

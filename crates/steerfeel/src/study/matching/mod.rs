@@ -153,6 +153,11 @@ impl Hold {
     }
 }
 
+/// The longest window [0, 5 tau_HWA] one match judges [s]: a dozen times the default set's.
+pub const MAX_WINDOW: f64 = 60.0;
+/// Most ECU periods one match runs (the default set's window at 100 kHz).
+pub const MAX_PERIODS: usize = 600_000;
+
 /// The highest ECU rate accepted [Hz]: a period of 10 us, the cars' shortest controller period.
 pub const MAX_RATE_HZ: f64 = 1e5;
 /// The shortest and the longest interval between the error samples [s].
@@ -499,6 +504,34 @@ pub fn match_eps_with_model(
         t_end: window_end,
         interval: config.sample_interval,
     };
+    // A steering HWA's window is seconds (4.9 s on the default set); a set whose tau_HWA is
+    // minutes would keep the closed loop and the judging runs going for minutes: refused.
+    let what = || {
+        format!(
+            "matching over [0, 5 tau_HWA] = [0, {} s] at {} Hz (tau_HWA = {} s)",
+            steerfeel_core::Num(window_end),
+            steerfeel_core::Num(config.rate_hz),
+            steerfeel_core::Num(scaling.tau_hwa)
+        )
+    };
+    if window_end > MAX_WINDOW {
+        return Err(Error::TooLarge {
+            what: what(),
+            needed: window_end,
+            unit: "s of window",
+            limit: MAX_WINDOW,
+            setting: "matching::MAX_WINDOW",
+        });
+    }
+    if periods > MAX_PERIODS {
+        return Err(Error::TooLarge {
+            what: what(),
+            needed: periods as f64,
+            unit: "ECU periods",
+            limit: MAX_PERIODS as f64,
+            setting: "matching::MAX_PERIODS",
+        });
+    }
     // Every strategy runs `periods` ECU periods and samples the window: both within the limits.
     limits.check(
         &config.solver,

@@ -38,6 +38,10 @@ use crate::error::{Error, Result};
 use crate::input::{Inputs, Signal, Table};
 use crate::run::simulate;
 
+/// Most knots of the optimal torque (263 on the default set; its dense solve is cubic in them:
+/// 600 take about a second an iteration).
+pub const MAX_KNOTS: usize = 600;
+
 /// How the optimum is searched.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OptimalConfig {
@@ -217,6 +221,17 @@ pub fn optimal_torque(
     let window_end = (n_samples - 1) as f64 * target.sample_interval;
     let knots = KnotGrid::new(config, grid_step, target.excitation, target.tau_hwa, window_end);
     let times = knots.times();
+    // The normal equations are dense in the knots (a solve is cubic in their count): a window
+    // far longer than a steering HWA's (263 knots on the default set) fails this strategy alone.
+    if times.len() > MAX_KNOTS {
+        return Err(Error::Optimizer(format!(
+            "the optimal torque over [0, {} s] needs {} knots, more than the {MAX_KNOTS} its dense \
+             least-squares solve takes in reasonable time (tau_HWA = {} s)",
+            steerfeel_core::Num(window_end),
+            times.len(),
+            steerfeel_core::Num(target.tau_hwa)
+        )));
+    }
     let mut values: Vec<f64> = times.iter().map(|&t| target.reference.value(t)).collect();
     let peak = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scale = if peak > 0.0 { peak } else { 1.0 };
