@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{check, check_rel, recheck, Expect};
+use common::{check, check_rel, other_references, recheck, Expect};
 use steerfeel::ecu::{Emulation, EmulationData};
 use steerfeel::matching::{
     self, ecu_files, filter::ModelMatchingFilter, Hold, MatchConfig, Matching, Status, Strategy,
@@ -241,47 +241,10 @@ fn the_default_is_chosen_among_real_time_strategies_only() {
     );
 }
 
-/// A piecewise-linear torque from 0 with knots every 50 ms at pseudo-random levels in
-/// [0, 4.5] N m (a fixed splitmix64 sequence: the same table every run).
-fn random_piecewise_linear() -> Signal {
-    let mut state: u64 = 0x005E_ED0F_5717;
-    let mut next = || {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        (z ^ (z >> 31)) as f64 / u64::MAX as f64
-    };
-    let times: Vec<f64> = (0..=110).map(|k| k as f64 * 0.05).collect();
-    let values: Vec<f64> = times
-        .iter()
-        .map(|&t| if t == 0.0 { 0.0 } else { 4.5 * next() })
-        .collect();
-    Signal::Table(Table::new(times, values, "random piecewise-linear").unwrap())
-}
-
 #[test]
 fn emulation_matches_the_systems_not_one_input() {
     let p = Parameters::embedded();
-    let references = [
-        (
-            "0.5 Hz sine",
-            Signal::Sine {
-                amplitude: 4.5,
-                frequency: 0.5,
-                start: 0.0,
-            },
-        ),
-        (
-            "ramp",
-            Signal::Ramp {
-                rate: 10.0,
-                start: 0.0,
-                end: 0.5,
-            },
-        ),
-        ("random piecewise-linear", random_piecewise_linear()),
-    ];
+    let references = other_references();
     for (name, reference) in references {
         let m = run(&p, &reference, &[Strategy::Emulation]);
         let r = m.result(Strategy::Emulation).unwrap();

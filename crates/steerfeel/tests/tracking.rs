@@ -6,15 +6,13 @@
 
 mod common;
 
-use common::{check, recheck, Expect, CHECK_SOLVER};
+use common::{check, other_references, recheck, Expect, CHECK_SOLVER};
 use steerfeel::ecu::Tracking;
 use steerfeel::matching::closed_loop::{self, Sensors};
 use steerfeel::matching::reference::{ramps_to_table, sample_reference_ramps};
 use steerfeel::matching::study::{run_match_study, MatchStudyConfig, StrategyOutcome};
 use steerfeel::matching::{self, MatchConfig, Matching, Status, Strategy};
-use steerfeel::{
-    simulate, Error, FrictionLaw, Hwa, Inputs, NoProgress, Parameters, Sampling, Signal, SystemKind, Table,
-};
+use steerfeel::{simulate, Error, FrictionLaw, Hwa, Inputs, NoProgress, Parameters, Sampling, Signal, SystemKind};
 
 fn tracking(params: &Parameters, reference: &Signal) -> Matching {
     matching::match_eps(params, reference, &[Strategy::Tracking], &MatchConfig::default()).expect("runs")
@@ -53,39 +51,7 @@ fn tracking_is_the_default_and_meets_the_default_set_targets_in_another_integrat
 #[test]
 fn tracking_holds_for_other_references() {
     let p = Parameters::embedded();
-    let table = {
-        let times: Vec<f64> = (0..=110).map(|k| k as f64 * 0.05).collect();
-        // A fixed pseudo-random piecewise-linear torque in [0, 4.5] N m (Weyl sequence).
-        let values: Vec<f64> = (0..=110)
-            .map(|k| {
-                if k == 0 {
-                    0.0
-                } else {
-                    4.5 * ((k as f64 * 0.618_034) % 1.0)
-                }
-            })
-            .collect();
-        Signal::Table(Table::new(times, values, "random piecewise-linear").unwrap())
-    };
-    let references = [
-        (
-            "0.5 Hz sine",
-            Signal::Sine {
-                amplitude: 4.5,
-                frequency: 0.5,
-                start: 0.0,
-            },
-        ),
-        (
-            "ramp",
-            Signal::Ramp {
-                rate: 10.0,
-                start: 0.0,
-                end: 0.5,
-            },
-        ),
-        ("random piecewise-linear", table),
-    ];
+    let references = other_references();
     for (name, reference) in references {
         let m = tracking(&p, &reference);
         let e = recheck(&p, &m, Strategy::Tracking);

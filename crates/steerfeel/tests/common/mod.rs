@@ -176,3 +176,48 @@ pub fn recheck(
     let angle = hwa.column(Hwa::STEERING_WHEEL_ANGLE);
     matching::errors(&m.eps_angle, &angle, m.excitation_samples, m.config.sample_interval).expect("defined")
 }
+
+/// A piecewise-linear torque from 0 with knots every 50 ms at pseudo-random levels in
+/// [0, 4.5] N m (a fixed splitmix64 sequence: the same table every run).
+pub fn random_piecewise_linear() -> steerfeel::Signal {
+    use steerfeel::{Signal, Table};
+    let mut state: u64 = 0x005E_ED0F_5717;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        (z ^ (z >> 31)) as f64 / u64::MAX as f64
+    };
+    let times: Vec<f64> = (0..=110).map(|k| k as f64 * 0.05).collect();
+    let values: Vec<f64> = times
+        .iter()
+        .map(|&t| if t == 0.0 { 0.0 } else { 4.5 * next() })
+        .collect();
+    Signal::Table(Table::new(times, values, "random piecewise-linear").unwrap())
+}
+
+/// The references beyond the paper's pulse that a matching strategy must follow within the
+/// same bounds: a 0.5 Hz sine, a ramp, and [`random_piecewise_linear`].
+pub fn other_references() -> Vec<(&'static str, steerfeel::Signal)> {
+    use steerfeel::Signal;
+    vec![
+        (
+            "0.5 Hz sine",
+            Signal::Sine {
+                amplitude: 4.5,
+                frequency: 0.5,
+                start: 0.0,
+            },
+        ),
+        (
+            "ramp",
+            Signal::Ramp {
+                rate: 10.0,
+                start: 0.0,
+                end: 0.5,
+            },
+        ),
+        ("random piecewise-linear", random_piecewise_linear()),
+    ]
+}
