@@ -220,24 +220,24 @@ pub fn complete(description: &mut Fmi3ModelDescription, layout: &Layout) -> Resu
             })
             .collect(),
     });
-    // fmi-export 0.3.0 leaves FMU state get/set/serialization and directional and adjoint
-    // derivatives as todo!(); the exported functions return fmi3Error instead (export.rs), and
-    // the description says the FMU has none of them (nor per-element dependencies, output
-    // derivatives, intermediate update or event mode, which it does not implement either).
+    // The FMU states (snapshot.rs) and the directional and adjoint derivatives (the models'
+    // analytic Jacobian) are this crate's own (fmi-export 0.3.0 leaves them todo!()); the
+    // description says the FMU has no per-element dependencies, output derivatives,
+    // intermediate update or event mode, which it does not implement.
     if let Some(me) = &mut description.model_exchange {
-        me.can_get_and_set_fmu_state = Some(false);
-        me.can_serialize_fmu_state = Some(false);
-        me.provides_directional_derivatives = Some(false);
-        me.provides_adjoint_derivatives = Some(false);
+        me.can_get_and_set_fmu_state = Some(true);
+        me.can_serialize_fmu_state = Some(true);
+        me.provides_directional_derivatives = Some(true);
+        me.provides_adjoint_derivatives = Some(true);
         me.provides_per_element_dependencies = Some(false);
         me.provides_evaluate_discrete_states = Some(false);
         me.needs_completed_integrator_step = Some(false);
     }
     if let Some(cs) = &mut description.co_simulation {
-        cs.can_get_and_set_fmu_state = Some(false);
-        cs.can_serialize_fmu_state = Some(false);
-        cs.provides_directional_derivatives = Some(false);
-        cs.provides_adjoint_derivatives = Some(false);
+        cs.can_get_and_set_fmu_state = Some(true);
+        cs.can_serialize_fmu_state = Some(true);
+        cs.provides_directional_derivatives = Some(true);
+        cs.provides_adjoint_derivatives = Some(true);
         cs.provides_per_element_dependencies = Some(false);
         cs.max_output_derivative_order = Some(0);
         cs.can_handle_variable_communication_step_size = Some(true);
@@ -324,8 +324,12 @@ mod tests {
         );
         assert_eq!(count(|u| matches!(u, VariableDependency::InitialUnknown(_))), 12);
         let cs = description.co_simulation.as_ref().unwrap();
-        assert_eq!(cs.can_get_and_set_fmu_state, Some(false));
-        assert_eq!(cs.provides_directional_derivatives, Some(false));
+        assert_eq!(cs.can_get_and_set_fmu_state, Some(true));
+        assert_eq!(cs.can_serialize_fmu_state, Some(true));
+        assert_eq!(cs.provides_directional_derivatives, Some(true));
+        let me = description.model_exchange.as_ref().unwrap();
+        assert_eq!(me.can_get_and_set_fmu_state, Some(true));
+        assert_eq!(me.provides_directional_derivatives, Some(true));
     }
 
     #[test]

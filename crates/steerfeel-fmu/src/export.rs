@@ -6,8 +6,10 @@
 //!
 //! * fmi-export leaves FMU state get/set/serialization, directional and adjoint derivatives,
 //!   clocks, configuration mode, `fmi3EvaluateDiscreteStates` and scheduled execution as
-//!   `todo!()`, and a panic in an `extern "C"` function aborts the importer's process: here they
-//!   return `fmi3Error` with a logged message, and modelDescription.xml declares them absent;
+//!   `todo!()`, and a panic in an `extern "C"` function aborts the importer's process: the FMU
+//!   states ([`crate::snapshot`]) and both derivatives (the models' analytic Jacobian) are
+//!   implemented here; the rest return `fmi3Error` with a logged message, and
+//!   modelDescription.xml declares them absent;
 //! * its logger passes NULL as the importer's `instanceEnvironment` (an importer that reads its
 //!   own pointer back would crash), and logs errors only when `loggingOn`: the instantiation here
 //!   passes the importer's pointer and keeps `logStatusError` on;
@@ -24,9 +26,11 @@ use fmi::fmi3::{binding as b, CoSimulation, Common, Fmi3Error, Fmi3Res, Fmi3Stat
 use fmi::InterfaceType;
 use fmi_export::fmi3::{
     BasicContext, Context, Fmi3CoSimulation, Fmi3Common, Fmi3ModelExchange, Model, ModelInstance, ModelLoggingCategory,
+    ModelState,
 };
 
 use crate::model::{FmuKind, LogCategory, SteeringFmu};
+use crate::snapshot::{FmiVersion, Registry, SavedState};
 
 /// The instance behind an `fmi3Instance` of this crate's FMUs.
 pub type Instance<K> = ModelInstance<SteeringFmu<K>, BasicContext<SteeringFmu<K>>>;
@@ -309,7 +313,179 @@ pub unsafe fn unsupported<K: FmuKind>(instance: b::fmi3Instance, function: &str,
     }
 }
 
-/// `fmi3FreeFMUState`: a NULL state is ignored (FMI), anything else cannot be one of this FMU's.
+/// The fields of fmi-export 0.3.0's `ModelInstance`, in its order. That struct is `#[repr(C)]`
+/// (fmi-export reads its first field through the C pointer) but keeps its mode and model
+/// private, and FMI's FMU-state functions must copy both and set both back. This mirror has the
+/// same `#[repr(C)]` layout by construction (the same field types in the same order; the
+/// dependency is pinned to `=0.3.0` in Cargo.toml and the sizes and alignments are asserted at
+/// compile time); it is the only place that reaches inside fmi-export's instance.
+#[repr(C)]
+struct InstanceFields<K: FmuKind> {
+    _instance_type: InterfaceType,
+    _instance_name: String,
+    context: BasicContext<SteeringFmu<K>>,
+    mode: ModelState,
+    is_dirty_values: bool,
+    model: SteeringFmu<K>,
+}
+
+/// The instance's mode and model, mutably (see [`InstanceFields`]).
+fn fields<K: FmuKind>(inst: &mut Instance<K>) -> &mut InstanceFields<K> {
+    const {
+        assert!(std::mem::size_of::<InstanceFields<K>>() == std::mem::size_of::<Instance<K>>());
+        assert!(std::mem::align_of::<InstanceFields<K>>() == std::mem::align_of::<Instance<K>>());
+    }
+    // SAFETY: both types are #[repr(C)] with the same fields in the same order (asserted sizes
+    // and alignments above), so the mirror's fields are the instance's.
+    unsafe { &mut *(inst as *mut Instance<K>).cast::<InstanceFields<K>>() }
+}
+
+/// FMI 3.0's mode as a number, for a saved state.
+fn mode_code(mode: &ModelState) -> u32 {
+    match mode {
+        ModelState::StartAndEnd => 0,
+        ModelState::ConfigurationMode => 1,
+        ModelState::Instantiated => 2,
+        ModelState::InitializationMode => 3,
+        ModelState::EventMode => 4,
+        ModelState::ContinuousTimeMode => 5,
+        ModelState::StepMode => 6,
+        ModelState::ClockActivationMode => 7,
+        ModelState::StepDiscarded => 8,
+        ModelState::ReconfigurationMode => 9,
+        ModelState::IntermediateUpdateMode => 10,
+        ModelState::Terminated => 11,
+    }
+}
+
+/// The mode [`mode_code`] numbered.
+fn mode_from(code: u32) -> Option<ModelState> {
+    Some(match code {
+        0 => ModelState::StartAndEnd,
+        1 => ModelState::ConfigurationMode,
+        2 => ModelState::Instantiated,
+        3 => ModelState::InitializationMode,
+        4 => ModelState::EventMode,
+        5 => ModelState::ContinuousTimeMode,
+        6 => ModelState::StepMode,
+        7 => ModelState::ClockActivationMode,
+        8 => ModelState::StepDiscarded,
+        9 => ModelState::ReconfigurationMode,
+        10 => ModelState::IntermediateUpdateMode,
+        11 => ModelState::Terminated,
+        _ => return None,
+    })
+}
+
+/// The interface as a number, for a saved state.
+fn interface_code(interface: InterfaceType) -> u32 {
+    match interface {
+        InterfaceType::ModelExchange => 0,
+        InterfaceType::CoSimulation => 1,
+        InterfaceType::ScheduledExecution => 2,
+    }
+}
+
+fn interface_name(code: u32) -> &'static str {
+    match code {
+        0 => "model exchange",
+        1 => "co-simulation",
+        _ => "scheduled execution",
+    }
+}
+
+/// A copy of the instance's state (model, mode, interface, time).
+fn save<K: FmuKind>(inst: &mut Instance<K>) -> SavedState<K> {
+    let interface = interface_code(inst.instance_type());
+    let time = inst.context().time();
+    let f = fields(inst);
+    SavedState {
+        fmu: f.model.clone(),
+        mode: mode_code(&f.mode),
+        interface,
+        time,
+        version: FmiVersion::V3,
+    }
+}
+
+/// Checks that `saved` can be this instance's state: its interface, a mode of FMI 3.0.
+fn check_restorable<K: FmuKind>(inst: &Instance<K>, saved: &SavedState<K>) -> Result<ModelState, String> {
+    let own = interface_code(inst.instance_type());
+    if saved.interface != own {
+        return Err(format!(
+            "a state of a {} instance, this instance is {}",
+            interface_name(saved.interface),
+            interface_name(own)
+        ));
+    }
+    mode_from(saved.mode).ok_or_else(|| format!("a state in mode {}, which FMI 3.0 does not have", saved.mode))
+}
+
+/// `f` with the instance, its failure logged and returned as `fmi3Error`.
+///
+/// # Safety
+/// As for [`instance_mut`].
+unsafe fn checked<K: FmuKind>(
+    function: &'static str,
+    instance: b::fmi3Instance,
+    f: impl FnOnce(&mut Instance<K>) -> Result<(), String>,
+) -> b::fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        guarded::<K>(function, instance, |inst| match f(inst) {
+            Ok(()) => OK,
+            Err(why) => {
+                log_error::<K>(Some(inst), format_args!("{function}: {why}"));
+                ERROR
+            }
+        })
+    }
+}
+
+/// `fmi3GetFMUState`: a copy of the state, into a new state (`*state` NULL) or over one this
+/// FMU made.
+///
+/// # Safety
+/// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
+pub unsafe fn get_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
+    // SAFETY: forwarded contract; `state` checked for NULL before it is read.
+    unsafe {
+        checked::<K>("fmi3GetFMUState", instance, |inst| {
+            if state.is_null() {
+                return Err("the FMUState argument is NULL".into());
+            }
+            let saved = save(inst);
+            if (*state).is_null() {
+                *state = Registry::hand_out(saved).cast();
+            } else {
+                *Registry::get::<K>(*state)? = saved;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// `fmi3SetFMUState`: the instance becomes the saved state (model, mode, time).
+///
+/// # Safety
+/// As for [`instance_mut`].
+pub unsafe fn set_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: b::fmi3FMUState) -> b::fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        checked::<K>("fmi3SetFMUState", instance, |inst| {
+            let saved = Registry::get::<K>(state)?.clone();
+            let mode = check_restorable(inst, &saved)?;
+            let f = fields(inst);
+            f.model = saved.fmu;
+            f.mode = mode;
+            f.is_dirty_values = true;
+            f.context.set_time(saved.time);
+            Ok(())
+        })
+    }
+}
+
+/// `fmi3FreeFMUState`: a NULL state is ignored (FMI); `*state` is NULL afterwards.
 ///
 /// # Safety
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
@@ -318,15 +494,154 @@ pub unsafe fn free_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut 
     if state.is_null() || unsafe { (*state).is_null() } {
         return OK;
     }
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<K>(instance, "fmi3FreeFMUState", NO_FMU_STATE) }
+    // SAFETY: forwarded contract; `state` is not NULL.
+    unsafe {
+        checked::<K>("fmi3FreeFMUState", instance, |_| {
+            Registry::free::<K>(*state)?;
+            *state = std::ptr::null_mut();
+            Ok(())
+        })
+    }
 }
 
-/// Why the FMU-state functions fail.
-pub const NO_FMU_STATE: &str =
-    "the FMU cannot get, set or serialize its state (canGetAndSetFMUState = false, canSerializeFMUState = false)";
-/// Why the derivative functions fail.
-pub const NO_DERIVATIVES: &str = "the FMU provides no directional or adjoint derivatives (providesDirectionalDerivatives = false, providesAdjointDerivatives = false)";
+/// `fmi3SerializedFMUStateSize`.
+///
+/// # Safety
+/// As for [`instance_mut`]; `size` is NULL or valid.
+pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
+    instance: b::fmi3Instance,
+    state: b::fmi3FMUState,
+    size: *mut usize,
+) -> b::fmi3Status {
+    // SAFETY: forwarded contract; `size` checked for NULL.
+    unsafe {
+        checked::<K>("fmi3SerializedFMUStateSize", instance, |_| {
+            if size.is_null() {
+                return Err("the size argument is NULL".into());
+            }
+            *size = Registry::get::<K>(state)?.serialize().len();
+            Ok(())
+        })
+    }
+}
+
+/// `fmi3SerializeFMUState`: the state's bytes into the importer's buffer of `size` bytes.
+///
+/// # Safety
+/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes.
+pub unsafe fn serialize_fmu_state<K: FmuKind>(
+    instance: b::fmi3Instance,
+    state: b::fmi3FMUState,
+    bytes: *mut b::fmi3Byte,
+    size: usize,
+) -> b::fmi3Status {
+    // SAFETY: forwarded contract; the buffer checked for NULL and its size.
+    unsafe {
+        checked::<K>("fmi3SerializeFMUState", instance, |_| {
+            let blob = Registry::get::<K>(state)?.serialize();
+            if size < blob.len() {
+                return Err(format!(
+                    "the buffer holds {size} bytes, the state needs {} (fmi3SerializedFMUStateSize)",
+                    blob.len()
+                ));
+            }
+            let out = array_mut(bytes, size).ok_or("the serializedState argument is NULL")?;
+            std::ptr::copy_nonoverlapping(blob.as_ptr(), out, blob.len());
+            Ok(())
+        })
+    }
+}
+
+/// `fmi3DeserializeFMUState`: a state from bytes, checked (see [`SavedState::deserialize`]),
+/// into a new state (`*state` NULL) or over one this FMU made.
+///
+/// # Safety
+/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
+pub unsafe fn deserialize_fmu_state<K: FmuKind>(
+    instance: b::fmi3Instance,
+    bytes: *const b::fmi3Byte,
+    size: usize,
+    state: *mut b::fmi3FMUState,
+) -> b::fmi3Status {
+    // SAFETY: forwarded contract; every pointer checked before it is read.
+    unsafe {
+        checked::<K>("fmi3DeserializeFMUState", instance, |inst| {
+            if state.is_null() {
+                return Err("the FMUState argument is NULL".into());
+            }
+            let bytes = array(bytes, size).ok_or("the serializedState argument is NULL")?;
+            let saved = SavedState::<K>::deserialize(std::slice::from_raw_parts(bytes, size), FmiVersion::V3)?;
+            check_restorable(inst, &saved)?;
+            if (*state).is_null() {
+                *state = Registry::hand_out(saved).cast();
+            } else {
+                *Registry::get::<K>(*state)? = saved;
+            }
+            Ok(())
+        })
+    }
+}
+
+/// Which of FMI's two derivative functions.
+#[derive(Clone, Copy)]
+pub enum Derivative {
+    /// `fmi3GetDirectionalDerivative`: `sensitivity = J seed`.
+    Directional,
+    /// `fmi3GetAdjointDerivative`: `sensitivity = seed^T J`.
+    Adjoint,
+}
+
+/// `fmi3GetDirectionalDerivative` and `fmi3GetAdjointDerivative`: the partial derivatives of
+/// [`SteeringFmu::partial_derivatives`] (the model's analytic Jacobian) times the seed.
+///
+/// # Safety
+/// As for [`instance_mut`]; each array is NULL or holds its count of elements.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn derivative<K: FmuKind>(
+    which: Derivative,
+    instance: b::fmi3Instance,
+    unknowns: *const b::fmi3ValueReference,
+    n_unknowns: usize,
+    knowns: *const b::fmi3ValueReference,
+    n_knowns: usize,
+    seed: *const f64,
+    n_seed: usize,
+    sensitivity: *mut f64,
+    n_sensitivity: usize,
+) -> b::fmi3Status {
+    let function = match which {
+        Derivative::Directional => "fmi3GetDirectionalDerivative",
+        Derivative::Adjoint => "fmi3GetAdjointDerivative",
+    };
+    // SAFETY: forwarded contract; every array checked for NULL with a non-zero count.
+    unsafe {
+        checked::<K>(function, instance, |inst| {
+            let (Some(u), Some(k), Some(s), Some(out)) = (
+                array(unknowns, n_unknowns),
+                array(knowns, n_knowns),
+                array(seed, n_seed),
+                array_mut(sensitivity, n_sensitivity),
+            ) else {
+                return Err("an array argument is NULL with a non-zero count".into());
+            };
+            let (u, k, s, out) = (
+                std::slice::from_raw_parts(u, n_unknowns),
+                std::slice::from_raw_parts(k, n_knowns),
+                std::slice::from_raw_parts(s, n_seed),
+                std::slice::from_raw_parts_mut(out, n_sensitivity),
+            );
+            if let Some(bad) = s.iter().find(|v| !v.is_finite()) {
+                return Err(format!("a seed value is {bad}: expected finite numbers"));
+            }
+            let model = &fields(inst).model;
+            match which {
+                Derivative::Directional => model.directional_derivative(u, k, s, out),
+                Derivative::Adjoint => model.adjoint_derivative(u, k, s, out),
+            }
+        })
+    }
+}
+
 /// Why the clock functions fail.
 pub const NO_CLOCKS: &str = "the FMU has no clocks";
 /// Why the configuration-mode functions fail.

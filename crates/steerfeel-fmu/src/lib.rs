@@ -14,6 +14,7 @@
 //!   capabilities).
 //! * [`export`] and [`export_fmi3!`] — the C API, without a path on which a panic can reach the
 //!   importer.
+//! * [`snapshot`] — saved FMU states (get, set, serialize) and the record of those handed out.
 //!
 //! The three crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` each; the
 //! `steerfeel-fmu` command (`bundle/`) packs one into an `.fmu`:
@@ -27,6 +28,7 @@ pub mod export;
 pub mod log;
 pub mod model;
 pub mod params;
+pub mod snapshot;
 pub mod units;
 pub mod variables;
 
@@ -188,30 +190,30 @@ macro_rules! export_fmi3 {
                 unsafe { x::unsupported::<K>(instance, "fmi3GetVariableDependencies", "the FMU gives no per-element dependencies (providesPerElementDependencies = false)") }
             });
 
-            $crate::fmi3_function!(fmi3GetFMUState(instance: fmi3Instance, _state: *mut fmi3FMUState) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3GetFMUState", x::NO_FMU_STATE) }
+            $crate::fmi3_function!(fmi3GetFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
+                unsafe { x::get_fmu_state::<K>(instance, state) }
             });
-            $crate::fmi3_function!(fmi3SetFMUState(instance: fmi3Instance, _state: fmi3FMUState) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3SetFMUState", x::NO_FMU_STATE) }
+            $crate::fmi3_function!(fmi3SetFMUState(instance: fmi3Instance, state: fmi3FMUState) -> fmi3Status {
+                unsafe { x::set_fmu_state::<K>(instance, state) }
             });
             $crate::fmi3_function!(fmi3FreeFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status {
                 unsafe { x::free_fmu_state::<K>(instance, state) }
             });
-            $crate::fmi3_function!(fmi3SerializedFMUStateSize(instance: fmi3Instance, _state: fmi3FMUState, _size: *mut usize) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3SerializedFMUStateSize", x::NO_FMU_STATE) }
+            $crate::fmi3_function!(fmi3SerializedFMUStateSize(instance: fmi3Instance, state: fmi3FMUState, size: *mut usize) -> fmi3Status {
+                unsafe { x::serialized_fmu_state_size::<K>(instance, state, size) }
             });
-            $crate::fmi3_function!(fmi3SerializeFMUState(instance: fmi3Instance, _state: fmi3FMUState, _bytes: *mut fmi3Byte, _size: usize) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3SerializeFMUState", x::NO_FMU_STATE) }
+            $crate::fmi3_function!(fmi3SerializeFMUState(instance: fmi3Instance, state: fmi3FMUState, bytes: *mut fmi3Byte, size: usize) -> fmi3Status {
+                unsafe { x::serialize_fmu_state::<K>(instance, state, bytes, size) }
             });
-            $crate::fmi3_function!(fmi3DeserializeFMUState(instance: fmi3Instance, _bytes: *const fmi3Byte, _size: usize, _state: *mut fmi3FMUState) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3DeserializeFMUState", x::NO_FMU_STATE) }
+            $crate::fmi3_function!(fmi3DeserializeFMUState(instance: fmi3Instance, bytes: *const fmi3Byte, size: usize, state: *mut fmi3FMUState) -> fmi3Status {
+                unsafe { x::deserialize_fmu_state::<K>(instance, bytes, size, state) }
             });
 
-            $crate::fmi3_function!(fmi3GetDirectionalDerivative(instance: fmi3Instance, _unknowns: *const fmi3ValueReference, _n_unknowns: usize, _knowns: *const fmi3ValueReference, _n_knowns: usize, _seed: *const fmi3Float64, _n_seed: usize, _sensitivity: *mut fmi3Float64, _n_sensitivity: usize) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3GetDirectionalDerivative", x::NO_DERIVATIVES) }
+            $crate::fmi3_function!(fmi3GetDirectionalDerivative(instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize, knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64, n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize) -> fmi3Status {
+                unsafe { x::derivative::<K>(x::Derivative::Directional, instance, unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, sensitivity, n_sensitivity) }
             });
-            $crate::fmi3_function!(fmi3GetAdjointDerivative(instance: fmi3Instance, _unknowns: *const fmi3ValueReference, _n_unknowns: usize, _knowns: *const fmi3ValueReference, _n_knowns: usize, _seed: *const fmi3Float64, _n_seed: usize, _sensitivity: *mut fmi3Float64, _n_sensitivity: usize) -> fmi3Status {
-                unsafe { x::unsupported::<K>(instance, "fmi3GetAdjointDerivative", x::NO_DERIVATIVES) }
+            $crate::fmi3_function!(fmi3GetAdjointDerivative(instance: fmi3Instance, unknowns: *const fmi3ValueReference, n_unknowns: usize, knowns: *const fmi3ValueReference, n_knowns: usize, seed: *const fmi3Float64, n_seed: usize, sensitivity: *mut fmi3Float64, n_sensitivity: usize) -> fmi3Status {
+                unsafe { x::derivative::<K>(x::Derivative::Adjoint, instance, unknowns, n_unknowns, knowns, n_knowns, seed, n_seed, sensitivity, n_sensitivity) }
             });
 
             $crate::fmi3_function!(fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {

@@ -128,7 +128,7 @@ impl SolverSettings {
 
 /// One steering model as an FMU instance's model: its parameters, solver settings and
 /// simulator (state, time, held inputs).
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct SteeringFmu<K: FmuKind> {
     params: SystemParams,
     solver: SolverSettings,
@@ -138,6 +138,24 @@ pub struct SteeringFmu<K: FmuKind> {
     layout: &'static Layout,
     kind: PhantomData<K>,
 }
+
+// By hand: a derive would ask `K: Clone` of the kind marker.
+impl<K: FmuKind> Clone for SteeringFmu<K> {
+    fn clone(&self) -> Self {
+        Self {
+            params: self.params,
+            solver: self.solver,
+            sim: self.sim.clone(),
+            time: self.time,
+            layout: self.layout,
+            kind: PhantomData,
+        }
+    }
+}
+
+/// The fixed part of [`SteeringFmu::state_values`] before the states: the solver's method,
+/// relative and absolute tolerances and RK4 step, the importer's time and the simulator's.
+const STATE_VALUES_HEAD: usize = 6;
 
 impl<K: FmuKind> Default for SteeringFmu<K> {
     fn default() -> Self {
@@ -299,6 +317,255 @@ impl<K: FmuKind> SteeringFmu<K> {
     }
 }
 
+/// The FMU's complete state as numbers, and its partial derivatives: what FMI's FMU-state and
+/// directional-derivative functions of both versions are built on.
+impl<K: FmuKind> SteeringFmu<K> {
+    /// Everything that determines the FMU's future, as numbers in a fixed order: the solver
+    /// settings, the importer's time, the simulator's time and state, the held inputs (in
+    /// [`DynSimulator::ports`] order) and every parameter (in the [`Layout`]'s order). The
+    /// steppers carry nothing else from one communication step to the next (each `advance`
+    /// starts from the time, state and inputs alone), so an FMU rebuilt from these values by
+    /// [`SteeringFmu::from_state_values`] continues bit for bit as this one.
+    pub fn state_values(&self) -> Vec<f64> {
+        let mut values = vec![
+            f64::from(self.solver.method),
+            self.solver.rtol,
+            self.solver.atol,
+            self.solver.rk4_step,
+            self.time,
+            self.sim.time(),
+        ];
+        values.extend_from_slice(self.sim.state());
+        values.extend(self.sim.ports().iter().map(|&p| self.sim.input(p).unwrap_or(0.0)));
+        values.extend(self.layout.variables.iter().filter_map(|v| match v.role {
+            Role::Parameter { section, field } => self.params.get(section, field.key),
+            _ => None,
+        }));
+        values
+    }
+
+    /// The number of values [`SteeringFmu::state_values`] gives for this kind.
+    pub fn state_value_count() -> usize {
+        let layout = Layout::of(K::KIND);
+        let parameters = layout
+            .variables
+            .iter()
+            .filter(|v| matches!(v.role, Role::Parameter { .. }))
+            .count();
+        let inputs = layout
+            .variables
+            .iter()
+            .filter(|v| matches!(v.role, Role::Input(_)))
+            .count();
+        STATE_VALUES_HEAD + K::STATES + inputs + parameters
+    }
+
+    /// The FMU [`SteeringFmu::state_values`] describe, every value checked as the setters check
+    /// it (a parameter against its schema constraint, the solver settings, finite states and
+    /// inputs); the error says which value is wrong.
+    pub fn from_state_values(values: &[f64]) -> Result<Self, String> {
+        let expected = Self::state_value_count();
+        if values.len() != expected {
+            return Err(format!(
+                "{} values for the {} FMU's state, expected {expected}",
+                values.len(),
+                K::KIND
+            ));
+        }
+        let (head, rest) = values.split_at(STATE_VALUES_HEAD);
+        let (x, rest) = rest.split_at(K::STATES);
+        let mut fmu = Self::default();
+        let method = head[0];
+        if method.fract() != 0.0 || !(0.0..=f64::from(i32::MAX)).contains(&method) {
+            return Err(format!("solver.method = {method}: expected a whole number"));
+        }
+        let solver = SolverSettings {
+            method: method as i32,
+            rtol: head[1],
+            atol: head[2],
+            rk4_step: head[3],
+        };
+        let config = solver.config()?;
+        let ports = fmu.sim.ports();
+        let (inputs, parameters) = rest.split_at(ports.len());
+        let mut params = fmu.params;
+        let mut values = parameters.iter();
+        for v in &fmu.layout.variables {
+            if let Role::Parameter { section, field } = v.role {
+                let value = *values.next().ok_or_else(|| "too few parameter values".to_string())?;
+                if !field.constraint.admits(value) {
+                    return Err(format!(
+                        "{} = {value}: expected {} ({})",
+                        v.name,
+                        field.constraint.expected(),
+                        field.unit
+                    ));
+                }
+                let slot = params
+                    .section_mut(section)
+                    .and_then(|s| s.get_mut(field.key))
+                    .ok_or_else(|| format!("{}: not a parameter of the model", v.name))?;
+                *slot = value;
+            }
+        }
+        let (me_time, sim_time) = (head[4], head[5]);
+        if let Some((name, value)) = [("the importer's time", me_time), ("the simulator's time", sim_time)]
+            .into_iter()
+            .chain(x.iter().map(|&v| ("a state", v)))
+            .chain(inputs.iter().map(|&v| ("an input", v)))
+            .find(|(_, v)| !v.is_finite())
+        {
+            return Err(format!("{name} is {value}: expected a finite number"));
+        }
+        let mut sim = params.simulator(config);
+        sim.set_state(sim_time, x).map_err(|e| e.to_string())?;
+        sim.set_inputs(inputs).map_err(|e| e.to_string())?;
+        fmu.params = params;
+        fmu.solver = solver;
+        fmu.sim = sim;
+        fmu.time = me_time;
+        Ok(fmu)
+    }
+
+    /// The partial derivatives `d unknown_i / d known_j` at the held state and inputs, row by
+    /// row (`unknowns.len()` rows of `knowns.len()`), for value references (as the importer
+    /// gives them). Unknowns: the state derivatives (the model's analytic Jacobian,
+    /// `System::jacobian`, and its exact input sensitivity, `System::input_rate`), the states as
+    /// outputs, and the two calculated torques, linear in the state (their gradient is their
+    /// value at a unit state vector, exactly). Knowns: the states and the inputs. Anything else
+    /// (a parameter, the time) is refused with the reason.
+    pub fn partial_derivatives(&self, unknowns: &[u32], knowns: &[u32]) -> Result<Vec<f64>, String> {
+        let n = K::STATES;
+        let mut jac = vec![0.0; n * n];
+        self.sim.jacobian(&mut jac).map_err(|e| e.to_string())?;
+        let variable = |vr: u32| {
+            vr.checked_sub(1)
+                .and_then(|i| self.layout.get(i))
+                .ok_or_else(|| format!("no variable has value reference {vr}"))
+        };
+        let mut known_roles = Vec::with_capacity(knowns.len());
+        for &vr in knowns {
+            let v = variable(vr).map_err(|e| {
+                if vr == 0 {
+                    "the time is not a known of the derivatives".to_string()
+                } else {
+                    e
+                }
+            })?;
+            match v.role {
+                Role::State(_) | Role::Input(_) => known_roles.push(v.role),
+                _ => {
+                    return Err(format!(
+                        "{} (value reference {vr}) is not a known: the knowns are the states and the inputs",
+                        v.name
+                    ))
+                }
+            }
+        }
+        let mut input_columns: Vec<(usize, Vec<f64>)> = Vec::new();
+        for role in &known_roles {
+            if let Role::Input(port) = *role {
+                let index = self.sim.ports().iter().position(|&p| p == port).unwrap_or(0);
+                if !input_columns.iter().any(|(i, _)| *i == index) {
+                    let mut column = vec![0.0; n];
+                    self.sim
+                        .input_sensitivity(port, &mut column)
+                        .map_err(|e| e.to_string())?;
+                    input_columns.push((index, column));
+                }
+            }
+        }
+        let input_column = |port| {
+            let index = self.sim.ports().iter().position(|&p| p == port).unwrap_or(0);
+            input_columns
+                .iter()
+                .find(|(i, _)| *i == index)
+                .map(|(_, c)| c.as_slice())
+                .unwrap_or(&[])
+        };
+        let mut out = Vec::with_capacity(unknowns.len() * knowns.len());
+        for &vr in unknowns {
+            let v = variable(vr)?;
+            for role in &known_roles {
+                let value = match (v.role, *role) {
+                    (Role::Derivative(i), Role::State(j)) => jac[i * n + j],
+                    (Role::Derivative(i), Role::Input(port)) => input_column(port)[i],
+                    (Role::State(i), Role::State(j)) => f64::from(u8::from(i == j)),
+                    (Role::State(_) | Role::Output(_), Role::Input(_)) => 0.0,
+                    (Role::Output(output), Role::State(j)) => {
+                        let mut unit = vec![0.0; n];
+                        unit[j] = 1.0;
+                        match output {
+                            DerivedOutput::TorsionBarTorque => self.params.torsion_bar_torque(&unit).unwrap_or(0.0),
+                            DerivedOutput::MotorShaftTorque => self.params.motor_shaft_torque(&unit),
+                        }
+                    }
+                    _ => {
+                        return Err(format!(
+                            "{} (value reference {vr}) is not an unknown: the unknowns are the state derivatives, the states and the calculated torques",
+                            v.name
+                        ))
+                    }
+                };
+                out.push(value);
+            }
+        }
+        Ok(out)
+    }
+
+    /// `sensitivity = J seed`: the directional derivative of the unknowns along `seed` (one
+    /// value per known), with `J` of [`SteeringFmu::partial_derivatives`].
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        check_lengths(seed.len(), knowns.len(), sensitivity.len(), unknowns.len())?;
+        let jac = self.partial_derivatives(unknowns, knowns)?;
+        for (s, row) in sensitivity.iter_mut().zip(jac.chunks(knowns.len().max(1))) {
+            *s = row.iter().zip(seed).map(|(a, b)| a * b).sum();
+        }
+        Ok(())
+    }
+
+    /// `sensitivity = seed^T J`: the adjoint derivative (one seed value per unknown, one
+    /// sensitivity per known), with `J` of [`SteeringFmu::partial_derivatives`].
+    pub fn adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        check_lengths(seed.len(), unknowns.len(), sensitivity.len(), knowns.len())?;
+        let jac = self.partial_derivatives(unknowns, knowns)?;
+        for (j, s) in sensitivity.iter_mut().enumerate() {
+            *s = seed
+                .iter()
+                .enumerate()
+                .map(|(i, w)| w * jac[i * knowns.len() + j])
+                .sum();
+        }
+        Ok(())
+    }
+}
+
+fn check_lengths(
+    seed: usize,
+    seed_expected: usize,
+    sensitivity: usize,
+    sensitivity_expected: usize,
+) -> Result<(), String> {
+    if seed != seed_expected || sensitivity != sensitivity_expected {
+        return Err(format!(
+            "nSeed = {seed} and nSensitivity = {sensitivity}: expected {seed_expected} and {sensitivity_expected} (one per known and unknown, the variables being scalars)"
+        ));
+    }
+    Ok(())
+}
+
 fn log_error<M: UserModel<LoggingCategory = LogCategory>>(context: &dyn Context<M>, message: core::fmt::Arguments<'_>) {
     context.log(Fmi3Error::Error.into(), LogCategory::StatusError, message);
 }
@@ -385,12 +652,12 @@ impl<K: FmuKind> UserModel for SteeringFmu<K> {
         }
         // The importer's time and the FMU's may differ by rounding (t_k = k h against a sum of
         // steps); anything more is a step from elsewhere, backwards included, which needs
-        // fmi3SetFMUState, and this FMU has none.
+        // the state of that time set first (fmi3SetFMUState).
         if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
             log_error(
                 context,
                 format_args!(
-                    "fmi3DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (this FMU cannot get or set its state)"
+                    "fmi3DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state with fmi3SetFMUState first)"
                 ),
             );
             return Err(Fmi3Error::Error);
@@ -552,5 +819,32 @@ mod tests {
         assert!(check("der(theta_sw)", ModelState::Instantiated).is_err());
         assert!(check("motor_shaft_torque", ModelState::Instantiated).is_err());
         assert!(EpsFmu::validate_variable_setting(layout.variables.len() as u32, &ModelState::Instantiated).is_err());
+    }
+
+    #[test]
+    fn the_outputs_partial_derivatives_are_their_closed_forms() {
+        // torsion_bar_torque = k_tb (theta_sw - theta_ww): gradient +k_tb, -k_tb; the states as
+        // outputs: the identity; nothing output depends on an input at the same instant.
+        let fmu = EpsFmu::default();
+        let layout = Layout::of(SystemKind::Eps);
+        let vr = |name: &str| layout.index_of(name).unwrap() + 1;
+        let knowns = [vr("theta_sw"), vr("theta_ww"), vr("omega_sw"), vr("T_em")];
+        let j = fmu
+            .partial_derivatives(&[vr("torsion_bar_torque"), vr("theta_sw")], &knowns)
+            .unwrap();
+        let k_tb = steerfeel_core::EpsParams::default().torsion_bar.stiffness;
+        assert_eq!(j, vec![k_tb, -k_tb, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
+        // The kinematic row: der(theta_sw) = omega_sw.
+        let j = fmu.partial_derivatives(&[vr("der(theta_sw)")], &knowns).unwrap();
+        assert_eq!(j, vec![0.0, 0.0, 1.0, 0.0]);
+        // The time and a parameter are not knowns; an input is not an unknown.
+        assert!(fmu
+            .partial_derivatives(&[vr("theta_sw")], &[0])
+            .unwrap_err()
+            .contains("time"));
+        assert!(fmu
+            .partial_derivatives(&[vr("T_em")], &[vr("theta_sw")])
+            .unwrap_err()
+            .contains("not an unknown"));
     }
 }

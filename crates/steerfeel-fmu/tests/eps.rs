@@ -20,6 +20,16 @@ fn co_simulation_matches_any_simulator_bit_for_bit() {
 }
 
 #[test]
+fn a_saved_state_replays_bit_for_bit() {
+    common::a_saved_state_replays_bit_for_bit::<EpsKind>(|| api!());
+}
+
+#[test]
+fn directional_derivatives_match_differences_of_the_derivatives() {
+    common::directional_derivatives_match_differences::<EpsKind>(api!());
+}
+
+#[test]
 fn model_exchange_derivatives_are_the_models_rhs() {
     common::derivatives_are_the_models_rhs::<EpsKind>(api!());
 }
@@ -145,23 +155,14 @@ fn fixed_parameters_cannot_change_after_initialization() {
 }
 
 #[test]
-fn the_functions_fmi_export_leaves_as_todo_return_an_error_not_an_abort() {
+fn the_functions_the_fmu_does_not_have_return_an_error_not_an_abort() {
     let fmu = Eps::co_simulation(api!());
     let i = fmu.instance;
     let api = &fmu.api;
-    let mut state: *mut std::ffi::c_void = std::ptr::null_mut();
-    let mut byte = 0u8;
-    let mut sensitivity = 0.0;
-    let (unknown, known, seed) = (1u32, 2u32, 1.0);
+    let unknown = 1u32;
     let mut interval = 0.0;
     let mut qualifier = 0;
     unsafe {
-        assert_eq!((api.get_fmu_state.unwrap())(i, &mut state), ERROR);
-        assert_eq!((api.serialize_fmu_state.unwrap())(i, state, &mut byte, 1), ERROR);
-        assert_eq!(
-            (api.get_directional_derivative.unwrap())(i, &unknown, 1, &known, 1, &seed, 1, &mut sensitivity, 1),
-            ERROR
-        );
         assert_eq!(
             (api.get_interval_decimal.unwrap())(i, &unknown, 1, &mut interval, &mut qualifier),
             ERROR
@@ -171,12 +172,7 @@ fn the_functions_fmi_export_leaves_as_todo_return_an_error_not_an_abort() {
         assert_eq!((api.get_string.unwrap())(i, &unknown, 1, &mut s, 1), ERROR);
     }
     let errors = fmu.take_errors();
-    for function in [
-        "fmi3GetFMUState",
-        "fmi3SerializeFMUState",
-        "fmi3GetDirectionalDerivative",
-        "fmi3GetIntervalDecimal",
-    ] {
+    for function in ["fmi3GetIntervalDecimal", "fmi3EvaluateDiscreteStates"] {
         assert!(
             errors
                 .iter()
@@ -185,10 +181,101 @@ fn the_functions_fmi_export_leaves_as_todo_return_an_error_not_an_abort() {
         );
     }
     // A NULL instance is an error too.
+    let mut state: *mut std::ffi::c_void = std::ptr::null_mut();
     assert_eq!(
         unsafe { (api.get_fmu_state.unwrap())(std::ptr::null_mut(), &mut state) },
         ERROR
     );
+}
+
+#[test]
+fn bad_fmu_states_are_refused_with_a_logged_reason() {
+    use steerfeel_fmu::snapshot::{FmiVersion, SavedState};
+    use steerfeel_fmu::{HwaKind, SteeringFmu};
+    let mut fmu = Eps::co_simulation(api!());
+    fmu.initialize(0.0);
+    let expect_error = |fmu: &mut Eps, status, words: &[&str]| {
+        assert_eq!(status, ERROR);
+        let errors = fmu.take_errors();
+        assert!(
+            errors.iter().any(|m| words.iter().all(|w| m.contains(w))),
+            "{words:?}: {errors:?}"
+        );
+    };
+    // A pointer this FMU did not hand out is not read.
+    let mut not_a_state = [0u64; 64];
+    let s = fmu.restore(not_a_state.as_mut_ptr().cast());
+    expect_error(&mut fmu, s, &["fmi3SetFMUState", "not an FMU state of this FMU"]);
+    // Bytes that are no state, a state of the HWA, a state of the FMI 2.0 interface.
+    let s = fmu.deserialize(b"steerfeel? no.").unwrap_err();
+    expect_error(&mut fmu, s, &["not a serialized steerfeel FMU state"]);
+    let hwa = SavedState::<HwaKind> {
+        fmu: SteeringFmu::default(),
+        mode: 6,
+        interface: 1,
+        time: 0.0,
+        version: FmiVersion::V3,
+    };
+    let s = fmu.deserialize(&hwa.serialize()).unwrap_err();
+    expect_error(&mut fmu, s, &["steerfeel-hwa", "steerfeel-eps"]);
+    let fmi2 = SavedState::<EpsKind> {
+        fmu: SteeringFmu::default(),
+        mode: 6,
+        interface: 1,
+        time: 0.0,
+        version: FmiVersion::V2,
+    };
+    let s = fmu.deserialize(&fmi2.serialize()).unwrap_err();
+    expect_error(&mut fmu, s, &["FMI 2.0"]);
+    // A co-simulation state does not become a model-exchange instance's.
+    let state = fmu.save();
+    let bytes = fmu.serialize(state);
+    let mut me = Eps::model_exchange(api!());
+    let s = me.deserialize(&bytes).unwrap_err();
+    expect_error(&mut me, s, &["co-simulation", "model exchange"]);
+    // A buffer too small, NULL arguments.
+    let mut small = [0u8; 8];
+    let s = unsafe { (fmu.api.serialize_fmu_state.unwrap())(fmu.instance, state, small.as_mut_ptr(), 8) };
+    expect_error(&mut fmu, s, &["holds 8 bytes"]);
+    let s = unsafe { (fmu.api.get_fmu_state.unwrap())(fmu.instance, std::ptr::null_mut()) };
+    expect_error(&mut fmu, s, &["NULL"]);
+    let s = unsafe { (fmu.api.serialized_fmu_state_size.unwrap())(fmu.instance, state, std::ptr::null_mut()) };
+    expect_error(&mut fmu, s, &["NULL"]);
+    let mut null_state: *mut std::ffi::c_void = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { (fmu.api.free_fmu_state.unwrap())(fmu.instance, &mut null_state) },
+        OK,
+        "freeing NULL is allowed"
+    );
+    fmu.free_state(state);
+    // A freed state is no longer one.
+    let s = fmu.restore(state);
+    expect_error(&mut fmu, s, &["not an FMU state"]);
+    // Directional derivatives: a parameter is not a known, a NaN seed and short arrays are refused.
+    let (der, mass, theta) = (fmu.vr("der(omega_sw)"), fmu.vr("rack.mass"), fmu.vr("theta_sw"));
+    let call = |fmu: &Eps, known: u32, seed: f64, n_sensitivity: usize| {
+        let mut out = [0.0; 2];
+        unsafe {
+            (fmu.api.get_directional_derivative.unwrap())(
+                fmu.instance,
+                &der,
+                1,
+                &known,
+                1,
+                &seed,
+                1,
+                out.as_mut_ptr(),
+                n_sensitivity,
+            )
+        }
+    };
+    let s = call(&fmu, mass, 1.0, 1);
+    expect_error(&mut fmu, s, &["rack.mass", "not a known"]);
+    let s = call(&fmu, theta, f64::NAN, 1);
+    expect_error(&mut fmu, s, &["seed", "NaN"]);
+    let s = call(&fmu, theta, 1.0, 2);
+    expect_error(&mut fmu, s, &["nSensitivity = 2"]);
+    assert_eq!(call(&fmu, theta, 1.0, 1), OK);
 }
 
 #[test]

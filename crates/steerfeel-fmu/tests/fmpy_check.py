@@ -10,9 +10,12 @@ For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange
 * under the paper's pulse (4.5 N m at the motor for 125 ms, as an input table), the steering
   wheel angle at t = 1 s (the RWA: the rack position) from FMPy's co-simulation and from its
   model exchange with its own CVode both equal `steerfeel simulate`'s within 1e-6 relative;
-* bad calls (an invalid parameter, a NaN input, a step backwards, the FMU-state and derivative
-  functions the FMU does not have) raise FMPy's FMICallException with the FMU's logged reason,
-  and the process goes on.
+* bad calls (an invalid parameter, a NaN input, a step backwards, a state pointer or bytes the
+  FMU did not make, a parameter as a known of the derivatives, a function the FMU does not have)
+  raise FMPy's FMICallException with the FMU's logged reason, and the process goes on;
+* FMU states: got at 0.5 s, run to 1 s, set back, run again: the same outputs bit for bit, also
+  from the serialized state; directional derivatives against finite differences of the
+  derivatives within 1e-6, adjoint derivatives their transpose.
 
 The input edge: FMPy interpolates a table linearly, and treats a repeated time as an event
 (co-simulation lands a communication point on it and applies the value after it; model
@@ -49,7 +52,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
+from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3Float64, fmi3FMUState, fmi3LogMessageCallback
 from fmpy.validation import validate_fmu
 
 RELATIVE_TOLERANCE = 1e-6
@@ -143,8 +146,8 @@ def check_description(system, fmu, documented, absent_sections):
                     "providesAdjointDerivatives"]
     for tag in ["CoSimulation", "ModelExchange"]:
         declared = {a: root.find(tag).get(a) for a in capabilities}
-        check(f"{system}: {tag} declares FMU state and derivatives absent",
-              all(v == "false" for v in declared.values()), str(declared))
+        check(f"{system}: {tag} declares FMU state and derivatives",
+              all(v == "true" for v in declared.values()), str(declared))
     variables = {v.name: v for v in md.modelVariables}
     expected = {(s, k): spec for (s, k), spec in documented.items() if s not in absent_sections}
     fmu_params = {n for n, v in variables.items() if v.causality == "parameter" and not n.startswith("solver.")}
@@ -223,15 +226,124 @@ def check_bad_calls(system, fmu, md):
     slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     refused("a step backwards", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
             "each step must start where the last one ended")
-    refused("fmi3GetFMUState", lambda: slave.getFMUState(), "not supported")
-    refused("fmi3GetDirectionalDerivative",
-            lambda: slave.getDirectionalDerivative([vr["theta_sw" if "theta_sw" in vr else "x_r"]], [vr["T_em"]], [1.0]),
-            "not supported")
+    refused("fmi3SetFMUState of a pointer the FMU did not make",
+            lambda: slave.setFMUState(fmi3FMUState(12345678)), "not an FMU state of this FMU")
+    refused("fmi3DeserializeFMUState of foreign bytes",
+            lambda: slave.deserializeFMUState(b"a state of some other FMU"), "not a serialized steerfeel FMU state")
+    refused("fmi3GetDirectionalDerivative with a parameter as the known",
+            lambda: slave.getDirectionalDerivative([vr["der(theta_em)"]], [vr[first_param]], [1.0]),
+            "not a known")
+    refused("fmi3GetIntervalDecimal (no clocks)",
+            lambda: slave.fmi3GetIntervalDecimal(slave.component, None, 0, None, None), "not supported")
     # Still alive and usable after all of that.
     slave.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
     check(f"{system}: the instance goes on after the refused calls", slave.getFloat64([vr["T_em"]])[0] == PULSE_AMPLITUDE)
     slave.terminate()
     slave.freeInstance()
+
+
+def check_state_and_derivatives(system, fmu, md):
+    """FMU states and directional derivatives through FMPy's FMI 3.0 wrapper.
+
+    Co-simulation under the pulse, 1 ms steps: the state got at 0.5 s, the run to 1 s, the state
+    set back and the run again: every output the same, bit for bit; the same from the serialized
+    state, deserialized. Model exchange: at a state away from rest with the inputs driven, the
+    directional derivatives of every state derivative along each state and input against
+    five-point central differences of fmi3GetContinuousStateDerivatives, within 1e-6 of the
+    column's largest entry plus the difference's rounding bound (3 eps |f| / h: the worm's small
+    inertia makes |f| ~ 1e6); the adjoint derivatives are the same matrix, transposed.
+    """
+    unzipdir = extract(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [vr[v.name] for v in md.modelVariables if v.causality == "output"]
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
+    slave.instantiate()
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+
+    def run(k0, k1):
+        seen = []
+        for k in range(k0, k1):
+            t = k * INTERVAL
+            slave.setFloat64([vr["T_em"]], [PULSE_AMPLITUDE if t < PULSE_END else 0.0])
+            slave.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+            seen.append(tuple(slave.getFloat64(outputs)))
+        return seen
+
+    run(0, 500)
+    state = slave.getFMUState()
+    first = run(500, 1000)
+    slave.setFMUState(state)
+    again = run(500, 1000)
+    check(f"{system}: FMU state at 0.5 s set back: the run to 1 s again, bit for bit", again == first,
+          f"{len(first)} steps x {len(outputs)} outputs")
+    blob = slave.serializeFMUState(state)
+    slave.freeFMUState(state)
+    restored = slave.deserializeFMUState(blob)
+    slave.setFMUState(restored)
+    check(f"{system}: a serialized state ({len(blob)} bytes) replays bit for bit", run(500, 1000) == first)
+    slave.freeFMUState(restored)
+    slave.terminate()
+    slave.freeInstance()
+
+    model = FMU3Model(guid=md.guid, unzipDirectory=unzipdir,
+                      modelIdentifier=md.modelExchange.modelIdentifier, instanceName="jacobian")
+    model.instantiate()
+    model.enterInitializationMode(startTime=0.0)
+    model.exitInitializationMode()
+    model.enterContinuousTimeMode()
+    states = [d.variable.derivative.name for d in md.derivatives]
+    derivatives = [d.variable.valueReference for d in md.derivatives]
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    n = len(states)
+    x0 = [0.02 * (i + 1) * (1.0 if i % 2 == 0 else -1.3) for i in range(n)]
+    for k, name in enumerate(inputs):
+        model.setFloat64([vr[name]], [1.5 * (k + 1)])
+    knowns = [vr[s_] for s_ in states] + [vr[i] for i in inputs]
+
+    def f(x):
+        model.setContinuousStates((fmi3Float64 * n)(*x), n)
+        dx = (fmi3Float64 * n)()
+        model.getContinuousStateDerivatives(dx, n)
+        return list(dx)
+
+    worst = 0.0
+    jac = []
+    for j, known in enumerate(knowns):
+        f(x0)
+        column = model.getDirectionalDerivative(derivatives, knowns, [1.0 if i == j else 0.0 for i in range(len(knowns))])
+        h = 1e-4 if j < n else 1.0
+
+        def f_at(offset):
+            if j < n:
+                x = list(x0)
+                x[j] += offset
+                return f(x)
+            u = model.getFloat64([known])[0]
+            model.setFloat64([known], [u + offset])
+            out = f(x0)
+            model.setFloat64([known], [u])
+            return out
+
+        f2, f1, b1, b2 = f_at(2 * h), f_at(h), f_at(-h), f_at(-2 * h)
+        difference = [(-f2[i] + 8 * f1[i] - 8 * b1[i] + b2[i]) / (12 * h) for i in range(n)]
+        scale = max(abs(v) for v in difference)
+        for i in range(n):
+            rounding = 3 * np.finfo(float).eps * max(abs(f2[i]), abs(f1[i]), abs(b1[i]), abs(b2[i])) / h
+            allowed = 1e-6 * scale + rounding
+            worst = max(worst, abs(column[i] - difference[i]) / allowed)
+        jac.append(column)
+    check(f"{system}: directional derivatives = finite differences of the derivatives within 1e-6",
+          worst <= 1.0, f"worst error {worst:.2f} of the allowed, {n} x {len(knowns)}")
+    f(x0)
+    adjoint_ok = all(
+        model.getAdjointDerivative(derivatives, knowns, [1.0 if r == i else 0.0 for r in range(n)],
+                                   nSensitivity=len(knowns)) == [jac[j][i] for j in range(len(knowns))]
+        for i in range(n))
+    check(f"{system}: adjoint derivatives are the directional ones transposed", adjoint_ok)
+    model.terminate()
+    model.freeInstance()
 
 
 def main():
@@ -254,6 +366,7 @@ def main():
                                     ["--rtol", str(TIGHT_SOLVER["solver.rtol"]), "--atol", str(TIGHT_SOLVER["solver.atol"])])
         check_pulse(system, fmu, output, inputs, reference, tight)
         check_bad_calls(system, fmu, md)
+        check_state_and_derivatives(system, fmu, md)
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0

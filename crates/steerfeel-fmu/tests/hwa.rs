@@ -14,6 +14,16 @@ fn co_simulation_matches_any_simulator_bit_for_bit() {
 }
 
 #[test]
+fn a_saved_state_replays_bit_for_bit() {
+    common::a_saved_state_replays_bit_for_bit::<HwaKind>(|| api!());
+}
+
+#[test]
+fn directional_derivatives_match_differences_of_the_derivatives() {
+    common::directional_derivatives_match_differences::<HwaKind>(api!());
+}
+
+#[test]
 fn model_exchange_derivatives_are_the_models_rhs() {
     common::derivatives_are_the_models_rhs::<HwaKind>(api!());
 }

@@ -607,3 +607,82 @@ fn a_closure_input_gives_the_trajectory_of_the_equivalent_signal() {
         "Rodas4: closure and signal differ by {pos:e} (positions), {vel:e} (velocities) of the range"
     );
 }
+
+/// The object-safe Jacobians an FMU's directional derivatives use: `jacobian` against five-point
+/// central differences of `derivatives` in each state (step 1e-4, truncation O(h^4)), within
+/// 1e-6 of the column's largest entry plus the difference's rounding bound 3 eps |f| / h (the
+/// worm's small inertia makes |f| ~ 1e6, so an entry that is zero reads as a few 1e-6);
+/// `input_sensitivity` against the difference of `derivatives` for a unit change of the input
+/// (exact up to rounding: the models are linear in their inputs, Eqs. 3.1-3.13).
+#[test]
+fn dyn_simulator_jacobians_match_differences_of_the_derivatives() {
+    for kind in SystemKind::ALL {
+        let mut sim = simulator(kind, SolverConfig::DEFAULT);
+        let n = sim.state().len();
+        let x0: Vec<f64> = (0..n)
+            .map(|i| 0.01 * (i as f64 + 1.0) * if i % 2 == 0 { 1.0 } else { -3.0 })
+            .collect();
+        sim.set_state(0.0, &x0).unwrap();
+        for (k, &port) in sim.ports().iter().enumerate() {
+            sim.set_input(port, 0.7 * (k as f64 + 1.0)).unwrap();
+        }
+        let mut jac = vec![0.0; n * n];
+        sim.jacobian(&mut jac).unwrap();
+        let derivatives_at = |sim: &mut AnySimulator, x: &[f64]| {
+            sim.set_state(0.0, x).unwrap();
+            let mut dx = vec![0.0; n];
+            sim.derivatives(&mut dx).unwrap();
+            dx
+        };
+        let h = 1e-4;
+        for j in 0..n {
+            let mut at = |offset: f64| {
+                let mut y = x0.clone();
+                y[j] += offset;
+                derivatives_at(&mut sim, &y)
+            };
+            let (f2, f1, b1, b2) = (at(2.0 * h), at(h), at(-h), at(-2.0 * h));
+            let column: Vec<f64> = (0..n)
+                .map(|i| (-f2[i] + 8.0 * f1[i] - 8.0 * b1[i] + b2[i]) / (12.0 * h))
+                .collect();
+            let scale = column.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for i in 0..n {
+                let f_max = [&f2, &f1, &b1, &b2].iter().fold(0.0f64, |m, f| m.max(f[i].abs()));
+                let allowed = 1e-6 * scale + 3.0 * f64::EPSILON * f_max / h;
+                assert!(
+                    (jac[i * n + j] - column[i]).abs() <= allowed,
+                    "{kind}: J[{i}][{j}] = {} against {}",
+                    jac[i * n + j],
+                    column[i]
+                );
+            }
+        }
+        sim.set_state(0.0, &x0).unwrap();
+        for &port in sim.ports() {
+            let mut column = vec![0.0; n];
+            sim.input_sensitivity(port, &mut column).unwrap();
+            let before = derivatives_at(&mut sim, &x0);
+            let u = sim.input(port).unwrap();
+            sim.set_input(port, u + 1.0).unwrap();
+            let after = derivatives_at(&mut sim, &x0);
+            sim.set_input(port, u).unwrap();
+            let scale = column.iter().fold(0.0f64, |m: f64, v: &f64| m.max(v.abs()));
+            assert!(scale > 0.0, "{kind}: {port:?} moves nothing");
+            for i in 0..n {
+                assert!(
+                    (column[i] - (after[i] - before[i])).abs() <= 1e-9 * scale.max(before[i].abs()),
+                    "{kind}: d f_{i} / d {port:?} = {} against {}",
+                    column[i],
+                    after[i] - before[i]
+                );
+            }
+        }
+        let mut short = vec![0.0; n - 1];
+        assert!(sim.jacobian(&mut short).is_err());
+        assert!(sim.input_sensitivity(sim.ports()[0], &mut short).is_err());
+    }
+    // The HWA has no rack force port.
+    let sim = simulator(SystemKind::Hwa, SolverConfig::DEFAULT);
+    let mut column = vec![0.0; sim.state().len()];
+    assert!(sim.input_sensitivity(Port::RackForce, &mut column).is_err());
+}

@@ -28,6 +28,15 @@ pub trait DynSimulator {
     /// The state's time derivative at the held state and inputs (the model's
     /// [`System::rhs`]), into `dx`, which must have one value per state variable.
     fn derivatives(&self, dx: &mut [f64]) -> Result<(), CoreError>;
+    /// The Jacobian of the derivatives, `J[i][j] = d f_i / d x_j`, at the held state and inputs
+    /// (the model's [`System::jacobian`]: analytic for the steering models), row by row into
+    /// `jac`, which must have N x N values.
+    fn jacobian(&self, jac: &mut [f64]) -> Result<(), CoreError>;
+    /// The derivatives' sensitivity to the input at `port`, `d f / d u_port` (the model's
+    /// [`System::input_rate`] with a unit rate at that port and zero elsewhere: exact for the
+    /// steering models, which are linear in their inputs and do not depend on t otherwise), into
+    /// `column` (one value per state).
+    fn input_sensitivity(&self, port: Port, column: &mut [f64]) -> Result<(), CoreError>;
     /// Back to rest at t = 0 with zero inputs.
     fn reset(&mut self);
     /// The value held at `port`.
@@ -149,6 +158,43 @@ impl<S: System<N>, const N: usize> DynSimulator for Simulator<S, N> {
         })?;
         self.system
             .rhs(DynSimulator::time(self), self.state_array(), &self.input, dx);
+        Ok(())
+    }
+
+    fn jacobian(&self, jac: &mut [f64]) -> Result<(), CoreError> {
+        if jac.len() != N * N {
+            return Err(CoreError::Length {
+                what: "Jacobian",
+                expected: N * N,
+                got: jac.len(),
+            });
+        }
+        let mut rows = [[0.0; N]; N];
+        self.system
+            .jacobian(DynSimulator::time(self), self.state_array(), &self.input, &mut rows);
+        for (out, row) in jac.chunks_exact_mut(N).zip(rows.iter()) {
+            out.copy_from_slice(row);
+        }
+        Ok(())
+    }
+
+    fn input_sensitivity(&self, port: Port, column: &mut [f64]) -> Result<(), CoreError> {
+        let got = column.len();
+        let column: &mut [f64; N] = column.try_into().map_err(|_| CoreError::Length {
+            what: "input sensitivity",
+            expected: N,
+            got,
+        })?;
+        let mut unit = S::Input::default();
+        if !unit.set(port, 1.0) {
+            return Err(CoreError::NoSuchPort {
+                system: self.system.name(),
+                port,
+                ports: S::Input::PORTS,
+            });
+        }
+        self.system
+            .input_rate(DynSimulator::time(self), self.state_array(), &self.input, &unit, column);
         Ok(())
     }
 
@@ -308,6 +354,12 @@ impl DynSimulator for AnySimulator {
     }
     fn derivatives(&self, dx: &mut [f64]) -> Result<(), CoreError> {
         self.inner().derivatives(dx)
+    }
+    fn jacobian(&self, jac: &mut [f64]) -> Result<(), CoreError> {
+        self.inner().jacobian(jac)
+    }
+    fn input_sensitivity(&self, port: Port, column: &mut [f64]) -> Result<(), CoreError> {
+        self.inner().input_sensitivity(port, column)
     }
     fn reset(&mut self) {
         self.inner_mut().reset()

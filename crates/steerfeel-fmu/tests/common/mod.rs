@@ -33,8 +33,13 @@ pub struct Api {
     pub get_continuous_states: b::fmi3GetContinuousStatesTYPE,
     pub get_derivatives: b::fmi3GetContinuousStateDerivativesTYPE,
     pub get_fmu_state: b::fmi3GetFMUStateTYPE,
+    pub set_fmu_state: b::fmi3SetFMUStateTYPE,
+    pub free_fmu_state: b::fmi3FreeFMUStateTYPE,
+    pub serialized_fmu_state_size: b::fmi3SerializedFMUStateSizeTYPE,
     pub serialize_fmu_state: b::fmi3SerializeFMUStateTYPE,
+    pub deserialize_fmu_state: b::fmi3DeserializeFMUStateTYPE,
     pub get_directional_derivative: b::fmi3GetDirectionalDerivativeTYPE,
+    pub get_adjoint_derivative: b::fmi3GetAdjointDerivativeTYPE,
     pub get_interval_decimal: b::fmi3GetIntervalDecimalTYPE,
     pub evaluate_discrete_states: b::fmi3EvaluateDiscreteStatesTYPE,
     pub get_string: b::fmi3GetStringTYPE,
@@ -65,8 +70,13 @@ macro_rules! api {
             get_continuous_states: Some(f::fmi3GetContinuousStates),
             get_derivatives: Some(f::fmi3GetContinuousStateDerivatives),
             get_fmu_state: Some(f::fmi3GetFMUState),
+            set_fmu_state: Some(f::fmi3SetFMUState),
+            free_fmu_state: Some(f::fmi3FreeFMUState),
+            serialized_fmu_state_size: Some(f::fmi3SerializedFMUStateSize),
             serialize_fmu_state: Some(f::fmi3SerializeFMUState),
+            deserialize_fmu_state: Some(f::fmi3DeserializeFMUState),
             get_directional_derivative: Some(f::fmi3GetDirectionalDerivative),
+            get_adjoint_derivative: Some(f::fmi3GetAdjointDerivative),
             get_interval_decimal: Some(f::fmi3GetIntervalDecimal),
             evaluate_discrete_states: Some(f::fmi3EvaluateDiscreteStates),
             get_string: Some(f::fmi3GetString),
@@ -219,6 +229,51 @@ impl<K: FmuKind> Fmu<K> {
                 &mut last,
             )
         }
+    }
+
+    /// fmi3GetFMUState into a new state.
+    pub fn save(&mut self) -> b::fmi3FMUState {
+        let mut state: b::fmi3FMUState = std::ptr::null_mut();
+        let s = unsafe { (self.api.get_fmu_state.unwrap())(self.instance, &mut state) };
+        assert_eq!(s, OK, "{:?}", self.messages());
+        assert!(!state.is_null());
+        state
+    }
+
+    /// fmi3SetFMUState.
+    pub fn restore(&mut self, state: b::fmi3FMUState) -> b::fmi3Status {
+        unsafe { (self.api.set_fmu_state.unwrap())(self.instance, state) }
+    }
+
+    /// fmi3SerializedFMUStateSize and fmi3SerializeFMUState.
+    pub fn serialize(&mut self, state: b::fmi3FMUState) -> Vec<u8> {
+        let mut size = 0usize;
+        let s = unsafe { (self.api.serialized_fmu_state_size.unwrap())(self.instance, state, &mut size) };
+        assert_eq!(s, OK, "{:?}", self.messages());
+        let mut bytes = vec![0u8; size];
+        let s = unsafe { (self.api.serialize_fmu_state.unwrap())(self.instance, state, bytes.as_mut_ptr(), size) };
+        assert_eq!(s, OK, "{:?}", self.messages());
+        bytes
+    }
+
+    /// fmi3DeserializeFMUState into a new state: the state, or the status.
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<b::fmi3FMUState, b::fmi3Status> {
+        let mut state: b::fmi3FMUState = std::ptr::null_mut();
+        let s = unsafe {
+            (self.api.deserialize_fmu_state.unwrap())(self.instance, bytes.as_ptr(), bytes.len(), &mut state)
+        };
+        if s == OK {
+            Ok(state)
+        } else {
+            Err(s)
+        }
+    }
+
+    /// fmi3FreeFMUState.
+    pub fn free_state(&mut self, mut state: b::fmi3FMUState) {
+        let s = unsafe { (self.api.free_fmu_state.unwrap())(self.instance, &mut state) };
+        assert_eq!(s, OK, "{:?}", self.messages());
+        assert!(state.is_null());
     }
 
     /// The log, as `status category: message` lines.
@@ -374,4 +429,181 @@ pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
         ERROR
     );
     assert!(fmu.take_errors().iter().any(|m| m.contains("states given")));
+}
+
+/// The outputs of a co-simulation run from `from` to `to` under the pulse, 1 ms steps: every
+/// state after every step, as bits.
+fn run_bits<K: FmuKind>(fmu: &mut Fmu<K>, from: usize, to: usize) -> Vec<u64> {
+    let h = 1e-3;
+    let mut bits = Vec::new();
+    for k in from..to {
+        let t = k as f64 * h;
+        assert_eq!(fmu.set("T_em", pulse(t)), OK);
+        assert_eq!(fmu.do_step(t, h), OK, "{:?}", fmu.messages());
+        for name in fmu.state_names() {
+            bits.push(fmu.get(name).to_bits());
+        }
+        bits.push(fmu.get("motor_shaft_torque").to_bits());
+    }
+    bits
+}
+
+/// The FMU-state round trip of the issue: get the state at 0.5 s, run to 1 s, set it back, run
+/// to 1 s again: the same outputs bit for bit; the same again from the serialized state, in
+/// this instance and in a second one (the state carries the parameters, solver, time, state and
+/// held inputs: nothing else decides the future).
+pub fn a_saved_state_replays_bit_for_bit<K: FmuKind>(make_api: impl Fn() -> Api) {
+    let mut fmu = Fmu::<K>::co_simulation(make_api());
+    assert_eq!(fmu.set_int("solver.method", 2), OK, "{:?}", fmu.messages());
+    fmu.initialize(0.0);
+    run_bits(&mut fmu, 0, 500);
+    let state = fmu.save();
+    let first = run_bits(&mut fmu, 500, 1000);
+    assert_eq!(fmu.restore(state), OK, "{:?}", fmu.messages());
+    assert_eq!(run_bits(&mut fmu, 500, 1000), first, "set back: not the same run");
+    let bytes = fmu.serialize(state);
+    fmu.free_state(state);
+    let from_bytes = fmu
+        .deserialize(&bytes)
+        .unwrap_or_else(|s| panic!("{s}: {:?}", fmu.messages()));
+    assert_eq!(fmu.restore(from_bytes), OK, "{:?}", fmu.messages());
+    assert_eq!(run_bits(&mut fmu, 500, 1000), first, "deserialized: not the same run");
+    fmu.free_state(from_bytes);
+    // A second instance, fresh, set to the serialized state (its solver, Rodas4, comes with it).
+    let mut other = Fmu::<K>::co_simulation(make_api());
+    other.initialize(0.0);
+    let s = other
+        .deserialize(&bytes)
+        .unwrap_or_else(|s| panic!("{s}: {:?}", other.messages()));
+    assert_eq!(other.restore(s), OK, "{:?}", other.messages());
+    assert_eq!(
+        run_bits(&mut other, 500, 1000),
+        first,
+        "another instance: not the same run"
+    );
+    other.free_state(s);
+}
+
+/// Model exchange: fmi3GetDirectionalDerivative of every derivative along each state and input
+/// against central differences of fmi3GetContinuousStateDerivatives, within 1e-6 relative to
+/// the column's largest entry (the difference's own error is below 1e-9 of it, see below); the
+/// adjoint is the transpose.
+pub fn directional_derivatives_match_differences<K: FmuKind>(api: Api) {
+    use steerfeel_core::{DynSimulator, SolverConfig};
+    let mut fmu = Fmu::<K>::model_exchange(api);
+    fmu.initialize(0.0);
+    let n = K::STATES;
+    let s = unsafe { (fmu.api.enter_continuous_time_mode.unwrap())(fmu.instance) };
+    assert_eq!(s, OK, "{:?}", fmu.messages());
+    let x: Vec<f64> = (0..n)
+        .map(|i| 0.02 * (i as f64 + 1.0) * if i % 2 == 0 { 1.0 } else { -1.3 })
+        .collect();
+    let sim = SystemParams::defaults(K::KIND).simulator(SolverConfig::DEFAULT);
+    let inputs: Vec<&'static str> = sim.ports().iter().map(|p| p.symbol()).collect();
+    for (k, name) in inputs.iter().enumerate() {
+        assert_eq!(fmu.set(name, 1.5 * (k as f64 + 1.0)), OK);
+    }
+    let names = fmu.state_names();
+    let unknowns: Vec<u32> = names.iter().map(|s| fmu.vr(&format!("der({s})"))).collect();
+    let knowns: Vec<u32> = names
+        .iter()
+        .map(|s| fmu.vr(s))
+        .chain(inputs.iter().map(|s| fmu.vr(s)))
+        .collect();
+    let derivatives = |fmu: &mut Fmu<K>, x: &[f64]| {
+        let s = unsafe { (fmu.api.set_continuous_states.unwrap())(fmu.instance, x.as_ptr(), n) };
+        assert_eq!(s, OK);
+        let mut dx = vec![0.0; n];
+        let s = unsafe { (fmu.api.get_derivatives.unwrap())(fmu.instance, dx.as_mut_ptr(), n) };
+        assert_eq!(s, OK);
+        dx
+    };
+    let mut jacobian = vec![vec![0.0; knowns.len()]; n];
+    for (j, _) in knowns.iter().enumerate() {
+        derivatives(&mut fmu, &x);
+        let mut seed = vec![0.0; knowns.len()];
+        seed[j] = 1.0;
+        let mut column = vec![f64::NAN; n];
+        let s = unsafe {
+            (fmu.api.get_directional_derivative.unwrap())(
+                fmu.instance,
+                unknowns.as_ptr(),
+                n,
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                seed.len(),
+                column.as_mut_ptr(),
+                n,
+            )
+        };
+        assert_eq!(s, OK, "{:?}", fmu.messages());
+        // The five-point central difference: in a state, step 1e-4 (truncation O(h^4); rounding
+        // eps |f| / h stays below 1e-9 of the entries even where the worm's small inertia makes
+        // |f| ~ 1e6); in an input, step 1 (N m or N: the models are linear in their inputs, so
+        // there is no truncation, and rounding is eps |f|).
+        let h = if j < n { 1e-4 } else { 1.0 };
+        let f_at = |fmu: &mut Fmu<K>, offset: f64| -> Vec<f64> {
+            if j < n {
+                let mut y = x.clone();
+                y[j] += offset;
+                derivatives(fmu, &y)
+            } else {
+                let input = inputs[j - n];
+                let u = fmu.get(input);
+                fmu.set(input, u + offset);
+                let f = derivatives(fmu, &x);
+                fmu.set(input, u);
+                f
+            }
+        };
+        let (f2, f1, b1, b2) = (
+            f_at(&mut fmu, 2.0 * h),
+            f_at(&mut fmu, h),
+            f_at(&mut fmu, -h),
+            f_at(&mut fmu, -2.0 * h),
+        );
+        let difference: Vec<f64> = (0..n)
+            .map(|i| (-f2[i] + 8.0 * f1[i] - 8.0 * b1[i] + b2[i]) / (12.0 * h))
+            .collect();
+        let scale = difference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(scale > 0.0, "column {j} is zero");
+        for i in 0..n {
+            // 1e-6 of the column's largest entry, plus the difference's own rounding bound
+            // (18 eps |f_i| / 12 h for the stencil's weights, doubled): an entry that is zero
+            // analytically reads as a few 1e-6 where |f_i| ~ 1e6 (the worm's small inertia).
+            let f_max = [&f2, &f1, &b1, &b2].iter().fold(0.0f64, |m, f| m.max(f[i].abs()));
+            let rounding = 3.0 * f64::EPSILON * f_max / h;
+            assert!(
+                (column[i] - difference[i]).abs() <= 1e-6 * scale + rounding,
+                "d der({})/d known {j}: {} against {}",
+                names[i],
+                column[i],
+                difference[i]
+            );
+            jacobian[i][j] = column[i];
+        }
+    }
+    // The adjoint with seed e_i is row i.
+    derivatives(&mut fmu, &x);
+    for i in 0..n {
+        let mut seed = vec![0.0; n];
+        seed[i] = 1.0;
+        let mut row = vec![f64::NAN; knowns.len()];
+        let s = unsafe {
+            (fmu.api.get_adjoint_derivative.unwrap())(
+                fmu.instance,
+                unknowns.as_ptr(),
+                n,
+                knowns.as_ptr(),
+                knowns.len(),
+                seed.as_ptr(),
+                n,
+                row.as_mut_ptr(),
+                row.len(),
+            )
+        };
+        assert_eq!(s, OK, "{:?}", fmu.messages());
+        assert_eq!(row, jacobian[i], "adjoint row {i}");
+    }
 }

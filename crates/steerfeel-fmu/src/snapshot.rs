@@ -1,0 +1,288 @@
+//! Saved FMU states (FMI's `FMUState`), for both FMI versions: the copy an importer gets and sets
+//! back (rollback, iterative coupling), its serialized form, and the check that a state handed
+//! in is one this library made for this model.
+//!
+//! A saved state is the model ([`SteeringFmu::state_values`] determine its future) with the
+//! instance's mode, interface and importer time. The serialized form is a self-describing byte
+//! string: a magic line, the format's version, the FMI version, the FMU's instantiation token
+//! (model and crate version), the interface, the mode, then the values as little-endian f64.
+//! Deserializing checks each of them, so a blob of another FMU, another FMI version or another
+//! build is refused with the reason, never misread.
+//!
+//! In-memory states are handed to the importer as raw pointers. Every pointer this library gave
+//! out and has not freed is recorded ([`Registry`]), with its model; a pointer that is not
+//! recorded, or is recorded for another model, is refused before it is read.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+
+use crate::model::{FmuKind, SteeringFmu};
+
+/// The FMI version of an instance (its mode codes and its blobs differ).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0.
+    V2,
+    /// FMI 3.0.
+    V3,
+}
+
+impl FmiVersion {
+    fn code(self) -> u32 {
+        match self {
+            Self::V2 => 2,
+            Self::V3 => 3,
+        }
+    }
+
+    fn name(code: u32) -> String {
+        match code {
+            2 => "FMI 2.0".into(),
+            3 => "FMI 3.0".into(),
+            other => format!("FMI version code {other}"),
+        }
+    }
+}
+
+/// One saved state: the model, and the instance's mode (the FMI version's own code), interface
+/// (model exchange or co-simulation, the version's own code) and importer time [s].
+#[derive(Debug)]
+pub struct SavedState<K: FmuKind> {
+    /// The model: parameters, solver, simulator (time, state, held inputs).
+    pub fmu: SteeringFmu<K>,
+    /// The instance's mode, coded by the FMI layer that saved it.
+    pub mode: u32,
+    /// The instance's interface, coded by the FMI layer that saved it.
+    pub interface: u32,
+    /// The importer's time of the instance [s].
+    pub time: f64,
+    /// Which FMI layer saved it.
+    pub version: FmiVersion,
+}
+
+// By hand: a derive would ask `K: Clone` of the kind marker.
+impl<K: FmuKind> Clone for SavedState<K> {
+    fn clone(&self) -> Self {
+        Self {
+            fmu: self.fmu.clone(),
+            mode: self.mode,
+            interface: self.interface,
+            time: self.time,
+            version: self.version,
+        }
+    }
+}
+
+/// The first bytes of every serialized state.
+const MAGIC: &[u8; 20] = b"steerfeel FMU state\n";
+/// The serialized format's version.
+const FORMAT: u32 = 1;
+
+impl<K: FmuKind> SavedState<K> {
+    /// The serialized state (see the module documentation for the format).
+    pub fn serialize(&self) -> Vec<u8> {
+        let values = self.fmu.state_values();
+        let mut bytes = Vec::with_capacity(MAGIC.len() + 24 + K::TOKEN.len() + 8 * (values.len() + 1));
+        bytes.extend_from_slice(MAGIC);
+        for word in [FORMAT, self.version.code(), K::TOKEN.len() as u32] {
+            bytes.extend_from_slice(&word.to_le_bytes());
+        }
+        bytes.extend_from_slice(K::TOKEN.as_bytes());
+        for word in [self.interface, self.mode, values.len() as u32 + 1] {
+            bytes.extend_from_slice(&word.to_le_bytes());
+        }
+        for v in std::iter::once(self.time).chain(values) {
+            bytes.extend_from_slice(&v.to_le_bytes());
+        }
+        bytes
+    }
+
+    /// The state `bytes` hold, for an instance of FMI `version`; the error says what does not
+    /// match (not a steerfeel state, another format, another FMI version, another FMU or build,
+    /// a wrong length, a bad value).
+    pub fn deserialize(bytes: &[u8], version: FmiVersion) -> Result<Self, String> {
+        let mut reader = Reader { bytes, at: 0 };
+        if reader.take(MAGIC.len()) != Some(&MAGIC[..]) {
+            return Err("these bytes are not a serialized steerfeel FMU state".into());
+        }
+        let format = reader.word()?;
+        if format != FORMAT {
+            return Err(format!(
+                "a state of serialization format {format}, this FMU reads format {FORMAT}"
+            ));
+        }
+        let saved_version = reader.word()?;
+        if saved_version != version.code() {
+            return Err(format!(
+                "a state saved by the {} interface, this instance is {}",
+                FmiVersion::name(saved_version),
+                FmiVersion::name(version.code())
+            ));
+        }
+        let token_len = reader.word()? as usize;
+        let token = reader.take(token_len).ok_or("the state ends inside its token")?;
+        if token != K::TOKEN.as_bytes() {
+            return Err(format!(
+                "a state of the FMU `{}`, this FMU is `{}`",
+                String::from_utf8_lossy(token),
+                K::TOKEN
+            ));
+        }
+        let interface = reader.word()?;
+        let mode = reader.word()?;
+        let count = reader.word()? as usize;
+        let expected = SteeringFmu::<K>::state_value_count() + 1;
+        if count != expected {
+            return Err(format!("a state of {count} values, this FMU's has {expected}"));
+        }
+        let values: Vec<f64> = (0..count).map(|_| reader.float()).collect::<Result<_, _>>()?;
+        if reader.at != bytes.len() {
+            return Err(format!("{} bytes after the state's end", bytes.len() - reader.at));
+        }
+        let fmu = SteeringFmu::<K>::from_state_values(&values[1..]).map_err(|e| format!("the state's {e}"))?;
+        Ok(Self {
+            fmu,
+            mode,
+            interface,
+            time: values[0],
+            version,
+        })
+    }
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        let end = self.at.checked_add(n)?;
+        let slice = self.bytes.get(self.at..end)?;
+        self.at = end;
+        Some(slice)
+    }
+
+    fn word(&mut self) -> Result<u32, String> {
+        let b = self.take(4).ok_or("the state is cut short")?;
+        Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    }
+
+    fn float(&mut self) -> Result<f64, String> {
+        let b = self.take(8).ok_or("the state is cut short")?;
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        Ok(f64::from_le_bytes(a))
+    }
+}
+
+/// The in-memory states this library has handed out and not yet freed: address -> the
+/// instantiation token of their model (one map for the process: importers may hold states of
+/// several FMUs and instances at once).
+pub struct Registry;
+
+static LIVE: Mutex<BTreeMap<usize, &'static str>> = Mutex::new(BTreeMap::new());
+
+impl Registry {
+    /// A new in-memory state for the importer: boxed, recorded, its address returned.
+    pub fn hand_out<K: FmuKind>(state: SavedState<K>) -> *mut SavedState<K> {
+        let p = Box::into_raw(Box::new(state));
+        live().insert(p as usize, K::TOKEN);
+        p
+    }
+
+    /// The state behind `p` if this library handed it out for model `K` and has not freed it;
+    /// otherwise why not.
+    ///
+    /// # Safety
+    /// None beyond the importer's: the address is looked up before it is read.
+    pub fn get<'a, K: FmuKind>(p: *mut std::ffi::c_void) -> Result<&'a mut SavedState<K>, String> {
+        match live().get(&(p as usize)) {
+            // SAFETY: recorded by `hand_out` for this model's type and not yet freed.
+            Some(token) if *token == K::TOKEN => Ok(unsafe { &mut *p.cast::<SavedState<K>>() }),
+            Some(token) => Err(format!("the FMU state {p:?} is one of the FMU `{token}`, this FMU is `{}`", K::TOKEN)),
+            None => Err(format!(
+                "{p:?} is not an FMU state of this FMU (not made by fmiGetFMUState or fmiDeSerializeFMUState, or already freed)"
+            )),
+        }
+    }
+
+    /// Frees the state behind `p` (checked as by [`Registry::get`]).
+    pub fn free<K: FmuKind>(p: *mut std::ffi::c_void) -> Result<(), String> {
+        Self::get::<K>(p)?;
+        live().remove(&(p as usize));
+        // SAFETY: made by `Box::into_raw` in `hand_out` for `K`, removed from the record above.
+        drop(unsafe { Box::from_raw(p.cast::<SavedState<K>>()) });
+        Ok(())
+    }
+}
+
+fn live() -> std::sync::MutexGuard<'static, BTreeMap<usize, &'static str>> {
+    // A panic while the map was held leaves it consistent (insert and remove are single calls).
+    LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{EpsKind, HwaKind};
+
+    fn saved() -> SavedState<EpsKind> {
+        SavedState {
+            fmu: SteeringFmu::default(),
+            mode: 6,
+            interface: 1,
+            time: 0.25,
+            version: FmiVersion::V3,
+        }
+    }
+
+    #[test]
+    fn a_serialized_state_reads_back_to_the_same_values() {
+        let s = saved();
+        let back = SavedState::<EpsKind>::deserialize(&s.serialize(), FmiVersion::V3).unwrap();
+        assert_eq!(back.fmu.state_values(), s.fmu.state_values());
+        assert_eq!((back.mode, back.interface, back.time), (6, 1, 0.25));
+    }
+
+    #[test]
+    fn blobs_of_another_fmu_version_or_build_are_refused_with_the_reason() {
+        let bytes = saved().serialize();
+        let e = SavedState::<HwaKind>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
+        assert!(e.contains("steerfeel-eps") && e.contains("steerfeel-hwa"), "{e}");
+        let e = SavedState::<EpsKind>::deserialize(&bytes, FmiVersion::V2).unwrap_err();
+        assert!(e.contains("FMI 3.0") && e.contains("FMI 2.0"), "{e}");
+        let e = SavedState::<EpsKind>::deserialize(&bytes[..bytes.len() - 3], FmiVersion::V3).unwrap_err();
+        assert!(e.contains("cut short"), "{e}");
+        let e = SavedState::<EpsKind>::deserialize(b"not a state at all, no", FmiVersion::V3).unwrap_err();
+        assert!(e.contains("not a serialized steerfeel FMU state"), "{e}");
+        // A parameter out of its schema range inside the blob: refused by name.
+        let mut s = saved();
+        let mut values = s.fmu.state_values();
+        let last = values.len() - 1;
+        values[last] = -1.0;
+        s.fmu = SteeringFmu::default();
+        let mut bytes = s.serialize();
+        let at = bytes.len() - 8;
+        bytes[at..].copy_from_slice(&values[last].to_le_bytes());
+        let e = SavedState::<EpsKind>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
+        assert!(e.contains("expected"), "{e}");
+    }
+
+    #[test]
+    fn only_recorded_states_of_the_same_model_are_read() {
+        let p = Registry::hand_out(saved());
+        assert!(Registry::get::<EpsKind>(p.cast()).is_ok());
+        assert!(Registry::get::<HwaKind>(p.cast())
+            .unwrap_err()
+            .contains("steerfeel-eps"));
+        let mut other = 0u64;
+        let foreign: *mut std::ffi::c_void = (&mut other as *mut u64).cast();
+        assert!(Registry::get::<EpsKind>(foreign).is_err());
+        Registry::free::<EpsKind>(p.cast()).unwrap();
+        assert!(
+            Registry::get::<EpsKind>(p.cast()).is_err(),
+            "a freed state is no longer one"
+        );
+    }
+}
