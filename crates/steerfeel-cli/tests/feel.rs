@@ -323,6 +323,56 @@ fn a_latency_that_destabilises_the_loop_is_reported_with_exit_0() {
     assert!(text.contains("10 ms: unstable from t = "), "{text}");
 }
 
+/// `--map` on a small grid: one cell per latency x frame loss x speed in the JSON, the CSV and
+/// the figure, each stable for the default strategy (the predictor) with its largest
+/// difference, and the table's map rows.
+#[test]
+fn the_stability_map_is_written_as_json_csv_figure_and_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("map");
+    let args = [
+        "feel",
+        "--manoeuvre",
+        "weave",
+        "--map",
+        "--latency",
+        "0,20",
+        "--map-loss",
+        "0.2",
+        "--map-speed",
+        "60",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = steerfeel(&args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8(o.stdout).unwrap();
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("60 km/h"))
+        .unwrap_or_else(|| panic!("no map row: {text}"));
+    assert!(row.contains("20 %") && !row.contains("UNSTABLE"), "{row}");
+    let v: Value = serde_json::from_str(&read(&out.join("feel.json"))).unwrap();
+    let cells = v["stability_map"]["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 2);
+    for (c, latency) in cells.iter().zip([0.0, 0.02]) {
+        assert_eq!(c["latency"].as_f64().unwrap(), latency);
+        assert_eq!(c["frame_loss"], 0.2);
+        assert!((c["speed"].as_f64().unwrap() - 60.0 / 3.6).abs() < 1e-12);
+        assert_eq!(c["stable"], true);
+        assert!(c["largest_difference_pct"].as_f64().unwrap().abs() < 10.0, "{c}");
+    }
+    let csv = read(&out.join("stability_map.csv"));
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("speed_kmh,latency_ms,frame_loss,stable,largest_difference_figure,largest_difference_pct")
+    );
+    assert!(lines.next().unwrap().starts_with("60,0,0.2,true,"), "{csv}");
+    assert!(lines.next().unwrap().starts_with("60,20,0.2,true,"), "{csv}");
+    assert!(out.join("stability_map.svg").exists() && out.join("stability_map.png").exists());
+}
+
 /// One latency sets the run's: the SBW car's latency is reported in seconds.
 #[test]
 fn one_latency_is_the_runs_latency() {
@@ -382,10 +432,22 @@ fn bad_inputs_exit_2_naming_what_was_wrong() {
     .unwrap();
     let out = dir.path().join("out");
     let out = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 12] = [
         (
             &["--manoeuvre", "parking", "--stability"],
             "--stability: the parking has no weave centre to linearise about",
+        ),
+        (
+            &["--manoeuvre", "parking", "--map"],
+            "--map: it compares the weave's figures, the parking has others",
+        ),
+        (
+            &["--manoeuvre", "weave", "--map", "--map-loss", "0,1"],
+            "--map: invalid setting `map frame loss` = 1: expected a probability in [0, 1)",
+        ),
+        (
+            &["--manoeuvre", "weave", "--map", "--map-speed", "100,60"],
+            "--map: invalid setting `map speed` = 16.67 m/s (60 km/h): expected increasing values, each once",
         ),
         (
             &["--manoeuvre", "weave", "--car", source.to_str().unwrap()],

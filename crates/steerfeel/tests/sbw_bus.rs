@@ -5,8 +5,8 @@
 //! where its computed delay margin (the loop linearised about the weave's centre) says.
 
 use steerfeel::feel::{
-    delay_margin, latency_sweep, run_feel, run_sbw_car, Differences, FeelConfig, LoopOutcome, Manoeuvre, ManoeuvrePlan,
-    SbwOptions,
+    delay_margin, latency_sweep, run_feel, run_sbw_car, stability_map, Differences, FeelConfig, LoopOutcome, Manoeuvre,
+    ManoeuvrePlan, MapGrid, SbwOptions,
 };
 use steerfeel::{embedded_car_params, CarParams, HwaStrategy, Parameters, SolverConfig};
 
@@ -190,4 +190,45 @@ fn the_predictor_has_no_computed_delay_margin_up_to_100_ms() {
     for (latency, radius) in computed.spectral_radius {
         assert!(radius < 1.0, "{latency} s: {radius}");
     }
+}
+
+/// The stability map of the predictor over latency x frame loss x speed (the corners of the
+/// issue's space: 0, 20 and 100 ms; no loss and 20 %; 30 and 150 km/h): every cell stable, and
+/// up to 20 ms the largest figure difference within 10 % (measured at most 0.83 %, at 150 km/h;
+/// 5.0 % at 100 ms).
+#[test]
+fn the_predictors_stability_map_is_stable_in_every_cell() {
+    let grid = MapGrid {
+        latencies: vec![0.0, 0.02, 0.1],
+        frame_losses: vec![0.0, 0.2],
+        speeds: vec![30.0 / 3.6, 150.0 / 3.6],
+    };
+    let map = stability_map(
+        &Parameters::embedded(),
+        &embedded_car_params(),
+        &FeelConfig::default(),
+        &grid,
+    )
+    .unwrap();
+    assert_eq!(map.cells.len(), grid.cells());
+    for c in &map.cells {
+        assert!(c.stable, "{c:?}");
+        let d = c.largest_difference_pct.unwrap().abs();
+        if c.latency <= 0.02 {
+            assert!(d <= 10.0, "{c:?}");
+        }
+    }
+    // A grid the car cannot run is refused before any run, naming the value.
+    let bad = MapGrid {
+        frame_losses: vec![0.0, 1.0],
+        ..grid.clone()
+    };
+    let e = stability_map(
+        &Parameters::embedded(),
+        &embedded_car_params(),
+        &FeelConfig::default(),
+        &bad,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("map frame loss"), "{e}");
 }

@@ -1,9 +1,12 @@
 //! The files of `steerfeel feel --out DIR` besides the figures: `feel.json` (what `--json`
 //! prints), `eps.csv` and `sbw.csv` (each car's histories, one row per 1 ms sample, every column
-//! named with its SI unit) and, with a sweep, `latency_sweep.csv` (one row per latency).
+//! named with its SI unit), with a sweep `latency_sweep.csv` (one row per latency) and with a map
+//! `stability_map.csv` (one row per cell).
 
 use anyhow::Result;
-use steerfeel::feel::{comparison_rows, largest_difference, report_json, CarHistory, RackTracking, SbwComparison};
+use steerfeel::feel::{
+    comparison_rows, largest_difference, report_json, CarHistory, RackTracking, SbwComparison, StabilityMap,
+};
 
 use super::FeelOutcome;
 use crate::output::Csv;
@@ -16,6 +19,8 @@ pub const EPS_CSV: &str = "eps.csv";
 pub const SBW_CSV: &str = "sbw.csv";
 /// The latency sweep.
 pub const SWEEP_CSV: &str = "latency_sweep.csv";
+/// The stability map.
+pub const MAP_CSV: &str = "stability_map.csv";
 
 /// The report as JSON: the library's [`steerfeel::feel::FeelReport`] (`manoeuvre`, `strategy`,
 /// `speed`, `window`, `eps`, and the SBW car's `latency`, `stability`, `sbw`, `difference_pct`,
@@ -32,6 +37,9 @@ pub fn json_text(o: &FeelOutcome) -> Result<String> {
         .ok_or_else(|| anyhow::anyhow!("the feel report is not a JSON object"))?;
     if let Some(stability) = &o.stability {
         object.insert("stability_analysis".into(), serde_json::to_value(stability)?);
+    }
+    if let Some(map) = &o.map {
+        object.insert("stability_map".into(), serde_json::to_value(map)?);
     }
     object.insert("parameter_file".into(), o.params_source.clone().into());
     object.insert("car_file".into(), o.car_source.clone().into());
@@ -119,7 +127,36 @@ pub fn sweep_csv(o: &FeelOutcome, sweep: &[SbwComparison]) -> Result<Vec<u8>> {
     csv.into_bytes()
 }
 
-/// `feel.json`, `eps.csv`, `sbw.csv` and, with a sweep, `latency_sweep.csv`, by file name.
+/// The map: one row per cell, speed in km/h and latency in ms as a map is read, with the
+/// stability and the largest difference and its figure (empty where the loop lost stability).
+pub fn map_csv(map: &StabilityMap) -> Result<Vec<u8>> {
+    let mut csv = Csv::new(&[
+        "speed_kmh",
+        "latency_ms",
+        "frame_loss",
+        "stable",
+        "largest_difference_figure",
+        "largest_difference_pct",
+    ])?;
+    let text = |x: Option<f64>| x.map_or(String::new(), steerfeel::number_text);
+    // The speed as it was asked for: km/h to 1e-9 (the m/s of the library times 3.6 ends in
+    // round-off such as 60.00000000000001).
+    let kmh = |v: f64| (v * 3.6 * 1e9).round() / 1e9;
+    for c in &map.cells {
+        csv.record(vec![
+            steerfeel::number_text(kmh(c.speed)),
+            steerfeel::number_text(c.latency * 1e3),
+            steerfeel::number_text(c.frame_loss),
+            c.stable.to_string(),
+            c.largest_difference_figure.unwrap_or_default().to_string(),
+            text(c.largest_difference_pct),
+        ])?;
+    }
+    csv.into_bytes()
+}
+
+/// `feel.json`, `eps.csv`, `sbw.csv` and, with a sweep, `latency_sweep.csv`, with a map
+/// `stability_map.csv`, by file name.
 pub fn contents(o: &FeelOutcome, json: &str) -> Result<Vec<(String, Vec<u8>)>> {
     let mut files = vec![
         (JSON.to_string(), format!("{json}\n").into_bytes()),
@@ -128,6 +165,9 @@ pub fn contents(o: &FeelOutcome, json: &str) -> Result<Vec<(String, Vec<u8>)>> {
     ];
     if let Some(sweep) = &o.sweep {
         files.push((SWEEP_CSV.to_string(), sweep_csv(o, sweep)?));
+    }
+    if let Some(map) = &o.map {
+        files.push((MAP_CSV.to_string(), map_csv(map)?));
     }
     Ok(files)
 }

@@ -12,8 +12,8 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use steerfeel::feel::{
-    latency_periods, latency_sweep, run_feel, stability_analysis, FeelConfig, FeelReport, Manoeuvre, ManoeuvrePlan,
-    SbwComparison, StrategyStability,
+    latency_periods, latency_sweep, run_feel, stability_analysis, stability_map, FeelConfig, FeelReport, Manoeuvre,
+    ManoeuvrePlan, MapGrid, SbwComparison, StabilityMap, StrategyStability,
 };
 use steerfeel::{CarParams, HwaStrategy, Num, Sampling};
 
@@ -100,6 +100,30 @@ pub struct FeelArgs {
     /// latency or none: 0 to 100 ms). The weave only.
     #[arg(long)]
     pub stability: bool,
+    /// Also map the weave's stability and largest figure difference over bus latency x frame
+    /// loss x vehicle speed: the latencies of --latency (several; default 0,2,5,10,20,50,100 ms),
+    /// the frame losses of --map-loss and the speeds of --map-speed, one SBW run per cell (the
+    /// EPS car's target sized at each speed). The weave only.
+    #[arg(long)]
+    pub map: bool,
+    /// The map's frame-loss probabilities, each in [0, 1), increasing.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "P[,P...]",
+        default_value = "0,0.1,0.2",
+        allow_negative_numbers = true
+    )]
+    pub map_loss: Vec<f64>,
+    /// The map's vehicle speeds [km/h], each > 0, increasing.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "KMH[,KMH...]",
+        default_value = "30,60,100,150",
+        allow_negative_numbers = true
+    )]
+    pub map_speed: Vec<f64>,
 }
 
 /// What `--latency` asks for.
@@ -145,6 +169,8 @@ pub struct FeelOutcome {
     pub sweep: Option<Vec<SbwComparison>>,
     /// The stability analysis, with `--stability`.
     pub stability: Option<Vec<StrategyStability>>,
+    /// The stability map, with `--map`.
+    pub map: Option<StabilityMap>,
     /// Where the parameters came from.
     pub params_source: String,
     /// Where the car came from.
@@ -162,7 +188,17 @@ fn own_files() -> OwnFiles {
             }
         }
     }
-    OwnFiles::new(&[files::JSON, files::EPS_CSV, files::SBW_CSV, files::SWEEP_CSV], &stems)
+    stems.push(figures::feel::STABILITY_MAP);
+    OwnFiles::new(
+        &[
+            files::JSON,
+            files::EPS_CSV,
+            files::SBW_CSV,
+            files::SWEEP_CSV,
+            files::MAP_CSV,
+        ],
+        &stems,
+    )
 }
 
 /// Runs `steerfeel feel`.
@@ -186,6 +222,28 @@ pub fn run(args: &FeelArgs) -> Result<()> {
         ))
         .into());
     }
+    if args.map && config.manoeuvre != Manoeuvre::Weave {
+        return Err(BadInput(format!(
+            "--map: it compares the weave's figures, the {} has others: expected --manoeuvre weave",
+            config.manoeuvre
+        ))
+        .into());
+    }
+    let map_grid = if args.map {
+        let standard = MapGrid::standard();
+        let grid = MapGrid {
+            latencies: match &request {
+                LatencyRequest::Sweep(latencies) => latencies.clone(),
+                _ => standard.latencies,
+            },
+            frame_losses: args.map_loss.clone(),
+            speeds: args.map_speed.iter().map(|kmh| kmh / 3.6).collect(),
+        };
+        grid.validate(&car).map_err(|e| BadInput(format!("--map: {e}")))?;
+        Some(grid)
+    } else {
+        None
+    };
     let plan = ManoeuvrePlan::at_speed(config.manoeuvre, params.eps(), &car, config.speed)?;
     args.limits.check(
         &config.solver,
@@ -220,10 +278,15 @@ pub fn run(args: &FeelArgs) -> Result<()> {
     } else {
         None
     };
+    let map = match &map_grid {
+        Some(grid) => Some(stability_map(&params, &car, &config, grid).hint_divergence(&config.solver)?),
+        None => None,
+    };
     let outcome = FeelOutcome {
         report,
         sweep,
         stability,
+        map,
         params_source: args.params.source(),
         car_source: args.car.source(),
     };
@@ -234,6 +297,9 @@ pub fn run(args: &FeelArgs) -> Result<()> {
         }
         for fig in figures::feel::feel_figures(&outcome.report, outcome.sweep.as_deref()) {
             plot::stage_figure(&fig, dir, &mut tx)?;
+        }
+        if let Some(map) = &outcome.map {
+            plot::stage_figure(&figures::feel::map_figure(map), dir, &mut tx)?;
         }
     }
     tx.commit()?;

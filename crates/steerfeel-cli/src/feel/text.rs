@@ -1,13 +1,13 @@
 //! The table `steerfeel feel` prints: the run's settings, per figure the EPS car's and the SBW
 //! car's value (SI units) and their difference, the same figures in the field's units with the
 //! published passenger-car values beside them, the RWA's tracking, the loop's stability, and
-//! with a sweep one row per latency.
+//! with a sweep one row per latency, with a map one row per speed and frame loss.
 
 use std::fmt::Write as _;
 
 use steerfeel::feel::{
     comparison_rows, largest_difference, published_value, FigureRow, Manoeuvre, Published, RackTracking, SbwComparison,
-    Stability, StrategyStability, MARKED_DIFFERENCE_PCT,
+    Stability, StabilityMap, StrategyStability, MARKED_DIFFERENCE_PCT,
 };
 use steerfeel::Num;
 
@@ -169,6 +169,46 @@ fn sweep_table(out: &mut String, o: &FeelOutcome, sweep: &[SbwComparison]) {
     }
 }
 
+/// The map: per speed and frame loss one line, the largest |difference| at each latency
+/// (`UNSTABLE` where the loop lost stability), marked `*` above the marking threshold.
+fn map_table(out: &mut String, map: &StabilityMap) {
+    let mut latencies: Vec<f64> = Vec::new();
+    for c in &map.cells {
+        if !latencies.contains(&c.latency) {
+            latencies.push(c.latency);
+        }
+    }
+    let _ = write!(
+        out,
+        "\nStability map ({}, HWA {}; the largest |difference| from the EPS car at the same speed, * above {} %):\n{:>9} {:>6}",
+        map.manoeuvre, map.strategy, Num(MARKED_DIFFERENCE_PCT), "speed", "loss"
+    );
+    for l in &latencies {
+        let _ = write!(out, " {:>9}", format!("{} ms", Num(l * 1e3)));
+    }
+    out.push('\n');
+    for row in map.cells.chunks(latencies.len().max(1)) {
+        let _ = write!(
+            out,
+            "{:>9} {:>6}",
+            format!("{} km/h", Num(row[0].speed * 3.6)),
+            format!("{} %", Num(row[0].frame_loss * 100.0))
+        );
+        for c in row {
+            let cell = match (c.stable, c.largest_difference_pct) {
+                (false, _) => "UNSTABLE".to_string(),
+                (true, Some(d)) => {
+                    let mark = if d.abs() > MARKED_DIFFERENCE_PCT { "*" } else { "" };
+                    format!("{}{mark}", sig(d.abs()))
+                }
+                (true, None) => "-".to_string(),
+            };
+            let _ = write!(out, " {cell:>9}");
+        }
+        out.push('\n');
+    }
+}
+
 /// Per strategy: the computed delay margin and its mode beside the simulated sweep's first
 /// unstable latency.
 fn stability_table(out: &mut String, rows: &[StrategyStability]) {
@@ -241,6 +281,9 @@ pub fn report_text(o: &FeelOutcome) -> String {
     }
     if let Some(stability) = &o.stability {
         stability_table(&mut out, stability);
+    }
+    if let Some(map) = &o.map {
+        map_table(&mut out, map);
     }
     if r.manoeuvre == Manoeuvre::Parking.name() {
         let _ = writeln!(

@@ -3,7 +3,9 @@
 //! histories of both cars, and with a sweep the |difference| of the main figures against the
 //! bus latency, the latencies where the loop lost stability marked.
 
-use steerfeel::feel::{comparison_rows, CarHistory, FeelReport, Manoeuvre, SbwComparison, MARKED_DIFFERENCE_PCT};
+use steerfeel::feel::{
+    comparison_rows, CarHistory, FeelReport, Manoeuvre, SbwComparison, StabilityMap, MARKED_DIFFERENCE_PCT,
+};
 
 use super::{Figure, Panel, Role, Series, XAxis};
 
@@ -15,6 +17,8 @@ pub const TORQUE_LATERAL_ACCELERATION: &str = "torque_lateral_acceleration";
 pub const TIME_HISTORIES: &str = "time_histories";
 /// The latency sweep.
 pub const LATENCY_SWEEP: &str = "latency_sweep";
+/// The stability map.
+pub const STABILITY_MAP: &str = "stability_map";
 
 /// Most points drawn of a series: a history longer than this is drawn every n-th sample (at
 /// 1 kHz over 20 s, every 5th: 200 Hz, forty points per period of the 7.4 Hz column mode).
@@ -255,6 +259,90 @@ fn sweep_figure(r: &FeelReport, sweep: &[SbwComparison]) -> Figure {
             series,
             y_from_zero: true,
         }],
+    }
+}
+
+/// The just-noticeable difference of steering force [%]: the second line of the map.
+const NOTICEABLE_DIFFERENCE_PCT: f64 = 15.0;
+
+/// The stability map: one panel per speed, in each the largest |difference| against the bus
+/// latency, one line per frame loss (broken where the loop lost stability), the 10 % and 15 %
+/// lines, and the unstable cells marked at 0.
+pub fn map_figure(map: &StabilityMap) -> Figure {
+    let mut speeds: Vec<f64> = Vec::new();
+    let mut losses: Vec<f64> = Vec::new();
+    for c in &map.cells {
+        if !speeds.contains(&c.speed) {
+            speeds.push(c.speed);
+        }
+        if !losses.contains(&c.frame_loss) {
+            losses.push(c.frame_loss);
+        }
+    }
+    let latencies_ms: Vec<f64> = map
+        .cells
+        .iter()
+        .filter(|c| c.speed == speeds[0] && c.frame_loss == losses[0])
+        .map(|c| c.latency * 1e3)
+        .collect();
+    let (first, last) = (
+        latencies_ms.first().copied().unwrap_or(0.0),
+        latencies_ms.last().copied().unwrap_or(1.0),
+    );
+    let panels = speeds
+        .iter()
+        .map(|&speed| {
+            let at_speed: Vec<_> = map.cells.iter().filter(|c| c.speed == speed).collect();
+            let mut series: Vec<Series> = losses
+                .iter()
+                .enumerate()
+                .map(|(i, &loss)| {
+                    let cells: Vec<_> = at_speed.iter().filter(|c| c.frame_loss == loss).collect();
+                    Series {
+                        label: format!("frame loss {} %", steerfeel::Num(loss * 100.0)),
+                        role: Role::Curve(i),
+                        x: cells.iter().map(|c| c.latency * 1e3).collect(),
+                        y: cells
+                            .iter()
+                            .map(|c| c.largest_difference_pct.filter(|_| c.stable).map_or(f64::NAN, f64::abs))
+                            .collect(),
+                    }
+                })
+                .collect();
+            for (limit, role) in [
+                (MARKED_DIFFERENCE_PCT, Role::Best),
+                (NOTICEABLE_DIFFERENCE_PCT, Role::Reference),
+            ] {
+                series.push(Series {
+                    label: format!("{} %", steerfeel::Num(limit)),
+                    role,
+                    x: vec![first, last],
+                    y: vec![limit; 2],
+                });
+            }
+            let unstable: Vec<f64> = at_speed.iter().filter(|c| !c.stable).map(|c| c.latency * 1e3).collect();
+            if !unstable.is_empty() {
+                series.push(Series {
+                    label: "loop unstable (no figures)".into(),
+                    role: Role::Unstable,
+                    y: vec![0.0; unstable.len()],
+                    x: unstable,
+                });
+            }
+            Panel {
+                y_label: format!("{} km/h: |difference| [%]", steerfeel::Num(speed * 3.6)),
+                series,
+                y_from_zero: true,
+            }
+        })
+        .collect();
+    Figure {
+        stem: STABILITY_MAP.into(),
+        title: format!("SBW stability map ({}, HWA {})", map.manoeuvre, map.strategy),
+        caption: "Per vehicle speed (one panel each), the largest |100 (SBW - EPS) / EPS| of the weave's figures against the bus latency [ms], one line per frame loss; 10 % and 15 % (about the just-noticeable difference of steering force) drawn; the cells where the SBW loop lost stability marked at 0.".into(),
+        x_label: "bus latency [ms]".into(),
+        x_axis: XAxis::Linear,
+        panels,
     }
 }
 

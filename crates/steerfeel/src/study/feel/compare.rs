@@ -211,7 +211,7 @@ pub struct FeelReport {
     pub plan: ManoeuvrePlan,
 }
 
-fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
+pub(super) fn figures(plan: &ManoeuvrePlan, h: &CarHistory) -> Result<Figures> {
     let window = AnalysisWindow {
         start: plan.window.0,
         end: plan.window.1,
@@ -334,7 +334,7 @@ fn differences(eps: &Figures, sbw: &Figures) -> Option<Differences> {
 
 /// Runs the SBW car of `car` (its bus latency as given) and compares it with the EPS car's
 /// figures.
-fn compare_sbw(
+pub(super) fn compare_sbw(
     params: &Parameters,
     car: &CarParams,
     plan: &ManoeuvrePlan,

@@ -5,6 +5,7 @@
 
 mod compare;
 mod manoeuvre;
+mod map;
 mod metrics;
 mod report_json;
 mod run;
@@ -16,6 +17,7 @@ pub use compare::{
     ReleaseDifferences, ReleaseFigures, SbwComparison, Stability, SweepDifferences, SweepFigures,
 };
 pub use manoeuvre::{AngleTarget, Manoeuvre, ManoeuvrePlan, ON_CENTRE_SPEED};
+pub use map::{stability_map, MapCell, MapGrid, StabilityMap};
 pub use metrics::{
     content_above, difference_pct, tracking, weave_figures, AnalysisWindow, FigureDifferences, Tracking, WeaveFigures,
     WeaveSeries, ACCELERATION_BAND, ANGLE_BAND_FRACTION, LEVEL_01G, STANDARD_GRAVITY,
