@@ -193,6 +193,16 @@ const SWEPT_WEAVE_FIGURES: [&str; 8] = [
     "peak_steering_wheel_torque",
 ];
 
+/// Markers at 0 for the latencies [ms] where the loop lost stability (none when it never did).
+fn unstable_markers(latencies_ms: Vec<f64>) -> Option<Series> {
+    (!latencies_ms.is_empty()).then(|| Series {
+        label: "loop unstable (no figures)".into(),
+        role: Role::Unstable,
+        y: vec![0.0; latencies_ms.len()],
+        x: latencies_ms,
+    })
+}
+
 /// |difference| of the main figures against latency (each line broken where a latency gave no
 /// figure), a line at 10 %, and the unstable latencies marked on the axis.
 fn sweep_figure(r: &FeelReport, sweep: &[SbwComparison]) -> Figure {
@@ -237,14 +247,7 @@ fn sweep_figure(r: &FeelReport, sweep: &[SbwComparison]) -> Figure {
         .filter(|(c, _)| !c.stability.stable)
         .map(|(_, &ms)| ms)
         .collect();
-    if !unstable.is_empty() {
-        series.push(Series {
-            label: "loop unstable (no figures)".into(),
-            role: Role::Unstable,
-            y: vec![0.0; unstable.len()],
-            x: unstable,
-        });
-    }
+    series.extend(unstable_markers(unstable));
     Figure {
         stem: LATENCY_SWEEP.into(),
         title: format!(
@@ -321,14 +324,7 @@ pub fn map_figure(map: &StabilityMap) -> Figure {
                 });
             }
             let unstable: Vec<f64> = at_speed.iter().filter(|c| !c.stable).map(|c| c.latency * 1e3).collect();
-            if !unstable.is_empty() {
-                series.push(Series {
-                    label: "loop unstable (no figures)".into(),
-                    role: Role::Unstable,
-                    y: vec![0.0; unstable.len()],
-                    x: unstable,
-                });
-            }
+            series.extend(unstable_markers(unstable));
             Panel {
                 y_label: format!("{} km/h: |difference| [%]", steerfeel::Num(speed * 3.6)),
                 series,
