@@ -1,5 +1,6 @@
-//! steerfeel-fmu: steerfeel's EPS, HWA and RWA steering models as FMI 3.0 FMUs, each for
-//! co-simulation and model exchange, built with fmi-export and cargo-fmi.
+//! steerfeel-fmu: steerfeel's EPS, HWA and RWA steering models as FMI 3.0 and FMI 2.0 FMUs, each
+//! for co-simulation and model exchange, built with fmi-export and cargo-fmi (3.0) and this
+//! crate's own FMI 2.0 layer over the same model ([`fmi2`]).
 //!
 //! * [`model`] — the FMU model over steerfeel-core: co-simulation `doStep` is steerfeel's own
 //!   solver on the object-safe [`steerfeel_core::AnySimulator`]; model exchange gives the model's
@@ -14,9 +15,12 @@
 //!   capabilities).
 //! * [`export`] and [`export_fmi3!`] — the C API, without a path on which a panic can reach the
 //!   importer.
+//! * [`fmi2`] and [`export_fmi2!`] — the FMI 2.0 C API and modelDescription.xml of the same
+//!   model and variables (fmi-export has no FMI 2.0 export).
 //!
-//! The three crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` each; the
-//! `steerfeel-fmu` command (`bundle/`) packs one into an `.fmu`:
+//! The three crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` and one
+//! `export_fmi2!` each (one library serves both versions); the `steerfeel-fmu` command
+//! (`bundle/`) packs one into an `.fmu` (`--fmi-version 2` for FMI 2.0):
 //!
 //! ```text
 //! cd crates/steerfeel-fmu && cargo run --release -p steerfeel-fmu-bundle -- --system eps --out eps.fmu
@@ -24,6 +28,7 @@
 
 pub mod description;
 pub mod export;
+pub mod fmi2;
 pub mod log;
 pub mod model;
 pub mod params;
