@@ -1,4 +1,5 @@
-//! `steerfeel-fmu --system eps|hwa|rwa --out FILE.fmu`: builds the FMU of one steering model.
+//! `steerfeel-fmu --system eps|hwa|rwa [--fmi-version 3|2] --out FILE.fmu`: builds the FMU of one
+//! steering model, FMI 3.0 (the default) or FMI 2.0.
 //!
 //! cargo-fmi's `bundle` (run in-process, release profile) builds the model's shared library
 //! (`fmus/<system>`) and packs it with the modelDescription.xml it derives from the library's
@@ -7,6 +8,12 @@
 //! `steerfeel_fmu::description::complete`), drops the generation date, and writes the FMU with
 //! fixed zip timestamps, so the same sources and toolchain give the same file. Written to a
 //! temporary file beside `--out`, then renamed. Exit codes: 0 done, 1 failed, 2 bad usage.
+//!
+//! `--fmi-version 2`: the same build, then an FMI 2.0 FMU of the same shared library (it exports
+//! the `fmi2*` functions beside the `fmi3*` ones): `binaries/linux64/<modelIdentifier>.so` (FMI
+//! 2.0's platform folder names) and the FMI 2.0 modelDescription.xml that
+//! `steerfeel_fmu::fmi2::description` generates from the same variable table, with the 3.0
+//! description's DefaultExperiment (the `fmus/` crate's `package.metadata.fmu`).
 
 use std::fs::File;
 use std::io::{Read, Write};
@@ -42,13 +49,27 @@ impl System {
     }
 }
 
-/// Builds the FMI 3.0 FMU (co-simulation and model exchange) of one steerfeel model.
+/// The FMI versions an FMU can be built for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum FmiVersion {
+    /// FMI 3.0.
+    #[value(name = "3")]
+    V3,
+    /// FMI 2.0.
+    #[value(name = "2")]
+    V2,
+}
+
+/// Builds the FMI 3.0 or FMI 2.0 FMU (co-simulation and model exchange) of one steerfeel model.
 #[derive(Debug, Parser)]
 #[command(name = "steerfeel-fmu", version)]
 struct Args {
     /// Which model.
     #[arg(long, value_enum)]
     system: System,
+    /// The FMI version of the FMU.
+    #[arg(long, value_enum, default_value = "3")]
+    fmi_version: FmiVersion,
     /// The FMU file to write (e.g. eps.fmu).
     #[arg(long, value_name = "FILE.fmu")]
     out: PathBuf,
@@ -89,14 +110,86 @@ fn run(args: &Args) -> Result<()> {
         .join(format!("steerfeel_{}.fmu", kind.name()));
     cargo_fmi::entrypoint_from(["cargo-fmi", "bundle", "--package", package.as_str(), "--release"])
         .with_context(|| format!("cargo fmi bundle --package {package} --release"))?;
-    let fmu = rewrite(&built, Layout::of(kind)).with_context(|| format!("{}: completing the FMU", built.display()))?;
+    let (fmu, version) = match args.fmi_version {
+        FmiVersion::V3 => (
+            rewrite(&built, Layout::of(kind)).with_context(|| format!("{}: completing the FMU", built.display()))?,
+            "3.0",
+        ),
+        FmiVersion::V2 => (
+            fmi2_fmu(&built, kind).with_context(|| format!("{}: the FMI 2.0 FMU of its library", built.display()))?,
+            "2.0",
+        ),
+    };
     write_whole(&out, &fmu)?;
     println!(
-        "{}: {} FMU (FMI 3.0, co-simulation and model exchange)",
+        "{}: {} FMU (FMI {version}, co-simulation and model exchange)",
         args.out.display(),
         kind.title()
     );
     Ok(())
+}
+
+/// FMI 2.0's platform folder (`binaries/<folder>/`) of an FMI 3.0 one (`<arch>-<os>`).
+fn fmi2_platform(fmi3_folder: &str) -> Result<&'static str> {
+    Ok(match fmi3_folder {
+        "x86_64-linux" => "linux64",
+        "x86-linux" => "linux32",
+        "x86_64-windows" => "win64",
+        "x86-windows" => "win32",
+        "x86_64-darwin" | "aarch64-darwin" => "darwin64",
+        other => bail!("binaries/{other}/: FMI 2.0 has no platform folder for it (linux64, linux32, win64, win32, darwin64)"),
+    })
+}
+
+/// The FMI 2.0 FMU of the shared library in the FMI 3.0 FMU at `path`: that library under FMI
+/// 2.0's platform folder, and the FMI 2.0 modelDescription.xml of `kind` with the 3.0 one's
+/// DefaultExperiment; fixed zip timestamps, as for 3.0.
+fn fmi2_fmu(path: &Path, kind: SystemKind) -> Result<Vec<u8>> {
+    use steerfeel_fmu::fmi2::description::{DefaultExperiment, Description2};
+    let mut archive = ZipArchive::new(File::open(path)?)?;
+    let mut description = Description2::of(kind);
+    let mut binaries = Vec::new();
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i)?;
+        let name = entry.name().to_string();
+        if entry.is_dir() {
+            continue;
+        }
+        let mut bytes = Vec::new();
+        entry.read_to_end(&mut bytes)?;
+        if name == "modelDescription.xml" {
+            let xml = std::str::from_utf8(&bytes).context("modelDescription.xml is not UTF-8")?;
+            let fmi3: Fmi3ModelDescription = fmi::schema::deserialize(xml).context("reading modelDescription.xml")?;
+            description.default_experiment = fmi3.default_experiment.map(|e| DefaultExperiment {
+                start_time: e.start_time,
+                stop_time: e.stop_time,
+                tolerance: e.tolerance,
+                step_size: e.step_size,
+            });
+        } else if let Some(rest) = name.strip_prefix("binaries/") {
+            let Some((folder, file)) = rest.split_once('/') else {
+                continue;
+            };
+            if file.starts_with(description.model_identifier) {
+                binaries.push((format!("binaries/{}/{file}", fmi2_platform(folder)?), bytes));
+            }
+        }
+    }
+    if binaries.is_empty() {
+        bail!("no shared library {}.* under binaries/", description.model_identifier);
+    }
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default());
+    let mut out = ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    out.set_comment(concat!("steerfeel-fmu ", env!("CARGO_PKG_VERSION"), " (FMI 2.0)"))?;
+    out.start_file("modelDescription.xml", options.unix_permissions(0o644))?;
+    out.write_all(description.to_xml().as_bytes())?;
+    for (name, bytes) in binaries {
+        out.start_file(name, options.unix_permissions(0o755))?;
+        out.write_all(&bytes)?;
+    }
+    Ok(out.finish()?.into_inner())
 }
 
 /// The FMU at `path` with its modelDescription.xml completed, every entry stored with the same

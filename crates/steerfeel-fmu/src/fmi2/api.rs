@@ -514,10 +514,15 @@ pub unsafe fn get_status<K: FmuKind>(
                     Ok(Fmi3Res::OK)
                 }
                 _ => {
-                    inst.log_error(format_args!(
-                        "{function}({}): not available (the FMU answers fmi2GetRealStatus(fmi2LastSuccessfulTime) and fmi2GetBooleanStatus(fmi2Terminated); its steps never run asynchronously)",
-                        status_kind_name(kind)
-                    ));
+                    fmi_export::fmi3::Context::log(
+                        &inst.context,
+                        Fmi3Error::Discard.into(),
+                        LogCategory::StatusError,
+                        format_args!(
+                            "{function}({}): not available (the FMU answers fmi2GetRealStatus(fmi2LastSuccessfulTime) and fmi2GetBooleanStatus(fmi2Terminated); its steps never run asynchronously)",
+                            status_kind_name(kind)
+                        ),
+                    );
                     Err(Fmi3Error::Discard)
                 }
             }

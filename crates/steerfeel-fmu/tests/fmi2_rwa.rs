@@ -1,0 +1,21 @@
+//! The RWA FMU through its FMI 2.0 C API: co-simulation equals steerfeel-core's stepping bit for
+//! bit, model exchange gives the model's right-hand side (one test binary per FMU: each exports
+//! the fmi2* symbols of one model).
+
+#![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
+
+mod fmi2_common;
+
+use steerfeel_fmu::RwaKind;
+
+steerfeel_fmu::export_fmi2!(steerfeel_fmu::RwaKind);
+
+#[test]
+fn co_simulation_matches_any_simulator_bit_for_bit() {
+    fmi2_common::co_simulation_matches_any_simulator::<RwaKind>(api2!(), 300);
+}
+
+#[test]
+fn model_exchange_derivatives_are_the_models_rhs() {
+    fmi2_common::derivatives_are_the_models_rhs::<RwaKind>(api2!());
+}
