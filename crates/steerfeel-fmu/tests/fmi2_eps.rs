@@ -43,7 +43,10 @@ fn a_wrong_value_reference_is_refused_with_a_logged_reason() {
     fmu.initialize(0.0);
     let wrong = 9999u32;
     let mut value = 0.0;
-    assert_eq!(unsafe { (fmu.api.get_real.unwrap())(fmu.c, &wrong, 1, &mut value) }, ERROR);
+    assert_eq!(
+        unsafe { (fmu.api.get_real.unwrap())(fmu.c, &wrong, 1, &mut value) },
+        ERROR
+    );
     assert!(
         fmu.take_errors().iter().any(|m| m.contains("value reference 9999")),
         "{:?}",
@@ -55,13 +58,21 @@ fn a_wrong_value_reference_is_refused_with_a_logged_reason() {
     assert_eq!(unsafe { (fmu.api.set_real.unwrap())(fmu.c, &0, 1, &1.0) }, ERROR);
     assert!(fmu.take_errors().iter().any(|m| m.contains("independent variable")));
     let (vr, mut flag) = (fmu.vr("T_em"), 0);
-    assert_eq!(unsafe { (fmu.api.get_boolean.unwrap())(fmu.c, &vr, 1, &mut flag) }, ERROR);
-    assert!(fmu.take_errors().iter().any(|m| m.contains("T_em") && m.contains("not a Boolean")));
+    assert_eq!(
+        unsafe { (fmu.api.get_boolean.unwrap())(fmu.c, &vr, 1, &mut flag) },
+        ERROR
+    );
+    assert!(fmu
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("T_em") && m.contains("not a Boolean")));
     // An Integer is not a Real, and the message says so in FMI 2.0's terms.
     assert_eq!(fmu.try_get("solver.method").0, ERROR);
     let errors = fmu.take_errors();
     assert!(
-        errors.iter().any(|m| m.contains("Integer") && m.contains("fmi2GetInteger")),
+        errors
+            .iter()
+            .any(|m| m.contains("Integer") && m.contains("fmi2GetInteger")),
         "{errors:?}"
     );
     assert!(errors.iter().all(|m| !m.contains("fmi3")), "{errors:?}");
@@ -85,13 +96,16 @@ fn a_nan_input_is_refused_and_the_last_value_kept() {
     let mut me = Eps::model_exchange(api2!());
     me.initialize(0.0);
     assert_eq!(unsafe { (me.api.enter_continuous_time_mode.unwrap())(me.c) }, OK);
-    let mut x = vec![0.0; 10];
+    let mut x = [0.0; 10];
     x[3] = f64::NAN;
     assert_eq!(
         unsafe { (me.api.set_continuous_states.unwrap())(me.c, x.as_ptr(), x.len()) },
         ERROR
     );
-    assert!(me.take_errors().iter().any(|m| m.contains("x[3]") && m.contains("finite")));
+    assert!(me
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("x[3]") && m.contains("finite")));
 }
 
 #[test]
@@ -133,16 +147,28 @@ fn a_null_component_or_array_is_an_error_not_a_crash() {
     let mut fmu = Eps::co_simulation(api2!());
     fmu.initialize(0.0);
     unsafe {
-        assert_eq!((fmu.api.get_real.unwrap())(fmu.c, std::ptr::null(), 2, &mut value), ERROR);
+        assert_eq!(
+            (fmu.api.get_real.unwrap())(fmu.c, std::ptr::null(), 2, &mut value),
+            ERROR
+        );
         assert_eq!((fmu.api.set_real.unwrap())(fmu.c, &vr, 1, std::ptr::null()), ERROR);
         // NULL with no elements is allowed.
-        assert_eq!((fmu.api.get_real.unwrap())(fmu.c, std::ptr::null(), 0, std::ptr::null_mut()), OK);
+        assert_eq!(
+            (fmu.api.get_real.unwrap())(fmu.c, std::ptr::null(), 0, std::ptr::null_mut()),
+            OK
+        );
     }
     let errors = fmu.take_errors();
-    assert!(errors.iter().any(|m| m.contains("vr is NULL with 2 elements")), "{errors:?}");
+    assert!(
+        errors.iter().any(|m| m.contains("vr is NULL with 2 elements")),
+        "{errors:?}"
+    );
     assert!(errors.iter().any(|m| m.contains("value is NULL")), "{errors:?}");
     // Instantiation without callback functions is refused (there is no logger to say why).
-    let (name, guid) = (c"test", std::ffi::CString::new(<EpsKind as steerfeel_fmu::FmuKind>::TOKEN).unwrap());
+    let (name, guid) = (
+        c"test",
+        std::ffi::CString::new(<EpsKind as steerfeel_fmu::FmuKind>::TOKEN).unwrap(),
+    );
     let c = unsafe {
         (fmu.api.instantiate.unwrap())(
             name.as_ptr(),
@@ -174,8 +200,16 @@ fn calls_in_the_wrong_mode_or_of_the_other_interface_are_refused() {
     assert_eq!(unsafe { (fmu.api.enter_initialization_mode.unwrap())(fmu.c) }, ERROR);
     assert_eq!(unsafe { (fmu.api.set_time.unwrap())(fmu.c, 0.5) }, ERROR);
     let errors = fmu.take_errors();
-    assert!(errors.iter().any(|m| m.contains("fmi2EnterInitializationMode is not allowed in stepComplete")), "{errors:?}");
-    assert!(errors.iter().any(|m| m.contains("Model Exchange function")), "{errors:?}");
+    assert!(
+        errors
+            .iter()
+            .any(|m| m.contains("fmi2EnterInitializationMode is not allowed in stepComplete")),
+        "{errors:?}"
+    );
+    assert!(
+        errors.iter().any(|m| m.contains("Model Exchange function")),
+        "{errors:?}"
+    );
     // A step backwards is refused and the FMU stays where it was.
     fmu.set("T_em", 4.5);
     assert_eq!(fmu.do_step(0.0, 0.01), OK);
@@ -202,19 +236,34 @@ fn calls_in_the_wrong_mode_or_of_the_other_interface_are_refused() {
     // Terminated: no more steps, values still readable.
     assert_eq!(unsafe { (fmu.api.terminate.unwrap())(fmu.c) }, OK);
     assert_eq!(fmu.do_step(0.01, 0.01), ERROR);
-    assert!(fmu.take_errors().iter().any(|m| m.contains("not allowed in terminated")));
+    assert!(fmu
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("not allowed in terminated")));
     assert_eq!(fmu.get("theta_sw"), angle);
 
     let mut me = Eps::model_exchange(api2!());
     me.initialize(0.0);
     // Event Mode: states are set in Continuous-Time Mode only; a step is co-simulation's.
     let x = [0.0; 10];
-    assert_eq!(unsafe { (me.api.set_continuous_states.unwrap())(me.c, x.as_ptr(), 10) }, ERROR);
+    assert_eq!(
+        unsafe { (me.api.set_continuous_states.unwrap())(me.c, x.as_ptr(), 10) },
+        ERROR
+    );
     assert_eq!(me.do_step(0.0, 1e-3), ERROR);
     let errors = me.take_errors();
-    assert!(errors.iter().any(|m| m.contains("not allowed in Event Mode")), "{errors:?}");
-    assert!(errors.iter().any(|m| m.contains("Co-Simulation function")), "{errors:?}");
-    assert_eq!(unsafe { (me.api.get_event_indicators.unwrap())(me.c, std::ptr::null_mut(), 0) }, OK);
+    assert!(
+        errors.iter().any(|m| m.contains("not allowed in Event Mode")),
+        "{errors:?}"
+    );
+    assert!(
+        errors.iter().any(|m| m.contains("Co-Simulation function")),
+        "{errors:?}"
+    );
+    assert_eq!(
+        unsafe { (me.api.get_event_indicators.unwrap())(me.c, std::ptr::null_mut(), 0) },
+        OK
+    );
 }
 
 #[test]
@@ -226,7 +275,10 @@ fn fmu_state_and_directional_derivatives_are_refused_until_the_model_has_them() 
     let mut sensitivity = 0.0;
     unsafe {
         assert_eq!((fmu.api.get_fmu_state.unwrap())(fmu.c, &mut state), ERROR);
-        assert_eq!((fmu.api.serialize_fmu_state.unwrap())(fmu.c, state, &mut byte, 1), ERROR);
+        assert_eq!(
+            (fmu.api.serialize_fmu_state.unwrap())(fmu.c, state, &mut byte, 1),
+            ERROR
+        );
         assert_eq!(
             (fmu.api.get_directional_derivative.unwrap())(fmu.c, &unknown, 1, &known, 1, &seed, &mut sensitivity),
             ERROR
@@ -235,7 +287,11 @@ fn fmu_state_and_directional_derivatives_are_refused_until_the_model_has_them() 
         assert_eq!((fmu.api.free_fmu_state.unwrap())(fmu.c, &mut state), OK);
     }
     let errors = fmu.take_errors();
-    for function in ["fmi2GetFMUstate", "fmi2SerializeFMUstate", "fmi2GetDirectionalDerivative"] {
+    for function in [
+        "fmi2GetFMUstate",
+        "fmi2SerializeFMUstate",
+        "fmi2GetDirectionalDerivative",
+    ] {
         assert!(
             errors
                 .iter()

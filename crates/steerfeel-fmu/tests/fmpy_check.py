@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The steerfeel FMUs checked by a real importer, FMPy.
 
-For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange):
+For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange), and for each
+of fmi2/eps.fmu, fmi2/hwa.fmu, fmi2/rwa.fmu (FMI 2.0, the same two interfaces, the same
+variables and value references as the 3.0 FMU, checked as well):
 
 * FMPy's validate_fmu reports no problem (XML schema, variable names, model structure, start
   values, causality/variability combinations, units);
@@ -12,7 +14,8 @@ For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange
   model exchange with its own CVode both equal `steerfeel simulate`'s within 1e-6 relative;
 * bad calls (an invalid parameter, a NaN input, a step backwards, the FMU-state and derivative
   functions the FMU does not have) raise FMPy's FMICallException with the FMU's logged reason,
-  and the process goes on.
+  and the process goes on (FMI 2.0: also a wrong value reference and a call in the wrong mode;
+  its logger is variadic, and FMPy's native logger proxy formats the FMU's "%s" and message).
 
 The input edge: FMPy interpolates a table linearly, and treats a repeated time as an event
 (co-simulation lands a communication point on it and applies the value after it; model
@@ -31,11 +34,13 @@ its default solver (Dopri5, rtol 1e-6, atol 1e-8): 1e-7 to 6e-7 measured, the HW
 solver.atol parameters) and asks for 1e-8: the independent integrators then agree on the FMU's
 equations to a few 1e-9.
 
-Usage: fmpy_check.py --fmus DIR --steerfeel PATH/TO/steerfeel [--work DIR]
+Usage: fmpy_check.py --fmus DIR [--fmus2 DIR] --steerfeel PATH/TO/steerfeel [--work DIR]
+(--fmus2 defaults to DIR/fmi2.)
 Ends with a line `N passed, M failed`; exit status 1 if anything failed.
 """
 
 import argparse
+from ctypes import byref
 import csv
 import math
 import re
@@ -49,7 +54,9 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
 from fmpy.fmi3 import FMU3Slave, fmi3LogMessageCallback
+from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 
 RELATIVE_TOLERANCE = 1e-6
@@ -131,20 +138,29 @@ def relative(a, b):
     return abs(a - b) / abs(b)
 
 
-def check_description(system, fmu, documented, absent_sections):
+# The capability flags each version's description declares for FMU state and derivatives (FMI
+# 2.0 spells them canGetAndSetFMUstate, ..., providesDirectionalDerivative), and their values.
+CAPABILITIES = {
+    "3.0": {"canGetAndSetFMUState": "false", "canSerializeFMUState": "false",
+            "providesDirectionalDerivatives": "false", "providesAdjointDerivatives": "false"},
+    "2.0": {"canGetAndSetFMUstate": "false", "canSerializeFMUstate": "false",
+            "providesDirectionalDerivative": "false"},
+}
+
+
+def check_description(system, fmu, documented, absent_sections, version="3.0"):
     problems = validate_fmu(str(fmu))
     check(f"{system}: validate_fmu", problems == [], "; ".join(problems) or "no problem")
     md = read_model_description(str(fmu))
-    check(f"{system}: FMI 3.0, co-simulation and model exchange",
-          md.fmiVersion.startswith("3.0") and md.coSimulation is not None and md.modelExchange is not None)
+    check(f"{system}: FMI {version}, co-simulation and model exchange",
+          md.fmiVersion.startswith(version) and md.coSimulation is not None and md.modelExchange is not None)
     with zipfile.ZipFile(fmu) as z:
         root = ElementTree.fromstring(z.read("modelDescription.xml"))
-    capabilities = ["canGetAndSetFMUState", "canSerializeFMUState", "providesDirectionalDerivatives",
-                    "providesAdjointDerivatives"]
+    expected_capabilities = CAPABILITIES[version]
     for tag in ["CoSimulation", "ModelExchange"]:
-        declared = {a: root.find(tag).get(a) for a in capabilities}
-        check(f"{system}: {tag} declares FMU state and derivatives absent",
-              all(v == "false" for v in declared.values()), str(declared))
+        declared = {a: root.find(tag).get(a) for a in expected_capabilities}
+        check(f"{system}: {tag} declares FMU state and derivatives as the FMU provides them",
+              declared == expected_capabilities, str(declared))
     variables = {v.name: v for v in md.modelVariables}
     expected = {(s, k): spec for (s, k), spec in documented.items() if s not in absent_sections}
     fmu_params = {n for n, v in variables.items() if v.causality == "parameter" and not n.startswith("solver.")}
@@ -234,9 +250,77 @@ def check_bad_calls(system, fmu, md):
     slave.freeInstance()
 
 
+def check_same_variables(system, md3, md2):
+    """The FMI 2.0 FMU's variables are the 3.0 FMU's: names, value references, causalities,
+    units and start values (but the unit of `time`, which FMI 2.0's description gives, s)."""
+    def table(md):
+        return [(v.name, v.valueReference, v.causality,
+                 None if v.name == "time" else v.unit or (v.declaredType.unit if v.declaredType is not None else None),
+                 None if v.start is None else float(v.start))
+                for v in md.modelVariables]
+    t3, t2 = table(md3), table(md2)
+    differ = [f"{a} vs {b}" for a, b in zip(t3, t2) if a != b]
+    check(f"{system}: the FMI 2.0 variables are the 3.0 FMU's (names, value references, units, starts)",
+          len(t3) == len(t2) and not differ, f"{len(t2)} vs {len(t3)} variables; " + "; ".join(differ[:3]))
+
+
+def check_bad_calls_fmi2(system, fmu, md):
+    """Bad calls through FMPy's own FMI 2.0 wrapper: FMICallException, a logged reason (through
+    the variadic logger, formatted by FMPy's native proxy), no crash."""
+    unzipdir = extract(str(fmu))
+    log = []
+
+    def logger(env, instance_name, status, category, message):
+        log.append((status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    addLoggerProxy(byref(callbacks))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bad-calls")
+    slave.instantiate(callbacks=callbacks)
+
+    def refused(name, call, expect_in_log):
+        log.clear()
+        try:
+            call()
+        except FMICallException as e:
+            said = [m for status, category, m in log if status == 3 and category == "logStatusError"]
+            check(f"{system}: {name} is refused with a reason", any(expect_in_log in m for m in said),
+                  f"{e}; logged: {said[:1]}")
+            return
+        check(f"{system}: {name} is refused with a reason", False, "the call succeeded")
+
+    first_param = next(v.name for v in md.modelVariables if v.causality == "parameter" and v.name.endswith(".inertia"))
+    refused(f"{first_param} = -1", lambda: slave.setReal([vr[first_param]], [-1.0]), "expected a finite number > 0")
+    refused("a step before initialization", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
+            "not allowed in instantiated")
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    refused("T_em = NaN", lambda: slave.setReal([vr["T_em"]], [float("nan")]), "finite")
+    refused("a wrong value reference", lambda: slave.getReal([99999]), "value reference 99999")
+    refused("solver.method read as a Real", lambda: slave.getReal([vr["solver.method"]]), "fmi2GetInteger")
+    slave.setReal([vr["T_em"]], [PULSE_AMPLITUDE])
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    refused("a step backwards", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
+            "each step must start where the last one ended")
+    refused("fmi2GetFMUstate", lambda: slave.getFMUstate(), "not supported")
+    refused("fmi2GetDirectionalDerivative",
+            lambda: slave.getDirectionalDerivative([vr["theta_sw" if "theta_sw" in vr else "x_r"]], [vr["T_em"]], [1.0]),
+            "not supported")
+    # Still alive and usable after all of that.
+    slave.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    check(f"{system}: the instance goes on after the refused calls", slave.getReal([vr["T_em"]])[0] == PULSE_AMPLITUDE)
+    slave.terminate()
+    slave.freeInstance()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmus", type=Path, required=True, help="folder with eps.fmu, hwa.fmu, rwa.fmu")
+    parser.add_argument("--fmus2", type=Path, help="folder with the FMI 2.0 eps.fmu, hwa.fmu, rwa.fmu (default: FMUS/fmi2)")
     parser.add_argument("--steerfeel", required=True, help="the steerfeel binary (release)")
     parser.add_argument("--work", type=Path, help="folder for steerfeel's CSV files (default: a temporary one)")
     args = parser.parse_args()
@@ -254,6 +338,15 @@ def main():
                                     ["--rtol", str(TIGHT_SOLVER["solver.rtol"]), "--atol", str(TIGHT_SOLVER["solver.atol"])])
         check_pulse(system, fmu, output, inputs, reference, tight)
         check_bad_calls(system, fmu, md)
+        # FMI 2.0: the same checks against the same references, and the same variables.
+        label = f"{system} FMI 2.0"
+        fmu2 = (args.fmus2 or args.fmus / "fmi2") / f"{system}.fmu"
+        md2 = check_description(label, fmu2, documented, absent, version="2.0")
+        check_same_variables(label, md, md2)
+        ports2 = [v.name for v in md2.modelVariables if v.causality == "input"]
+        check(f"{label}: inputs are the model's ports", ports2 == inputs, ", ".join(ports2))
+        check_pulse(label, fmu2, output, inputs, reference, tight)
+        check_bad_calls_fmi2(label, fmu2, md2)
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0

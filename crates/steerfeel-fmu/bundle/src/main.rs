@@ -137,7 +137,9 @@ fn fmi2_platform(fmi3_folder: &str) -> Result<&'static str> {
         "x86_64-windows" => "win64",
         "x86-windows" => "win32",
         "x86_64-darwin" | "aarch64-darwin" => "darwin64",
-        other => bail!("binaries/{other}/: FMI 2.0 has no platform folder for it (linux64, linux32, win64, win32, darwin64)"),
+        other => {
+            bail!("binaries/{other}/: FMI 2.0 has no platform folder for it (linux64, linux32, win64, win32, darwin64)")
+        }
     })
 }
 

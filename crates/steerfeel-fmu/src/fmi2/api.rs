@@ -138,7 +138,12 @@ pub unsafe fn slice_mut<'a, T, K: FmuKind>(
 ///
 /// # Safety
 /// `p` is NULL or valid for writes during the call.
-pub unsafe fn out<'a, T, K: FmuKind>(inst: &Instance2<K>, function: &str, what: &str, p: *mut T) -> Result<&'a mut T, Fmi3Error> {
+pub unsafe fn out<'a, T, K: FmuKind>(
+    inst: &Instance2<K>,
+    function: &str,
+    what: &str,
+    p: *mut T,
+) -> Result<&'a mut T, Fmi3Error> {
     match NonNull::new(p) {
         // SAFETY: non-null and valid by the caller's contract.
         Some(mut p) => Ok(unsafe { p.as_mut() }),
@@ -189,7 +194,11 @@ pub unsafe fn instantiate<K: FmuKind>(
         };
         let logger = Logger2::new(functions.logger, functions.componentEnvironment, &name);
         let refuse = |message: String| {
-            logger.log(ERROR, LogCategory::StatusError.name(), &format!("fmi2Instantiate: {message}"));
+            logger.log(
+                ERROR,
+                LogCategory::StatusError.name(),
+                &format!("fmi2Instantiate: {message}"),
+            );
             std::ptr::null_mut()
         };
         if guid != K::TOKEN {
@@ -329,7 +338,12 @@ pub unsafe fn get_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usi
 ///
 /// # Safety
 /// As for [`instance_mut`]; the arrays hold `nvr` elements.
-pub unsafe fn set_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *const f64) -> b::fmi2Status {
+pub unsafe fn set_real<K: FmuKind>(
+    c: b::fmi2Component,
+    vr: *const u32,
+    nvr: usize,
+    value: *const f64,
+) -> b::fmi2Status {
     const F: &str = "fmi2SetReal";
     // SAFETY: forwarded contract.
     unsafe {
@@ -345,7 +359,12 @@ pub unsafe fn set_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usi
 ///
 /// # Safety
 /// As for [`instance_mut`]; the arrays hold `nvr` elements.
-pub unsafe fn get_integer<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *mut i32) -> b::fmi2Status {
+pub unsafe fn get_integer<K: FmuKind>(
+    c: b::fmi2Component,
+    vr: *const u32,
+    nvr: usize,
+    value: *mut i32,
+) -> b::fmi2Status {
     const F: &str = "fmi2GetInteger";
     // SAFETY: forwarded contract.
     unsafe {
@@ -361,7 +380,12 @@ pub unsafe fn get_integer<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: 
 ///
 /// # Safety
 /// As for [`instance_mut`]; the arrays hold `nvr` elements.
-pub unsafe fn set_integer<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *const i32) -> b::fmi2Status {
+pub unsafe fn set_integer<K: FmuKind>(
+    c: b::fmi2Component,
+    vr: *const u32,
+    nvr: usize,
+    value: *const i32,
+) -> b::fmi2Status {
     const F: &str = "fmi2SetInteger";
     // SAFETY: forwarded contract.
     unsafe {
@@ -437,7 +461,11 @@ pub unsafe fn do_step<K: FmuKind>(
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>("fmi2DoStep", c, |inst| {
-            inst.do_step(current_communication_point, communication_step_size, no_set_fmu_state_prior != 0)
+            inst.do_step(
+                current_communication_point,
+                communication_step_size,
+                no_set_fmu_state_prior != 0,
+            )
         })
     }
 }
@@ -506,7 +534,8 @@ pub unsafe fn get_status<K: FmuKind>(
             inst.require(function, &[Mode::StepComplete, Mode::Terminated])?;
             match (query, kind) {
                 (StatusQuery::Real, b::fmi2StatusKind_fmi2LastSuccessfulTime) => {
-                    *out(inst, function, "value", value.cast::<f64>())? = fmi_export::fmi3::Context::time(&inst.context);
+                    *out(inst, function, "value", value.cast::<f64>())? =
+                        fmi_export::fmi3::Context::time(&inst.context);
                     Ok(Fmi3Res::OK)
                 }
                 (StatusQuery::Boolean, b::fmi2StatusKind_fmi2Terminated) => {
@@ -536,7 +565,12 @@ pub unsafe fn get_status<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn no_io_derivatives<K: FmuKind>(c: b::fmi2Component, function: &str, nvr: usize, reason: &str) -> b::fmi2Status {
+pub unsafe fn no_io_derivatives<K: FmuKind>(
+    c: b::fmi2Component,
+    function: &str,
+    nvr: usize,
+    reason: &str,
+) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>(function, c, |inst| {

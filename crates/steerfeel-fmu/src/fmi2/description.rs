@@ -251,7 +251,11 @@ fn write_structure(x: &mut String, layout: &Layout) {
         let _ = writeln!(x, "    </{tag}>");
     };
     list(x, "Outputs", &outputs);
-    list(x, "Derivatives", &derivatives.iter().map(|&(_, i)| i).collect::<Vec<_>>());
+    list(
+        x,
+        "Derivatives",
+        &derivatives.iter().map(|&(_, i)| i).collect::<Vec<_>>(),
+    );
     list(x, "InitialUnknowns", &initial_unknowns);
     x.push_str("  </ModelStructure>\n");
 }
@@ -354,7 +358,9 @@ mod tests {
                 let sv = &vars[i + 1];
                 assert_eq!((sv.name.as_str(), sv.value_reference), (v.name.as_str(), i as u32 + 1));
                 match (&sv.elem, v.variable_type()) {
-                    (ScalarVariableElement::Real(r), VariableType::Float64) => assert_eq!(r.start, v.start, "{}", v.name),
+                    (ScalarVariableElement::Real(r), VariableType::Float64) => {
+                        assert_eq!(r.start, v.start, "{}", v.name)
+                    }
                     (ScalarVariableElement::Integer(n), VariableType::Int32) => {
                         assert_eq!(n.start.map(f64::from), v.start, "{}", v.name)
                     }
@@ -381,7 +387,10 @@ mod tests {
                 assert_eq!(target.name, *state);
             }
             // Outputs and initial unknowns ascend, as FMI 2.0 requires.
-            for list in [&md.model_structure.outputs.unknowns, &md.model_structure.initial_unknowns.unknowns] {
+            for list in [
+                &md.model_structure.outputs.unknowns,
+                &md.model_structure.initial_unknowns.unknowns,
+            ] {
                 assert!(list.windows(2).all(|w| w[0].index < w[1].index), "{kind}");
             }
         }
@@ -397,9 +406,15 @@ mod tests {
         assert_eq!(md.model_structure.initial_unknowns.unknowns.len(), 12);
         let me = md.model_exchange.as_ref().unwrap();
         let cs = md.co_simulation.as_ref().unwrap();
-        assert_eq!((me.model_identifier.as_str(), cs.model_identifier.as_str()), ("steerfeel_eps", "steerfeel_eps"));
+        assert_eq!(
+            (me.model_identifier.as_str(), cs.model_identifier.as_str()),
+            ("steerfeel_eps", "steerfeel_eps")
+        );
         assert_eq!(me.can_get_and_set_fmu_state, Some(crate::fmi2::FMU_STATE));
-        assert_eq!(cs.provides_directional_derivative, Some(crate::fmi2::DIRECTIONAL_DERIVATIVES));
+        assert_eq!(
+            cs.provides_directional_derivative,
+            Some(crate::fmi2::DIRECTIONAL_DERIVATIVES)
+        );
         assert_eq!(md.default_experiment.as_ref().unwrap().step_size, Some(1e-3));
     }
 

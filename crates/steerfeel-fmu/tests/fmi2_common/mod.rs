@@ -350,7 +350,11 @@ pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
     let mut info = b::fmi2EventInfo::default();
     assert_eq!(unsafe { (fmu.api.new_discrete_states.unwrap())(fmu.c, &mut info) }, OK);
     assert_eq!(
-        (info.newDiscreteStatesNeeded, info.terminateSimulation, info.nextEventTimeDefined),
+        (
+            info.newDiscreteStatesNeeded,
+            info.terminateSimulation,
+            info.nextEventTimeDefined
+        ),
         (0, 0, 0)
     );
     assert_eq!(unsafe { (fmu.api.enter_continuous_time_mode.unwrap())(fmu.c) }, OK);
