@@ -351,3 +351,41 @@ fn a_start_state_and_a_start_time_are_where_the_simulation_starts() {
     assert_eq!(fmu.do_step(2.0, 0.01), OK, "{:?}", fmu.messages());
     assert!(fmu.get("theta_sw") < 0.1);
 }
+
+#[test]
+fn debug_logging_traces_the_calls_and_an_unknown_category_is_refused() {
+    let mut fmu = Eps::co_simulation(api2!());
+    let calls = c"logCalls";
+    assert_eq!(
+        unsafe { (fmu.api.set_debug_logging.unwrap())(fmu.c, 1, 1, &calls.as_ptr()) },
+        OK
+    );
+    fmu.initialize(0.0);
+    let traced: Vec<String> = fmu.messages().into_iter().filter(|m| m.contains("logCalls")).collect();
+    assert!(
+        traced
+            .iter()
+            .any(|m| m.contains("fmi2ExitInitializationMode (in Initialization Mode)")),
+        "{traced:?}"
+    );
+    fmu.take_errors();
+    let unknown = c"logEverything";
+    assert_eq!(
+        unsafe { (fmu.api.set_debug_logging.unwrap())(fmu.c, 1, 1, &unknown.as_ptr()) },
+        ERROR
+    );
+    assert!(fmu
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("unknown log category `logEverything`")));
+    // Every category off (nCategories = 0): no trace, but the reason of an error is still given.
+    assert_eq!(
+        unsafe { (fmu.api.set_debug_logging.unwrap())(fmu.c, 0, 0, std::ptr::null()) },
+        OK
+    );
+    fmu.take_errors();
+    assert_eq!(fmu.do_step(5.0, 1e-3), ERROR);
+    let messages = fmu.messages();
+    assert!(messages.iter().all(|m| !m.contains("logCalls")), "{messages:?}");
+    assert!(fmu.take_errors().iter().any(|m| m.contains("fmi2DoStep")));
+}

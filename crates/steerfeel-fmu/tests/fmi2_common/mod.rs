@@ -48,6 +48,7 @@ pub struct Api {
     pub get_directional_derivative: b::fmi2GetDirectionalDerivativeTYPE,
     pub get_types_platform: b::fmi2GetTypesPlatformTYPE,
     pub get_version: b::fmi2GetVersionTYPE,
+    pub set_debug_logging: b::fmi2SetDebugLoggingTYPE,
 }
 
 /// The [`Api`] of the FMU this test binary exports.
@@ -86,6 +87,7 @@ macro_rules! api2 {
             get_directional_derivative: Some(f::fmi2GetDirectionalDerivative),
             get_types_platform: Some(f::fmi2GetTypesPlatform),
             get_version: Some(f::fmi2GetVersion),
+            set_debug_logging: Some(f::fmi2SetDebugLogging),
         }
     }};
 }
