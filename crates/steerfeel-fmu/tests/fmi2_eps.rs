@@ -267,38 +267,188 @@ fn calls_in_the_wrong_mode_or_of_the_other_interface_are_refused() {
 }
 
 #[test]
-fn fmu_state_and_directional_derivatives_are_refused_until_the_model_has_them() {
-    let fmu = Eps::model_exchange(api2!());
-    let mut state: b::fmi2FMUstate = std::ptr::null_mut();
-    let mut byte: b::fmi2Byte = 0;
-    let (unknown, known, seed) = (1u32, 2u32, 1.0);
-    let mut sensitivity = 0.0;
-    unsafe {
-        assert_eq!((fmu.api.get_fmu_state.unwrap())(fmu.c, &mut state), ERROR);
-        assert_eq!(
-            (fmu.api.serialize_fmu_state.unwrap())(fmu.c, state, &mut byte, 1),
-            ERROR
-        );
-        assert_eq!(
-            (fmu.api.get_directional_derivative.unwrap())(fmu.c, &unknown, 1, &known, 1, &seed, &mut sensitivity),
-            ERROR
-        );
-        // Nothing to free is fine.
-        assert_eq!((fmu.api.free_fmu_state.unwrap())(fmu.c, &mut state), OK);
+fn a_saved_state_replays_bit_for_bit() {
+    fmi2_common::saved_states_replay_bit_for_bit::<EpsKind>(|| api2!());
+}
+
+#[test]
+fn a_state_the_fmu_did_not_make_or_of_another_version_or_interface_is_refused() {
+    use steerfeel_fmu::snapshot::{FmiVersion, SavedState};
+    let mut fmu = Eps::co_simulation(api2!());
+    fmu.initialize(0.0);
+    let api = &fmu.api;
+    // A pointer that is not a state of this FMU: refused before it is read.
+    let mut word = 0u64;
+    let foreign: b::fmi2FMUstate = (&mut word as *mut u64).cast();
+    assert_eq!(unsafe { (api.set_fmu_state.unwrap())(fmu.c, foreign) }, ERROR);
+    // The FMI 3.0 FMU's bytes, and bytes of nothing.
+    let v3 = SavedState::<EpsKind> {
+        fmu: Default::default(),
+        mode: 6,
+        interface: 1,
+        time: 0.0,
+        version: FmiVersion::V3,
     }
+    .serialize();
+    let mut state: b::fmi2FMUstate = std::ptr::null_mut();
+    let deserialize = |bytes: &[u8], state: &mut b::fmi2FMUstate| unsafe {
+        (api.deserialize_fmu_state.unwrap())(fmu.c, bytes.as_ptr().cast(), bytes.len(), state)
+    };
+    assert_eq!(deserialize(&v3, &mut state), ERROR);
+    assert_eq!(deserialize(b"not a state", &mut state), ERROR);
+    assert!(state.is_null(), "no state was made");
+    // A co-simulation state does not become a model-exchange instance's.
+    assert_eq!(unsafe { (api.get_fmu_state.unwrap())(fmu.c, &mut state) }, OK);
+    let mut size = 0;
+    assert_eq!(
+        unsafe { (api.serialized_fmu_state_size.unwrap())(fmu.c, state, &mut size) },
+        OK
+    );
+    let mut bytes = vec![0 as b::fmi2Byte; size];
+    // Too small a buffer, then the right one.
+    assert_eq!(
+        unsafe { (api.serialize_fmu_state.unwrap())(fmu.c, state, bytes.as_mut_ptr(), size - 1) },
+        ERROR
+    );
+    assert_eq!(
+        unsafe { (api.serialize_fmu_state.unwrap())(fmu.c, state, bytes.as_mut_ptr(), size) },
+        OK
+    );
     let errors = fmu.take_errors();
-    for function in [
-        "fmi2GetFMUstate",
-        "fmi2SerializeFMUstate",
-        "fmi2GetDirectionalDerivative",
+    for (function, why) in [
+        ("fmi2SetFMUstate", "not an FMU state of this FMU"),
+        ("fmi2DeSerializeFMUstate", "FMI 3.0"),
+        ("fmi2DeSerializeFMUstate", "not a serialized steerfeel FMU state"),
+        ("fmi2SerializeFMUstate", "fmi2SerializedFMUstateSize"),
     ] {
         assert!(
-            errors
-                .iter()
-                .any(|m| m.starts_with(function) && m.contains("not supported")),
-            "{function}: {errors:?}"
+            errors.iter().any(|m| m.starts_with(function) && m.contains(why)),
+            "{function} ({why}): {errors:?}"
         );
     }
+    let me = Eps::model_exchange(api2!());
+    let mut other: b::fmi2FMUstate = std::ptr::null_mut();
+    let s = unsafe { (me.api.deserialize_fmu_state.unwrap())(me.c, bytes.as_ptr(), size, &mut other) };
+    assert_eq!(s, ERROR);
+    assert!(me.take_errors().iter().any(|m| m.contains("Co-Simulation instance")));
+    let old = state;
+    assert_eq!(unsafe { (api.free_fmu_state.unwrap())(fmu.c, &mut state) }, OK);
+    // Freed: no longer a state.
+    assert_eq!(unsafe { (api.set_fmu_state.unwrap())(fmu.c, old) }, ERROR);
+    // Still usable.
+    assert_eq!(fmu.do_step(0.0, 1e-3), OK, "{:?}", fmu.messages());
+}
+
+#[test]
+fn directional_derivatives_are_the_models_jacobian() {
+    // der(theta_sw) = omega_sw, so d der(theta_sw) / d omega_sw = 1; Eq. 3.1:
+    // J_sw der(omega_sw) = T_dr - c_sw omega_sw - k_tb (theta_sw - theta_ww), so
+    // d der(omega_sw) / d omega_sw = -c_sw / J_sw, d der(omega_sw) / d theta_sw = -k_tb / J_sw
+    // and d der(omega_sw) / d T_dr = 1 / J_sw (the model is linear in its inputs). Each is one
+    // division, exact to the last bit. A seed combines the columns linearly.
+    let mut fmu = Eps::model_exchange(api2!());
+    fmu.initialize(0.0);
+    let p = EpsParams::default();
+    let (k_tb, c_sw, j_sw) = (
+        p.torsion_bar.stiffness,
+        p.steering_wheel.damping,
+        p.steering_wheel.inertia,
+    );
+    let unknowns = [fmu.vr("der(theta_sw)"), fmu.vr("der(omega_sw)")];
+    let knowns = [fmu.vr("omega_sw"), fmu.vr("theta_sw"), fmu.vr("T_dr")];
+    let derivative = |fmu: &Eps, seed: [f64; 3]| {
+        let mut out = [f64::NAN; 2];
+        let s = unsafe {
+            (fmu.api.get_directional_derivative.unwrap())(
+                fmu.c,
+                unknowns.as_ptr(),
+                2,
+                knowns.as_ptr(),
+                3,
+                seed.as_ptr(),
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(s, OK, "{:?}", fmu.messages());
+        out
+    };
+    assert_eq!(derivative(&fmu, [1.0, 0.0, 0.0]), [1.0, -c_sw / j_sw]);
+    assert_eq!(derivative(&fmu, [0.0, 1.0, 0.0]), [0.0, -k_tb / j_sw]);
+    assert_eq!(derivative(&fmu, [0.0, 0.0, 1.0]), [0.0, 1.0 / j_sw]);
+    let combined = derivative(&fmu, [2.0, 0.5, -1.0]);
+    assert_eq!(combined[0], 2.0);
+    // Within rounding of the sum of three products (a few ulps of the largest term).
+    let expected = 2.0 * (-c_sw / j_sw) + 0.5 * (-k_tb / j_sw) - 1.0 / j_sw;
+    assert!(
+        (combined[1] - expected).abs() <= 1e-12 * expected.abs(),
+        "{combined:?} vs {expected}"
+    );
+    // A parameter is not a known, a NaN seed is refused, a NULL seed with knowns too.
+    let mut out = [0.0; 1];
+    let param = [fmu.vr("rack.mass")];
+    let s = unsafe {
+        (fmu.api.get_directional_derivative.unwrap())(
+            fmu.c,
+            unknowns.as_ptr(),
+            1,
+            param.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
+    let s = unsafe {
+        (fmu.api.get_directional_derivative.unwrap())(
+            fmu.c,
+            unknowns.as_ptr(),
+            1,
+            knowns.as_ptr(),
+            1,
+            [f64::NAN].as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
+    let s = unsafe {
+        (fmu.api.get_directional_derivative.unwrap())(
+            fmu.c,
+            unknowns.as_ptr(),
+            1,
+            knowns.as_ptr(),
+            1,
+            std::ptr::null(),
+            out.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
+    let errors = fmu.take_errors();
+    assert!(
+        errors
+            .iter()
+            .any(|m| m.contains("rack.mass") && m.contains("not a known")),
+        "{errors:?}"
+    );
+    assert!(errors.iter().any(|m| m.contains("NaN")), "{errors:?}");
+    assert!(errors.iter().any(|m| m.contains("dvKnown is NULL")), "{errors:?}");
+    // Before initialization: the wrong mode.
+    let fresh = Eps::model_exchange(api2!());
+    let s = unsafe {
+        (fresh.api.get_directional_derivative.unwrap())(
+            fresh.c,
+            unknowns.as_ptr(),
+            1,
+            knowns.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            out.as_mut_ptr(),
+        )
+    };
+    assert_eq!(s, ERROR);
+    assert!(fresh
+        .take_errors()
+        .iter()
+        .any(|m| m.contains("not allowed in instantiated")));
 }
 
 #[test]

@@ -19,3 +19,8 @@ fn co_simulation_matches_any_simulator_bit_for_bit() {
 fn model_exchange_derivatives_are_the_models_rhs() {
     fmi2_common::derivatives_are_the_models_rhs::<HwaKind>(api2!());
 }
+
+#[test]
+fn a_saved_state_replays_bit_for_bit() {
+    fmi2_common::saved_states_replay_bit_for_bit::<HwaKind>(|| api2!());
+}

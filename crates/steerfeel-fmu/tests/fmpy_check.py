@@ -148,8 +148,8 @@ def relative(a, b):
 CAPABILITIES = {
     "3.0": {"canGetAndSetFMUState": "true", "canSerializeFMUState": "true",
             "providesDirectionalDerivatives": "true", "providesAdjointDerivatives": "true"},
-    "2.0": {"canGetAndSetFMUstate": "false", "canSerializeFMUstate": "false",
-            "providesDirectionalDerivative": "false"},
+    "2.0": {"canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+            "providesDirectionalDerivative": "true"},
 }
 
 
@@ -274,9 +274,25 @@ def check_same_variables(system, md3, md2):
           len(t3) == len(t2) and not differ, f"{len(t2)} vs {len(t3)} variables; " + "; ".join(differ[:3]))
 
 
-def check_bad_calls_fmi2(system, fmu, md):
+def fmi3_state_bytes(fmu, md):
+    """The serialized state of a freshly initialized instance of the FMI 3.0 FMU."""
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="fmi3-state")
+    slave.instantiate()
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    state = slave.getFMUState()
+    blob = slave.serializeFMUState(state)
+    slave.freeFMUState(state)
+    slave.terminate()
+    slave.freeInstance()
+    return blob
+
+
+def check_bad_calls_fmi2(system, fmu, md, fmi3_state):
     """Bad calls through FMPy's own FMI 2.0 wrapper: FMICallException, a logged reason (through
-    the variadic logger, formatted by FMPy's native proxy), no crash."""
+    the variadic logger, formatted by FMPy's native proxy), no crash. `fmi3_state`: bytes the
+    FMI 3.0 FMU serialized, which the FMI 2.0 one must refuse."""
     unzipdir = extract(str(fmu))
     log = []
 
@@ -316,10 +332,15 @@ def check_bad_calls_fmi2(system, fmu, md):
     slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
     refused("a step backwards", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
             "each step must start where the last one ended")
-    refused("fmi2GetFMUstate", lambda: slave.getFMUstate(), "not supported")
-    refused("fmi2GetDirectionalDerivative",
-            lambda: slave.getDirectionalDerivative([vr["theta_sw" if "theta_sw" in vr else "x_r"]], [vr["T_em"]], [1.0]),
-            "not supported")
+    refused("fmi2SetFMUstate of a pointer the FMU did not make",
+            lambda: slave.setFMUstate(fmi2FMUstate(12345678)), "not an FMU state of this FMU")
+    refused("fmi2DeSerializeFMUstate of foreign bytes",
+            lambda: slave.deSerializeFMUstate(b"a state of some other FMU"), "not a serialized steerfeel FMU state")
+    refused("fmi2DeSerializeFMUstate of the FMI 3.0 FMU's state",
+            lambda: slave.deSerializeFMUstate(fmi3_state), "FMI 3.0")
+    refused("fmi2GetDirectionalDerivative with a parameter as the known",
+            lambda: slave.getDirectionalDerivative([vr["der(theta_em)"]], [vr[first_param]], [1.0]),
+            "not a known")
     # Still alive and usable after all of that.
     slave.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
     check(f"{system}: the instance goes on after the refused calls", slave.getReal([vr["T_em"]])[0] == PULSE_AMPLITUDE)
@@ -327,8 +348,8 @@ def check_bad_calls_fmi2(system, fmu, md):
     slave.freeInstance()
 
 
-def check_state_and_derivatives(system, fmu, md):
-    """FMU states and directional derivatives through FMPy's FMI 3.0 wrapper.
+def check_state_and_derivatives(system, fmu, md, version="3.0"):
+    """FMU states and directional derivatives through FMPy's FMI 3.0 (or 2.0) wrapper.
 
     Co-simulation under the pulse, 1 ms steps: the state got at 0.5 s, the run to 1 s, the state
     set back and the run again: every output the same, bit for bit; the same from the serialized
@@ -336,24 +357,42 @@ def check_state_and_derivatives(system, fmu, md):
     directional derivatives of every state derivative along each state and input against
     five-point central differences of fmi3GetContinuousStateDerivatives, within 1e-6 of the
     column's largest entry plus the difference's rounding bound (3 eps |f| / h: the worm's small
-    inertia makes |f| ~ 1e6); the adjoint derivatives are the same matrix, transposed.
+    inertia makes |f| ~ 1e6); the adjoint derivatives (FMI 3.0 only) are the same matrix,
+    transposed. FMI 2.0: the same calls by their FMI 2.0 names (fmi2SetReal, fmi2GetDerivatives,
+    ...), the serialized state recording FMI 2.0.
     """
+    v2 = version == "2.0"
+    Slave, Model, Real = (FMU2Slave, FMU2Model, fmi2Real) if v2 else (FMU3Slave, FMU3Model, fmi3Float64)
+
+    def start(instance):
+        instance.instantiate()
+        if v2:
+            instance.setupExperiment(startTime=0.0)
+            instance.enterInitializationMode()
+        else:
+            instance.enterInitializationMode(startTime=0.0)
+        instance.exitInitializationMode()
+
+    def set_real(instance, vrs, values):
+        return instance.setReal(vrs, values) if v2 else instance.setFloat64(vrs, values)
+
+    def get_real(instance, vrs):
+        return instance.getReal(vrs) if v2 else instance.getFloat64(vrs)
+
     unzipdir = extract(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     outputs = [vr[v.name] for v in md.modelVariables if v.causality == "output"]
-    slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
-    slave.instantiate()
-    slave.enterInitializationMode(startTime=0.0)
-    slave.exitInitializationMode()
+    slave = Slave(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
+    start(slave)
 
     def run(k0, k1):
         seen = []
         for k in range(k0, k1):
             t = k * INTERVAL
-            slave.setFloat64([vr["T_em"]], [PULSE_AMPLITUDE if t < PULSE_END else 0.0])
+            set_real(slave, [vr["T_em"]], [PULSE_AMPLITUDE if t < PULSE_END else 0.0])
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
-            seen.append(tuple(slave.getFloat64(outputs)))
+            seen.append(tuple(get_real(slave, outputs)))
         return seen
 
     run(0, 500)
@@ -372,11 +411,9 @@ def check_state_and_derivatives(system, fmu, md):
     slave.terminate()
     slave.freeInstance()
 
-    model = FMU3Model(guid=md.guid, unzipDirectory=unzipdir,
-                      modelIdentifier=md.modelExchange.modelIdentifier, instanceName="jacobian")
-    model.instantiate()
-    model.enterInitializationMode(startTime=0.0)
-    model.exitInitializationMode()
+    model = Model(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="jacobian")
+    start(model)
     model.enterContinuousTimeMode()
     states = [d.variable.derivative.name for d in md.derivatives]
     derivatives = [d.variable.valueReference for d in md.derivatives]
@@ -384,13 +421,16 @@ def check_state_and_derivatives(system, fmu, md):
     n = len(states)
     x0 = [0.02 * (i + 1) * (1.0 if i % 2 == 0 else -1.3) for i in range(n)]
     for k, name in enumerate(inputs):
-        model.setFloat64([vr[name]], [1.5 * (k + 1)])
+        set_real(model, [vr[name]], [1.5 * (k + 1)])
     knowns = [vr[s_] for s_ in states] + [vr[i] for i in inputs]
 
     def f(x):
-        model.setContinuousStates((fmi3Float64 * n)(*x), n)
-        dx = (fmi3Float64 * n)()
-        model.getContinuousStateDerivatives(dx, n)
+        model.setContinuousStates((Real * n)(*x), n)
+        dx = (Real * n)()
+        if v2:
+            model.getDerivatives(dx, n)
+        else:
+            model.getContinuousStateDerivatives(dx, n)
         return list(dx)
 
     worst = 0.0
@@ -405,10 +445,10 @@ def check_state_and_derivatives(system, fmu, md):
                 x = list(x0)
                 x[j] += offset
                 return f(x)
-            u = model.getFloat64([known])[0]
-            model.setFloat64([known], [u + offset])
+            u = get_real(model, [known])[0]
+            set_real(model, [known], [u + offset])
             out = f(x0)
-            model.setFloat64([known], [u])
+            set_real(model, [known], [u])
             return out
 
         f2, f1, b1, b2 = f_at(2 * h), f_at(h), f_at(-h), f_at(-2 * h)
@@ -422,6 +462,10 @@ def check_state_and_derivatives(system, fmu, md):
     check(f"{system}: directional derivatives = finite differences of the derivatives within 1e-6",
           worst <= 1.0, f"worst error {worst:.2f} of the allowed, {n} x {len(knowns)}")
     f(x0)
+    if v2:
+        model.terminate()
+        model.freeInstance()
+        return
     adjoint_ok = all(
         model.getAdjointDerivative(derivatives, knowns, [1.0 if r == i else 0.0 for r in range(n)],
                                    nSensitivity=len(knowns)) == [jac[j][i] for j in range(len(knowns))]
@@ -461,7 +505,8 @@ def main():
         ports2 = [v.name for v in md2.modelVariables if v.causality == "input"]
         check(f"{label}: inputs are the model's ports", ports2 == inputs, ", ".join(ports2))
         check_pulse(label, fmu2, output, inputs, reference, tight)
-        check_bad_calls_fmi2(label, fmu2, md2)
+        check_bad_calls_fmi2(label, fmu2, md2, fmi3_state_bytes(fmu, md))
+        check_state_and_derivatives(label, fmu2, md2, version="2.0")
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0

@@ -19,16 +19,10 @@ use fmi::InterfaceType;
 use super::instance::{status, CallResult, Context2, Instance2, Logger2, Mode, READABLE};
 use crate::log::LogCategory;
 use crate::model::FmuKind;
+use crate::snapshot::{FmiVersion, Registry, SavedState};
 
 const OK: b::fmi2Status = b::fmi2Status_fmi2OK;
 const ERROR: b::fmi2Status = b::fmi2Status_fmi2Error;
-
-/// Why the FMU-state functions fail (until the model can save and restore its state).
-pub const NO_FMU_STATE: &str =
-    "the FMU cannot get, set or serialize its state (canGetAndSetFMUstate = false, canSerializeFMUstate = false)";
-/// Why fmi2GetDirectionalDerivative fails.
-pub const NO_DIRECTIONAL_DERIVATIVES: &str =
-    "the FMU provides no directional derivatives (providesDirectionalDerivative = false)";
 
 /// The string behind a C pointer, or `default` for NULL.
 ///
@@ -420,22 +414,77 @@ pub unsafe fn no_variables_of_type<K: FmuKind>(
     }
 }
 
-/// A function this FMU does not provide: fmi2Error, and the reason in the log.
+/// Runs `f` as [`guarded`] does; its `Err(why)` is logged as `function: why` and is fmi2Error.
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn unsupported<K: FmuKind>(c: b::fmi2Component, function: &str, reason: &str) -> b::fmi2Status {
+unsafe fn checked<K: FmuKind>(
+    function: &str,
+    c: b::fmi2Component,
+    f: impl FnOnce(&mut Instance2<K>) -> Result<(), String>,
+) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guarded::<K>(function, c, |inst| {
-            inst.log_error(format_args!("{function} is not supported: {reason}"));
-            Err(Fmi3Error::Error)
+        guarded::<K>(function, c, |inst| match f(inst) {
+            Ok(()) => Ok(Fmi3Res::OK),
+            Err(why) => {
+                inst.log_error(format_args!("{function}: {why}"));
+                Err(Fmi3Error::Error)
+            }
+        })
+    }
+}
+
+/// Stores `saved` into a new state (`*state` NULL) or over the one of this FMU `*state` is.
+///
+/// # Safety
+/// `state` is valid for reads and writes.
+unsafe fn store<K: FmuKind>(state: *mut b::fmi2FMUstate, saved: SavedState<K>) -> Result<(), String> {
+    // SAFETY: valid by the caller's contract.
+    unsafe {
+        if (*state).is_null() {
+            *state = Registry::hand_out(saved).cast();
+        } else {
+            *Registry::get::<K>(*state)? = saved;
+        }
+    }
+    Ok(())
+}
+
+/// `fmi2GetFMUstate`: a copy of the instance's state (model, mode, time), into a new state
+/// (`*FMUstate` NULL) or over one this FMU made.
+///
+/// # Safety
+/// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
+pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
+    // SAFETY: forwarded contract; `state` checked for NULL before it is used.
+    unsafe {
+        checked::<K>("fmi2GetFMUstate", c, |inst| {
+            if state.is_null() {
+                return Err("the FMUstate argument is NULL".into());
+            }
+            store(state, inst.save())
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`: the instance becomes the saved state (model, mode, time); a pointer this
+/// FMU did not hand out, or a state of the other interface, is refused before it is read.
+///
+/// # Safety
+/// As for [`instance_mut`].
+pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUstate) -> b::fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        checked::<K>("fmi2SetFMUstate", c, |inst| {
+            let saved = Registry::get::<K>(state)?.clone();
+            inst.restore(saved)
         })
     }
 }
 
 /// `fmi2FreeFMUstate`: a NULL state (or a pointer to NULL) is nothing to free, as FMI says;
-/// anything else cannot be one of this FMU's.
+/// `*FMUstate` is NULL afterwards.
 ///
 /// # Safety
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
@@ -444,8 +493,130 @@ pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi
     if !c.is_null() && (state.is_null() || unsafe { (*state).is_null() }) {
         return OK;
     }
-    // SAFETY: forwarded contract.
-    unsafe { unsupported::<K>(c, "fmi2FreeFMUstate", NO_FMU_STATE) }
+    // SAFETY: forwarded contract; `state` is not NULL when the component is not.
+    unsafe {
+        checked::<K>("fmi2FreeFMUstate", c, |_| {
+            Registry::free::<K>(*state)?;
+            *state = std::ptr::null_mut();
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// As for [`instance_mut`]; `size` is NULL or valid for a write.
+pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
+    c: b::fmi2Component,
+    state: b::fmi2FMUstate,
+    size: *mut usize,
+) -> b::fmi2Status {
+    // SAFETY: forwarded contract; `size` checked for NULL.
+    unsafe {
+        checked::<K>("fmi2SerializedFMUstateSize", c, |_| {
+            if size.is_null() {
+                return Err("the size argument is NULL".into());
+            }
+            *size = Registry::get::<K>(state)?.serialize().len();
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`: the state's bytes (self-describing: format, FMI version 2.0, the
+/// FMU's GUID, the values) into the importer's buffer of `size` bytes.
+///
+/// # Safety
+/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes.
+pub unsafe fn serialize_fmu_state<K: FmuKind>(
+    c: b::fmi2Component,
+    state: b::fmi2FMUstate,
+    bytes: *mut b::fmi2Byte,
+    size: usize,
+) -> b::fmi2Status {
+    // SAFETY: forwarded contract; the buffer checked for NULL and its size.
+    unsafe {
+        checked::<K>("fmi2SerializeFMUstate", c, |_| {
+            let blob = Registry::get::<K>(state)?.serialize();
+            if size < blob.len() {
+                return Err(format!(
+                    "the buffer holds {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
+                    blob.len()
+                ));
+            }
+            if bytes.is_null() {
+                return Err("the serializedState argument is NULL".into());
+            }
+            std::ptr::copy_nonoverlapping(blob.as_ptr(), bytes.cast::<u8>(), blob.len());
+            Ok(())
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`: a state from bytes, checked (another FMU's, another FMI
+/// version's or another build's bytes are refused with the reason), into a new state
+/// (`*FMUstate` NULL) or over one this FMU made.
+///
+/// # Safety
+/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
+pub unsafe fn deserialize_fmu_state<K: FmuKind>(
+    c: b::fmi2Component,
+    bytes: *const b::fmi2Byte,
+    size: usize,
+    state: *mut b::fmi2FMUstate,
+) -> b::fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    // SAFETY: forwarded contract; every pointer checked before it is read.
+    unsafe {
+        checked::<K>(F, c, |inst| {
+            if state.is_null() {
+                return Err("the FMUstate argument is NULL".into());
+            }
+            let bytes = match (size, bytes.is_null()) {
+                (0, _) => &[][..],
+                (_, true) => return Err(format!("the serializedState argument is NULL with {size} bytes")),
+                _ => std::slice::from_raw_parts(bytes.cast::<u8>(), size),
+            };
+            let saved = SavedState::<K>::deserialize(bytes, FmiVersion::V2)?;
+            inst.restorable(&saved)?;
+            store(state, saved)
+        })
+    }
+}
+
+/// `fmi2GetDirectionalDerivative`.
+///
+/// # Safety
+/// As for [`instance_mut`]; `unknowns` and `dv_unknown` hold `n_unknown` elements, `knowns` and
+/// `dv_known` `n_known`.
+pub unsafe fn get_directional_derivative<K: FmuKind>(
+    c: b::fmi2Component,
+    unknowns: *const u32,
+    n_unknown: usize,
+    knowns: *const u32,
+    n_known: usize,
+    dv_known: *const f64,
+    dv_unknown: *mut f64,
+) -> b::fmi2Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    // SAFETY: forwarded contract; every array checked for NULL with a non-zero count.
+    unsafe {
+        guarded::<K>(F, c, |inst| {
+            inst.require(F, READABLE)?;
+            let u = slice(inst, F, "vUnknown_ref", unknowns, n_unknown)?;
+            let k = slice(inst, F, "vKnown_ref", knowns, n_known)?;
+            let seed = slice(inst, F, "dvKnown", dv_known, n_known)?;
+            let out = slice_mut(inst, F, "dvUnknown", dv_unknown, n_unknown)?;
+            match inst.directional_derivative(u, k, seed, out) {
+                Ok(()) => Ok(Fmi3Res::OK),
+                Err(why) => {
+                    inst.log_error(format_args!("{F}: {why}"));
+                    Err(Fmi3Error::Error)
+                }
+            }
+        })
+    }
 }
 
 /// `fmi2DoStep`.

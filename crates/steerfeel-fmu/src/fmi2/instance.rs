@@ -19,6 +19,7 @@ use fmi_export::fmi3::{Context, Model, ModelGetSet, ModelGetSetStates, ModelLogg
 
 use crate::log::LogCategory;
 use crate::model::{FmuKind, SteeringFmu};
+use crate::snapshot::{FmiVersion, SavedState};
 use crate::variables::Layout;
 
 /// What a call returns before it becomes an `fmi2Status`: fmi-export's result types, so that the
@@ -256,6 +257,28 @@ impl Mode {
             Mode::Terminated => "terminated",
             Mode::Error => "error (after an internal failure: call fmi2Reset or fmi2FreeInstance)",
         }
+    }
+
+    /// Every mode, in [`Mode::code`] order.
+    const ALL: [Mode; 7] = [
+        Mode::Instantiated,
+        Mode::InitializationMode,
+        Mode::EventMode,
+        Mode::ContinuousTimeMode,
+        Mode::StepComplete,
+        Mode::Terminated,
+        Mode::Error,
+    ];
+
+    /// The mode as a number, for a saved state (FMI 2.0's own numbering: a saved state records
+    /// its FMI version, so an FMI 3.0 mode code never reaches [`Mode::from_code`]).
+    pub fn code(self) -> u32 {
+        Self::ALL.iter().position(|m| *m == self).unwrap_or(0) as u32
+    }
+
+    /// The mode numbered `code` by [`Mode::code`].
+    pub fn from_code(code: u32) -> Option<Mode> {
+        Self::ALL.get(code as usize).copied()
     }
 
     /// fmi-export's state of the same meaning, for `Model::validate_variable_setting`.
@@ -650,6 +673,74 @@ impl<K: FmuKind> Instance2<K> {
         Ok(Fmi3Res::OK)
     }
 
+    /// A copy of the instance's state: the model (parameters, solver, time, state, held inputs),
+    /// the mode, the interface and the time, recorded as an FMI 2.0 state.
+    pub fn save(&self) -> SavedState<K> {
+        SavedState {
+            fmu: self.model.clone(),
+            mode: self.mode.code(),
+            interface: interface_code(self.interface),
+            time: self.context.time(),
+            version: FmiVersion::V2,
+        }
+    }
+
+    /// Checks that `saved` can become this instance's state (the same interface, a mode FMI 2.0
+    /// has): the mode to restore, or why not.
+    pub fn restorable(&self, saved: &SavedState<K>) -> Result<Mode, String> {
+        let own = interface_code(self.interface);
+        if saved.interface != own {
+            let name = |code| {
+                interface_name(if code == 0 {
+                    InterfaceType::ModelExchange
+                } else {
+                    InterfaceType::CoSimulation
+                })
+            };
+            return Err(format!(
+                "a state of a {} instance, this instance is {}",
+                name(saved.interface),
+                name(own)
+            ));
+        }
+        Mode::from_code(saved.mode).ok_or_else(|| {
+            format!(
+                "a state in mode {}, which this FMU's FMI 2.0 interface does not have",
+                saved.mode
+            )
+        })
+    }
+
+    /// The instance becomes `saved` (model, mode, time), checked by [`Instance2::restorable`].
+    pub fn restore(&mut self, saved: SavedState<K>) -> Result<(), String> {
+        let mode = self.restorable(&saved)?;
+        self.model = saved.fmu;
+        self.mode = mode;
+        self.context.set_time(saved.time);
+        Ok(())
+    }
+
+    /// `fmi2GetDirectionalDerivative`: `dv_unknown = J dv_known`, J the partial derivatives of
+    /// the unknowns (state derivatives, states, calculated torques) by the knowns (states,
+    /// inputs) from the model's analytic Jacobian (`SteeringFmu::directional_derivative`). The
+    /// caller checks the mode ([`READABLE`]).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), String> {
+        if let Some(bad) = dv_known.iter().find(|v| !v.is_finite()) {
+            return Err(format!("a dvKnown value is {bad}: expected finite numbers"));
+        }
+        self.model
+            .calculate_values(&self.context)
+            .map_err(|_| "the model's values could not be evaluated".to_string())?;
+        self.model
+            .directional_derivative(unknowns, knowns, dv_known, dv_unknown)
+    }
+
     /// `fmi2EnterEventMode`.
     pub fn enter_event_mode(&mut self) -> CallResult {
         self.require_interface("fmi2EnterEventMode", InterfaceType::ModelExchange)?;
@@ -682,6 +773,15 @@ impl<K: FmuKind> Instance2<K> {
     }
 }
 
+/// The interface as a number, for a saved state (the FMI 3.0 FMU's numbering).
+fn interface_code(interface: InterfaceType) -> u32 {
+    match interface {
+        InterfaceType::ModelExchange => 0,
+        InterfaceType::CoSimulation => 1,
+        InterfaceType::ScheduledExecution => 2,
+    }
+}
+
 /// The interface's name in messages.
 pub fn interface_name(interface: InterfaceType) -> &'static str {
     match interface {
@@ -709,6 +809,14 @@ mod tests {
             in_fmi2_terms("a fixed parameter: it can be set only before fmi3ExitInitializationMode"),
             "a fixed parameter: it can be set only before fmi2ExitInitializationMode"
         );
+    }
+
+    #[test]
+    fn mode_codes_read_back_and_unknown_ones_are_refused() {
+        for mode in Mode::ALL {
+            assert_eq!(Mode::from_code(mode.code()), Some(mode));
+        }
+        assert_eq!(Mode::from_code(7), None);
     }
 
     #[test]

@@ -85,26 +85,26 @@ macro_rules! export_fmi2 {
                 unsafe { x::no_variables_of_type::<K>(c, "fmi2SetString", "String", false, vr, nvr) }
             });
 
-            $crate::fmi2_function!(fmi2GetFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2GetFMUstate", x::NO_FMU_STATE) }
+            $crate::fmi2_function!(fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+                unsafe { x::get_fmu_state::<K>(c, state) }
             });
-            $crate::fmi2_function!(fmi2SetFMUstate(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2SetFMUstate", x::NO_FMU_STATE) }
+            $crate::fmi2_function!(fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+                unsafe { x::set_fmu_state::<K>(c, state) }
             });
             $crate::fmi2_function!(fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
                 unsafe { x::free_fmu_state::<K>(c, state) }
             });
-            $crate::fmi2_function!(fmi2SerializedFMUstateSize(c: fmi2Component, _state: fmi2FMUstate, _size: *mut usize) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2SerializedFMUstateSize", x::NO_FMU_STATE) }
+            $crate::fmi2_function!(fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+                unsafe { x::serialized_fmu_state_size::<K>(c, state, size) }
             });
-            $crate::fmi2_function!(fmi2SerializeFMUstate(c: fmi2Component, _state: fmi2FMUstate, _bytes: *mut fmi2Byte, _size: usize) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2SerializeFMUstate", x::NO_FMU_STATE) }
+            $crate::fmi2_function!(fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+                unsafe { x::serialize_fmu_state::<K>(c, state, bytes, size) }
             });
-            $crate::fmi2_function!(fmi2DeSerializeFMUstate(c: fmi2Component, _bytes: *const fmi2Byte, _size: usize, _state: *mut fmi2FMUstate) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2DeSerializeFMUstate", x::NO_FMU_STATE) }
+            $crate::fmi2_function!(fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+                unsafe { x::deserialize_fmu_state::<K>(c, bytes, size, state) }
             });
-            $crate::fmi2_function!(fmi2GetDirectionalDerivative(c: fmi2Component, _unknowns: *const fmi2ValueReference, _n_unknowns: usize, _knowns: *const fmi2ValueReference, _n_knowns: usize, _dv_known: *const fmi2Real, _dv_unknown: *mut fmi2Real) -> fmi2Status {
-                unsafe { x::unsupported::<K>(c, "fmi2GetDirectionalDerivative", x::NO_DIRECTIONAL_DERIVATIVES) }
+            $crate::fmi2_function!(fmi2GetDirectionalDerivative(c: fmi2Component, unknowns: *const fmi2ValueReference, n_unknowns: usize, knowns: *const fmi2ValueReference, n_knowns: usize, dv_known: *const fmi2Real, dv_unknown: *mut fmi2Real) -> fmi2Status {
+                unsafe { x::get_directional_derivative::<K>(c, unknowns, n_unknowns, knowns, n_knowns, dv_known, dv_unknown) }
             });
 
             $crate::fmi2_function!(fmi2EnterEventMode(c: fmi2Component) -> fmi2Status { unsafe { x::enter_event_mode::<K>(c) } });

@@ -26,9 +26,10 @@ pub mod instance;
 mod macros;
 
 /// Whether the FMI 2.0 FMUs can get, set and serialize their state (canGetAndSetFMUstate,
-/// canSerializeFMUstate): not yet, the functions return fmi2Error with the reason logged.
-pub const FMU_STATE: bool = false;
+/// canSerializeFMUstate): yes, the model's [`SavedState`](crate::snapshot::SavedState), recorded
+/// as an FMI 2.0 state (the FMI 3.0 FMU refuses its bytes, and this one the 3.0 FMU's).
+pub const FMU_STATE: bool = true;
 
-/// Whether the FMI 2.0 FMUs provide directional derivatives (providesDirectionalDerivative): not
-/// yet, fmi2GetDirectionalDerivative returns fmi2Error with the reason logged.
-pub const DIRECTIONAL_DERIVATIVES: bool = false;
+/// Whether the FMI 2.0 FMUs provide directional derivatives (providesDirectionalDerivative): yes,
+/// from the model's analytic Jacobian (`SteeringFmu::directional_derivative`).
+pub const DIRECTIONAL_DERIVATIVES: bool = true;

@@ -43,8 +43,11 @@ pub struct Api {
     pub get_derivatives: b::fmi2GetDerivativesTYPE,
     pub get_event_indicators: b::fmi2GetEventIndicatorsTYPE,
     pub get_fmu_state: b::fmi2GetFMUstateTYPE,
+    pub set_fmu_state: b::fmi2SetFMUstateTYPE,
     pub free_fmu_state: b::fmi2FreeFMUstateTYPE,
+    pub serialized_fmu_state_size: b::fmi2SerializedFMUstateSizeTYPE,
     pub serialize_fmu_state: b::fmi2SerializeFMUstateTYPE,
+    pub deserialize_fmu_state: b::fmi2DeSerializeFMUstateTYPE,
     pub get_directional_derivative: b::fmi2GetDirectionalDerivativeTYPE,
     pub get_types_platform: b::fmi2GetTypesPlatformTYPE,
     pub get_version: b::fmi2GetVersionTYPE,
@@ -82,8 +85,11 @@ macro_rules! api2 {
             get_derivatives: Some(f::fmi2GetDerivatives),
             get_event_indicators: Some(f::fmi2GetEventIndicators),
             get_fmu_state: Some(f::fmi2GetFMUstate),
+            set_fmu_state: Some(f::fmi2SetFMUstate),
             free_fmu_state: Some(f::fmi2FreeFMUstate),
+            serialized_fmu_state_size: Some(f::fmi2SerializedFMUstateSize),
             serialize_fmu_state: Some(f::fmi2SerializeFMUstate),
+            deserialize_fmu_state: Some(f::fmi2DeSerializeFMUstate),
             get_directional_derivative: Some(f::fmi2GetDirectionalDerivative),
             get_types_platform: Some(f::fmi2GetTypesPlatform),
             get_version: Some(f::fmi2GetVersion),
@@ -437,4 +443,75 @@ pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
     );
     assert!(fmu.take_errors().iter().any(|m| m.contains("states given")));
     assert_eq!(unsafe { (fmu.api.terminate.unwrap())(fmu.c) }, OK);
+}
+
+/// Co-simulation under the pulse from step `k0` to `k1` (1 ms): every state after every step.
+pub fn run<K: FmuKind>(fmu: &mut Fmu<K>, k0: usize, k1: usize) -> Vec<Vec<u64>> {
+    (k0..k1)
+        .map(|k| {
+            let t = k as f64 * 1e-3;
+            assert_eq!(fmu.set("T_em", pulse(t)), OK);
+            assert_eq!(fmu.do_step(t, 1e-3), OK, "{:?}", fmu.messages());
+            fmu.state_names().iter().map(|name| fmu.get(name).to_bits()).collect()
+        })
+        .collect()
+}
+
+/// The state saved at 0.5 s, the run to 1 s, the state set back and the run again: every state
+/// after every step the same, bit for bit; the same from its serialized bytes, in this instance
+/// and in a second one (the state is the whole instance: parameters, solver, time, state,
+/// held inputs, mode).
+pub fn saved_states_replay_bit_for_bit<K: FmuKind>(api: fn() -> Api) {
+    let mut fmu = Fmu::<K>::co_simulation(api());
+    fmu.initialize(0.0);
+    run(&mut fmu, 0, 500);
+    let mut state: b::fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { (fmu.api.get_fmu_state.unwrap())(fmu.c, &mut state) },
+        OK,
+        "{:?}",
+        fmu.messages()
+    );
+    assert!(!state.is_null());
+    let first = run(&mut fmu, 500, 1000);
+    assert_eq!(
+        unsafe { (fmu.api.set_fmu_state.unwrap())(fmu.c, state) },
+        OK,
+        "{:?}",
+        fmu.messages()
+    );
+    assert_eq!(run(&mut fmu, 500, 1000), first, "set back at 0.5 s");
+
+    let mut size = 0;
+    assert_eq!(
+        unsafe { (fmu.api.serialized_fmu_state_size.unwrap())(fmu.c, state, &mut size) },
+        OK
+    );
+    let mut bytes = vec![0 as b::fmi2Byte; size];
+    assert_eq!(
+        unsafe { (fmu.api.serialize_fmu_state.unwrap())(fmu.c, state, bytes.as_mut_ptr(), size) },
+        OK
+    );
+    assert_eq!(unsafe { (fmu.api.free_fmu_state.unwrap())(fmu.c, &mut state) }, OK);
+    assert!(state.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
+
+    // A second instance, fresh (instantiated: no initialization), takes the bytes.
+    let mut other = Fmu::<K>::co_simulation(api());
+    let mut restored: b::fmi2FMUstate = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { (other.api.deserialize_fmu_state.unwrap())(other.c, bytes.as_ptr(), size, &mut restored) },
+        OK,
+        "{:?}",
+        other.messages()
+    );
+    assert_eq!(unsafe { (other.api.set_fmu_state.unwrap())(other.c, restored) }, OK);
+    assert_eq!(
+        run(&mut other, 500, 1000),
+        first,
+        "the serialized state in another instance"
+    );
+    assert_eq!(
+        unsafe { (other.api.free_fmu_state.unwrap())(other.c, &mut restored) },
+        OK
+    );
 }
