@@ -1,8 +1,10 @@
 //! The EPS FMU through its FMI 2.0 C API, as an importer calls it: co-simulation equals
-//! steerfeel-core's stepping bit for bit, model exchange gives the model's right-hand side, and
+//! steerfeel-core's stepping bit for bit, model exchange gives the model's right-hand side, a
+//! saved state replays bit for bit, the directional derivatives are the model's Jacobian, and
 //! every bad call (a wrong value reference, a NaN input, a NULL component or array, a call in the
-//! wrong mode or of the other interface, a function the FMU does not have, a wrong GUID) returns
-//! an error status with the reason logged through the importer's logger, and the process runs on.
+//! wrong mode or of the other interface, a state the FMU did not make or of the other FMI
+//! version, a wrong GUID) returns an error status with the reason logged through the importer's
+//! logger, and the process runs on.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
