@@ -12,7 +12,9 @@
 //!
 //! * [`instance`] — the instance: the model, the FMI 2.0 mode state machine, the importer's
 //!   logger with its `componentEnvironment`, the time;
-//! * [`api`] — the functions' bodies: `catch_unwind`, pointer checks, statuses;
+//! * [`api`] — the functions' bodies: `catch_unwind`, pointer checks, statuses; the FMU states
+//!   (the model's [`SavedState`](crate::snapshot::SavedState), recorded as FMI 2.0) and the
+//!   directional derivatives (the model's analytic Jacobian);
 //! * [`export_fmi2!`](crate::export_fmi2) — the `fmi2*` symbols, exported beside the `fmi3*`
 //!   ones from the same shared library of each `fmus/` crate;
 //! * [`description`] — modelDescription.xml for FMI 2.0, from the layout.
