@@ -51,7 +51,7 @@ unsafe fn instance_mut<'a, K: FmuKind>(c: b::fmi2Component) -> Option<&'a mut In
 /// error state and is fmi2Error.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn guarded<K: FmuKind>(
     function: &str,
     c: b::fmi2Component,
@@ -106,10 +106,10 @@ pub unsafe fn slice<'a, T, K: FmuKind>(
     }
 }
 
-/// As [`slice`], mutable (an output array).
+/// As `slice`, mutable (an output array).
 ///
 /// # Safety
-/// As for [`slice`], and nothing else refers to the elements during the call.
+/// As for `slice`, and nothing else refers to the elements during the call.
 pub unsafe fn slice_mut<'a, T, K: FmuKind>(
     inst: &Instance2<K>,
     function: &str,
@@ -222,7 +222,7 @@ pub unsafe fn instantiate<K: FmuKind>(
 /// `fmi2FreeInstance`: a NULL component is ignored.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the component is not used afterwards.
+/// As for `instance_mut`; the component is not used afterwards.
 pub unsafe fn free_instance<K: FmuKind>(c: b::fmi2Component) {
     if c.is_null() {
         return;
@@ -237,7 +237,7 @@ pub unsafe fn free_instance<K: FmuKind>(c: b::fmi2Component) {
 /// `fmi2SetDebugLogging`: `nCategories = 0` means every category.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `categories` holds `n` strings.
+/// As for `instance_mut`; `categories` holds `n` strings.
 pub unsafe fn set_debug_logging<K: FmuKind>(
     c: b::fmi2Component,
     logging_on: b::fmi2Boolean,
@@ -258,7 +258,7 @@ pub unsafe fn set_debug_logging<K: FmuKind>(
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn setup_experiment<K: FmuKind>(
     c: b::fmi2Component,
     start_time: f64,
@@ -315,7 +315,7 @@ simple!(
 /// `fmi2GetReal`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the arrays hold `nvr` elements.
+/// As for `instance_mut`; the arrays hold `nvr` elements.
 pub unsafe fn get_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *mut f64) -> b::fmi2Status {
     const F: &str = "fmi2GetReal";
     // SAFETY: forwarded contract.
@@ -331,7 +331,7 @@ pub unsafe fn get_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usi
 /// `fmi2SetReal`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the arrays hold `nvr` elements.
+/// As for `instance_mut`; the arrays hold `nvr` elements.
 pub unsafe fn set_real<K: FmuKind>(
     c: b::fmi2Component,
     vr: *const u32,
@@ -352,7 +352,7 @@ pub unsafe fn set_real<K: FmuKind>(
 /// `fmi2GetInteger`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the arrays hold `nvr` elements.
+/// As for `instance_mut`; the arrays hold `nvr` elements.
 pub unsafe fn get_integer<K: FmuKind>(
     c: b::fmi2Component,
     vr: *const u32,
@@ -373,7 +373,7 @@ pub unsafe fn get_integer<K: FmuKind>(
 /// `fmi2SetInteger`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the arrays hold `nvr` elements.
+/// As for `instance_mut`; the arrays hold `nvr` elements.
 pub unsafe fn set_integer<K: FmuKind>(
     c: b::fmi2Component,
     vr: *const u32,
@@ -395,7 +395,7 @@ pub unsafe fn set_integer<K: FmuKind>(
 /// FMU has no Boolean or String variables.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `vr` holds `nvr` elements.
+/// As for `instance_mut`; `vr` holds `nvr` elements.
 pub unsafe fn no_variables_of_type<K: FmuKind>(
     c: b::fmi2Component,
     function: &str,
@@ -417,7 +417,7 @@ pub unsafe fn no_variables_of_type<K: FmuKind>(
 /// Runs `f` as [`guarded`] does; its `Err(why)` is logged as `function: why` and is fmi2Error.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 unsafe fn checked<K: FmuKind>(
     function: &str,
     c: b::fmi2Component,
@@ -455,7 +455,7 @@ unsafe fn store<K: FmuKind>(state: *mut b::fmi2FMUstate, saved: SavedState<K>) -
 /// (`*FMUstate` NULL) or over one this FMU made.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
+/// As for `instance_mut`; `state` is NULL or points to a state pointer.
 pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract; `state` checked for NULL before it is used.
     unsafe {
@@ -472,7 +472,7 @@ pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2
 /// FMU did not hand out, or a state of the other interface, is refused before it is read.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
@@ -487,7 +487,7 @@ pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUst
 /// `*FMUstate` is NULL afterwards.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
+/// As for `instance_mut`; `state` is NULL or points to a state pointer.
 pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: checked for NULL first.
     if !c.is_null() && (state.is_null() || unsafe { (*state).is_null() }) {
@@ -506,7 +506,7 @@ pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi
 /// `fmi2SerializedFMUstateSize`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `size` is NULL or valid for a write.
+/// As for `instance_mut`; `size` is NULL or valid for a write.
 pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
     c: b::fmi2Component,
     state: b::fmi2FMUstate,
@@ -528,7 +528,7 @@ pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
 /// FMU's GUID, the values) into the importer's buffer of `size` bytes.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes.
+/// As for `instance_mut`; `bytes` is NULL or holds `size` bytes.
 pub unsafe fn serialize_fmu_state<K: FmuKind>(
     c: b::fmi2Component,
     state: b::fmi2FMUstate,
@@ -559,7 +559,7 @@ pub unsafe fn serialize_fmu_state<K: FmuKind>(
 /// (`*FMUstate` NULL) or over one this FMU made.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
+/// As for `instance_mut`; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
 pub unsafe fn deserialize_fmu_state<K: FmuKind>(
     c: b::fmi2Component,
     bytes: *const b::fmi2Byte,
@@ -588,7 +588,7 @@ pub unsafe fn deserialize_fmu_state<K: FmuKind>(
 /// `fmi2GetDirectionalDerivative`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `unknowns` and `dv_unknown` hold `n_unknown` elements, `knowns` and
+/// As for `instance_mut`; `unknowns` and `dv_unknown` hold `n_unknown` elements, `knowns` and
 /// `dv_known` `n_known`.
 pub unsafe fn get_directional_derivative<K: FmuKind>(
     c: b::fmi2Component,
@@ -622,7 +622,7 @@ pub unsafe fn get_directional_derivative<K: FmuKind>(
 /// `fmi2DoStep`.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn do_step<K: FmuKind>(
     c: b::fmi2Component,
     current_communication_point: f64,
@@ -644,7 +644,7 @@ pub unsafe fn do_step<K: FmuKind>(
 /// `fmi2CancelStep`: fmi2DoStep never returns fmi2Pending, so there is no step to cancel.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn cancel_step<K: FmuKind>(c: b::fmi2Component) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
@@ -690,7 +690,7 @@ pub enum StatusQuery {
 /// slave cannot give.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `value` is NULL or valid for a write of the query's type.
+/// As for `instance_mut`; `value` is NULL or valid for a write of the query's type.
 pub unsafe fn get_status<K: FmuKind>(
     c: b::fmi2Component,
     function: &str,
@@ -735,7 +735,7 @@ pub unsafe fn get_status<K: FmuKind>(
 /// references, an error for any.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn no_io_derivatives<K: FmuKind>(
     c: b::fmi2Component,
     function: &str,
@@ -758,7 +758,7 @@ pub unsafe fn no_io_derivatives<K: FmuKind>(
 /// `fmi2SetTime`.
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn set_time<K: FmuKind>(c: b::fmi2Component, time: f64) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { guarded::<K>("fmi2SetTime", c, |inst| inst.set_time(time)) }
@@ -767,7 +767,7 @@ pub unsafe fn set_time<K: FmuKind>(c: b::fmi2Component, time: f64) -> b::fmi2Sta
 /// `fmi2SetContinuousStates`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `x` holds `nx` elements.
+/// As for `instance_mut`; `x` holds `nx` elements.
 pub unsafe fn set_continuous_states<K: FmuKind>(c: b::fmi2Component, x: *const f64, nx: usize) -> b::fmi2Status {
     const F: &str = "fmi2SetContinuousStates";
     // SAFETY: forwarded contract.
@@ -817,7 +817,7 @@ state_output!(
 /// `fmi2GetEventIndicators`: the FMU has none (numberOfEventIndicators = 0).
 ///
 /// # Safety
-/// As for [`instance_mut`].
+/// As for `instance_mut`.
 pub unsafe fn get_event_indicators<K: FmuKind>(c: b::fmi2Component, ni: usize) -> b::fmi2Status {
     const F: &str = "fmi2GetEventIndicators";
     // SAFETY: forwarded contract.
@@ -838,7 +838,7 @@ pub unsafe fn get_event_indicators<K: FmuKind>(c: b::fmi2Component, ni: usize) -
 /// `fmi2NewDiscreteStates`.
 ///
 /// # Safety
-/// As for [`instance_mut`]; `info` is NULL or valid for a write.
+/// As for `instance_mut`; `info` is NULL or valid for a write.
 pub unsafe fn new_discrete_states<K: FmuKind>(c: b::fmi2Component, info: *mut b::fmi2EventInfo) -> b::fmi2Status {
     const F: &str = "fmi2NewDiscreteStates";
     // SAFETY: forwarded contract.
@@ -853,7 +853,7 @@ pub unsafe fn new_discrete_states<K: FmuKind>(c: b::fmi2Component, info: *mut b:
 /// `fmi2CompletedIntegratorStep`: no event, no termination.
 ///
 /// # Safety
-/// As for [`instance_mut`]; the outputs are NULL or valid for writes.
+/// As for `instance_mut`; the outputs are NULL or valid for writes.
 pub unsafe fn completed_integrator_step<K: FmuKind>(
     c: b::fmi2Component,
     enter_event_mode: *mut b::fmi2Boolean,

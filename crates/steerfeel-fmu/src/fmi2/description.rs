@@ -42,13 +42,13 @@ pub struct Description2 {
 /// The DefaultExperiment's attributes (each optional, as in FMI 2.0).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DefaultExperiment {
-    /// startTime [s].
+    /// startTime (s).
     pub start_time: Option<f64>,
-    /// stopTime [s].
+    /// stopTime (s).
     pub stop_time: Option<f64>,
-    /// tolerance (relative) [-].
+    /// tolerance (relative) (-).
     pub tolerance: Option<f64>,
-    /// stepSize [s].
+    /// stepSize (s).
     pub step_size: Option<f64>,
 }
 

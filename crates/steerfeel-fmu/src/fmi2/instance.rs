@@ -324,9 +324,9 @@ pub struct Instance2<K: FmuKind> {
     pub mode: Mode,
     /// Model exchange or co-simulation, as instantiated.
     pub interface: InterfaceType,
-    /// The start time fmi2SetupExperiment gave [s] (0 without it).
+    /// The start time fmi2SetupExperiment gave (s) (0 without it).
     pub start_time: f64,
-    /// The stop time fmi2SetupExperiment gave, if any [s].
+    /// The stop time fmi2SetupExperiment gave, if any (s).
     pub stop_time: Option<f64>,
 }
 
