@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The steerfeel FMUs checked by a real importer, FMPy.
 
-For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange):
+For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange), and for each
+of fmi2/eps.fmu, fmi2/hwa.fmu, fmi2/rwa.fmu (FMI 2.0, the same two interfaces, the same
+variables and value references as the 3.0 FMU, checked as well):
 
 * FMPy's validate_fmu reports no problem (XML schema, variable names, model structure, start
   values, causality/variability combinations, units);
@@ -12,7 +14,10 @@ For each of eps.fmu, hwa.fmu, rwa.fmu (FMI 3.0, co-simulation and model exchange
   model exchange with its own CVode both equal `steerfeel simulate`'s within 1e-6 relative;
 * bad calls (an invalid parameter, a NaN input, a step backwards, a state pointer or bytes the
   FMU did not make, a parameter as a known of the derivatives, a function the FMU does not have)
-  raise FMPy's FMICallException with the FMU's logged reason, and the process goes on;
+  raise FMPy's FMICallException with the FMU's logged reason, and the process goes on (FMI
+  2.0: also a wrong value reference, a call in the wrong mode and a state serialized by the FMI
+  3.0 FMU; its logger is variadic, and FMPy's native logger proxy formats the FMU's "%s" and
+  message);
 * FMU states: got at 0.5 s, run to 1 s, set back, run again: the same outputs bit for bit, also
   from the serialized state; directional derivatives against finite differences of the
   derivatives within 1e-6, adjoint derivatives their transpose.
@@ -34,11 +39,13 @@ its default solver (Dopri5, rtol 1e-6, atol 1e-8): 1e-7 to 6e-7 measured, the HW
 solver.atol parameters) and asks for 1e-8: the independent integrators then agree on the FMU's
 equations to a few 1e-9.
 
-Usage: fmpy_check.py --fmus DIR --steerfeel PATH/TO/steerfeel [--work DIR]
+Usage: fmpy_check.py --fmus DIR [--fmus2 DIR] --steerfeel PATH/TO/steerfeel [--work DIR]
+(--fmus2 defaults to DIR/fmi2.)
 Ends with a line `N passed, M failed`; exit status 1 if anything failed.
 """
 
 import argparse
+from ctypes import byref
 import csv
 import math
 import re
@@ -52,7 +59,9 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Model, FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2FMUstate, fmi2Real
 from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3Float64, fmi3FMUState, fmi3LogMessageCallback
+from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
 
 RELATIVE_TOLERANCE = 1e-6
@@ -134,20 +143,29 @@ def relative(a, b):
     return abs(a - b) / abs(b)
 
 
-def check_description(system, fmu, documented, absent_sections):
+# The capability flags each version's description declares for FMU state and derivatives (FMI
+# 2.0 spells them canGetAndSetFMUstate, ..., providesDirectionalDerivative), and their values.
+CAPABILITIES = {
+    "3.0": {"canGetAndSetFMUState": "true", "canSerializeFMUState": "true",
+            "providesDirectionalDerivatives": "true", "providesAdjointDerivatives": "true"},
+    "2.0": {"canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+            "providesDirectionalDerivative": "true"},
+}
+
+
+def check_description(system, fmu, documented, absent_sections, version="3.0"):
     problems = validate_fmu(str(fmu))
     check(f"{system}: validate_fmu", problems == [], "; ".join(problems) or "no problem")
     md = read_model_description(str(fmu))
-    check(f"{system}: FMI 3.0, co-simulation and model exchange",
-          md.fmiVersion.startswith("3.0") and md.coSimulation is not None and md.modelExchange is not None)
+    check(f"{system}: FMI {version}, co-simulation and model exchange",
+          md.fmiVersion.startswith(version) and md.coSimulation is not None and md.modelExchange is not None)
     with zipfile.ZipFile(fmu) as z:
         root = ElementTree.fromstring(z.read("modelDescription.xml"))
-    capabilities = ["canGetAndSetFMUState", "canSerializeFMUState", "providesDirectionalDerivatives",
-                    "providesAdjointDerivatives"]
+    expected_capabilities = CAPABILITIES[version]
     for tag in ["CoSimulation", "ModelExchange"]:
-        declared = {a: root.find(tag).get(a) for a in capabilities}
-        check(f"{system}: {tag} declares FMU state and derivatives",
-              all(v == "true" for v in declared.values()), str(declared))
+        declared = {a: root.find(tag).get(a) for a in expected_capabilities}
+        check(f"{system}: {tag} declares FMU state and derivatives as the FMU provides them",
+              declared == expected_capabilities, str(declared))
     variables = {v.name: v for v in md.modelVariables}
     expected = {(s, k): spec for (s, k), spec in documented.items() if s not in absent_sections}
     fmu_params = {n for n, v in variables.items() if v.causality == "parameter" and not n.startswith("solver.")}
@@ -242,8 +260,96 @@ def check_bad_calls(system, fmu, md):
     slave.freeInstance()
 
 
-def check_state_and_derivatives(system, fmu, md):
-    """FMU states and directional derivatives through FMPy's FMI 3.0 wrapper.
+def check_same_variables(system, md3, md2):
+    """The FMI 2.0 FMU's variables are the 3.0 FMU's: names, value references, causalities,
+    units and start values (but the unit of `time`, which FMI 2.0's description gives, s)."""
+    def table(md):
+        return [(v.name, v.valueReference, v.causality,
+                 None if v.name == "time" else v.unit or (v.declaredType.unit if v.declaredType is not None else None),
+                 None if v.start is None else float(v.start))
+                for v in md.modelVariables]
+    t3, t2 = table(md3), table(md2)
+    differ = [f"{a} vs {b}" for a, b in zip(t3, t2) if a != b]
+    check(f"{system}: the FMI 2.0 variables are the 3.0 FMU's (names, value references, units, starts)",
+          len(t3) == len(t2) and not differ, f"{len(t2)} vs {len(t3)} variables; " + "; ".join(differ[:3]))
+
+
+def fmi3_state_bytes(fmu, md):
+    """The serialized state of a freshly initialized instance of the FMI 3.0 FMU."""
+    slave = FMU3Slave(guid=md.guid, unzipDirectory=extract(str(fmu)),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="fmi3-state")
+    slave.instantiate()
+    slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    state = slave.getFMUState()
+    blob = slave.serializeFMUState(state)
+    slave.freeFMUState(state)
+    slave.terminate()
+    slave.freeInstance()
+    return blob
+
+
+def check_bad_calls_fmi2(system, fmu, md, fmi3_state):
+    """Bad calls through FMPy's own FMI 2.0 wrapper: FMICallException, a logged reason (through
+    the variadic logger, formatted by FMPy's native proxy), no crash. `fmi3_state`: bytes the
+    FMI 3.0 FMU serialized, which the FMI 2.0 one must refuse."""
+    unzipdir = extract(str(fmu))
+    log = []
+
+    def logger(env, instance_name, status, category, message):
+        log.append((status, category.decode(), message.decode()))
+
+    callbacks = fmi2CallbackFunctions()
+    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+    addLoggerProxy(byref(callbacks))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bad-calls")
+    slave.instantiate(callbacks=callbacks)
+
+    def refused(name, call, expect_in_log):
+        log.clear()
+        try:
+            call()
+        except FMICallException as e:
+            said = [m for status, category, m in log if status == 3 and category == "logStatusError"]
+            check(f"{system}: {name} is refused with a reason", any(expect_in_log in m for m in said),
+                  f"{e}; logged: {said[:1]}")
+            return
+        check(f"{system}: {name} is refused with a reason", False, "the call succeeded")
+
+    first_param = next(v.name for v in md.modelVariables if v.causality == "parameter" and v.name.endswith(".inertia"))
+    refused(f"{first_param} = -1", lambda: slave.setReal([vr[first_param]], [-1.0]), "expected a finite number > 0")
+    refused("a step before initialization", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
+            "not allowed in instantiated")
+    slave.setupExperiment(startTime=0.0)
+    slave.enterInitializationMode()
+    slave.exitInitializationMode()
+    refused("T_em = NaN", lambda: slave.setReal([vr["T_em"]], [float("nan")]), "finite")
+    refused("a wrong value reference", lambda: slave.getReal([99999]), "value reference 99999")
+    refused("solver.method read as a Real", lambda: slave.getReal([vr["solver.method"]]), "fmi2GetInteger")
+    slave.setReal([vr["T_em"]], [PULSE_AMPLITUDE])
+    slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01)
+    refused("a step backwards", lambda: slave.doStep(currentCommunicationPoint=0.0, communicationStepSize=0.01),
+            "each step must start where the last one ended")
+    refused("fmi2SetFMUstate of a pointer the FMU did not make",
+            lambda: slave.setFMUstate(fmi2FMUstate(12345678)), "not an FMU state of this FMU")
+    refused("fmi2DeSerializeFMUstate of foreign bytes",
+            lambda: slave.deSerializeFMUstate(b"a state of some other FMU"), "not a serialized steerfeel FMU state")
+    refused("fmi2DeSerializeFMUstate of the FMI 3.0 FMU's state",
+            lambda: slave.deSerializeFMUstate(fmi3_state), "FMI 3.0")
+    refused("fmi2GetDirectionalDerivative with a parameter as the known",
+            lambda: slave.getDirectionalDerivative([vr["der(theta_em)"]], [vr[first_param]], [1.0]),
+            "not a known")
+    # Still alive and usable after all of that.
+    slave.doStep(currentCommunicationPoint=0.01, communicationStepSize=0.01)
+    check(f"{system}: the instance goes on after the refused calls", slave.getReal([vr["T_em"]])[0] == PULSE_AMPLITUDE)
+    slave.terminate()
+    slave.freeInstance()
+
+
+def check_state_and_derivatives(system, fmu, md, version="3.0"):
+    """FMU states and directional derivatives through FMPy's FMI 3.0 (or 2.0) wrapper.
 
     Co-simulation under the pulse, 1 ms steps: the state got at 0.5 s, the run to 1 s, the state
     set back and the run again: every output the same, bit for bit; the same from the serialized
@@ -251,24 +357,42 @@ def check_state_and_derivatives(system, fmu, md):
     directional derivatives of every state derivative along each state and input against
     five-point central differences of fmi3GetContinuousStateDerivatives, within 1e-6 of the
     column's largest entry plus the difference's rounding bound (3 eps |f| / h: the worm's small
-    inertia makes |f| ~ 1e6); the adjoint derivatives are the same matrix, transposed.
+    inertia makes |f| ~ 1e6); the adjoint derivatives (FMI 3.0 only) are the same matrix,
+    transposed. FMI 2.0: the same calls by their FMI 2.0 names (fmi2SetReal, fmi2GetDerivatives,
+    ...), the serialized state recording FMI 2.0.
     """
+    v2 = version == "2.0"
+    Slave, Model, Real = (FMU2Slave, FMU2Model, fmi2Real) if v2 else (FMU3Slave, FMU3Model, fmi3Float64)
+
+    def start(instance):
+        instance.instantiate()
+        if v2:
+            instance.setupExperiment(startTime=0.0)
+            instance.enterInitializationMode()
+        else:
+            instance.enterInitializationMode(startTime=0.0)
+        instance.exitInitializationMode()
+
+    def set_real(instance, vrs, values):
+        return instance.setReal(vrs, values) if v2 else instance.setFloat64(vrs, values)
+
+    def get_real(instance, vrs):
+        return instance.getReal(vrs) if v2 else instance.getFloat64(vrs)
+
     unzipdir = extract(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     outputs = [vr[v.name] for v in md.modelVariables if v.causality == "output"]
-    slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
-    slave.instantiate()
-    slave.enterInitializationMode(startTime=0.0)
-    slave.exitInitializationMode()
+    slave = Slave(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="state")
+    start(slave)
 
     def run(k0, k1):
         seen = []
         for k in range(k0, k1):
             t = k * INTERVAL
-            slave.setFloat64([vr["T_em"]], [PULSE_AMPLITUDE if t < PULSE_END else 0.0])
+            set_real(slave, [vr["T_em"]], [PULSE_AMPLITUDE if t < PULSE_END else 0.0])
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
-            seen.append(tuple(slave.getFloat64(outputs)))
+            seen.append(tuple(get_real(slave, outputs)))
         return seen
 
     run(0, 500)
@@ -287,11 +411,9 @@ def check_state_and_derivatives(system, fmu, md):
     slave.terminate()
     slave.freeInstance()
 
-    model = FMU3Model(guid=md.guid, unzipDirectory=unzipdir,
-                      modelIdentifier=md.modelExchange.modelIdentifier, instanceName="jacobian")
-    model.instantiate()
-    model.enterInitializationMode(startTime=0.0)
-    model.exitInitializationMode()
+    model = Model(guid=md.guid, unzipDirectory=unzipdir,
+                  modelIdentifier=md.modelExchange.modelIdentifier, instanceName="jacobian")
+    start(model)
     model.enterContinuousTimeMode()
     states = [d.variable.derivative.name for d in md.derivatives]
     derivatives = [d.variable.valueReference for d in md.derivatives]
@@ -299,13 +421,16 @@ def check_state_and_derivatives(system, fmu, md):
     n = len(states)
     x0 = [0.02 * (i + 1) * (1.0 if i % 2 == 0 else -1.3) for i in range(n)]
     for k, name in enumerate(inputs):
-        model.setFloat64([vr[name]], [1.5 * (k + 1)])
+        set_real(model, [vr[name]], [1.5 * (k + 1)])
     knowns = [vr[s_] for s_ in states] + [vr[i] for i in inputs]
 
     def f(x):
-        model.setContinuousStates((fmi3Float64 * n)(*x), n)
-        dx = (fmi3Float64 * n)()
-        model.getContinuousStateDerivatives(dx, n)
+        model.setContinuousStates((Real * n)(*x), n)
+        dx = (Real * n)()
+        if v2:
+            model.getDerivatives(dx, n)
+        else:
+            model.getContinuousStateDerivatives(dx, n)
         return list(dx)
 
     worst = 0.0
@@ -320,10 +445,10 @@ def check_state_and_derivatives(system, fmu, md):
                 x = list(x0)
                 x[j] += offset
                 return f(x)
-            u = model.getFloat64([known])[0]
-            model.setFloat64([known], [u + offset])
+            u = get_real(model, [known])[0]
+            set_real(model, [known], [u + offset])
             out = f(x0)
-            model.setFloat64([known], [u])
+            set_real(model, [known], [u])
             return out
 
         f2, f1, b1, b2 = f_at(2 * h), f_at(h), f_at(-h), f_at(-2 * h)
@@ -337,6 +462,10 @@ def check_state_and_derivatives(system, fmu, md):
     check(f"{system}: directional derivatives = finite differences of the derivatives within 1e-6",
           worst <= 1.0, f"worst error {worst:.2f} of the allowed, {n} x {len(knowns)}")
     f(x0)
+    if v2:
+        model.terminate()
+        model.freeInstance()
+        return
     adjoint_ok = all(
         model.getAdjointDerivative(derivatives, knowns, [1.0 if r == i else 0.0 for r in range(n)],
                                    nSensitivity=len(knowns)) == [jac[j][i] for j in range(len(knowns))]
@@ -349,6 +478,7 @@ def check_state_and_derivatives(system, fmu, md):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmus", type=Path, required=True, help="folder with eps.fmu, hwa.fmu, rwa.fmu")
+    parser.add_argument("--fmus2", type=Path, help="folder with the FMI 2.0 eps.fmu, hwa.fmu, rwa.fmu (default: FMUS/fmi2)")
     parser.add_argument("--steerfeel", required=True, help="the steerfeel binary (release)")
     parser.add_argument("--work", type=Path, help="folder for steerfeel's CSV files (default: a temporary one)")
     args = parser.parse_args()
@@ -367,6 +497,16 @@ def main():
         check_pulse(system, fmu, output, inputs, reference, tight)
         check_bad_calls(system, fmu, md)
         check_state_and_derivatives(system, fmu, md)
+        # FMI 2.0: the same checks against the same references, and the same variables.
+        label = f"{system} FMI 2.0"
+        fmu2 = (args.fmus2 or args.fmus / "fmi2") / f"{system}.fmu"
+        md2 = check_description(label, fmu2, documented, absent, version="2.0")
+        check_same_variables(label, md, md2)
+        ports2 = [v.name for v in md2.modelVariables if v.causality == "input"]
+        check(f"{label}: inputs are the model's ports", ports2 == inputs, ", ".join(ports2))
+        check_pulse(label, fmu2, output, inputs, reference, tight)
+        check_bad_calls_fmi2(label, fmu2, md2, fmi3_state_bytes(fmu, md))
+        check_state_and_derivatives(label, fmu2, md2, version="2.0")
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0
