@@ -30,7 +30,7 @@ use fmi_export::fmi3::{
 };
 
 use crate::model::{FmuKind, LogCategory, SteeringFmu};
-use crate::snapshot::{FmiVersion, Registry, SavedState};
+use crate::snapshot::{c_api, FmiVersion, Registry, SavedState};
 
 /// The instance behind an `fmi3Instance` of this crate's FMUs.
 pub type Instance<K> = ModelInstance<SteeringFmu<K>, BasicContext<SteeringFmu<K>>>;
@@ -449,20 +449,7 @@ unsafe fn checked<K: FmuKind>(
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
 pub unsafe fn get_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
     // SAFETY: forwarded contract; `state` checked for NULL before it is read.
-    unsafe {
-        checked::<K>("fmi3GetFMUState", instance, |inst| {
-            if state.is_null() {
-                return Err("the FMUState argument is NULL".into());
-            }
-            let saved = save(inst);
-            if (*state).is_null() {
-                *state = Registry::hand_out(saved).cast();
-            } else {
-                *Registry::get::<K>(*state)? = saved;
-            }
-            Ok(())
-        })
-    }
+    unsafe { checked::<K>("fmi3GetFMUState", instance, |inst| c_api::store(state, save(inst))) }
 }
 
 /// `fmi3SetFMUState`: the instance becomes the saved state (model, mode, time).
@@ -490,18 +477,13 @@ pub unsafe fn set_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: b::fmi
 /// # Safety
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
 pub unsafe fn free_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
-    // SAFETY: checked for NULL first.
+    // FMI: freeing NULL is nothing to do, with or without an instance.
+    // SAFETY: checked for NULL before it is read.
     if state.is_null() || unsafe { (*state).is_null() } {
         return OK;
     }
-    // SAFETY: forwarded contract; `state` is not NULL.
-    unsafe {
-        checked::<K>("fmi3FreeFMUState", instance, |_| {
-            Registry::free::<K>(*state)?;
-            *state = std::ptr::null_mut();
-            Ok(())
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { checked::<K>("fmi3FreeFMUState", instance, |_| c_api::free::<K>(state)) }
 }
 
 /// `fmi3SerializedFMUStateSize`.
@@ -513,14 +495,10 @@ pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
     state: b::fmi3FMUState,
     size: *mut usize,
 ) -> b::fmi3Status {
-    // SAFETY: forwarded contract; `size` checked for NULL.
+    // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi3SerializedFMUStateSize", instance, |_| {
-            if size.is_null() {
-                return Err("the size argument is NULL".into());
-            }
-            *size = Registry::get::<K>(state)?.serialize().len();
-            Ok(())
+            c_api::serialized_size::<K>(state, size)
         })
     }
 }
@@ -535,19 +513,10 @@ pub unsafe fn serialize_fmu_state<K: FmuKind>(
     bytes: *mut b::fmi3Byte,
     size: usize,
 ) -> b::fmi3Status {
-    // SAFETY: forwarded contract; the buffer checked for NULL and its size.
+    // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi3SerializeFMUState", instance, |_| {
-            let blob = Registry::get::<K>(state)?.serialize();
-            if size < blob.len() {
-                return Err(format!(
-                    "the buffer holds {size} bytes, the state needs {} (fmi3SerializedFMUStateSize)",
-                    blob.len()
-                ));
-            }
-            let out = array_mut(bytes, size).ok_or("the serializedState argument is NULL")?;
-            std::ptr::copy_nonoverlapping(blob.as_ptr(), out, blob.len());
-            Ok(())
+            c_api::serialize::<K>(state, bytes, size, "fmi3SerializedFMUStateSize")
         })
     }
 }
@@ -563,21 +532,12 @@ pub unsafe fn deserialize_fmu_state<K: FmuKind>(
     size: usize,
     state: *mut b::fmi3FMUState,
 ) -> b::fmi3Status {
-    // SAFETY: forwarded contract; every pointer checked before it is read.
+    // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi3DeserializeFMUState", instance, |inst| {
-            if state.is_null() {
-                return Err("the FMUState argument is NULL".into());
-            }
-            let bytes = array(bytes, size).ok_or("the serializedState argument is NULL")?;
-            let saved = SavedState::<K>::deserialize(std::slice::from_raw_parts(bytes, size), FmiVersion::V3)?;
-            check_restorable(inst, &saved)?;
-            if (*state).is_null() {
-                *state = Registry::hand_out(saved).cast();
-            } else {
-                *Registry::get::<K>(*state)? = saved;
-            }
-            Ok(())
+            c_api::deserialize::<K>(bytes, size, FmiVersion::V3, state, |saved| {
+                check_restorable(inst, saved).map(drop)
+            })
         })
     }
 }

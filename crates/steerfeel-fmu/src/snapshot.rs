@@ -217,6 +217,120 @@ impl Registry {
     }
 }
 
+/// The pointer-level bodies of the FMU-state functions both FMI layers export (FMI 2.0's
+/// `fmi2*FMUstate*` and 3.0's `fmi3*FMUState*` take the same arguments): each checks every
+/// pointer before it reads or writes through it and says what was wrong.
+pub mod c_api {
+    use std::ffi::c_void;
+
+    use super::{FmiVersion, Registry, SavedState};
+    use crate::model::FmuKind;
+
+    /// `saved` into `*state`: a new state for NULL, else over the one this FMU made there.
+    ///
+    /// # Safety
+    /// `state` is NULL or valid for reads and writes.
+    pub unsafe fn store<K: FmuKind>(state: *mut *mut c_void, saved: SavedState<K>) -> Result<(), String> {
+        if state.is_null() {
+            return Err("the FMU state argument is NULL".into());
+        }
+        // SAFETY: not NULL, valid by the caller's contract.
+        unsafe {
+            if (*state).is_null() {
+                *state = Registry::hand_out(saved).cast();
+            } else {
+                *Registry::get::<K>(*state)? = saved;
+            }
+        }
+        Ok(())
+    }
+
+    /// Frees the state at `*state` and sets it to NULL; NULL (or a pointer to NULL) is nothing to
+    /// free, as FMI says.
+    ///
+    /// # Safety
+    /// `state` is NULL or valid for reads and writes.
+    pub unsafe fn free<K: FmuKind>(state: *mut *mut c_void) -> Result<(), String> {
+        // SAFETY: checked for NULL before each read; valid by the caller's contract.
+        unsafe {
+            if state.is_null() || (*state).is_null() {
+                return Ok(());
+            }
+            Registry::free::<K>(*state)?;
+            *state = std::ptr::null_mut();
+        }
+        Ok(())
+    }
+
+    /// The serialized size of the state at `state` into `*size`.
+    ///
+    /// # Safety
+    /// `size` is NULL or valid for a write.
+    pub unsafe fn serialized_size<K: FmuKind>(state: *mut c_void, size: *mut usize) -> Result<(), String> {
+        if size.is_null() {
+            return Err("the size argument is NULL".into());
+        }
+        let n = Registry::get::<K>(state)?.serialize().len();
+        // SAFETY: not NULL, valid by the caller's contract.
+        unsafe { *size = n };
+        Ok(())
+    }
+
+    /// The state's bytes into the importer's buffer of `size` bytes; a buffer too small is
+    /// refused, naming `size_function`, the version's function that tells the size.
+    ///
+    /// # Safety
+    /// `bytes` is NULL or holds `size` bytes.
+    pub unsafe fn serialize<K: FmuKind>(
+        state: *mut c_void,
+        bytes: *mut u8,
+        size: usize,
+        size_function: &str,
+    ) -> Result<(), String> {
+        let blob = Registry::get::<K>(state)?.serialize();
+        if size < blob.len() {
+            return Err(format!(
+                "the buffer holds {size} bytes, the state needs {} ({size_function})",
+                blob.len()
+            ));
+        }
+        if bytes.is_null() {
+            return Err("the serializedState argument is NULL".into());
+        }
+        // SAFETY: not NULL and at least blob.len() bytes by the caller's contract.
+        unsafe { std::ptr::copy_nonoverlapping(blob.as_ptr(), bytes, blob.len()) };
+        Ok(())
+    }
+
+    /// A state from the importer's `size` bytes, checked ([`SavedState::deserialize`] for an
+    /// instance of FMI `version`, then `restorable`: the instance's own check), into `*state`
+    /// (as [`store`]).
+    ///
+    /// # Safety
+    /// `bytes` is NULL or holds `size` bytes; `state` is NULL or valid for reads and writes.
+    pub unsafe fn deserialize<K: FmuKind>(
+        bytes: *const u8,
+        size: usize,
+        version: FmiVersion,
+        state: *mut *mut c_void,
+        restorable: impl FnOnce(&SavedState<K>) -> Result<(), String>,
+    ) -> Result<(), String> {
+        if state.is_null() {
+            return Err("the FMU state argument is NULL".into());
+        }
+        let bytes = match (size, bytes.is_null()) {
+            (0, _) => &[][..],
+            (_, true) => return Err(format!("the serializedState argument is NULL with {size} bytes")),
+            // SAFETY: not NULL with `size` bytes by the caller's contract.
+            _ => unsafe { std::slice::from_raw_parts(bytes, size) },
+        };
+        let saved = SavedState::<K>::deserialize(bytes, version)?;
+        restorable(&saved)?;
+        // SAFETY: forwarded contract.
+        unsafe { store(state, saved) }
+    }
+}
+
 fn live() -> std::sync::MutexGuard<'static, BTreeMap<usize, &'static str>> {
     // A panic while the map was held leaves it consistent (insert and remove are single calls).
     LIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())

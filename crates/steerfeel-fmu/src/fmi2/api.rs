@@ -19,9 +19,8 @@ use fmi::InterfaceType;
 use super::instance::{status, CallResult, Context2, Instance2, Logger2, Mode, READABLE};
 use crate::log::LogCategory;
 use crate::model::FmuKind;
-use crate::snapshot::{FmiVersion, Registry, SavedState};
+use crate::snapshot::{c_api, FmiVersion, Registry};
 
-const OK: b::fmi2Status = b::fmi2Status_fmi2OK;
 const ERROR: b::fmi2Status = b::fmi2Status_fmi2Error;
 
 /// The string behind a C pointer, or `default` for NULL.
@@ -435,22 +434,6 @@ unsafe fn checked<K: FmuKind>(
     }
 }
 
-/// Stores `saved` into a new state (`*state` NULL) or over the one of this FMU `*state` is.
-///
-/// # Safety
-/// `state` is valid for reads and writes.
-unsafe fn store<K: FmuKind>(state: *mut b::fmi2FMUstate, saved: SavedState<K>) -> Result<(), String> {
-    // SAFETY: valid by the caller's contract.
-    unsafe {
-        if (*state).is_null() {
-            *state = Registry::hand_out(saved).cast();
-        } else {
-            *Registry::get::<K>(*state)? = saved;
-        }
-    }
-    Ok(())
-}
-
 /// `fmi2GetFMUstate`: a copy of the instance's state (model, mode, time), into a new state
 /// (`*FMUstate` NULL) or over one this FMU made.
 ///
@@ -458,14 +441,7 @@ unsafe fn store<K: FmuKind>(state: *mut b::fmi2FMUstate, saved: SavedState<K>) -
 /// As for `instance_mut`; `state` is NULL or points to a state pointer.
 pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract; `state` checked for NULL before it is used.
-    unsafe {
-        checked::<K>("fmi2GetFMUstate", c, |inst| {
-            if state.is_null() {
-                return Err("the FMUstate argument is NULL".into());
-            }
-            store(state, inst.save())
-        })
-    }
+    unsafe { checked::<K>("fmi2GetFMUstate", c, |inst| c_api::store(state, inst.save())) }
 }
 
 /// `fmi2SetFMUstate`: the instance becomes the saved state (model, mode, time); a pointer this
@@ -489,18 +465,8 @@ pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUst
 /// # Safety
 /// As for `instance_mut`; `state` is NULL or points to a state pointer.
 pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
-    // SAFETY: checked for NULL first.
-    if !c.is_null() && (state.is_null() || unsafe { (*state).is_null() }) {
-        return OK;
-    }
-    // SAFETY: forwarded contract; `state` is not NULL when the component is not.
-    unsafe {
-        checked::<K>("fmi2FreeFMUstate", c, |_| {
-            Registry::free::<K>(*state)?;
-            *state = std::ptr::null_mut();
-            Ok(())
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { checked::<K>("fmi2FreeFMUstate", c, |_| c_api::free::<K>(state)) }
 }
 
 /// `fmi2SerializedFMUstateSize`.
@@ -512,14 +478,10 @@ pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
     state: b::fmi2FMUstate,
     size: *mut usize,
 ) -> b::fmi2Status {
-    // SAFETY: forwarded contract; `size` checked for NULL.
+    // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi2SerializedFMUstateSize", c, |_| {
-            if size.is_null() {
-                return Err("the size argument is NULL".into());
-            }
-            *size = Registry::get::<K>(state)?.serialize().len();
-            Ok(())
+            c_api::serialized_size::<K>(state, size)
         })
     }
 }
@@ -535,21 +497,10 @@ pub unsafe fn serialize_fmu_state<K: FmuKind>(
     bytes: *mut b::fmi2Byte,
     size: usize,
 ) -> b::fmi2Status {
-    // SAFETY: forwarded contract; the buffer checked for NULL and its size.
+    // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi2SerializeFMUstate", c, |_| {
-            let blob = Registry::get::<K>(state)?.serialize();
-            if size < blob.len() {
-                return Err(format!(
-                    "the buffer holds {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)",
-                    blob.len()
-                ));
-            }
-            if bytes.is_null() {
-                return Err("the serializedState argument is NULL".into());
-            }
-            std::ptr::copy_nonoverlapping(blob.as_ptr(), bytes.cast::<u8>(), blob.len());
-            Ok(())
+            c_api::serialize::<K>(state, bytes.cast(), size, "fmi2SerializedFMUstateSize")
         })
     }
 }
@@ -566,21 +517,12 @@ pub unsafe fn deserialize_fmu_state<K: FmuKind>(
     size: usize,
     state: *mut b::fmi2FMUstate,
 ) -> b::fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
-    // SAFETY: forwarded contract; every pointer checked before it is read.
+    // SAFETY: forwarded contract.
     unsafe {
-        checked::<K>(F, c, |inst| {
-            if state.is_null() {
-                return Err("the FMUstate argument is NULL".into());
-            }
-            let bytes = match (size, bytes.is_null()) {
-                (0, _) => &[][..],
-                (_, true) => return Err(format!("the serializedState argument is NULL with {size} bytes")),
-                _ => std::slice::from_raw_parts(bytes.cast::<u8>(), size),
-            };
-            let saved = SavedState::<K>::deserialize(bytes, FmiVersion::V2)?;
-            inst.restorable(&saved)?;
-            store(state, saved)
+        checked::<K>("fmi2DeSerializeFMUstate", c, |inst| {
+            c_api::deserialize::<K>(bytes.cast(), size, FmiVersion::V2, state, |saved| {
+                inst.restorable(saved).map(drop)
+            })
         })
     }
 }
