@@ -6,7 +6,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use steerfeel::Trajectory;
 
-use crate::errors::bad_input;
+use crate::errors::{bad_input, reason};
 
 /// `obj` as a C-contiguous float64 NumPy array (`numpy.ascontiguousarray(obj, dtype=float64)`):
 /// an error naming `what` if it is not made of numbers.
@@ -16,7 +16,7 @@ pub fn float_array<'py>(what: &str, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'
     let converted = np
         .getattr("ascontiguousarray")?
         .call1((obj, np.getattr("float64")?))
-        .map_err(|e| bad_input(format!("{what}: expected an array of numbers ({e})")))?;
+        .map_err(|e| bad_input(format!("{what}: expected an array of numbers ({})", reason(py, &e))))?;
     converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|e| bad_input(format!("{what}: expected an array of numbers ({e})")))

@@ -2,11 +2,12 @@
 //! [`steerfeel::ErrorClass`] (the classes the command line's exit codes follow): bad input is a
 //! `SteerfeelError` (a `ValueError`), a run that failed (diverged, out of steps, no time constant,
 //! a strategy's model or an analysis that failed, a search that did not settle) a
-//! `SimulationError` (a `RuntimeError`), an output that could not be written an `OSError`; each
-//! with the library's message.
+//! `SimulationError` (a `RuntimeError`), an output that could not be written an `OSError`, a file that does not exist a
+//! `FileNotFoundError` (with its path); each with the library's message.
 
 use pyo3::create_exception;
-use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::types::PyAnyMethods;
 use pyo3::PyErr;
 use steerfeel::ErrorClass;
 
@@ -33,12 +34,39 @@ create_exception!(
 /// input, [`SimulationError`] for a failed run, `OSError` for an output not written (the command
 /// line's exit codes 2, 1 and 3).
 pub fn to_py(e: steerfeel::Error) -> PyErr {
+    if let steerfeel::Error::Io { path, source } = e.root() {
+        if source.kind() == std::io::ErrorKind::NotFound {
+            return not_found(path, source);
+        }
+    }
     let message = with_sources(&e);
     match e.class() {
         ErrorClass::BadInput => SteerfeelError::new_err(message),
         ErrorClass::RunFailed => SimulationError::new_err(message),
         ErrorClass::OutputFailed => PyOSError::new_err(message),
     }
+}
+
+/// The `FileNotFoundError` of a file that does not exist, as Python's own `open` raises it:
+/// `errno`, `strerror` (the operating system's reason) and `filename` (the path as given), so
+/// that `str(e)` reads `[Errno 2] No such file or directory: 'PATH'`.
+pub fn not_found(path: &std::path::Path, source: &std::io::Error) -> PyErr {
+    let errno = source.raw_os_error().unwrap_or(2);
+    // std's text of an OS error ends in ` (os error N)`, which Python's errno already says.
+    let reason = source.to_string();
+    let reason = reason
+        .strip_suffix(&format!(" (os error {errno})"))
+        .unwrap_or(&reason)
+        .to_string();
+    PyFileNotFoundError::new_err((errno, reason, path.display().to_string()))
+}
+
+/// The text of a Python exception without its class name (`str(e)`, not `ValueError: ...`),
+/// for a message of ours that quotes it.
+pub fn reason(py: pyo3::Python<'_>, e: &PyErr) -> String {
+    e.value(py)
+        .str()
+        .map_or_else(|_| "(no message)".to_string(), |s| s.to_string())
 }
 
 /// The error's message followed by its sources' (a file's operating-system reason, say), as the

@@ -8,6 +8,7 @@ use steerfeel::{paper_figures, run_experiment as run, ExperimentResult, NoProgre
 
 use crate::arrays::trajectory_dict;
 use crate::errors::IntoPyResult;
+use crate::interrupt::run_interruptible;
 use crate::options::{self, SearchOptions};
 use crate::params::params_arg;
 
@@ -95,14 +96,8 @@ pub fn run_experiment<'py>(
     horizon: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let params = params_arg(params)?;
-    let search = SearchOptions {
-        solver: options::solver(solver, dt, rtol, atol)?,
-        sample,
-        tau_fraction,
-        refine_tol,
-        horizon,
-    };
+    let search = SearchOptions::new(options::solver(solver, dt, rtol, atol)?, sample, tau_fraction, refine_tol, horizon)?;
     let config = search.experiment(amplitudes);
-    let result = py.detach(|| run(&params, &config, &NoProgress)).py()?;
+    let result = run_interruptible(py, move || run(&params, &config, &NoProgress))?.py()?;
     result_dict(py, &result)
 }

@@ -6,11 +6,12 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use steerfeel::feel::{latency_periods, latency_sweep, report_json, run_feel, CarHistory, FeelConfig, Manoeuvre};
-use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy};
+use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy, EMBEDDED_CAR_NAME};
 
 use crate::errors::{bad_input, IntoPyResult};
+use crate::interrupt::run_stoppable;
 use crate::options;
-use crate::params::params_arg;
+use crate::params::{params_arg, params_source};
 
 /// A history as ``{"t": times, column: values, ...}`` of 1-D float arrays.
 fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyDict>> {
@@ -21,10 +22,12 @@ fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyD
     Ok(d)
 }
 
-fn car_arg(car: Option<std::path::PathBuf>) -> PyResult<CarParams> {
+/// The car file's parameters and where they came from (`car_file` of `feel --json`: the path as
+/// given, or the embedded file's name).
+fn car_arg(car: Option<std::path::PathBuf>) -> PyResult<(CarParams, String)> {
     match car {
-        None => Ok(embedded_car_params()),
-        Some(path) => read_car_params(&path).py(),
+        None => Ok((embedded_car_params(), EMBEDDED_CAR_NAME.to_string())),
+        Some(path) => Ok((read_car_params(&path).py()?, path.display().to_string())),
     }
 }
 
@@ -63,8 +66,9 @@ pub fn feel<'py>(
     rtol: Option<f64>,
     atol: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let parameter_file = params_source(params)?;
     let params = params_arg(params)?;
-    let mut car = car_arg(car)?;
+    let (mut car, car_file) = car_arg(car)?;
     let config = FeelConfig {
         manoeuvre: manoeuvre.parse::<Manoeuvre>().py()?,
         strategy: strategy_arg(strategy)?,
@@ -88,16 +92,31 @@ pub fn feel<'py>(
         Some(many) => Some(many.iter().map(|ms| ms * 1e-3).collect()),
         None => None,
     };
-    let (report, points) = py
-        .detach(|| -> steerfeel::Result<_> {
-            let report = run_feel(&params, &car, &config)?;
-            let points = match &sweep {
-                Some(l) => Some(latency_sweep(&params, &car, &config, &report, l)?),
-                None => None,
-            };
-            Ok((report, points))
-        })
-        .py()?;
+    // The comparison, then the sweep a few latencies at a time (its points are independent), on
+    // a thread of their own: a Ctrl-C raises KeyboardInterrupt at once and stops the sweep after
+    // its current piece.
+    let pieces = rayon::current_num_threads().max(1);
+    let (report, points) = run_stoppable(py, move |stop| {
+        let report = match run_feel(&params, &car, &config) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(e)),
+        };
+        let Some(latencies) = sweep else {
+            return Some(Ok((report, None)));
+        };
+        let mut points = Vec::with_capacity(latencies.len());
+        for piece in latencies.chunks(pieces) {
+            if stop.requested() {
+                return None;
+            }
+            match latency_sweep(&params, &car, &config, &report, piece) {
+                Ok(p) => points.extend(p),
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        Some(Ok((report, Some(points))))
+    })?
+    .py()?;
     // As the command line: the report, the sweep's array (null without one), the field's units
     // and the published values.
     let value = report_json(&report, points.as_deref()).map_err(|e| bad_input(format!("the report: {e}")))?;
@@ -106,6 +125,9 @@ pub fn feel<'py>(
         .getattr("loads")?
         .call1((value.to_string(),))?
         .cast_into::<PyDict>()?;
+    // Where the inputs came from, as the command line adds them.
+    d.set_item("parameter_file", parameter_file)?;
+    d.set_item("car_file", car_file)?;
     d.set_item("eps_history", history_dict(py, &report.eps_history)?)?;
     d.set_item("sbw_history", history_dict(py, &report.sbw.history)?)?;
     Ok(d)

@@ -10,6 +10,7 @@ mod arrays;
 mod errors;
 mod experiment;
 mod feel;
+mod interrupt;
 mod options;
 mod params;
 mod scaling;
@@ -39,6 +40,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scaling::factors, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::restore_design, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::restore_results, m)?)?;
+    m.add_function(wrap_pyfunction!(signal::restore_signal, m)?)?;
+    m.add_function(wrap_pyfunction!(stepping::restore_simulator, m)?)?;
     let ratios: Vec<&str> = steerfeel::scaling::Ratio::ALL.iter().map(|r| r.symbol()).collect();
     m.add("RATIOS", ratios)?;
     let eq_5_3: Vec<&str> = steerfeel::scaling::Factor::EQ_5_3.iter().map(|f| f.symbol()).collect();

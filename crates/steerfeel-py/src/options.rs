@@ -14,6 +14,19 @@ pub fn solver(name: Option<&str>, dt: Option<f64>, rtol: Option<f64>, atol: Opti
     steerfeel::solver_from_options(name, dt, rtol, atol, "").py()
 }
 
+/// Refuses an RK4 step longer than the sampling interval: RK4 steps from sample to sample, so a
+/// longer `dt` would silently run with the interval instead. The error says both values.
+pub fn check_step(solver: &SolverConfig, sample: f64) -> PyResult<()> {
+    match solver.dt() {
+        Some(dt) if dt > sample => Err(bad_input(format!(
+            "dt = {dt} s is longer than sample = {sample} s: RK4 steps at most from one sample to \
+             the next, so it would run with steps of {sample} s; expected dt <= sample (a smaller \
+             dt, or a larger sample)"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// The settings of the amplitude search (the paper's experiment and the scaling coefficient),
 /// as the keywords give them; `None` takes the library's default.
 #[derive(Debug, Clone, Copy)]
@@ -31,6 +44,25 @@ pub struct SearchOptions {
 }
 
 impl SearchOptions {
+    /// The settings the keywords give, an RK4 step longer than the sampling interval (default
+    /// 1 ms) refused ([`check_step`]).
+    pub fn new(
+        solver: SolverConfig,
+        sample: Option<f64>,
+        tau_fraction: Option<f64>,
+        refine_tol: Option<f64>,
+        horizon: Option<f64>,
+    ) -> PyResult<Self> {
+        check_step(&solver, sample.unwrap_or(ExperimentConfig::default().sample_interval))?;
+        Ok(Self {
+            solver,
+            sample,
+            tau_fraction,
+            refine_tol,
+            horizon,
+        })
+    }
+
     /// The experiment's configuration with these settings and the family `amplitudes`
     /// (default: the paper's 13).
     pub fn experiment(&self, amplitudes: Option<Vec<f64>>) -> ExperimentConfig {

@@ -5,7 +5,8 @@
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::exceptions::PyKeyError;
+use pyo3::types::{PyDict, PyIterator, PyList, PyTuple};
 use steerfeel::{FieldSpec, Parameters};
 
 use crate::errors::{bad_input, IntoPyResult};
@@ -100,20 +101,49 @@ impl PyParameters {
         self.inner.set(path, value).py()
     }
 
+    /// The value at a dotted path (``p["eps.rack.damping"]``); an unknown path raises
+    /// ``KeyError`` naming it and the closest known path.
     fn __getitem__(&self, path: &str) -> PyResult<f64> {
+        known_path(path)?;
         self.get(path)
     }
 
+    /// ``p[path] = value``: ``set`` (checked, with the eps→hwa/rwa inheritance and the record of
+    /// overrides); an unknown path raises ``KeyError``, a rejected value ``SteerfeelError``.
     fn __setitem__(&mut self, path: &str, value: f64) -> PyResult<()> {
+        known_path(path)?;
         self.set(path, value)
     }
 
-    fn __contains__(&self, path: &str) -> bool {
-        self.inner.get(path).is_ok()
+    /// Whether ``key`` is a parameter path (anything but a known path string is not).
+    fn __contains__(&self, key: &Bound<'_, PyAny>) -> bool {
+        key.extract::<String>()
+            .is_ok_and(|path| Parameters::spec(&path).is_ok())
     }
 
+    /// The number of parameter paths (every set has them all).
     fn __len__(&self) -> usize {
         Parameters::paths().len()
+    }
+
+    /// An iterator over the paths, in file order (so ``dict(p)`` and ``for path in p`` work).
+    fn __iter__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyIterator>> {
+        PyList::new(py, Parameters::paths())?.try_iter()
+    }
+
+    /// The dotted paths, in file order: the keys of the TOML file (``eps.rack.damping``, ...).
+    fn keys(&self) -> Vec<String> {
+        Parameters::paths()
+    }
+
+    /// The values, in ``keys()`` order (SI units).
+    fn values(&self) -> Vec<f64> {
+        self.inner.entries().into_iter().map(|(_, v, _)| v).collect()
+    }
+
+    /// The ``(path, value)`` pairs, in ``keys()`` order.
+    fn items(&self) -> Vec<(String, f64)> {
+        self.inner.entries().into_iter().map(|(p, v, _)| (p, v)).collect()
     }
 
     /// Whether an ``hwa``/``rwa`` key was given explicitly rather than inherited from ``eps``.
@@ -179,6 +209,14 @@ impl PyParameters {
     }
 }
 
+/// `Ok` for a known parameter path, else a `KeyError` with the library's message (the path and
+/// the closest known one).
+fn known_path(path: &str) -> PyResult<()> {
+    Parameters::spec(path)
+        .map(|_| ())
+        .map_err(|e| PyKeyError::new_err(e.to_string()))
+}
+
 /// The schema of every parameter: ``{path: {"path", "unit", "symbol", "meaning", "expected",
 /// "default"}}`` in file order. ``unit`` is SI (degrees for ``_deg`` keys), ``symbol`` the
 /// paper's, ``expected`` the admissible values, ``default`` the embedded default.
@@ -190,6 +228,21 @@ pub fn schema(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         d.set_item(&path, spec_dict(py, &path, &spec)?)?;
     }
     Ok(d)
+}
+
+/// Where the parameter set an argument names comes from, as the command line's
+/// `parameter_file`: the path as given, the embedded set's name for ``None``, and
+/// ``<steerfeel.Parameters>`` for a set built in Python (it has no file).
+pub fn params_source(obj: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
+    let Some(obj) = obj.filter(|o| !o.is_none()) else {
+        return Ok(steerfeel::EMBEDDED_NAME.to_string());
+    };
+    if obj.cast::<PyParameters>().is_ok() {
+        return Ok("<steerfeel.Parameters>".to_string());
+    }
+    Ok(obj
+        .extract::<PathBuf>()
+        .map_or_else(|_| "<unknown>".to_string(), |p| p.display().to_string()))
 }
 
 /// The parameter set an argument names: ``None`` (the embedded set), a ``Parameters``, or the

@@ -17,10 +17,12 @@ use steerfeel::scaling::{
     check_points, merge_shards, points_csv, read_points, run_design, Design, DesignKind, Factor, Outcome, PointResult,
     Range, Ratio, Shard,
 };
-use steerfeel::{scaling_coefficient as searched, NoProgress, Parameters};
+use steerfeel::{scaling_coefficient as searched, NoProgress, Parameters, ScalingConfig};
 
 use crate::arrays::rows_of;
-use crate::errors::{bad_input, IntoPyResult};
+use crate::errors::{bad_input, not_found, IntoPyResult};
+use crate::interrupt::{run_interruptible, run_stoppable};
+use pyo3::exceptions::PyOSError;
 use crate::options::{self, in_pool, thread_pool, SearchOptions};
 use crate::params::{params_arg, PyParameters};
 
@@ -53,13 +55,7 @@ fn search(
     refine_tol: Option<f64>,
     horizon: Option<f64>,
 ) -> PyResult<SearchOptions> {
-    Ok(SearchOptions {
-        solver: options::solver(solver, dt, rtol, atol)?,
-        sample,
-        tau_fraction,
-        refine_tol,
-        horizon,
-    })
+    SearchOptions::new(options::solver(solver, dt, rtol, atol)?, sample, tau_fraction, refine_tol, horizon)
 }
 
 /// One evaluated point: its index, block label, factor values and outcome.
@@ -68,10 +64,13 @@ struct Row<'a> {
     block: String,
     values: &'a [f64],
     outcome: &'a Outcome,
+    /// The predicted s* (`s_predicted` of points.csv), `None` where the prediction has no answer.
+    predicted: Option<f64>,
 }
 
 /// Points as a dict of columns: ``index``, ``block``, one column per factor (by symbol), then
-/// ``s``, ``amplitude``, ``mean_relative_error_pct``, ``excitation_window_error_pct``,
+/// ``s``, ``s_predicted`` (the predicted s* of points.csv, NaN where the prediction has no
+/// answer), ``amplitude``, ``mean_relative_error_pct``, ``excitation_window_error_pct``,
 /// ``tau_hwa`` (NaN where the point failed), ``criterion_met``, ``hwa_runs`` (False, 0 there),
 /// ``ok`` and ``reason`` (the failure's message, "" when ok).
 fn rows_dict<'py>(py: Python<'py>, factors: &[String], rows: &[Row<'_>]) -> PyResult<Bound<'py, PyDict>> {
@@ -85,6 +84,8 @@ fn rows_dict<'py>(py: Python<'py>, factors: &[String], rows: &[Row<'_>]) -> PyRe
         PyArray1::from_iter(py, rows.iter().map(|r| r.outcome.result().map_or(f64::NAN, f)))
     };
     d.set_item("s", number(|s| s.scaling_coefficient))?;
+    let predicted = rows.iter().map(|r| r.predicted.unwrap_or(f64::NAN));
+    d.set_item("s_predicted", PyArray1::from_iter(py, predicted))?;
     d.set_item("amplitude", number(|s| s.amplitude))?;
     d.set_item("mean_relative_error_pct", number(|s| s.mean_relative_error_pct))?;
     d.set_item("excitation_window_error_pct", number(|s| s.excitation_window_error_pct))?;
@@ -120,9 +121,53 @@ fn design_rows<'a>(design: &'a Design, results: &'a [PointResult]) -> Vec<Row<'a
                 block: point.block.label(&design.factors),
                 values: &point.values,
                 outcome: &r.outcome,
+                predicted: r.predicted,
             }
         })
         .collect()
+}
+
+/// Evaluates the points of `shard` of `design` as one `run_design` call does (the same results,
+/// in design order), in pieces that a Ctrl-C stops between: shard K of N is the union of the
+/// shards K + N j (j < M) of N M, each a piece of about two points per thread, run one after
+/// another on `threads` threads (each point is evaluated on its own, so the pieces give the
+/// points of one call). A signal raises `KeyboardInterrupt` at once; the run stops after its
+/// current piece.
+fn run_points(
+    py: Python<'_>,
+    base: &Parameters,
+    design: &Design,
+    config: &ScalingConfig,
+    shard: Shard,
+    threads: Option<usize>,
+) -> PyResult<Vec<PointResult>> {
+    let pool = thread_pool(threads)?;
+    let width = pool
+        .as_ref()
+        .map_or_else(rayon::current_num_threads, |p| p.current_num_threads())
+        .max(1);
+    let points = shard.indices(design.len()).count();
+    let pieces = points.div_ceil(2 * width).max(1);
+    let (base, design, config) = (base.clone(), design.clone(), *config);
+    run_stoppable(py, move |stop| {
+        let mut results = Vec::with_capacity(points);
+        for j in 0..pieces {
+            if stop.requested() {
+                return None;
+            }
+            let piece = Shard::new(shard.index + shard.count * j, shard.count * pieces)
+                .and_then(|piece| {
+                    in_pool(pool.as_ref(), || run_design(&base, &design, &config, piece, &NoProgress))
+                });
+            match piece {
+                Ok(r) => results.extend(r),
+                Err(e) => return Some(Err(e)),
+            }
+        }
+        results.sort_by_key(|r| r.index);
+        Some(Ok(results))
+    })?
+    .py()
 }
 
 /// The scaling coefficient s*_EPS2HWA (Eq. 5.1) of one parameter set: the HWA pulse amplitude
@@ -150,7 +195,7 @@ pub fn scaling_coefficient<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let params = params_arg(params)?;
     let config = search(solver, dt, rtol, atol, sample, tau_fraction, refine_tol, horizon)?.scaling();
-    let r = py.detach(|| searched(&params, &config)).py()?;
+    let r = run_interruptible(py, move || searched(&params, &config))?.py()?;
     let d = PyDict::new(py);
     d.set_item("scaling_coefficient", r.scaling_coefficient)?;
     d.set_item("amplitude", r.amplitude)?;
@@ -200,14 +245,7 @@ pub fn scaling_coefficients<'py>(
     let base = params_arg(params)?;
     let config = search(solver, dt, rtol, atol, sample, tau_fraction, refine_tol, horizon)?.scaling();
     let design = Design::given(&base, &factors, values).py()?;
-    let pool = thread_pool(threads)?;
-    let results = py
-        .detach(|| {
-            in_pool(pool.as_ref(), || {
-                run_design(&base, &design, &config, Shard::WHOLE, &NoProgress)
-            })
-        })
-        .py()?;
+    let results = run_points(py, &base, &design, &config, Shard::WHOLE, threads)?;
     rows_dict(py, &names, &design_rows(&design, &results))
 }
 
@@ -422,15 +460,8 @@ impl PyDesign {
             Some((k, n)) => Shard::new(k, n).py()?,
         };
         let config = search(solver, dt, rtol, atol, sample, tau_fraction, refine_tol, horizon)?.scaling();
-        let pool = thread_pool(threads)?;
-        let (design, base) = (&self.design, &self.base);
-        let csv = py
-            .detach(|| {
-                in_pool(pool.as_ref(), || {
-                    run_design(base, design, &config, shard, &NoProgress).and_then(|r| points_csv(design, &r))
-                })
-            })
-            .py()?;
+        let results = run_points(py, &self.base, &self.design, &config, shard, threads)?;
+        let csv = points_csv(&self.design, &results).py()?;
         Ok(self.results(shard, csv))
     }
 
@@ -576,7 +607,12 @@ impl PyStudyResults {
             return Err(bad_input(format!("{}: not a file path", path.display())));
         };
         let tmp = path.with_file_name(format!(".{file}.tmp{}", std::process::id()));
-        let io = |e: std::io::Error| bad_input(format!("{}: cannot write: {e}", path.display()));
+        // An output not written is an OSError (the command line's exit code 3); a folder that
+        // does not exist a FileNotFoundError.
+        let io = |e: std::io::Error| match e.kind() {
+            std::io::ErrorKind::NotFound => not_found(&path, &e),
+            _ => PyOSError::new_err(format!("{}: cannot write: {e}", path.display())),
+        };
         std::fs::write(&tmp, &self.csv).map_err(io)?;
         std::fs::rename(&tmp, &path).map_err(|e| {
             let _ = std::fs::remove_file(&tmp);
@@ -594,6 +630,7 @@ impl PyStudyResults {
                 block: r.block.clone(),
                 values: &r.values,
                 outcome: &r.result.outcome,
+                predicted: r.result.predicted,
             })
             .collect();
         rows_dict(py, &self.factors, &view)

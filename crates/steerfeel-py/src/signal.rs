@@ -4,10 +4,11 @@
 
 use numpy::{PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 use steerfeel::{Signal, Table};
 
 use crate::arrays::{float_array, rows_of};
-use crate::errors::{bad_input, IntoPyResult};
+use crate::errors::{bad_input, reason, IntoPyResult};
 
 /// A signal whose length may still be the parameter set's pulse duration
 /// (`excitation.duration`), as `steerfeel simulate --duration` defaults to it.
@@ -184,6 +185,39 @@ impl PySignal {
         other.cast::<PySignal>().is_ok_and(|o| o.get() == self)
     }
 
+    /// Pickles as its form and numbers (a table as its times and values), rebuilt and checked
+    /// by ``_restore_signal``: the copy equals the original and gives the same values bit for bit.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let py = slf.py();
+        let restore = py.import("steerfeel._native")?.getattr("_restore_signal")?;
+        let (form, numbers, values): (&str, Vec<f64>, Option<Vec<f64>>) = match &slf.get().form {
+            Form::Ready(Signal::Zero) => ("zero", vec![], None),
+            Form::Ready(Signal::Pulse {
+                amplitude,
+                start,
+                duration,
+            }) => ("pulse", vec![*amplitude, *start, *duration], None),
+            Form::PulseOfExcitation { amplitude, start } => ("pulse_of_excitation", vec![*amplitude, *start], None),
+            Form::Ready(Signal::Step { amplitude, start }) => ("step", vec![*amplitude, *start], None),
+            Form::Ready(Signal::Ramp { rate, start, end }) => ("ramp", vec![*rate, *start, *end], None),
+            Form::Ready(Signal::Sine {
+                amplitude,
+                frequency,
+                start,
+            }) => ("sine", vec![*amplitude, *frequency, *start], None),
+            Form::Ready(Signal::Table(t)) => ("table", t.times().to_vec(), Some(t.values().to_vec())),
+        };
+        Ok((restore, (form, numbers, values).into_pyobject(py)?))
+    }
+
+    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf // immutable: a copy may be the object itself
+    }
+
+    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
+        slf
+    }
+
     fn __repr__(&self) -> String {
         match &self.form {
             Form::Ready(Signal::Zero) => "Signal.zero()".into(),
@@ -207,6 +241,72 @@ impl PySignal {
     }
 }
 
+/// Rebuilds a pickled `Signal` from its form (`zero`, `pulse`, `pulse_of_excitation`, `step`,
+/// `ramp`, `sine`, `table`) and numbers (a table's times, with its values), checked as when built.
+#[pyfunction]
+#[pyo3(name = "_restore_signal", signature = (form, numbers, values=None))]
+pub fn restore_signal(form: &str, numbers: Vec<f64>, values: Option<Vec<f64>>) -> PyResult<PySignal> {
+    let n = |count: usize| -> PyResult<&[f64]> {
+        if numbers.len() == count {
+            Ok(&numbers)
+        } else {
+            Err(bad_input(format!(
+                "a pickled {form} signal with {} numbers: expected {count}",
+                numbers.len()
+            )))
+        }
+    };
+    let signal = match (form, values) {
+        ("zero", None) => {
+            n(0)?;
+            Signal::Zero
+        }
+        ("pulse", None) => {
+            let v = n(3)?;
+            Signal::Pulse {
+                amplitude: v[0],
+                start: v[1],
+                duration: v[2],
+            }
+        }
+        ("pulse_of_excitation", None) => {
+            let v = n(2)?;
+            return PySignal::pulse(v[0], None, v[1]);
+        }
+        ("step", None) => {
+            let v = n(2)?;
+            Signal::Step {
+                amplitude: v[0],
+                start: v[1],
+            }
+        }
+        ("ramp", None) => {
+            let v = n(3)?;
+            Signal::Ramp {
+                rate: v[0],
+                start: v[1],
+                end: v[2],
+            }
+        }
+        ("sine", None) => {
+            let v = n(3)?;
+            Signal::Sine {
+                amplitude: v[0],
+                frequency: v[1],
+                start: v[2],
+            }
+        }
+        ("table", Some(values)) => return PySignal::table_of(numbers, values),
+        (other, _) => {
+            return Err(bad_input(format!(
+                "a pickled signal of form `{other}`: expected zero, pulse, pulse_of_excitation, step, ramp, \
+                 sine or table (a table with its values)"
+            )))
+        }
+    };
+    PySignal::ready(signal)
+}
+
 /// The signal a port argument gives: ``None`` (zero), a ``Signal``, a number (a step to it at
 /// t = 0, i.e. a constant), or an array-like of shape (n, 2) (a table t, value).
 pub fn port_signal(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<PySignal> {
@@ -217,7 +317,7 @@ pub fn port_signal(name: &str, obj: Option<&Bound<'_, PyAny>>) -> PyResult<PySig
         return Ok(s.get().clone());
     }
     if let Ok(x) = obj.extract::<f64>() {
-        return PySignal::step(x, 0.0).map_err(|e| bad_input(format!("{name}: {e}")));
+        return PySignal::step(x, 0.0).map_err(|e| bad_input(format!("{name}: {}", reason(obj.py(), &e))));
     }
     let rows = rows_of(name, obj, Some(2))?;
     let (times, values) = rows.into_iter().map(|r| (r[0], r[1])).unzip();

@@ -12,9 +12,12 @@ import steerfeel as sf
 def test_feel_is_the_command_lines_json(run_cli):
     cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "weave", "--json"))
     py = sf.feel("weave")
-    # The dict adds the histories; the command line adds where its inputs came from.
+    # Every key of the command line's JSON, where the inputs came from included; the dict adds
+    # the histories.
     assert set(py) - set(cli) == {"eps_history", "sbw_history"}
-    assert set(cli) - set(py) == {"parameter_file", "car_file"}
+    assert set(cli) - set(py) == set()
+    assert py["parameter_file"] == "<embedded params/paper.toml>"
+    assert py["car_file"] == "<embedded params/car.toml>"
     assert py["latency_sweep"] is None
     for key in set(cli) & set(py):
         # serde_json prints shortest round-trip numbers on both sides, so equal floats compare equal.
@@ -54,3 +57,18 @@ def test_bad_feel_input_raises_with_the_message():
         sf.feel("weave", strategy="magic")
     with pytest.raises(sf.SteerfeelError, match="whole number of controller periods"):
         sf.feel("weave", latency=0.3)
+
+
+def test_feel_names_the_files_it_read_as_the_command_line(run_cli, tmp_path):
+    car = tmp_path / "car.toml"
+    car.write_text(run_cli("params", "--car"))
+    params = tmp_path / "paper.toml"
+    params.write_text(sf.Parameters().to_toml())
+    cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "transition", "--json", "--car", str(car), "--params", str(params)))
+    py = sf.feel("transition", car=car, params=params)
+    assert set(cli) - set(py) == set()
+    for key in set(cli) & set(py):
+        assert py[key] == cli[key], key
+    assert py["car_file"] == str(car) and py["parameter_file"] == str(params)
+    # A set built in Python has no file: it is named as such.
+    assert sf.feel("transition", params=sf.Parameters())["parameter_file"] == "<steerfeel.Parameters>"

@@ -9,4 +9,4 @@ mod trajectory;
 pub use limits::RunLimits;
 pub use solver_choice::{solver_choice_from_options, ChosenRun, SolverChoice, SolverSwitch};
 pub use solver_options::{solver_from_name, solver_from_options};
-pub use trajectory::{simulate, simulate_end_stopped, simulate_from, simulate_kind, Trajectory};
+pub use trajectory::{simulate, simulate_end_stopped, simulate_from, simulate_kind, simulate_kind_from, Trajectory};

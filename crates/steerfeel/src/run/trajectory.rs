@@ -134,25 +134,56 @@ pub fn simulate_kind(
     solver: impl Into<SolverConfig>,
     sampling: Sampling,
 ) -> Result<Trajectory> {
+    simulate_kind_from(kind, params, inputs, solver, None, sampling)
+}
+
+/// [`simulate_kind`] from the state `x0` at t = 0 (`None`: from rest, the zero state), one value
+/// per state variable of the model of `kind` under its friction law, in its state order (the
+/// trajectory's [`Trajectory::names`]; with LuGre the bristle deflection `z` last). A wrong
+/// length is an error ([`crate::Error::Stepping`]), a non-finite value a divergence at t = 0.
+pub fn simulate_kind_from(
+    kind: SystemKind,
+    params: &Parameters,
+    inputs: &Inputs,
+    solver: impl Into<SolverConfig>,
+    x0: Option<&[f64]>,
+    sampling: Sampling,
+) -> Result<Trajectory> {
     let solver = solver.into();
     let friction = params.friction(kind);
     match friction.law {
-        FrictionLaw::Tanh => simulate_with::<_, 10, 8, 8>(kind, params, TanhFriction, inputs, solver, sampling),
+        FrictionLaw::Tanh => simulate_with::<_, 10, 8, 8>(kind, params, TanhFriction, inputs, solver, x0, sampling),
         FrictionLaw::LuGre => {
             let law = LuGreFriction::new(&friction.lugre);
-            simulate_with::<_, 11, 9, 9>(kind, params, law, inputs, solver, sampling)
+            simulate_with::<_, 11, 9, 9>(kind, params, law, inputs, solver, x0, sampling)
         }
     }
 }
 
-/// [`simulate_kind`] under the friction law `friction` (`E`, `H`, `R`: the EPS's, the HWA's
-/// and the RWA's numbers of states under it).
+/// The initial state `x0` as an array of the model's `N` states (`None`: the zero state).
+fn initial_state<const N: usize>(x0: Option<&[f64]>) -> Result<[f64; N]> {
+    match x0 {
+        None => Ok([0.0; N]),
+        Some(x) => x.try_into().map_err(|_| {
+            Error::from(steerfeel_core::CoreError::Length {
+                what: "initial state x0",
+                expected: N,
+                got: x.len(),
+            })
+        }),
+    }
+}
+
+/// [`simulate_kind_from`] under the friction law `friction` (`E`, `H`, `R`: the EPS's, the
+/// HWA's and the RWA's numbers of states under it).
+#[allow(clippy::too_many_arguments)]
 fn simulate_with<F, const E: usize, const H: usize, const R: usize>(
     kind: SystemKind,
     params: &Parameters,
     friction: F,
     inputs: &Inputs,
     solver: SolverConfig,
+    x0: Option<&[f64]>,
     sampling: Sampling,
 ) -> Result<Trajectory>
 where
@@ -162,9 +193,18 @@ where
     Rwa<F>: System<R, Input = RwaPorts>,
 {
     match kind {
-        SystemKind::Eps => simulate(&Eps::with_friction(*params.eps(), friction), inputs, solver, sampling),
-        SystemKind::Hwa => simulate(&Hwa::with_friction(*params.hwa(), friction), inputs, solver, sampling),
-        SystemKind::Rwa => simulate(&Rwa::with_friction(*params.rwa(), friction), inputs, solver, sampling),
+        SystemKind::Eps => {
+            let model = Eps::with_friction(*params.eps(), friction);
+            simulate_from(&model, inputs, solver, initial_state(x0)?, sampling)
+        }
+        SystemKind::Hwa => {
+            let model = Hwa::with_friction(*params.hwa(), friction);
+            simulate_from(&model, inputs, solver, initial_state(x0)?, sampling)
+        }
+        SystemKind::Rwa => {
+            let model = Rwa::with_friction(*params.rwa(), friction);
+            simulate_from(&model, inputs, solver, initial_state(x0)?, sampling)
+        }
     }
 }
 
