@@ -45,7 +45,7 @@ def test_setting_an_eps_key_moves_what_inherits_it_and_not_what_is_overridden():
 def test_bad_paths_and_values_raise_the_librarys_message_and_change_nothing():
     p = sf.Parameters()
     with pytest.raises(sf.SteerfeelError, match=r"did you mean `eps\.rack\.damping`"):
-        p["eps.rack.dampin"]
+        p.get("eps.rack.dampin")
     for bad in (-1.0, 0.0, float("nan"), float("inf")):
         with pytest.raises(sf.SteerfeelError, match=r"> 0"):
             p["eps.motor.inertia"] = bad
@@ -53,8 +53,9 @@ def test_bad_paths_and_values_raise_the_librarys_message_and_change_nothing():
     with pytest.raises(ValueError, match="strictly between 0 and 90"):
         p["eps.worm_drive.lead_angle_deg"] = 90.0
     assert isinstance(sf.SteerfeelError("x"), ValueError)
-    with pytest.raises(sf.SteerfeelError, match="cannot read"):
+    with pytest.raises(FileNotFoundError, match="No such file or directory") as missing:
         sf.Parameters("/nonexistent/steerfeel.toml")
+    assert missing.value.filename == "/nonexistent/steerfeel.toml"
     with pytest.raises(sf.SteerfeelError, match="not valid TOML"):
         sf.Parameters.from_toml("[eps\n", name="broken.toml")
     head, rack = sf.Parameters().to_toml().split("[eps.rack]")
@@ -80,3 +81,42 @@ def test_toml_text_files_and_pickles_give_back_an_equal_set(tmp_path):
     c["eps.rack.damping"] = 1.0
     assert p["eps.rack.damping"] == 1234.5
     assert p.to_dict()["eps.rack.damping"] == 1234.5
+
+
+def test_a_set_is_a_mapping_of_its_dotted_keys():
+    p = sf.Parameters()
+    keys = p.keys()
+    # The keys are the TOML file's dotted paths, in file order.
+    assert keys == sf.Parameters.paths() and keys[0].startswith("eps.") and "steering_wheel.inertia" not in keys
+    assert list(p) == keys and len(p) == len(keys)
+    assert p.values() == [p[k] for k in keys]
+    assert p.items() == list(zip(keys, p.values()))
+    d = dict(p)
+    assert d == p.to_dict() and list(d) == keys
+    assert "eps.rack.damping" in p and "eps.rack.dampin" not in p and 3 not in p
+    assert {**p}["hwa.motor.inertia"] == p["hwa.motor.inertia"]
+
+
+def test_an_unknown_key_is_a_key_error_naming_it_and_the_closest():
+    p = sf.Parameters()
+    for key in ("steering_wheel.inertia", "eps.rack.dampin"):
+        with pytest.raises(KeyError) as e:
+            p[key]
+        assert f"`{key}`" in str(e.value) and "did you mean" in str(e.value)
+    with pytest.raises(KeyError, match=r"did you mean `eps\.rack\.damping`"):
+        p["eps.rack.dampin"] = 1.0
+    assert p == sf.Parameters(), "nothing set"
+
+
+def test_item_assignment_is_the_checked_setter_and_keeps_the_overrides():
+    p = sf.Parameters()
+    p["hwa.motor.inertia"] = 1e-3
+    assert p.is_overridden("hwa.motor.inertia")
+    p["eps.motor.inertia"] = 2e-3
+    assert p["hwa.motor.inertia"] == 1e-3 and p["rwa.motor.inertia"] == 2e-3
+    # The override survives the TOML text (and so a pickle).
+    q = sf.Parameters.from_toml(p.to_toml())
+    assert q.is_overridden("hwa.motor.inertia") and not q.is_overridden("rwa.motor.inertia")
+    with pytest.raises(sf.SteerfeelError, match="> 0"):
+        p["eps.motor.inertia"] = -1.0
+    assert p["eps.motor.inertia"] == 2e-3

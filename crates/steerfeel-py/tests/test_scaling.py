@@ -152,3 +152,18 @@ def test_bad_designs_raise_steerfeel_error():
         Design.sweep(factors=["J_em", "motor_inertia"])
     with pytest.raises(sf.SteerfeelError, match=r"shape \(n, 9\)"):
         Design.given(np.ones(9))
+
+
+def test_the_columns_keep_the_predicted_s_of_points_csv():
+    design = Design.given(np.array([[1.0, 1.0], [1.5, 0.8]]), factors=["J_em", "c_em"])
+    results = design.run(**FAST)
+    table = results.to_dict()
+    # points.csv writes s_predicted in shortest round-trip form: reading it back gives the bits.
+    csv = np.genfromtxt(results.points_csv().splitlines(), delimiter=",", names=True, dtype=None, encoding="utf-8")
+    np.testing.assert_array_equal(table["s_predicted"], csv["s_predicted"])
+    assert list(table).index("s_predicted") == list(table).index("s") + 1
+    # The prediction (reduced models and the fitted correction) is close to the searched s*:
+    # within 5 % at these mild ratios (a bound well above the README's accuracy table).
+    np.testing.assert_allclose(table["s_predicted"], table["s"], rtol=0.05)
+    batch = sf.scaling_coefficients(np.array([[1.0, 1.0], [1.5, 0.8]]), factors=["J_em", "c_em"], **FAST)
+    np.testing.assert_array_equal(batch["s_predicted"], table["s_predicted"])

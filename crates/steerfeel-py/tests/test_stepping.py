@@ -29,7 +29,7 @@ def test_stepping_per_sample_is_simulate_bit_for_bit_with_rk4(system):
     pulse = sf.Signal.pulse(4.5, duration=0.125)
     sim, rows = stepped(system, pulse, dt=1e-5)
     traj = sf.simulate(system, pulse, t_end=0.5, dt=1e-5)
-    assert sim.state_names == [k for k in traj if k != "t"]
+    assert sim.state_names == list(traj)[1 : 1 + len(sim.state_names)]
     np.testing.assert_array_equal(rows, np.column_stack([traj[k] for k in sim.state_names]))
     assert np.abs(rows[-1]).max() > 0.1, "the model must move"
     assert sim.stats["accepted_steps"] == 50_000 and sim.stats["rejected_steps"] == 0
@@ -117,6 +117,6 @@ def test_a_lugre_set_steps_its_lugre_model_as_simulate_does(system):
     sim, rows = stepped(system, pulse, params, dt=1e-6)
     assert sim.state_names[-1] == "z"
     traj = sf.simulate(system, pulse, params=params, t_end=0.5, dt=1e-6)
-    assert sim.state_names == [k for k in traj if k != "t"]
+    assert sim.state_names == list(traj)[1 : 1 + len(sim.state_names)]
     np.testing.assert_array_equal(rows, np.column_stack([traj[k] for k in sim.state_names]))
     assert np.abs(rows[:, -1]).max() > 0.0, "the bristles must deflect"
