@@ -3,7 +3,8 @@
 //! [`POLL`] and checks Python's pending signals between them (`py.check_signals()`). On a
 //! signal the call raises at once (`KeyboardInterrupt`) and asks the work to stop ([`Stop`]):
 //! work made of pieces (a design's points, a sweep's latencies) stops at the end of its current
-//! piece; a single simulation finishes on its thread and its result is dropped.
+//! piece; a simulation's inputs ([`StoppableInputs`]) turn NaN, on which the library's steppers
+//! stop within a few steps (their divergence check), and the error that gives is dropped.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, RecvTimeoutError};
@@ -12,6 +13,7 @@ use std::time::Duration;
 
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
 use pyo3::prelude::*;
+use steerfeel::{InputSource, Inputs, Port, PortValues};
 
 /// How long the calling thread waits for the work between two checks for a signal: the
 /// longest delay between a Ctrl-C and the `KeyboardInterrupt`.
@@ -80,4 +82,43 @@ pub fn run_stoppable<T: Send + 'static>(
 /// runs on to its end on its thread, its result dropped.
 pub fn run_interruptible<T: Send + 'static>(py: Python<'_>, work: impl FnOnce() -> T + Send + 'static) -> PyResult<T> {
     run_stoppable(py, move |_| Some(work()))
+}
+
+/// A simulation's inputs that a [`Stop`] request ends: until then exactly the wrapped
+/// [`Inputs`] (the same values, slopes and breakpoints, so the run is bit for bit the plain
+/// one); after it every port reads NaN, the next step's state or error estimate is not finite,
+/// and the stepper returns its divergence error (RK4 at its next step; an adaptive solver after
+/// the ten or so step reductions that reach its smallest step) instead of running on.
+pub struct StoppableInputs<'a> {
+    /// The inputs.
+    pub inputs: &'a Inputs,
+    /// The request to stop.
+    pub stop: &'a Stop,
+}
+
+impl<U: PortValues> InputSource<U> for StoppableInputs<'_> {
+    #[inline(always)]
+    fn value(&self, t: f64) -> U {
+        if self.stop.requested() {
+            U::from_fn(|_| f64::NAN)
+        } else {
+            InputSource::<U>::value(self.inputs, t)
+        }
+    }
+
+    fn slope(&self, t: f64) -> U {
+        if self.stop.requested() {
+            U::from_fn(|_| f64::NAN)
+        } else {
+            InputSource::<U>::slope(self.inputs, t)
+        }
+    }
+
+    fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        self.inputs.next_breakpoint(after)
+    }
+
+    fn foreign_port(&self, ports: &[Port]) -> Option<Port> {
+        InputSource::<U>::foreign_port(self.inputs, ports)
+    }
 }

@@ -12,7 +12,7 @@ use steerfeel::{
 
 use crate::arrays::{float_array, trajectory_dict};
 use crate::errors::{bad_input, IntoPyResult};
-use crate::interrupt::run_interruptible;
+use crate::interrupt::{run_stoppable, StoppableInputs};
 use crate::options;
 use crate::params::params_arg;
 use crate::signal::port_signal;
@@ -174,7 +174,8 @@ fn initial_state(kind: SystemKind, params: &Parameters, x0: &Bound<'_, PyAny>) -
 /// The solver keywords are the command line's: ``solver`` (``"rk4"``, ``"dopri5"``,
 /// ``"rodas4"``), ``dt`` (RK4's step, at most ``sample``; alone it selects RK4),
 /// ``rtol``/``atol`` (the adaptive solvers'). A diverging run raises ``SimulationError``. The
-/// GIL is released while it runs, and Ctrl-C raises ``KeyboardInterrupt`` within 50 ms.
+/// GIL is released while it runs; Ctrl-C raises ``KeyboardInterrupt`` within 50 ms and stops
+/// the run.
 #[pyfunction]
 #[pyo3(signature = (system, motor_torque=None, *, driver_torque=None, rack_force=None, params=None,
                     t_end=None, sample=None, t_eval=None, x0=None, solver=None, dt=None, rtol=None,
@@ -233,8 +234,14 @@ pub fn simulate<'py>(
     };
     let run_params = params.clone();
     let run_inputs = inputs.clone();
-    let trajectory = run_interruptible(py, move || {
-        simulate_kind_from(kind, &run_params, &run_inputs, config, x0.as_deref(), sampling)
+    let trajectory = run_stoppable(py, move |stop| {
+        let source = StoppableInputs {
+            inputs: &run_inputs,
+            stop,
+        };
+        let run = simulate_kind_from(kind, &run_params, &source, config, x0.as_deref(), sampling);
+        // Stopped: the run ended on the NaN inputs; nobody waits for it.
+        (!stop.requested()).then_some(run)
     })?
     .py()?;
     let trajectory = from_sample(trajectory, first)?;

@@ -139,23 +139,27 @@ pub fn simulate_kind(
 
 /// [`simulate_kind`] from the state `x0` at t = 0 (`None`: from rest, the zero state), one value
 /// per state variable of the model of `kind` under its friction law, in its state order (the
-/// trajectory's [`Trajectory::names`]; with LuGre the bristle deflection `z` last). A wrong
+/// trajectory's [`Trajectory::names`]; with LuGre the bristle deflection `z` last), under any
+/// source of the three models' inputs (an [`Inputs`], or a caller's wrapper of one). A wrong
 /// length is an error ([`crate::Error::Stepping`]), a non-finite value a divergence at t = 0.
-pub fn simulate_kind_from(
+pub fn simulate_kind_from<I>(
     kind: SystemKind,
     params: &Parameters,
-    inputs: &Inputs,
+    inputs: &I,
     solver: impl Into<SolverConfig>,
     x0: Option<&[f64]>,
     sampling: Sampling,
-) -> Result<Trajectory> {
+) -> Result<Trajectory>
+where
+    I: InputSource<EpsPorts> + InputSource<HwaPorts> + InputSource<RwaPorts>,
+{
     let solver = solver.into();
     let friction = params.friction(kind);
     match friction.law {
-        FrictionLaw::Tanh => simulate_with::<_, 10, 8, 8>(kind, params, TanhFriction, inputs, solver, x0, sampling),
+        FrictionLaw::Tanh => simulate_with::<_, _, 10, 8, 8>(kind, params, TanhFriction, inputs, solver, x0, sampling),
         FrictionLaw::LuGre => {
             let law = LuGreFriction::new(&friction.lugre);
-            simulate_with::<_, 11, 9, 9>(kind, params, law, inputs, solver, x0, sampling)
+            simulate_with::<_, _, 11, 9, 9>(kind, params, law, inputs, solver, x0, sampling)
         }
     }
 }
@@ -177,17 +181,18 @@ fn initial_state<const N: usize>(x0: Option<&[f64]>) -> Result<[f64; N]> {
 /// [`simulate_kind_from`] under the friction law `friction` (`E`, `H`, `R`: the EPS's, the
 /// HWA's and the RWA's numbers of states under it).
 #[allow(clippy::too_many_arguments)]
-fn simulate_with<F, const E: usize, const H: usize, const R: usize>(
+fn simulate_with<F, I, const E: usize, const H: usize, const R: usize>(
     kind: SystemKind,
     params: &Parameters,
     friction: F,
-    inputs: &Inputs,
+    inputs: &I,
     solver: SolverConfig,
     x0: Option<&[f64]>,
     sampling: Sampling,
 ) -> Result<Trajectory>
 where
     F: FrictionModel,
+    I: InputSource<EpsPorts> + InputSource<HwaPorts> + InputSource<RwaPorts>,
     Eps<F>: System<E, Input = EpsPorts>,
     Hwa<F>: System<H, Input = HwaPorts>,
     Rwa<F>: System<R, Input = RwaPorts>,
