@@ -5,7 +5,7 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use steerfeel::feel::{latency_periods, latency_sweep, report_json, run_feel, CarHistory, FeelConfig, Manoeuvre};
+use steerfeel::feel::{comparison_rows, latency_periods, latency_sweep, report_json, run_feel, CarHistory, FeelConfig, Manoeuvre};
 use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy, EMBEDDED_CAR_NAME};
 
 use crate::errors::{bad_input, IntoPyResult};
@@ -13,13 +13,30 @@ use crate::interrupt::run_stoppable;
 use crate::options;
 use crate::params::{params_arg, params_source};
 
-/// A history as ``{"t": times, column: values, ...}`` of 1-D float arrays.
-fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyDict>> {
+/// The SI unit of a history column (those `steerfeel feel --out` writes into its CSV headers).
+fn history_unit(column: &str) -> &'static str {
+    match column {
+        "t" => "s",
+        "target_angle" | "steering_wheel_angle" => "rad",
+        "steering_wheel_torque" | "torsion_bar_torque" | "motor_torque" | "rwa_motor_torque" => "N m",
+        "lateral_acceleration" => "m/s^2",
+        "yaw_rate" => "rad/s",
+        "rack_position" | "rack_target" | "pinion_position" => "m",
+        "rack_force" | "rack_force_estimate" => "N",
+        _ => "",
+    }
+}
+
+/// A history as ``{"t": times, column: values, ...}`` of 1-D float arrays, a
+/// `steerfeel.Columns` whose `units` give each column's SI unit.
+fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyAny>> {
     let d = PyDict::new(py);
+    let units = PyDict::new(py);
     for (name, column) in h.columns() {
         d.set_item(name, PyArray1::from_slice(py, column))?;
+        units.set_item(name, history_unit(name))?;
     }
-    Ok(d)
+    py.import("steerfeel._columns")?.getattr("Columns")?.call1((d, units))
 }
 
 /// The car file's parameters and where they came from (`car_file` of `feel --json`: the path as
@@ -46,9 +63,11 @@ fn strategy_arg(name: &str) -> PyResult<HwaStrategy> {
 ///
 /// ``latency`` [ms]: one number sets the bus latency (a whole number of controller periods); a
 /// list runs the comparison at the car file's latency and a sweep over the list
-/// (``latency_sweep``). The dict has the keys of ``steerfeel feel --json`` (``eps``, ``sbw``,
-/// ``difference_pct``, ``tracking``, ``stability``, ...) and ``eps_history`` and ``sbw_history``
-/// (dicts of arrays, SI units). A loop that loses stability is reported in ``stability``; a run
+/// (``latency_sweep``). The dict has every key of ``steerfeel feel --json`` (``eps``, ``sbw``,
+/// ``difference_pct``, ``tracking``, ``stability``, ``field_units``, ``parameter_file``,
+/// ``car_file``, ...), ``units`` (the SI unit of every figure of ``eps`` and ``sbw``) and
+/// ``eps_history`` and ``sbw_history`` (dicts of arrays, SI units, each with a ``units``
+/// attribute). Ctrl-C raises ``KeyboardInterrupt`` within 50 ms and stops the sweep. A loop that loses stability is reported in ``stability``; a run
 /// that fails raises ``SimulationError``, bad input ``SteerfeelError``.
 #[pyfunction]
 #[pyo3(signature = (manoeuvre="weave", *, strategy="predictor", latency=None, params=None, car=None,
@@ -128,6 +147,12 @@ pub fn feel<'py>(
     // Where the inputs came from, as the command line adds them.
     d.set_item("parameter_file", parameter_file)?;
     d.set_item("car_file", car_file)?;
+    // The SI unit of every figure of `eps` and `sbw` (`field_units` has the field's units).
+    let units = PyDict::new(py);
+    for row in comparison_rows(&report.eps, &report.sbw) {
+        units.set_item(row.name, row.unit)?;
+    }
+    d.set_item("units", units)?;
     d.set_item("eps_history", history_dict(py, &report.eps_history)?)?;
     d.set_item("sbw_history", history_dict(py, &report.sbw.history)?)?;
     Ok(d)

@@ -13,8 +13,8 @@ def test_feel_is_the_command_lines_json(run_cli):
     cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "weave", "--json"))
     py = sf.feel("weave")
     # Every key of the command line's JSON, where the inputs came from included; the dict adds
-    # the histories.
-    assert set(py) - set(cli) == {"eps_history", "sbw_history"}
+    # the histories and the figures' SI units.
+    assert set(py) - set(cli) == {"eps_history", "sbw_history", "units"}
     assert set(cli) - set(py) == set()
     assert py["parameter_file"] == "<embedded params/paper.toml>"
     assert py["car_file"] == "<embedded params/car.toml>"
@@ -72,3 +72,19 @@ def test_feel_names_the_files_it_read_as_the_command_line(run_cli, tmp_path):
     assert py["car_file"] == str(car) and py["parameter_file"] == str(params)
     # A set built in Python has no file: it is named as such.
     assert sf.feel("transition", params=sf.Parameters())["parameter_file"] == "<steerfeel.Parameters>"
+
+
+def test_every_figure_and_history_column_has_its_si_unit():
+    for manoeuvre in ("weave", "transition"):
+        py = sf.feel(manoeuvre)
+        assert set(py["units"]) == set(py["eps"]) == set(py["sbw"]), manoeuvre
+        for h in ("eps_history", "sbw_history"):
+            assert set(py[h].units) == set(py[h]) and all(py[h].units.values()), (manoeuvre, h)
+    weave = sf.feel("weave")
+    assert weave["units"]["torque_gradient_0g"] == "N m/(m/s^2)"
+    assert weave["units"]["angle_hysteresis"] == "rad" and weave["units"]["peak_steering_wheel_torque"] == "N m"
+    # The field's units are the SI ones times their factor (angle_hysteresis: deg = rad x 180/pi).
+    f = weave["field_units"]["angle_hysteresis"]
+    assert f["unit"] == "deg" and f["eps"] == weave["eps"]["angle_hysteresis"] * f["factor"]
+    assert weave["sbw_history"].units["rack_force_estimate"] == "N"
+    assert weave["eps_history"].units["lateral_acceleration"] == "m/s^2"
