@@ -5,18 +5,22 @@ torque from an electric power steering system".
 The computation is steerfeel's Rust library (the native module ``steerfeel._native``); this
 package re-exports it:
 
-* ``Parameters`` -- a parameter set: the embedded default, a TOML file, get/set by dotted path;
-  ``schema()`` -- every key's unit, symbol, meaning and default.
+* ``Parameters`` -- a parameter set: the embedded default, a TOML file, get/set by dotted path,
+  a mapping of its dotted keys (``dict(p)``); ``schema()`` -- every key's unit, symbol, meaning
+  and default.
 * ``simulate(system, motor_torque, ...)`` -- one system under open-loop inputs (``Signal``
-  forms, numbers or NumPy tables), its trajectory as a dict of NumPy columns.
+  forms, numbers or NumPy tables) from rest or ``x0``, its trajectory, inputs and torques as
+  ``Columns`` (a dict of NumPy columns with their ``units``).
 * ``run_experiment(params)`` -- the paper's experiment, the figures of ``steerfeel paper --json``.
 * ``feel(manoeuvre)`` -- steering feel, EPS against SBW: the weave (ISO 13674-1), transition or
   parking on both closed-loop cars, the keys of ``steerfeel feel --json`` plus both histories.
 * ``scaling_coefficient(params)`` / ``scaling_coefficients(ratios)`` -- s* of Eq. 5.1 for one set
   or a batch of Eq. 5.3 ratio sets; ``steerfeel.scaling`` has the study's designs and shards.
-* ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers).
+* ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers); it
+  copies and pickles with its state.
 * ``SteerfeelError`` (a ``ValueError``: bad input) and ``SimulationError`` (a ``RuntimeError``:
-  a run that failed, e.g. diverged).
+  a run that failed, e.g. diverged). A missing file raises ``FileNotFoundError``; Ctrl-C raises
+  ``KeyboardInterrupt`` within 50 ms of it in the long calls and stops their work.
 """
 
 from steerfeel._native import (
@@ -37,9 +41,10 @@ from steerfeel._native import (
     simulate,
 )
 from steerfeel import scaling
+from steerfeel._columns import Columns
 
 __all__ = [
-    "feel",
+    "Columns",
     "EQ_5_3",
     "RATIOS",
     "SYSTEMS",
@@ -49,6 +54,7 @@ __all__ = [
     "Simulator",
     "SteerfeelError",
     "__version__",
+    "feel",
     "run_experiment",
     "scaling",
     "scaling_coefficient",

@@ -2,11 +2,13 @@
 ``steerfeel``; see each object's docstring for the full documentation."""
 
 import os
-from typing import Any, Literal, Mapping, Optional, Sequence, Union, final
+from typing import Any, Iterator, Literal, Mapping, Optional, Sequence, Union, final
 
 import numpy as np
 import numpy.typing as npt
 from typing_extensions import TypeAlias
+
+from steerfeel._columns import Columns
 
 __all__ = [
     "SteerfeelError",
@@ -20,11 +22,14 @@ __all__ = [
     "schema",
     "simulate",
     "run_experiment",
+    "feel",
     "scaling_coefficient",
     "scaling_coefficients",
     "factors",
     "_restore_design",
     "_restore_results",
+    "_restore_signal",
+    "_restore_simulator",
     "RATIOS",
     "EQ_5_3",
     "SYSTEMS",
@@ -57,7 +62,10 @@ class SimulationError(RuntimeError):
 @final
 class Parameters:
     """A parameter set: the embedded default (``Parameters()``) or a TOML file (``Parameters(path)``);
-    values by dotted path, validated; eps keys inherited by hwa/rwa unless overridden."""
+    values by dotted path, validated; eps keys inherited by hwa/rwa unless overridden. A mapping
+    of its dotted keys: ``keys()``, ``values()``, ``items()``, ``iter``, ``len``, ``in``,
+    ``dict(p)``, ``p[key]`` (``KeyError`` naming an unknown key and the closest known one) and
+    ``p[key] = value`` (the checked ``set``)."""
 
     def __new__(cls, path: Optional[_PathLike] = None) -> Parameters: ...
     @staticmethod
@@ -73,10 +81,17 @@ class Parameters:
         """``{"path", "unit", "symbol", "meaning", "expected", "default"}`` of one key."""
     def get(self, path: str) -> float: ...
     def set(self, path: str, value: float) -> None: ...
-    def __getitem__(self, path: str, /) -> float: ...
-    def __setitem__(self, path: str, value: float, /) -> None: ...
-    def __contains__(self, path: str, /) -> bool: ...
+    def __getitem__(self, path: str, /) -> float:
+        """The value at ``path``; ``KeyError`` for an unknown path."""
+    def __setitem__(self, path: str, value: float, /) -> None:
+        """``set(path, value)``; ``KeyError`` for an unknown path, ``SteerfeelError`` for a rejected value."""
+    def __contains__(self, key: object, /) -> bool: ...
     def __len__(self) -> int: ...
+    def __iter__(self) -> Iterator[str]: ...
+    def keys(self) -> list[str]:
+        """The dotted paths (the TOML file's keys), in file order."""
+    def values(self) -> list[float]: ...
+    def items(self) -> list[tuple[str, float]]: ...
     def is_overridden(self, path: str) -> bool: ...
     def to_dict(self) -> dict[str, float]: ...
     def to_toml(self) -> str: ...
@@ -111,6 +126,10 @@ class Signal:
     def table_csv(path: _PathLike) -> Signal: ...
     def __call__(self, t: Union[float, _ArrayLike]) -> Union[float, _FloatArray]: ...
     def __eq__(self, other: object, /) -> bool: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
+        """Pickles as its form and numbers (``_restore_signal``)."""
+    def __copy__(self) -> Signal: ...
+    def __deepcopy__(self, memo: Any, /) -> Signal: ...
 
 def simulate(
     system: _System,
@@ -119,14 +138,20 @@ def simulate(
     driver_torque: _InputLike = None,
     rack_force: _InputLike = None,
     params: _ParamsLike = None,
-    t_end: float = 5.0,
-    sample: float = 1e-3,
+    t_end: Optional[float] = None,
+    sample: Optional[float] = None,
+    t_eval: Optional[_ArrayLike] = None,
+    x0: Union[_ArrayLike, Mapping[str, float], None] = None,
     solver: Optional[_SolverName] = None,
     dt: Optional[float] = None,
     rtol: Optional[float] = None,
     atol: Optional[float] = None,
-) -> dict[str, _FloatArray]:
-    """The trajectory from rest: ``{"t": ..., state name: column, ...}`` of 1-D float64 arrays."""
+) -> Columns:
+    """The trajectory from rest (or ``x0``), every ``sample`` s (1 ms) to ``t_end`` (5 s) or at
+    the uniform grid ``t_eval``: ``{"t": ..., state name: column, ..., port: input, ...,
+    "torsion_bar_torque", "motor_shaft_torque"}`` of 1-D float64 arrays, ``units`` giving each
+    column's SI unit. ``dt`` (RK4) may not exceed the sampling interval. Ctrl-C raises
+    ``KeyboardInterrupt`` and stops the run."""
 
 def run_experiment(
     params: _ParamsLike = None,
@@ -156,9 +181,11 @@ def feel(
     rtol: Optional[float] = None,
     atol: Optional[float] = None,
 ) -> dict[str, Any]:
-    """Steering feel, EPS against SBW: the keys of ``steerfeel feel --json`` (``eps``, ``sbw``,
+    """Steering feel, EPS against SBW: every key of ``steerfeel feel --json`` (``eps``, ``sbw``,
     ``difference_pct``, ``tracking``, ``stability``, ``latency_sweep`` when ``latency`` is a list
-    [ms]), plus ``eps_history`` and ``sbw_history`` (dicts of NumPy arrays, SI units)."""
+    [ms], ``field_units``, ``published``, ``parameter_file``, ``car_file``, ...), plus ``units``
+    (each figure's SI unit) and ``eps_history`` and ``sbw_history`` (``Columns`` of NumPy arrays,
+    SI units). Ctrl-C raises ``KeyboardInterrupt`` and stops the sweep."""
 
 def scaling_coefficient(
     params: _ParamsLike = None,
@@ -191,7 +218,7 @@ def scaling_coefficients(
     horizon: Optional[float] = None,
 ) -> dict[str, Any]:
     """s* of each row of ``ratios`` (shape (n, len(factors)); default factors ``RATIOS``): a dict
-    of 1-D arrays ``index``, ``block``, the factors, ``s``, ``amplitude``,
+    of 1-D arrays ``index``, ``block``, the factors, ``s``, ``s_predicted``, ``amplitude``,
     ``mean_relative_error_pct``, ``excitation_window_error_pct``, ``tau_hwa`` (NaN where a set
     failed), ``criterion_met``, ``hwa_runs``, ``ok``, and the list ``reason``."""
 
@@ -263,11 +290,15 @@ class StudyResults:
     def __len__(self) -> int: ...
     def points_csv(self) -> bytes: ...
     def write_points(self, path: _PathLike) -> None: ...
-    def to_dict(self) -> dict[str, Any]: ...
+    def to_dict(self) -> dict[str, Any]:
+        """The columns of ``scaling_coefficients`` (``s_predicted`` included)."""
 
 @final
 class Simulator:
-    """One model stepped from Python: inputs by port, ``advance(t)``, state by name, ``reset()``."""
+    """One model stepped from Python: inputs by port, ``advance(t)``, state by name, ``reset()``.
+    ``copy.copy``, ``copy.deepcopy`` and ``pickle`` keep time, state, held inputs, parameters and
+    solver (the copy continues bit for bit); a call while another thread's call on the same
+    simulator runs raises ``RuntimeError``."""
 
     def __new__(
         cls,
@@ -293,6 +324,11 @@ class Simulator:
     def inputs(self) -> dict[str, float]: ...
     @property
     def stats(self) -> dict[str, int]: ...
+    @property
+    def params(self) -> Parameters: ...
+    @property
+    def solver(self) -> dict[str, Any]:
+        """``{"solver", "dt", "rtol", "atol"}``."""
     def state_dict(self) -> dict[str, float]: ...
     def input(self, port: str) -> float: ...
     def set_input(self, port: str, value: float) -> None: ...
@@ -302,6 +338,10 @@ class Simulator:
     def advance_interpolated(self, t: float, end: _ArrayLike) -> None: ...
     def set_state(self, t: float, x: _ArrayLike) -> None: ...
     def reset(self) -> None: ...
+    def copy(self) -> Simulator: ...
+    def __copy__(self) -> Simulator: ...
+    def __deepcopy__(self, memo: Any, /) -> Simulator: ...
+    def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
 def _restore_design(
     kind: str,
@@ -313,3 +353,15 @@ def _restore_design(
     params: Parameters,
 ) -> Design: ...
 def _restore_results(factors: list[str], design_len: int, index: int, count: int, csv: bytes) -> StudyResults: ...
+def _restore_signal(form: str, numbers: list[float], values: Optional[list[float]] = None) -> Signal: ...
+def _restore_simulator(
+    system: str,
+    params_toml: str,
+    solver: str,
+    dt: Optional[float],
+    rtol: Optional[float],
+    atol: Optional[float],
+    time: float,
+    state: list[float],
+    inputs: list[float],
+) -> Simulator: ...
