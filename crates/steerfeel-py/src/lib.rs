@@ -1,8 +1,10 @@
 //! The native module `steerfeel._native` of the `steerfeel` Python package (built with maturin;
 //! the package's pure-Python layer in `python/steerfeel/` re-exports it with type stubs): the
 //! parameters ([`params`]), input signals ([`signal`]), `simulate` ([`simulate`]), the paper's
-//! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the scaling coefficient and its study ([`scaling`]), the
-//! stepwise simulator ([`stepping`]), and the exceptions ([`errors`]).
+//! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the transient phase's
+//! matching strategies ([`matching`]), the scaling coefficient and its study ([`scaling`]), the
+//! stepwise simulator ([`stepping`]), Ctrl-C in long runs ([`interrupt`]), and the exceptions
+//! ([`errors`]).
 
 use pyo3::prelude::*;
 
@@ -11,6 +13,7 @@ mod errors;
 mod experiment;
 mod feel;
 mod interrupt;
+mod matching;
 mod options;
 mod params;
 mod scaling;
@@ -35,6 +38,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(feel::feel, m)?)?;
+    m.add_function(wrap_pyfunction!(matching::match_strategies, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::factors, m)?)?;

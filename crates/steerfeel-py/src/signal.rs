@@ -59,6 +59,12 @@ impl PySignal {
         }
     }
 
+    /// The paper's pulse of `amplitude` [N m] from t = 0 for the parameter set's
+    /// `excitation.duration` (taken when resolved).
+    pub fn pulse_of(amplitude: f64) -> PyResult<Self> {
+        Self::pulse(amplitude, None, 0.0)
+    }
+
     fn table_of(times: Vec<f64>, values: Vec<f64>) -> PyResult<Self> {
         Self::ready(Signal::Table(Table::new(times, values, "table").py()?))
     }

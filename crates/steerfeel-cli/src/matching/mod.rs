@@ -246,7 +246,7 @@ pub fn run(args: &MatchArgs, global: GlobalOptions) -> Result<()> {
         crate::output::out!(
             "{}\n",
             serde_json::to_string_pretty(&{
-                let mut v = comparison_json(&result, strategy);
+                let mut v = matching::comparison_json(&result, strategy);
                 used.add_to_json(&mut v);
                 v
             })?
@@ -353,66 +353,6 @@ fn comparison_csv(m: &Matching) -> Result<Vec<u8>> {
     csv.into_bytes()
 }
 
-fn comparison_json(m: &Matching, strategy: Strategy) -> serde_json::Value {
-    let rows: Vec<serde_json::Value> = m
-        .results
-        .iter()
-        .map(|r| {
-            serde_json::json!({
-                "strategy": r.strategy.name(),
-                "window_error_pct": r.errors.window_pct,
-                "whole_window_error_pct": r.errors.whole_window_pct,
-                "max_error_after_10ms_pct": r.errors.max_after_10ms_pct,
-                "peak_torque_nm": r.peak_torque,
-                "peak_torque_rate_nm_per_s": r.peak_torque_rate,
-                "ecu_multiply_adds": r.cost.multiply_adds,
-                "ecu_divisions": r.cost.divisions,
-                "ecu_exponentials": r.cost.exponentials,
-                "real_time": r.strategy.is_real_time(),
-                "meets_targets": r.status == matching::Status::Meets,
-                "status": r.status.text(),
-            })
-        })
-        .collect();
-    serde_json::json!({
-        "written_strategy": strategy.name(),
-        "rate_hz": m.config.rate_hz,
-        "emulation_hold": m.config.hold.name(),
-        "tau_hwa_s": m.scaling.tau_hwa,
-        "window_end_s": m.window_end,
-        "scaling_coefficient": m.scaling.scaling_coefficient,
-        "targets": {
-            "window_pct": m.targets.window_pct,
-            "whole_window_pct": m.targets.whole_window_pct,
-            "equal_parameters": m.targets.equal_parameters,
-            "optimal_window_pct": m.targets.optimal_window_pct,
-            "optimal_whole_window_pct": m.targets.optimal_whole_window_pct,
-        },
-        "default_strategy": Strategy::DEFAULT.name(),
-        "default_above_optimal": distance_from_optimal(m).map(|(w, a)| serde_json::json!({
-            "window_points": w,
-            "whole_window_points": a,
-        })),
-        "strategies": rows,
-        "failed": m.failures.iter().map(|f| serde_json::json!({
-            "strategy": f.strategy.name(),
-            "reason": f.reason,
-        })).collect::<Vec<_>>(),
-        "model_is_plant": m.model_is_plant,
-    })
-}
-
-/// How far the default (real-time) strategy's errors are above the offline optimum's, in
-/// percentage points (window, whole window).
-fn distance_from_optimal(m: &Matching) -> Option<(f64, f64)> {
-    let d = m.result(Strategy::DEFAULT)?;
-    let o = m.result(Strategy::Optimal)?;
-    Some((
-        d.errors.window_pct - o.errors.window_pct,
-        d.errors.whole_window_pct - o.errors.whole_window_pct,
-    ))
-}
-
 fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
     let mut out = format!(
         "Parameters: {source}; ECU rate {} Hz ({} hold); tau_HWA = {:.4} s (window [0, {:.4} s]); s* = {:.4}\n\
@@ -455,7 +395,7 @@ fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
     for f in &m.failures {
         out += &format!("{:<10} failed: {}\n", f.strategy.name(), f.reason);
     }
-    if let Some((w, a)) = distance_from_optimal(m) {
+    if let Some((w, a)) = m.default_above_optimal() {
         out += &format!(
             "\n{} (the default, real time) is {w:.3} / {a:.3} points above the offline optimum \
              (window / whole window); optimal is not real time (it knows the whole reference).\n",

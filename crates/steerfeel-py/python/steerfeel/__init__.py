@@ -14,6 +14,9 @@ package re-exports it:
 * ``run_experiment(params)`` -- the paper's experiment, the figures of ``steerfeel paper --json``.
 * ``feel(manoeuvre)`` -- steering feel, EPS against SBW: the weave (ISO 13674-1), transition or
   parking on both closed-loop cars, the keys of ``steerfeel feel --json`` plus both histories.
+* ``match(strategy, params=, model=, reference=)`` -- the transient phase: every matching
+  strategy judged against the EPS reference, the keys of ``steerfeel match --json`` plus each
+  strategy's torque and angle as NumPy arrays.
 * ``scaling_coefficient(params)`` / ``scaling_coefficients(ratios)`` -- s* of Eq. 5.1 for one set
   or a batch of Eq. 5.3 ratio sets; ``steerfeel.scaling`` has the study's designs and shards.
 * ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers); it
@@ -34,6 +37,7 @@ from steerfeel._native import (
     SteerfeelError,
     __version__,
     feel,
+    match,
     run_experiment,
     scaling_coefficient,
     scaling_coefficients,
@@ -55,6 +59,7 @@ __all__ = [
     "SteerfeelError",
     "__version__",
     "feel",
+    "match",
     "run_experiment",
     "scaling",
     "scaling_coefficient",

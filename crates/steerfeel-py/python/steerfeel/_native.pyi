@@ -23,6 +23,7 @@ __all__ = [
     "simulate",
     "run_experiment",
     "feel",
+    "match",
     "scaling_coefficient",
     "scaling_coefficients",
     "factors",
@@ -186,6 +187,28 @@ def feel(
     [ms], ``field_units``, ``published``, ``parameter_file``, ``car_file``, ...), plus ``units``
     (each figure's SI unit) and ``eps_history`` and ``sbw_history`` (``Columns`` of NumPy arrays,
     SI units). Ctrl-C raises ``KeyboardInterrupt`` and stops the sweep."""
+
+def match(
+    strategy: Literal["scale", "filter", "emulation", "tracking", "optimal"] = "tracking",
+    *,
+    params: _ParamsLike = None,
+    model: _ParamsLike = None,
+    reference: _InputLike = None,
+    hold: Literal["first", "zero"] = "first",
+    rate: float = 1000.0,
+    sample: float = 1e-3,
+    angle_resolution: Optional[float] = None,
+    encoder_resolution: Optional[float] = None,
+    torque_resolution: Optional[float] = None,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> dict[str, Any]:
+    """Every matching strategy of the transient phase on ``params`` with the ECU's models from
+    ``model``: the keys of ``steerfeel match --json`` (``strategies``, ``targets``, ``failed``,
+    ``scaling_coefficient``, ...), plus ``times``, ``eps_angle`` and per strategy ``torques``
+    (``{"t", "T_em"}``, the torque's corners) and ``angles`` (NumPy arrays, SI units)."""
 
 def scaling_coefficient(
     params: _ParamsLike = None,

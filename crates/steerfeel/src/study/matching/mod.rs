@@ -30,9 +30,12 @@ pub mod closed_loop;
 pub mod cost;
 pub mod ecu_files;
 pub mod filter;
+mod json;
 pub mod optimal;
 pub mod reference;
 pub mod study;
+
+pub use json::comparison_json;
 
 use std::str::FromStr;
 
