@@ -96,7 +96,13 @@ pub fn run_experiment<'py>(
     horizon: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let params = params_arg(params)?;
-    let search = SearchOptions::new(options::solver(solver, dt, rtol, atol)?, sample, tau_fraction, refine_tol, horizon)?;
+    let search = SearchOptions::new(
+        options::solver(solver, dt, rtol, atol)?,
+        sample,
+        tau_fraction,
+        refine_tol,
+        horizon,
+    )?;
     let config = search.experiment(amplitudes);
     let result = run_interruptible(py, move || run(&params, &config, &NoProgress))?.py()?;
     result_dict(py, &result)

@@ -5,7 +5,9 @@
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use steerfeel::feel::{comparison_rows, latency_periods, latency_sweep, report_json, run_feel, CarHistory, FeelConfig, Manoeuvre};
+use steerfeel::feel::{
+    comparison_rows, latency_periods, latency_sweep, report_json, run_feel, CarHistory, FeelConfig, Manoeuvre,
+};
 use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy, EMBEDDED_CAR_NAME};
 
 use crate::errors::{bad_input, IntoPyResult};

@@ -58,11 +58,7 @@ pub fn run_stoppable<T: Send + 'static>(
         rx = back;
         match received {
             Ok(Some(value)) => return Ok(value),
-            Ok(None) => {
-                return Err(PyKeyboardInterrupt::new_err(
-                    "the run stopped on a request to stop",
-                ))
-            }
+            Ok(None) => return Err(PyKeyboardInterrupt::new_err("the run stopped on a request to stop")),
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(signal) = py.check_signals() {
                     stop.request();

@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use pyo3::prelude::*;
 use pyo3::exceptions::PyKeyError;
+use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyIterator, PyList, PyTuple};
 use steerfeel::{FieldSpec, Parameters};
 

@@ -22,9 +22,9 @@ use steerfeel::{scaling_coefficient as searched, NoProgress, Parameters, Scaling
 use crate::arrays::rows_of;
 use crate::errors::{bad_input, not_found, IntoPyResult};
 use crate::interrupt::{run_interruptible, run_stoppable};
-use pyo3::exceptions::PyOSError;
 use crate::options::{self, in_pool, thread_pool, SearchOptions};
 use crate::params::{params_arg, PyParameters};
+use pyo3::exceptions::PyOSError;
 
 /// The factors a list of names gives (symbols, names or paths; `default` when `None`).
 fn factors_arg(names: Option<Vec<String>>, default: &[Factor]) -> PyResult<Vec<Factor>> {
@@ -55,7 +55,13 @@ fn search(
     refine_tol: Option<f64>,
     horizon: Option<f64>,
 ) -> PyResult<SearchOptions> {
-    SearchOptions::new(options::solver(solver, dt, rtol, atol)?, sample, tau_fraction, refine_tol, horizon)
+    SearchOptions::new(
+        options::solver(solver, dt, rtol, atol)?,
+        sample,
+        tau_fraction,
+        refine_tol,
+        horizon,
+    )
 }
 
 /// One evaluated point: its index, block label, factor values and outcome.
@@ -155,10 +161,11 @@ fn run_points(
             if stop.requested() {
                 return None;
             }
-            let piece = Shard::new(shard.index + shard.count * j, shard.count * pieces)
-                .and_then(|piece| {
-                    in_pool(pool.as_ref(), || run_design(&base, &design, &config, piece, &NoProgress))
-                });
+            let piece = Shard::new(shard.index + shard.count * j, shard.count * pieces).and_then(|piece| {
+                in_pool(pool.as_ref(), || {
+                    run_design(&base, &design, &config, piece, &NoProgress)
+                })
+            });
             match piece {
                 Ok(r) => results.extend(r),
                 Err(e) => return Some(Err(e)),

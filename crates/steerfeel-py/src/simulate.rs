@@ -67,7 +67,7 @@ fn grid_sampling(t_eval: &Bound<'_, PyAny>) -> PyResult<(Sampling, usize)> {
         )));
     }
     let interval = (t[n - 1] - t[0]) / (n - 1) as f64;
-    if !(interval > 0.0) {
+    if interval <= 0.0 {
         return Err(bad_input("t_eval: expected increasing times"));
     }
     // Relative round-off allowance of the sample-count rule (1e-9 of a step).

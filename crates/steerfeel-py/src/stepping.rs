@@ -324,12 +324,7 @@ impl PySimulator {
         let this = slf.get().lock()?;
         let restore = py.import("steerfeel._native")?.getattr("_restore_simulator")?;
         let s = &this.sim;
-        let inputs: Vec<f64> = s
-            .ports()
-            .iter()
-            .map(|p| s.input(*p))
-            .collect::<Result<_, _>>()
-            .py()?;
+        let inputs: Vec<f64> = s.ports().iter().map(|p| s.input(*p)).collect::<Result<_, _>>().py()?;
         let args = (
             s.kind().name(),
             this.params.to_documented_toml(),

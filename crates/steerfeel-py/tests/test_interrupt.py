@@ -83,3 +83,11 @@ def test_the_interrupted_work_stops(name):
     time.sleep(1.5)
     used = time.process_time() - cpu
     assert used < 1.0, f"{name}: {used:.2f} s of CPU in the 1.5 s after the interrupt"
+
+
+def test_a_call_of_one_piece_raises_at_once_too():
+    # match() (about a second here) runs on its own thread: the interrupt raises at once, the
+    # run finishes there and its result is dropped.
+    late = seconds_to_interrupt(lambda: sf.match())
+    assert late < WITHIN, f"match: KeyboardInterrupt {late:.2f} s after the signal"
+    time.sleep(1.0)  # let the dropped run end

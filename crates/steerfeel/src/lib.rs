@@ -93,8 +93,8 @@ pub use io::{
     Parameters, EMBEDDED_CAR_NAME, EMBEDDED_CAR_TOML, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS,
 };
 pub use run::{
-    simulate, simulate_end_stopped, simulate_from, simulate_kind, simulate_kind_from, solver_choice_from_options, solver_from_name,
-    solver_from_options, ChosenRun, RunLimits, SolverChoice, SolverSwitch, Trajectory,
+    simulate, simulate_end_stopped, simulate_from, simulate_kind, simulate_kind_from, solver_choice_from_options,
+    solver_from_name, solver_from_options, ChosenRun, RunLimits, SolverChoice, SolverSwitch, Trajectory,
 };
 pub use steerfeel_core::*;
 pub use study::calibrate::{
