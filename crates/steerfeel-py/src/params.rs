@@ -19,7 +19,9 @@ use crate::errors::{bad_input, IntoPyResult};
 /// path, ``p["eps.rack.damping"]`` or ``p.get(...)`` / ``p.set(...)``; setting an ``eps`` key also
 /// sets the ``hwa``/``rwa`` keys that inherit it (the paper's equal-parameter case), setting an
 /// ``hwa``/``rwa`` key overrides it. Every value is checked against its constraint: a bad value
-/// raises ``SteerfeelError`` and changes nothing.
+/// raises ``SteerfeelError`` and changes nothing. A set is a mapping of the TOML file's dotted
+/// keys: ``keys()``, ``values()``, ``items()``, ``for key in p``, ``len(p)``, ``key in p``,
+/// ``dict(p)``; ``p[key]`` of an unknown key raises ``KeyError`` naming it and the closest key.
 #[pyclass(name = "Parameters", module = "steerfeel")]
 #[derive(Clone)]
 pub struct PyParameters {
