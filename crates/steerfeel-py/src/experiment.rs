@@ -77,7 +77,8 @@ fn result_dict<'py>(py: Python<'py>, r: &ExperimentResult) -> PyResult<Bound<'py
 /// ``amplitudes`` replaces the family (default: the paper's 13 of Table 1, N m). The search
 /// keywords are those of ``steerfeel paper``: ``sample`` (1e-3 s), ``tau_fraction`` (1 - 1/e),
 /// ``refine_tol`` (1e-4 N m), ``horizon`` (5.5 s), and the solver keywords (see ``simulate``).
-/// Runs on every core with the GIL released; a failed run raises ``SimulationError``.
+/// Runs on every core with the GIL released; a failed run raises ``SimulationError``; Ctrl-C
+/// raises ``KeyboardInterrupt`` within 50 ms (the run finishes on its thread, its result dropped).
 #[pyfunction]
 #[pyo3(signature = (params=None, *, amplitudes=None, solver=None, dt=None, rtol=None, atol=None,
                     sample=None, tau_fraction=None, refine_tol=None, horizon=None))]

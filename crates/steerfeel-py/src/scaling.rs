@@ -219,7 +219,8 @@ pub fn scaling_coefficient<'py>(
 /// J_em, J_wg, J_ww, J_sw, k_ms, k_tb, c_em, c_ms, c_sw; any factor of ``factors()`` may be
 /// named, e.g. ``"T_max"`` or ``"m_r"``). Each row is applied to ``params`` (a ratio sets the
 /// HWA value to the ratio times the EPS value; T_max and the rack are multiples of their base
-/// value). Runs on ``threads`` threads (default: every core) with the GIL released.
+/// value). Runs on ``threads`` threads (default: every core) with the GIL released; Ctrl-C
+/// raises ``KeyboardInterrupt`` within 50 ms and stops the batch after its current few points.
 ///
 /// Returns a dict of 1-D arrays, row order: ``index``, ``block``, the factor columns, ``s``,
 /// ``amplitude``, ``mean_relative_error_pct``, ``excitation_window_error_pct``, ``tau_hwa``
@@ -444,7 +445,8 @@ impl PyDesign {
     /// shard K of N (the points i with i % N == K - 1, as ``steerfeel scaling --shard K/N``) —
     /// on ``threads`` threads (default: every core), the GIL released. A point whose simulation
     /// fails is recorded with its reason, not raised. Keywords as ``run_experiment``. Returns
-    /// ``StudyResults``.
+    /// ``StudyResults``. Ctrl-C raises ``KeyboardInterrupt`` within 50 ms and stops the run
+    /// after its current few points.
     #[pyo3(signature = (shard=None, *, threads=None, solver=None, dt=None, rtol=None, atol=None,
                         sample=None, tau_fraction=None, refine_tol=None, horizon=None))]
     #[allow(clippy::too_many_arguments)]
