@@ -8,6 +8,7 @@ use steerfeel::{paper_figures, run_experiment as run, ExperimentResult, NoProgre
 
 use crate::arrays::trajectory_dict;
 use crate::errors::IntoPyResult;
+use crate::interrupt::run_interruptible;
 use crate::options::{self, SearchOptions};
 use crate::params::params_arg;
 
@@ -76,7 +77,8 @@ fn result_dict<'py>(py: Python<'py>, r: &ExperimentResult) -> PyResult<Bound<'py
 /// ``amplitudes`` replaces the family (default: the paper's 13 of Table 1, N m). The search
 /// keywords are those of ``steerfeel paper``: ``sample`` (1e-3 s), ``tau_fraction`` (1 - 1/e),
 /// ``refine_tol`` (1e-4 N m), ``horizon`` (5.5 s), and the solver keywords (see ``simulate``).
-/// Runs on every core with the GIL released; a failed run raises ``SimulationError``.
+/// Runs on every core with the GIL released; a failed run raises ``SimulationError``; Ctrl-C
+/// raises ``KeyboardInterrupt`` within 50 ms (the run finishes on its thread, its result dropped).
 #[pyfunction]
 #[pyo3(signature = (params=None, *, amplitudes=None, solver=None, dt=None, rtol=None, atol=None,
                     sample=None, tau_fraction=None, refine_tol=None, horizon=None))]
@@ -95,14 +97,14 @@ pub fn run_experiment<'py>(
     horizon: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let params = params_arg(params)?;
-    let search = SearchOptions {
-        solver: options::solver(solver, dt, rtol, atol)?,
+    let search = SearchOptions::new(
+        options::solver(solver, dt, rtol, atol)?,
         sample,
         tau_fraction,
         refine_tol,
         horizon,
-    };
+    )?;
     let config = search.experiment(amplitudes);
-    let result = py.detach(|| run(&params, &config, &NoProgress)).py()?;
+    let result = run_interruptible(py, move || run(&params, &config, &NoProgress))?.py()?;
     result_dict(py, &result)
 }

@@ -1,8 +1,10 @@
 //! The native module `steerfeel._native` of the `steerfeel` Python package (built with maturin;
 //! the package's pure-Python layer in `python/steerfeel/` re-exports it with type stubs): the
 //! parameters ([`params`]), input signals ([`signal`]), `simulate` ([`simulate`]), the paper's
-//! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the scaling coefficient and its study ([`scaling`]), the
-//! stepwise simulator ([`stepping`]), and the exceptions ([`errors`]).
+//! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the transient phase's
+//! matching strategies ([`matching`]), the scaling coefficient and its study ([`scaling`]), the
+//! stepwise simulator ([`stepping`]), Ctrl-C in long runs ([`interrupt`]), and the exceptions
+//! ([`errors`]).
 
 use pyo3::prelude::*;
 
@@ -10,6 +12,8 @@ mod arrays;
 mod errors;
 mod experiment;
 mod feel;
+mod interrupt;
+mod matching;
 mod options;
 mod params;
 mod scaling;
@@ -34,11 +38,14 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(experiment::run_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(feel::feel, m)?)?;
+    m.add_function(wrap_pyfunction!(matching::match_strategies, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficient, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::factors, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::restore_design, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::restore_results, m)?)?;
+    m.add_function(wrap_pyfunction!(signal::restore_signal, m)?)?;
+    m.add_function(wrap_pyfunction!(stepping::restore_simulator, m)?)?;
     let ratios: Vec<&str> = steerfeel::scaling::Ratio::ALL.iter().map(|r| r.symbol()).collect();
     m.add("RATIOS", ratios)?;
     let eq_5_3: Vec<&str> = steerfeel::scaling::Factor::EQ_5_3.iter().map(|f| f.symbol()).collect();
