@@ -104,6 +104,7 @@ pub use scaling::{
 pub use solver::{
     integrate, rk4_step, rk4_step_from, samples_up_to, AdaptiveStepper, AnySimulator, AnyStepper, Dopri5,
     Dopri5Stepper, DynSimulator, Rk4, Rk4Stage, Rk4Stepper, Rodas4, Rodas4Stepper, SampleCursor, Sampling, Simulator,
-    SolverConfig, SolverStats, Stepper, Tolerances, MIN_MEAN_STEP, MIN_STEP_BUDGET, SOLVER_NAMES,
+    SolverConfig, SolverStats, Stepper, Tolerances, DEFAULT_MAX_FIXED_STEPS, MIN_MEAN_STEP, MIN_STEP_BUDGET,
+    SOLVER_NAMES,
 };
 pub use system::{EnergyAudit, System};

@@ -662,6 +662,23 @@ impl<K: FmuKind> UserModel for SteeringFmu<K> {
             );
             return Err(Fmi3Error::Error);
         }
+        // The run plan of one step: RK4 takes h / dt steps; more than the command line's default
+        // limit would hold the importer for minutes to years (the adaptive solvers are bounded
+        // by their step budget while they run).
+        if let Some(dt) = self.solver.config().ok().and_then(|c| c.dt()) {
+            let steps = h / dt;
+            if steps > steerfeel_core::DEFAULT_MAX_FIXED_STEPS as f64 {
+                log_error(
+                    context,
+                    format_args!(
+                        "fmi3DoStep over {h} s at solver.rk4_step = {} s: {steps:.3e} RK4 steps, more than {}; take shorter communication steps or a longer solver.rk4_step",
+                        dt,
+                        steerfeel_core::DEFAULT_MAX_FIXED_STEPS
+                    ),
+                );
+                return Err(Fmi3Error::Error);
+            }
+        }
         let t_end = t + h;
         if let Err(e) = self.sim.advance(t_end) {
             log_error(context, format_args!("fmi3DoStep from t = {t} s to {t_end} s: {e}"));

@@ -144,6 +144,26 @@ fn a_step_that_does_not_start_where_the_last_ended_is_an_error_and_the_fmu_goes_
     assert_eq!(fmu.do_step(0.01 + 1e-15, 0.01), OK, "{:?}", fmu.messages());
 }
 
+/// A communication step that would take more RK4 steps than the command line's default limit
+/// (1e9: minutes of work) is refused before it starts, with the figure; the FMU goes on.
+#[test]
+fn a_step_of_too_many_rk4_steps_is_refused_before_it_runs() {
+    let mut fmu = Eps::co_simulation(api!());
+    assert_eq!(fmu.set_int("solver.method", 0), OK, "{:?}", fmu.messages());
+    assert_eq!(fmu.set("solver.rk4_step", 1e-9), OK);
+    fmu.initialize(0.0);
+    assert_eq!(fmu.do_step(0.0, 10.0), ERROR);
+    let errors = fmu.take_errors();
+    assert!(
+        errors
+            .iter()
+            .any(|m| m.contains("1.000e10 RK4 steps") && m.contains("solver.rk4_step")),
+        "{errors:?}"
+    );
+    assert_eq!(fmu.get("theta_sw"), 0.0, "the refused step moved the state");
+    assert_eq!(fmu.do_step(0.0, 1e-6), OK, "{:?}", fmu.messages());
+}
+
 #[test]
 fn fixed_parameters_cannot_change_after_initialization() {
     let mut fmu = Eps::co_simulation(api!());

@@ -17,7 +17,7 @@ pub use config::{AnyStepper, SolverConfig, SOLVER_NAMES};
 pub use dopri5::{Dopri5, Dopri5Stepper};
 pub use driver::integrate;
 pub use dynamic::{AnySimulator, DynSimulator, Simulator};
-pub use rk4::{rk4_step, rk4_step_from, Rk4, Rk4Stage, Rk4Stepper};
+pub use rk4::{rk4_step, rk4_step_from, Rk4, Rk4Stage, Rk4Stepper, DEFAULT_MAX_FIXED_STEPS};
 pub use rodas4::{Rodas4, Rodas4Stepper};
 pub use sampling::{samples_up_to, SampleCursor, Sampling};
 

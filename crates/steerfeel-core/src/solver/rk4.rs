@@ -86,6 +86,11 @@ pub fn rk4_step_from<R: Real, const N: usize>(
     }
 }
 
+/// The most fixed steps one run (or one co-simulation step of an FMU) takes by default before
+/// it is refused: 1 000 s at dt = 1 us, about two minutes at 125 ns a step. The command line's
+/// `--max-steps` raises it; an FMU refuses a communication step of more.
+pub const DEFAULT_MAX_FIXED_STEPS: u64 = 1_000_000_000;
+
 /// The fixed-step RK4 solver's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rk4 {

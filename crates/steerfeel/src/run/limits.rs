@@ -28,7 +28,7 @@ impl Default for RunLimits {
     fn default() -> Self {
         Self {
             max_samples: 10_000_000,
-            max_steps: 1_000_000_000,
+            max_steps: steerfeel_core::DEFAULT_MAX_FIXED_STEPS,
             max_points: 1_000_000,
             max_draws: 100_000_000,
         }
