@@ -91,13 +91,14 @@ fn class_of(cause: &(dyn std::error::Error + 'static)) -> Option<ErrorClass> {
 }
 
 /// The exit code for an error: 2 for bad usage or input, 1 for a run that failed, 3 for an output
-/// that could not be written after the run (the README's table). The outermost error of the chain
+/// that could not be written after the run, 130 for a run stopped on request (the README's table). The outermost error of the chain
 /// that has a class decides; an error of none is a run that failed.
 fn exit_code(err: &anyhow::Error) -> u8 {
     match err.chain().find_map(class_of) {
         Some(ErrorClass::BadInput) => 2,
         Some(ErrorClass::RunFailed) | None => 1,
         Some(ErrorClass::OutputFailed) => 3,
+        Some(ErrorClass::Interrupted) => INTERRUPTED as u8,
     }
 }
 
@@ -171,6 +172,7 @@ mod exit_code_tests {
             Error::Stepping(CoreError::Length { .. }) => "Stepping(Length)",
             Error::Stepping(CoreError::StepBudget { .. }) => "Stepping(StepBudget)",
             Error::Stepping(CoreError::Backwards { .. }) => "Stepping(Backwards)",
+            Error::Stepping(CoreError::Stopped { .. }) => "Stepping(Stopped)",
             Error::TimeConstant { .. } => "TimeConstant",
             Error::Analysis { .. } => "Analysis",
             Error::StrategyFailed { .. } => "StrategyFailed",
@@ -354,6 +356,7 @@ mod exit_code_tests {
                 }),
                 2,
             ),
+            (Error::Stepping(CoreError::Stopped { time: 0.5 }), 130),
             (Error::TimeConstant { reason: text() }, 1),
             (
                 Error::Analysis {

@@ -68,6 +68,12 @@ pub enum CoreError {
         /// The steps taken (accepted and rejected).
         steps: u64,
     },
+    /// The run was asked to stop (its input source's [`crate::InputSource::stop_requested`]).
+    #[error("stopped on request at t = {} s", Num(*time))]
+    Stopped {
+        /// The time of the state the stepper holds [s].
+        time: f64,
+    },
     /// A step was asked to end before the stepper's time.
     #[error("cannot step backwards: asked for t = {} s from t = {} s", Num(*requested), Num(*time))]
     Backwards {

@@ -31,6 +31,14 @@ pub trait InputSource<U: PortValues> {
     fn foreign_port(&self, _ports: &[Port]) -> Option<Port> {
         None
     }
+
+    /// Whether whoever drives the run asked it to stop (a notebook's Ctrl-C, a master's cancel):
+    /// the steppers ask before each step and return [`crate::CoreError::Stopped`] with the
+    /// state of the last step kept. Default: never.
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 impl<U: PortValues, T: InputSource<U> + ?Sized> InputSource<U> for &T {
@@ -46,6 +54,10 @@ impl<U: PortValues, T: InputSource<U> + ?Sized> InputSource<U> for &T {
     }
     fn foreign_port(&self, ports: &[Port]) -> Option<Port> {
         (**self).foreign_port(ports)
+    }
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        (**self).stop_requested()
     }
 }
 

@@ -44,6 +44,7 @@ pub fn to_py(e: steerfeel::Error) -> PyErr {
         ErrorClass::BadInput => SteerfeelError::new_err(message),
         ErrorClass::RunFailed => SimulationError::new_err(message),
         ErrorClass::OutputFailed => PyOSError::new_err(message),
+        ErrorClass::Interrupted => pyo3::exceptions::PyKeyboardInterrupt::new_err(message),
     }
 }
 

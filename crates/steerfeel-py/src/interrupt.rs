@@ -3,8 +3,8 @@
 //! [`POLL`] and checks Python's pending signals between them (`py.check_signals()`). On a
 //! signal the call raises at once (`KeyboardInterrupt`) and asks the work to stop ([`Stop`]):
 //! work made of pieces (a design's points, a sweep's latencies) stops at the end of its current
-//! piece; a simulation's inputs ([`StoppableInputs`]) turn NaN, on which the library's steppers
-//! stop within a few steps (their divergence check), and the error that gives is dropped.
+//! piece; a simulation stops before its next step (its inputs, [`StoppableInputs`], answer the
+//! steppers' `stop_requested` with the request), and the error that gives is dropped.
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{sync_channel, RecvTimeoutError};
@@ -80,11 +80,10 @@ pub fn run_interruptible<T: Send + 'static>(py: Python<'_>, work: impl FnOnce() 
     run_stoppable(py, move |_| Some(work()))
 }
 
-/// A simulation's inputs that a [`Stop`] request ends: until then exactly the wrapped
-/// [`Inputs`] (the same values, slopes and breakpoints, so the run is bit for bit the plain
-/// one); after it every port reads NaN, the next step's state or error estimate is not finite,
-/// and the stepper returns its divergence error (RK4 at its next step; an adaptive solver after
-/// the ten or so step reductions that reach its smallest step) instead of running on.
+/// A simulation's inputs that a [`Stop`] request ends: exactly the wrapped [`Inputs`] (the
+/// same values, slopes and breakpoints, so the run is bit for bit the plain one), and the
+/// request as their `stop_requested`, which the library's steppers ask before every step (they
+/// return `CoreError::Stopped` with the state of the last step).
 pub struct StoppableInputs<'a> {
     /// The inputs.
     pub inputs: &'a Inputs,
@@ -95,19 +94,11 @@ pub struct StoppableInputs<'a> {
 impl<U: PortValues> InputSource<U> for StoppableInputs<'_> {
     #[inline(always)]
     fn value(&self, t: f64) -> U {
-        if self.stop.requested() {
-            U::from_fn(|_| f64::NAN)
-        } else {
-            InputSource::<U>::value(self.inputs, t)
-        }
+        InputSource::<U>::value(self.inputs, t)
     }
 
     fn slope(&self, t: f64) -> U {
-        if self.stop.requested() {
-            U::from_fn(|_| f64::NAN)
-        } else {
-            InputSource::<U>::slope(self.inputs, t)
-        }
+        InputSource::<U>::slope(self.inputs, t)
     }
 
     fn next_breakpoint(&self, after: f64) -> Option<f64> {
@@ -116,5 +107,10 @@ impl<U: PortValues> InputSource<U> for StoppableInputs<'_> {
 
     fn foreign_port(&self, ports: &[Port]) -> Option<Port> {
         InputSource::<U>::foreign_port(self.inputs, ports)
+    }
+
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        self.stop.requested()
     }
 }

@@ -240,7 +240,7 @@ pub fn simulate<'py>(
             stop,
         };
         let run = simulate_kind_from(kind, &run_params, &source, config, x0.as_deref(), sampling);
-        // Stopped: the run ended on the NaN inputs; nobody waits for it.
+        // Stopped on the request (CoreError::Stopped): nobody waits for the run.
         (!stop.requested()).then_some(run)
     })?
     .py()?;

@@ -267,6 +267,9 @@ pub enum ErrorClass {
     /// The run went well but its output could not be written (exit code 3; Python's `OSError`).
     /// No library error is of this class: the front ends write the files.
     OutputFailed,
+    /// The run was asked to stop ([`CoreError::Stopped`]: exit code 130; Python's
+    /// `KeyboardInterrupt`).
+    Interrupted,
 }
 
 impl Error {
@@ -307,10 +310,11 @@ impl Error {
 }
 
 /// The class of a core error: a divergence or a used-up step budget is a run that failed; a bad
-/// setting, port, length or a step backwards is bad input.
+/// setting, port, length or a step backwards is bad input; a stop on request is an interrupt.
 pub fn core_class(e: &CoreError) -> ErrorClass {
     match e {
         CoreError::Diverged { .. } | CoreError::StepBudget { .. } => ErrorClass::RunFailed,
+        CoreError::Stopped { .. } => ErrorClass::Interrupted,
         CoreError::InvalidSetting { .. }
         | CoreError::NoSuchPort { .. }
         | CoreError::Length { .. }

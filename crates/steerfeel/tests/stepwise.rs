@@ -686,3 +686,56 @@ fn dyn_simulator_jacobians_match_differences_of_the_derivatives() {
     let mut column = vec![0.0; sim.state().len()];
     assert!(sim.input_sensitivity(Port::RackForce, &mut column).is_err());
 }
+
+/// The inputs of the paper's pulse that ask the run to stop once `steps_left` steps have asked.
+struct StopAfter {
+    inputs: Inputs,
+    steps_left: std::cell::Cell<u32>,
+}
+
+impl InputSource<EpsPorts> for StopAfter {
+    fn value(&self, t: f64) -> EpsPorts {
+        InputSource::<EpsPorts>::value(&self.inputs, t)
+    }
+    fn next_breakpoint(&self, after: f64) -> Option<f64> {
+        InputSource::<EpsPorts>::next_breakpoint(&self.inputs, after)
+    }
+    fn stop_requested(&self) -> bool {
+        let left = self.steps_left.get();
+        self.steps_left.set(left.saturating_sub(1));
+        left == 0
+    }
+}
+
+/// A stop request (a notebook's Ctrl-C) ends an advance before its next step, under every
+/// solver: `CoreError::Stopped` at the stepper's time, the state of the last step kept (RK4:
+/// after exactly 100 steps of 10 us, bit for bit the state a plain run has there).
+#[test]
+fn a_stop_request_ends_the_advance_before_the_next_step_with_the_state_kept() {
+    let eps = Eps::new(*params().eps());
+    for solver in [
+        SolverConfig::Rk4(Rk4::new(1e-5).unwrap()),
+        SolverConfig::Dopri5(Dopri5::new(1e-6, 1e-8).unwrap()),
+        SolverConfig::Rodas4(Rodas4::new(1e-6, 1e-8).unwrap()),
+    ] {
+        let source = StopAfter {
+            inputs: Inputs::motor(torque()),
+            steps_left: std::cell::Cell::new(100),
+        };
+        let mut stepper = solver.stepper::<10>();
+        let e = stepper.advance_to(&eps, &source, 0.5).unwrap_err();
+        let CoreError::Stopped { time } = e else {
+            panic!("{solver:?}: {e}")
+        };
+        assert_eq!(time, stepper.time(), "{solver:?}");
+        assert!(time > 0.0 && time < 0.5, "{solver:?}: stopped at {time}");
+        assert!(stepper.state().iter().all(|v| v.is_finite()));
+        if let SolverConfig::Rk4(_) = solver {
+            assert!((time - 1e-3).abs() < 1e-15, "{time}");
+            let mut plain = solver.stepper::<10>();
+            plain.advance_to(&eps, &Inputs::motor(torque()), time).unwrap();
+            assert_eq!(plain.state(), stepper.state());
+        }
+        assert!(e.to_string().contains("stopped on request"), "{e}");
+    }
+}

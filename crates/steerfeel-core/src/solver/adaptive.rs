@@ -87,6 +87,11 @@ pub trait Derivative<const N: usize> {
     /// right-continuous, the next piece starts there).
     fn t_cap(&self) -> f64;
 
+    /// Whether the run was asked to stop ([`InputSource::stop_requested`]).
+    fn stop_requested(&self) -> bool {
+        false
+    }
+
     /// Writes `df/dx` into `jac` and the total time derivative of `f` along the inputs into `dfdt`,
     /// at `(t, x)`.
     fn linearise(&self, t: f64, x: &[f64; N], jac: &mut [[f64; N]; N], dfdt: &mut [f64; N]);
@@ -108,6 +113,11 @@ impl<S: System<N>, I: InputSource<S::Input>, const N: usize> Derivative<N> for R
     #[inline(always)]
     fn t_cap(&self) -> f64 {
         self.t_cap
+    }
+
+    #[inline(always)]
+    fn stop_requested(&self) -> bool {
+        self.input.stop_requested()
     }
 
     #[inline(always)]
@@ -326,6 +336,10 @@ impl<M: Method<N>, const N: usize> Stepper<N> for AdaptiveStepper<M, N> {
         let mut steps: u64 = 0;
         while from.t < b {
             let t = from.t;
+            if f.stop_requested() {
+                self.set_state(t, from.x);
+                return Err(CoreError::Stopped { time: t });
+            }
             steps += 1;
             if steps > budget {
                 self.set_state(t, from.x);

@@ -183,6 +183,11 @@ impl<const N: usize> Rk4Stepper<N> {
             let mut x = self.x;
             for i in 0..n {
                 let t0 = self.t + i as f64 * h;
+                if input.stop_requested() {
+                    self.x = x;
+                    self.t = t0;
+                    return Err(CoreError::Stopped { time: t0 });
+                }
                 let last = i + 1 == n;
                 let t1 = if last { end.next_down() } else { t0 + h };
                 Rk4::step(system, input, t0, h, t1, &mut x);
