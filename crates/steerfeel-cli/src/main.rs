@@ -186,7 +186,7 @@ mod exit_code_tests {
     }
 
     /// Every variant of [`variant`], in its order.
-    const ALL: [&str; 26] = [
+    const ALL: [&str; 27] = [
         "Io",
         "ParamsSyntax",
         "UnknownKey",
@@ -204,6 +204,7 @@ mod exit_code_tests {
         "Stepping(Length)",
         "Stepping(StepBudget)",
         "Stepping(Backwards)",
+        "Stepping(Stopped)",
         "TimeConstant",
         "Analysis",
         "StrategyFailed",
