@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Result;
-use steerfeel::{calibrate, CalibrationResult, CalibrationSpec, TargetSpec};
+use steerfeel::{calibrate, calibration_json, CalibrationResult, CalibrationSpec, TargetSpec};
 
 use crate::output::OutputPlan;
 use crate::params::ParamsArg;
@@ -30,6 +30,10 @@ pub struct CalibrateArgs {
     /// `dt`, `rtol` and `atol` together.
     #[command(flatten)]
     pub solver: SolverArgs,
+    /// Print the fit as one JSON object on stdout instead of the report (costs, evaluations,
+    /// each target and each parameter).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The fit report: each target (value, fit, residual) and each parameter (start, fit, bounds).
@@ -117,6 +121,10 @@ pub fn run(args: &CalibrateArgs, global: GlobalOptions) -> Result<()> {
         tx.write(path, report.as_bytes())?;
     }
     tx.commit()?;
-    crate::output::out!("{report}")?;
+    if args.json {
+        crate::output::out!("{}\n", serde_json::to_string_pretty(&calibration_json(&result))?)?;
+    } else {
+        crate::output::out!("{report}")?;
+    }
     Ok(())
 }

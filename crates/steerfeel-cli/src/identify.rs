@@ -8,8 +8,8 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use steerfeel::identify::{
-    bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ScalingCheck,
-    BENCH_TOLERANCES, PARTS,
+    bench_protocol, protocol_csv, protocol_inputs, report_json, simulate_bench, BenchNoise, ProtocolConfig,
+    ScalingCheck, BENCH_TOLERANCES, PARTS,
 };
 use steerfeel::{identify, BenchLog, Identification, IdentifyConfig, Parameters, SystemKind};
 
@@ -146,36 +146,6 @@ pub fn report_text(r: &Identification) -> String {
         }
     }
     s
-}
-
-/// The JSON of the item 4.
-pub fn report_json(r: &Identification) -> serde_json::Value {
-    use serde_json::json;
-    let parameters: Vec<serde_json::Value> = r
-        .parameters
-        .iter()
-        .map(|p| json!({"path": p.path, "start": p.start, "estimate": p.estimate, "std": p.std, "ci95": p.ci95}))
-        .collect();
-    let rms: serde_json::Map<String, serde_json::Value> = r
-        .columns
-        .iter()
-        .map(|c| (c.name.clone(), json!(c.residual_rms)))
-        .collect();
-    let noise: serde_json::Map<String, serde_json::Value> =
-        r.columns.iter().map(|c| (c.name.clone(), json!(c.noise))).collect();
-    let mut doc = json!({
-        "parameters": parameters,
-        "correlation": r.correlation,
-        "residual_rms": rms,
-        "noise": noise,
-        "warnings": r.warnings,
-        "iterations": r.iterations,
-        "converged": r.converged,
-    });
-    if let Some(sc) = &r.scaling {
-        doc["scaling_coefficient"] = json!({"estimate": sc.estimate, "ci95": sc.ci95});
-    }
-    doc
 }
 
 /// Runs `steerfeel identify`.

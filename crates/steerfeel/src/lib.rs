@@ -98,8 +98,8 @@ pub use run::{
 };
 pub use steerfeel_core::*;
 pub use study::calibrate::{
-    calibrate, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter, ParameterFit,
-    Scale, TargetFit, TargetSpec,
+    calibrate, calibration_json, CalibrationProgress, CalibrationResult, CalibrationSpec, FitSettings, FreeParameter,
+    ParameterFit, Scale, TargetFit, TargetSpec,
 };
 pub use study::experiment::paper_figures;
 pub use study::experiment::{
@@ -120,10 +120,11 @@ pub use study::scaling::{scaling_coefficient, ScalingConfig, ScalingResult};
 /// one at a time or over a Sobol' design, with Sobol' indices (see [`scaling::Factor`]).
 pub mod scaling {
     pub use crate::study::scaling::{
-        check_points, first_order, merge_shards, normal_quantile, points_csv, points_header, prediction_accuracy,
-        read_points, run_design, saltelli_unit_points, sobol_indices, study_indices, sweeps, total_order, Block,
-        Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor, FactorIndices, FactorSweep, Outcome, PointResult,
-        PointRow, PredictionAccuracy, Range, Ratio, SaltelliOutputs, Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
+        check_points, first_order, indices_json, merge_shards, normal_quantile, points_csv, points_header,
+        prediction_accuracy, prediction_json, read_points, run_design, saltelli_unit_points, sobol_indices,
+        study_indices, sweeps, total_order, Block, Bootstrap, Design, DesignKind, DesignPoint, Estimate, Factor,
+        FactorIndices, FactorSweep, Outcome, PointResult, PointRow, PredictionAccuracy, Range, Ratio, SaltelliOutputs,
+        Shard, SobolIndices, StudyProgress, MAX_SAMPLES,
     };
     /// The `study.json` format of a study's folder.
     pub use crate::study::scaling::{

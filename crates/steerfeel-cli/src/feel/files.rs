@@ -31,16 +31,10 @@ pub const MAP_CSV: &str = "stability_map.csv";
 /// [`steerfeel::feel::PUBLISHED_VALUES`]) and where the parameters came from (`parameter_file`,
 /// `car_file`).
 pub fn json_text(o: &FeelOutcome) -> Result<String> {
-    let mut value = report_json(&o.report, o.sweep.as_deref())?;
+    let mut value = report_json(&o.report, o.sweep.as_deref(), o.stability.as_deref(), o.map.as_ref())?;
     let object = value
         .as_object_mut()
         .ok_or_else(|| anyhow::anyhow!("the feel report is not a JSON object"))?;
-    if let Some(stability) = &o.stability {
-        object.insert("stability_analysis".into(), serde_json::to_value(stability)?);
-    }
-    if let Some(map) = &o.map {
-        object.insert("stability_map".into(), serde_json::to_value(map)?);
-    }
     object.insert("parameter_file".into(), o.params_source.clone().into());
     object.insert("car_file".into(), o.car_source.clone().into());
     Ok(serde_json::to_string_pretty(&value)?)

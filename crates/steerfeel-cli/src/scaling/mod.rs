@@ -443,7 +443,7 @@ fn write_pages(
         tx.write(&dir.join("indices.csv"), &report::indices_csv(design, i)?)?;
         tx.write(
             &dir.join("indices.json"),
-            serde_json::to_string_pretty(&report::indices_json(design, i))?.as_bytes(),
+            serde_json::to_string_pretty(&steerfeel::scaling::indices_json(design, i))?.as_bytes(),
         )?;
         figures.push(figures::scaling::indices_figure(design, i));
     }
@@ -642,7 +642,10 @@ fn indices(args: &IndicesArgs) -> Result<()> {
     write_pages(out, &study, &design, &results, Some(&indices), &mut tx)?;
     tx.commit()?;
     match (&indices, args.json) {
-        (Ok(i), true) => crate::output::out!("{}\n", serde_json::to_string_pretty(&report::indices_json(&design, i))?)?,
+        (Ok(i), true) => crate::output::out!(
+            "{}\n",
+            serde_json::to_string_pretty(&steerfeel::scaling::indices_json(&design, i))?
+        )?,
         _ => crate::output::out!("{}", report::text(&design, &results, Some(&indices)))?,
     }
     Ok(())

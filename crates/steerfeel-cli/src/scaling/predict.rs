@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use serde_json::json;
+use steerfeel::scaling::prediction_json;
 use steerfeel::{predict_scaling, scaling_coefficient, ScalingConfig, ScalingRatio, SCALING_CORRECTION};
 
 use crate::params::ParamsArg;
@@ -57,33 +57,9 @@ pub fn run(args: &PredictArgs, global: GlobalOptions) -> Result<()> {
     } else {
         (None, None)
     };
-    let ratios: serde_json::Map<String, serde_json::Value> = ScalingRatio::ALL
-        .iter()
-        .zip(prediction.ratios)
-        .map(|(r, v)| (r.symbol().to_string(), json!(v)))
-        .collect();
     if args.json {
-        let mut out = json!({
-            "predicted": prediction.scaling_coefficient,
-            "predicted_amplitude": prediction.amplitude,
-            "uncorrected": prediction.uncorrected,
-            "correction": prediction.correction,
-            "correction_version": SCALING_CORRECTION.version,
-            "in_fit_range": prediction.in_fit_range,
-            "rigid_body": prediction.rigid_body,
-            "settled_angle_ratio": prediction.settled_angle_ratio,
-            "tau_hwa": prediction.tau_hwa,
-            "eps_damping": prediction.eps_damping,
-            "hwa_damping": prediction.hwa_damping,
-            "hwa_torsion_frequency": prediction.hwa_torsion_frequency,
-            "ratios": ratios,
-        });
-        if let Some(s) = &searched {
-            out["searched"] = json!(s.scaling_coefficient);
-            out["searched_amplitude"] = json!(s.amplitude);
-            out["searched_error_pct"] = json!(s.mean_relative_error_pct);
-            out["relative_difference"] = json!(prediction.scaling_coefficient / s.scaling_coefficient - 1.0);
-        }
+        // The library's builder, which Python's `scaling_predict` returns too.
+        let mut out = prediction_json(&prediction, searched.as_ref());
         if let Some(used) = &used {
             used.add_to_json(&mut out);
         }

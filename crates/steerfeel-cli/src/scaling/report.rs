@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use serde_json::{json, Value};
 use steerfeel::scaling::{
-    prediction_accuracy, sweeps, Design, DesignKind, Estimate, FactorSweep, PointResult, SobolIndices,
+    indices_json, prediction_accuracy, sweeps, Design, DesignKind, Estimate, FactorSweep, PointResult, SobolIndices,
 };
 
 use crate::output::Csv;
@@ -44,30 +44,6 @@ fn summarise(sweep: &FactorSweep, base_value: f64) -> SweepSummary {
 /// Percent change of `s` from `base`.
 fn change_pct(s: Option<f64>, base: Option<f64>) -> Option<f64> {
     Some(100.0 * (s? / base? - 1.0))
-}
-
-fn estimate_json(e: &Estimate) -> Value {
-    json!({"value": e.value, "conf": e.conf, "low": e.low, "high": e.high})
-}
-
-/// `indices.json`: the settings and each factor's first-order and total index.
-pub fn indices_json(design: &Design, indices: &SobolIndices) -> Value {
-    json!({
-        "samples": indices.samples,
-        "dropped": indices.dropped,
-        "mean": indices.mean,
-        "variance": indices.variance,
-        "resamples": indices.bootstrap.resamples,
-        "confidence": indices.bootstrap.confidence,
-        "bootstrap_seed": indices.bootstrap.seed,
-        "factors": design.factors.iter().zip(&indices.factors).map(|(f, i)| json!({
-            "factor": f.symbol(),
-            "label": f.label(),
-            "path": f.path(),
-            "first_order": estimate_json(&i.first),
-            "total": estimate_json(&i.total),
-        })).collect::<Vec<_>>(),
-    })
 }
 
 /// `indices.csv`: `factor,S1,S1_conf,S1_low,S1_high,ST,ST_conf,ST_low,ST_high`.

@@ -7,6 +7,7 @@
 //! `sum (weight * residual)^2` with residuals in percentage points or percent (see
 //! [`TargetSpec`]). Everything is deterministic: same spec, same result, bit for bit.
 
+mod json;
 mod spec;
 mod targets;
 
@@ -15,6 +16,7 @@ use std::cell::{Cell, RefCell};
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
 
+pub use json::calibration_json;
 pub use spec::{CalibrationSpec, FitSettings, FreeParameter, Scale, TargetSpec};
 pub use targets::TargetFit;
 use targets::{bad, check_targets, cost_of, evaluate, Target};

@@ -23,6 +23,7 @@
 mod advice;
 pub(crate) mod data;
 pub(crate) mod fit;
+mod json;
 pub(crate) mod protocol;
 pub(crate) mod sensitivity;
 
@@ -32,6 +33,7 @@ use rayon::prelude::*;
 use steerfeel_core::{predict_scaling, SystemKind, Tolerances};
 
 pub use data::{BenchLog, Measured, Output, TIME_COLUMN, TORSION_BAR_TORQUE};
+pub use json::report_json;
 pub use protocol::{
     bench_protocol, protocol_csv, protocol_inputs, simulate_bench, BenchNoise, ProtocolConfig, ProtocolPart,
     BENCH_TOLERANCES, PARTS,

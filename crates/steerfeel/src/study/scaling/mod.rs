@@ -17,6 +17,7 @@
 //! as in the full search ([`crate::run_experiment`]).
 
 mod design;
+mod json;
 mod manifest;
 mod median;
 mod points;
@@ -25,6 +26,7 @@ mod sobol;
 mod study;
 
 pub use design::{saltelli_unit_points, Block, Design, DesignKind, DesignPoint, Range, MAX_SAMPLES};
+pub use json::{indices_json, prediction_json};
 pub use manifest::{parse_study_json, study_json, BootstrapSettings, Settings, Study, StudyKind, FORMAT, STUDY_JSON};
 pub use points::{check_points, points_csv, points_header, read_points, PointRow};
 pub use ratios::{Factor, Ratio};
