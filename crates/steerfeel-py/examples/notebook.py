@@ -46,3 +46,7 @@ ratios[:, sf.RATIOS.index("c_em")] = [0.5, 0.75, 1.0, 1.5, 2.0]
 batch = sf.scaling_coefficients(ratios)  # every core, the GIL released; Ctrl-C stops it
 for c_em, s, err in zip(batch["c_em"], batch["s"], batch["mean_relative_error_pct"]):
     print(f"c_em'/c_em = {c_em:4.2f}: s* = {s:.4f}, error {err:.2f} %")
+
+# The predicted s* of the set with the damped HWA motor (no simulation), as `scaling predict`.
+pred = sf.scaling_predict(p)
+print(f"predicted s* = {pred['predicted']:.4f} at c_em'/c_em = {pred['ratios']['c_em']:.2f}")

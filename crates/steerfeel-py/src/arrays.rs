@@ -49,3 +49,14 @@ pub fn trajectory_dict<'py>(py: Python<'py>, trajectory: &Trajectory) -> PyResul
     }
     Ok(d)
 }
+
+/// A JSON object (the library's, as the command line prints it) as a Python dict, by Python's
+/// own `json.loads` of its text: the same keys and, numbers being printed in shortest
+/// round-trip form, the same values bit for bit.
+pub fn json_dict<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyDict>> {
+    Ok(py
+        .import("json")?
+        .getattr("loads")?
+        .call1((value.to_string(),))?
+        .cast_into::<PyDict>()?)
+}

@@ -2,7 +2,7 @@
 //! the package's pure-Python layer in `python/steerfeel/` re-exports it with type stubs): the
 //! parameters ([`params`]), input signals ([`signal`]), `simulate` ([`simulate`]), the paper's
 //! experiment ([`experiment`]), steering feel EPS against SBW ([`feel`]), the transient phase's
-//! matching strategies ([`matching`]), the scaling coefficient and its study ([`scaling`]), the
+//! matching strategies ([`matching`]), calibration and identification ([`fitting`]), the scaling coefficient, its prediction and its study with the Sobol' indices ([`scaling`]), the
 //! stepwise simulator ([`stepping`]), Ctrl-C in long runs ([`interrupt`]), and the exceptions
 //! ([`errors`]).
 
@@ -12,6 +12,7 @@ mod arrays;
 mod errors;
 mod experiment;
 mod feel;
+mod fitting;
 mod interrupt;
 mod matching;
 mod options;
@@ -40,6 +41,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(feel::feel, m)?)?;
     m.add_function(wrap_pyfunction!(matching::match_strategies, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficient, m)?)?;
+    m.add_function(wrap_pyfunction!(scaling::scaling_predict, m)?)?;
+    m.add_function(wrap_pyfunction!(fitting::calibrate, m)?)?;
+    m.add_function(wrap_pyfunction!(fitting::identify, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::scaling_coefficients, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::factors, m)?)?;
     m.add_function(wrap_pyfunction!(scaling::restore_design, m)?)?;

@@ -14,13 +14,16 @@ use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use steerfeel::scaling::{
-    check_points, merge_shards, points_csv, read_points, run_design, Design, DesignKind, Factor, Outcome, PointResult,
-    Range, Ratio, Shard,
+    check_points, indices_json, merge_shards, points_csv, prediction_json, read_points, run_design, study_indices,
+    Bootstrap, Design, DesignKind, Factor, Outcome, PointResult, Range, Ratio, Shard,
 };
-use steerfeel::{scaling_coefficient as searched, NoProgress, Parameters, ScalingConfig};
+use steerfeel::{
+    predict_scaling, scaling_coefficient as searched, solver_choice_from_options, NoProgress, Parameters,
+    ScalingConfig, SystemKind,
+};
 
-use crate::arrays::rows_of;
-use crate::errors::{bad_input, not_found, IntoPyResult};
+use crate::arrays::{json_dict, rows_of};
+use crate::errors::{bad_input, not_found, IntoPyResult, SimulationError};
 use crate::interrupt::{run_interruptible, run_stoppable};
 use crate::options::{self, in_pool, thread_pool, SearchOptions};
 use crate::params::{params_arg, PyParameters};
@@ -212,6 +215,69 @@ pub fn scaling_coefficient<'py>(
     d.set_item("criterion_met", r.criterion_met)?;
     d.set_item("hwa_runs", r.hwa_runs)?;
     Ok(d)
+}
+
+/// The predicted scaling coefficient s* of one parameter set, as ``steerfeel scaling predict
+/// --json``: the reduced models of both systems and the fitted correction, no simulation of the
+/// full models (microseconds). Returns a dict with the command's keys: ``predicted`` (s*),
+/// ``predicted_amplitude`` [N m], ``uncorrected`` (the reduced models' s*), ``correction`` and
+/// ``correction_version``, ``in_fit_range`` (every ratio inside the correction's fit range
+/// [0.5, 2]), ``rigid_body``, ``settled_angle_ratio``, ``tau_hwa`` [s], ``eps_damping``,
+/// ``hwa_damping`` (damping ratios), ``hwa_torsion_frequency`` [rad/s] and ``ratios`` (the
+/// nine HWA/EPS ratios of Eq. 5.3 by symbol).
+///
+/// ``verify=True`` (``--verify``) also searches s* on the full models (one EPS run and a few
+/// HWA runs, about a second) with the solver keywords (``solver`` may be ``"auto"``: Dopri5,
+/// and Rodas4 where it runs out of steps; default Dopri5) and adds ``searched``,
+/// ``searched_amplitude`` [N m], ``searched_error_pct`` [%], ``relative_difference``
+/// (predicted / searched - 1), ``solver_choice`` and ``solver_switch`` (null, or why ``auto``
+/// switched); solver keywords without ``verify`` raise ``SteerfeelError``, as on the command
+/// line. A set that does not settle raises ``SimulationError``; Ctrl-C during the search raises
+/// ``KeyboardInterrupt`` within 50 ms (the search, one piece, finishes on its thread).
+#[pyfunction]
+#[pyo3(signature = (params=None, *, verify=false, solver=None, dt=None, rtol=None, atol=None))]
+pub fn scaling_predict<'py>(
+    py: Python<'py>,
+    params: Option<&Bound<'py, PyAny>>,
+    verify: bool,
+    solver: Option<&str>,
+    dt: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !verify && (solver.is_some() || dt.is_some() || rtol.is_some() || atol.is_some()) {
+        return Err(bad_input(
+            "solver, dt, rtol and atol apply to verify=True only (the prediction itself runs no simulation)",
+        ));
+    }
+    let p = params_arg(params)?;
+    // The closed form (Eq. 5.3 answered for the tanh models) knows no other friction law.
+    p.require_tanh(
+        "the scaling prediction (its reduced models are derived for the tanh law)",
+        &SystemKind::ALL,
+    )
+    .py()?;
+    let choice = solver_choice_from_options(solver, dt, rtol, atol, "").py()?;
+    let prediction =
+        predict_scaling(p.eps(), p.hwa(), p.excitation()).map_err(|e| SimulationError::new_err(e.to_string()))?;
+    if !verify {
+        return json_dict(py, &prediction_json(&prediction, None));
+    }
+    let run = run_interruptible(py, move || {
+        choice.run(|solver| {
+            let config = ScalingConfig {
+                solver,
+                ..ScalingConfig::default()
+            };
+            searched(&p, &config)
+        })
+    })?;
+    let found = run.result.py()?;
+    let mut value = prediction_json(&prediction, Some(&found));
+    // As the command line: how the solver was chosen, and what `auto` did.
+    value["solver_choice"] = choice.name().into();
+    value["solver_switch"] = run.switch.map(|s| s.to_string()).into();
+    json_dict(py, &value)
 }
 
 /// s* for a batch of parameter sets: ``ratios`` is a 2-D array, one row per set, one column per
@@ -499,6 +565,78 @@ impl PyDesign {
         let whole = merge_shards(self.design.len(), shards).py()?;
         let csv = points_csv(&self.design, &whole).py()?;
         Ok(self.results(Shard::WHOLE, csv))
+    }
+
+    /// The first-order and total Sobol' indices of s* over a Saltelli design's points, with
+    /// their bootstrap confidence intervals, as ``steerfeel scaling indices DIR --json`` (and
+    /// ``indices.json``) gives them. ``points``: the design's whole ``StudyResults`` (of
+    /// ``run()`` or ``merge``) or the path of its ``points.csv`` (str or os.PathLike), whose
+    /// points are checked to be this design's, bit for bit. ``resamples`` (1000), ``confidence``
+    /// (0.95, strictly between 0 and 1) and ``bootstrap_seed`` (0): the bootstrap, as
+    /// ``--resamples``, ``--confidence``, ``--bootstrap-seed``.
+    ///
+    /// Returns a dict: ``samples`` (base samples N), ``dropped`` (groups dropped for a failed
+    /// point), ``mean`` and ``variance`` of s*, ``resamples``, ``confidence``,
+    /// ``bootstrap_seed``, and ``factors``: per factor ``factor`` (symbol), ``label``, ``path``,
+    /// ``first_order`` and ``total``, each ``{"value", "conf" (the interval's half-width),
+    /// "low", "high" (the percentile interval)}``. A design without Saltelli's layout, a shard,
+    /// or points of another design raise ``SteerfeelError``; a missing file
+    /// ``FileNotFoundError``.
+    #[pyo3(signature = (points, *, resamples=None, confidence=None, bootstrap_seed=None))]
+    fn indices<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        resamples: Option<usize>,
+        confidence: Option<f64>,
+        bootstrap_seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let Some(samples) = self.design.saltelli_samples() else {
+            return Err(bad_input(format!(
+                "a {} design of {} points: the Sobol' indices need Saltelli's design (Design.saltelli)",
+                self.kind(),
+                self.design.len()
+            )));
+        };
+        let d = Bootstrap::default();
+        let bootstrap = Bootstrap {
+            resamples: resamples.unwrap_or(d.resamples),
+            confidence: confidence.unwrap_or(d.confidence),
+            seed: bootstrap_seed.unwrap_or(d.seed),
+        };
+        bootstrap.check(samples).py()?;
+        let factors = symbols(&self.design.factors);
+        let (csv, name) = if let Ok(results) = points.cast::<PyStudyResults>() {
+            let results = results.get();
+            if results.shard != Shard::WHOLE {
+                return Err(bad_input(format!(
+                    "points: the results of shard {} only: merge the shards first (Design.merge)",
+                    results.shard
+                )));
+            }
+            (results.csv.clone(), "points".to_string())
+        } else {
+            let path: PathBuf = points.extract().map_err(|_| {
+                bad_input(format!(
+                    "points: expected StudyResults or the path of a points.csv, got {}",
+                    points.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string())
+                ))
+            })?;
+            let bytes = std::fs::read(&path).map_err(|e| match e.kind() {
+                std::io::ErrorKind::NotFound => not_found(&path, &e),
+                _ => bad_input(format!("{}: cannot read ({e})", path.display())),
+            })?;
+            (bytes, path.display().to_string())
+        };
+        let rows = read_points(&csv, &name, &factors).py()?;
+        check_points(&rows, &self.design, &name).py()?;
+        let results: Vec<PointResult> = rows.into_iter().map(|r| r.result).collect();
+        let design = self.design.clone();
+        let indices = run_interruptible(py, move || {
+            study_indices(&design, &results, &bootstrap).map(|i| indices_json(&design, &i))
+        })?
+        .py()?;
+        json_dict(py, &indices)
     }
 
     /// Pickles as its recipe (kind, factors, ranges, sizes, seed or points, base set).

@@ -88,3 +88,59 @@ def test_every_figure_and_history_column_has_its_si_unit():
     assert f["unit"] == "deg" and f["eps"] == weave["eps"]["angle_hysteresis"] * f["factor"]
     assert weave["sbw_history"].units["rack_force_estimate"] == "N"
     assert weave["eps_history"].units["lateral_acceleration"] == "m/s^2"
+
+
+def assert_same_as_cli(py, cli):
+    assert set(py) - set(cli) == {"eps_history", "sbw_history", "units"}
+    assert set(cli) - set(py) == set()
+    for key in cli:
+        assert py[key] == cli[key], key
+
+
+def test_speed_is_the_command_lines_speed_option(run_cli):
+    cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "weave", "--speed", "80", "--json"))
+    py = sf.feel("weave", speed=80)
+    assert_same_as_cli(py, cli)
+    # The speed is reported in m/s (80 km/h / 3.6), and it changes the figures.
+    assert py["speed"] == pytest.approx(80 / 3.6, rel=1e-15)
+    assert py["eps"] != sf.feel("weave")["eps"]
+
+
+def test_stability_adds_the_command_lines_stability_analysis(run_cli):
+    cli = json.loads(run_cli("--quiet", "feel", "--manoeuvre", "weave", "--stability", "--latency", "0,10,20", "--json"))
+    py = sf.feel("weave", stability=True, latency=[0, 10, 20])
+    assert_same_as_cli(py, cli)
+    analysis = {s["strategy"]: s for s in py["stability_analysis"]}
+    # The predictor has no delay margin within the list; the emulation loses stability at
+    # 20 ms (the sweep's simulated margin, as the latency sweep test above finds).
+    assert analysis["predictor"]["margin"] is None
+    assert analysis["emulation"]["simulated"] == 0.02
+    assert "stability_analysis" not in sf.feel("weave", latency=[0, 10])
+
+
+def test_map_adds_the_command_lines_stability_map(run_cli):
+    cli = json.loads(
+        run_cli("--quiet", "feel", "--manoeuvre", "weave", "--map", "--latency", "0,20", "--map-loss", "0,0.2",
+                "--map-speed", "60,100", "--json")
+    )
+    py = sf.feel("weave", map=True, latency=[0, 20], map_loss=[0, 0.2], map_speed=[60, 100])
+    assert_same_as_cli(py, cli)
+    cells = py["stability_map"]["cells"]
+    assert len(cells) == 2 * 2 * 2
+    assert {c["speed"] for c in cells} == {60 / 3.6, 100 / 3.6}
+    # map_latency= gives the map's latencies without a sweep: the same cells, no latency_sweep.
+    alone = sf.feel("weave", map=True, map_latency=[0, 20], map_loss=[0, 0.2], map_speed=[60, 100])
+    assert alone["stability_map"] == py["stability_map"] and alone["latency_sweep"] is None
+
+
+def test_the_stability_analysis_and_map_are_refused_as_on_the_command_line():
+    with pytest.raises(sf.SteerfeelError, match='expected manoeuvre="weave"'):
+        sf.feel("transition", stability=True)
+    with pytest.raises(sf.SteerfeelError, match='expected manoeuvre="weave"'):
+        sf.feel("parking", map=True)
+    with pytest.raises(sf.SteerfeelError, match="map: "):
+        sf.feel("weave", map=True, map_loss=[0.2, 0.1])
+    with pytest.raises(sf.SteerfeelError, match="map: "):
+        sf.feel("weave", map=True, map_speed=[-30])
+    with pytest.raises(sf.SteerfeelError, match="expected increasing latencies"):
+        sf.feel("weave", latency=[20, 10])

@@ -91,3 +91,22 @@ def test_a_call_of_one_piece_raises_at_once_too():
     late = seconds_to_interrupt(lambda: sf.match())
     assert late < WITHIN, f"match: KeyboardInterrupt {late:.2f} s after the signal"
     time.sleep(1.0)  # let the dropped run end
+
+
+def test_the_fits_and_the_map_raise_at_once_too(tmp_path):
+    # calibrate() and the stability map are one piece each (a fit of 40 evaluations, about
+    # 4 s; a map of 24 SBW runs, about 5 s): the interrupt raises at once, the work finishes on
+    # its thread and its result is dropped.
+    spec = tmp_path / "spec.toml"
+    spec.write_text(
+        "[settings]\ndt = 1e-4\namplitudes = [3.2769]\nmax_evaluations = 40\nrestarts = 0\n\n"
+        '[[parameter]]\npath = "hwa.motor.damping"\nlower = 1e-4\nupper = 1e-2\n\n'
+        '[[target]]\nkind = "tau_hwa"\nvalue = 0.95\n'
+    )
+    for name, call in {
+        "calibrate": lambda: sf.calibrate(spec),
+        "feel map": lambda: sf.feel("weave", map=True, map_latency=[0, 20], map_speed=[30, 60, 100, 150]),
+    }.items():
+        late = seconds_to_interrupt(call)
+        assert late < WITHIN, f"{name}: KeyboardInterrupt {late:.2f} s after the signal"
+        time.sleep(6.0)  # let the dropped run end

@@ -13,12 +13,18 @@ package re-exports it:
   ``Columns`` (a dict of NumPy columns with their ``units``).
 * ``run_experiment(params)`` -- the paper's experiment, the figures of ``steerfeel paper --json``.
 * ``feel(manoeuvre)`` -- steering feel, EPS against SBW: the weave (ISO 13674-1), transition or
-  parking on both closed-loop cars, the keys of ``steerfeel feel --json`` plus both histories.
+  parking on both closed-loop cars, the keys of ``steerfeel feel --json`` plus both histories
+  (``speed=``, ``stability=True``, ``map=True`` as ``--speed``, ``--stability``, ``--map``).
 * ``match(strategy, params=, model=, reference=)`` -- the transient phase: every matching
   strategy judged against the EPS reference, the keys of ``steerfeel match --json`` plus each
   strategy's torque and angle as NumPy arrays.
 * ``scaling_coefficient(params)`` / ``scaling_coefficients(ratios)`` -- s* of Eq. 5.1 for one set
-  or a batch of Eq. 5.3 ratio sets; ``steerfeel.scaling`` has the study's designs and shards.
+  or a batch of Eq. 5.3 ratio sets; ``scaling_predict(params)`` -- the predicted s*, the keys of
+  ``steerfeel scaling predict --json``; ``steerfeel.scaling`` has the study's designs, shards
+  and Sobol' indices (``Design.indices``).
+* ``calibrate(spec)`` / ``identify(system, data, free)`` -- parameters fitted to targets or to
+  bench logs, the keys of ``steerfeel calibrate --json`` / ``steerfeel identify --json`` plus
+  the fitted ``Parameters``.
 * ``Simulator(system)`` -- one model stepped from Python (co-simulation, controllers); it
   copies and pickles with its state.
 * ``SteerfeelError`` (a ``ValueError``: bad input) and ``SimulationError`` (a ``RuntimeError``:
@@ -36,11 +42,14 @@ from steerfeel._native import (
     Simulator,
     SteerfeelError,
     __version__,
+    calibrate,
     feel,
+    identify,
     match,
     run_experiment,
     scaling_coefficient,
     scaling_coefficients,
+    scaling_predict,
     schema,
     simulate,
 )
@@ -58,12 +67,15 @@ __all__ = [
     "Simulator",
     "SteerfeelError",
     "__version__",
+    "calibrate",
     "feel",
+    "identify",
     "match",
     "run_experiment",
     "scaling",
     "scaling_coefficient",
     "scaling_coefficients",
+    "scaling_predict",
     "schema",
     "simulate",
 ]

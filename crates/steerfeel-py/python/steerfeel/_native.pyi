@@ -24,8 +24,11 @@ __all__ = [
     "run_experiment",
     "feel",
     "match",
+    "calibrate",
+    "identify",
     "scaling_coefficient",
     "scaling_coefficients",
+    "scaling_predict",
     "factors",
     "_restore_design",
     "_restore_results",
@@ -177,6 +180,12 @@ def feel(
     latency: Union[float, Sequence[float], None] = None,
     params: _ParamsLike = None,
     car: Union[str, "os.PathLike[str]", None] = None,
+    speed: Optional[float] = None,
+    stability: bool = False,
+    map: bool = False,
+    map_latency: Optional[Sequence[float]] = None,
+    map_loss: Optional[Sequence[float]] = None,
+    map_speed: Optional[Sequence[float]] = None,
     solver: Optional[_SolverName] = None,
     dt: Optional[float] = None,
     rtol: Optional[float] = None,
@@ -186,7 +195,10 @@ def feel(
     ``difference_pct``, ``tracking``, ``stability``, ``latency_sweep`` when ``latency`` is a list
     [ms], ``field_units``, ``published``, ``parameter_file``, ``car_file``, ...), plus ``units``
     (each figure's SI unit) and ``eps_history`` and ``sbw_history`` (``Columns`` of NumPy arrays,
-    SI units). Ctrl-C raises ``KeyboardInterrupt`` and stops the sweep."""
+    SI units). ``speed`` [km/h] as ``--speed``; ``stability=True`` adds ``stability_analysis``
+    (``--stability``); ``map=True`` adds ``stability_map`` over ``map_latency`` [ms] x
+    ``map_loss`` x ``map_speed`` [km/h] (``--map``; the weave only, both). Ctrl-C raises
+    ``KeyboardInterrupt`` and stops the sweep."""
 
 def match(
     strategy: Literal["scale", "filter", "emulation", "tracking", "optimal"] = "tracking",
@@ -224,6 +236,50 @@ def scaling_coefficient(
 ) -> dict[str, Any]:
     """s* of one set: ``scaling_coefficient``, ``amplitude``, ``mean_relative_error_pct``,
     ``excitation_window_error_pct``, ``tau_hwa``, ``criterion_met``, ``hwa_runs``."""
+
+def scaling_predict(
+    params: _ParamsLike = None,
+    *,
+    verify: bool = False,
+    solver: Optional[Literal["rk4", "dopri5", "rodas4", "auto"]] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> dict[str, Any]:
+    """The predicted s* (reduced models and the fitted correction), the keys of ``steerfeel
+    scaling predict --json``: ``predicted``, ``predicted_amplitude``, ``uncorrected``,
+    ``correction``, ``correction_version``, ``in_fit_range``, ``rigid_body``,
+    ``settled_angle_ratio``, ``tau_hwa``, ``eps_damping``, ``hwa_damping``,
+    ``hwa_torsion_frequency``, ``ratios``; with ``verify=True`` (``--verify``) also
+    ``searched``, ``searched_amplitude``, ``searched_error_pct``, ``relative_difference``,
+    ``solver_choice``, ``solver_switch``."""
+
+def calibrate(
+    spec: _PathLike,
+    params: _ParamsLike = None,
+    *,
+    solver: Optional[_SolverName] = None,
+    dt: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+) -> dict[str, Any]:
+    """The calibration spec's fit, the keys of ``steerfeel calibrate --spec SPEC --json``
+    (``start_cost``, ``cost``, ``evaluations``, ``failed_evaluations``, ``targets``,
+    ``parameters``), plus ``params``: the fitted set as a ``Parameters``."""
+
+def identify(
+    system: _System,
+    data: Union[_PathLike, Sequence[_PathLike]],
+    free: Union[str, Sequence[str]],
+    *,
+    params: _ParamsLike = None,
+    noise: Optional[Mapping[str, float]] = None,
+    scaling_samples: int = 200,
+) -> dict[str, Any]:
+    """Free parameters fitted to bench logs, the keys of ``steerfeel identify --json``
+    (``parameters`` with ``estimate``, ``std``, ``ci95``; ``correlation``, ``residual_rms``,
+    ``noise``, ``warnings``, ``iterations``, ``converged``, for an HWA
+    ``scaling_coefficient``), plus ``params``: the fitted set as a ``Parameters``."""
 
 def scaling_coefficients(
     ratios: _ArrayLike,
@@ -299,6 +355,16 @@ class Design:
         horizon: Optional[float] = None,
     ) -> StudyResults: ...
     def merge(self, parts: Sequence[StudyResults]) -> StudyResults: ...
+    def indices(
+        self,
+        points: Union["StudyResults", _PathLike],
+        *,
+        resamples: Optional[int] = None,
+        confidence: Optional[float] = None,
+        bootstrap_seed: Optional[int] = None,
+    ) -> dict[str, Any]:
+        """The Sobol' indices of a Saltelli design's whole results (or its ``points.csv``) with
+        their bootstrap intervals, the keys of ``steerfeel scaling indices DIR --json``."""
 
 @final
 class StudyResults:

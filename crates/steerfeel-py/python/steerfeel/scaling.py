@@ -10,7 +10,10 @@ EPS-side factors, as ``steerfeel scaling`` runs it.
 * ``run_sharded(executor, design, N)`` -- the N shards submitted to an executor (a Dask
   ``distributed.Client``, a ``concurrent.futures`` pool), gathered and merged: the engine
   schedules them (see ``examples/dask_scaling.py``).
-* ``scaling_coefficient`` / ``scaling_coefficients`` -- s* of one set, of a batch of ratio sets.
+* ``Design.indices(results)`` -- the Sobol' indices of a Saltelli design's results (or of its
+  ``points.csv``) with their bootstrap intervals, as ``steerfeel scaling indices --json``.
+* ``scaling_coefficient`` / ``scaling_coefficients`` -- s* of one set, of a batch of ratio sets;
+  ``scaling_predict`` -- the predicted s* (no simulation), as ``steerfeel scaling predict``.
 * ``factors()``, ``RATIOS``, ``EQ_5_3`` -- the factors' names.
 
 Designs and results pickle (a design as its recipe, results as their bytes), so they travel to
@@ -27,6 +30,7 @@ from steerfeel._native import (
     factors,
     scaling_coefficient,
     scaling_coefficients,
+    scaling_predict,
 )
 
 __all__ = [
@@ -39,6 +43,7 @@ __all__ = [
     "run_sharded",
     "scaling_coefficient",
     "scaling_coefficients",
+    "scaling_predict",
 ]
 
 
