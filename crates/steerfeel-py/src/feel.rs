@@ -169,6 +169,11 @@ pub fn feel<'py>(
             .clone()
             .unwrap_or_else(|| (0..=100).map(|ms| ms as f64 * 1e-3).collect())
     });
+    // Each a whole number of the car's controller periods (a car file with another period may
+    // not hold the default's 1 ms steps), checked before any run.
+    for &l in stability_latencies.iter().flatten() {
+        latency_periods(&car, l).py()?;
+    }
     // The map's grid, checked before any run (as `--map`).
     let map_grid = if map {
         let standard = MapGrid::standard();
