@@ -7,9 +7,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use steerfeel::feel::{
     comparison_rows, latency_periods, latency_sweep, report_json, run_feel, stability_analysis, stability_map,
-    CarHistory, FeelConfig, Manoeuvre, MapGrid,
+    CarHistory, FeelConfig, Manoeuvre, ManoeuvrePlan, MapGrid,
 };
-use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy, EMBEDDED_CAR_NAME};
+use steerfeel::{embedded_car_params, read_car_params, CarParams, HwaStrategy, RunLimits, Sampling, EMBEDDED_CAR_NAME};
 
 use crate::arrays::json_dict;
 use crate::errors::{bad_input, IntoPyResult};
@@ -194,6 +194,18 @@ pub fn feel<'py>(
     } else {
         None
     };
+    // The run plan, as the command line's: the manoeuvre's samples and RK4 steps against the
+    // library's limits, before any run.
+    let plan = ManoeuvrePlan::at_speed(config.manoeuvre, params.eps(), &car, config.speed).py()?;
+    RunLimits::default()
+        .check(
+            &config.solver,
+            Sampling {
+                t_end: plan.duration,
+                interval: plan.interval,
+            },
+        )
+        .py()?;
     // The comparison, then the sweep a few latencies at a time (its points are independent), on
     // a thread of their own: a Ctrl-C raises KeyboardInterrupt at once and stops the sweep after
     // its current piece.

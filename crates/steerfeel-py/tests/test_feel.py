@@ -144,3 +144,14 @@ def test_the_stability_analysis_and_map_are_refused_as_on_the_command_line():
         sf.feel("weave", map=True, map_speed=[-30])
     with pytest.raises(sf.SteerfeelError, match="expected increasing latencies"):
         sf.feel("weave", latency=[20, 10])
+
+
+def test_an_oversized_feel_run_is_refused_before_it_starts():
+    # The weave's 20 s at an RK4 step of 1e-9 s: 2e10 steps, over the library's 1e9 (minutes of
+    # work): refused at once, as `steerfeel feel --solver rk4 --dt 1e-9` refuses it.
+    import time
+
+    start = time.monotonic()
+    with pytest.raises(sf.SteerfeelError, match="steps"):
+        sf.feel("weave", solver="rk4", dt=1e-9)
+    assert time.monotonic() - start < 5.0
