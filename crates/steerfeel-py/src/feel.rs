@@ -17,20 +17,6 @@ use crate::interrupt::run_stoppable;
 use crate::options;
 use crate::params::{params_arg, params_source};
 
-/// The SI unit of a history column (those `steerfeel feel --out` writes into its CSV headers).
-fn history_unit(column: &str) -> &'static str {
-    match column {
-        "t" => "s",
-        "target_angle" | "steering_wheel_angle" => "rad",
-        "steering_wheel_torque" | "torsion_bar_torque" | "motor_torque" | "rwa_motor_torque" => "N m",
-        "lateral_acceleration" => "m/s^2",
-        "yaw_rate" => "rad/s",
-        "rack_position" | "rack_target" | "pinion_position" => "m",
-        "rack_force" | "rack_force_estimate" => "N",
-        _ => "",
-    }
-}
-
 /// A history as ``{"t": times, column: values, ...}`` of 1-D float arrays, a
 /// `steerfeel.Columns` whose `units` give each column's SI unit.
 fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyAny>> {
@@ -38,7 +24,7 @@ fn history_dict<'py>(py: Python<'py>, h: &CarHistory) -> PyResult<Bound<'py, PyA
     let units = PyDict::new(py);
     for (name, column) in h.columns() {
         d.set_item(name, PyArray1::from_slice(py, column))?;
-        units.set_item(name, history_unit(name))?;
+        units.set_item(name, CarHistory::unit(name))?;
     }
     py.import("steerfeel._columns")?.getattr("Columns")?.call1((d, units))
 }

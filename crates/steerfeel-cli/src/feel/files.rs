@@ -40,17 +40,18 @@ pub fn json_text(o: &FeelOutcome) -> Result<String> {
     Ok(serde_json::to_string_pretty(&value)?)
 }
 
-/// The unit suffix of a history column: `_rad`, `_nm`, `_m_per_s2`, ...
-fn unit_suffix(column: &str) -> &'static str {
-    match column {
-        "t" => "_s",
-        "target_angle" | "steering_wheel_angle" => "_rad",
-        "steering_wheel_torque" | "torsion_bar_torque" | "motor_torque" | "rwa_motor_torque" => "_nm",
-        "lateral_acceleration" => "_m_per_s2",
-        "yaw_rate" => "_rad_per_s",
-        "rack_position" | "rack_target" | "pinion_position" => "_m",
-        "rack_force" | "rack_force_estimate" => "_n",
-        _ => "",
+/// The unit suffix of a history column, from its SI unit ([`CarHistory::unit`]): `_rad`, `_nm`,
+/// `_m_per_s2`, ...
+fn unit_suffix(column: &str) -> String {
+    match CarHistory::unit(column) {
+        "" => String::new(),
+        unit => format!(
+            "_{}",
+            unit.replace("/s^2", "_per_s2")
+                .replace("/s", "_per_s")
+                .replace(' ', "")
+                .to_lowercase()
+        ),
     }
 }
 

@@ -60,6 +60,21 @@ impl CarHistory {
         self.rack_force.push(o.rack_force);
     }
 
+    /// The SI unit of the column `name` of [`CarHistory::columns`] (`""` for a name that is not
+    /// one): what the CSV headers and Python's `units` say.
+    pub fn unit(name: &str) -> &'static str {
+        match name {
+            "t" => "s",
+            "target_angle" | "steering_wheel_angle" => "rad",
+            "steering_wheel_torque" | "torsion_bar_torque" | "motor_torque" | "rwa_motor_torque" => "N m",
+            "lateral_acceleration" => "m/s^2",
+            "yaw_rate" => "rad/s",
+            "rack_position" | "rack_target" | "pinion_position" => "m",
+            "rack_force" | "rack_force_estimate" => "N",
+            _ => "",
+        }
+    }
+
     /// The columns by name, in CSV order (the SBW's own columns only where they were recorded).
     pub fn columns(&self) -> Vec<(&'static str, &[f64])> {
         let mut out: Vec<(&'static str, &[f64])> = vec![
