@@ -472,8 +472,8 @@ fn calibrate_fits_and_writes_a_parameter_file_and_report() {
 }
 
 /// `friction_law = "lugre"`: `simulate` runs the LuGre model (its bristle deflection `z` the last
-/// column), with `--end-stops` too, `params` writes the law back, and the commands that refuse
-/// it (`match`, `scaling predict`) exit 2 naming the key.
+/// column), with `--end-stops` too, `params` writes the law back, `feel` runs it in both cars, and
+/// the commands that refuse it (`match`, `scaling predict`) exit 2 naming the key.
 #[test]
 fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
     let dir = tempfile::tempdir().unwrap();
@@ -527,5 +527,11 @@ fn a_lugre_parameter_file_runs_where_honoured_and_is_refused_elsewhere() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
         let e = stderr(&o);
         assert!(e.contains("eps.worm_drive.friction_law") && e.contains("tanh"), "{e}");
+    } // Both cars of `feel` run it (their plants' contacts), each manoeuvre stable.
+    for manoeuvre in ["weave", "parking"] {
+        let o = steerfeel(&["feel", "--manoeuvre", manoeuvre, "--params", p, "--json"]);
+        assert!(o.status.success(), "feel --manoeuvre {manoeuvre}: {}", stderr(&o));
+        let report: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(report["stability"]["stable"], true, "{manoeuvre}");
     }
 }

@@ -72,12 +72,12 @@ mod solver;
 mod system;
 
 pub use car::{
-    driver_torque, AngleSource, Assist, Bus, BusLink, CarOutputs, CarParams, CarParamsError, Driver, EmulatedEps,
-    EmulatedInputs, EndStop, EndStopped, EpsCar, EpsController, EpsEcu, EpsMeasurement, HwaControl, HwaController,
-    HwaMeasurement, HwaStrategy, LinearPoint, LoopSample, PeriodJacobian, RackEndStop, RackForceFeedback,
-    RackForcePredictor, Ratio, Received, Road, RoadMode, RoadOutputs, RoadParams, RwaCommand, RwaControl,
-    RwaController, RwaMeasurement, SbwLoop, SbwOutputs, SbwPlant, ScrubContact, SingleTrack, Standstill, Vehicle,
-    LINEAR_PORTS, LINEAR_STATES, MAX_LATENCY,
+    driver_torque, AngleSource, AnySbwPlant, Assist, Bus, BusLink, CarOutputs, CarParams, CarParamsError, Driver,
+    EmulatedEps, EmulatedInputs, EndStop, EndStopped, EpsCar, EpsController, EpsEcu, EpsMeasurement, HwaControl,
+    HwaController, HwaMeasurement, HwaStrategy, LinearPoint, LoopSample, PeriodJacobian, RackEndStop,
+    RackForceFeedback, RackForcePredictor, Ratio, Received, Road, RoadMode, RoadOutputs, RoadParams, RwaCommand,
+    RwaControl, RwaController, RwaMeasurement, SbwLoop, SbwOutputs, SbwPlant, ScrubContact, SingleTrack, Standstill,
+    Vehicle, LINEAR_PORTS, LINEAR_STATES, MAX_LATENCY,
 };
 pub use error::{CoreError, Num};
 pub use input::{FromFn, Held, InputSource, Linear};

@@ -1,17 +1,24 @@
 //! The LuGre friction option of the worm contact (Canudas de Wit, Olsson, Astrom, Lischinsky
 //! 1995): the law in steady sliding, below breakaway and at breakaway, the LuGre models against
 //! the tanh models (friction off, steady sliding), their Jacobians, energy balance, solvers,
-//! symmetry and rest, the dispatch of the experiment and `simulate_kind`, the front ends that
-//! refuse LuGre, and the `friction_law` / `[*.lugre]` keys of a parameter file.
+//! symmetry and rest, the dispatch of the experiment and `simulate_kind`, the closed-loop cars of
+//! `feel` (rest, mirror, transparency, the delay margin), the front ends that refuse LuGre, and
+//! the `friction_law` / `[*.lugre]` keys of a parameter file.
 
 mod common;
 
 use common::Audited;
+use steerfeel::feel::{
+    delay_margin, run_eps_car, run_feel, run_sbw_car, CarHistory, FeelConfig, LoopOutcome, Manoeuvre, ManoeuvrePlan,
+    SbwOptions,
+};
 use steerfeel::matching::emulation_data;
+use steerfeel::scaling::{run_design, Design, Factor, Range, Shard};
 use steerfeel::{
-    hwa_trajectory, match_eps, reference_trajectory, simulate, simulate_kind, Dopri5, EnergyAudit, Eps, FrictionLaw,
-    Hwa, InputSource, Inputs, LuGre, LuGreFriction, MatchConfig, Parameters, Rk4, Rodas4, Rwa, Sampling, Signal,
-    SolverConfig, Strategy, System, SystemKind, Trajectory, WormContact, EMBEDDED_TOML,
+    embedded_car_params, hwa_trajectory, match_eps, reference_trajectory, scaling_coefficient, simulate, simulate_kind,
+    CarParams, Dopri5, EnergyAudit, Eps, FrictionLaw, Hwa, HwaStrategy, InputSource, Inputs, LuGre, LuGreFriction,
+    MatchConfig, NoProgress, Parameters, Rk4, Rodas4, Rwa, Sampling, ScalingConfig, Signal, SolverConfig, Strategy,
+    System, SystemKind, Trajectory, WormContact, EMBEDDED_TOML,
 };
 
 /// A small deterministic generator (xorshift64*), so the random states are reproducible.
@@ -681,4 +688,138 @@ fn bad_friction_keys_give_the_usual_messages() {
     // A [lugre] table outside the systems is unknown.
     let e = err(with("[excitation.lugre]\nstatic_friction = 1.0\n"));
     assert!(e.contains("excitation"), "{e}");
+}
+
+/// The weave's plan on the embedded car, cut to `duration` [s] (the tests' runs).
+fn weave_plan(p: &Parameters, duration: f64) -> (CarParams, ManoeuvrePlan) {
+    let car = embedded_car_params();
+    let mut plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
+    plan.duration = duration;
+    (car, plan)
+}
+
+/// Both cars of `feel` run the law the set picks: at rest without a target (every history
+/// exactly 0: the LuGre bristles carry no load, so nothing moves), the mirror image of a
+/// mirrored weave bit for bit (the Stribeck curve is even and the rest odd, as in the models'
+/// own mirror test), and a history that differs from the tanh law's (the law is honoured, not
+/// silently replaced).
+#[test]
+fn the_cars_run_the_lugre_law_at_rest_mirrored_and_honoured() {
+    let lugre = lugre_params(LuGre::default());
+    let tanh = Parameters::embedded();
+    let (car, plan) = weave_plan(&lugre, 3.0);
+    let options = SbwOptions {
+        strategy: HwaStrategy::DEFAULT,
+        solver: SolverConfig::DEFAULT,
+    };
+    let eps = |p: &Parameters, plan: &ManoeuvrePlan| run_eps_car(p, &car, plan, SolverConfig::DEFAULT).unwrap();
+    let sbw = |p: &Parameters, plan: &ManoeuvrePlan| {
+        let (h, outcome) = run_sbw_car(p, &car, plan, &options).unwrap();
+        assert_eq!(outcome, LoopOutcome::Stable);
+        h
+    };
+    for (name, run) in [
+        ("EPS", &eps as &dyn Fn(&Parameters, &ManoeuvrePlan) -> CarHistory),
+        ("SBW", &sbw),
+    ] {
+        let rest = run(&lugre, &plan.scaled(0.0));
+        for (column, values) in rest.columns().into_iter().filter(|(c, _)| *c != "t") {
+            assert!(values.iter().all(|&v| v == 0.0), "{name} car at rest: {column} moved");
+        }
+        let (a, b) = (run(&lugre, &plan), run(&lugre, &plan.scaled(-1.0)));
+        for ((column, x), (_, y)) in a.columns().into_iter().zip(b.columns()) {
+            if column == "t" {
+                continue;
+            }
+            for (k, (u, v)) in x.iter().zip(y).enumerate() {
+                assert_eq!(*u, -*v, "{name} car mirrored: {column} at sample {k}");
+            }
+        }
+        // The motor torque answers the contact's friction (the assist's lag and the HWA
+        // controller's feedback on the motor encoder): it differs by more than rounding.
+        let with_tanh = run(&tanh, &plan);
+        let peak = with_tanh.motor_torque.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let change = a
+            .motor_torque
+            .iter()
+            .zip(&with_tanh.motor_torque)
+            .fold(0.0f64, |m, (u, v)| m.max((u - v).abs()));
+        eprintln!(
+            "{name} car: largest motor torque change {:.3e} of its peak",
+            change / peak
+        );
+        assert!(
+            change > 1e-3 * peak,
+            "{name} car: the LuGre law changed the motor torque by only {change:e} N m"
+        );
+    }
+    // The HWA alone and the RWA alone with LuGre (the laws of the two contacts are apart).
+    for kind in [SystemKind::Hwa, SystemKind::Rwa] {
+        let mut mixed = Parameters::embedded();
+        mixed.set_friction_law(kind, FrictionLaw::LuGre);
+        let (h, outcome) = run_sbw_car(&mixed, &car, &plan, &options).unwrap();
+        assert_eq!(outcome, LoopOutcome::Stable, "LuGre at the {kind} only");
+        assert!(h.steering_wheel_angle.iter().all(|v| v.is_finite()));
+    }
+}
+
+/// `feel` on a LuGre set: the SBW car, whose HWA controller's models keep the tanh law (an ECU's
+/// models; its emulated EPS is a model, not the plant), still feels like the LuGre EPS car. The
+/// bound is the transparency target at zero latency (10 %); the weave's figures on the
+/// default LuGre set differ by at most a few per cent (measured 2026-12-25; see the note).
+#[test]
+fn feel_compares_the_lugre_cars_within_the_transparency_bound() {
+    let p = lugre_params(LuGre::default());
+    let car = embedded_car_params();
+    let report = run_feel(&p, &car, &FeelConfig::default()).unwrap();
+    let value = serde_json::to_value(report.sbw.difference_pct.as_ref().expect("stable")).unwrap();
+    let largest = value
+        .as_object()
+        .unwrap()
+        .values()
+        .filter_map(|v| v.as_f64())
+        .map(f64::abs)
+        .fold(0.0, f64::max);
+    assert!(largest < 10.0, "largest weave difference {largest} % on the LuGre set");
+}
+
+/// The delay margin is computed on a LuGre plant too (the period map carries the bristle
+/// deflections): the predictor keeps the loop stable over the grid, as on the tanh set.
+#[test]
+fn the_delay_margin_is_computed_on_a_lugre_plant() {
+    let p = lugre_params(LuGre::default());
+    let (car, plan) = weave_plan(&p, 20.0);
+    let options = SbwOptions {
+        strategy: HwaStrategy::DEFAULT,
+        solver: SolverConfig::DEFAULT,
+    };
+    let m = delay_margin(&p, &car, &plan, &options, &[0.0, 0.02, 0.1]).unwrap();
+    assert_eq!(m.margin, None, "{m:?}");
+    assert!(
+        m.spectral_radius.iter().all(|(_, r)| r.is_finite() && *r <= 1.0 + 1e-6),
+        "{m:?}"
+    );
+}
+
+/// The scaling study on a LuGre base set: each point's s* is searched on the LuGre models (the
+/// default point's equals `paper`'s search on the same set), and no point carries the tanh
+/// law's closed-form prediction.
+#[test]
+fn a_scaling_study_searches_the_lugre_models_without_the_tanh_prediction() {
+    let p = lugre_params(LuGre::default());
+    let ranges = [(Factor::ALL[0], Range::new(0.8, 1.25).unwrap())];
+    let design = Design::sweep(&p, &ranges, 3).unwrap();
+    let config = ScalingConfig::default();
+    let results = run_design(&p, &design, &config, Shard::WHOLE, &NoProgress).unwrap();
+    assert_eq!(results.len(), design.len());
+    for r in &results {
+        assert_eq!(r.predicted, None, "point {}", r.index);
+    }
+    let searched = scaling_coefficient(&p, &config).unwrap().scaling_coefficient;
+    let at_base = design
+        .points
+        .iter()
+        .position(|pt| pt.values.iter().all(|&v| v == 1.0))
+        .unwrap();
+    assert_eq!(results[at_base].outcome.scaling_coefficient(), Some(searched));
 }

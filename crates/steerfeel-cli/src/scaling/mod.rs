@@ -297,13 +297,9 @@ pub fn run(args: &ScalingArgs, global: GlobalOptions) -> Result<()> {
 fn prepare(run: &RunArgs) -> Result<(Parameters, ScalingConfig, Shard)> {
     let shard = run.shard()?;
     let config = run.config()?;
+    // Any friction law: s* is searched on the full models of the set's laws, study.json records
+    // the laws, and a LuGre point's `s_predicted` is empty (the closed form is the tanh law's).
     let params = run.params.load()?;
-    // Each point carries the closed-form prediction, derived for the tanh law, and study.json
-    // records the numeric keys only, so a LuGre study could not be resumed or merged.
-    params.require_tanh(
-        "the scaling study (its points carry the tanh law's closed-form prediction)",
-        &steerfeel::SystemKind::ALL,
-    )?;
     Ok((params, config, shard))
 }
 

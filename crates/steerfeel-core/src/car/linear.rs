@@ -15,17 +15,22 @@
 use crate::car::bus::Received;
 use crate::car::control::{HwaControl, RwaControl};
 use crate::car::params::AngleSource;
-use crate::car::sbw_loop::{bus_angle, hwa_measurement, rwa_measurement};
-use crate::car::sbw_plant::SbwPlant;
+use crate::car::sbw_loop::{bus_angle, hwa_measurement, rwa_measurement, AnySbwPlant};
 use crate::math;
 use crate::ports::SbwPorts;
-use crate::solver::rk4_step;
-use crate::system::System;
 
-/// States of the period map: the plant's 19, the HWA controller's 13 (the emulated EPS, the
+/// The most states of the period map: the plant's (19 with the tanh law, 21 with LuGre at both
+/// contacts: [`AnySbwPlant::state_count`]), the HWA controller's 13 (the emulated EPS, the
 /// predictor's model road and correction), the RWA controller's 4 (velocity integral, rack
-/// force estimate, last target, last angle).
-pub const LINEAR_STATES: usize = 36;
+/// force estimate, last target, last angle). A map of fewer ([`LinearPoint::states`]) uses the
+/// first entries of its arrays.
+pub const LINEAR_STATES: usize = 21 + HWA_STATES + 4;
+
+/// The HWA controller's states in the period map.
+const HWA_STATES: usize = 13;
+
+/// The most plant states.
+const MAX_PLANT_STATES: usize = 21;
 
 /// Inputs and outputs of the period map, in this order: the angle on the bus [rad], the rack
 /// force estimate on the bus [N], the predictor's model force [N].
@@ -39,9 +44,9 @@ const PLANT_STEP: f64 = 1e-5;
 #[derive(Debug, Clone)]
 pub struct LinearPoint<'a> {
     /// The plant.
-    pub plant: &'a SbwPlant,
-    /// The plant's state.
-    pub state: [f64; 19],
+    pub plant: &'a AnySbwPlant,
+    /// The plant's state ([`AnySbwPlant::state_count`] entries).
+    pub state: &'a [f64],
     /// The HWA controller there.
     pub hwa: &'a HwaControl,
     /// The RWA controller there.
@@ -58,10 +63,12 @@ pub struct LinearPoint<'a> {
     pub history_delay: u64,
 }
 
-/// The period map's Jacobian: `z' = A z + B u`, `y = C z + D u` (z the [`LINEAR_STATES`]
-/// states, u and y the [`LINEAR_PORTS`] ports).
+/// The period map's Jacobian: `z' = A z + B u`, `y = C z + D u` (z the map's `states`, at most
+/// [`LINEAR_STATES`], u and y the [`LINEAR_PORTS`] ports; entries past `states` are 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeriodJacobian {
+    /// The map's states ([`LinearPoint::states`]).
+    pub states: usize,
     /// d z' / d z.
     pub a: [[f64; LINEAR_STATES]; LINEAR_STATES],
     /// d z' / d u.
@@ -73,13 +80,19 @@ pub struct PeriodJacobian {
 }
 
 impl LinearPoint<'_> {
+    /// States of the period map: the plant's, the HWA controller's 13 and the RWA's 4.
+    pub fn states(&self) -> usize {
+        self.state.len() + HWA_STATES + 4
+    }
+
     /// The operating point as the map's state and inputs: what the controllers hold, and the
     /// bus values as the plant shows them now (the angle sent, the estimate, the model force).
     pub fn operating_point(&self) -> ([f64; LINEAR_STATES], [f64; LINEAR_PORTS]) {
+        let n = self.state.len();
         let mut z = [0.0; LINEAR_STATES];
-        z[..19].copy_from_slice(&self.state);
-        z[19..32].copy_from_slice(&self.hwa.linear_state());
-        z[32..].copy_from_slice(&self.rwa.linear_state());
+        z[..n].copy_from_slice(self.state);
+        z[n..n + HWA_STATES].copy_from_slice(&self.hwa.linear_state());
+        z[n + HWA_STATES..self.states()].copy_from_slice(&self.rwa.linear_state());
         let (_, y) = self.map(&z, &[0.0; LINEAR_PORTS]);
         // The angle and the model force sent now do not depend on the inputs (the HWA reads
         // them before it ticks); the estimate is taken as the RWA held it.
@@ -93,16 +106,18 @@ impl LinearPoint<'_> {
         z: &[f64; LINEAR_STATES],
         u: &[f64; LINEAR_PORTS],
     ) -> ([f64; LINEAR_STATES], [f64; LINEAR_PORTS]) {
-        let mut x = [0.0; 19];
-        x.copy_from_slice(&z[..19]);
+        let n = self.state.len();
+        let mut plant_state = [0.0; MAX_PLANT_STATES];
+        let x = &mut plant_state[..n];
+        x.copy_from_slice(&z[..n]);
         let mut hwa = self.hwa.clone();
-        let mut h = [0.0; 13];
-        h.copy_from_slice(&z[19..32]);
+        let mut h = [0.0; HWA_STATES];
+        h.copy_from_slice(&z[n..n + HWA_STATES]);
         hwa.set_linear_state(&h);
         let tick = hwa.ticks();
         let answered = tick.saturating_sub(self.history_delay);
         hwa.inject_history(answered, u[2]);
-        let m = hwa_measurement(&x);
+        let m = hwa_measurement(x);
         let model_force = hwa.model_force_now();
         let hwa_torque = hwa.tick(
             &m,
@@ -114,15 +129,15 @@ impl LinearPoint<'_> {
         let angle = bus_angle(self.angle_source, &m);
         let mut rwa = self.rwa.clone();
         let mut r = [0.0; 4];
-        r.copy_from_slice(&z[32..]);
+        r.copy_from_slice(&z[n + HWA_STATES..self.states()]);
         let counter = rwa.ticks().saturating_sub(self.latency);
         rwa.set_linear_state(&r, counter);
         let mut ports = SbwPorts {
             hwa_motor_torque: hwa_torque,
             ..self.driver
         };
-        let out = self.plant.outputs(0.0, &x, &ports);
-        let measured = rwa_measurement(&x, &out);
+        let out = self.plant.outputs_at(0.0, x, &ports);
+        let measured = rwa_measurement(x, &out);
         let command = rwa.tick(
             &Received {
                 value: u[0],
@@ -131,19 +146,12 @@ impl LinearPoint<'_> {
             &measured,
         );
         ports.rwa_motor_torque = command.motor_torque;
-        let n = math::floor(self.period / PLANT_STEP + 0.5).max(1.0);
-        let step = self.period / n;
-        for _ in 0..n as u64 {
-            rk4_step(&mut x, step, |y, _| {
-                let mut d = [0.0; 19];
-                self.plant.rhs(0.0, y, &ports, &mut d);
-                d
-            });
-        }
+        let steps = math::floor(self.period / PLANT_STEP + 0.5).max(1.0);
+        self.plant.rk4_steps(x, &ports, self.period / steps, steps as u64);
         let mut next = [0.0; LINEAR_STATES];
-        next[..19].copy_from_slice(&x);
-        next[19..32].copy_from_slice(&hwa.linear_state());
-        next[32..].copy_from_slice(&rwa.linear_state());
+        next[..n].copy_from_slice(x);
+        next[n..n + HWA_STATES].copy_from_slice(&hwa.linear_state());
+        next[n + HWA_STATES..self.states()].copy_from_slice(&rwa.linear_state());
         (next, [angle, command.rack_force_estimate, model_force])
     }
 
@@ -151,20 +159,22 @@ impl LinearPoint<'_> {
     /// moved by 1e-6 of its size, at least 1e-9).
     pub fn jacobian(&self) -> PeriodJacobian {
         let (z0, u0) = self.operating_point();
+        let states = self.states();
         let mut j = PeriodJacobian {
+            states,
             a: [[0.0; LINEAR_STATES]; LINEAR_STATES],
             b: [[0.0; LINEAR_PORTS]; LINEAR_STATES],
             c: [[0.0; LINEAR_STATES]; LINEAR_PORTS],
             d: [[0.0; LINEAR_PORTS]; LINEAR_PORTS],
         };
         let step = |v: f64| 1e-6 * v.abs().max(1e-3);
-        for i in 0..LINEAR_STATES {
+        for i in 0..states {
             let h = step(z0[i]);
             let (mut up, mut down) = (z0, z0);
             up[i] += h;
             down[i] -= h;
             let ((zu, yu), (zd, yd)) = (self.map(&up, &u0), self.map(&down, &u0));
-            for k in 0..LINEAR_STATES {
+            for k in 0..states {
                 j.a[k][i] = (zu[k] - zd[k]) / (2.0 * h);
             }
             for k in 0..LINEAR_PORTS {
@@ -177,7 +187,7 @@ impl LinearPoint<'_> {
             up[i] += h;
             down[i] -= h;
             let ((zu, yu), (zd, yd)) = (self.map(&z0, &up), self.map(&z0, &down));
-            for k in 0..LINEAR_STATES {
+            for k in 0..states {
                 j.b[k][i] = (zu[k] - zd[k]) / (2.0 * h);
             }
             for k in 0..LINEAR_PORTS {

@@ -10,16 +10,17 @@
 //! * [`Road`] loads the rack: the single-track model while driving, the tyres' torsion and scrub
 //!   at standstill, and the rack's end stops.
 
-/// `outputs(t, x, u)` and [`crate::System`] of a car whose private
-/// `evaluate(t, x, u, dx) -> $outputs` writes its derivatives and returns what it shows: the
-/// right-hand side and the outputs from one evaluation.
+/// `outputs(t, x, u)` and [`crate::System`] of a car (`$car`, of `$n` states) whose private
+/// `evaluate::<N, M..>(t, x, u, dx) -> $outputs` writes its derivatives and returns what it
+/// shows: the right-hand side and the outputs from one evaluation. `M..` are the state counts of
+/// the steering models inside (they depend on their friction laws), `$names` the state names.
 macro_rules! evaluated_system {
-    ($car:ident, $n:literal, $ports:ty, $outputs:ty, $name:literal) => {
+    ($car:ty, $n:literal, [$($m:literal),+], $ports:ty, $outputs:ty, $name:literal, $names:expr) => {
         impl $car {
             /// What the car shows at `(t, x, u)`.
             pub fn outputs(&self, t: f64, x: &[f64; $n], u: &$ports) -> $outputs {
                 let mut dx = [0.0; $n];
-                self.evaluate(t, x, u, &mut dx)
+                self.evaluate::<$n, $($m),+>(t, x, u, &mut dx)
             }
         }
 
@@ -31,15 +32,32 @@ macro_rules! evaluated_system {
             }
 
             fn state_names(&self) -> [&'static str; $n] {
-                Self::STATE_NAMES
+                const NAMES: [&str; $n] = $names;
+                NAMES
             }
 
             #[inline(always)]
             fn rhs(&self, t: f64, x: &[f64; $n], u: &$ports, dx: &mut [f64; $n]) {
-                self.evaluate(t, x, u, dx);
+                self.evaluate::<$n, $($m),+>(t, x, u, dx);
             }
         }
     };
+}
+
+/// `names` with `extra` after them (a car's state names with its LuGre contacts' bristle
+/// deflections).
+pub(crate) const fn appended<const M: usize, const K: usize, const N: usize>(
+    names: [&'static str; M],
+    extra: [&'static str; K],
+) -> [&'static str; N] {
+    assert!(N == M + K);
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = if i < M { names[i] } else { extra[i - M] };
+        i += 1;
+    }
+    out
 }
 
 mod assist;
@@ -70,5 +88,5 @@ pub use predictor::RackForcePredictor;
 pub use road::{
     EndStop, RackEndStop, Road, RoadMode, RoadOutputs, RoadParams, ScrubContact, SingleTrack, Standstill, Vehicle,
 };
-pub use sbw_loop::{LoopSample, SbwLoop};
+pub use sbw_loop::{AnySbwPlant, LoopSample, SbwLoop};
 pub use sbw_plant::{SbwOutputs, SbwPlant};

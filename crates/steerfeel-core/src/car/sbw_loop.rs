@@ -13,8 +13,10 @@ use crate::car::params::{AngleSource, Bus};
 use crate::car::sbw_plant::{SbwOutputs, SbwPlant};
 use crate::error::CoreError;
 use crate::input::InputSource;
+use crate::params::{ContactFriction, FrictionLaw, HwaParams, RwaParams};
 use crate::ports::{CarPorts, Port, SbwPorts};
-use crate::solver::{AnyStepper, SolverConfig, Stepper};
+use crate::solver::{rk4_step, AnyStepper, SolverConfig, Stepper};
+use crate::{Driver, LuGreFriction, Road, System, TanhFriction};
 
 /// The driver's inputs with the controllers' held torques: the plant's inputs over one piece.
 struct LoopInput<'a, I> {
@@ -56,7 +58,7 @@ impl<I: InputSource<CarPorts>> InputSource<SbwPorts> for LoopInput<'_, I> {
 }
 
 /// What the HWA's controller reads off the plant's state (ideal sensors).
-pub(crate) fn hwa_measurement(x: &[f64; 19]) -> HwaMeasurement {
+pub(crate) fn hwa_measurement(x: &[f64]) -> HwaMeasurement {
     HwaMeasurement {
         steering_wheel_angle: x[0],
         steering_wheel_rate: x[4],
@@ -68,7 +70,7 @@ pub(crate) fn hwa_measurement(x: &[f64; 19]) -> HwaMeasurement {
 }
 
 /// What the RWA's controller reads off the plant's state and outputs (ideal sensors).
-pub(crate) fn rwa_measurement(x: &[f64; 19], out: &SbwOutputs) -> RwaMeasurement {
+pub(crate) fn rwa_measurement(x: &[f64], out: &SbwOutputs) -> RwaMeasurement {
     RwaMeasurement {
         rack_position: out.car.rack_position,
         rack_velocity: out.rack_velocity,
@@ -100,11 +102,162 @@ pub struct LoopSample {
     pub received_angle: f64,
 }
 
+/// The SBW plant with the friction laws of its parameter set: its state has 19 entries with
+/// the tanh law at both worm contacts and one more for each LuGre contact ([`SbwPlant`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnySbwPlant {
+    /// Tanh (Eq. 3.26) at both contacts.
+    Tanh(SbwPlant),
+    /// LuGre at the HWA's contact, tanh at the RWA's.
+    LuGreHwa(SbwPlant<LuGreFriction, TanhFriction>),
+    /// Tanh at the HWA's contact, LuGre at the RWA's.
+    LuGreRwa(SbwPlant<TanhFriction, LuGreFriction>),
+    /// LuGre at both contacts.
+    LuGre(SbwPlant<LuGreFriction, LuGreFriction>),
+}
+
+impl From<SbwPlant> for AnySbwPlant {
+    fn from(plant: SbwPlant) -> Self {
+        Self::Tanh(plant)
+    }
+}
+
+/// `steps` RK4 steps of `step` [s] of `plant` from `x` under the held inputs `u`.
+fn rk4_steps_of<P: System<N, Input = SbwPorts>, const N: usize>(
+    plant: &P,
+    x: &mut [f64],
+    u: &SbwPorts,
+    step: f64,
+    steps: u64,
+) {
+    let mut a = [0.0; N];
+    a.copy_from_slice(x);
+    for _ in 0..steps {
+        rk4_step(&mut a, step, |y, _| {
+            let mut d = [0.0; N];
+            plant.rhs(0.0, y, u, &mut d);
+            d
+        });
+    }
+    x.copy_from_slice(&a);
+}
+
+/// The state `x` (a slice) as an array of `N` entries.
+fn as_array<const N: usize>(x: &[f64]) -> [f64; N] {
+    let mut a = [0.0; N];
+    a.copy_from_slice(x);
+    a
+}
+
+impl AnySbwPlant {
+    /// The plant of the HWA `hwa` and the RWA `rwa`, each with its worm contact's friction
+    /// (its law, and the LuGre parameters where that is the law).
+    pub fn new(
+        hwa: (&HwaParams, &ContactFriction),
+        rwa: (&RwaParams, &ContactFriction),
+        driver: Driver,
+        road: Road,
+    ) -> Self {
+        let lugre = |f: &ContactFriction| LuGreFriction::new(&f.lugre);
+        match (hwa.1.law, rwa.1.law) {
+            (FrictionLaw::Tanh, FrictionLaw::Tanh) => Self::Tanh(SbwPlant::new(hwa.0, rwa.0, driver, road)),
+            (FrictionLaw::LuGre, FrictionLaw::Tanh) => Self::LuGreHwa(SbwPlant::with_friction(
+                (hwa.0, lugre(hwa.1)),
+                (rwa.0, TanhFriction),
+                driver,
+                road,
+            )),
+            (FrictionLaw::Tanh, FrictionLaw::LuGre) => Self::LuGreRwa(SbwPlant::with_friction(
+                (hwa.0, TanhFriction),
+                (rwa.0, lugre(rwa.1)),
+                driver,
+                road,
+            )),
+            (FrictionLaw::LuGre, FrictionLaw::LuGre) => Self::LuGre(SbwPlant::with_friction(
+                (hwa.0, lugre(hwa.1)),
+                (rwa.0, lugre(rwa.1)),
+                driver,
+                road,
+            )),
+        }
+    }
+
+    /// Number of state variables (19, and one for each LuGre contact).
+    pub fn state_count(&self) -> usize {
+        match self {
+            Self::Tanh(_) => 19,
+            Self::LuGreHwa(_) | Self::LuGreRwa(_) => 20,
+            Self::LuGre(_) => 21,
+        }
+    }
+
+    /// What the plant shows at the state `x` (of [`Self::state_count`] entries) under `u`.
+    pub fn outputs_at(&self, t: f64, x: &[f64], u: &SbwPorts) -> SbwOutputs {
+        each_variant!(self, AnySbwPlant [Tanh, LuGreHwa, LuGreRwa, LuGre], p => p.outputs(t, &as_array(x), u))
+    }
+
+    /// `steps` RK4 steps of `step` [s] from the state `x` (of [`Self::state_count`] entries)
+    /// under the held inputs `u`.
+    pub fn rk4_steps(&self, x: &mut [f64], u: &SbwPorts, step: f64, steps: u64) {
+        each_variant!(self, AnySbwPlant [Tanh, LuGreHwa, LuGreRwa, LuGre], p => rk4_steps_of(p, x, u, step, steps))
+    }
+}
+
+/// A plant and its stepper (of the plant's state size).
+#[derive(Debug, Clone)]
+struct Stepped<P, const N: usize> {
+    plant: P,
+    stepper: AnyStepper<N>,
+}
+
+/// The plant being integrated, for each pair of friction laws ([`AnySbwPlant`]).
+// The variants differ by their steppers' one or two extra states (a few hundred bytes of
+// 5 kB); boxing would need an allocator, which the no_std loop does not have.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+enum Mechanics {
+    Tanh(Stepped<SbwPlant, 19>),
+    LuGreHwa(Stepped<SbwPlant<LuGreFriction, TanhFriction>, 20>),
+    LuGreRwa(Stepped<SbwPlant<TanhFriction, LuGreFriction>, 20>),
+    LuGre(Stepped<SbwPlant<LuGreFriction, LuGreFriction>, 21>),
+}
+
+impl Mechanics {
+    fn new(plant: AnySbwPlant, solver: SolverConfig) -> Self {
+        match plant {
+            AnySbwPlant::Tanh(plant) => Self::Tanh(Stepped {
+                plant,
+                stepper: solver.stepper(),
+            }),
+            AnySbwPlant::LuGreHwa(plant) => Self::LuGreHwa(Stepped {
+                plant,
+                stepper: solver.stepper(),
+            }),
+            AnySbwPlant::LuGreRwa(plant) => Self::LuGreRwa(Stepped {
+                plant,
+                stepper: solver.stepper(),
+            }),
+            AnySbwPlant::LuGre(plant) => Self::LuGre(Stepped {
+                plant,
+                stepper: solver.stepper(),
+            }),
+        }
+    }
+
+    fn plant(&self) -> AnySbwPlant {
+        match self {
+            Self::Tanh(m) => AnySbwPlant::Tanh(m.plant.clone()),
+            Self::LuGreHwa(m) => AnySbwPlant::LuGreHwa(m.plant.clone()),
+            Self::LuGreRwa(m) => AnySbwPlant::LuGreRwa(m.plant.clone()),
+            Self::LuGre(m) => AnySbwPlant::LuGre(m.plant.clone()),
+        }
+    }
+}
+
 /// The SBW loop.
 #[derive(Debug, Clone)]
 pub struct SbwLoop {
-    plant: SbwPlant,
-    stepper: AnyStepper<19>,
+    mechanics: Mechanics,
     hwa: HwaControl,
     rwa: RwaControl,
     angle_link: BusLink,
@@ -120,7 +273,7 @@ pub struct SbwLoop {
 impl SbwLoop {
     /// The loop at rest at t = 0; the controllers tick every `hwa_period` and `rwa_period` [s].
     pub fn new(
-        plant: SbwPlant,
+        plant: impl Into<AnySbwPlant>,
         solver: SolverConfig,
         hwa: HwaControl,
         rwa: RwaControl,
@@ -139,8 +292,7 @@ impl SbwLoop {
             }
         }
         Ok(Self {
-            plant,
-            stepper: solver.stepper(),
+            mechanics: Mechanics::new(plant.into(), solver),
             hwa,
             rwa,
             angle_link: BusLink::new(bus, true, 1),
@@ -154,19 +306,25 @@ impl SbwLoop {
         })
     }
 
-    /// The plant.
-    pub fn plant(&self) -> &SbwPlant {
-        &self.plant
+    /// The plant (a copy: the loop keeps its own beside its stepper).
+    pub fn plant(&self) -> AnySbwPlant {
+        self.mechanics.plant()
     }
 
     /// The time [s].
     pub fn time(&self) -> f64 {
-        self.stepper.time()
+        each_variant!(&self.mechanics, Mechanics [Tanh, LuGreHwa, LuGreRwa, LuGre], m => m.stepper.time())
     }
 
-    /// The plant's state.
-    pub fn state(&self) -> &[f64; 19] {
-        self.stepper.state()
+    /// The plant's state ([`AnySbwPlant::state_count`] entries: 19 with the tanh law).
+    pub fn state(&self) -> &[f64] {
+        each_variant!(&self.mechanics, Mechanics [Tanh, LuGreHwa, LuGreRwa, LuGre], m => m.stepper.state().as_slice())
+    }
+
+    /// What the plant shows now under the inputs `u`.
+    fn plant_outputs(&self, u: &SbwPorts) -> SbwOutputs {
+        let t = self.time();
+        each_variant!(&self.mechanics, Mechanics [Tanh, LuGreHwa, LuGreRwa, LuGre], m => m.plant.outputs(t, m.stepper.state(), u))
     }
 
     /// The HWA's controller.
@@ -202,7 +360,7 @@ impl SbwLoop {
         let t = self.time();
         LoopSample {
             time: t,
-            plant: self.plant.outputs(t, self.state(), &self.input(driver).value(t)),
+            plant: self.plant_outputs(&self.input(driver).value(t)),
             rwa: self.rwa_command,
             received_angle: self.received_angle.value,
         }
@@ -223,7 +381,7 @@ impl SbwLoop {
         }
         let rwa_tick = self.rwa.ticks();
         if rwa_tick as f64 * self.rwa_period <= t {
-            let out = self.plant.outputs(t, self.state(), &self.input(driver).value(t));
+            let out = self.plant_outputs(&self.input(driver).value(t));
             let m = rwa_measurement(self.state(), &out);
             self.received_angle = self.angle_link.receive(t);
             self.rwa_command = self.rwa.tick(&self.received_angle, &m);
@@ -249,7 +407,7 @@ impl SbwLoop {
             let next_tick = (self.hwa.ticks() as f64 * self.hwa_period).min(self.rwa.ticks() as f64 * self.rwa_period);
             let t_next = next_tick.min(t_end);
             let input = self.input(driver);
-            self.stepper.advance_to(&self.plant, &input, t_next)?;
+            each_variant!(&mut self.mechanics, Mechanics [Tanh, LuGreHwa, LuGreRwa, LuGre], m => m.stepper.advance_to(&m.plant, &input, t_next))?;
         }
     }
 }

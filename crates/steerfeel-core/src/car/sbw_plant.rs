@@ -1,24 +1,27 @@
 //! The SBW car's mechanics: the HWA (Eqs. 3.6 to 3.9) under the driver, and the RWA (Eqs. 3.10
-//! to 3.13) on the road, one [`System`] of 19 states whose two motor torques are inputs (held by
-//! their controllers, see [`crate::SbwLoop`]).
+//! to 3.13) on the road, one [`System`] of 19 states (and one more for each LuGre worm contact)
+//! whose two motor torques are inputs (held by their controllers, see [`crate::SbwLoop`]).
 
 use crate::car::assist::driver_torque;
 use crate::car::eps_car::CarOutputs;
 use crate::car::params::Driver;
 use crate::car::road::Road;
-use crate::model::{Hwa, Rwa};
+use crate::model::{FrictionModel, Hwa, Rwa};
 use crate::params::{HwaParams, RwaParams};
 use crate::ports::{HwaPorts, RwaPorts, SbwPorts};
 use crate::system::System;
 
-/// The SBW plant: HWA and RWA with nothing between them but what the controllers send.
+/// The SBW plant: HWA and RWA with nothing between them but what the controllers send, with
+/// the friction laws `FH` at the HWA's worm contact and `FR` at the RWA's
+/// ([`crate::TanhFriction`], Eq. 3.26, by default).
 ///
-/// State: the HWA's eight ([`Hwa`]), the RWA's eight ([`Rwa`]) and the road's three; inputs:
+/// State: the HWA's eight ([`Hwa`]), the RWA's eight ([`Rwa`]), the road's three, then the
+/// bristle deflection of each LuGre contact [m] (`z_worm` of the HWA, then `rwa_z_worm`); inputs:
 /// [`SbwPorts`] (both motor torques, the driver's torque and target angle).
 #[derive(Debug, Clone, PartialEq)]
-pub struct SbwPlant {
-    hwa: Hwa,
-    rwa: Rwa,
+pub struct SbwPlant<FH = crate::TanhFriction, FR = crate::TanhFriction> {
+    hwa: Hwa<FH>,
+    rwa: Rwa<FR>,
     driver: Driver,
     road: Road,
 }
@@ -40,7 +43,8 @@ pub struct SbwOutputs {
 }
 
 impl SbwPlant {
-    /// Number of state variables.
+    /// Number of state variables (with the tanh law at both contacts; one more for each LuGre
+    /// contact).
     pub const N: usize = 19;
     /// Index of the RWA's first state.
     pub const RWA: usize = 8;
@@ -69,23 +73,30 @@ impl SbwPlant {
         "z",
     ];
 
-    /// The plant.
+    /// The plant with the paper's friction law at both worm contacts.
     pub fn new(hwa: &HwaParams, rwa: &RwaParams, driver: Driver, road: Road) -> Self {
+        Self::with_friction((hwa, crate::TanhFriction), (rwa, crate::TanhFriction), driver, road)
+    }
+}
+
+impl<FH: FrictionModel, FR: FrictionModel> SbwPlant<FH, FR> {
+    /// The plant with the friction law given beside each system's parameters.
+    pub fn with_friction(hwa: (&HwaParams, FH), rwa: (&RwaParams, FR), driver: Driver, road: Road) -> Self {
         Self {
-            hwa: Hwa::new(*hwa),
-            rwa: Rwa::new(*rwa),
+            hwa: Hwa::with_friction(*hwa.0, hwa.1),
+            rwa: Rwa::with_friction(*rwa.0, rwa.1),
             driver,
             road,
         }
     }
 
     /// The HWA model inside.
-    pub fn hwa(&self) -> &Hwa {
+    pub fn hwa(&self) -> &Hwa<FH> {
         &self.hwa
     }
 
     /// The RWA model inside.
-    pub fn rwa(&self) -> &Rwa {
+    pub fn rwa(&self) -> &Rwa<FR> {
         &self.rwa
     }
 
@@ -94,12 +105,35 @@ impl SbwPlant {
         &self.road
     }
 
+    /// The plant's derivatives and what it shows at `(x, u)`: `N` the plant's states, `MH` and
+    /// `MR` the HWA's and RWA's (eight, and under LuGre the bristle deflection, which the plant
+    /// keeps after the road's states: the HWA's first).
     #[inline(always)]
-    fn evaluate(&self, t: f64, x: &[f64; 19], u: &SbwPorts, dx: &mut [f64; 19]) -> SbwOutputs {
-        let (mut h, mut r, mut q) = ([0.0; 8], [0.0; 8], [0.0; 3]);
-        h.copy_from_slice(&x[..8]);
-        r.copy_from_slice(&x[Self::RWA..Self::ROAD]);
-        q.copy_from_slice(&x[Self::ROAD..]);
+    fn evaluate<const N: usize, const MH: usize, const MR: usize>(
+        &self,
+        t: f64,
+        x: &[f64; N],
+        u: &SbwPorts,
+        dx: &mut [f64; N],
+    ) -> SbwOutputs
+    where
+        Hwa<FH>: System<MH, Input = HwaPorts>,
+        Rwa<FR>: System<MR, Input = RwaPorts>,
+    {
+        const RWA: usize = SbwPlant::RWA;
+        const ROAD: usize = SbwPlant::ROAD;
+        // Where each LuGre contact's bristle deflection sits in the plant's state.
+        let (z_hwa, z_rwa) = (SbwPlant::N, SbwPlant::N + MH - 8);
+        let (mut h, mut r, mut q) = ([0.0; MH], [0.0; MR], [0.0; 3]);
+        h[..8].copy_from_slice(&x[..8]);
+        r[..8].copy_from_slice(&x[RWA..ROAD]);
+        q.copy_from_slice(&x[ROAD..ROAD + 3]);
+        if MH > 8 {
+            h[8] = x[z_hwa];
+        }
+        if MR > 8 {
+            r[8] = x[z_rwa];
+        }
         let steering_wheel_torque = driver_torque(
             &self.driver,
             u.driver_torque,
@@ -110,7 +144,7 @@ impl SbwPlant {
         );
         let mut dq = [0.0; 3];
         let road = self.road.rates(&q, r[Rwa::RACK_POSITION], r[7], &mut dq);
-        let (mut dh, mut dr) = ([0.0; 8], [0.0; 8]);
+        let (mut dh, mut dr) = ([0.0; MH], [0.0; MR]);
         let hwa_in = HwaPorts {
             motor_torque: u.hwa_motor_torque,
             driver_torque: steering_wheel_torque,
@@ -121,9 +155,15 @@ impl SbwPlant {
             rack_force: road.rack_force,
         };
         self.rwa.rhs(t, &r, &rwa_in, &mut dr); // Eqs. 3.10 to 3.13
-        dx[..8].copy_from_slice(&dh);
-        dx[Self::RWA..Self::ROAD].copy_from_slice(&dr);
-        dx[Self::ROAD..].copy_from_slice(&dq);
+        dx[..8].copy_from_slice(&dh[..8]);
+        dx[RWA..ROAD].copy_from_slice(&dr[..8]);
+        dx[ROAD..ROAD + 3].copy_from_slice(&dq);
+        if MH > 8 {
+            dx[z_hwa] = dh[8];
+        }
+        if MR > 8 {
+            dx[z_rwa] = dr[8];
+        }
         SbwOutputs {
             car: CarOutputs {
                 steering_wheel_angle: h[0],
@@ -142,4 +182,39 @@ impl SbwPlant {
     }
 }
 
-evaluated_system!(SbwPlant, 19, SbwPorts, SbwOutputs, "SBW car");
+evaluated_system!(
+    SbwPlant,
+    19,
+    [8, 8],
+    SbwPorts,
+    SbwOutputs,
+    "SBW car",
+    <SbwPlant>::STATE_NAMES
+);
+evaluated_system!(
+    SbwPlant<crate::LuGreFriction, crate::TanhFriction>,
+    20,
+    [9, 8],
+    SbwPorts,
+    SbwOutputs,
+    "SBW car (LuGre HWA)",
+    crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm"])
+);
+evaluated_system!(
+    SbwPlant<crate::TanhFriction, crate::LuGreFriction>,
+    20,
+    [8, 9],
+    SbwPorts,
+    SbwOutputs,
+    "SBW car (LuGre RWA)",
+    crate::car::appended(<SbwPlant>::STATE_NAMES, ["rwa_z_worm"])
+);
+evaluated_system!(
+    SbwPlant<crate::LuGreFriction, crate::LuGreFriction>,
+    21,
+    [9, 9],
+    SbwPorts,
+    SbwOutputs,
+    "SBW car (LuGre)",
+    crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm", "rwa_z_worm"])
+);

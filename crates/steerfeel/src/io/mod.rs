@@ -10,4 +10,5 @@ pub use car::{
     EMBEDDED_CAR_TOML,
 };
 pub use number::{number_text, NumberText};
+pub(crate) use params::friction::law_path;
 pub use params::{Parameters, EMBEDDED_NAME, EMBEDDED_TOML, SYSTEMS};

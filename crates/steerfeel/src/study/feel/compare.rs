@@ -5,7 +5,7 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
-use steerfeel_core::{CarParams, HwaStrategy, SolverConfig, SystemKind};
+use steerfeel_core::{CarParams, HwaStrategy, SolverConfig};
 
 use crate::error::{Error, Result};
 use crate::study::feel::manoeuvre::{Manoeuvre, ManoeuvrePlan};
@@ -418,8 +418,6 @@ fn in_car(car: &'static str, e: Error) -> Error {
 /// Runs `config.manoeuvre` on the EPS car and on the SBW car and compares them (the target
 /// sized on the EPS car, [`sized_plan`]).
 pub fn run_feel(params: &Parameters, car: &CarParams, config: &FeelConfig) -> Result<FeelReport> {
-    // The cars are built on the tanh models (Eq. 3.26).
-    params.require_tanh("the steering feel comparison (feel)", &SystemKind::ALL)?;
     let (plan, eps_history) = sized_plan(params, car, config)?;
     let eps = figures(&plan, &eps_history)?;
     let sbw = compare_sbw(params, car, &plan, config, &eps)?;
@@ -477,7 +475,6 @@ pub fn latency_sweep(
     report: &FeelReport,
     latencies: &[f64],
 ) -> Result<Vec<SbwComparison>> {
-    params.require_tanh("the steering feel comparison (feel)", &SystemKind::ALL)?;
     let plan = report.plan;
     let cars = latencies
         .iter()

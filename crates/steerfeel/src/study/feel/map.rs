@@ -4,7 +4,7 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
-use steerfeel_core::{CarParams, SystemKind};
+use steerfeel_core::CarParams;
 
 use crate::study::feel::compare::{compare_sbw, figures, latency_periods, sized_plan, FeelConfig};
 use crate::study::feel::manoeuvre::Manoeuvre;
@@ -120,7 +120,6 @@ pub fn stability_map(
     config: &FeelConfig,
     grid: &MapGrid,
 ) -> Result<StabilityMap> {
-    params.require_tanh("the stability map (feel --map)", &SystemKind::ALL)?;
     if config.manoeuvre != Manoeuvre::Weave {
         return Err(Error::InvalidSetting {
             name: "manoeuvre".into(),

@@ -4,8 +4,8 @@
 //! never written as NaN.
 
 use steerfeel_core::{
-    CarOutputs, CarParams, CoreError, EpsCar, HwaControl, HwaStrategy, InputSource, Road, RwaControl, Sampling,
-    SbwLoop, SbwPlant, SolverConfig,
+    AnySbwPlant, CarOutputs, CarParams, CarPorts, CoreError, EpsCar, FrictionLaw, HwaControl, HwaStrategy, InputSource,
+    LuGreFriction, Road, RwaControl, Sampling, SbwLoop, SolverConfig, System, SystemKind,
 };
 
 use crate::error::Result;
@@ -138,7 +138,8 @@ fn sampling(plan: &ManoeuvrePlan) -> Sampling {
     }
 }
 
-/// Runs the manoeuvre on the EPS car (the steering system of `params.eps()`).
+/// Runs the manoeuvre on the EPS car (the steering system of `params.eps()`, with the friction
+/// law of its worm contact).
 pub fn run_eps_car(
     params: &Parameters,
     car: &CarParams,
@@ -146,23 +147,50 @@ pub fn run_eps_car(
     solver: SolverConfig,
 ) -> Result<CarHistory> {
     let road = Road::new(&car.road(), plan.speed)?;
-    let model = EpsCar::new(params.eps(), car.eps_ecu(), car.driver, road);
-    let traj = simulate(&model, &plan.target, solver, sampling(plan))?;
+    let friction = params.friction(SystemKind::Eps);
+    match friction.law {
+        FrictionLaw::Tanh => {
+            let model = EpsCar::new(params.eps(), car.eps_ecu(), car.driver, road);
+            eps_history(&model, plan, solver, |t, x, u| model.outputs(t, x, u))
+        }
+        FrictionLaw::LuGre => {
+            let law = LuGreFriction::new(&friction.lugre);
+            let model = EpsCar::with_friction(params.eps(), law, car.eps_ecu(), car.driver, road);
+            eps_history(&model, plan, solver, |t, x, u| model.outputs(t, x, u))
+        }
+    }
+}
+
+/// The EPS car `model`'s history over the manoeuvre, `outputs` what it shows at each sample.
+fn eps_history<M: System<N, Input = CarPorts>, const N: usize>(
+    model: &M,
+    plan: &ManoeuvrePlan,
+    solver: SolverConfig,
+    outputs: impl Fn(f64, &[f64; N], &CarPorts) -> CarOutputs,
+) -> Result<CarHistory> {
+    let traj = simulate(model, &plan.target, solver, sampling(plan))?;
     let mut h = CarHistory::default();
     for (k, &t) in traj.times().iter().enumerate() {
-        let x: [f64; 14] = traj.row(k).try_into().expect("14 states");
+        let mut x = [0.0; N];
+        x.copy_from_slice(traj.row(k));
         let u = plan.target.value(t);
-        h.push(t, u.steering_wheel_target, &model.outputs(t, &x, &u));
+        h.push(t, u.steering_wheel_target, &outputs(t, &x, &u));
     }
     Ok(h)
 }
 
 /// The SBW car's loop at rest at t = 0 for the plan's speed: the plant of `params.hwa()` and
-/// `params.rwa()` on the road, the HWA's controller emulating the EPS of `params.eps()` (its
-/// model of the road the car file's), the RWA's, and the car file's bus.
+/// `params.rwa()` (each with its worm contact's friction law) on the road, the HWA's controller
+/// emulating the EPS of `params.eps()` (its model of the road the car file's, its friction the
+/// tanh law: an ECU's model), the RWA's, and the car file's bus.
 pub fn sbw_loop(params: &Parameters, car: &CarParams, plan: &ManoeuvrePlan, options: &SbwOptions) -> Result<SbwLoop> {
     let road = Road::new(&car.road(), plan.speed)?;
-    let plant = SbwPlant::new(params.hwa(), params.rwa(), car.driver, road);
+    let plant = AnySbwPlant::new(
+        (params.hwa(), params.friction(SystemKind::Hwa)),
+        (params.rwa(), params.friction(SystemKind::Rwa)),
+        car.driver,
+        road,
+    );
     let hwa = HwaControl::new(params.eps(), params.hwa(), car, options.strategy, road);
     let rwa = RwaControl::new(params.rwa(), car, plan.speed);
     Ok(SbwLoop::new(

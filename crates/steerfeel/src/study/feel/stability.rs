@@ -13,7 +13,7 @@
 
 use faer::Mat;
 use serde::Serialize;
-use steerfeel_core::{CarParams, HwaStrategy, LinearPoint, PeriodJacobian, LINEAR_PORTS, LINEAR_STATES};
+use steerfeel_core::{CarParams, HwaStrategy, LinearPoint, PeriodJacobian, LINEAR_PORTS};
 
 use crate::error::{Error, Result};
 use crate::study::feel::manoeuvre::{AngleTarget, ManoeuvrePlan};
@@ -54,7 +54,7 @@ fn centre_time(plan: &ManoeuvrePlan) -> Result<f64> {
 /// The closed loop's matrix over one period: `j`'s states and the three delay lines, less the
 /// states that hold still ([`without_held_states`]).
 fn closed_loop(j: &PeriodJacobian, delays: [usize; LINEAR_PORTS]) -> Mat<f64> {
-    let n = LINEAR_STATES;
+    let n = j.states;
     // Where each line starts in the state; a line of delay d holds y(k-1) .. y(k-d).
     let mut start = [0usize; LINEAR_PORTS];
     let mut size = n;
@@ -155,8 +155,7 @@ pub fn delay_margin(
     at_rest.bus.frame_loss = 0.0;
     let mut sbw = sbw_loop(params, &at_rest, plan, options)?;
     sbw.advance_to(&plan.target, centre)?;
-    let mut state = [0.0; 19];
-    state.copy_from_slice(sbw.state());
+    let plant = sbw.plant();
     let driver = sbw.plant_input(&plan.target);
     let k_l = car.rwa_controller.latency_compensation;
     let mut radii = Vec::with_capacity(latencies.len());
@@ -167,8 +166,8 @@ pub fn delay_margin(
         let force_delay = l.max(1);
         let history_delay = (force_delay + l).saturating_sub(bridged).max(1);
         let point = LinearPoint {
-            plant: sbw.plant(),
-            state,
+            plant: &plant,
+            state: sbw.state(),
             hwa: sbw.hwa(),
             rwa: sbw.rwa(),
             driver,

@@ -11,7 +11,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::io::Parameters;
 use crate::study::scaling::{Bootstrap, Design, DesignKind, Factor, Range, ScalingConfig, Shard};
-use steerfeel_core::SolverConfig;
+use steerfeel_core::{FrictionLaw, SolverConfig, SystemKind};
+
+use crate::io::law_path;
 
 /// The format tag of `study.json`.
 pub const FORMAT: &str = "steerfeel-scaling-study/2";
@@ -185,6 +187,25 @@ pub struct Study {
     pub params_source: String,
     /// Every base parameter, by path.
     pub params: BTreeMap<String, f64>,
+    /// The base set's friction law of each system's worm contact, by path
+    /// (`eps.worm_drive.friction_law` ...: `tanh` or `lugre`), when any is not tanh; absent (and
+    /// not written) for a set with the tanh law everywhere, the studies before the key existed.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub friction_laws: BTreeMap<String, String>,
+}
+
+/// The friction laws of `base` as `study.json` records them ([`Study::friction_laws`]).
+fn friction_laws(base: &Parameters) -> BTreeMap<String, String> {
+    if SystemKind::ALL
+        .iter()
+        .all(|&k| base.friction_law(k) == FrictionLaw::Tanh)
+    {
+        return BTreeMap::new();
+    }
+    SystemKind::ALL
+        .iter()
+        .map(|&k| (law_path(k), base.friction_law(k).to_string()))
+        .collect()
 }
 
 impl Study {
@@ -216,6 +237,7 @@ impl Study {
             bootstrap: bootstrap.map(Into::into),
             params_source: source.into(),
             params: base.entries().into_iter().map(|(path, v, _)| (path, v)).collect(),
+            friction_laws: friction_laws(base),
         }
     }
 
@@ -236,9 +258,25 @@ impl Study {
     }
 
     /// The base parameter set: the embedded set with every recorded value, `eps` and
-    /// `excitation` first, then the `hwa`/`rwa` values that differ from what they inherit.
+    /// `excitation` first, then the `hwa`/`rwa` values that differ from what they inherit; the
+    /// friction laws likewise.
     pub fn base(&self) -> Result<Parameters> {
         let mut p = Parameters::embedded();
+        for kind in SystemKind::ALL {
+            let path = law_path(kind);
+            let Some(name) = self.friction_laws.get(&path) else {
+                continue;
+            };
+            let law: FrictionLaw = name.parse().map_err(|_| {
+                malformed(
+                    STUDY_JSON,
+                    format!("{path} = \"{name}\": expected \"tanh\" or \"lugre\""),
+                )
+            })?;
+            if kind == SystemKind::Eps || p.friction_law(kind) != law {
+                p.set_friction_law(kind, law);
+            }
+        }
         let mut later = Vec::new();
         for (path, &v) in &self.params {
             if path.starts_with("eps.") || path.starts_with("excitation.") {
@@ -376,6 +414,41 @@ mod tests {
         assert_eq!(back.design(&back.base().unwrap(), None).unwrap().points, design.points);
         assert_eq!(back.base().unwrap(), base);
         assert_eq!(back.settings.config().unwrap(), ScalingConfig::default());
+    }
+
+    /// A LuGre base set's laws are recorded (each system's, so an hwa override of the eps law
+    /// survives) and rebuilt; a tanh set records none, so its study.json is as before the key.
+    #[test]
+    fn the_friction_laws_of_the_base_set_are_recorded_and_rebuilt() {
+        let (tanh_study, design, _) = sweep_study();
+        assert!(tanh_study.friction_laws.is_empty());
+        let text = study_json(&tanh_study, &serde_json::json!({})).unwrap();
+        assert!(!text.contains("friction_law"), "{text}");
+        let mut base = Parameters::embedded();
+        base.set_friction_law(SystemKind::Eps, FrictionLaw::LuGre);
+        base.set_friction_law(SystemKind::Hwa, FrictionLaw::Tanh);
+        let study = Study::new(
+            &design,
+            &base,
+            "lugre.toml",
+            &ScalingConfig::default(),
+            None,
+            Shard::WHOLE,
+        );
+        let text = study_json(&study, &serde_json::json!({})).unwrap();
+        let back = parse_study_json(&text, "study.json").unwrap();
+        let rebuilt = back.base().unwrap();
+        assert_eq!(rebuilt, base);
+        assert_eq!(rebuilt.friction_law(SystemKind::Rwa), FrictionLaw::LuGre);
+        assert_eq!(rebuilt.friction_law(SystemKind::Hwa), FrictionLaw::Tanh);
+        assert!(!study.same_study(&tanh_study));
+        let mut bad = back.clone();
+        bad.friction_laws.insert(law_path(SystemKind::Eps), "coulomb".into());
+        let e = bad.base().unwrap_err().to_string();
+        assert!(
+            e.contains("eps.worm_drive.friction_law") && e.contains("coulomb"),
+            "{e}"
+        );
     }
 
     /// Shards of one study agree but for the shard and where the parameters came from; a

@@ -8,7 +8,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
-use steerfeel_core::predict_scaling;
+use steerfeel_core::{predict_scaling, FrictionLaw, SystemKind};
 
 use crate::error::{Error, Result};
 use crate::io::Parameters;
@@ -118,7 +118,8 @@ pub struct PointResult {
     pub outcome: Outcome,
     /// The predicted s* of the point's parameters ([`steerfeel_core::predict_scaling`]: the
     /// reduced models times the fitted correction), beside the searched one; `None` where the
-    /// prediction has no answer (a system that does not move or does not settle).
+    /// prediction has no answer (a system that does not move or does not settle, or a LuGre
+    /// contact: the closed form is the tanh law's).
     pub predicted: Option<f64>,
 }
 
@@ -171,6 +172,14 @@ impl StudyProgress for NoProgress {
 
 /// Whether an error of one point is the point's failure (recorded) rather than a setting that
 /// fails every point (returned).
+/// Whether the EPS's and the HWA's worm contacts both have the tanh law, for which the
+/// prediction's reduced models are derived.
+fn has_tanh_contacts(p: &Parameters) -> bool {
+    [SystemKind::Eps, SystemKind::Hwa]
+        .iter()
+        .all(|&k| p.friction_law(k) == FrictionLaw::Tanh)
+}
+
 fn is_point_failure(e: &Error) -> bool {
     !matches!(e, Error::InvalidSetting { .. })
 }
@@ -193,7 +202,8 @@ pub fn run_design(
         .par_iter()
         .map(|&index| {
             let params = design.parameters(base, index);
-            let predicted = params.as_ref().ok().and_then(|p| {
+            // The closed form is derived for the tanh law (Eq. 3.26): a LuGre point has none.
+            let predicted = params.as_ref().ok().filter(|p| has_tanh_contacts(p)).and_then(|p| {
                 predict_scaling(p.eps(), p.hwa(), p.excitation())
                     .ok()
                     .map(|x| x.scaling_coefficient)
