@@ -20,7 +20,10 @@ or non-finite output kept beside it (kept/), and every run's exit code and time 
 With `--input car` (issue 20) the files are mutated car files (`steerfeel params --car`), each run
 through `steerfeel feel --manoeuvre parking --car F --json`; with `--commands match` the parameter
 files go through `steerfeel match --params F --json --out DIR` instead (`--commands` picks any of
-simulate, paper, match for parameter files).
+simulate, paper, match, predict for parameter files). With both `paper` and `predict`
+(`scaling predict --params F --json`), the summary lists every file where the search found s*
+and the prediction had no answer, with the prediction's reason (issue 20: it answers wherever
+the search does, or says truthfully why not).
 
 Python 3.11 standard library only. Same seed, same files.
 """
@@ -128,7 +131,7 @@ def main() -> int:
     ap.add_argument("--timeout", type=float, default=30.0, help="seconds per run (default 30)")
     ap.add_argument("--base", type=Path, default=None, help="the file mutated (default: params/paper.toml, params/car.toml)")
     ap.add_argument("--input", choices=("params", "car"), default="params", help="what is mutated (default params)")
-    ap.add_argument("--commands", default=None, help="comma separated: simulate,paper,match (params); feel (car)")
+    ap.add_argument("--commands", default=None, help="comma separated: simulate,paper,match,predict (params); feel (car)")
     ap.add_argument(
         "--summary-dir",
         type=Path,
@@ -163,6 +166,7 @@ def main() -> int:
         "paper": lambda f, o: [str(binary), "paper", "--params", str(f), "--no-family", "--json"],
         "match": lambda f, o: [str(binary), "match", "-q", "--params", str(f), "--json", "--out", str(o) + ".d"],
         "feel": lambda f, o: [str(binary), "feel", "--manoeuvre", "parking", "--car", str(f), "--json"],
+        "predict": lambda f, o: [str(binary), "scaling", "predict", "--params", str(f), "--json"],
     }
     default = "feel" if args.input == "car" else "simulate,paper"
     chosen = (args.commands or default).split(",")
@@ -220,6 +224,14 @@ def main() -> int:
             if (n + 1) % 50 == 0:
                 print(f"{n + 1}/{args.count} files, {time.monotonic() - started:.0f} s", file=sys.stderr, flush=True)
 
+    # Issue 20: `scaling predict` answers wherever the search does, or says why not truthfully.
+    # The files where `paper` found s* (exit 0) and the prediction had no answer, with its reason.
+    unanswered = [
+        {"file": r["file"], "mutations": r["mutations"], "predict": r["runs"]["predict"]["stderr"]}
+        for r in records
+        if "paper" in r["runs"] and "predict" in r["runs"]
+        and r["runs"]["paper"]["exit"] == "0" and r["runs"]["predict"]["exit"] != "0"
+    ]
     summary = {
         "files": args.count,
         "seed": args.seed,
@@ -233,6 +245,7 @@ def main() -> int:
                 "paper": "paper --params F --no-family --json",
                 "match": "match -q --params F --json --out DIR",
                 "feel": "feel --manoeuvre parking --car F --json",
+                "predict": "scaling predict --params F --json",
             }.items()
             if name in commands
         },
@@ -241,6 +254,7 @@ def main() -> int:
         "past_timeout": [{"file": f, "command": c} for f, c in timeouts],
         "non_finite_outputs": [{"file": f, "command": c, "token": t} for f, c, t in lies],
         "slowest_completed": {k: {"seconds": round(s, 3), "file": f} for k, (s, f) in slowest.items()},
+        "searched_but_not_predicted": unanswered,
         "wall_seconds": round(time.monotonic() - started, 1),
     }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
@@ -261,6 +275,12 @@ def main() -> int:
         f"exit 0 with a non-finite number in the output: {len(lies)}",
         *[f"  {f} {c}: {t}" for f, c, t in lies],
         "",
+        *(
+            [f"paper found s* but scaling predict had no answer: {len(unanswered)}"]
+            + [f"  {u['file']} ({'; '.join(u['mutations'])}): {u['predict']}" for u in unanswered]
+            if "paper" in commands and "predict" in commands
+            else []
+        ),
         "slowest completed: "
         + ", ".join(f"{k} {s:.2f} s ({f})" for k, (s, f) in slowest.items()),
         f"wall time: {summary['wall_seconds']} s",

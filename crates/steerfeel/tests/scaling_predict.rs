@@ -126,3 +126,33 @@ fn prediction_follows_eps_and_pulse_changes_the_fit_never_saw() {
         assert!(e.abs() <= 0.01, "{what}: s_pred / s* - 1 = {:+.3} %", 100.0 * e);
     }
 }
+
+/// Regression (issue 20: "friction holds it" where the search finds s*): on an HWA of ratio 1
+/// against an EPS whose rack damping is 75 to 150 times the paper's, the EPS barely moves, and
+/// the reduced models' fixed point of amplitude and tau_HWA walked down to amplitudes below the
+/// HWA's breakaway. The golden-section search on Eq. 4.4 that takes over answers within 3 % of
+/// the searched s* (measured +0.3 % and +3.4 %; the search's own best pulse misses Eq. 4.4 by 18
+/// and 36 % there, so the prediction is held to its scale, not to the 1 % of ordinary sets).
+#[test]
+fn a_heavily_damped_eps_rack_still_gets_a_prediction() {
+    let cases: [&[(&str, f64)]; 2] = [
+        &[("eps.rack.damping", 103_132.0), ("eps.motor.shaft_damping", 0.792_08)],
+        &[
+            ("eps.rack.damping", 207_155.2),
+            ("eps.worm_drive.contact_stiffness", 426_086.0),
+        ],
+    ];
+    let results: Vec<(String, f64)> = cases
+        .par_iter()
+        .map(|changes| {
+            let mut p = Parameters::embedded();
+            for (path, value) in changes.iter() {
+                p.set(path, *value).expect("an admissible value");
+            }
+            (format!("{changes:?}"), errors(&p).0)
+        })
+        .collect();
+    for (what, e) in results {
+        assert!(e.abs() <= 0.05, "{what}: s_pred / s* - 1 = {:+.3} %", 100.0 * e);
+    }
+}

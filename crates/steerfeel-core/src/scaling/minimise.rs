@@ -137,6 +137,16 @@ enum Round {
     Retry { tau: f64 },
 }
 
+/// The HWA held by the reduced models' friction at the pulse amplitude `a` [N m], its
+/// breakaway torque at the motor `breakaway` [N m].
+fn held_hwa(a: f64, breakaway: f64) -> PredictionError {
+    PredictionError::NoMotion {
+        system: "HWA",
+        amplitude: a,
+        breakaway,
+    }
+}
+
 /// The fixed point of the amplitude and tau_HWA from `start` and `tau_start`, whichever models
 /// give the responses: `round(a, tau, points)` writes the linearised terms of Eq. 4.4 at `a`
 /// into `points` ([`linearised_terms`]); their weighted median is the next amplitude, until
@@ -144,6 +154,7 @@ enum Round {
 fn amplitude_fixed_point(
     start: f64,
     tau_start: f64,
+    breakaway: f64,
     mut round: impl FnMut(f64, f64, &mut [(f64, f64); NODES]) -> Result<Round, PredictionError>,
 ) -> Result<(f64, f64), PredictionError> {
     let (mut a, mut tau) = (start, tau_start);
@@ -157,15 +168,14 @@ fn amplitude_fixed_point(
                 continue;
             }
         };
-        let next =
-            continuous_weighted_median(&mut points[..count]).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        let next = continuous_weighted_median(&mut points[..count]).ok_or(held_hwa(a, breakaway))?;
         if let Some(done) = settled(previous, (a, current), (next, next_tau)) {
             return Ok(done);
         }
         previous = (a, current);
         (a, tau) = (next, next_tau);
     }
-    Err(PredictionError::NotConverged)
+    Err(PredictionError::NotConverged { rounds: MAX_ITERATIONS })
 }
 
 /// The HWA amplitude minimising Eq. 4.4 between the rigid HWA (`hwa_at`) and the rigid EPS
@@ -175,10 +185,11 @@ pub(crate) fn rigid_minimiser(
     hwa_at: &impl Fn(f64) -> PulseResponse,
     start: f64,
     tau_start: f64,
+    breakaway: f64,
 ) -> Result<(f64, f64), PredictionError> {
-    amplitude_fixed_point(start, tau_start, |a, tau_guess, points| {
+    amplitude_fixed_point(start, tau_start, breakaway, |a, tau_guess, points| {
         let h = hwa_at(a);
-        let tau = rigid_time_constant(&h, tau_guess).ok_or(PredictionError::NoMotion { system: "HWA" })?;
+        let tau = rigid_time_constant(&h, tau_guess).ok_or(held_hwa(a, breakaway))?;
         let delta = 1e-6 * a.abs().max(1e-9);
         let (hi, lo) = (hwa_at(a + delta), hwa_at(a - delta));
         let samples = (1..=NODES).map(|k| {
@@ -345,21 +356,122 @@ fn sampled_time_constant(angle: &[f64], spacing: f64, start: f64) -> Result<Opti
 /// The HWA amplitude minimising Eq. 4.4 between the reduced HWA and the reduced EPS over
 /// [0, 5 tau_HWA] (tau_HWA that of the minimiser: one fixed point), from `start` and
 /// `tau_start` (the rigid bodies' answer), and that tau_HWA.
+///
+/// Where that fixed point has no answer (it leaves the amplitudes at which the reduced HWA moves,
+/// or does not settle: a set damped far from the default, e.g. a rack damping 200 times the
+/// paper's), the minimum of Eq. 4.4 by a golden-section search over the amplitude, each with its
+/// own tau_HWA, as the experiment's search on the full models defines it ([`searched_minimum`]).
 pub(crate) fn reduced_minimiser(
     models: &(ReducedModel, ReducedModel),
     t_max: f64,
     duration: f64,
     start: f64,
     tau_start: f64,
+    breakaway: f64,
 ) -> Result<(f64, f64), PredictionError> {
-    amplitude_fixed_point(start, tau_start, |a, tau, points| {
+    match reduced_fixed_point(models, t_max, duration, start, tau_start, breakaway) {
+        Err(PredictionError::NoMotion { .. } | PredictionError::NotConverged { .. }) => {
+            searched_minimum(models, t_max, duration, start, tau_start, breakaway)
+        }
+        answer => answer,
+    }
+}
+
+/// Golden-section steps of [`searched_minimum`]: the bracket of a factor 64 shrinks to 1e-9 of
+/// itself (the fixed point's own tolerance) in about 45.
+const GOLDEN_STEPS: usize = 48;
+
+/// Eq. 4.4 between the reduced runs at the amplitude `a` over [0, 5 tau_HWA(a)] (the mean
+/// relative error of the nodes there, the reference's zeros left out) and that tau_HWA, from the
+/// guess `tau`; `None` where the reduced HWA does not move at `a`.
+fn reduced_error(
+    models: &(ReducedModel, ReducedModel),
+    t_max: f64,
+    duration: f64,
+    a: f64,
+    mut tau: f64,
+) -> Option<(f64, f64)> {
+    for _ in 0..MAX_ITERATIONS {
+        let window = 5.0 * tau * WINDOW_MARGIN;
+        let spacing = window / NODES as f64;
+        let p = pass(models, t_max, duration, a, 0.0, window);
+        match sampled_time_constant(&p.hwa, spacing, tau) {
+            Ok(Some(t)) => {
+                let used = (math::floor(5.0 * t / spacing * (1.0 + 1e-12)) as usize).min(NODES);
+                let (sum, count) = (0..used).filter(|&k| p.eps[k] != 0.0).fold((0.0, 0usize), |(s, n), k| {
+                    (s + ((p.hwa[k] - p.eps[k]) / p.eps[k]).abs(), n + 1)
+                });
+                return (count > 0).then(|| (sum / count as f64, t));
+            }
+            Ok(None) => return None,
+            Err(needed) => tau = needed / 5.0,
+        }
+    }
+    None
+}
+
+/// The amplitude minimising Eq. 4.4 ([`reduced_error`]) by a golden-section search in ln a over
+/// [start / 8, 8 start] (an amplitude at which the reduced HWA does not move counts as the
+/// worst), and its tau_HWA. `NoMotion` where it moves nowhere in the bracket; `NotConverged` where
+/// the minimum lies on the bracket's edge (no interior minimum to answer with).
+fn searched_minimum(
+    models: &(ReducedModel, ReducedModel),
+    t_max: f64,
+    duration: f64,
+    start: f64,
+    tau_start: f64,
+    breakaway: f64,
+) -> Result<(f64, f64), PredictionError> {
+    let error = |ln_a: f64| {
+        reduced_error(models, t_max, duration, math::exp(ln_a), tau_start).map_or(f64::INFINITY, |(e, _)| e)
+    };
+    let ratio = 0.5 * (math::sqrt(5.0) - 1.0);
+    let (lo, hi) = (math::ln(start.abs() / 8.0), math::ln(start.abs() * 8.0));
+    let (mut a, mut b) = (lo, hi);
+    let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
+    let (mut fc, mut fd) = (error(c), error(d));
+    for _ in 0..GOLDEN_STEPS {
+        if fc <= fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - ratio * (b - a);
+            fc = error(c);
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + ratio * (b - a);
+            fd = error(d);
+        }
+    }
+    let best = 0.5 * (a + b);
+    if !fc.min(fd).is_finite() {
+        return Err(held_hwa(start, breakaway));
+    }
+    let edge = 1e-6 * (hi - lo);
+    if best - lo < edge || hi - best < edge {
+        return Err(PredictionError::NotConverged { rounds: GOLDEN_STEPS });
+    }
+    let amplitude = math::exp(best);
+    let (_, tau) =
+        reduced_error(models, t_max, duration, amplitude, tau_start).ok_or(held_hwa(amplitude, breakaway))?;
+    Ok((amplitude, tau))
+}
+
+/// The fixed point of [`reduced_minimiser`].
+fn reduced_fixed_point(
+    models: &(ReducedModel, ReducedModel),
+    t_max: f64,
+    duration: f64,
+    start: f64,
+    tau_start: f64,
+    breakaway: f64,
+) -> Result<(f64, f64), PredictionError> {
+    amplitude_fixed_point(start, tau_start, breakaway, |a, tau, points| {
         let window = 5.0 * tau * WINDOW_MARGIN;
         let spacing = window / NODES as f64;
         let delta = 1e-4 * a.abs().max(1e-9);
         let p = pass(models, t_max, duration, a, delta, window);
         let next_tau = match sampled_time_constant(&p.hwa, spacing, tau) {
             Ok(Some(t)) => t,
-            Ok(None) => return Err(PredictionError::NoMotion { system: "HWA" }),
+            Ok(None) => return Err(held_hwa(a, breakaway)),
             Err(needed) => return Ok(Round::Retry { tau: needed / 5.0 }),
         };
         let used = (math::floor(5.0 * next_tau / spacing * (1.0 + 1e-12)) as usize).min(NODES);

@@ -18,6 +18,7 @@ mod rigid;
 #[path = "../../data/scaling_correction.rs"]
 mod correction_data;
 
+use crate::error::Num;
 use crate::math;
 use crate::params::{EpsParams, Excitation, HwaParams};
 use minimise::{reduced_minimiser, rigid_minimiser, settled_match};
@@ -195,7 +196,7 @@ pub const SCALING_CORRECTION: ScalingCorrection = correction_data::CORRECTION;
 pub const PREDICTION_TAU_FRACTION: f64 = 0.632_120_558_828_557_7;
 
 /// Why the prediction has no answer.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum PredictionError {
     /// The system does not settle after the pulse (no damping).
     #[error("the {system} does not settle after the pulse (no damping): no scaling coefficient")]
@@ -203,11 +204,26 @@ pub enum PredictionError {
         /// `EPS` or `HWA`.
         system: &'static str,
     },
-    /// The system does not move under the pulse (friction holds it).
-    #[error("the {system} does not move under the pulse (friction holds it): no scaling coefficient")]
+    /// The reduced model of the system does not move under the pulse: its friction, taken as
+    /// Coulomb's above breakaway, holds it. The full models' tanh friction (Eq. 3.26) is 0 at
+    /// rest and lets them creep below breakaway, so the search on them may still find s*.
+    #[error(
+        "the {system} does not move under a pulse of {} N m in the prediction's reduced model, which takes \
+         the friction of Eq. 3.26 as Coulomb's above a breakaway of {} N m at the motor; the full models' tanh \
+         friction lets it creep below breakaway, so the search on them may still find s*, but the prediction \
+         has no answer",
+        Num(*amplitude),
+        Num(*breakaway)
+    )]
     NoMotion {
         /// `EPS` or `HWA`.
         system: &'static str,
+        /// The pulse amplitude at the motor [N m] (the EPS's T_max, or the HWA's amplitude the
+        /// prediction had reached).
+        amplitude: f64,
+        /// The reduced model's breakaway torque at the motor, `mu_kmax F_N0 r_ww / (N sin gamma)`
+        /// [N m].
+        breakaway: f64,
     },
     /// The system's pulse response leaves floating-point range (a damping or inertia of many
     /// orders of magnitude, `1e300`): it is damped, but its numbers cannot be formed.
@@ -220,8 +236,14 @@ pub enum PredictionError {
         system: &'static str,
     },
     /// An amplitude iteration did not settle in its rounds.
-    #[error("the predicted amplitude did not settle (Eq. 4.4's minimum and tau_HWA)")]
-    NotConverged,
+    #[error(
+        "the predicted amplitude did not settle in {rounds} rounds (Eq. 4.4's minimum and tau_HWA): the \
+         prediction has no answer (the search on the full models may still find s*)"
+    )]
+    NotConverged {
+        /// The rounds taken.
+        rounds: usize,
+    },
 }
 
 /// Why the rigid `drive`'s pulse response does not settle: no damping (a total damping of 0), or
@@ -238,14 +260,18 @@ fn unsettled(drive: &RigidDrive, system: &'static str) -> PredictionError {
 /// floating-point range for the amplitude search (a damping of 1e300).
 const RESOLVED_ANGLE: f64 = 1e-200;
 
-/// Why the rigid `drive` does not move under a pulse of `impulse` [N m s]: friction holds it,
-/// or its damping is so large that even without friction its angle, `impulse / c`, is below
-/// [`RESOLVED_ANGLE`].
-fn unmoved(drive: &RigidDrive, impulse: f64, system: &'static str) -> PredictionError {
-    if impulse.abs() / drive.damping() < RESOLVED_ANGLE {
+/// Why the rigid `drive` does not move under a pulse of `amplitude` [N m] for `duration` [s]:
+/// friction holds it, or its damping is so large that even without friction its angle,
+/// `amplitude duration / c`, is below [`RESOLVED_ANGLE`].
+fn unmoved(drive: &RigidDrive, amplitude: f64, duration: f64, system: &'static str) -> PredictionError {
+    if (amplitude * duration).abs() / drive.damping() < RESOLVED_ANGLE {
         PredictionError::OutOfRange { system }
     } else {
-        PredictionError::NoMotion { system }
+        PredictionError::NoMotion {
+            system,
+            amplitude,
+            breakaway: drive.breakaway(),
+        }
     }
 }
 
@@ -337,7 +363,7 @@ pub fn predict_scaling(
         return Err(unsettled(&eps_rigid, "EPS"));
     }
     if settled == 0.0 {
-        return Err(unmoved(&eps_rigid, t_max * duration, "EPS"));
+        return Err(unmoved(&eps_rigid, t_max, duration, "EPS"));
     }
     let hwa_at = |a: f64| PulseResponse::new(&hwa_rigid, a, duration);
     if !hwa_at(t_max).settled_angle().is_finite() {
@@ -346,13 +372,26 @@ pub fn predict_scaling(
     let settled_amplitude = settled_match(&hwa_at, settled, t_max).ok_or(if settled.abs() < RESOLVED_ANGLE {
         PredictionError::OutOfRange { system: "EPS" } // the angle the HWA is to reach
     } else {
-        unmoved(&hwa_rigid, t_max * duration, "HWA")
+        unmoved(&hwa_rigid, t_max, duration, "HWA")
     })?;
     let hwa_time_constant = hwa_rigid.inertia() / hwa_rigid.damping();
-    let (rigid_amplitude, rigid_tau) = rigid_minimiser(&reference, &hwa_at, settled_amplitude, hwa_time_constant)?;
+    let (rigid_amplitude, rigid_tau) = rigid_minimiser(
+        &reference,
+        &hwa_at,
+        settled_amplitude,
+        hwa_time_constant,
+        hwa_rigid.breakaway(),
+    )?;
     // Section 4: the reduced models.
     let models = (ReducedModel::eps(eps), ReducedModel::hwa(hwa));
-    let (amplitude, tau_hwa) = reduced_minimiser(&models, t_max, duration, rigid_amplitude, rigid_tau)?;
+    let (amplitude, tau_hwa) = reduced_minimiser(
+        &models,
+        t_max,
+        duration,
+        rigid_amplitude,
+        rigid_tau,
+        hwa_rigid.breakaway(),
+    )?;
     // Section 5: the correction.
     let uncorrected = amplitude / t_max;
     let ratios = scaling_ratios(eps, hwa);

@@ -102,6 +102,11 @@ impl RigidDrive {
         self.j_wheel + self.n * self.n * self.j_motor
     }
 
+    /// The motor torque at which the preload's Coulomb friction lets go, `coulomb / N` [N m].
+    pub fn breakaway(&self) -> f64 {
+        self.coulomb / self.n
+    }
+
     /// Total viscous damping at the steering wheel, `c_w + N^2 c_m` [N m s/rad].
     pub fn damping(&self) -> f64 {
         self.c_wheel + self.n * self.n * self.c_motor

@@ -98,7 +98,7 @@ fn identical_rigid_systems_give_a_scaling_coefficient_of_one() {
     let reference = PulseResponse::new(&d, 4.5, 0.125);
     let hwa_at = |a: f64| PulseResponse::new(&d, a, 0.125);
     let tau0 = d.inertia() / d.damping();
-    let (a, _) = minimise::rigid_minimiser(&reference, &hwa_at, 4.0, tau0).unwrap();
+    let (a, _) = minimise::rigid_minimiser(&reference, &hwa_at, 4.0, tau0, 1.0).unwrap();
     assert!((a / 4.5 - 1.0).abs() < 1e-9, "{a}");
 }
 
@@ -146,7 +146,10 @@ fn predictions_that_cannot_exist_are_errors() {
         ..Excitation::default()
     };
     let e = predict_scaling(&EpsParams::default(), &HwaParams::default(), &weak);
-    assert_eq!(e, Err(PredictionError::NoMotion { system: "EPS" }));
+    assert!(
+        matches!(e, Err(PredictionError::NoMotion { system: "EPS", amplitude, breakaway }) if amplitude == 1e-4 && breakaway > amplitude),
+        "{e:?}"
+    );
 }
 
 /// A damping of 1e300 is damping: the response leaves floating-point range, and the error says
