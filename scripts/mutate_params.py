@@ -118,7 +118,15 @@ def run(cmd: list[str], timeout: float) -> dict:
 
 
 def non_finite_in(text: str) -> str | None:
-    """The first NaN/inf token in `text`, if any."""
+    """The first non-finite number in `text`, if any: in a JSON document its NaN/Infinity values
+    (not the words inside its strings: a reason may say a state "became NaN"), elsewhere (CSV,
+    text) any NaN/inf token."""
+    found: list[str] = []
+    try:
+        json.loads(text, parse_constant=lambda c: found.append(c) or 0.0)
+        return found[0] if found else None
+    except ValueError:
+        pass
     m = NON_FINITE.search(text)
     return m.group(0) if m else None
 

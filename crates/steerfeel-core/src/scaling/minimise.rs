@@ -358,23 +358,35 @@ fn sampled_time_constant(angle: &[f64], spacing: f64, start: f64) -> Result<Opti
 /// `tau_start` (the rigid bodies' answer), and that tau_HWA.
 ///
 /// Where that fixed point has no answer (it leaves the amplitudes at which the reduced HWA moves,
-/// or does not settle: a set damped far from the default, e.g. a rack damping 200 times the
-/// paper's), the minimum of Eq. 4.4 by a golden-section search over the amplitude, each with its
-/// own tau_HWA, as the experiment's search on the full models defines it ([`searched_minimum`]).
+/// or does not settle: a set damped far from the default, e.g. an EPS rack damping 75 to 150
+/// times the paper's), the minimum of Eq. 4.4 by a golden-section search over the amplitude, each
+/// with its own tau_HWA, as the experiment's search on the full models defines it
+/// ([`searched_minimum`]).
 pub(crate) fn reduced_minimiser(
-    models: &(ReducedModel, ReducedModel),
-    t_max: f64,
-    duration: f64,
+    problem: &ReducedProblem<'_>,
     start: f64,
     tau_start: f64,
-    breakaway: f64,
 ) -> Result<(f64, f64), PredictionError> {
-    match reduced_fixed_point(models, t_max, duration, start, tau_start, breakaway) {
+    match reduced_fixed_point(problem, start, tau_start) {
         Err(PredictionError::NoMotion { .. } | PredictionError::NotConverged { .. }) => {
-            searched_minimum(models, t_max, duration, start, tau_start, breakaway)
+            searched_minimum(problem, start, tau_start)
         }
         answer => answer,
     }
+}
+
+/// What the reduced models' minimum of Eq. 4.4 is taken over: the reduced EPS and HWA, the
+/// reference pulse and the reduced HWA's breakaway (for the message where it does not move).
+#[derive(Clone, Copy)]
+pub(crate) struct ReducedProblem<'a> {
+    /// The reduced EPS and HWA.
+    pub models: &'a (ReducedModel, ReducedModel),
+    /// The reference pulse's amplitude T_max [N m].
+    pub t_max: f64,
+    /// The pulse's duration tau [s].
+    pub duration: f64,
+    /// The reduced HWA's breakaway torque at the motor [N m].
+    pub breakaway: f64,
 }
 
 /// Golden-section steps of [`searched_minimum`]: the bracket of a factor 64 shrinks to 1e-9 of
@@ -384,17 +396,11 @@ const GOLDEN_STEPS: usize = 48;
 /// Eq. 4.4 between the reduced runs at the amplitude `a` over [0, 5 tau_HWA(a)] (the mean
 /// relative error of the nodes there, the reference's zeros left out) and that tau_HWA, from the
 /// guess `tau`; `None` where the reduced HWA does not move at `a`.
-fn reduced_error(
-    models: &(ReducedModel, ReducedModel),
-    t_max: f64,
-    duration: f64,
-    a: f64,
-    mut tau: f64,
-) -> Option<(f64, f64)> {
+fn reduced_error(problem: &ReducedProblem<'_>, a: f64, mut tau: f64) -> Option<(f64, f64)> {
     for _ in 0..MAX_ITERATIONS {
         let window = 5.0 * tau * WINDOW_MARGIN;
         let spacing = window / NODES as f64;
-        let p = pass(models, t_max, duration, a, 0.0, window);
+        let p = pass(problem.models, problem.t_max, problem.duration, a, 0.0, window);
         match sampled_time_constant(&p.hwa, spacing, tau) {
             Ok(Some(t)) => {
                 let used = (math::floor(5.0 * t / spacing * (1.0 + 1e-12)) as usize).min(NODES);
@@ -414,17 +420,9 @@ fn reduced_error(
 /// [start / 8, 8 start] (an amplitude at which the reduced HWA does not move counts as the
 /// worst), and its tau_HWA. `NoMotion` where it moves nowhere in the bracket; `NotConverged` where
 /// the minimum lies on the bracket's edge (no interior minimum to answer with).
-fn searched_minimum(
-    models: &(ReducedModel, ReducedModel),
-    t_max: f64,
-    duration: f64,
-    start: f64,
-    tau_start: f64,
-    breakaway: f64,
-) -> Result<(f64, f64), PredictionError> {
-    let error = |ln_a: f64| {
-        reduced_error(models, t_max, duration, math::exp(ln_a), tau_start).map_or(f64::INFINITY, |(e, _)| e)
-    };
+fn searched_minimum(problem: &ReducedProblem<'_>, start: f64, tau_start: f64) -> Result<(f64, f64), PredictionError> {
+    let breakaway = problem.breakaway;
+    let error = |ln_a: f64| reduced_error(problem, math::exp(ln_a), tau_start).map_or(f64::INFINITY, |(e, _)| e);
     let ratio = 0.5 * (math::sqrt(5.0) - 1.0);
     let (lo, hi) = (math::ln(start.abs() / 8.0), math::ln(start.abs() * 8.0));
     let (mut a, mut b) = (lo, hi);
@@ -450,20 +448,22 @@ fn searched_minimum(
         return Err(PredictionError::NotConverged { rounds: GOLDEN_STEPS });
     }
     let amplitude = math::exp(best);
-    let (_, tau) =
-        reduced_error(models, t_max, duration, amplitude, tau_start).ok_or(held_hwa(amplitude, breakaway))?;
+    let (_, tau) = reduced_error(problem, amplitude, tau_start).ok_or(held_hwa(amplitude, breakaway))?;
     Ok((amplitude, tau))
 }
 
 /// The fixed point of [`reduced_minimiser`].
 fn reduced_fixed_point(
-    models: &(ReducedModel, ReducedModel),
-    t_max: f64,
-    duration: f64,
+    problem: &ReducedProblem<'_>,
     start: f64,
     tau_start: f64,
-    breakaway: f64,
 ) -> Result<(f64, f64), PredictionError> {
+    let ReducedProblem {
+        models,
+        t_max,
+        duration,
+        breakaway,
+    } = *problem;
     amplitude_fixed_point(start, tau_start, breakaway, |a, tau, points| {
         let window = 5.0 * tau * WINDOW_MARGIN;
         let spacing = window / NODES as f64;

@@ -21,7 +21,7 @@ mod correction_data;
 use crate::error::Num;
 use crate::math;
 use crate::params::{EpsParams, Excitation, HwaParams};
-use minimise::{reduced_minimiser, rigid_minimiser, settled_match};
+use minimise::{reduced_minimiser, rigid_minimiser, settled_match, ReducedProblem};
 use reduced::ReducedModel;
 use rigid::{PulseResponse, RigidDrive};
 
@@ -384,14 +384,13 @@ pub fn predict_scaling(
     )?;
     // Section 4: the reduced models.
     let models = (ReducedModel::eps(eps), ReducedModel::hwa(hwa));
-    let (amplitude, tau_hwa) = reduced_minimiser(
-        &models,
+    let problem = ReducedProblem {
+        models: &models,
         t_max,
         duration,
-        rigid_amplitude,
-        rigid_tau,
-        hwa_rigid.breakaway(),
-    )?;
+        breakaway: hwa_rigid.breakaway(),
+    };
+    let (amplitude, tau_hwa) = reduced_minimiser(&problem, rigid_amplitude, rigid_tau)?;
     // Section 5: the correction.
     let uncorrected = amplitude / t_max;
     let ratios = scaling_ratios(eps, hwa);
