@@ -161,13 +161,8 @@ impl<F: FrictionModel> EpsCar<F> {
     }
 }
 
-evaluated_system!(EpsCar, 14, [10], CarPorts, CarOutputs, "EPS car", <EpsCar>::STATE_NAMES);
-evaluated_system!(
-    EpsCar<crate::LuGreFriction>,
-    15,
-    [11],
-    CarPorts,
-    CarOutputs,
-    "EPS car (LuGre)",
-    crate::car::appended(<EpsCar>::STATE_NAMES, ["z_worm"])
-);
+/// The LuGre car's state names: the tanh car's, then the contact's bristle deflection.
+const LUGRE_NAMES: [&str; 15] = crate::car::appended(<EpsCar>::STATE_NAMES, ["z_worm"]);
+
+evaluated_system! { EpsCar, 14, [10], CarPorts, CarOutputs, "EPS car", <EpsCar>::STATE_NAMES }
+evaluated_system! { EpsCar<crate::LuGreFriction>, 15, [11], CarPorts, CarOutputs, "EPS car (LuGre)", LUGRE_NAMES }

@@ -168,17 +168,27 @@ impl LinearPoint<'_> {
             d: [[0.0; LINEAR_PORTS]; LINEAR_PORTS],
         };
         let step = |v: f64| 1e-6 * v.abs().max(1e-3);
+        // The map's central difference between two points `2 h` apart: of the state and of the
+        // values sent.
+        let difference = |up: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
+                          down: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
+                          h: f64| {
+            let ((zu, yu), (zd, yd)) = (self.map(up.0, up.1), self.map(down.0, down.1));
+            let dz: [f64; LINEAR_STATES] = core::array::from_fn(|k| (zu[k] - zd[k]) / (2.0 * h));
+            let dy: [f64; LINEAR_PORTS] = core::array::from_fn(|k| (yu[k] - yd[k]) / (2.0 * h));
+            (dz, dy)
+        };
         for i in 0..states {
             let h = step(z0[i]);
             let (mut up, mut down) = (z0, z0);
             up[i] += h;
             down[i] -= h;
-            let ((zu, yu), (zd, yd)) = (self.map(&up, &u0), self.map(&down, &u0));
-            for k in 0..states {
-                j.a[k][i] = (zu[k] - zd[k]) / (2.0 * h);
+            let (dz, dy) = difference((&up, &u0), (&down, &u0), h);
+            for (row, d) in j.a.iter_mut().zip(&dz).take(states) {
+                row[i] = *d;
             }
-            for k in 0..LINEAR_PORTS {
-                j.c[k][i] = (yu[k] - yd[k]) / (2.0 * h);
+            for (row, d) in j.c.iter_mut().zip(dy) {
+                row[i] = d;
             }
         }
         for i in 0..LINEAR_PORTS {
@@ -186,12 +196,12 @@ impl LinearPoint<'_> {
             let (mut up, mut down) = (u0, u0);
             up[i] += h;
             down[i] -= h;
-            let ((zu, yu), (zd, yd)) = (self.map(&z0, &up), self.map(&z0, &down));
-            for k in 0..states {
-                j.b[k][i] = (zu[k] - zd[k]) / (2.0 * h);
+            let (dz, dy) = difference((&z0, &up), (&z0, &down), h);
+            for (row, d) in j.b.iter_mut().zip(&dz).take(states) {
+                row[i] = *d;
             }
-            for k in 0..LINEAR_PORTS {
-                j.d[k][i] = (yu[k] - yd[k]) / (2.0 * h);
+            for (row, d) in j.d.iter_mut().zip(dy) {
+                row[i] = d;
             }
         }
         j

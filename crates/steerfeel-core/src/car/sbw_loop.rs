@@ -210,6 +210,15 @@ struct Stepped<P, const N: usize> {
     stepper: AnyStepper<N>,
 }
 
+impl<P, const N: usize> Stepped<P, N> {
+    fn new(plant: P, solver: SolverConfig) -> Self {
+        Self {
+            plant,
+            stepper: solver.stepper(),
+        }
+    }
+}
+
 /// The plant being integrated, for each pair of friction laws ([`AnySbwPlant`]).
 // The variants differ by their steppers' one or two extra states (a few hundred bytes of
 // 5 kB); boxing would need an allocator, which the no_std loop does not have.
@@ -225,22 +234,10 @@ enum Mechanics {
 impl Mechanics {
     fn new(plant: AnySbwPlant, solver: SolverConfig) -> Self {
         match plant {
-            AnySbwPlant::Tanh(plant) => Self::Tanh(Stepped {
-                plant,
-                stepper: solver.stepper(),
-            }),
-            AnySbwPlant::LuGreHwa(plant) => Self::LuGreHwa(Stepped {
-                plant,
-                stepper: solver.stepper(),
-            }),
-            AnySbwPlant::LuGreRwa(plant) => Self::LuGreRwa(Stepped {
-                plant,
-                stepper: solver.stepper(),
-            }),
-            AnySbwPlant::LuGre(plant) => Self::LuGre(Stepped {
-                plant,
-                stepper: solver.stepper(),
-            }),
+            AnySbwPlant::Tanh(p) => Self::Tanh(Stepped::new(p, solver)),
+            AnySbwPlant::LuGreHwa(p) => Self::LuGreHwa(Stepped::new(p, solver)),
+            AnySbwPlant::LuGreRwa(p) => Self::LuGreRwa(Stepped::new(p, solver)),
+            AnySbwPlant::LuGre(p) => Self::LuGre(Stepped::new(p, solver)),
         }
     }
 

@@ -182,39 +182,17 @@ impl<FH: FrictionModel, FR: FrictionModel> SbwPlant<FH, FR> {
     }
 }
 
-evaluated_system!(
-    SbwPlant,
-    19,
-    [8, 8],
-    SbwPorts,
-    SbwOutputs,
-    "SBW car",
-    <SbwPlant>::STATE_NAMES
-);
-evaluated_system!(
-    SbwPlant<crate::LuGreFriction, crate::TanhFriction>,
-    20,
-    [9, 8],
-    SbwPorts,
-    SbwOutputs,
-    "SBW car (LuGre HWA)",
-    crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm"])
-);
-evaluated_system!(
-    SbwPlant<crate::TanhFriction, crate::LuGreFriction>,
-    20,
-    [8, 9],
-    SbwPorts,
-    SbwOutputs,
-    "SBW car (LuGre RWA)",
-    crate::car::appended(<SbwPlant>::STATE_NAMES, ["rwa_z_worm"])
-);
-evaluated_system!(
-    SbwPlant<crate::LuGreFriction, crate::LuGreFriction>,
-    21,
-    [9, 9],
-    SbwPorts,
-    SbwOutputs,
-    "SBW car (LuGre)",
-    crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm", "rwa_z_worm"])
-);
+/// The plants with a LuGre contact, by where it is.
+type LuGreHwaPlant = SbwPlant<crate::LuGreFriction, crate::TanhFriction>;
+type LuGreRwaPlant = SbwPlant<crate::TanhFriction, crate::LuGreFriction>;
+type LuGrePlant = SbwPlant<crate::LuGreFriction, crate::LuGreFriction>;
+/// Their state names: the tanh plant's, then each LuGre contact's bristle deflection.
+const LUGRE_HWA_NAMES: [&str; 20] = crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm"]);
+const LUGRE_RWA_NAMES: [&str; 20] = crate::car::appended(<SbwPlant>::STATE_NAMES, ["rwa_z_worm"]);
+const LUGRE_NAMES: [&str; 21] = crate::car::appended(<SbwPlant>::STATE_NAMES, ["z_worm", "rwa_z_worm"]);
+const TANH_NAMES: [&str; 19] = <SbwPlant>::STATE_NAMES;
+
+evaluated_system! { SbwPlant, 19, [8, 8], SbwPorts, SbwOutputs, "SBW car", TANH_NAMES }
+evaluated_system! { LuGreHwaPlant, 20, [9, 8], SbwPorts, SbwOutputs, "SBW car (LuGre HWA)", LUGRE_HWA_NAMES }
+evaluated_system! { LuGreRwaPlant, 20, [8, 9], SbwPorts, SbwOutputs, "SBW car (LuGre RWA)", LUGRE_RWA_NAMES }
+evaluated_system! { LuGrePlant, 21, [9, 9], SbwPorts, SbwOutputs, "SBW car (LuGre)", LUGRE_NAMES }

@@ -393,13 +393,27 @@ pub(crate) struct ReducedProblem<'a> {
 /// itself (the fixed point's own tolerance) in about 45.
 const GOLDEN_STEPS: usize = 48;
 
+/// The most reduced-model steps [`searched_minimum`] takes over all its passes: a hundred passes
+/// over a 40 s window at 1 ms (an ordinary set's window is a few seconds), or ten of the longest
+/// ([`MAX_PASS_STEPS`] each way), about 3 s on a host; beyond it the search gives up
+/// (`NotConverged`) rather than make the 5 ms prediction a minute's work (a set whose HWA settles
+/// over minutes).
+const SEARCH_STEP_BUDGET: f64 = 4.0e6;
+
+/// The reduced-model steps of one [`pass`] over `[0, window]` (an upper bound).
+fn pass_steps(duration: f64, window: f64) -> f64 {
+    let h = step_of(duration);
+    math::ceil(duration / h) + math::ceil((window - duration).max(0.0) / step_after(h, duration, window))
+}
+
 /// Eq. 4.4 between the reduced runs at the amplitude `a` over [0, 5 tau_HWA(a)] (the mean
 /// relative error of the nodes there, the reference's zeros left out) and that tau_HWA, from the
 /// guess `tau`; `None` where the reduced HWA does not move at `a`.
-fn reduced_error(problem: &ReducedProblem<'_>, a: f64, mut tau: f64) -> Option<(f64, f64)> {
+fn reduced_error(problem: &ReducedProblem<'_>, a: f64, mut tau: f64, steps: &mut f64) -> Option<(f64, f64)> {
     for _ in 0..MAX_ITERATIONS {
         let window = 5.0 * tau * WINDOW_MARGIN;
         let spacing = window / NODES as f64;
+        *steps += pass_steps(problem.duration, window);
         let p = pass(problem.models, problem.t_max, problem.duration, a, 0.0, window);
         match sampled_time_constant(&p.hwa, spacing, tau) {
             Ok(Some(t)) => {
@@ -422,21 +436,29 @@ fn reduced_error(problem: &ReducedProblem<'_>, a: f64, mut tau: f64) -> Option<(
 /// the minimum lies on the bracket's edge (no interior minimum to answer with).
 fn searched_minimum(problem: &ReducedProblem<'_>, start: f64, tau_start: f64) -> Result<(f64, f64), PredictionError> {
     let breakaway = problem.breakaway;
-    let error = |ln_a: f64| reduced_error(problem, math::exp(ln_a), tau_start).map_or(f64::INFINITY, |(e, _)| e);
+    let mut steps = 0.0;
+    let mut evaluations = 0;
+    let mut error = |ln_a: f64| {
+        evaluations += 1;
+        if steps > SEARCH_STEP_BUDGET {
+            return Err(PredictionError::NotConverged { rounds: evaluations });
+        }
+        Ok(reduced_error(problem, math::exp(ln_a), tau_start, &mut steps).map_or(f64::INFINITY, |(e, _)| e))
+    };
     let ratio = 0.5 * (math::sqrt(5.0) - 1.0);
     let (lo, hi) = (math::ln(start.abs() / 8.0), math::ln(start.abs() * 8.0));
     let (mut a, mut b) = (lo, hi);
     let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
-    let (mut fc, mut fd) = (error(c), error(d));
+    let (mut fc, mut fd) = (error(c)?, error(d)?);
     for _ in 0..GOLDEN_STEPS {
         if fc <= fd {
             (b, d, fd) = (d, c, fc);
             c = b - ratio * (b - a);
-            fc = error(c);
+            fc = error(c)?;
         } else {
             (a, c, fc) = (c, d, fd);
             d = a + ratio * (b - a);
-            fd = error(d);
+            fd = error(d)?;
         }
     }
     let best = 0.5 * (a + b);
@@ -448,7 +470,7 @@ fn searched_minimum(problem: &ReducedProblem<'_>, start: f64, tau_start: f64) ->
         return Err(PredictionError::NotConverged { rounds: GOLDEN_STEPS });
     }
     let amplitude = math::exp(best);
-    let (_, tau) = reduced_error(problem, amplitude, tau_start).ok_or(held_hwa(amplitude, breakaway))?;
+    let (_, tau) = reduced_error(problem, amplitude, tau_start, &mut steps).ok_or(held_hwa(amplitude, breakaway))?;
     Ok((amplitude, tau))
 }
 

@@ -369,11 +369,19 @@ pub fn predict_scaling(
     if !hwa_at(t_max).settled_angle().is_finite() {
         return Err(unsettled(&hwa_rigid, "HWA"));
     }
-    let settled_amplitude = settled_match(&hwa_at, settled, t_max).ok_or(if settled.abs() < RESOLVED_ANGLE {
-        PredictionError::OutOfRange { system: "EPS" } // the angle the HWA is to reach
-    } else {
-        unmoved(&hwa_rigid, t_max, duration, "HWA")
-    })?;
+    if settled.abs() < RESOLVED_ANGLE {
+        return Err(PredictionError::OutOfRange { system: "EPS" }); // the angle the HWA is to reach
+    }
+    // The amplitude that settles the rigid HWA where the rigid EPS settles; where the secant
+    // finds none (a settled angle flat in the amplitude: a preload near 0, a rack of tonnes),
+    // the viscous estimate c' / c of section 1 starts the minimiser instead.
+    let settled_amplitude = match settled_match(&hwa_at, settled, t_max) {
+        Some(a) => a,
+        None => match unmoved(&hwa_rigid, t_max, duration, "HWA") {
+            out_of_range @ PredictionError::OutOfRange { .. } => return Err(out_of_range),
+            _ => t_max * hwa_rigid.damping() / eps_rigid.damping(),
+        },
+    };
     let hwa_time_constant = hwa_rigid.inertia() / hwa_rigid.damping();
     let (rigid_amplitude, rigid_tau) = rigid_minimiser(
         &reference,
