@@ -396,7 +396,7 @@ const GOLDEN_STEPS: usize = 48;
 /// The most reduced-model steps [`searched_minimum`] takes over all its passes: a hundred passes
 /// over a 40 s window at 1 ms (an ordinary set's window is a few seconds), or ten of the longest
 /// ([`MAX_PASS_STEPS`] each way), about 3 s on a host; beyond it the search gives up
-/// (`NotConverged`) rather than make the 5 ms prediction a minute's work (a set whose HWA settles
+/// (`WorkBound`) rather than make the 5 ms prediction a minute's work (a set whose HWA settles
 /// over minutes).
 const SEARCH_STEP_BUDGET: f64 = 4.0e6;
 
@@ -439,10 +439,10 @@ fn searched_minimum(problem: &ReducedProblem<'_>, start: f64, tau_start: f64) ->
     let mut steps = 0.0;
     let mut evaluations = 0;
     let mut error = |ln_a: f64| {
-        evaluations += 1;
         if steps > SEARCH_STEP_BUDGET {
-            return Err(PredictionError::NotConverged { rounds: evaluations });
+            return Err(PredictionError::WorkBound { evaluations, steps });
         }
+        evaluations += 1;
         Ok(reduced_error(problem, math::exp(ln_a), tau_start, &mut steps).map_or(f64::INFINITY, |(e, _)| e))
     };
     let ratio = 0.5 * (math::sqrt(5.0) - 1.0);

@@ -244,6 +244,20 @@ pub enum PredictionError {
         /// The rounds taken.
         rounds: usize,
     },
+    /// The search over the amplitude that takes over from the fixed point reached its bound of
+    /// work before a minimum (a set whose HWA settles over a long window).
+    #[error(
+        "the prediction's search over the amplitude stopped at its bound of work ({} reduced-model steps over \
+         {evaluations} amplitudes: the HWA settles over a long window here): the prediction has no answer (the \
+         search on the full models may still find s*)",
+        Num(*steps)
+    )]
+    WorkBound {
+        /// The amplitudes evaluated.
+        evaluations: usize,
+        /// The reduced-model steps taken.
+        steps: f64,
+    },
 }
 
 /// Why the rigid `drive`'s pulse response does not settle: no damping (a total damping of 0), or
