@@ -235,6 +235,20 @@ pub enum PredictionError {
         /// `EPS` or `HWA`.
         system: &'static str,
     },
+    /// The rigid response's contact switches between two regimes at one instant more often
+    /// than its closed form follows (a flank load held at its lift-off threshold).
+    #[error(
+        "the {system}'s rigid-body response under the pulse switches back and forth between two worm contact \
+         regimes at t = {} s (a flank load held at its lift-off threshold), which the prediction's closed form \
+         cannot follow: no scaling coefficient (the search on the full models may still find s*)",
+        Num(*time)
+    )]
+    RegimeSwitching {
+        /// `EPS` or `HWA`.
+        system: &'static str,
+        /// When the switching starts [s].
+        time: f64,
+    },
     /// An amplitude iteration did not settle in its rounds.
     #[error(
         "the predicted amplitude did not settle in {rounds} rounds (Eq. 4.4's minimum and tau_HWA): the \
@@ -260,10 +274,13 @@ pub enum PredictionError {
     },
 }
 
-/// Why the rigid `drive`'s pulse response does not settle: no damping (a total damping of 0), or
-/// numbers out of range (a damping or inertia so large or small that the response overflows).
-fn unsettled(drive: &RigidDrive, system: &'static str) -> PredictionError {
-    if drive.damping() == 0.0 {
+/// Why the rigid `drive`'s pulse `response` does not settle: its contact switching faster than
+/// the closed form follows, no damping (a total damping of 0), or numbers out of range (a damping
+/// or inertia so large or small that the response overflows).
+fn unsettled(drive: &RigidDrive, response: &PulseResponse, system: &'static str) -> PredictionError {
+    if let Some(time) = response.switching_stalled() {
+        PredictionError::RegimeSwitching { system, time }
+    } else if drive.damping() == 0.0 {
         PredictionError::NoSettling { system }
     } else {
         PredictionError::OutOfRange { system }
@@ -374,14 +391,15 @@ pub fn predict_scaling(
     let reference = PulseResponse::new(&eps_rigid, t_max, duration);
     let settled = reference.settled_angle();
     if !settled.is_finite() {
-        return Err(unsettled(&eps_rigid, "EPS"));
+        return Err(unsettled(&eps_rigid, &reference, "EPS"));
     }
     if settled == 0.0 {
         return Err(unmoved(&eps_rigid, t_max, duration, "EPS"));
     }
     let hwa_at = |a: f64| PulseResponse::new(&hwa_rigid, a, duration);
-    if !hwa_at(t_max).settled_angle().is_finite() {
-        return Err(unsettled(&hwa_rigid, "HWA"));
+    let hwa_at_t_max = hwa_at(t_max);
+    if !hwa_at_t_max.settled_angle().is_finite() {
+        return Err(unsettled(&hwa_rigid, &hwa_at_t_max, "HWA"));
     }
     if settled.abs() < RESOLVED_ANGLE {
         return Err(PredictionError::OutOfRange { system: "EPS" }); // the angle the HWA is to reach

@@ -333,6 +333,14 @@ impl PulseResponse {
         self.sign * self.segment(t).at(t).0
     }
 
+    /// Where the closed form stopped following the response (`Some(t)`, the start of its last
+    /// segment [s]): it used all its segments, the contact switching back and forth between two
+    /// regimes at one instant (a flank load held at its lift-off threshold, e.g. by a motor
+    /// damping 2e5 times the paper's). Its settled angle is then not known.
+    pub fn switching_stalled(&self) -> Option<f64> {
+        (self.len == MAX_SEGMENTS && self.segments[self.len - 1].accel != 0.0).then(|| self.segments[self.len - 1].t0)
+    }
+
     /// The angle it settles at (t -> inf) [rad]; infinite without damping.
     pub fn settled_angle(&self) -> f64 {
         let last = &self.segments[self.len - 1];

@@ -237,3 +237,20 @@ fn compiled_in_correction_is_well_formed() {
     assert!(c.fit_range[0] <= 1.0 && c.fit_range[1] >= 1.0);
     assert!(c.terms.iter().all(|t| t.coefficient.is_finite()));
 }
+
+/// Regression (issue 20, mutant 456 of seed 1): a motor damping 2e5 times the paper's holds the HWA's
+/// flank load at its lift-off threshold when the pulse ends, and the rigid closed form switches
+/// between the two regimes at that instant until it runs out of segments. That is said as such,
+/// not as a number out of floating-point range.
+#[test]
+fn a_contact_switching_at_one_instant_is_named() {
+    let mut eps = EpsParams::default();
+    eps.motor.damping = 46.720_400_473_014_46;
+    let mut hwa = HwaParams::default();
+    hwa.motor.damping = eps.motor.damping;
+    let e = predict_scaling(&eps, &hwa, &Excitation::default());
+    assert!(
+        matches!(e, Err(PredictionError::RegimeSwitching { system: "HWA", time }) if (time - 0.125).abs() < 1e-3),
+        "{e:?}"
+    );
+}
