@@ -198,3 +198,53 @@ fn the_coverage_of_the_intervals_on_a_small_study_is_near_nominal() {
         "{inside} of {total} true values inside their 95 % intervals"
     );
 }
+
+/// The LuGre law (issue 19: every front end runs both laws): a LuGre HWA with its motor damping
+/// and its Coulomb friction level off is recovered from noise-free logs of the protocol's first
+/// second (the bristle deflection a state from rest like the others); s* is not propagated, as
+/// the prediction is the tanh law's, and the warning says so; under the tanh law a `[*.lugre]`
+/// key does not enter the model and is refused.
+#[test]
+fn a_lugre_hwa_is_recovered_and_its_friction_keys_enter_only_under_lugre() {
+    let (times, inputs) = protocol();
+    let mut start = Parameters::embedded();
+    start.set_friction_law(SystemKind::Eps, steerfeel::FrictionLaw::LuGre);
+    let changes = [("hwa.motor.damping", 0.8), ("hwa.lugre.coulomb_friction", 1.3)];
+    let mut truth = start.clone();
+    for &(path, factor) in &changes {
+        truth.set(path, truth.get(path).unwrap() * factor).unwrap();
+    }
+    let noise = BenchNoise(vec![("theta_sw".into(), 0.0), ("theta_em".into(), 0.0)]);
+    let log = simulate_bench(SystemKind::Hwa, &truth, &inputs, &times[..1001], &noise, 0, TIGHT).unwrap();
+    let config = IdentifyConfig {
+        free: changes.iter().map(|c| c.0.to_string()).collect(),
+        tolerances: TIGHT,
+        scaling_check: None,
+        ..IdentifyConfig::default()
+    };
+    let fit = identify(SystemKind::Hwa, &start, std::slice::from_ref(&log), &config).unwrap();
+    assert!(fit.converged, "{:?}", fit.warnings);
+    for p in &fit.parameters {
+        let v = truth.get(&p.path).unwrap();
+        assert!(
+            (p.estimate / v - 1.0).abs() < 1e-5,
+            "{}: {} against {v}",
+            p.path,
+            p.estimate
+        );
+    }
+    assert!(
+        fit.scaling.is_none() && fit.warnings.iter().any(|w| w.contains("tanh law")),
+        "{:?}",
+        fit.warnings
+    );
+    let tanh = IdentifyConfig {
+        free: free(&["hwa.lugre.coulomb_friction"]),
+        ..IdentifyConfig::default()
+    };
+    let e = identify(SystemKind::Hwa, &Parameters::embedded(), &[log], &tanh).unwrap_err();
+    assert!(
+        matches!(e, Error::FreeParameter { .. }) && e.to_string().contains("hwa.lugre.coulomb_friction"),
+        "{e}"
+    );
+}

@@ -90,8 +90,8 @@ impl Parameters {
                     value: format!("\"{law}\""),
                     expected: format!(
                         "\"tanh\": {front_end} has the tanh friction law (Eq. 3.26) only \
-                         (the LuGre models run in simulate (with end stops too), paper, calibrate, feel \
-                         and Python's Simulator)"
+                         (the LuGre models run in simulate (with end stops too), paper, calibrate, feel, identify, \
+                         the scaling study and Python's Simulator)"
                     ),
                 });
             }

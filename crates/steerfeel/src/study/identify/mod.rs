@@ -30,7 +30,7 @@ pub(crate) mod sensitivity;
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
-use steerfeel_core::{predict_scaling, SystemKind, Tolerances};
+use steerfeel_core::{predict_scaling, FrictionLaw, SystemKind, Tolerances};
 
 pub use data::{BenchLog, Measured, Output, TIME_COLUMN, TORSION_BAR_TORQUE};
 pub use json::report_json;
@@ -201,7 +201,6 @@ fn check_inputs(kind: SystemKind, start: &Parameters, logs: &[BenchLog], config:
         path: path.to_string(),
         reason,
     };
-    start.require_tanh("identify", &[kind])?;
     if config.free.is_empty() {
         return Err(Error::InvalidSetting {
             name: "free".into(),
@@ -568,7 +567,14 @@ pub fn identify(
             config.step_tolerance
         ));
     }
-    let scaling = if kind == SystemKind::Hwa {
+    let scaling = if kind == SystemKind::Hwa && fitted.friction_law(SystemKind::Hwa) != FrictionLaw::Tanh {
+        warnings.push(
+            "no scaling coefficient s* for the fitted set: its propagation runs the prediction, whose reduced models \
+             are the tanh law's (`steerfeel paper --params FITTED.toml` searches s* on the LuGre models)"
+                .into(),
+        );
+        None
+    } else if kind == SystemKind::Hwa {
         match scaling_estimate(&fitted, free, &theta, &covariance, config.scaling_check) {
             Ok(s) => Some(s),
             Err(e) => {

@@ -14,7 +14,7 @@
 //! torsion bar torque `k_tb (theta_sw - theta_ww)`), so `dy/d ln p_j = C s_j + d y / d ln p_j`
 //! at fixed state, the last term again a central difference (it is `y` itself for `k_tb`).
 
-use steerfeel_core::{Dopri5, Eps, Hwa, Rwa, Stepper, System, SystemKind, Tolerances};
+use steerfeel_core::{Dopri5, Eps, FrictionLaw, Hwa, LuGreFriction, Rwa, Stepper, System, SystemKind, Tolerances};
 
 use super::data::{BenchLog, Output};
 use crate::error::{Error, Result};
@@ -29,7 +29,8 @@ pub const LOG_STEP: f64 = 1e-7;
 
 /// A model that `identify` can fit: built from a parameter set, with its outputs.
 pub(crate) trait BenchModel<const N: usize>: System<N> + Sized {
-    /// The model of `params` (the tanh friction law: `identify` refuses LuGre sets first).
+    /// The model of `params` (its friction law the type's: `evaluate` picks the type by the
+    /// set's law).
     fn build(params: &Parameters) -> Self;
     /// The torsion bar torque at `x` [N m], for a model that has a torsion bar.
     fn torsion_bar(&self, x: &[f64; N]) -> Option<f64>;
@@ -68,6 +69,38 @@ impl BenchModel<8> for Rwa {
         Rwa::new(*params.rwa())
     }
     fn torsion_bar(&self, _x: &[f64; 8]) -> Option<f64> {
+        None
+    }
+}
+
+/// The LuGre law of `kind`'s contact in `params`.
+fn lugre(params: &Parameters, kind: SystemKind) -> LuGreFriction {
+    LuGreFriction::new(&params.friction(kind).lugre)
+}
+
+impl BenchModel<11> for Eps<LuGreFriction> {
+    fn build(params: &Parameters) -> Self {
+        Eps::with_friction(*params.eps(), lugre(params, SystemKind::Eps))
+    }
+    fn torsion_bar(&self, x: &[f64; 11]) -> Option<f64> {
+        Some(self.torsion_bar_torque(x))
+    }
+}
+
+impl BenchModel<9> for Hwa<LuGreFriction> {
+    fn build(params: &Parameters) -> Self {
+        Hwa::with_friction(*params.hwa(), lugre(params, SystemKind::Hwa))
+    }
+    fn torsion_bar(&self, x: &[f64; 9]) -> Option<f64> {
+        Some(self.torsion_bar_torque(x))
+    }
+}
+
+impl BenchModel<9> for Rwa<LuGreFriction> {
+    fn build(params: &Parameters) -> Self {
+        Rwa::with_friction(*params.rwa(), lugre(params, SystemKind::Rwa))
+    }
+    fn torsion_bar(&self, _x: &[f64; 9]) -> Option<f64> {
         None
     }
 }
@@ -138,10 +171,27 @@ pub fn evaluate(
     logs: &[BenchLog],
     tol: Tolerances,
 ) -> Result<Evaluation> {
-    match kind {
-        SystemKind::Eps => sized::<Eps, 10, 50, 100, { 10 * (1 + MAX_FREE) }>(params, free, logs, tol),
-        SystemKind::Hwa => sized::<Hwa, 8, 40, 80, { 8 * (1 + MAX_FREE) }>(params, free, logs, tol),
-        SystemKind::Rwa => sized::<Rwa, 8, 40, 80, { 8 * (1 + MAX_FREE) }>(params, free, logs, tol),
+    // The model of the set's friction law at `kind`'s contact (LuGre adds the bristle deflection
+    // z, from 0 at rest like the rest of the state).
+    match (kind, params.friction_law(kind)) {
+        (SystemKind::Eps, FrictionLaw::Tanh) => {
+            sized::<Eps, 10, 50, 100, { 10 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
+        (SystemKind::Hwa, FrictionLaw::Tanh) => {
+            sized::<Hwa, 8, 40, 80, { 8 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
+        (SystemKind::Rwa, FrictionLaw::Tanh) => {
+            sized::<Rwa, 8, 40, 80, { 8 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
+        (SystemKind::Eps, FrictionLaw::LuGre) => {
+            sized::<Eps<LuGreFriction>, 11, 55, 110, { 11 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
+        (SystemKind::Hwa, FrictionLaw::LuGre) => {
+            sized::<Hwa<LuGreFriction>, 9, 45, 90, { 9 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
+        (SystemKind::Rwa, FrictionLaw::LuGre) => {
+            sized::<Rwa<LuGreFriction>, 9, 45, 90, { 9 * (1 + MAX_FREE) }>(params, free, logs, tol)
+        }
     }
 }
 
@@ -220,12 +270,15 @@ fn output_along<S: BenchModel<N>, const N: usize>(model: &S, output: Output, s: 
 }
 
 /// Whether the model of `kind` changes when the parameter `path` does: a free parameter that
-/// does not enter the model (the rack with an HWA) cannot be identified from its logs.
+/// does not enter the model (the rack with an HWA, a `[*.lugre]` key under the tanh law) cannot
+/// be identified from its logs.
 pub(crate) fn enters_model(kind: SystemKind, params: &Parameters, path: &str) -> Result<bool> {
     let moved = scaled(params, path, 1.001)?;
-    Ok(match kind {
+    let mechanics = match kind {
         SystemKind::Eps => moved.eps() != params.eps(),
         SystemKind::Hwa => moved.hwa() != params.hwa(),
         SystemKind::Rwa => moved.rwa() != params.rwa(),
-    })
+    };
+    let lugre = params.friction_law(kind) == FrictionLaw::LuGre && moved.friction(kind) != params.friction(kind);
+    Ok(mechanics || lugre)
 }
