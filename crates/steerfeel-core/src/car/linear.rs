@@ -24,10 +24,13 @@ use crate::ports::SbwPorts;
 /// predictor's model road and correction), the RWA controller's 4 (velocity integral, rack
 /// force estimate, last target, last angle). A map of fewer ([`LinearPoint::states`]) uses the
 /// first entries of its arrays.
-pub const LINEAR_STATES: usize = 21 + HWA_STATES + 4;
+pub const LINEAR_STATES: usize = MAX_PLANT_STATES + HWA_STATES + RWA_STATES;
 
 /// The HWA controller's states in the period map.
 const HWA_STATES: usize = 13;
+
+/// The RWA controller's states in the period map.
+const RWA_STATES: usize = 4;
 
 /// The most plant states.
 const MAX_PLANT_STATES: usize = 21;
@@ -80,9 +83,9 @@ pub struct PeriodJacobian {
 }
 
 impl LinearPoint<'_> {
-    /// States of the period map: the plant's, the HWA controller's 13 and the RWA's 4.
+    /// States of the period map: the plant's, the HWA controller's and the RWA controller's.
     pub fn states(&self) -> usize {
-        self.state.len() + HWA_STATES + 4
+        self.state.len() + HWA_STATES + RWA_STATES
     }
 
     /// The operating point as the map's state and inputs: what the controllers hold, and the

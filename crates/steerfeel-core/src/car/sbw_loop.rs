@@ -142,6 +142,11 @@ fn rk4_steps_of<P: System<N, Input = SbwPorts>, const N: usize>(
     x.copy_from_slice(&a);
 }
 
+/// The number of states of `plant`, its `System`'s `N`.
+fn states_of<P: System<N>, const N: usize>(_plant: &P) -> usize {
+    N
+}
+
 /// The state `x` (a slice) as an array of `N` entries.
 fn as_array<const N: usize>(x: &[f64]) -> [f64; N] {
     let mut a = [0.0; N];
@@ -184,11 +189,7 @@ impl AnySbwPlant {
 
     /// Number of state variables (19, and one for each LuGre contact).
     pub fn state_count(&self) -> usize {
-        match self {
-            Self::Tanh(_) => 19,
-            Self::LuGreHwa(_) | Self::LuGreRwa(_) => 20,
-            Self::LuGre(_) => 21,
-        }
+        each_variant!(self, AnySbwPlant [Tanh, LuGreHwa, LuGreRwa, LuGre], p => states_of(p))
     }
 
     /// What the plant shows at the state `x` (of [`Self::state_count`] entries) under `u`.

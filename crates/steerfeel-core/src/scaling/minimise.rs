@@ -312,6 +312,11 @@ fn pass(models: &(ReducedModel, ReducedModel), t_max: f64, duration: f64, a: f64
     out
 }
 
+/// The nodes `k spacing` (k = 1, 2, ...) within [0, 5 tau], Eq. 4.4's window, at most [`NODES`].
+fn nodes_within(tau: f64, spacing: f64) -> usize {
+    (math::floor(5.0 * tau / spacing * (1.0 + 1e-12)) as usize).min(NODES)
+}
+
 /// tau_HWA of angles sampled at `t_k = k spacing` (k = 1, 2, ...; 0 at t = 0), as the
 /// experiment defines it (the fixed point of "the first time the angle reaches
 /// [`PREDICTION_TAU_FRACTION`] of its value at 5 tau", linear between samples), from `start`;
@@ -417,7 +422,7 @@ fn reduced_error(problem: &ReducedProblem<'_>, a: f64, mut tau: f64, steps: &mut
         let p = pass(problem.models, problem.t_max, problem.duration, a, 0.0, window);
         match sampled_time_constant(&p.hwa, spacing, tau) {
             Ok(Some(t)) => {
-                let used = (math::floor(5.0 * t / spacing * (1.0 + 1e-12)) as usize).min(NODES);
+                let used = nodes_within(t, spacing);
                 let (sum, count) = (0..used).filter(|&k| p.eps[k] != 0.0).fold((0.0, 0usize), |(s, n), k| {
                     (s + ((p.hwa[k] - p.eps[k]) / p.eps[k]).abs(), n + 1)
                 });
@@ -496,7 +501,7 @@ fn reduced_fixed_point(
             Ok(None) => return Err(held_hwa(a, breakaway)),
             Err(needed) => return Ok(Round::Retry { tau: needed / 5.0 }),
         };
-        let used = (math::floor(5.0 * next_tau / spacing * (1.0 + 1e-12)) as usize).min(NODES);
+        let used = nodes_within(next_tau, spacing);
         let samples = (0..used).map(|k| (p.eps[k], p.hwa[k], (p.up[k] - p.hwa[k]) / delta));
         let count = linearised_terms(a, samples, points);
         Ok(Round::Terms { count, tau, next_tau })
