@@ -24,6 +24,19 @@
 //!   the default set, damping ratio 0.007) made the loop unstable (torques above 1 000 N m on the
 //!   default set); a gain low enough to stay stable (below 0.06 Hz) is too slow to matter within
 //!   5 tau_HWA;
+//! - a PD of the steering wheel angle error into the column target (`K_w (y - theta_sw') +
+//!   D_w (y' - theta_sw'')` on the angle sensor, D_w for a damping ratio zeta_w of the wheel on
+//!   its torsion bar), the loop that would correct the wheel's own transient: over the 256-point
+//!   design with the model 10 % off it meets the targets on 71.5 % at K_w = 0, zeta_w = 0.3
+//!   (61.7 % without it), 67.6 % at K_w = 1, zeta_w = 0.1 and 44.9 % at K_w = 2 (window median
+//!   4.31 % -> 3.12 %), and on every setting some HWAs go unstable over 5 tau_HWA. The wheel
+//!   error grows in the first tens of milliseconds, and a loop on a sensor above the torsion bar
+//!   reaches the wheel through the column loop (25 Hz) and a sample of delay: its bandwidth stays
+//!   near the wheel's own mode (about 9 Hz), too slow to cut that error and too close to the mode
+//!   to stay stable on every HWA. Using the encoder and the torsion bar torque for the wheel's
+//!   rate (a finer rate than the quantised angle's) was unstable at once: its derivative carries
+//!   the drive's shaft and mesh deflections (modes near 1 kHz). What cuts this error is a better
+//!   model of the wheel (J_sw', c_sw', k_tb' identified on a bench: `steerfeel identify`);
 //! - a higher bandwidth (40 Hz): no smaller window error (that error is the wheel's), a larger
 //!   whole-window error on some sets (less phase margin against the delay);
 //! - a disturbance observer on the drive does what the PD does at the cost of the drive's
