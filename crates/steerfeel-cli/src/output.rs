@@ -103,3 +103,27 @@ impl Csv {
         self.writer.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))
     }
 }
+
+/// `value` with `decimals` decimals where that stays short (below 1e6 in magnitude), else in
+/// scientific notation with four significant digits: a table column of errors in per cent keeps
+/// its width when one entry is a diverged run's 1e30 %.
+pub fn fixed_or_scientific(value: f64, decimals: usize) -> String {
+    if value.abs() < 1e6 {
+        format!("{value:.decimals$}")
+    } else {
+        format!("{value:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fixed_or_scientific;
+
+    #[test]
+    fn a_diverged_runs_error_keeps_the_columns_width() {
+        // A replayed torque that diverged gives an error of 1e33 %: 34 digits in fixed notation.
+        assert_eq!(fixed_or_scientific(0.1544, 3), "0.154");
+        assert_eq!(fixed_or_scientific(942923287460361711726132172161024.0, 3), "9.429e32");
+        assert_eq!(fixed_or_scientific(-2.5e7, 1), "-2.500e7");
+    }
+}

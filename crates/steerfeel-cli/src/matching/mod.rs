@@ -20,7 +20,7 @@ use steerfeel::matching::closed_loop::Sensors;
 use steerfeel::matching::{self, ecu_files, Hold, MatchConfig, Matching, Strategy};
 use steerfeel::Signal;
 
-use crate::output::{Csv, OutputPlan, OwnFiles};
+use crate::output::{fixed_or_scientific, Csv, OutputPlan, OwnFiles};
 use crate::params::ParamsArg;
 use crate::progress::GlobalOptions;
 use crate::simulate::{signal_from, InputKind, SignalOptions};
@@ -380,13 +380,13 @@ fn comparison_text(m: &Matching, strategy: Strategy, source: &str) -> String {
     );
     for r in &m.results {
         out += &format!(
-            "{:<10} {:>10.3} {:>10.3} {:>12.3} {:>9.3} {:>12.1} {:>8}  {}{}\n",
+            "{:<10} {:>10} {:>10} {:>12} {:>9} {:>12} {:>8}  {}{}\n",
             r.strategy.name(),
-            r.errors.window_pct,
-            r.errors.whole_window_pct,
-            r.errors.max_after_10ms_pct,
-            r.peak_torque,
-            r.peak_torque_rate,
+            fixed_or_scientific(r.errors.window_pct, 3),
+            fixed_or_scientific(r.errors.whole_window_pct, 3),
+            fixed_or_scientific(r.errors.max_after_10ms_pct, 3),
+            fixed_or_scientific(r.peak_torque, 3),
+            fixed_or_scientific(r.peak_torque_rate, 1),
             r.cost.multiply_adds,
             r.status.text(),
             if r.strategy == strategy { "  (written)" } else { "" }

@@ -11,7 +11,7 @@ use steerfeel::scaling::{Range, Ratio};
 use steerfeel::Signal;
 
 use super::SensorArgs;
-use crate::output::{Csv, OutputPlan, OwnFiles};
+use crate::output::{fixed_or_scientific, Csv, OutputPlan, OwnFiles};
 use crate::params::ParamsArg;
 use crate::progress::{GlobalOptions, StudyBar};
 use crate::solver::SolverArgs;
@@ -226,15 +226,15 @@ fn summary_text(study: &MatchStudy) -> String {
     );
     for s in &study.summaries {
         out += &format!(
-            "{:<10} {:>7} {:>8.1} {:>7} {:>12.3} {:>12.3} {:>12.3} {:>12.3}{}\n",
+            "{:<10} {:>7} {:>8.1} {:>7} {:>12} {:>12} {:>12} {:>12}{}\n",
             s.strategy.name(),
             format!("{}/{}", s.meets, s.points),
             s.share_pct(),
             s.failed,
-            s.window_pct.0,
-            s.window_pct.1,
-            s.whole_window_pct.0,
-            s.whole_window_pct.1,
+            fixed_or_scientific(s.window_pct.0, 3),
+            fixed_or_scientific(s.window_pct.1, 3),
+            fixed_or_scientific(s.whole_window_pct.0, 3),
+            fixed_or_scientific(s.whole_window_pct.1, 3),
             if s.strategy == Strategy::DEFAULT {
                 "  (default)"
             } else {
