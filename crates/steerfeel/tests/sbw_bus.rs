@@ -2,11 +2,13 @@
 //! latencies and frame losses in every manoeuvre, keeps the weave's figures within the
 //! transparency bounds, and answers a mirror-image input with the mirror image under loss; the
 //! emulation strategy, which closes its loop through the bus, loses stability on the same grid,
-//! where its computed delay margin (the loop linearised about the weave's centre) says.
+//! where its computed delay margin (the loop linearised about the weave's centre) says. The
+//! loop's speed can change during a run (the SBW car's FMU takes it as an input): switched at the
+//! start it is the loop made at that speed, bit for bit; a driving loop refuses to stop.
 
 use steerfeel::feel::{
-    delay_margin, latency_sweep, run_feel, run_sbw_car, stability_map, Differences, FeelConfig, LoopOutcome, Manoeuvre,
-    ManoeuvrePlan, MapGrid, SbwOptions,
+    delay_margin, latency_sweep, run_feel, run_sbw_car, sbw_loop, stability_map, Differences, FeelConfig, LoopOutcome,
+    Manoeuvre, ManoeuvrePlan, MapGrid, SbwOptions,
 };
 use steerfeel::{embedded_car_params, CarParams, HwaStrategy, Parameters, SolverConfig};
 
@@ -231,4 +233,63 @@ fn the_predictors_stability_map_is_stable_in_every_cell() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("map frame loss"), "{e}");
+}
+
+/// The loop of `plan` advanced to `t_end` in 1 ms pieces, with `speed` set at `switch_time` (if
+/// any), and its state and both controllers' ticks at the end.
+fn loop_state_at(plan: &ManoeuvrePlan, built_at: f64, switch: Option<(f64, f64)>, t_end: f64) -> (Vec<f64>, u64, u64) {
+    let p = Parameters::embedded();
+    let car = embedded_car_params();
+    let mut built = plan.clone();
+    built.speed = built_at;
+    let mut sbw = sbw_loop(&p, &car, &built, &SbwOptions::default()).unwrap();
+    let steps = (t_end / 1e-3).round() as u64;
+    for k in 1..=steps {
+        let t = k as f64 * 1e-3;
+        if let Some((at, speed)) = switch {
+            if (t - 1e-3 - at).abs() < 1e-12 {
+                sbw.set_speed(speed).unwrap();
+            }
+        }
+        sbw.advance_to(&plan.target, t).unwrap();
+    }
+    (sbw.state().to_vec(), sbw.hwa().ticks(), sbw.rwa().ticks())
+}
+
+#[test]
+fn a_loop_switched_to_a_speed_at_the_start_is_the_loop_made_at_it_bit_for_bit() {
+    // The single-track model holds the speed U as a parameter, the HWA's controller its assist
+    // law's speed and local road, the RWA's the ratio i(v): switching all of them at t = 0 is
+    // building the loop at that speed, and setting the speed it has already changes nothing.
+    let p = Parameters::embedded();
+    let car = embedded_car_params();
+    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
+    let fast = plan.speed;
+    let made_fast = loop_state_at(&plan, fast, None, 0.5);
+    assert_eq!(loop_state_at(&plan, 60.0 / 3.6, Some((0.0, fast)), 0.5), made_fast);
+    assert_eq!(loop_state_at(&plan, fast, Some((0.2, fast)), 0.5), made_fast);
+    // A change mid-run changes the motion after it (the yaw rate gain U / (L + K_us U^2)).
+    let slowed = loop_state_at(&plan, fast, Some((0.2, 30.0 / 3.6)), 0.5);
+    assert_ne!(slowed.0, made_fast.0);
+    assert!(slowed.0.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_driving_loop_refuses_to_stop_and_keeps_its_speed() {
+    // Standstill is another road model (the tyres' scrub, with other states): the road's mode is
+    // the one it was made with; the refusal changes nothing.
+    let p = Parameters::embedded();
+    let car = embedded_car_params();
+    let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
+    let mut sbw = sbw_loop(&p, &car, &plan, &SbwOptions::default()).unwrap();
+    let before = sbw.clone();
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = sbw.set_speed(bad).unwrap_err().to_string();
+        assert!(e.contains("speed"), "{e}");
+    }
+    assert_eq!(format!("{:?}", sbw), format!("{before:?}"));
+    let parking = ManoeuvrePlan::new(Manoeuvre::Parking, p.eps(), &car).unwrap();
+    let mut standing = sbw_loop(&p, &car, &parking, &SbwOptions::default()).unwrap();
+    assert!(standing.set_speed(0.0).is_ok());
+    assert!(standing.set_speed(10.0).unwrap_err().to_string().contains("standstill"));
 }

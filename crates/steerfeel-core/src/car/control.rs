@@ -8,6 +8,7 @@ use crate::car::bus::Received;
 use crate::car::params::{CarParams, HwaController, RackForceFeedback, Ratio, RwaController};
 use crate::car::predictor::RackForcePredictor;
 use crate::car::road::Road;
+use crate::error::CoreError;
 use crate::math;
 use crate::model::worm::WormContact;
 use crate::model::HandWheelRows;
@@ -59,6 +60,11 @@ impl EmulatedEps {
             ecu,
             speed,
         }
+    }
+
+    /// Changes the speed its ECU's law is evaluated at [m/s].
+    pub fn set_speed(&mut self, speed: f64) {
+        self.speed = speed;
     }
 
     /// Writes the derivatives at `x` under the inputs; returns the motor torque the ECU's law
@@ -219,6 +225,14 @@ impl HwaControl {
         }
     }
 
+    /// Changes the vehicle speed the controller works at [m/s]: the emulated EPS's assist law
+    /// and the predictor's local road ([`Road::set_speed`]: a driving road stays driving).
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), CoreError> {
+        self.predictor.set_speed(speed)?;
+        self.emulated.set_speed(speed);
+        Ok(())
+    }
+
     /// The strategy.
     pub fn strategy(&self) -> HwaStrategy {
         self.strategy
@@ -375,6 +389,9 @@ pub struct RwaCommand {
 #[derive(Debug, Clone, PartialEq)]
 pub struct RwaControl {
     settings: RwaController,
+    /// The steering ratio's law i(v).
+    steering_ratio: Ratio,
+    /// The steering ratio at the speed now, i(v) [-].
     ratio: f64,
     steering_arm: f64,
     rack: Rack,
@@ -416,6 +433,7 @@ impl RwaControl {
     ) -> Self {
         Self {
             settings,
+            steering_ratio: *ratio,
             ratio: ratio.at(speed),
             steering_arm,
             rack: rwa.rack,
@@ -433,6 +451,11 @@ impl RwaControl {
     /// Ticks run so far.
     pub fn ticks(&self) -> u64 {
         self.ticks
+    }
+
+    /// Changes the vehicle speed [m/s]: the steering ratio becomes i(v) at it.
+    pub fn set_speed(&mut self, speed: f64) {
+        self.ratio = self.steering_ratio.at(speed);
     }
 
     /// The states a linearisation perturbs: the velocity integral, the rack force estimate, the

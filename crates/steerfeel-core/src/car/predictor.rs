@@ -46,6 +46,11 @@ pub struct RackForcePredictor {
 }
 
 impl RackForcePredictor {
+    /// Changes the model road's forward speed ([`Road::set_speed`]), its state kept.
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), crate::CoreError> {
+        self.road.set_speed(speed)
+    }
+
     /// The predictor on `road` (the controller's model of the car's road at its speed), for a
     /// controller of period `period` [s] and a correction time constant `correction_time` [s].
     pub fn new(road: Road, period: f64, correction_time: f64) -> Self {

@@ -346,6 +346,27 @@ impl Road {
         }
     }
 
+    /// Changes the forward speed U of a driving road to `speed` [m/s] > 0, its state kept: the
+    /// single-track model's equations hold U as a parameter, so a U that varies slowly against
+    /// the lateral and yaw modes (no longitudinal dynamics) is the same model at each instant.
+    /// The mode stays the one the road was made with: a standstill road or a test rig refuses
+    /// any other speed than 0, and a driving road a speed of 0 (its tyres' model is the
+    /// single-track one; standstill's scrub is another model, with other states).
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), CoreError> {
+        match &mut self.mode {
+            RoadMode::Driving(car) => {
+                *car = SingleTrack::new(&car.vehicle, speed)
+                    .map_err(|_| bad_speed(speed, "a finite forward speed > 0 m/s: a driving road stays driving"))?;
+                Ok(())
+            }
+            RoadMode::Standstill(_) | RoadMode::Unloaded if speed == 0.0 => Ok(()),
+            RoadMode::Standstill(_) | RoadMode::Unloaded => Err(bad_speed(
+                speed,
+                "0 m/s: a road made at standstill (or a test rig) stays at standstill",
+            )),
+        }
+    }
+
     /// The forward speed [m/s] (0 at standstill and on a test rig).
     pub fn speed(&self) -> f64 {
         match &self.mode {

@@ -304,6 +304,20 @@ impl SbwLoop {
         })
     }
 
+    /// Changes the vehicle speed to `speed` [m/s] from now on, every state kept: the plant's
+    /// road ([`Road::set_speed`]: the single-track model at the new forward speed, a driving
+    /// road staying driving), the HWA's controller (its assist law, its local road) and the
+    /// RWA's (the steering ratio i(v)). Refused, with nothing changed, where the road's mode
+    /// would change.
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), CoreError> {
+        // The plant first: it is the one that can refuse (the controllers' roads are copies of
+        // it and accept what it accepts).
+        each_variant!(&mut self.mechanics, Mechanics [Tanh, LuGreHwa, LuGreRwa, LuGre], m => m.plant.set_speed(speed))?;
+        self.hwa.set_speed(speed)?;
+        self.rwa.set_speed(speed);
+        Ok(())
+    }
+
     /// The plant (a copy: the loop keeps its own beside its stepper).
     pub fn plant(&self) -> AnySbwPlant {
         self.mechanics.plant()

@@ -6,6 +6,7 @@ use crate::car::assist::driver_torque;
 use crate::car::eps_car::CarOutputs;
 use crate::car::params::Driver;
 use crate::car::road::Road;
+use crate::error::CoreError;
 use crate::model::{FrictionModel, Hwa, Rwa};
 use crate::params::{HwaParams, RwaParams};
 use crate::ports::{HwaPorts, RwaPorts, SbwPorts};
@@ -98,6 +99,11 @@ impl<FH: FrictionModel, FR: FrictionModel> SbwPlant<FH, FR> {
     /// The RWA model inside.
     pub fn rwa(&self) -> &Rwa<FR> {
         &self.rwa
+    }
+
+    /// Changes the road's forward speed ([`Road::set_speed`]).
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), CoreError> {
+        self.road.set_speed(speed)
     }
 
     /// The road inside.
