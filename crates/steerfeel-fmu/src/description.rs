@@ -19,12 +19,14 @@ use crate::variables::{Layout, Role, Variable, VariableType};
 /// The causality, variability and initial of a variable.
 fn kind_of(v: &Variable) -> (Causality, Variability, Option<Initial>) {
     match v.role {
-        Role::Parameter { .. } | Role::Solver(_) => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
+        Role::Parameter { .. } | Role::CarParameter { .. } | Role::Solver(_) => {
+            (Causality::Parameter, Variability::Fixed, Some(Initial::Exact))
+        }
         // FMI 3.0: inputs have no `initial` attribute (it is `exact` by definition).
-        Role::Input(_) => (Causality::Input, Variability::Continuous, None),
+        Role::Input(_) | Role::CarInput(_) => (Causality::Input, Variability::Continuous, None),
         Role::State(_) => (Causality::Output, Variability::Continuous, Some(Initial::Exact)),
         Role::Derivative(_) => (Causality::Local, Variability::Continuous, Some(Initial::Calculated)),
-        Role::Output(_) => (Causality::Output, Variability::Continuous, Some(Initial::Calculated)),
+        Role::Output(_) | Role::CarOutput(_) => (Causality::Output, Variability::Continuous, Some(Initial::Calculated)),
     }
 }
 
@@ -152,7 +154,7 @@ pub fn complete(description: &mut Fmi3ModelDescription, layout: &Layout) -> Resu
         }
         let index = layout
             .index_of(&name)
-            .ok_or_else(|| CompletionError(format!("variable `{name}` is not one of the {} FMU's", layout.kind)))?;
+            .ok_or_else(|| CompletionError(format!("variable `{name}` is not one of the {} FMU's", layout.subject)))?;
         if vr != index + 1 {
             return Err(CompletionError(format!(
                 "variable `{name}` has value reference {vr}, the layout {}: the FMU was built from other sources",
@@ -176,7 +178,7 @@ pub fn complete(description: &mut Fmi3ModelDescription, layout: &Layout) -> Resu
     if seen != layout.variables.len() {
         return Err(CompletionError(format!(
             "the description has {seen} of the {} FMU's {} variables",
-            layout.kind,
+            layout.subject,
             layout.variables.len()
         )));
     }
@@ -233,11 +235,13 @@ pub fn complete(description: &mut Fmi3ModelDescription, layout: &Layout) -> Resu
         me.provides_evaluate_discrete_states = Some(false);
         me.needs_completed_integrator_step = Some(false);
     }
+    // The SBW car's state is got and set only, and its sampled controllers have no derivatives.
+    let model = layout.subject.model_exchange();
     if let Some(cs) = &mut description.co_simulation {
         cs.can_get_and_set_fmu_state = Some(true);
-        cs.can_serialize_fmu_state = Some(true);
-        cs.provides_directional_derivatives = Some(true);
-        cs.provides_adjoint_derivatives = Some(true);
+        cs.can_serialize_fmu_state = Some(model);
+        cs.provides_directional_derivatives = Some(model);
+        cs.provides_adjoint_derivatives = Some(model);
         cs.provides_per_element_dependencies = Some(false);
         cs.max_output_derivative_order = Some(0);
         cs.can_handle_variable_communication_step_size = Some(true);
@@ -276,7 +280,7 @@ mod tests {
             SystemKind::Hwa => cargo_fmi_like::<HwaFmu>(),
             SystemKind::Rwa => cargo_fmi_like::<RwaFmu>(),
         };
-        complete(&mut description, Layout::of(kind)).unwrap();
+        complete(&mut description, Layout::of(crate::Subject::Model(kind))).unwrap();
         description
     }
 
@@ -338,10 +342,10 @@ mod tests {
         if let SchemaVariable::Float64(f) = &mut stale.model_variables.variables[1] {
             f.name = "steering_wheel.mass".into();
         }
-        let e = complete(&mut stale, Layout::of(SystemKind::Eps)).unwrap_err();
+        let e = complete(&mut stale, Layout::of(crate::Subject::Model(SystemKind::Eps))).unwrap_err();
         assert!(e.0.contains("steering_wheel.mass"), "{e}");
         // The HWA's layout is not the EPS's description.
         let mut eps = cargo_fmi_like::<EpsFmu>();
-        assert!(complete(&mut eps, Layout::of(SystemKind::Hwa)).is_err());
+        assert!(complete(&mut eps, Layout::of(crate::Subject::Model(SystemKind::Hwa))).is_err());
     }
 }

@@ -29,11 +29,11 @@ use fmi_export::fmi3::{
     ModelState,
 };
 
-use crate::model::{FmuKind, LogCategory, SteeringFmu};
+use crate::model::{FmuModel, LogCategory};
 use crate::snapshot::{c_api, FmiVersion, Registry, SavedState};
 
 /// The instance behind an `fmi3Instance` of this crate's FMUs.
-pub type Instance<K> = ModelInstance<SteeringFmu<K>, BasicContext<SteeringFmu<K>>>;
+pub type Instance<K> = ModelInstance<K, BasicContext<K>>;
 
 const OK: b::fmi3Status = b::fmi3Status_fmi3OK;
 const ERROR: b::fmi3Status = b::fmi3Status_fmi3Error;
@@ -89,13 +89,13 @@ unsafe fn string_or(p: b::fmi3String, default: &str) -> String {
 ///
 /// # Safety
 /// `instance` is NULL or an instance this crate's instantiation made for `K` and not yet freed.
-unsafe fn instance_mut<'a, K: FmuKind>(instance: b::fmi3Instance) -> Option<&'a mut Instance<K>> {
+unsafe fn instance_mut<'a, K: FmuModel>(instance: b::fmi3Instance) -> Option<&'a mut Instance<K>> {
     // SAFETY: by the caller's contract the pointer came from `Box::into_raw` in `instantiate`.
     NonNull::new(instance.cast::<Instance<K>>()).map(|mut p| unsafe { p.as_mut() })
 }
 
 /// Logs `message` with status Error in `logStatusError` on the instance, if there is one.
-fn log_error<K: FmuKind>(instance: Option<&Instance<K>>, message: std::fmt::Arguments<'_>) {
+fn log_error<K: FmuModel>(instance: Option<&Instance<K>>, message: std::fmt::Arguments<'_>) {
     match instance {
         Some(i) => i
             .context()
@@ -109,7 +109,7 @@ fn log_error<K: FmuKind>(instance: Option<&Instance<K>>, message: std::fmt::Argu
 ///
 /// # Safety
 /// As for [`instance_mut`].
-unsafe fn guarded<K: FmuKind>(
+unsafe fn guarded<K: FmuModel>(
     function: &str,
     instance: b::fmi3Instance,
     f: impl FnOnce(&mut Instance<K>) -> b::fmi3Status,
@@ -170,7 +170,7 @@ pub fn get_version() -> *const c_char {
 /// # Safety
 /// The string arguments are NULL or NUL-terminated; `log_message` is NULL or a valid callback.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn instantiate<K: FmuKind>(
+pub unsafe fn instantiate<K: FmuModel>(
     interface: InterfaceType,
     instance_name: b::fmi3String,
     instantiation_token: b::fmi3String,
@@ -201,6 +201,12 @@ pub unsafe fn instantiate<K: FmuKind>(
             return error(format!(
                 "instantiation token `{token}` is not this FMU's `{}`: the modelDescription.xml belongs to another build",
                 K::TOKEN
+            ));
+        }
+        if interface == InterfaceType::ModelExchange && !K::SUPPORTS_MODEL_EXCHANGE {
+            return error(format!(
+                "the {} FMU is co-simulation only (its controllers are sampled): fmi3InstantiateCoSimulation",
+                K::SUBJECT
             ));
         }
         let log = move |status: Fmi3Status, category: &str, args: std::fmt::Arguments<'_>| {
@@ -257,7 +263,7 @@ pub fn instantiate_scheduled_execution(
 ///
 /// # Safety
 /// As for [`instance_mut`]; the instance is not used afterwards.
-pub unsafe fn free_instance<K: FmuKind>(instance: b::fmi3Instance) {
+pub unsafe fn free_instance<K: FmuModel>(instance: b::fmi3Instance) {
     if instance.is_null() {
         return;
     }
@@ -272,7 +278,7 @@ pub unsafe fn free_instance<K: FmuKind>(instance: b::fmi3Instance) {
 ///
 /// # Safety
 /// As for [`instance_mut`]; `categories` holds `n_categories` strings.
-pub unsafe fn set_debug_logging<K: FmuKind>(
+pub unsafe fn set_debug_logging<K: FmuModel>(
     instance: b::fmi3Instance,
     logging_on: bool,
     n_categories: usize,
@@ -303,7 +309,7 @@ pub unsafe fn set_debug_logging<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn unsupported<K: FmuKind>(instance: b::fmi3Instance, function: &str, reason: &str) -> b::fmi3Status {
+pub unsafe fn unsupported<K: FmuModel>(instance: b::fmi3Instance, function: &str, reason: &str) -> b::fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>(function, instance, |inst| {
@@ -320,17 +326,17 @@ pub unsafe fn unsupported<K: FmuKind>(instance: b::fmi3Instance, function: &str,
 /// dependency is pinned to `=0.3.0` in Cargo.toml and the sizes and alignments are asserted at
 /// compile time); it is the only place that reaches inside fmi-export's instance.
 #[repr(C)]
-struct InstanceFields<K: FmuKind> {
+struct InstanceFields<K: FmuModel> {
     _instance_type: InterfaceType,
     _instance_name: String,
-    context: BasicContext<SteeringFmu<K>>,
+    context: BasicContext<K>,
     mode: ModelState,
     is_dirty_values: bool,
-    model: SteeringFmu<K>,
+    model: K,
 }
 
 /// The instance's mode and model, mutably (see [`InstanceFields`]).
-fn fields<K: FmuKind>(inst: &mut Instance<K>) -> &mut InstanceFields<K> {
+fn fields<K: FmuModel>(inst: &mut Instance<K>) -> &mut InstanceFields<K> {
     const {
         assert!(std::mem::size_of::<InstanceFields<K>>() == std::mem::size_of::<Instance<K>>());
         assert!(std::mem::align_of::<InstanceFields<K>>() == std::mem::align_of::<Instance<K>>());
@@ -395,7 +401,7 @@ fn interface_name(code: u32) -> &'static str {
 }
 
 /// A copy of the instance's state (model, mode, interface, time).
-fn save<K: FmuKind>(inst: &mut Instance<K>) -> SavedState<K> {
+fn save<K: FmuModel>(inst: &mut Instance<K>) -> SavedState<K> {
     let interface = interface_code(inst.instance_type());
     let time = inst.context().time();
     let f = fields(inst);
@@ -409,7 +415,7 @@ fn save<K: FmuKind>(inst: &mut Instance<K>) -> SavedState<K> {
 }
 
 /// Checks that `saved` can be this instance's state: its interface, a mode of FMI 3.0.
-fn check_restorable<K: FmuKind>(inst: &Instance<K>, saved: &SavedState<K>) -> Result<ModelState, String> {
+fn check_restorable<K: FmuModel>(inst: &Instance<K>, saved: &SavedState<K>) -> Result<ModelState, String> {
     let own = interface_code(inst.instance_type());
     if saved.interface != own {
         return Err(format!(
@@ -425,7 +431,7 @@ fn check_restorable<K: FmuKind>(inst: &Instance<K>, saved: &SavedState<K>) -> Re
 ///
 /// # Safety
 /// As for [`instance_mut`].
-unsafe fn checked<K: FmuKind>(
+unsafe fn checked<K: FmuModel>(
     function: &'static str,
     instance: b::fmi3Instance,
     f: impl FnOnce(&mut Instance<K>) -> Result<(), String>,
@@ -447,7 +453,7 @@ unsafe fn checked<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
-pub unsafe fn get_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
+pub unsafe fn get_fmu_state<K: FmuModel>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
     // SAFETY: forwarded contract; `state` checked for NULL before it is read.
     unsafe { checked::<K>("fmi3GetFMUState", instance, |inst| c_api::store(state, save(inst))) }
 }
@@ -456,7 +462,7 @@ pub unsafe fn get_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn set_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: b::fmi3FMUState) -> b::fmi3Status {
+pub unsafe fn set_fmu_state<K: FmuModel>(instance: b::fmi3Instance, state: b::fmi3FMUState) -> b::fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi3SetFMUState", instance, |inst| {
@@ -476,7 +482,7 @@ pub unsafe fn set_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: b::fmi
 ///
 /// # Safety
 /// As for [`instance_mut`]; `state` is NULL or points to a state pointer.
-pub unsafe fn free_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
+pub unsafe fn free_fmu_state<K: FmuModel>(instance: b::fmi3Instance, state: *mut b::fmi3FMUState) -> b::fmi3Status {
     // FMI: freeing NULL is nothing to do, with or without an instance.
     // SAFETY: checked for NULL before it is read.
     if state.is_null() || unsafe { (*state).is_null() } {
@@ -490,7 +496,7 @@ pub unsafe fn free_fmu_state<K: FmuKind>(instance: b::fmi3Instance, state: *mut 
 ///
 /// # Safety
 /// As for [`instance_mut`]; `size` is NULL or valid.
-pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
+pub unsafe fn serialized_fmu_state_size<K: FmuModel>(
     instance: b::fmi3Instance,
     state: b::fmi3FMUState,
     size: *mut usize,
@@ -507,7 +513,7 @@ pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes.
-pub unsafe fn serialize_fmu_state<K: FmuKind>(
+pub unsafe fn serialize_fmu_state<K: FmuModel>(
     instance: b::fmi3Instance,
     state: b::fmi3FMUState,
     bytes: *mut b::fmi3Byte,
@@ -526,7 +532,7 @@ pub unsafe fn serialize_fmu_state<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
-pub unsafe fn deserialize_fmu_state<K: FmuKind>(
+pub unsafe fn deserialize_fmu_state<K: FmuModel>(
     instance: b::fmi3Instance,
     bytes: *const b::fmi3Byte,
     size: usize,
@@ -557,7 +563,7 @@ pub enum Derivative {
 /// # Safety
 /// As for [`instance_mut`]; each array is NULL or holds its count of elements.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn derivative<K: FmuKind>(
+pub unsafe fn derivative<K: FmuModel>(
     which: Derivative,
     instance: b::fmi3Instance,
     unknowns: *const b::fmi3ValueReference,
@@ -622,7 +628,7 @@ macro_rules! delegate {
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn enter_initialization_mode<K: FmuKind>(
+pub unsafe fn enter_initialization_mode<K: FmuModel>(
     instance: b::fmi3Instance,
     tolerance_defined: bool,
     tolerance: f64,
@@ -633,7 +639,7 @@ pub unsafe fn enter_initialization_mode<K: FmuKind>(
     delegate!(
         "fmi3EnterInitializationMode",
         instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_enter_initialization_mode(
+        <K as Fmi3Common>::fmi3_enter_initialization_mode(
             instance,
             tolerance_defined,
             tolerance,
@@ -648,11 +654,11 @@ pub unsafe fn enter_initialization_mode<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn exit_initialization_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
+pub unsafe fn exit_initialization_mode<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
     delegate!(
         "fmi3ExitInitializationMode",
         instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_exit_initialization_mode(instance)
+        <K as Fmi3Common>::fmi3_exit_initialization_mode(instance)
     )
 }
 
@@ -660,11 +666,11 @@ pub unsafe fn exit_initialization_mode<K: FmuKind>(instance: b::fmi3Instance) ->
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn enter_event_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
+pub unsafe fn enter_event_mode<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
     delegate!(
         "fmi3EnterEventMode",
         instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_enter_event_mode(instance)
+        <K as Fmi3Common>::fmi3_enter_event_mode(instance)
     )
 }
 
@@ -672,31 +678,23 @@ pub unsafe fn enter_event_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn terminate<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
-    delegate!(
-        "fmi3Terminate",
-        instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_terminate(instance)
-    )
+pub unsafe fn terminate<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
+    delegate!("fmi3Terminate", instance, <K as Fmi3Common>::fmi3_terminate(instance))
 }
 
 /// `fmi3Reset`: back to the start values (the model at rest, the schema's parameters).
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn reset<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
-    delegate!(
-        "fmi3Reset",
-        instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_reset(instance)
-    )
+pub unsafe fn reset<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
+    delegate!("fmi3Reset", instance, <K as Fmi3Common>::fmi3_reset(instance))
 }
 
 /// Defines the get and set functions of one FMI type on fmi-export's `GetSet` of the instance.
 macro_rules! get_set {
     ($get:ident, $set:ident, $ty:ty, $fname_get:literal, $fname_set:literal) => {
         #[doc = concat!("`", $fname_get, "`.\n\n# Safety\nAs for `instance_mut`; the arrays hold their lengths.")]
-        pub unsafe fn $get<K: FmuKind>(
+        pub unsafe fn $get<K: FmuModel>(
             instance: b::fmi3Instance,
             vrs: *const b::fmi3ValueReference,
             n_vrs: usize,
@@ -727,7 +725,7 @@ macro_rules! get_set {
         }
 
         #[doc = concat!("`", $fname_set, "`.\n\n# Safety\nAs for `instance_mut`; the arrays hold their lengths.")]
-        pub unsafe fn $set<K: FmuKind>(
+        pub unsafe fn $set<K: FmuModel>(
             instance: b::fmi3Instance,
             vrs: *const b::fmi3ValueReference,
             n_vrs: usize,
@@ -776,7 +774,7 @@ get_set!(get_boolean, set_boolean, bool, "fmi3GetBoolean", "fmi3SetBoolean");
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn no_variables_of_type<K: FmuKind>(
+pub unsafe fn no_variables_of_type<K: FmuModel>(
     instance: b::fmi3Instance,
     function: &str,
     n_vrs: usize,
@@ -799,7 +797,7 @@ pub unsafe fn no_variables_of_type<K: FmuKind>(
 /// # Safety
 /// As for [`instance_mut`]; every output pointer is valid.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn update_discrete_states<K: FmuKind>(
+pub unsafe fn update_discrete_states<K: FmuModel>(
     instance: b::fmi3Instance,
     discrete_states_need_update: *mut bool,
     terminate_simulation: *mut bool,
@@ -822,7 +820,7 @@ pub unsafe fn update_discrete_states<K: FmuKind>(
     delegate!(
         "fmi3UpdateDiscreteStates",
         instance,
-        <SteeringFmu<K> as Fmi3Common>::fmi3_update_discrete_states(
+        <K as Fmi3Common>::fmi3_update_discrete_states(
             instance,
             discrete_states_need_update,
             terminate_simulation,
@@ -838,7 +836,7 @@ pub unsafe fn update_discrete_states<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn enter_continuous_time_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
+pub unsafe fn enter_continuous_time_mode<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>("fmi3EnterContinuousTimeMode", instance, |inst| {
@@ -851,7 +849,7 @@ pub unsafe fn enter_continuous_time_mode<K: FmuKind>(instance: b::fmi3Instance) 
 ///
 /// # Safety
 /// As for [`instance_mut`]; the output pointers are valid.
-pub unsafe fn completed_integrator_step<K: FmuKind>(
+pub unsafe fn completed_integrator_step<K: FmuModel>(
     instance: b::fmi3Instance,
     no_set_fmu_state_prior: bool,
     enter_event_mode: *mut bool,
@@ -876,7 +874,7 @@ pub unsafe fn completed_integrator_step<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn set_time<K: FmuKind>(instance: b::fmi3Instance, time: f64) -> b::fmi3Status {
+pub unsafe fn set_time<K: FmuModel>(instance: b::fmi3Instance, time: f64) -> b::fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>("fmi3SetTime", instance, |inst| {
@@ -896,7 +894,7 @@ macro_rules! state_array {
         ///
         /// # Safety
         /// As for [`instance_mut`]; the array holds its length.
-        pub unsafe fn $name<K: FmuKind>(instance: b::fmi3Instance, values: $ptr, n: usize) -> b::fmi3Status {
+        pub unsafe fn $name<K: FmuModel>(instance: b::fmi3Instance, values: $ptr, n: usize) -> b::fmi3Status {
             let Some(values) = array(values as *const f64, n) else {
                 return ERROR;
             };
@@ -949,7 +947,7 @@ state_array!(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn get_event_indicators<K: FmuKind>(instance: b::fmi3Instance, n: usize) -> b::fmi3Status {
+pub unsafe fn get_event_indicators<K: FmuModel>(instance: b::fmi3Instance, n: usize) -> b::fmi3Status {
     if n == 0 && !instance.is_null() {
         return OK;
     }
@@ -961,7 +959,7 @@ pub unsafe fn get_event_indicators<K: FmuKind>(instance: b::fmi3Instance, n: usi
 ///
 /// # Safety
 /// As for [`instance_mut`]; `n` is valid.
-pub unsafe fn get_number<K: FmuKind>(instance: b::fmi3Instance, n: *mut usize, value: usize) -> b::fmi3Status {
+pub unsafe fn get_number<K: FmuModel>(instance: b::fmi3Instance, n: *mut usize, value: usize) -> b::fmi3Status {
     if instance.is_null() || n.is_null() {
         return ERROR;
     }
@@ -974,11 +972,11 @@ pub unsafe fn get_number<K: FmuKind>(instance: b::fmi3Instance, n: *mut usize, v
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn enter_step_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
+pub unsafe fn enter_step_mode<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
     delegate!(
         "fmi3EnterStepMode",
         instance,
-        <SteeringFmu<K> as Fmi3CoSimulation>::fmi3_enter_step_mode(instance)
+        <K as Fmi3CoSimulation>::fmi3_enter_step_mode(instance)
     )
 }
 
@@ -988,7 +986,7 @@ pub unsafe fn enter_step_mode<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3S
 /// # Safety
 /// As for [`instance_mut`]; the output pointers are NULL or valid.
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn do_step<K: FmuKind>(
+pub unsafe fn do_step<K: FmuModel>(
     instance: b::fmi3Instance,
     current_communication_point: f64,
     communication_step_size: f64,
@@ -1037,7 +1035,7 @@ pub unsafe fn do_step<K: FmuKind>(
 ///
 /// # Safety
 /// As for [`instance_mut`].
-pub unsafe fn get_output_derivatives<K: FmuKind>(instance: b::fmi3Instance) -> b::fmi3Status {
+pub unsafe fn get_output_derivatives<K: FmuModel>(instance: b::fmi3Instance) -> b::fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         unsupported::<K>(
@@ -1048,10 +1046,10 @@ pub unsafe fn get_output_derivatives<K: FmuKind>(instance: b::fmi3Instance) -> b
     }
 }
 
-/// Makes sure the traits fmi-export's functions need are implemented for every kind.
-pub fn assert_fmu<K: FmuKind>()
+/// Makes sure the traits fmi-export's functions need are implemented for every model.
+pub fn assert_fmu<K>()
 where
-    SteeringFmu<K>: Fmi3Common + Fmi3ModelExchange + Fmi3CoSimulation + Model,
+    K: FmuModel + Fmi3Common + Fmi3ModelExchange + Fmi3CoSimulation + Model,
     Instance<K>: ModelExchange + CoSimulation + GetSet + Common,
 {
 }

@@ -1,15 +1,20 @@
 //! steerfeel-fmu: steerfeel's EPS, HWA and RWA steering models as FMI 3.0 and FMI 2.0 FMUs, each
-//! for co-simulation and model exchange, built with fmi-export and cargo-fmi (3.0) and this
-//! crate's own FMI 2.0 layer over the same model ([`fmi2`]).
+//! for co-simulation and model exchange, and the SBW car's closed loop as FMUs of both versions
+//! for co-simulation; built with fmi-export and cargo-fmi (3.0) and this crate's own FMI 2.0
+//! layer over the same models ([`fmi2`]).
 //!
-//! * [`model`] — the FMU model over steerfeel-core: co-simulation `doStep` is steerfeel's own
-//!   solver on the object-safe [`steerfeel_core::AnySimulator`]; model exchange gives the model's
-//!   `System::rhs` as the state derivatives.
+//! * [`model`] — the steering models' FMU model over steerfeel-core ([`SteeringFmu`]):
+//!   co-simulation `doStep` is steerfeel's own solver on the object-safe
+//!   [`steerfeel_core::AnySimulator`]; model exchange gives the model's `System::rhs` as the
+//!   state derivatives. [`FmuModel`] is what the C layers need of any FMU's model, [`Subject`]
+//!   what an FMU simulates.
+//! * [`car`] — the SBW car's FMU model ([`SbwCarFmu`]): `steerfeel feel`'s loop
+//!   ([`steerfeel_core::SbwLoop`]) under the driver's inputs and a speed that may change.
 //! * [`variables`] — the variables, generated from steerfeel-core's parameter schema: every key
-//!   of the model's TOML sections (`steering_wheel.inertia`, ...) as a parameter with its unit,
-//!   symbol, meaning and default; the solver settings; the inputs `T_em`, `T_dr`, `F_r` (those
-//!   the model has); the states (outputs) with their derivatives; the torsion bar and motor shaft
-//!   torques.
+//!   of the model's TOML sections (`steering_wheel.inertia`, ...; the car: both files' keys) as a
+//!   parameter with its unit, symbol, meaning and default; the solver settings; the inputs
+//!   `T_em`, `T_dr`, `F_r` (those the model has); the states (outputs) with their derivatives;
+//!   the torsion bar and motor shaft torques.
 //! * [`description`] and [`units`] — modelDescription.xml: what fmi-export builds and what the
 //!   `steerfeel-fmu` command adds to cargo-fmi's file (units, log categories, absent
 //!   capabilities).
@@ -17,16 +22,18 @@
 //!   importer.
 //! * [`snapshot`] — saved FMU states (get, set, serialize) and the record of those handed out.
 //! * [`fmi2`] and [`export_fmi2!`] — the FMI 2.0 C API and modelDescription.xml of the same
-//!   model and variables (fmi-export has no FMI 2.0 export).
+//!   models and variables (fmi-export has no FMI 2.0 export).
 //!
-//! The three crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` and one
+//! The four crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` and one
 //! `export_fmi2!` each (one library serves both versions); the `steerfeel-fmu` command
 //! (`bundle/`) packs one into an `.fmu` (`--fmi-version 2` for FMI 2.0):
 //!
 //! ```text
 //! cd crates/steerfeel-fmu && cargo run --release -p steerfeel-fmu-bundle -- --system eps --out eps.fmu
+//! cd crates/steerfeel-fmu && cargo run --release -p steerfeel-fmu-bundle -- --system sbw-car --out sbw_car.fmu
 //! ```
 
+pub mod car;
 pub mod description;
 pub mod export;
 pub mod fmi2;
@@ -37,7 +44,10 @@ pub mod snapshot;
 pub mod units;
 pub mod variables;
 
-pub use model::{EpsFmu, EpsKind, FmuKind, HwaFmu, HwaKind, LogCategory, RwaFmu, RwaKind, SteeringFmu};
+pub use car::SbwCarFmu;
+pub use model::{
+    EpsFmu, EpsKind, FmuKind, FmuModel, HwaFmu, HwaKind, LogCategory, RwaFmu, RwaKind, SteeringFmu, Subject,
+};
 pub use steerfeel_core::SystemKind;
 pub use variables::Layout;
 
@@ -64,7 +74,7 @@ macro_rules! fmi3_function {
     };
 }
 
-/// Exports the FMI 3.0 C API of the FMU of one model kind (`EpsKind`, `HwaKind`, `RwaKind`), with
+/// Exports the FMI 3.0 C API of the FMU of one model (`EpsFmu`, `HwaFmu`, `RwaFmu`, `SbwCarFmu`), with
 /// the symbols cargo-fmi reads (`model_metadata`, `FMI3_INSTANTIATION_TOKEN`,
 /// `fmi3Supports*`). One per shared library.
 #[macro_export]
@@ -74,17 +84,17 @@ macro_rules! export_fmi3 {
         /// built in the same workspace, never by an importer).
         #[unsafe(export_name = "model_metadata")]
         pub fn model_metadata() -> $crate::fmi_export::fmi3::ModelMetadata {
-            <$crate::SteeringFmu<$kind> as $crate::fmi_export::fmi3::Model>::build_toplevel_metadata()
+            <$kind as $crate::fmi_export::fmi3::Model>::build_toplevel_metadata()
         }
 
         /// The instantiation token, for cargo-fmi.
         #[unsafe(export_name = "FMI3_INSTANTIATION_TOKEN")]
-        pub static FMI3_INSTANTIATION_TOKEN: &str = <$kind as $crate::FmuKind>::TOKEN;
+        pub static FMI3_INSTANTIATION_TOKEN: &str = <$kind as $crate::FmuModel>::TOKEN;
 
         /// Model exchange is supported (for cargo-fmi).
         #[unsafe(export_name = "fmi3SupportsModelExchange")]
         pub extern "C" fn fmi3_supports_model_exchange() -> bool {
-            true
+            <$kind as $crate::fmi_export::fmi3::Model>::SUPPORTS_MODEL_EXCHANGE
         }
 
         /// Co-simulation is supported (for cargo-fmi).
@@ -283,7 +293,7 @@ macro_rules! export_fmi3 {
                 unsafe { x::get_number::<K>(instance, n, 0) }
             });
             $crate::fmi3_function!(fmi3GetNumberOfContinuousStates(instance: fmi3Instance, n: *mut usize) -> fmi3Status {
-                unsafe { x::get_number::<K>(instance, n, <K as $crate::FmuKind>::STATES) }
+                unsafe { x::get_number::<K>(instance, n, <K as $crate::FmuModel>::STATES) }
             });
 
             $crate::fmi3_function!(fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status { unsafe { x::enter_step_mode::<K>(instance) } });

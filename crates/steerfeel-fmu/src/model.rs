@@ -24,6 +24,152 @@ pub use crate::log::LogCategory;
 use crate::params::SystemParams;
 use crate::variables::{DerivedOutput, Layout, Role, SolverSetting, Variable, DEFAULT_METHOD};
 
+/// What an FMU simulates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Subject {
+    /// One of the three steering models (co-simulation and model exchange).
+    Model(SystemKind),
+    /// The SBW car's closed loop, as `steerfeel feel` runs it (co-simulation).
+    SbwCar,
+}
+
+impl Subject {
+    /// Every subject, the three models first.
+    pub const ALL: [Subject; 4] = [
+        Subject::Model(SystemKind::Eps),
+        Subject::Model(SystemKind::Hwa),
+        Subject::Model(SystemKind::Rwa),
+        Subject::SbwCar,
+    ];
+
+    /// The name of its FMU file and `fmus/` crate: `eps`, `hwa`, `rwa`, `sbw_car`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Subject::Model(kind) => kind.name(),
+            Subject::SbwCar => "sbw_car",
+        }
+    }
+
+    /// A title for the model description, e.g. `SBW hand wheel actuator (HWA)`.
+    pub const fn title(self) -> &'static str {
+        match self {
+            Subject::Model(kind) => kind.title(),
+            Subject::SbwCar => "Steer-by-wire car: HWA, RWA, bus and controllers on the road",
+        }
+    }
+
+    /// The continuous states model exchange integrates (none: co-simulation only).
+    pub const fn state_names(self) -> &'static [&'static str] {
+        match self {
+            Subject::Model(kind) => kind.state_names(),
+            Subject::SbwCar => &[],
+        }
+    }
+
+    /// Whether its FMU supports model exchange: the models do; the car's controllers are
+    /// sampled (their ticks are its clock), so it is co-simulation only.
+    pub const fn model_exchange(self) -> bool {
+        matches!(self, Subject::Model(_))
+    }
+}
+
+impl core::fmt::Display for Subject {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// What the FMI 3.0 and FMI 2.0 C layers ([`crate::export`], [`crate::fmi2`]) need of an FMU's
+/// model beside fmi-export's traits: its variables, its instantiation token, its state as
+/// numbers (FMU states) and its partial derivatives (model exchange).
+pub trait FmuModel:
+    Model + UserModel<LoggingCategory = LogCategory> + ModelGetSet<Self> + ModelGetSetStates + Clone + Default + 'static
+{
+    /// What it simulates.
+    const SUBJECT: Subject;
+    /// The instantiation token (FMI 3.0) and GUID (FMI 2.0).
+    const TOKEN: &'static str;
+    /// The number of continuous states model exchange integrates.
+    const STATES: usize;
+    /// Whether its FMU state can be serialized (canSerializeFMUstate); it can always be got and
+    /// set (a copy of the model).
+    const SERIALIZABLE: bool = true;
+
+    /// Its variables, in value-reference order.
+    fn layout() -> &'static Layout;
+
+    /// Everything that determines its future, as numbers in a fixed order.
+    fn state_values(&self) -> Vec<f64>;
+
+    /// The number of values [`FmuModel::state_values`] gives.
+    fn state_value_count() -> usize;
+
+    /// The model [`FmuModel::state_values`] describe, each value checked; the error says which
+    /// is wrong.
+    fn from_state_values(values: &[f64]) -> Result<Self, String>;
+
+    /// `sensitivity = J seed`, `J` the partial derivatives of the unknowns by the knowns (value
+    /// references).
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String>;
+
+    /// `sensitivity = seed^T J`.
+    fn adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String>;
+}
+
+impl<K: FmuKind> FmuModel for SteeringFmu<K> {
+    const SUBJECT: Subject = Subject::Model(K::KIND);
+    const TOKEN: &'static str = K::TOKEN;
+    const STATES: usize = K::STATES;
+
+    fn layout() -> &'static Layout {
+        Layout::of(Self::SUBJECT)
+    }
+
+    fn state_values(&self) -> Vec<f64> {
+        SteeringFmu::state_values(self)
+    }
+
+    fn state_value_count() -> usize {
+        SteeringFmu::<K>::state_value_count()
+    }
+
+    fn from_state_values(values: &[f64]) -> Result<Self, String> {
+        SteeringFmu::from_state_values(values)
+    }
+
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        SteeringFmu::directional_derivative(self, unknowns, knowns, seed, sensitivity)
+    }
+
+    fn adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        SteeringFmu::adjoint_derivative(self, unknowns, knowns, seed, sensitivity)
+    }
+}
+
 /// Which of the three models an FMU type holds, at the type level (fmi-export's `Model` needs
 /// `Default` and constants per type).
 pub trait FmuKind: 'static {
@@ -165,7 +311,7 @@ impl<K: FmuKind> Default for SteeringFmu<K> {
             solver: SolverSettings::default(),
             sim: params.simulator(SolverConfig::DEFAULT),
             time: 0.0,
-            layout: Layout::of(K::KIND),
+            layout: Layout::of(Subject::Model(K::KIND)),
             kind: PhantomData,
         }
     }
@@ -238,6 +384,7 @@ impl<K: FmuKind> SteeringFmu<K> {
                 .torsion_bar_torque(self.sim.state())
                 .ok_or(Fmi3Error::Error)?,
             Role::Output(DerivedOutput::MotorShaftTorque) => self.params.motor_shaft_torque(self.sim.state()),
+            Role::CarParameter { .. } | Role::CarInput(_) | Role::CarOutput(_) => return Err(Fmi3Error::Error),
         })
     }
 
@@ -309,9 +456,10 @@ impl<K: FmuKind> SteeringFmu<K> {
                 let t = self.sim.time();
                 self.sim.set_state(t, &x).map_err(|e| refuse(format_args!("{e}")))?;
             }
-            Role::Derivative(_) | Role::Output(_) => {
+            Role::Derivative(_) | Role::Output(_) | Role::CarOutput(_) => {
                 return Err(refuse(format_args!("calculated by the FMU, it cannot be set")));
             }
+            Role::CarParameter { .. } | Role::CarInput(_) => return Err(Fmi3Error::Error),
         }
         Ok(())
     }
@@ -346,7 +494,7 @@ impl<K: FmuKind> SteeringFmu<K> {
 
     /// The number of values [`SteeringFmu::state_values`] gives for this kind.
     pub fn state_value_count() -> usize {
-        let layout = Layout::of(K::KIND);
+        let layout = Layout::of(Subject::Model(K::KIND));
         let parameters = layout
             .variables
             .iter()
@@ -584,7 +732,12 @@ impl<K: FmuKind> Model for SteeringFmu<K> {
         vr_offset: u32,
         _prefix: Option<&str>,
     ) -> u32 {
-        crate::description::append_variables(Layout::of(K::KIND), variables, model_structure, vr_offset)
+        crate::description::append_variables(
+            Layout::of(Subject::Model(K::KIND)),
+            variables,
+            model_structure,
+            vr_offset,
+        )
     }
 
     fn set_start_values(&mut self) {
@@ -596,7 +749,7 @@ impl<K: FmuKind> Model for SteeringFmu<K> {
             state,
             ModelState::Instantiated | ModelState::InitializationMode | ModelState::ConfigurationMode
         );
-        match Layout::of(K::KIND).get(vr).map(|v| v.role) {
+        match Layout::of(Subject::Model(K::KIND)).get(vr).map(|v| v.role) {
             None => Err("no variable has this value reference"),
             Some(Role::Parameter { .. } | Role::Solver(_)) if !before_initialization => {
                 Err("a fixed parameter: it can be set only before fmi3ExitInitializationMode")
@@ -826,7 +979,7 @@ mod tests {
     fn every_variable_is_settable_or_refused_by_its_role() {
         // Parameters only before initialization, inputs at any time before termination,
         // calculated values never.
-        let layout = Layout::of(SystemKind::Eps);
+        let layout = Layout::of(Subject::Model(SystemKind::Eps));
         let vr = |name: &str| layout.index_of(name).unwrap();
         let check = |name, state| EpsFmu::validate_variable_setting(vr(name), &state);
         assert!(check("rack.mass", ModelState::Instantiated).is_ok());
@@ -843,7 +996,7 @@ mod tests {
         // torsion_bar_torque = k_tb (theta_sw - theta_ww): gradient +k_tb, -k_tb; the states as
         // outputs: the identity; nothing output depends on an input at the same instant.
         let fmu = EpsFmu::default();
-        let layout = Layout::of(SystemKind::Eps);
+        let layout = Layout::of(Subject::Model(SystemKind::Eps));
         let vr = |name: &str| layout.index_of(name).unwrap() + 1;
         let knowns = [vr("theta_sw"), vr("theta_ww"), vr("omega_sw"), vr("T_em")];
         let j = fmu

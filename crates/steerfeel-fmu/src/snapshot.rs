@@ -16,7 +16,7 @@
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
-use crate::model::{FmuKind, SteeringFmu};
+use crate::model::FmuModel;
 
 /// The FMI version of an instance (its mode codes and its blobs differ).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,9 +47,9 @@ impl FmiVersion {
 /// One saved state: the model, and the instance's mode (the FMI version's own code), interface
 /// (model exchange or co-simulation, the version's own code) and importer time [s].
 #[derive(Debug)]
-pub struct SavedState<K: FmuKind> {
+pub struct SavedState<K: FmuModel> {
     /// The model: parameters, solver, simulator (time, state, held inputs).
-    pub fmu: SteeringFmu<K>,
+    pub fmu: K,
     /// The instance's mode, coded by the FMI layer that saved it.
     pub mode: u32,
     /// The instance's interface, coded by the FMI layer that saved it.
@@ -61,7 +61,7 @@ pub struct SavedState<K: FmuKind> {
 }
 
 // By hand: a derive would ask `K: Clone` of the kind marker.
-impl<K: FmuKind> Clone for SavedState<K> {
+impl<K: FmuModel> Clone for SavedState<K> {
     fn clone(&self) -> Self {
         Self {
             fmu: self.fmu.clone(),
@@ -78,7 +78,7 @@ const MAGIC: &[u8; 20] = b"steerfeel FMU state\n";
 /// The serialized format's version.
 const FORMAT: u32 = 1;
 
-impl<K: FmuKind> SavedState<K> {
+impl<K: FmuModel> SavedState<K> {
     /// The serialized state (see the module documentation for the format).
     pub fn serialize(&self) -> Vec<u8> {
         let values = self.fmu.state_values();
@@ -131,7 +131,7 @@ impl<K: FmuKind> SavedState<K> {
         let interface = reader.word()?;
         let mode = reader.word()?;
         let count = reader.word()? as usize;
-        let expected = SteeringFmu::<K>::state_value_count() + 1;
+        let expected = K::state_value_count() + 1;
         if count != expected {
             return Err(format!("a state of {count} values, this FMU's has {expected}"));
         }
@@ -139,7 +139,7 @@ impl<K: FmuKind> SavedState<K> {
         if reader.at != bytes.len() {
             return Err(format!("{} bytes after the state's end", bytes.len() - reader.at));
         }
-        let fmu = SteeringFmu::<K>::from_state_values(&values[1..]).map_err(|e| format!("the state's {e}"))?;
+        let fmu = K::from_state_values(&values[1..]).map_err(|e| format!("the state's {e}"))?;
         Ok(Self {
             fmu,
             mode,
@@ -185,7 +185,7 @@ static LIVE: Mutex<BTreeMap<usize, &'static str>> = Mutex::new(BTreeMap::new());
 
 impl Registry {
     /// A new in-memory state for the importer: boxed, recorded, its address returned.
-    pub fn hand_out<K: FmuKind>(state: SavedState<K>) -> *mut SavedState<K> {
+    pub fn hand_out<K: FmuModel>(state: SavedState<K>) -> *mut SavedState<K> {
         let p = Box::into_raw(Box::new(state));
         live().insert(p as usize, K::TOKEN);
         p
@@ -196,7 +196,7 @@ impl Registry {
     ///
     /// # Safety
     /// None beyond the importer's: the address is looked up before it is read.
-    pub fn get<'a, K: FmuKind>(p: *mut std::ffi::c_void) -> Result<&'a mut SavedState<K>, String> {
+    pub fn get<'a, K: FmuModel>(p: *mut std::ffi::c_void) -> Result<&'a mut SavedState<K>, String> {
         match live().get(&(p as usize)) {
             // SAFETY: recorded by `hand_out` for this model's type and not yet freed.
             Some(token) if *token == K::TOKEN => Ok(unsafe { &mut *p.cast::<SavedState<K>>() }),
@@ -208,7 +208,7 @@ impl Registry {
     }
 
     /// Frees the state behind `p` (checked as by [`Registry::get`]).
-    pub fn free<K: FmuKind>(p: *mut std::ffi::c_void) -> Result<(), String> {
+    pub fn free<K: FmuModel>(p: *mut std::ffi::c_void) -> Result<(), String> {
         Self::get::<K>(p)?;
         live().remove(&(p as usize));
         // SAFETY: made by `Box::into_raw` in `hand_out` for `K`, removed from the record above.
@@ -224,13 +224,13 @@ pub mod c_api {
     use std::ffi::c_void;
 
     use super::{FmiVersion, Registry, SavedState};
-    use crate::model::FmuKind;
+    use crate::model::FmuModel;
 
     /// `saved` into `*state`: a new state for NULL, else over the one this FMU made there.
     ///
     /// # Safety
     /// `state` is NULL or valid for reads and writes.
-    pub unsafe fn store<K: FmuKind>(state: *mut *mut c_void, saved: SavedState<K>) -> Result<(), String> {
+    pub unsafe fn store<K: FmuModel>(state: *mut *mut c_void, saved: SavedState<K>) -> Result<(), String> {
         if state.is_null() {
             return Err("the FMU state argument is NULL".into());
         }
@@ -250,7 +250,7 @@ pub mod c_api {
     ///
     /// # Safety
     /// `state` is NULL or valid for reads and writes.
-    pub unsafe fn free<K: FmuKind>(state: *mut *mut c_void) -> Result<(), String> {
+    pub unsafe fn free<K: FmuModel>(state: *mut *mut c_void) -> Result<(), String> {
         // SAFETY: checked for NULL before each read; valid by the caller's contract.
         unsafe {
             if state.is_null() || (*state).is_null() {
@@ -262,11 +262,25 @@ pub mod c_api {
         Ok(())
     }
 
+    /// Refuses the serialization of a model whose state is not written out as numbers
+    /// ([`FmuModel::SERIALIZABLE`]), with the reason.
+    fn serializable<K: FmuModel>() -> Result<(), String> {
+        if K::SERIALIZABLE {
+            Ok(())
+        } else {
+            Err(format!(
+                "the {} FMU's state can be got and set, not serialized (canSerializeFMUstate = false)",
+                K::SUBJECT
+            ))
+        }
+    }
+
     /// The serialized size of the state at `state` into `*size`.
     ///
     /// # Safety
     /// `size` is NULL or valid for a write.
-    pub unsafe fn serialized_size<K: FmuKind>(state: *mut c_void, size: *mut usize) -> Result<(), String> {
+    pub unsafe fn serialized_size<K: FmuModel>(state: *mut c_void, size: *mut usize) -> Result<(), String> {
+        serializable::<K>()?;
         if size.is_null() {
             return Err("the size argument is NULL".into());
         }
@@ -281,12 +295,13 @@ pub mod c_api {
     ///
     /// # Safety
     /// `bytes` is NULL or holds `size` bytes.
-    pub unsafe fn serialize<K: FmuKind>(
+    pub unsafe fn serialize<K: FmuModel>(
         state: *mut c_void,
         bytes: *mut u8,
         size: usize,
         size_function: &str,
     ) -> Result<(), String> {
+        serializable::<K>()?;
         let blob = Registry::get::<K>(state)?.serialize();
         if size < blob.len() {
             return Err(format!(
@@ -308,13 +323,14 @@ pub mod c_api {
     ///
     /// # Safety
     /// `bytes` is NULL or holds `size` bytes; `state` is NULL or valid for reads and writes.
-    pub unsafe fn deserialize<K: FmuKind>(
+    pub unsafe fn deserialize<K: FmuModel>(
         bytes: *const u8,
         size: usize,
         version: FmiVersion,
         state: *mut *mut c_void,
         restorable: impl FnOnce(&SavedState<K>) -> Result<(), String>,
     ) -> Result<(), String> {
+        serializable::<K>()?;
         if state.is_null() {
             return Err("the FMU state argument is NULL".into());
         }
@@ -339,11 +355,10 @@ fn live() -> std::sync::MutexGuard<'static, BTreeMap<usize, &'static str>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{EpsKind, HwaKind};
 
-    fn saved() -> SavedState<EpsKind> {
+    fn saved() -> SavedState<crate::EpsFmu> {
         SavedState {
-            fmu: SteeringFmu::default(),
+            fmu: crate::SteeringFmu::default(),
             mode: 6,
             interface: 1,
             time: 0.25,
@@ -354,7 +369,7 @@ mod tests {
     #[test]
     fn a_serialized_state_reads_back_to_the_same_values() {
         let s = saved();
-        let back = SavedState::<EpsKind>::deserialize(&s.serialize(), FmiVersion::V3).unwrap();
+        let back = SavedState::<crate::EpsFmu>::deserialize(&s.serialize(), FmiVersion::V3).unwrap();
         assert_eq!(back.fmu.state_values(), s.fmu.state_values());
         assert_eq!((back.mode, back.interface, back.time), (6, 1, 0.25));
     }
@@ -362,40 +377,40 @@ mod tests {
     #[test]
     fn blobs_of_another_fmu_version_or_build_are_refused_with_the_reason() {
         let bytes = saved().serialize();
-        let e = SavedState::<HwaKind>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
+        let e = SavedState::<crate::HwaFmu>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
         assert!(e.contains("steerfeel-eps") && e.contains("steerfeel-hwa"), "{e}");
-        let e = SavedState::<EpsKind>::deserialize(&bytes, FmiVersion::V2).unwrap_err();
+        let e = SavedState::<crate::EpsFmu>::deserialize(&bytes, FmiVersion::V2).unwrap_err();
         assert!(e.contains("FMI 3.0") && e.contains("FMI 2.0"), "{e}");
-        let e = SavedState::<EpsKind>::deserialize(&bytes[..bytes.len() - 3], FmiVersion::V3).unwrap_err();
+        let e = SavedState::<crate::EpsFmu>::deserialize(&bytes[..bytes.len() - 3], FmiVersion::V3).unwrap_err();
         assert!(e.contains("cut short"), "{e}");
-        let e = SavedState::<EpsKind>::deserialize(b"not a state at all, no", FmiVersion::V3).unwrap_err();
+        let e = SavedState::<crate::EpsFmu>::deserialize(b"not a state at all, no", FmiVersion::V3).unwrap_err();
         assert!(e.contains("not a serialized steerfeel FMU state"), "{e}");
         // A parameter out of its schema range inside the blob: refused by name.
         let mut s = saved();
         let mut values = s.fmu.state_values();
         let last = values.len() - 1;
         values[last] = -1.0;
-        s.fmu = SteeringFmu::default();
+        s.fmu = crate::SteeringFmu::default();
         let mut bytes = s.serialize();
         let at = bytes.len() - 8;
         bytes[at..].copy_from_slice(&values[last].to_le_bytes());
-        let e = SavedState::<EpsKind>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
+        let e = SavedState::<crate::EpsFmu>::deserialize(&bytes, FmiVersion::V3).unwrap_err();
         assert!(e.contains("expected"), "{e}");
     }
 
     #[test]
     fn only_recorded_states_of_the_same_model_are_read() {
         let p = Registry::hand_out(saved());
-        assert!(Registry::get::<EpsKind>(p.cast()).is_ok());
-        assert!(Registry::get::<HwaKind>(p.cast())
+        assert!(Registry::get::<crate::EpsFmu>(p.cast()).is_ok());
+        assert!(Registry::get::<crate::HwaFmu>(p.cast())
             .unwrap_err()
             .contains("steerfeel-eps"));
         let mut other = 0u64;
         let foreign: *mut std::ffi::c_void = (&mut other as *mut u64).cast();
-        assert!(Registry::get::<EpsKind>(foreign).is_err());
-        Registry::free::<EpsKind>(p.cast()).unwrap();
+        assert!(Registry::get::<crate::EpsFmu>(foreign).is_err());
+        Registry::free::<crate::EpsFmu>(p.cast()).unwrap();
         assert!(
-            Registry::get::<EpsKind>(p.cast()).is_err(),
+            Registry::get::<crate::EpsFmu>(p.cast()).is_err(),
             "a freed state is no longer one"
         );
     }

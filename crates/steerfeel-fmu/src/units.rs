@@ -30,7 +30,7 @@ const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> UnitDefi
     }
 }
 
-/// Every unit the three FMUs use. `N` is kg m s^-2.
+/// Every unit the FMUs use. `N` is kg m s^-2.
 pub const UNITS: &[UnitDefinition] = &[
     unit("-", 0, 0, 0, 0),
     unit("s", 0, 0, 1, 0),
@@ -54,6 +54,14 @@ pub const UNITS: &[UnitDefinition] = &[
     unit("m/s^2", 0, 1, -2, 0),
     unit("rad/s", 0, 0, -1, 1),
     unit("rad/s^2", 0, 0, -2, 1),
+    // The SBW car's (its car file's keys).
+    unit("1/m", 0, -1, 0, 0),
+    unit("1/s", 0, 0, -1, 0),
+    unit("N/rad", 1, 1, -2, -1),
+    unit("N m/m", 1, 1, -2, 0),
+    unit("N m s/m", 1, 1, -1, 0),
+    // A count of controller periods (the bus latency): a number, no base unit.
+    unit("periods", 0, 0, 0, 0),
 ];
 
 /// The definition of the unit called `name`.
@@ -65,11 +73,11 @@ pub fn unit_definition(name: &str) -> Option<&'static UnitDefinition> {
 mod tests {
     use super::*;
     use crate::variables::Layout;
-    use steerfeel_core::SystemKind;
+    use crate::Subject;
 
     #[test]
     fn every_variable_unit_is_defined() {
-        for kind in SystemKind::ALL {
+        for kind in Subject::ALL {
             for v in &Layout::of(kind).variables {
                 assert!(
                     v.unit.is_empty() || unit_definition(v.unit).is_some(),

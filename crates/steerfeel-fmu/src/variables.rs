@@ -8,6 +8,7 @@ use std::sync::OnceLock;
 
 use steerfeel_core::{FieldSpec, Port, SolverConfig, SystemKind, SOLVER_NAMES};
 
+use crate::model::Subject;
 use crate::params::SystemParams;
 
 /// The solver settings a co-simulation FMU exposes as parameters.
@@ -52,6 +53,19 @@ pub enum Role {
     Derivative(usize),
     /// A derived output.
     Output(DerivedOutput),
+    /// A parameter of the SBW car: `section.key` of one of its parameter sets.
+    CarParameter {
+        /// Which set: the EPS, the HWA, the RWA, the car file or the loop's own.
+        set: crate::car::CarSet,
+        /// The TOML section, e.g. `steering_wheel`, `sbw.bus`.
+        section: &'static str,
+        /// Its schema entry.
+        field: &'static FieldSpec,
+    },
+    /// An input of the SBW car.
+    CarInput(crate::car::CarInput),
+    /// An output of the SBW car.
+    CarOutput(crate::car::CarOutput),
 }
 
 /// The FMI type of a variable.
@@ -92,8 +106,8 @@ impl Variable {
 /// is `time`).
 #[derive(Debug, Clone)]
 pub struct Layout {
-    /// The model.
-    pub kind: SystemKind,
+    /// What the FMU simulates.
+    pub subject: Subject,
     /// Its variables.
     pub variables: Vec<Variable>,
 }
@@ -102,11 +116,14 @@ pub struct Layout {
 pub const DEFAULT_METHOD: &str = "dopri5";
 
 impl Layout {
-    /// The layout of `kind`'s FMU, built once.
-    pub fn of(kind: SystemKind) -> &'static Layout {
-        static LAYOUTS: [OnceLock<Layout>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
-        let index = SystemKind::ALL.iter().position(|k| *k == kind).unwrap_or(0);
-        LAYOUTS[index].get_or_init(|| Layout::build(kind))
+    /// The layout of `subject`'s FMU, built once.
+    pub fn of(subject: Subject) -> &'static Layout {
+        static LAYOUTS: [OnceLock<Layout>; 4] = [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
+        let index = Subject::ALL.iter().position(|s| *s == subject).unwrap_or(0);
+        LAYOUTS[index].get_or_init(|| match subject {
+            Subject::Model(kind) => Layout::build(kind),
+            Subject::SbwCar => crate::car::layout(),
+        })
     }
 
     fn build(kind: SystemKind) -> Layout {
@@ -176,7 +193,10 @@ impl Layout {
             role: Role::Output(DerivedOutput::MotorShaftTorque),
             start: None,
         });
-        Layout { kind, variables }
+        Layout {
+            subject: Subject::Model(kind),
+            variables,
+        }
     }
 
     /// The variable at `index` (its value reference minus one).
@@ -190,7 +210,8 @@ impl Layout {
     }
 }
 
-fn solver_variables() -> Vec<Variable> {
+/// The solver settings as variables (co-simulation: the stepper of the model or the plant).
+pub(crate) fn solver_variables() -> Vec<Variable> {
     let methods: Vec<String> = SOLVER_NAMES
         .iter()
         .enumerate()
@@ -291,7 +312,7 @@ mod tests {
     #[test]
     fn names_are_unique_and_parameters_carry_the_schema_default() {
         for kind in SystemKind::ALL {
-            let layout = Layout::of(kind);
+            let layout = Layout::of(Subject::Model(kind));
             let mut names: Vec<_> = layout.variables.iter().map(|v| v.name.as_str()).collect();
             names.sort_unstable();
             let n = names.len();
@@ -310,7 +331,7 @@ mod tests {
     #[test]
     fn the_ports_are_the_models_own() {
         let inputs = |kind| -> Vec<String> {
-            Layout::of(kind)
+            Layout::of(Subject::Model(kind))
                 .variables
                 .iter()
                 .filter(|v| matches!(v.role, Role::Input(_)))

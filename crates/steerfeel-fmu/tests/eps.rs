@@ -10,9 +10,9 @@ use steerfeel_core::{DynSimulator, EpsParams, Port, Rodas4, SolverConfig, Tolera
 use steerfeel_fmu::params::SystemParams;
 use steerfeel_fmu::EpsKind;
 
-steerfeel_fmu::export_fmi3!(steerfeel_fmu::EpsKind);
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::EpsFmu);
 
-type Eps = Fmu<EpsKind>;
+type Eps = Fmu<steerfeel_fmu::EpsFmu>;
 
 #[test]
 fn co_simulation_matches_any_simulator_bit_for_bit() {
@@ -211,7 +211,7 @@ fn the_functions_the_fmu_does_not_have_return_an_error_not_an_abort() {
 #[test]
 fn bad_fmu_states_are_refused_with_a_logged_reason() {
     use steerfeel_fmu::snapshot::{FmiVersion, SavedState};
-    use steerfeel_fmu::{HwaKind, SteeringFmu};
+    use steerfeel_fmu::SteeringFmu;
     let mut fmu = Eps::co_simulation(api!());
     fmu.initialize(0.0);
     let expect_error = |fmu: &mut Eps, status, words: &[&str]| {
@@ -229,7 +229,7 @@ fn bad_fmu_states_are_refused_with_a_logged_reason() {
     // Bytes that are no state, a state of the HWA, a state of the FMI 2.0 interface.
     let s = fmu.deserialize(b"steerfeel? no.").unwrap_err();
     expect_error(&mut fmu, s, &["not a serialized steerfeel FMU state"]);
-    let hwa = SavedState::<HwaKind> {
+    let hwa = SavedState::<steerfeel_fmu::HwaFmu> {
         fmu: SteeringFmu::default(),
         mode: 6,
         interface: 1,
@@ -238,7 +238,7 @@ fn bad_fmu_states_are_refused_with_a_logged_reason() {
     };
     let s = fmu.deserialize(&hwa.serialize()).unwrap_err();
     expect_error(&mut fmu, s, &["steerfeel-hwa", "steerfeel-eps"]);
-    let fmi2 = SavedState::<EpsKind> {
+    let fmi2 = SavedState::<steerfeel_fmu::EpsFmu> {
         fmu: SteeringFmu::default(),
         mode: 6,
         interface: 1,

@@ -17,7 +17,7 @@ use steerfeel_core::EpsParams;
 use steerfeel_fmu::fmi::fmi2::binding as b;
 use steerfeel_fmu::EpsKind;
 
-steerfeel_fmu::export_fmi2!(steerfeel_fmu::EpsKind);
+steerfeel_fmu::export_fmi2!(steerfeel_fmu::EpsFmu);
 
 type Eps = Fmu<EpsKind>;
 
@@ -284,7 +284,7 @@ fn a_state_the_fmu_did_not_make_or_of_another_version_or_interface_is_refused() 
     let foreign: b::fmi2FMUstate = (&mut word as *mut u64).cast();
     assert_eq!(unsafe { (api.set_fmu_state.unwrap())(fmu.c, foreign) }, ERROR);
     // The FMI 3.0 FMU's bytes, and bytes of nothing.
-    let v3 = SavedState::<EpsKind> {
+    let v3 = SavedState::<steerfeel_fmu::EpsFmu> {
         fmu: Default::default(),
         mode: 6,
         interface: 1,

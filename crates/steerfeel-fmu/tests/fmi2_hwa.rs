@@ -8,7 +8,7 @@ mod fmi2_common;
 
 use steerfeel_fmu::HwaKind;
 
-steerfeel_fmu::export_fmi2!(steerfeel_fmu::HwaKind);
+steerfeel_fmu::export_fmi2!(steerfeel_fmu::HwaFmu);
 
 #[test]
 fn co_simulation_matches_any_simulator_bit_for_bit() {

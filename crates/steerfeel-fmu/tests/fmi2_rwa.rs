@@ -8,7 +8,7 @@ mod fmi2_common;
 
 use steerfeel_fmu::RwaKind;
 
-steerfeel_fmu::export_fmi2!(steerfeel_fmu::RwaKind);
+steerfeel_fmu::export_fmi2!(steerfeel_fmu::RwaFmu);
 
 #[test]
 fn co_simulation_matches_any_simulator_bit_for_bit() {

@@ -39,6 +39,9 @@ its default solver (Dopri5, rtol 1e-6, atol 1e-8): 1e-7 to 6e-7 measured, the HW
 solver.atol parameters) and asks for 1e-8: the independent integrators then agree on the FMU's
 equations to a few 1e-9.
 
+The SBW car, sbw_car.fmu and fmi2/sbw_car.fmu (co-simulation): its description, its parameters
+(both files' keys), and the weave against `steerfeel feel`'s SBW history: see check_sbw_car.
+
 Usage: fmpy_check.py --fmus DIR [--fmus2 DIR] --steerfeel PATH/TO/steerfeel [--work DIR]
 (--fmus2 defaults to DIR/fmi2.)
 Ends with a line `N passed, M failed`; exit status 1 if anything failed.
@@ -475,6 +478,189 @@ def check_state_and_derivatives(system, fmu, md, version="3.0"):
     model.freeInstance()
 
 
+# The SBW car: the outputs compared with `steerfeel feel`'s SBW history (sbw.csv's columns).
+CAR_OUTPUTS = {
+    "steering_wheel_angle": "steering_wheel_angle_rad",
+    "steering_wheel_torque": "steering_wheel_torque_nm",
+    "rack_position": "rack_position_m",
+    "lateral_acceleration": "lateral_acceleration_m_per_s2",
+    "yaw_rate": "yaw_rate_rad_per_s",
+}
+CAR_INPUTS = ["T_dr", "theta_target", "theta_target_rate", "driver_release", "speed"]
+# The weave's target: a sine of 0.2 Hz (its amplitude read from sbw.csv's target column).
+WEAVE_FREQUENCY = 0.2
+WEAVE_END = 20.0
+# The communication step at which every output is within 1e-6 of `feel`'s (see check_sbw_car).
+CAR_FINE_STEP = 1.25e-4
+# At 1 ms the driver's torque differs by the target's hold error through the driver's stiffness.
+CAR_TORQUE_TOLERANCE_1MS = 1e-4
+
+
+def documented_car_parameters(steerfeel):
+    """`steerfeel params --car` and `steerfeel params`: {name: value} of every numeric key, the
+    parameter file's [eps.*] tables also as the HWA's and the RWA's (their defaults are the
+    EPS's), a choice (`angle_source = "column"`) as its index."""
+    values = {}
+    for args, prefixes in [(["params", "--car"], [""]), (["params"], ["", "hwa.", "rwa."])]:
+        text = subprocess.run([steerfeel, *args], check=True, capture_output=True, text=True).stdout
+        section = None
+        for line in text.splitlines():
+            header = re.match(r"^\[([\w.]+)\]$", line)
+            if header:
+                section = header.group(1)
+                continue
+            m = re.match(r"^(\w+)\s*=\s*(\S+)\s*#", line)
+            if not (section and m):
+                continue
+            key, value = m.groups()
+            if section == "excitation":
+                continue  # the paper's experiment, not a part of the car
+            choice = {'"column"': 0.0, '"steering_wheel"': 1.0}.get(value)
+            number = choice if choice is not None else float(value)
+            for prefix in prefixes:
+                name = f"{section}.{key}"
+                if prefix:
+                    if not name.startswith("eps."):
+                        continue
+                    name = prefix + name[len("eps."):]
+                values[name] = number
+    return values
+
+
+def check_sbw_car(fmu, version, documented, feel_rows):
+    """sbw_car.fmu (co-simulation) through FMPy.
+
+    * validate_fmu reports no problem; co-simulation only; its state can be got and set, not
+      serialized; no directional derivatives;
+    * its parameters are the keys of both files (`steerfeel params`, the [eps.*] tables for the
+      EPS, the HWA and the RWA, whose defaults are the EPS's where the file does not say, and
+      `steerfeel params --car`), with their defaults, beside `sbw.strategy` and the solver's;
+    * under the weave's target (an FMPy input table of theta_target and its rate), the outputs
+      against `steerfeel feel --manoeuvre weave`'s SBW history over the 20 s: the FMU holds the
+      target at its rate over each communication step (a first-order hold), `feel` follows the
+      sine itself, so they differ by the hold's O(h^2) (A w^2 h^2 / 2 = 2.6e-7 rad at 1 ms). At
+      1 ms the angle, the rack, the lateral acceleration and the yaw rate agree within 1e-6 of
+      their largest value (2.7e-7 measured); the steering wheel torque within 1e-4 (4.3e-5): the
+      angle-driven driver's 1000 N m/rad turns the target's hold error into torque at once. At
+      0.125 ms every output agrees within 1e-6 (the torque 6.9e-7, the rest below 1.3e-8);
+    * its state got at 0.5 s, the run to 1 s, set back, run again: the same outputs bit for bit;
+      serializing it, a NaN target, a negative speed and a stop of the driving car raise FMPy's
+      FMICallException (the FMU logs the reason; its Rust tests check the words).
+    """
+    label = f"sbw_car FMI {version}"
+    v2 = version == "2.0"
+    problems = validate_fmu(str(fmu))
+    check(f"{label}: validate_fmu", problems == [], "; ".join(problems) or "no problem")
+    md = read_model_description(str(fmu))
+    check(f"{label}: co-simulation only", md.fmiVersion.startswith(version) and md.coSimulation is not None
+          and md.modelExchange is None)
+    with zipfile.ZipFile(fmu) as z:
+        root = ElementTree.fromstring(z.read("modelDescription.xml"))
+    cs = root.find("CoSimulation")
+    names = (["canGetAndSetFMUstate", "canSerializeFMUstate", "providesDirectionalDerivative"] if v2 else
+             ["canGetAndSetFMUState", "canSerializeFMUState", "providesDirectionalDerivatives"])
+    declared = [cs.get(n) for n in names]
+    check(f"{label}: its state is got and set, not serialized; no derivatives", declared == ["true", "false", "false"],
+          str(declared))
+    variables = {v.name: v for v in md.modelVariables}
+    params = {n for n, v in variables.items() if v.causality == "parameter" and not n.startswith("solver.")}
+    # The HWA has no rack, the RWA no steering wheel and no torsion bar (Eqs. 3.6-3.13).
+    absent = ("hwa.rack.", "rwa.steering_wheel.", "rwa.torsion_bar.")
+    expected = {n for n in documented if not n.startswith(absent)} | {"sbw.strategy"}
+    check(f"{label}: parameters are both files' keys and the strategy", params == expected,
+          f"{len(params)} parameters; extra {sorted(params - expected)[:3]}, missing {sorted(expected - params)[:3]}")
+    wrong = [f"{n}: {variables[n].start} vs {documented[n]}" for n in sorted(params & set(documented))
+             if float(variables[n].start) != documented[n]]
+    check(f"{label}: parameter defaults are the files'", not wrong, "; ".join(wrong[:3]))
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    check(f"{label}: inputs are the driver's and the speed", inputs == CAR_INPUTS, ", ".join(inputs))
+
+    t_feel = np.array([float(r["t_s"]) for r in feel_rows])
+    target = np.array([float(r["target_angle_rad"]) for r in feel_rows])
+    w = 2 * math.pi * WEAVE_FREQUENCY
+    quarter = int(round(0.25 / WEAVE_FREQUENCY / INTERVAL))
+    amplitude = target[quarter] / math.sin(w * t_feel[quarter])
+    check(f"{label}: sbw.csv's target is the weave's sine", np.max(np.abs(target - amplitude * np.sin(w * t_feel))) < 1e-15)
+    reference = {name: np.array([float(r[column]) for r in feel_rows]) for name, column in CAR_OUTPUTS.items()}
+
+    def weave(step):
+        times = np.arange(int(round(WEAVE_END / step)) + 1) * step
+        table = np.zeros(len(times), dtype=[("time", np.float64)] + [(n, np.float64) for n in CAR_INPUTS])
+        table["time"] = times
+        table["speed"] = float(variables["speed"].start)
+        table["theta_target"] = amplitude * np.sin(w * times)
+        table["theta_target_rate"] = amplitude * w * np.cos(w * times)
+        result = simulate_fmu(str(fmu), stop_time=WEAVE_END, output_interval=step, input=table,
+                              output=list(CAR_OUTPUTS))
+        stride = int(round(INTERVAL / step))
+        return {name: result[name][::stride] for name in CAR_OUTPUTS}
+
+    for step, tolerances in [(INTERVAL, {"steering_wheel_torque": CAR_TORQUE_TOLERANCE_1MS}), (CAR_FINE_STEP, {})]:
+        got = weave(step)
+        for name, ref in reference.items():
+            n = min(len(ref), len(got[name]))
+            err = float(np.max(np.abs(got[name][:n] - ref[:n])) / np.max(np.abs(ref)))
+            tolerance = tolerances.get(name, RELATIVE_TOLERANCE)
+            check(f"{label}: weave at {step * 1e3:g} ms steps, {name} = steerfeel feel's within {tolerance:g}"
+                  " of its largest", n == len(ref) and err <= tolerance, f"{err:.2e} over {n} samples")
+
+    Slave = FMU2Slave if v2 else FMU3Slave
+    unzipdir = extract(str(fmu))
+    slave = Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
+                  instanceName="car")
+    if v2:
+        slave.instantiate(callbacks=None)
+        slave.setupExperiment(startTime=0.0)
+        slave.enterInitializationMode()
+    else:
+        slave.instantiate()
+        slave.enterInitializationMode(startTime=0.0)
+    slave.exitInitializationMode()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outputs = [vr[n] for n in CAR_OUTPUTS]
+
+    def set_real(vrs, values):
+        return slave.setReal(vrs, values) if v2 else slave.setFloat64(vrs, values)
+
+    def get_real(vrs):
+        return slave.getReal(vrs) if v2 else slave.getFloat64(vrs)
+
+    def run(k0, k1):
+        seen = []
+        for k in range(k0, k1):
+            t = k * INTERVAL
+            set_real([vr["theta_target"], vr["theta_target_rate"]],
+                     [amplitude * math.sin(w * t), amplitude * w * math.cos(w * t)])
+            slave.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+            seen.append(tuple(get_real(outputs)))
+        return seen
+
+    run(0, 500)
+    state = slave.getFMUState()
+    first = run(500, 1000)
+    slave.setFMUState(state)
+    again = run(500, 1000)
+    check(f"{label}: FMU state at 0.5 s set back: the run to 1 s again, bit for bit", again == first,
+          f"{len(first)} steps x {len(outputs)} outputs")
+
+    def refused(name, call):
+        try:
+            call()
+        except FMICallException as e:
+            check(f"{label}: {name} is refused", True, str(e))
+            return
+        check(f"{label}: {name} is refused", False, "the call succeeded")
+
+    refused("serializing the state", lambda: slave.serializeFMUState(state))
+    slave.freeFMUState(state)
+    refused("theta_target = NaN", lambda: set_real([vr["theta_target"]], [float("nan")]))
+    refused("speed = -1", lambda: set_real([vr["speed"]], [-1.0]))
+    set_real([vr["speed"]], [0.0])
+    refused("stopping the driving car", lambda: slave.doStep(currentCommunicationPoint=1.0, communicationStepSize=INTERVAL))
+    slave.terminate()
+    slave.freeInstance()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmus", type=Path, required=True, help="folder with eps.fmu, hwa.fmu, rwa.fmu")
@@ -507,6 +693,15 @@ def main():
         check_pulse(label, fmu2, output, inputs, reference, tight)
         check_bad_calls_fmi2(label, fmu2, md2, fmi3_state_bytes(fmu, md))
         check_state_and_derivatives(label, fmu2, md2, version="2.0")
+    # The SBW car against `steerfeel feel`'s weave (its SBW history, sbw.csv).
+    feel_dir = work / "feel"
+    subprocess.run([args.steerfeel, "feel", "--manoeuvre", "weave", "--out", str(feel_dir), "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL)
+    with (feel_dir / "sbw.csv").open() as f:
+        feel_rows = list(csv.DictReader(f))
+    car_documented = documented_car_parameters(args.steerfeel)
+    check_sbw_car(args.fmus / "sbw_car.fmu", "3.0", car_documented, feel_rows)
+    check_sbw_car((args.fmus2 or args.fmus / "fmi2") / "sbw_car.fmu", "2.0", car_documented, feel_rows)
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0

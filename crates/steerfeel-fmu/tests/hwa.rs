@@ -6,7 +6,7 @@ mod common;
 
 use steerfeel_fmu::HwaKind;
 
-steerfeel_fmu::export_fmi3!(steerfeel_fmu::HwaKind);
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::HwaFmu);
 
 #[test]
 fn co_simulation_matches_any_simulator_bit_for_bit() {
@@ -30,7 +30,7 @@ fn model_exchange_derivatives_are_the_models_rhs() {
 
 #[test]
 fn the_hwa_has_no_rack_force() {
-    let layout = steerfeel_fmu::Layout::of(steerfeel_core::SystemKind::Hwa);
+    let layout = steerfeel_fmu::Layout::of(steerfeel_fmu::Subject::Model(steerfeel_core::SystemKind::Hwa));
     assert!(layout.index_of("F_r").is_none());
     assert!(layout.index_of("rack.mass").is_none());
     assert!(layout.index_of("T_dr").is_some());

@@ -6,7 +6,7 @@ mod common;
 
 use steerfeel_fmu::RwaKind;
 
-steerfeel_fmu::export_fmi3!(steerfeel_fmu::RwaKind);
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::RwaFmu);
 
 #[test]
 fn co_simulation_matches_any_simulator_bit_for_bit() {
@@ -30,7 +30,7 @@ fn model_exchange_derivatives_are_the_models_rhs() {
 
 #[test]
 fn the_rwa_has_no_driver_torque_and_no_torsion_bar() {
-    let layout = steerfeel_fmu::Layout::of(steerfeel_core::SystemKind::Rwa);
+    let layout = steerfeel_fmu::Layout::of(steerfeel_fmu::Subject::Model(steerfeel_core::SystemKind::Rwa));
     assert!(layout.index_of("T_dr").is_none());
     assert!(layout.index_of("torsion_bar_torque").is_none());
     assert!(layout.index_of("F_r").is_some());

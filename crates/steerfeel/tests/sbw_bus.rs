@@ -240,7 +240,7 @@ fn the_predictors_stability_map_is_stable_in_every_cell() {
 fn loop_state_at(plan: &ManoeuvrePlan, built_at: f64, switch: Option<(f64, f64)>, t_end: f64) -> (Vec<f64>, u64, u64) {
     let p = Parameters::embedded();
     let car = embedded_car_params();
-    let mut built = plan.clone();
+    let mut built = *plan;
     built.speed = built_at;
     let mut sbw = sbw_loop(&p, &car, &built, &SbwOptions::default()).unwrap();
     let steps = (t_end / 1e-3).round() as u64;

@@ -149,16 +149,20 @@ impl HwaStrategy {
         HwaStrategy::RackForce,
     ];
 
+    /// The names of [`HwaStrategy::ALL`], in its order (a choice's names, as an FMU's
+    /// enumeration parameter lists them).
+    pub const NAMES: &'static [&'static str] = &["predictor", "emulation", "scale", "rack-force"];
+
     /// The default: the one that keeps the feel best under latency.
     pub const DEFAULT: HwaStrategy = HwaStrategy::Predictor;
 
     /// The name as the command line writes it: `predictor`, `emulation`, `scale`, `rack-force`.
     pub const fn name(self) -> &'static str {
         match self {
-            HwaStrategy::Predictor => "predictor",
-            HwaStrategy::Emulation => "emulation",
-            HwaStrategy::Scale => "scale",
-            HwaStrategy::RackForce => "rack-force",
+            HwaStrategy::Predictor => Self::NAMES[0],
+            HwaStrategy::Emulation => Self::NAMES[1],
+            HwaStrategy::Scale => Self::NAMES[2],
+            HwaStrategy::RackForce => Self::NAMES[3],
         }
     }
 

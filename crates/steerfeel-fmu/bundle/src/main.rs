@@ -1,5 +1,5 @@
-//! `steerfeel-fmu --system eps|hwa|rwa [--fmi-version 3|2] --out FILE.fmu`: builds the FMU of one
-//! steering model, FMI 3.0 (the default) or FMI 2.0.
+//! `steerfeel-fmu --system eps|hwa|rwa|sbw-car [--fmi-version 3|2] --out FILE.fmu`: builds the FMU
+//! of one steering model or of the SBW car, FMI 3.0 (the default) or FMI 2.0.
 //!
 //! cargo-fmi's `bundle` (run in-process, release profile) builds the model's shared library
 //! (`fmus/<system>`) and packs it with the modelDescription.xml it derives from the library's
@@ -24,7 +24,7 @@ use anyhow::{bail, Context, Result};
 use clap::Parser;
 use fmi::schema::fmi3::Fmi3ModelDescription;
 use steerfeel_fmu::description::complete;
-use steerfeel_fmu::{Layout, SystemKind};
+use steerfeel_fmu::{Layout, Subject, SystemKind};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
@@ -37,14 +37,17 @@ enum System {
     Hwa,
     /// SBW road wheel actuator (RWA), 4 DOF.
     Rwa,
+    /// The SBW car's closed loop (HWA, RWA, bus, controllers, road), co-simulation.
+    SbwCar,
 }
 
 impl System {
-    fn kind(self) -> SystemKind {
+    fn subject(self) -> Subject {
         match self {
-            System::Eps => SystemKind::Eps,
-            System::Hwa => SystemKind::Hwa,
-            System::Rwa => SystemKind::Rwa,
+            System::Eps => Subject::Model(SystemKind::Eps),
+            System::Hwa => Subject::Model(SystemKind::Hwa),
+            System::Rwa => Subject::Model(SystemKind::Rwa),
+            System::SbwCar => Subject::SbwCar,
         }
     }
 }
@@ -92,8 +95,8 @@ fn workspace_dir() -> PathBuf {
 }
 
 fn run(args: &Args) -> Result<()> {
-    let kind = args.system.kind();
-    let package = format!("steerfeel-fmu-{}", kind.name());
+    let subject = args.system.subject();
+    let package = format!("steerfeel-fmu-{}", subject.name().replace('_', "-"));
     // Absolute before entering the FMU workspace (cargo-fmi works in the current directory).
     let out = std::path::absolute(&args.out).with_context(|| format!("{}: not a usable path", args.out.display()))?;
     let workspace = workspace_dir();
@@ -107,24 +110,30 @@ fn run(args: &Args) -> Result<()> {
         .target_directory
         .as_std_path()
         .join("fmu")
-        .join(format!("steerfeel_{}.fmu", kind.name()));
+        .join(format!("steerfeel_{}.fmu", subject.name()));
     cargo_fmi::entrypoint_from(["cargo-fmi", "bundle", "--package", package.as_str(), "--release"])
         .with_context(|| format!("cargo fmi bundle --package {package} --release"))?;
     let (fmu, version) = match args.fmi_version {
         FmiVersion::V3 => (
-            rewrite(&built, Layout::of(kind)).with_context(|| format!("{}: completing the FMU", built.display()))?,
+            rewrite(&built, Layout::of(subject)).with_context(|| format!("{}: completing the FMU", built.display()))?,
             "3.0",
         ),
         FmiVersion::V2 => (
-            fmi2_fmu(&built, kind).with_context(|| format!("{}: the FMI 2.0 FMU of its library", built.display()))?,
+            fmi2_fmu(&built, subject)
+                .with_context(|| format!("{}: the FMI 2.0 FMU of its library", built.display()))?,
             "2.0",
         ),
     };
     write_whole(&out, &fmu)?;
+    let interfaces = if subject.model_exchange() {
+        "co-simulation and model exchange"
+    } else {
+        "co-simulation"
+    };
     println!(
-        "{}: {} FMU (FMI {version}, co-simulation and model exchange)",
+        "{}: {} FMU (FMI {version}, {interfaces})",
         args.out.display(),
-        kind.title()
+        subject.title()
     );
     Ok(())
 }
@@ -144,12 +153,12 @@ fn fmi2_platform(fmi3_folder: &str) -> Result<&'static str> {
 }
 
 /// The FMI 2.0 FMU of the shared library in the FMI 3.0 FMU at `path`: that library under FMI
-/// 2.0's platform folder, and the FMI 2.0 modelDescription.xml of `kind` with the 3.0 one's
+/// 2.0's platform folder, and the FMI 2.0 modelDescription.xml of `subject` with the 3.0 one's
 /// DefaultExperiment; fixed zip timestamps, as for 3.0.
-fn fmi2_fmu(path: &Path, kind: SystemKind) -> Result<Vec<u8>> {
+fn fmi2_fmu(path: &Path, subject: Subject) -> Result<Vec<u8>> {
     use steerfeel_fmu::fmi2::description::{DefaultExperiment, Description2};
     let mut archive = ZipArchive::new(File::open(path)?)?;
-    let mut description = Description2::of(kind);
+    let mut description = Description2::of(subject);
     let mut binaries = Vec::new();
     for i in 0..archive.len() {
         let mut entry = archive.by_index(i)?;

@@ -18,7 +18,7 @@ use fmi::InterfaceType;
 
 use super::instance::{status, CallResult, Context2, Instance2, Logger2, Mode, READABLE};
 use crate::log::LogCategory;
-use crate::model::FmuKind;
+use crate::model::FmuModel;
 use crate::snapshot::{c_api, FmiVersion, Registry};
 
 const ERROR: b::fmi2Status = b::fmi2Status_fmi2Error;
@@ -40,7 +40,7 @@ unsafe fn string_or(p: *const c_char, default: &str) -> String {
 ///
 /// # Safety
 /// `c` is NULL or a component [`instantiate`] made for `K` and not yet freed.
-unsafe fn instance_mut<'a, K: FmuKind>(c: b::fmi2Component) -> Option<&'a mut Instance2<K>> {
+unsafe fn instance_mut<'a, K: FmuModel>(c: b::fmi2Component) -> Option<&'a mut Instance2<K>> {
     // SAFETY: by the caller's contract the pointer came from `Box::into_raw` in `instantiate`.
     NonNull::new(c.cast::<Instance2<K>>()).map(|mut p| unsafe { p.as_mut() })
 }
@@ -51,7 +51,7 @@ unsafe fn instance_mut<'a, K: FmuKind>(c: b::fmi2Component) -> Option<&'a mut In
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn guarded<K: FmuKind>(
+pub unsafe fn guarded<K: FmuModel>(
     function: &str,
     c: b::fmi2Component,
     f: impl FnOnce(&mut Instance2<K>) -> CallResult,
@@ -87,7 +87,7 @@ pub unsafe fn guarded<K: FmuKind>(
 ///
 /// # Safety
 /// `p` is NULL or points to `n` valid elements that outlive the call.
-pub unsafe fn slice<'a, T, K: FmuKind>(
+pub unsafe fn slice<'a, T, K: FmuModel>(
     inst: &Instance2<K>,
     function: &str,
     what: &str,
@@ -109,7 +109,7 @@ pub unsafe fn slice<'a, T, K: FmuKind>(
 ///
 /// # Safety
 /// As for `slice`, and nothing else refers to the elements during the call.
-pub unsafe fn slice_mut<'a, T, K: FmuKind>(
+pub unsafe fn slice_mut<'a, T, K: FmuModel>(
     inst: &Instance2<K>,
     function: &str,
     what: &str,
@@ -131,7 +131,7 @@ pub unsafe fn slice_mut<'a, T, K: FmuKind>(
 ///
 /// # Safety
 /// `p` is NULL or valid for writes during the call.
-pub unsafe fn out<'a, T, K: FmuKind>(
+pub unsafe fn out<'a, T, K: FmuModel>(
     inst: &Instance2<K>,
     function: &str,
     what: &str,
@@ -163,7 +163,7 @@ pub fn get_version() -> *const c_char {
 /// # Safety
 /// The strings are NULL or NUL-terminated; `functions` is NULL or valid for the call, and its
 /// logger (if any) valid while the instance lives.
-pub unsafe fn instantiate<K: FmuKind>(
+pub unsafe fn instantiate<K: FmuModel>(
     instance_name: b::fmi2String,
     fmu_type: b::fmi2Type,
     guid: b::fmi2String,
@@ -209,6 +209,12 @@ pub unsafe fn instantiate<K: FmuKind>(
                 ))
             }
         };
+        if interface == InterfaceType::ModelExchange && !K::SUPPORTS_MODEL_EXCHANGE {
+            return refuse(format!(
+                "the {} FMU is co-simulation only (its controllers are sampled): fmuType = fmi2CoSimulation",
+                K::SUBJECT
+            ));
+        }
         let context = Context2::<K>::new(logger, logging_on != 0, PathBuf::from(resources));
         Box::into_raw(Box::new(Instance2::<K>::new(interface, context))).cast()
     }));
@@ -222,7 +228,7 @@ pub unsafe fn instantiate<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; the component is not used afterwards.
-pub unsafe fn free_instance<K: FmuKind>(c: b::fmi2Component) {
+pub unsafe fn free_instance<K: FmuModel>(c: b::fmi2Component) {
     if c.is_null() {
         return;
     }
@@ -237,7 +243,7 @@ pub unsafe fn free_instance<K: FmuKind>(c: b::fmi2Component) {
 ///
 /// # Safety
 /// As for `instance_mut`; `categories` holds `n` strings.
-pub unsafe fn set_debug_logging<K: FmuKind>(
+pub unsafe fn set_debug_logging<K: FmuModel>(
     c: b::fmi2Component,
     logging_on: b::fmi2Boolean,
     n: usize,
@@ -258,7 +264,7 @@ pub unsafe fn set_debug_logging<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn setup_experiment<K: FmuKind>(
+pub unsafe fn setup_experiment<K: FmuModel>(
     c: b::fmi2Component,
     start_time: f64,
     stop_time_defined: b::fmi2Boolean,
@@ -279,7 +285,7 @@ macro_rules! simple {
         ///
         /// # Safety
         /// As for `instance_mut`: NULL or a live component of this FMU.
-        pub unsafe fn $name<K: FmuKind>(c: b::fmi2Component) -> b::fmi2Status {
+        pub unsafe fn $name<K: FmuModel>(c: b::fmi2Component) -> b::fmi2Status {
             // SAFETY: forwarded contract.
             unsafe { guarded::<K>($fname, c, |inst| inst.$method()) }
         }
@@ -315,7 +321,7 @@ simple!(
 ///
 /// # Safety
 /// As for `instance_mut`; the arrays hold `nvr` elements.
-pub unsafe fn get_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *mut f64) -> b::fmi2Status {
+pub unsafe fn get_real<K: FmuModel>(c: b::fmi2Component, vr: *const u32, nvr: usize, value: *mut f64) -> b::fmi2Status {
     const F: &str = "fmi2GetReal";
     // SAFETY: forwarded contract.
     unsafe {
@@ -331,7 +337,7 @@ pub unsafe fn get_real<K: FmuKind>(c: b::fmi2Component, vr: *const u32, nvr: usi
 ///
 /// # Safety
 /// As for `instance_mut`; the arrays hold `nvr` elements.
-pub unsafe fn set_real<K: FmuKind>(
+pub unsafe fn set_real<K: FmuModel>(
     c: b::fmi2Component,
     vr: *const u32,
     nvr: usize,
@@ -352,7 +358,7 @@ pub unsafe fn set_real<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; the arrays hold `nvr` elements.
-pub unsafe fn get_integer<K: FmuKind>(
+pub unsafe fn get_integer<K: FmuModel>(
     c: b::fmi2Component,
     vr: *const u32,
     nvr: usize,
@@ -373,7 +379,7 @@ pub unsafe fn get_integer<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; the arrays hold `nvr` elements.
-pub unsafe fn set_integer<K: FmuKind>(
+pub unsafe fn set_integer<K: FmuModel>(
     c: b::fmi2Component,
     vr: *const u32,
     nvr: usize,
@@ -395,7 +401,7 @@ pub unsafe fn set_integer<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; `vr` holds `nvr` elements.
-pub unsafe fn no_variables_of_type<K: FmuKind>(
+pub unsafe fn no_variables_of_type<K: FmuModel>(
     c: b::fmi2Component,
     function: &str,
     type_name: &str,
@@ -417,7 +423,7 @@ pub unsafe fn no_variables_of_type<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-unsafe fn checked<K: FmuKind>(
+unsafe fn checked<K: FmuModel>(
     function: &str,
     c: b::fmi2Component,
     f: impl FnOnce(&mut Instance2<K>) -> Result<(), String>,
@@ -439,7 +445,7 @@ unsafe fn checked<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; `state` is NULL or points to a state pointer.
-pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
+pub unsafe fn get_fmu_state<K: FmuModel>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract; `state` checked for NULL before it is used.
     unsafe { checked::<K>("fmi2GetFMUstate", c, |inst| c_api::store(state, inst.save())) }
 }
@@ -449,7 +455,7 @@ pub unsafe fn get_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUstate) -> b::fmi2Status {
+pub unsafe fn set_fmu_state<K: FmuModel>(c: b::fmi2Component, state: b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         checked::<K>("fmi2SetFMUstate", c, |inst| {
@@ -464,7 +470,7 @@ pub unsafe fn set_fmu_state<K: FmuKind>(c: b::fmi2Component, state: b::fmi2FMUst
 ///
 /// # Safety
 /// As for `instance_mut`; `state` is NULL or points to a state pointer.
-pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
+pub unsafe fn free_fmu_state<K: FmuModel>(c: b::fmi2Component, state: *mut b::fmi2FMUstate) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { checked::<K>("fmi2FreeFMUstate", c, |_| c_api::free::<K>(state)) }
 }
@@ -473,7 +479,7 @@ pub unsafe fn free_fmu_state<K: FmuKind>(c: b::fmi2Component, state: *mut b::fmi
 ///
 /// # Safety
 /// As for `instance_mut`; `size` is NULL or valid for a write.
-pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
+pub unsafe fn serialized_fmu_state_size<K: FmuModel>(
     c: b::fmi2Component,
     state: b::fmi2FMUstate,
     size: *mut usize,
@@ -491,7 +497,7 @@ pub unsafe fn serialized_fmu_state_size<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; `bytes` is NULL or holds `size` bytes.
-pub unsafe fn serialize_fmu_state<K: FmuKind>(
+pub unsafe fn serialize_fmu_state<K: FmuModel>(
     c: b::fmi2Component,
     state: b::fmi2FMUstate,
     bytes: *mut b::fmi2Byte,
@@ -511,7 +517,7 @@ pub unsafe fn serialize_fmu_state<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`; `bytes` is NULL or holds `size` bytes; `state` is NULL or valid.
-pub unsafe fn deserialize_fmu_state<K: FmuKind>(
+pub unsafe fn deserialize_fmu_state<K: FmuModel>(
     c: b::fmi2Component,
     bytes: *const b::fmi2Byte,
     size: usize,
@@ -532,7 +538,7 @@ pub unsafe fn deserialize_fmu_state<K: FmuKind>(
 /// # Safety
 /// As for `instance_mut`; `unknowns` and `dv_unknown` hold `n_unknown` elements, `knowns` and
 /// `dv_known` `n_known`.
-pub unsafe fn get_directional_derivative<K: FmuKind>(
+pub unsafe fn get_directional_derivative<K: FmuModel>(
     c: b::fmi2Component,
     unknowns: *const u32,
     n_unknown: usize,
@@ -565,7 +571,7 @@ pub unsafe fn get_directional_derivative<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn do_step<K: FmuKind>(
+pub unsafe fn do_step<K: FmuModel>(
     c: b::fmi2Component,
     current_communication_point: f64,
     communication_step_size: f64,
@@ -587,7 +593,7 @@ pub unsafe fn do_step<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn cancel_step<K: FmuKind>(c: b::fmi2Component) -> b::fmi2Status {
+pub unsafe fn cancel_step<K: FmuModel>(c: b::fmi2Component) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
         guarded::<K>("fmi2CancelStep", c, |inst| {
@@ -633,7 +639,7 @@ pub enum StatusQuery {
 ///
 /// # Safety
 /// As for `instance_mut`; `value` is NULL or valid for a write of the query's type.
-pub unsafe fn get_status<K: FmuKind>(
+pub unsafe fn get_status<K: FmuModel>(
     c: b::fmi2Component,
     function: &str,
     query: StatusQuery,
@@ -678,7 +684,7 @@ pub unsafe fn get_status<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn no_io_derivatives<K: FmuKind>(
+pub unsafe fn no_io_derivatives<K: FmuModel>(
     c: b::fmi2Component,
     function: &str,
     nvr: usize,
@@ -701,7 +707,7 @@ pub unsafe fn no_io_derivatives<K: FmuKind>(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn set_time<K: FmuKind>(c: b::fmi2Component, time: f64) -> b::fmi2Status {
+pub unsafe fn set_time<K: FmuModel>(c: b::fmi2Component, time: f64) -> b::fmi2Status {
     // SAFETY: forwarded contract.
     unsafe { guarded::<K>("fmi2SetTime", c, |inst| inst.set_time(time)) }
 }
@@ -710,7 +716,7 @@ pub unsafe fn set_time<K: FmuKind>(c: b::fmi2Component, time: f64) -> b::fmi2Sta
 ///
 /// # Safety
 /// As for `instance_mut`; `x` holds `nx` elements.
-pub unsafe fn set_continuous_states<K: FmuKind>(c: b::fmi2Component, x: *const f64, nx: usize) -> b::fmi2Status {
+pub unsafe fn set_continuous_states<K: FmuModel>(c: b::fmi2Component, x: *const f64, nx: usize) -> b::fmi2Status {
     const F: &str = "fmi2SetContinuousStates";
     // SAFETY: forwarded contract.
     unsafe {
@@ -728,7 +734,7 @@ macro_rules! state_output {
         ///
         /// # Safety
         /// As for `instance_mut`; the array holds `n` elements.
-        pub unsafe fn $name<K: FmuKind>(c: b::fmi2Component, values: *mut f64, n: usize) -> b::fmi2Status {
+        pub unsafe fn $name<K: FmuModel>(c: b::fmi2Component, values: *mut f64, n: usize) -> b::fmi2Status {
             // SAFETY: forwarded contract.
             unsafe {
                 guarded::<K>($fname, c, |inst| {
@@ -760,7 +766,7 @@ state_output!(
 ///
 /// # Safety
 /// As for `instance_mut`.
-pub unsafe fn get_event_indicators<K: FmuKind>(c: b::fmi2Component, ni: usize) -> b::fmi2Status {
+pub unsafe fn get_event_indicators<K: FmuModel>(c: b::fmi2Component, ni: usize) -> b::fmi2Status {
     const F: &str = "fmi2GetEventIndicators";
     // SAFETY: forwarded contract.
     unsafe {
@@ -781,7 +787,7 @@ pub unsafe fn get_event_indicators<K: FmuKind>(c: b::fmi2Component, ni: usize) -
 ///
 /// # Safety
 /// As for `instance_mut`; `info` is NULL or valid for a write.
-pub unsafe fn new_discrete_states<K: FmuKind>(c: b::fmi2Component, info: *mut b::fmi2EventInfo) -> b::fmi2Status {
+pub unsafe fn new_discrete_states<K: FmuModel>(c: b::fmi2Component, info: *mut b::fmi2EventInfo) -> b::fmi2Status {
     const F: &str = "fmi2NewDiscreteStates";
     // SAFETY: forwarded contract.
     unsafe {
@@ -796,7 +802,7 @@ pub unsafe fn new_discrete_states<K: FmuKind>(c: b::fmi2Component, info: *mut b:
 ///
 /// # Safety
 /// As for `instance_mut`; the outputs are NULL or valid for writes.
-pub unsafe fn completed_integrator_step<K: FmuKind>(
+pub unsafe fn completed_integrator_step<K: FmuModel>(
     c: b::fmi2Component,
     enter_event_mode: *mut b::fmi2Boolean,
     terminate_simulation: *mut b::fmi2Boolean,

@@ -17,24 +17,27 @@ use std::fmt::Write;
 
 use steerfeel_core::SystemKind;
 
+use crate::car::SbwCarFmu;
 use crate::log::LogCategory;
-use crate::model::{EpsKind, FmuKind, HwaKind, RwaKind};
+use crate::model::{EpsKind, FmuKind, FmuModel, HwaKind, RwaKind, Subject};
 use crate::units::{unit_definition, UNITS};
 use crate::variables::{Layout, Role, Variable, VariableType};
 
 /// The FMU-wide facts of a description that are not in the layout.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Description2 {
-    /// The model: its layout gives the variables.
-    pub kind: SystemKind,
+    /// What the FMU simulates: its layout gives the variables.
+    pub subject: Subject,
     /// The modelIdentifier (the shared library's name), `steerfeel_eps`.
     pub model_identifier: &'static str,
     /// The GUID: the FMI 3.0 FMU's instantiation token, checked by fmi2Instantiate.
     pub guid: &'static str,
     /// The DefaultExperiment: start, stop, tolerance, step size [s, s, -, s].
     pub default_experiment: Option<DefaultExperiment>,
-    /// canGetAndSetFMUstate and canSerializeFMUstate.
+    /// canGetAndSetFMUstate.
     pub fmu_state: bool,
+    /// canSerializeFMUstate.
+    pub serializable: bool,
     /// providesDirectionalDerivative.
     pub directional_derivatives: bool,
 }
@@ -56,31 +59,42 @@ impl Description2 {
     /// The description of `kind`'s FMU: its modelIdentifier and GUID, FMU state and directional
     /// derivatives as the FMI 2.0 API provides them ([`super::FMU_STATE`],
     /// [`super::DIRECTIONAL_DERIVATIVES`]), no default experiment.
-    pub fn of(kind: SystemKind) -> Self {
-        let (model_identifier, guid) = match kind {
-            SystemKind::Eps => (EpsKind::MODEL_NAME, EpsKind::TOKEN),
-            SystemKind::Hwa => (HwaKind::MODEL_NAME, HwaKind::TOKEN),
-            SystemKind::Rwa => (RwaKind::MODEL_NAME, RwaKind::TOKEN),
+    pub fn of(subject: Subject) -> Self {
+        let (model_identifier, guid) = match subject {
+            Subject::Model(SystemKind::Eps) => (EpsKind::MODEL_NAME, EpsKind::TOKEN),
+            Subject::Model(SystemKind::Hwa) => (HwaKind::MODEL_NAME, HwaKind::TOKEN),
+            Subject::Model(SystemKind::Rwa) => (RwaKind::MODEL_NAME, RwaKind::TOKEN),
+            Subject::SbwCar => (
+                <SbwCarFmu as fmi_export::fmi3::Model>::MODEL_NAME,
+                <SbwCarFmu as FmuModel>::TOKEN,
+            ),
         };
+        // The models' FMU states serialize and their Jacobian gives directional derivatives;
+        // the car's state is got and set only, and it has no derivatives.
+        let model = subject.model_exchange();
         Self {
-            kind,
+            subject,
             model_identifier,
             guid,
             default_experiment: None,
             fmu_state: super::FMU_STATE,
-            directional_derivatives: super::DIRECTIONAL_DERIVATIVES,
+            serializable: model,
+            directional_derivatives: super::DIRECTIONAL_DERIVATIVES && model,
         }
     }
 
     /// modelDescription.xml (UTF-8).
     pub fn to_xml(&self) -> String {
-        let layout = Layout::of(self.kind);
+        let layout = Layout::of(self.subject);
         let mut x = String::new();
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        let description = format!(
-            "steerfeel's {} steering model as an FMI 2.0 FMU (co-simulation and model exchange)",
-            self.kind.title()
-        );
+        let description = match self.subject {
+            Subject::Model(kind) => format!(
+                "steerfeel's {} steering model as an FMI 2.0 FMU (co-simulation and model exchange)",
+                kind.title()
+            ),
+            Subject::SbwCar => format!("steerfeel's {} as an FMI 2.0 FMU (co-simulation)", self.subject.title()),
+        };
         let tool = format!("steerfeel-fmu {}", env!("CARGO_PKG_VERSION"));
         x.push_str("<fmiModelDescription");
         for (name, value) in [
@@ -98,19 +112,23 @@ impl Description2 {
         }
         x.push_str(">\n");
         let state = bool_str(self.fmu_state);
+        let serializable = bool_str(self.serializable);
         let derivatives = bool_str(self.directional_derivatives);
-        x.push_str("  <ModelExchange");
-        for (name, value) in [
-            ("modelIdentifier", self.model_identifier),
-            ("completedIntegratorStepNotNeeded", "true"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-            ("canGetAndSetFMUstate", state),
-            ("canSerializeFMUstate", state),
-            ("providesDirectionalDerivative", derivatives),
-        ] {
-            attribute(&mut x, name, value);
+        if self.subject.model_exchange() {
+            x.push_str("  <ModelExchange");
+            for (name, value) in [
+                ("modelIdentifier", self.model_identifier),
+                ("completedIntegratorStepNotNeeded", "true"),
+                ("canNotUseMemoryManagementFunctions", "true"),
+                ("canGetAndSetFMUstate", state),
+                ("canSerializeFMUstate", serializable),
+                ("providesDirectionalDerivative", derivatives),
+            ] {
+                attribute(&mut x, name, value);
+            }
+            x.push_str("/>\n");
         }
-        x.push_str("/>\n  <CoSimulation");
+        x.push_str("  <CoSimulation");
         for (name, value) in [
             ("modelIdentifier", self.model_identifier),
             ("canHandleVariableCommunicationStepSize", "true"),
@@ -119,7 +137,7 @@ impl Description2 {
             ("canRunAsynchronuously", "false"),
             ("canNotUseMemoryManagementFunctions", "true"),
             ("canGetAndSetFMUstate", state),
-            ("canSerializeFMUstate", state),
+            ("canSerializeFMUstate", serializable),
             ("providesDirectionalDerivative", derivatives),
         ] {
             attribute(&mut x, name, value);
@@ -164,11 +182,11 @@ impl Description2 {
 /// their start is required instead).
 fn kind_of(v: &Variable) -> (&'static str, &'static str, Option<&'static str>) {
     match v.role {
-        Role::Parameter { .. } | Role::Solver(_) => ("parameter", "fixed", Some("exact")),
-        Role::Input(_) => ("input", "continuous", None),
+        Role::Parameter { .. } | Role::CarParameter { .. } | Role::Solver(_) => ("parameter", "fixed", Some("exact")),
+        Role::Input(_) | Role::CarInput(_) => ("input", "continuous", None),
         Role::State(_) => ("output", "continuous", Some("exact")),
         Role::Derivative(_) => ("local", "continuous", Some("calculated")),
-        Role::Output(_) => ("output", "continuous", Some("calculated")),
+        Role::Output(_) | Role::CarOutput(_) => ("output", "continuous", Some("calculated")),
     }
 }
 
@@ -243,7 +261,12 @@ fn write_structure(x: &mut String, layout: &Layout) {
     }
     derivatives.sort_unstable();
     x.push_str("  <ModelStructure>\n");
+    // The schema asks each list present to hold an Unknown: an empty one (the car's
+    // derivatives) is left out.
     let list = |x: &mut String, tag: &str, indices: &[usize]| {
+        if indices.is_empty() {
+            return;
+        }
         let _ = writeln!(x, "    <{tag}>");
         for index in indices {
             let _ = writeln!(x, "      <Unknown index=\"{index}\"/>");
@@ -337,7 +360,7 @@ mod tests {
                 tolerance: Some(1e-6),
                 step_size: Some(1e-3),
             }),
-            ..Description2::of(kind)
+            ..Description2::of(crate::Subject::Model(kind))
         }
         .to_xml();
         fmi::schema::deserialize(&xml).unwrap_or_else(|e| panic!("{kind}: fmi-schema cannot read it: {e}\n{xml}"))
@@ -347,9 +370,9 @@ mod tests {
     fn fmi_schema_reads_the_layouts_variables_with_the_3_0_value_references() {
         for kind in SystemKind::ALL {
             let md = parsed(kind);
-            let layout = Layout::of(kind);
+            let layout = Layout::of(crate::Subject::Model(kind));
             assert_eq!(md.fmi_version, "2.0");
-            assert_eq!(md.guid, Description2::of(kind).guid);
+            assert_eq!(md.guid, Description2::of(crate::Subject::Model(kind)).guid);
             let vars = &md.model_variables.variables;
             assert_eq!(vars.len(), layout.variables.len() + 1, "{kind}: time and the layout");
             assert_eq!((vars[0].name.as_str(), vars[0].value_reference), ("time", 0));
@@ -420,8 +443,8 @@ mod tests {
 
     #[test]
     fn every_unit_used_is_defined_and_attributes_are_escaped() {
-        let xml = Description2::of(SystemKind::Eps).to_xml();
-        for v in &Layout::of(SystemKind::Eps).variables {
+        let xml = Description2::of(crate::Subject::Model(SystemKind::Eps)).to_xml();
+        for v in &Layout::of(crate::Subject::Model(SystemKind::Eps)).variables {
             if !v.unit.is_empty() {
                 assert!(
                     xml.contains(&format!("<Unit name=\"{}\">", v.unit)),

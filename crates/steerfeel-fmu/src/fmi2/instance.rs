@@ -3,7 +3,7 @@
 //! 3.2.3 of the standard; co-simulation: 4.2.4), the importer's logger with its
 //! `componentEnvironment`, and the time.
 //!
-//! [`Context2`] implements fmi-export's `Context<SteeringFmu<K>>`, so that `SteeringFmu`'s
+//! [`Context2`] implements fmi-export's `Context<K>`, so that `SteeringFmu`'s
 //! get/set checks, `do_step` and derivatives run unchanged: their `Fmi3Error`/`Fmi3Res` become
 //! `fmi2Status` here, and the FMI 3.0 function names in their messages are given their FMI 2.0
 //! counterparts (`fmi3GetFloat64` is `fmi2GetReal`, an `Int32` an `Integer`).
@@ -15,10 +15,10 @@ use std::path::PathBuf;
 use fmi::fmi2::binding as b2;
 use fmi::fmi3::{binding as b3, Fmi3Error, Fmi3Res, Fmi3Status};
 use fmi::InterfaceType;
-use fmi_export::fmi3::{Context, Model, ModelGetSet, ModelGetSetStates, ModelLoggingCategory, ModelState, UserModel};
+use fmi_export::fmi3::{Context, ModelLoggingCategory, ModelState};
 
 use crate::log::LogCategory;
-use crate::model::{FmuKind, SteeringFmu};
+use crate::model::FmuModel;
 use crate::snapshot::{FmiVersion, SavedState};
 use crate::variables::Layout;
 
@@ -144,7 +144,7 @@ impl Logger2 {
 
 /// fmi-export's `Context` for an FMI 2.0 instance: the logger, the log categories switched on,
 /// the resource location, the time and the stop time.
-pub struct Context2<K: FmuKind> {
+pub struct Context2<K: FmuModel> {
     logger: Logger2,
     /// Per [`LogCategory`], in `all_categories` order: is it on?
     logging: Vec<(LogCategory, bool)>,
@@ -154,7 +154,7 @@ pub struct Context2<K: FmuKind> {
     kind: PhantomData<K>,
 }
 
-impl<K: FmuKind> Context2<K> {
+impl<K: FmuModel> Context2<K> {
     /// A context logging through `logger`: `logStatusError` on whatever `logging_on` says (the
     /// reason for every status but OK is always given), the other categories as `logging_on`.
     pub fn new(logger: Logger2, logging_on: bool, resource_path: PathBuf) -> Self {
@@ -177,7 +177,7 @@ impl<K: FmuKind> Context2<K> {
     }
 }
 
-impl<K: FmuKind> Context<SteeringFmu<K>> for Context2<K> {
+impl<K: FmuModel> Context<K> for Context2<K> {
     fn logging_on(&self, category: LogCategory) -> bool {
         self.logging.iter().any(|&(c, on)| c == category && on)
     }
@@ -315,9 +315,9 @@ pub const WRITABLE: &[Mode] = &[
 ];
 
 /// One FMI 2.0 instance of the FMU of kind `K`.
-pub struct Instance2<K: FmuKind> {
+pub struct Instance2<K: FmuModel> {
     /// The model, the FMI 3.0 FMU's.
-    pub model: SteeringFmu<K>,
+    pub model: K,
     /// The logger, log categories and time.
     pub context: Context2<K>,
     /// Where in the state machine the instance is.
@@ -330,10 +330,10 @@ pub struct Instance2<K: FmuKind> {
     pub stop_time: Option<f64>,
 }
 
-impl<K: FmuKind> Instance2<K> {
+impl<K: FmuModel> Instance2<K> {
     /// A new instance with the model's start values, in `instantiated`.
     pub fn new(interface: InterfaceType, context: Context2<K>) -> Self {
-        let mut model = SteeringFmu::<K>::default();
+        let mut model = K::default();
         model.set_start_values();
         Self {
             model,
@@ -347,7 +347,7 @@ impl<K: FmuKind> Instance2<K> {
 
     /// The variables, in value-reference order (value reference = index + 1; 0 is `time`).
     pub fn layout(&self) -> &'static Layout {
-        Layout::of(K::KIND)
+        K::layout()
     }
 
     /// Logs `message` in `logStatusError` with status Error.
@@ -537,7 +537,7 @@ impl<K: FmuKind> Instance2<K> {
             ));
             return Err(Fmi3Error::Error);
         }
-        match SteeringFmu::<K>::validate_variable_setting(vr - 1, &self.mode.model_state()) {
+        match K::validate_variable_setting(vr - 1, &self.mode.model_state()) {
             Ok(()) => Ok(Fmi3Res::OK),
             Err(why) => {
                 self.log_error(format_args!(
@@ -630,7 +630,7 @@ impl<K: FmuKind> Instance2<K> {
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
             self.log_error(format_args!(
                 "{F}: x[{i}] ({}) = {}: expected a finite state; the states are unchanged",
-                K::KIND.state_names()[i],
+                K::SUBJECT.state_names()[i],
                 x[i]
             ));
             return Err(Fmi3Error::Error);

@@ -18,8 +18,8 @@ macro_rules! fmi2_function {
     };
 }
 
-/// Exports the FMI 2.0 C API (model exchange and co-simulation) of the FMU of one model kind
-/// (`EpsKind`, `HwaKind`, `RwaKind`). Beside [`export_fmi3!`](crate::export_fmi3) in the same
+/// Exports the FMI 2.0 C API (model exchange and co-simulation) of the FMU of one model
+/// (`EpsFmu`, `HwaFmu`, `RwaFmu`, `SbwCarFmu`: co-simulation only). Beside [`export_fmi3!`](crate::export_fmi3) in the same
 /// shared library: the `fmi2*` and `fmi3*` symbols do not clash, so one library serves the
 /// FMI 2.0 and the FMI 3.0 FMU.
 #[macro_export]

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 
 use steerfeel_fmu::fmi::fmi3::binding as b;
 use steerfeel_fmu::params::SystemParams;
-use steerfeel_fmu::{FmuKind, Layout};
+use steerfeel_fmu::{FmuKind, FmuModel, Layout, SteeringFmu};
 
 pub const OK: b::fmi3Status = b::fmi3Status_fmi3OK;
 pub const ERROR: b::fmi3Status = b::fmi3Status_fmi3Error;
@@ -110,8 +110,8 @@ unsafe extern "C" fn log_message(
         .push((status, text(category), text(message)));
 }
 
-/// One instance of the FMU of kind `K`.
-pub struct Fmu<K: FmuKind> {
+/// One instance of the FMU of model `K`.
+pub struct Fmu<K: FmuModel> {
     pub api: Api,
     pub instance: b::fmi3Instance,
     pub log: Box<Log>,
@@ -119,7 +119,7 @@ pub struct Fmu<K: FmuKind> {
     kind: std::marker::PhantomData<K>,
 }
 
-impl<K: FmuKind> Fmu<K> {
+impl<K: FmuModel> Fmu<K> {
     fn new(api: Api, co_simulation: bool, token: &str) -> Result<Self, Box<Log>> {
         let log = Box::new(Log {
             entries: Mutex::new(Vec::new()),
@@ -163,7 +163,7 @@ impl<K: FmuKind> Fmu<K> {
             api,
             instance,
             log,
-            layout: Layout::of(K::KIND),
+            layout: K::layout(),
             kind: std::marker::PhantomData,
         })
     }
@@ -176,6 +176,12 @@ impl<K: FmuKind> Fmu<K> {
     /// A model-exchange instance with the right token.
     pub fn model_exchange(api: Api) -> Self {
         Self::new(api, false, K::TOKEN).unwrap_or_else(|log| panic!("instantiation failed: {:?}", log.entries))
+    }
+
+    /// Model-exchange instantiation with the right token: the instance, or the log of its
+    /// refusal.
+    pub fn instantiate_model_exchange(api: Api) -> Result<Self, Box<Log>> {
+        Self::new(api, false, K::TOKEN)
     }
 
     /// Instantiation with another token: fails, with the log.
@@ -300,11 +306,11 @@ impl<K: FmuKind> Fmu<K> {
     }
 
     pub fn state_names(&self) -> &'static [&'static str] {
-        K::KIND.state_names()
+        K::SUBJECT.state_names()
     }
 }
 
-impl<K: FmuKind> Drop for Fmu<K> {
+impl<K: FmuModel> Drop for Fmu<K> {
     fn drop(&mut self) {
         unsafe { (self.api.free.unwrap())(self.instance) };
     }
@@ -325,7 +331,7 @@ pub fn pulse(t: f64) -> f64 {
 /// model; the FMU adds only the plumbing).
 pub fn co_simulation_matches_any_simulator<K: FmuKind>(api: Api, steps: usize) {
     use steerfeel_core::{DynSimulator, Port, SolverConfig};
-    let mut fmu = Fmu::<K>::co_simulation(api);
+    let mut fmu = Fmu::<SteeringFmu<K>>::co_simulation(api);
     fmu.initialize(0.0);
     let mut sim = SystemParams::defaults(K::KIND).simulator(SolverConfig::DEFAULT);
     let h = 1e-3;
@@ -352,7 +358,7 @@ pub fn co_simulation_matches_any_simulator<K: FmuKind>(api: Api, steps: usize) {
 /// (and its `der(...)` variables) are the model's `System::rhs`, bit for bit.
 pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
     use steerfeel_core::{AnySimulator, DynSimulator, Port, SolverConfig, System};
-    let mut fmu = Fmu::<K>::model_exchange(api);
+    let mut fmu = Fmu::<SteeringFmu<K>>::model_exchange(api);
     fmu.initialize(0.0);
     let n = K::STATES;
     // A state away from rest (every variable non-zero) and the motor and the other port driven.
@@ -433,7 +439,7 @@ pub fn derivatives_are_the_models_rhs<K: FmuKind>(api: Api) {
 
 /// The outputs of a co-simulation run from `from` to `to` under the pulse, 1 ms steps: every
 /// state after every step, as bits.
-fn run_bits<K: FmuKind>(fmu: &mut Fmu<K>, from: usize, to: usize) -> Vec<u64> {
+fn run_bits<K: FmuKind>(fmu: &mut Fmu<SteeringFmu<K>>, from: usize, to: usize) -> Vec<u64> {
     let h = 1e-3;
     let mut bits = Vec::new();
     for k in from..to {
@@ -453,7 +459,7 @@ fn run_bits<K: FmuKind>(fmu: &mut Fmu<K>, from: usize, to: usize) -> Vec<u64> {
 /// this instance and in a second one (the state carries the parameters, solver, time, state and
 /// held inputs: nothing else decides the future).
 pub fn a_saved_state_replays_bit_for_bit<K: FmuKind>(make_api: impl Fn() -> Api) {
-    let mut fmu = Fmu::<K>::co_simulation(make_api());
+    let mut fmu = Fmu::<SteeringFmu<K>>::co_simulation(make_api());
     assert_eq!(fmu.set_int("solver.method", 2), OK, "{:?}", fmu.messages());
     fmu.initialize(0.0);
     run_bits(&mut fmu, 0, 500);
@@ -470,7 +476,7 @@ pub fn a_saved_state_replays_bit_for_bit<K: FmuKind>(make_api: impl Fn() -> Api)
     assert_eq!(run_bits(&mut fmu, 500, 1000), first, "deserialized: not the same run");
     fmu.free_state(from_bytes);
     // A second instance, fresh, set to the serialized state (its solver, Rodas4, comes with it).
-    let mut other = Fmu::<K>::co_simulation(make_api());
+    let mut other = Fmu::<SteeringFmu<K>>::co_simulation(make_api());
     other.initialize(0.0);
     let s = other
         .deserialize(&bytes)
@@ -490,7 +496,7 @@ pub fn a_saved_state_replays_bit_for_bit<K: FmuKind>(make_api: impl Fn() -> Api)
 /// adjoint is the transpose.
 pub fn directional_derivatives_match_differences<K: FmuKind>(api: Api) {
     use steerfeel_core::{DynSimulator, SolverConfig};
-    let mut fmu = Fmu::<K>::model_exchange(api);
+    let mut fmu = Fmu::<SteeringFmu<K>>::model_exchange(api);
     fmu.initialize(0.0);
     let n = K::STATES;
     let s = unsafe { (fmu.api.enter_continuous_time_mode.unwrap())(fmu.instance) };
@@ -510,7 +516,7 @@ pub fn directional_derivatives_match_differences<K: FmuKind>(api: Api) {
         .map(|s| fmu.vr(s))
         .chain(inputs.iter().map(|s| fmu.vr(s)))
         .collect();
-    let derivatives = |fmu: &mut Fmu<K>, x: &[f64]| {
+    let derivatives = |fmu: &mut Fmu<SteeringFmu<K>>, x: &[f64]| {
         let s = unsafe { (fmu.api.set_continuous_states.unwrap())(fmu.instance, x.as_ptr(), n) };
         assert_eq!(s, OK);
         let mut dx = vec![0.0; n];
@@ -543,7 +549,7 @@ pub fn directional_derivatives_match_differences<K: FmuKind>(api: Api) {
         // |f| ~ 1e6); in an input, step 1 (N m or N: the models are linear in their inputs, so
         // there is no truncation, and rounding is eps |f|).
         let h = if j < n { 1e-4 } else { 1.0 };
-        let f_at = |fmu: &mut Fmu<K>, offset: f64| -> Vec<f64> {
+        let f_at = |fmu: &mut Fmu<SteeringFmu<K>>, offset: f64| -> Vec<f64> {
             if j < n {
                 let mut y = x.clone();
                 y[j] += offset;

@@ -198,7 +198,7 @@ impl<K: FmuKind> Fmu<K> {
             api,
             c,
             log,
-            layout: Layout::of(K::KIND),
+            layout: Layout::of(steerfeel_fmu::Subject::Model(K::KIND)),
             kind: std::marker::PhantomData,
         })
     }

@@ -2,5 +2,5 @@
 //! of steerfeel-fmu's HWA model, one library for both. Packed into `steerfeel_hwa.fmu` (3.0) or an
 //! FMI 2.0 FMU (`--fmi-version 2`) by the `steerfeel-fmu` command.
 
-steerfeel_fmu::export_fmi3!(steerfeel_fmu::HwaKind);
-steerfeel_fmu::export_fmi2!(steerfeel_fmu::HwaKind);
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::HwaFmu);
+steerfeel_fmu::export_fmi2!(steerfeel_fmu::HwaFmu);

@@ -1,0 +1,826 @@
+//! The SBW car as an FMU's model (co-simulation): the closed loop `steerfeel feel` runs, the HWA
+//! and the RWA on one road joined by the bus and their two sampled controllers
+//! ([`steerfeel_core::SbwLoop`]), advanced by `doStep` under the driver's inputs and the vehicle
+//! speed the importer sets.
+//!
+//! * Parameters: every key of the two parameter files, named as they write it: the EPS the
+//!   HWA's controller emulates (`eps.steering_wheel.inertia`, ...), the HWA and the RWA
+//!   (`hwa.*`, `rwa.*`), the car file's (`eps.assist.*`, `vehicle.*`, `sbw.bus.latency`, ...),
+//!   the HWA controller's strategy (`sbw.strategy`, an index of
+//!   [`HwaStrategy::NAMES`](steerfeel_core::HwaStrategy::NAMES)) and the solver of the plant.
+//!   The worm contacts take the tanh law (Eq. 3.26).
+//! * Inputs: the driver's torque fed forward `T_dr`, the angle-driven driver's target
+//!   `theta_target` and its rate `theta_target_rate` (the target over a step is
+//!   `theta_target + theta_target_rate (t - t_k)`, a first-order hold: a master that knows the
+//!   rate gives the target's motion within O(h^2), one that does not leaves it 0 and holds the
+//!   target), how far the driver has let go `driver_release`, and the vehicle speed `speed`
+//!   (the road's mode, driving or standstill, is the start speed's; a later speed changes the
+//!   single-track model's U, the assist law's speed and the ratio i(v):
+//!   [`SbwLoop::set_speed`](steerfeel_core::SbwLoop::set_speed)).
+//! * Outputs: the steering wheel angle and torque, the torsion bar torque, the HWA and RWA
+//!   motor torques, the rack position and force, the lateral acceleration and the yaw rate, the
+//!   RWA's rack force estimate.
+//!
+//! Its FMU state can be got and set (a copy of the loop); it cannot be serialized: the loop's
+//! controllers, bus frames and stepper are not written out as numbers.
+
+use std::sync::OnceLock;
+
+use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
+use fmi_export::fmi3::{CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelState, UserModel};
+use steerfeel_core::{
+    AnySbwPlant, CarParams, CarPorts, Constraint, ContactFriction, EpsParams, FieldSpec, HwaControl, HwaParams,
+    HwaStrategy, InputSource, Port, Road, RwaControl, RwaParams, SbwLoop, SolverConfig,
+};
+
+use crate::log::LogCategory;
+use crate::model::{FmuModel, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE};
+use crate::variables::{solver_variables, Layout, Role, SolverSetting, Variable};
+
+/// The parameter set a car FMU parameter belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CarSet {
+    /// The EPS the HWA's controller emulates (`eps.*` of the parameter file).
+    Eps,
+    /// The HWA (`hwa.*`).
+    Hwa,
+    /// The RWA (`rwa.*`).
+    Rwa,
+    /// The car file (`eps.assist.*`, `vehicle.*`, `sbw.*`, ...).
+    Car,
+    /// The loop's own choice: `sbw.strategy`.
+    Loop,
+}
+
+/// The SBW car FMU's inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CarInput {
+    /// `T_dr`: the driver's torque fed forward [N m].
+    DriverTorque,
+    /// `theta_target`: the angle-driven driver's target steering wheel angle [rad].
+    Target,
+    /// `theta_target_rate`: its rate over the step [rad/s] (first-order hold).
+    TargetRate,
+    /// `driver_release`: 0 holds the wheel, 1 hands off [-].
+    Release,
+    /// `speed`: the vehicle's forward speed [m/s].
+    Speed,
+}
+
+impl CarInput {
+    /// Every input, in value-reference order.
+    pub const ALL: [CarInput; 5] = [
+        CarInput::DriverTorque,
+        CarInput::Target,
+        CarInput::TargetRate,
+        CarInput::Release,
+        CarInput::Speed,
+    ];
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Name, unit, start value and meaning.
+    fn describe(self) -> (&'static str, &'static str, f64, &'static str) {
+        match self {
+            CarInput::DriverTorque => ("T_dr", "N m", 0.0, "Driver's torque on the steering wheel, fed forward (a torque-driven driver: set driver.stiffness and driver.damping to 0)"),
+            CarInput::Target => ("theta_target", "rad", 0.0, "Target steering wheel angle of the angle-driven driver, k_d (theta_target - theta_sw) - c_d omega_sw"),
+            CarInput::TargetRate => ("theta_target_rate", "rad/s", 0.0, "Rate of the target over the communication step: the target is theta_target + theta_target_rate (t - t_k) (first-order hold; 0 holds it)"),
+            CarInput::Release => ("driver_release", "-", 0.0, "How far the driver has let go of the steering wheel (0 holds it, 1 hands off)"),
+            CarInput::Speed => ("speed", "m/s", DEFAULT_SPEED, "Vehicle forward speed U; its value at initialization picks the road (0: standstill, else driving, which it stays)"),
+        }
+    }
+}
+
+/// The SBW car FMU's outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CarOutput {
+    /// Steering wheel angle theta_sw' [rad].
+    SteeringWheelAngle,
+    /// The driver's torque on the steering wheel [N m].
+    SteeringWheelTorque,
+    /// The HWA's torsion bar torque [N m].
+    TorsionBarTorque,
+    /// The HWA motor torque held [N m].
+    HwaMotorTorque,
+    /// The RWA motor torque held [N m].
+    RwaMotorTorque,
+    /// Rack position x_r'' [m].
+    RackPosition,
+    /// The road's and end stops' force on the rack [N].
+    RackForce,
+    /// Lateral acceleration [m/s^2].
+    LateralAcceleration,
+    /// Yaw rate [rad/s].
+    YawRate,
+    /// The RWA controller's rack force estimate, the bus frame it sends [N].
+    RackForceEstimate,
+}
+
+impl CarOutput {
+    /// Every output, in value-reference order.
+    pub const ALL: [CarOutput; 10] = [
+        CarOutput::SteeringWheelAngle,
+        CarOutput::SteeringWheelTorque,
+        CarOutput::TorsionBarTorque,
+        CarOutput::HwaMotorTorque,
+        CarOutput::RwaMotorTorque,
+        CarOutput::RackPosition,
+        CarOutput::RackForce,
+        CarOutput::LateralAcceleration,
+        CarOutput::YawRate,
+        CarOutput::RackForceEstimate,
+    ];
+
+    /// Name, unit and meaning.
+    fn describe(self) -> (&'static str, &'static str, &'static str) {
+        match self {
+            CarOutput::SteeringWheelAngle => ("steering_wheel_angle", "rad", "Steering wheel angle theta_sw'"),
+            CarOutput::SteeringWheelTorque => (
+                "steering_wheel_torque",
+                "N m",
+                "The driver's torque on the steering wheel (the steering wheel torque)",
+            ),
+            CarOutput::TorsionBarTorque => (
+                "torsion_bar_torque",
+                "N m",
+                "The HWA's torsion bar torque k_tb' (theta_sw' - theta_ww') (Eq. 3.6)",
+            ),
+            CarOutput::HwaMotorTorque => (
+                "hwa_motor_torque",
+                "N m",
+                "The HWA motor torque T_em' its controller holds",
+            ),
+            CarOutput::RwaMotorTorque => (
+                "rwa_motor_torque",
+                "N m",
+                "The RWA motor torque T_em'' its controller holds",
+            ),
+            CarOutput::RackPosition => ("rack_position", "m", "Rack position x_r''"),
+            CarOutput::RackForce => (
+                "rack_force",
+                "N",
+                "The road's and end stops' force on the rack F_r (Eq. 3.13)",
+            ),
+            CarOutput::LateralAcceleration => (
+                "lateral_acceleration",
+                "m/s^2",
+                "Lateral acceleration of the single-track model (0 at standstill)",
+            ),
+            CarOutput::YawRate => (
+                "yaw_rate",
+                "rad/s",
+                "Yaw rate of the single-track model (0 at standstill)",
+            ),
+            CarOutput::RackForceEstimate => (
+                "rack_force_estimate",
+                "N",
+                "The RWA controller's rack force estimate, the frame it sends the HWA",
+            ),
+        }
+    }
+}
+
+/// The start value of `speed`: the weave's 100 km/h [m/s].
+pub const DEFAULT_SPEED: f64 = 100.0 / 3.6;
+
+/// `sbw.strategy`: the HWA controller's strategy, a choice of [`HwaStrategy::NAMES`].
+static STRATEGY_FIELD: FieldSpec = FieldSpec {
+    key: "strategy",
+    unit: "-",
+    symbol: "-",
+    meaning: "The HWA controller's strategy: 0 predictor (the default), 1 emulation, 2 scale, 3 rack-force",
+    constraint: Constraint::Choice(HwaStrategy::NAMES),
+};
+
+/// The car FMU's variables, in value-reference order: the four sets' parameters, the strategy,
+/// the solver, the inputs, the outputs.
+pub(crate) fn layout() -> Layout {
+    let mut variables = Vec::new();
+    let sets = CarSets::default();
+    for set in [CarSet::Eps, CarSet::Hwa, CarSet::Rwa, CarSet::Car] {
+        for (section, fields) in sets.sections(set) {
+            for field in fields.fields() {
+                variables.push(parameter(set, section, field, fields.get(field.key)));
+            }
+        }
+    }
+    variables.push(parameter(
+        CarSet::Loop,
+        "sbw",
+        &STRATEGY_FIELD,
+        Some(
+            HwaStrategy::ALL
+                .iter()
+                .position(|s| *s == HwaStrategy::DEFAULT)
+                .unwrap_or(0) as f64,
+        ),
+    ));
+    variables.extend(solver_variables());
+    for input in CarInput::ALL {
+        let (name, unit, start, meaning) = input.describe();
+        variables.push(Variable {
+            name: name.into(),
+            description: format!("{meaning} ({unit}), an input of the SBW car"),
+            unit,
+            role: Role::CarInput(input),
+            start: Some(start),
+        });
+    }
+    for output in CarOutput::ALL {
+        let (name, unit, meaning) = output.describe();
+        variables.push(Variable {
+            name: name.into(),
+            description: format!("{meaning} ({unit})"),
+            unit,
+            role: Role::CarOutput(output),
+            start: None,
+        });
+    }
+    Layout {
+        subject: Subject::SbwCar,
+        variables,
+    }
+}
+
+fn parameter(set: CarSet, section: &'static str, field: &'static FieldSpec, start: Option<f64>) -> Variable {
+    let prefix = match set {
+        CarSet::Eps => "eps.",
+        CarSet::Hwa => "hwa.",
+        CarSet::Rwa => "rwa.",
+        CarSet::Car | CarSet::Loop => "",
+    };
+    Variable {
+        name: format!("{prefix}{section}.{}", field.key),
+        description: format!("{} ({}, {})", field.meaning, field.symbol, field.unit),
+        unit: field.unit,
+        role: Role::CarParameter { set, section, field },
+        start,
+    }
+}
+
+/// The parameter sets of the car and the loop's strategy.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct CarSets {
+    eps: EpsParams,
+    hwa: HwaParams,
+    rwa: RwaParams,
+    car: CarParams,
+    strategy: usize,
+}
+
+impl CarSets {
+    /// The sections of `set` with their names (none for [`CarSet::Loop`]).
+    fn sections(&self, set: CarSet) -> Vec<(&'static str, &dyn steerfeel_core::Section)> {
+        match set {
+            CarSet::Eps => self.eps.sections().to_vec(),
+            CarSet::Hwa => self.hwa.sections().to_vec(),
+            CarSet::Rwa => self.rwa.sections().to_vec(),
+            CarSet::Car => self.car.sections().to_vec(),
+            CarSet::Loop => Vec::new(),
+        }
+    }
+
+    fn get(&self, set: CarSet, section: &str, key: &str) -> Option<f64> {
+        if set == CarSet::Loop {
+            return (key == STRATEGY_FIELD.key).then_some(self.strategy as f64);
+        }
+        self.sections(set)
+            .into_iter()
+            .find(|(name, _)| *name == section)
+            .and_then(|(_, s)| s.get(key))
+    }
+
+    /// Sets a value its field's constraint admits.
+    fn set(&mut self, set: CarSet, section: &str, key: &str, value: f64) -> Option<()> {
+        let target = match set {
+            CarSet::Eps => self.eps.section_mut(section),
+            CarSet::Hwa => self.hwa.section_mut(section),
+            CarSet::Rwa => self.rwa.section_mut(section),
+            CarSet::Car => self.car.section_mut(section),
+            CarSet::Loop => {
+                self.strategy = value as usize;
+                return (key == STRATEGY_FIELD.key).then_some(());
+            }
+        };
+        target?.set(key, value)
+    }
+
+    fn strategy(&self) -> HwaStrategy {
+        HwaStrategy::ALL
+            .get(self.strategy)
+            .copied()
+            .unwrap_or(HwaStrategy::DEFAULT)
+    }
+
+    /// The loop at rest at t = 0 at `speed` [m/s], as `steerfeel feel` builds it: the plant of
+    /// the HWA and the RWA (tanh law) on the road, the HWA's controller emulating the EPS, the
+    /// RWA's, the car file's bus and periods.
+    fn sbw_loop(&self, solver: SolverConfig, speed: f64) -> Result<SbwLoop, String> {
+        self.car.check().map_err(|e| e.to_string())?;
+        let road = Road::new(&self.car.road(), speed).map_err(|e| format!("speed: {e}"))?;
+        let tanh = ContactFriction::default();
+        let plant = AnySbwPlant::new((&self.hwa, &tanh), (&self.rwa, &tanh), self.car.driver, road);
+        let hwa = HwaControl::new(&self.eps, &self.hwa, &self.car, self.strategy(), road);
+        let rwa = RwaControl::new(&self.rwa, &self.car, speed);
+        SbwLoop::new(
+            plant,
+            solver,
+            hwa,
+            rwa,
+            &self.car.bus,
+            self.car.hwa_controller.period,
+            self.car.rwa_controller.period,
+        )
+        .map_err(|e| e.to_string())
+    }
+}
+
+/// The driver's inputs over one piece of a step, held from `since` [s, loop time]: the target
+/// moves at its rate (first-order hold), the rest is held.
+struct HeldDriver {
+    inputs: [f64; 5],
+    since: f64,
+}
+
+impl InputSource<CarPorts> for HeldDriver {
+    fn value(&self, t: f64) -> CarPorts {
+        let i = &self.inputs;
+        CarPorts {
+            driver_torque: i[CarInput::DriverTorque.index()],
+            steering_wheel_target: i[CarInput::Target.index()] + i[CarInput::TargetRate.index()] * (t - self.since),
+            driver_release: i[CarInput::Release.index()],
+            // The car's motor torque port is the EPS's; the loop's controllers hold the HWA's.
+            motor_torque: 0.0,
+        }
+    }
+
+    fn slope(&self, _t: f64) -> CarPorts {
+        CarPorts {
+            steering_wheel_target: self.inputs[CarInput::TargetRate.index()],
+            ..CarPorts::default()
+        }
+    }
+
+    fn foreign_port(&self, _ports: &[Port]) -> Option<Port> {
+        None
+    }
+}
+
+/// The SBW car FMU's model.
+#[derive(Debug, Clone)]
+pub struct SbwCarFmu {
+    sets: CarSets,
+    solver: SolverSettings,
+    /// The inputs as last set, in [`CarInput::ALL`] order.
+    inputs: [f64; 5],
+    /// The loop time the target's hold starts from [s].
+    hold_since: f64,
+    /// The speed the loop runs at [m/s].
+    speed: f64,
+    sbw: SbwLoop,
+    /// The FMU time of the loop's t = 0 [s].
+    start_time: f64,
+}
+
+impl Default for SbwCarFmu {
+    fn default() -> Self {
+        let sets = CarSets::default();
+        let solver = SolverSettings::default();
+        let inputs = CarInput::ALL.map(|i| i.describe().2);
+        let speed = inputs[CarInput::Speed.index()];
+        let sbw = sets
+            .sbw_loop(SolverConfig::DEFAULT, speed)
+            .expect("the default car's loop is valid (a build defect otherwise)");
+        Self {
+            sets,
+            solver,
+            inputs,
+            hold_since: 0.0,
+            speed,
+            sbw,
+            start_time: 0.0,
+        }
+    }
+}
+
+fn log_error(context: &dyn Context<SbwCarFmu>, message: core::fmt::Arguments<'_>) {
+    context.log(Fmi3Error::Error.into(), LogCategory::StatusError, message);
+}
+
+impl SbwCarFmu {
+    fn variable(vr: binding::fmi3ValueReference, context: &dyn Context<Self>) -> Result<&'static Variable, Fmi3Error> {
+        Self::layout().get(vr).ok_or_else(|| {
+            log_error(context, format_args!("no variable has value reference {}", vr + 1));
+            Fmi3Error::Error
+        })
+    }
+
+    /// The loop rebuilt at rest for the current parameters, solver and speed input (before
+    /// initialization: the loop starts there).
+    fn rebuilt(&self, sets: &CarSets, solver: SolverSettings) -> Result<SbwLoop, String> {
+        sets.sbw_loop(solver.config()?, self.inputs[CarInput::Speed.index()])
+    }
+
+    /// The loop's time [s] of the FMU's time `t`: `t - start`, and where that lies within
+    /// rounding of a controller tick (a communication point the importer reached by adding up
+    /// its steps, or offset by a start time), the tick itself, `k period` as the loop computes
+    /// its ticks: a step then ends where a tick runs, not a rounding error before it.
+    fn loop_time(&self, t: f64) -> f64 {
+        let t = t - self.start_time;
+        let periods = [self.sets.car.hwa_controller.period, self.sets.car.rwa_controller.period];
+        periods
+            .into_iter()
+            .map(|period| (t / period).round() * period)
+            .find(|tick| (t - tick).abs() <= COMMUNICATION_POINT_TOLERANCE * t.abs().max(1.0))
+            .unwrap_or(t)
+    }
+
+    fn driver(&self) -> HeldDriver {
+        HeldDriver {
+            inputs: self.inputs,
+            since: self.hold_since,
+        }
+    }
+
+    /// The output `o` now.
+    fn output(&self, o: CarOutput) -> f64 {
+        let s = self.sbw.sample(&self.driver());
+        let car = &s.plant.car;
+        match o {
+            CarOutput::SteeringWheelAngle => car.steering_wheel_angle,
+            CarOutput::SteeringWheelTorque => car.steering_wheel_torque,
+            CarOutput::TorsionBarTorque => car.torsion_bar_torque,
+            CarOutput::HwaMotorTorque => car.motor_torque,
+            CarOutput::RwaMotorTorque => s.plant.rwa_motor_torque,
+            CarOutput::RackPosition => car.rack_position,
+            CarOutput::RackForce => car.rack_force,
+            CarOutput::LateralAcceleration => car.road.lateral_acceleration,
+            CarOutput::YawRate => car.road.yaw_rate,
+            CarOutput::RackForceEstimate => s.rwa.rack_force_estimate,
+        }
+    }
+
+    fn float64_value(&self, v: &Variable, context: &dyn Context<Self>) -> Result<f64, Fmi3Error> {
+        Ok(match v.role {
+            Role::CarParameter { set, section, field } => {
+                self.sets.get(set, section, field.key).ok_or(Fmi3Error::Error)?
+            }
+            Role::Solver(SolverSetting::RelativeTolerance) => self.solver.rtol,
+            Role::Solver(SolverSetting::AbsoluteTolerance) => self.solver.atol,
+            Role::Solver(SolverSetting::Rk4Step) => self.solver.rk4_step,
+            Role::CarInput(input) => self.inputs[input.index()],
+            Role::CarOutput(output) => self.output(output),
+            _ => {
+                log_error(context, format_args!("{} is not a Float64 of the SBW car", v.name));
+                return Err(Fmi3Error::Error);
+            }
+        })
+    }
+
+    fn set_float64_value(&mut self, v: &Variable, value: f64, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
+        let refuse = |why: core::fmt::Arguments<'_>| {
+            log_error(
+                context,
+                format_args!("{} = {value}: {why}; the value is unchanged", v.name),
+            );
+            Fmi3Error::Error
+        };
+        match v.role {
+            Role::CarParameter { set, section, field } => {
+                if !field.constraint.admits(value) {
+                    return Err(refuse(format_args!(
+                        "expected {} ({})",
+                        field.constraint.expected(),
+                        field.unit
+                    )));
+                }
+                let mut sets = self.sets;
+                sets.set(set, section, field.key, value).ok_or(Fmi3Error::Error)?;
+                self.sbw = self
+                    .rebuilt(&sets, self.solver)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
+                self.sets = sets;
+            }
+            Role::Solver(setting) => {
+                let mut solver = self.solver;
+                match setting {
+                    SolverSetting::RelativeTolerance => solver.rtol = value,
+                    SolverSetting::AbsoluteTolerance => solver.atol = value,
+                    SolverSetting::Rk4Step => solver.rk4_step = value,
+                    SolverSetting::Method => return Err(refuse(format_args!("an Int32: set it with fmi3SetInt32"))),
+                }
+                let check_all = [0, 1, 2].map(|method| SolverSettings { method, ..solver }.config());
+                if let Some(Err(e)) = check_all.into_iter().find(Result::is_err) {
+                    return Err(refuse(format_args!("{e}")));
+                }
+                self.sbw = self
+                    .rebuilt(&self.sets, solver)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
+                self.solver = solver;
+            }
+            Role::CarInput(input) => {
+                let admissible = match input {
+                    CarInput::Speed => value.is_finite() && value >= 0.0,
+                    CarInput::Release => (0.0..=1.0).contains(&value),
+                    _ => value.is_finite(),
+                };
+                if !admissible {
+                    let (name, unit, _, _) = input.describe();
+                    let expected = match input {
+                        CarInput::Speed => "a finite speed >= 0",
+                        CarInput::Release => "a share in [0, 1]",
+                        _ => "a finite value",
+                    };
+                    return Err(refuse(format_args!("{name}: expected {expected} ({unit})")));
+                }
+                self.inputs[input.index()] = value;
+                // The target's hold restarts where it was set.
+                self.hold_since = self.sbw.time();
+            }
+            _ => return Err(refuse(format_args!("calculated by the FMU, it cannot be set"))),
+        }
+        Ok(())
+    }
+}
+
+impl FmuModel for SbwCarFmu {
+    const SUBJECT: Subject = Subject::SbwCar;
+    const TOKEN: &'static str = concat!("{steerfeel-sbw_car-", env!("CARGO_PKG_VERSION"), "}");
+    const STATES: usize = 0;
+    const SERIALIZABLE: bool = false;
+
+    fn layout() -> &'static Layout {
+        static LAYOUT: OnceLock<&'static Layout> = OnceLock::new();
+        LAYOUT.get_or_init(|| Layout::of(Subject::SbwCar))
+    }
+
+    fn state_values(&self) -> Vec<f64> {
+        Vec::new()
+    }
+
+    fn state_value_count() -> usize {
+        0
+    }
+
+    fn from_state_values(_values: &[f64]) -> Result<Self, String> {
+        Err(NOT_SERIALIZABLE.into())
+    }
+
+    fn directional_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
+        Err(NO_DERIVATIVES.into())
+    }
+
+    fn adjoint_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
+        Err(NO_DERIVATIVES.into())
+    }
+}
+
+/// Why the car's state cannot be serialized.
+pub const NOT_SERIALIZABLE: &str = "the SBW car's FMU state can be got and set but not serialized (canSerializeFMUstate = false): its controllers, bus frames and stepper are not written out as numbers";
+
+/// Why the car has no partial derivatives.
+pub const NO_DERIVATIVES: &str = "the SBW car gives no directional or adjoint derivatives (its sampled controllers have none): providesDirectionalDerivative = false";
+
+impl Model for SbwCarFmu {
+    const MODEL_NAME: &'static str = "steerfeel_sbw_car";
+    const INSTANTIATION_TOKEN: &'static str = <Self as FmuModel>::TOKEN;
+    const MAX_EVENT_INDICATORS: usize = 0;
+    const SUPPORTS_MODEL_EXCHANGE: bool = false;
+    const SUPPORTS_CO_SIMULATION: bool = true;
+    const SUPPORTS_SCHEDULED_EXECUTION: bool = false;
+
+    fn build_metadata(
+        variables: &mut fmi::schema::fmi3::ModelVariables,
+        model_structure: &mut fmi::schema::fmi3::ModelStructure,
+        vr_offset: u32,
+        _prefix: Option<&str>,
+    ) -> u32 {
+        crate::description::append_variables(Self::layout(), variables, model_structure, vr_offset)
+    }
+
+    fn set_start_values(&mut self) {
+        *self = Self::default();
+    }
+
+    fn validate_variable_setting(vr: binding::fmi3ValueReference, state: &ModelState) -> Result<(), &'static str> {
+        let before_initialization = matches!(
+            state,
+            ModelState::Instantiated | ModelState::InitializationMode | ModelState::ConfigurationMode
+        );
+        match Self::layout().get(vr).map(|v| v.role) {
+            None => Err("no variable has this value reference"),
+            Some(Role::CarParameter { .. } | Role::Solver(_)) if !before_initialization => {
+                Err("a fixed parameter: it can be set only before fmi3ExitInitializationMode")
+            }
+            Some(Role::CarOutput(_)) => Err("calculated by the FMU, it cannot be set"),
+            Some(Role::CarInput(_)) if matches!(state, ModelState::Terminated) => Err("the instance is terminated"),
+            Some(_) => Ok(()),
+        }
+    }
+}
+
+impl UserModel for SbwCarFmu {
+    type LoggingCategory = LogCategory;
+
+    fn configurate(&mut self, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
+        // Leaving initialization: the loop starts at rest at the start time, at the speed set.
+        self.sbw = self.rebuilt(&self.sets, self.solver).map_err(|e| {
+            log_error(context, format_args!("{e}"));
+            Fmi3Error::Error
+        })?;
+        self.speed = self.inputs[CarInput::Speed.index()];
+        self.hold_since = 0.0;
+        self.start_time = context.time();
+        Ok(())
+    }
+
+    fn calculate_values(&mut self, _context: &dyn Context<Self>) -> Result<Fmi3Res, Fmi3Error> {
+        Ok(Fmi3Res::OK)
+    }
+
+    fn do_step(
+        &mut self,
+        context: &mut dyn Context<Self>,
+        current_communication_point: f64,
+        communication_step_size: f64,
+        _no_set_fmu_state_prior_to_current_point: bool,
+    ) -> Result<CSDoStepResult, Fmi3Error> {
+        let (t, h) = (current_communication_point, communication_step_size);
+        let now = self.start_time + self.sbw.time();
+        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
+            log_error(
+                context,
+                format_args!("doStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
+            log_error(
+                context,
+                format_args!(
+                    "doStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state first)"
+                ),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        let speed = self.inputs[CarInput::Speed.index()];
+        if speed != self.speed {
+            if let Err(e) = self.sbw.set_speed(speed) {
+                log_error(context, format_args!("doStep at t = {t} s: {e}"));
+                return Err(Fmi3Error::Error);
+            }
+            self.speed = speed;
+        }
+        self.hold_since = self.sbw.time();
+        let t_end = t + h;
+        if let Err(e) = self.sbw.advance_to(&self.driver(), self.loop_time(t_end)) {
+            log_error(context, format_args!("doStep from t = {t} s to {t_end} s: {e}"));
+            return Err(Fmi3Error::Error);
+        }
+        context.set_time(t_end);
+        Ok(CSDoStepResult::completed(t_end))
+    }
+}
+
+impl ModelGetSet<Self> for SbwCarFmu {
+    const FIELD_COUNT: usize = 0;
+
+    fn get_float64(
+        &self,
+        vr: binding::fmi3ValueReference,
+        values: &mut [f64],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = Self::variable(vr, context)?;
+        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
+        *slot = self.float64_value(v, context)?;
+        Ok(1)
+    }
+
+    fn set_float64(
+        &mut self,
+        vr: binding::fmi3ValueReference,
+        values: &[f64],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = Self::variable(vr, context)?;
+        let value = *values.first().ok_or(Fmi3Error::Error)?;
+        self.set_float64_value(v, value, context)?;
+        Ok(1)
+    }
+
+    fn get_int32(
+        &self,
+        vr: binding::fmi3ValueReference,
+        values: &mut [i32],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = Self::variable(vr, context)?;
+        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
+        match v.role {
+            Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
+            _ => {
+                log_error(
+                    context,
+                    format_args!("{} is a Float64: read it with GetFloat64 / GetReal", v.name),
+                );
+                return Err(Fmi3Error::Error);
+            }
+        }
+        Ok(1)
+    }
+
+    fn set_int32(
+        &mut self,
+        vr: binding::fmi3ValueReference,
+        values: &[i32],
+        context: &dyn Context<Self>,
+    ) -> Result<usize, Fmi3Error> {
+        let v = Self::variable(vr, context)?;
+        let value = *values.first().ok_or(Fmi3Error::Error)?;
+        if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
+            log_error(
+                context,
+                format_args!("{} is a Float64: set it with SetFloat64 / SetReal", v.name),
+            );
+            return Err(Fmi3Error::Error);
+        }
+        let solver = SolverSettings {
+            method: value,
+            ..self.solver
+        };
+        match self.rebuilt(&self.sets, solver) {
+            Ok(sbw) => {
+                self.sbw = sbw;
+                self.solver = solver;
+                Ok(1)
+            }
+            Err(e) => {
+                log_error(context, format_args!("{e}; the value is unchanged"));
+                Err(Fmi3Error::Error)
+            }
+        }
+    }
+}
+
+impl ModelGetSetStates for SbwCarFmu {
+    const NUM_STATES: usize = 0;
+
+    fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), Fmi3Error> {
+        if states.is_empty() {
+            Ok(())
+        } else {
+            Err(Fmi3Error::Error)
+        }
+    }
+
+    fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), Fmi3Error> {
+        self.get_continuous_states(&mut vec![0.0; states.len()])
+    }
+
+    fn get_continuous_state_derivatives(&mut self, derivatives: &mut [f64]) -> Result<(), Fmi3Error> {
+        self.get_continuous_states(derivatives)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_parameter_of_both_files_is_a_variable_with_its_files_name() {
+        let layout = Layout::of(Subject::SbwCar);
+        for name in [
+            "eps.steering_wheel.inertia",
+            "hwa.torsion_bar.stiffness",
+            "rwa.rack.mass",
+            "eps.assist.torque_limit",
+            "vehicle.mass",
+            "sbw.bus.latency",
+            "sbw.hwa_controller.period",
+            "driver.stiffness",
+            "sbw.strategy",
+            "solver.method",
+            "T_dr",
+            "theta_target",
+            "speed",
+            "lateral_acceleration",
+        ] {
+            assert!(layout.index_of(name).is_some(), "{name}");
+        }
+        let mut names: Vec<_> = layout.variables.iter().map(|v| v.name.as_str()).collect();
+        names.sort_unstable();
+        let n = names.len();
+        names.dedup();
+        assert_eq!(names.len(), n, "duplicate names");
+    }
+
+    #[test]
+    fn the_strategy_choice_lists_the_cores_strategies() {
+        let names: Vec<_> = HwaStrategy::ALL.iter().map(|s| s.name()).collect();
+        assert_eq!(names, HwaStrategy::NAMES);
+        assert_eq!(CarSets::default().strategy(), HwaStrategy::DEFAULT);
+    }
+}
