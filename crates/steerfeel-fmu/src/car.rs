@@ -34,7 +34,7 @@ use steerfeel_core::{
 };
 
 use crate::log::LogCategory;
-use crate::model::{FmuModel, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE};
+use crate::model::{log_error, FmuModel, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE};
 use crate::variables::{solver_variables, Layout, Role, SolverSetting, Variable};
 
 /// The parameter set a car FMU parameter belongs to.
@@ -197,26 +197,7 @@ static STRATEGY_FIELD: FieldSpec = FieldSpec {
 /// The car FMU's variables, in value-reference order: the four sets' parameters, the strategy,
 /// the solver, the inputs, the outputs.
 pub(crate) fn layout() -> Layout {
-    let mut variables = Vec::new();
-    let sets = CarSets::default();
-    for set in [CarSet::Eps, CarSet::Hwa, CarSet::Rwa, CarSet::Car] {
-        for (section, fields) in sets.sections(set) {
-            for field in fields.fields() {
-                variables.push(parameter(set, section, field, fields.get(field.key)));
-            }
-        }
-    }
-    variables.push(parameter(
-        CarSet::Loop,
-        "sbw",
-        &STRATEGY_FIELD,
-        Some(
-            HwaStrategy::ALL
-                .iter()
-                .position(|s| *s == HwaStrategy::DEFAULT)
-                .unwrap_or(0) as f64,
-        ),
-    ));
+    let mut variables = parameters(&[CarSet::Eps, CarSet::Hwa, CarSet::Rwa, CarSet::Car, CarSet::Loop]);
     variables.extend(solver_variables());
     for input in CarInput::ALL {
         let (name, unit, start, meaning) = input.describe();
@@ -244,6 +225,30 @@ pub(crate) fn layout() -> Layout {
     }
 }
 
+/// The parameters of the sets `which`, in their files' order, at their defaults
+/// ([`CarSet::Loop`]: `sbw.strategy`).
+pub(crate) fn parameters(which: &[CarSet]) -> Vec<Variable> {
+    let sets = CarSets::default();
+    let mut variables = Vec::new();
+    for &set in which {
+        if set == CarSet::Loop {
+            variables.push(parameter(
+                set,
+                "sbw",
+                &STRATEGY_FIELD,
+                sets.get(set, "sbw", STRATEGY_FIELD.key),
+            ));
+            continue;
+        }
+        for (section, fields) in sets.sections(set) {
+            for field in fields.fields() {
+                variables.push(parameter(set, section, field, fields.get(field.key)));
+            }
+        }
+    }
+    variables
+}
+
 fn parameter(set: CarSet, section: &'static str, field: &'static FieldSpec, start: Option<f64>) -> Variable {
     let prefix = match set {
         CarSet::Eps => "eps.",
@@ -260,14 +265,30 @@ fn parameter(set: CarSet, section: &'static str, field: &'static FieldSpec, star
     }
 }
 
-/// The parameter sets of the car and the loop's strategy.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct CarSets {
-    eps: EpsParams,
-    hwa: HwaParams,
-    rwa: RwaParams,
-    car: CarParams,
+/// The parameter sets of the car and the loop's strategy (an index of [`HwaStrategy::ALL`],
+/// the default's at `Default`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CarSets {
+    pub(crate) eps: EpsParams,
+    pub(crate) hwa: HwaParams,
+    pub(crate) rwa: RwaParams,
+    pub(crate) car: CarParams,
     strategy: usize,
+}
+
+impl Default for CarSets {
+    fn default() -> Self {
+        Self {
+            eps: EpsParams::default(),
+            hwa: HwaParams::default(),
+            rwa: RwaParams::default(),
+            car: CarParams::default(),
+            strategy: HwaStrategy::ALL
+                .iter()
+                .position(|s| *s == HwaStrategy::DEFAULT)
+                .unwrap_or(0),
+        }
+    }
 }
 
 impl CarSets {
@@ -282,7 +303,7 @@ impl CarSets {
         }
     }
 
-    fn get(&self, set: CarSet, section: &str, key: &str) -> Option<f64> {
+    pub(crate) fn get(&self, set: CarSet, section: &str, key: &str) -> Option<f64> {
         if set == CarSet::Loop {
             return (key == STRATEGY_FIELD.key).then_some(self.strategy as f64);
         }
@@ -293,7 +314,7 @@ impl CarSets {
     }
 
     /// Sets a value its field's constraint admits.
-    fn set(&mut self, set: CarSet, section: &str, key: &str, value: f64) -> Option<()> {
+    pub(crate) fn set(&mut self, set: CarSet, section: &str, key: &str, value: f64) -> Option<()> {
         let target = match set {
             CarSet::Eps => self.eps.section_mut(section),
             CarSet::Hwa => self.hwa.section_mut(section),
@@ -307,7 +328,7 @@ impl CarSets {
         target?.set(key, value)
     }
 
-    fn strategy(&self) -> HwaStrategy {
+    pub(crate) fn strategy(&self) -> HwaStrategy {
         HwaStrategy::ALL
             .get(self.strategy)
             .copied()
@@ -403,10 +424,6 @@ impl Default for SbwCarFmu {
             start_time: 0.0,
         }
     }
-}
-
-fn log_error(context: &dyn Context<SbwCarFmu>, message: core::fmt::Arguments<'_>) {
-    context.log(Fmi3Error::Error.into(), LogCategory::StatusError, message);
 }
 
 impl SbwCarFmu {
@@ -577,11 +594,40 @@ impl FmuModel for SbwCarFmu {
     }
 }
 
-/// Why the car's state cannot be serialized.
-pub const NOT_SERIALIZABLE: &str = "the SBW car's FMU state can be got and set but not serialized (canSerializeFMUstate = false): its controllers, bus frames and stepper are not written out as numbers";
+/// Why the car's and the controller's states cannot be serialized.
+pub const NOT_SERIALIZABLE: &str = "this FMU's state can be got and set but not serialized (canSerializeFMUstate = false): its controllers (and the car's bus frames and stepper) are not written out as numbers";
 
-/// Why the car has no partial derivatives.
-pub const NO_DERIVATIVES: &str = "the SBW car gives no directional or adjoint derivatives (its sampled controllers have none): providesDirectionalDerivative = false";
+/// Why the car and the controller have no partial derivatives.
+pub const NO_DERIVATIVES: &str = "this FMU gives no directional or adjoint derivatives (sampled controllers have none): providesDirectionalDerivative = false";
+
+/// Whether a variable of the role `role` may be set in `state`: parameters before
+/// initialization, inputs until termination, outputs never (the car's and the controller's).
+pub(crate) fn validate_setting(role: Option<Role>, state: &ModelState) -> Result<(), &'static str> {
+    let before_initialization = matches!(
+        state,
+        ModelState::Instantiated | ModelState::InitializationMode | ModelState::ConfigurationMode
+    );
+    match role {
+        None => Err("no variable has this value reference"),
+        Some(Role::CarParameter { .. } | Role::Solver(_)) if !before_initialization => {
+            Err("a fixed parameter: it can be set only before fmi3ExitInitializationMode")
+        }
+        Some(Role::CarOutput(_) | Role::ControllerOutput(_)) => Err("calculated by the FMU, it cannot be set"),
+        Some(Role::CarInput(_) | Role::ControllerInput(_)) if matches!(state, ModelState::Terminated) => {
+            Err("the instance is terminated")
+        }
+        Some(_) => Ok(()),
+    }
+}
+
+/// The continuous states of a co-simulation FMU: none (an empty array is accepted).
+pub(crate) fn no_states(states: &[f64]) -> Result<(), Fmi3Error> {
+    if states.is_empty() {
+        Ok(())
+    } else {
+        Err(Fmi3Error::Error)
+    }
+}
 
 impl Model for SbwCarFmu {
     const MODEL_NAME: &'static str = "steerfeel_sbw_car";
@@ -605,19 +651,7 @@ impl Model for SbwCarFmu {
     }
 
     fn validate_variable_setting(vr: binding::fmi3ValueReference, state: &ModelState) -> Result<(), &'static str> {
-        let before_initialization = matches!(
-            state,
-            ModelState::Instantiated | ModelState::InitializationMode | ModelState::ConfigurationMode
-        );
-        match Self::layout().get(vr).map(|v| v.role) {
-            None => Err("no variable has this value reference"),
-            Some(Role::CarParameter { .. } | Role::Solver(_)) if !before_initialization => {
-                Err("a fixed parameter: it can be set only before fmi3ExitInitializationMode")
-            }
-            Some(Role::CarOutput(_)) => Err("calculated by the FMU, it cannot be set"),
-            Some(Role::CarInput(_)) if matches!(state, ModelState::Terminated) => Err("the instance is terminated"),
-            Some(_) => Ok(()),
-        }
+        validate_setting(Self::layout().get(vr).map(|v| v.role), state)
     }
 }
 
@@ -769,19 +803,15 @@ impl ModelGetSetStates for SbwCarFmu {
     const NUM_STATES: usize = 0;
 
     fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), Fmi3Error> {
-        if states.is_empty() {
-            Ok(())
-        } else {
-            Err(Fmi3Error::Error)
-        }
+        no_states(states)
     }
 
     fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), Fmi3Error> {
-        self.get_continuous_states(&mut vec![0.0; states.len()])
+        no_states(states)
     }
 
     fn get_continuous_state_derivatives(&mut self, derivatives: &mut [f64]) -> Result<(), Fmi3Error> {
-        self.get_continuous_states(derivatives)
+        no_states(derivatives)
     }
 }
 

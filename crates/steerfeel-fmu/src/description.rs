@@ -23,10 +23,14 @@ fn kind_of(v: &Variable) -> (Causality, Variability, Option<Initial>) {
             (Causality::Parameter, Variability::Fixed, Some(Initial::Exact))
         }
         // FMI 3.0: inputs have no `initial` attribute (it is `exact` by definition).
-        Role::Input(_) | Role::CarInput(_) => (Causality::Input, Variability::Continuous, None),
+        Role::Input(_) | Role::CarInput(_) | Role::ControllerInput(_) => {
+            (Causality::Input, Variability::Continuous, None)
+        }
         Role::State(_) => (Causality::Output, Variability::Continuous, Some(Initial::Exact)),
         Role::Derivative(_) => (Causality::Local, Variability::Continuous, Some(Initial::Calculated)),
-        Role::Output(_) | Role::CarOutput(_) => (Causality::Output, Variability::Continuous, Some(Initial::Calculated)),
+        Role::Output(_) | Role::CarOutput(_) | Role::ControllerOutput(_) => {
+            (Causality::Output, Variability::Continuous, Some(Initial::Calculated))
+        }
     }
 }
 

@@ -10,6 +10,8 @@
 //!   what an FMU simulates.
 //! * [`car`] — the SBW car's FMU model ([`SbwCarFmu`]): `steerfeel feel`'s loop
 //!   ([`steerfeel_core::SbwLoop`]) under the driver's inputs and a speed that may change.
+//! * [`controller`] — the SBW HWA's controller alone ([`HwaControllerFmu`]): its ticks on the
+//!   measurements and the bus frame the importer sets, for a rig beside a real HWA.
 //! * [`variables`] — the variables, generated from steerfeel-core's parameter schema: every key
 //!   of the model's TOML sections (`steering_wheel.inertia`, ...; the car: both files' keys) as a
 //!   parameter with its unit, symbol, meaning and default; the solver settings; the inputs
@@ -24,7 +26,7 @@
 //! * [`fmi2`] and [`export_fmi2!`] — the FMI 2.0 C API and modelDescription.xml of the same
 //!   models and variables (fmi-export has no FMI 2.0 export).
 //!
-//! The four crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` and one
+//! The five crates under `fmus/` are the FMUs' shared libraries, one `export_fmi3!` and one
 //! `export_fmi2!` each (one library serves both versions); the `steerfeel-fmu` command
 //! (`bundle/`) packs one into an `.fmu` (`--fmi-version 2` for FMI 2.0):
 //!
@@ -34,6 +36,7 @@
 //! ```
 
 pub mod car;
+pub mod controller;
 pub mod description;
 pub mod export;
 pub mod fmi2;
@@ -45,6 +48,7 @@ pub mod units;
 pub mod variables;
 
 pub use car::SbwCarFmu;
+pub use controller::HwaControllerFmu;
 pub use model::{
     EpsFmu, EpsKind, FmuKind, FmuModel, HwaFmu, HwaKind, LogCategory, RwaFmu, RwaKind, SteeringFmu, Subject,
 };

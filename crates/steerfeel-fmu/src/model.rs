@@ -31,22 +31,27 @@ pub enum Subject {
     Model(SystemKind),
     /// The SBW car's closed loop, as `steerfeel feel` runs it (co-simulation).
     SbwCar,
+    /// The SBW HWA's controller alone, the piece a rig runs beside a real HWA (co-simulation).
+    HwaController,
 }
 
 impl Subject {
     /// Every subject, the three models first.
-    pub const ALL: [Subject; 4] = [
+    pub const ALL: [Subject; 5] = [
         Subject::Model(SystemKind::Eps),
         Subject::Model(SystemKind::Hwa),
         Subject::Model(SystemKind::Rwa),
         Subject::SbwCar,
+        Subject::HwaController,
     ];
 
-    /// The name of its FMU file and `fmus/` crate: `eps`, `hwa`, `rwa`, `sbw_car`.
+    /// The name of its FMU file and `fmus/` crate: `eps`, `hwa`, `rwa`, `sbw_car`,
+    /// `hwa_controller`.
     pub const fn name(self) -> &'static str {
         match self {
             Subject::Model(kind) => kind.name(),
             Subject::SbwCar => "sbw_car",
+            Subject::HwaController => "hwa_controller",
         }
     }
 
@@ -55,6 +60,7 @@ impl Subject {
         match self {
             Subject::Model(kind) => kind.title(),
             Subject::SbwCar => "Steer-by-wire car: HWA, RWA, bus and controllers on the road",
+            Subject::HwaController => "SBW hand wheel actuator's controller (beside a real HWA)",
         }
     }
 
@@ -62,12 +68,12 @@ impl Subject {
     pub const fn state_names(self) -> &'static [&'static str] {
         match self {
             Subject::Model(kind) => kind.state_names(),
-            Subject::SbwCar => &[],
+            Subject::SbwCar | Subject::HwaController => &[],
         }
     }
 
-    /// Whether its FMU supports model exchange: the models do; the car's controllers are
-    /// sampled (their ticks are its clock), so it is co-simulation only.
+    /// Whether its FMU supports model exchange: the models do; the car's controllers and the
+    /// controller are sampled (their ticks are the clock), so those are co-simulation only.
     pub const fn model_exchange(self) -> bool {
         matches!(self, Subject::Model(_))
     }
@@ -384,7 +390,11 @@ impl<K: FmuKind> SteeringFmu<K> {
                 .torsion_bar_torque(self.sim.state())
                 .ok_or(Fmi3Error::Error)?,
             Role::Output(DerivedOutput::MotorShaftTorque) => self.params.motor_shaft_torque(self.sim.state()),
-            Role::CarParameter { .. } | Role::CarInput(_) | Role::CarOutput(_) => return Err(Fmi3Error::Error),
+            Role::CarParameter { .. }
+            | Role::CarInput(_)
+            | Role::CarOutput(_)
+            | Role::ControllerInput(_)
+            | Role::ControllerOutput(_) => return Err(Fmi3Error::Error),
         })
     }
 
@@ -456,10 +466,10 @@ impl<K: FmuKind> SteeringFmu<K> {
                 let t = self.sim.time();
                 self.sim.set_state(t, &x).map_err(|e| refuse(format_args!("{e}")))?;
             }
-            Role::Derivative(_) | Role::Output(_) | Role::CarOutput(_) => {
+            Role::Derivative(_) | Role::Output(_) | Role::CarOutput(_) | Role::ControllerOutput(_) => {
                 return Err(refuse(format_args!("calculated by the FMU, it cannot be set")));
             }
-            Role::CarParameter { .. } | Role::CarInput(_) => return Err(Fmi3Error::Error),
+            Role::CarParameter { .. } | Role::CarInput(_) | Role::ControllerInput(_) => return Err(Fmi3Error::Error),
         }
         Ok(())
     }
@@ -714,7 +724,11 @@ fn check_lengths(
     Ok(())
 }
 
-fn log_error<M: UserModel<LoggingCategory = LogCategory>>(context: &dyn Context<M>, message: core::fmt::Arguments<'_>) {
+/// Logs `message` as an error in the category `logStatusError`.
+pub(crate) fn log_error<M: UserModel<LoggingCategory = LogCategory>>(
+    context: &dyn Context<M>,
+    message: core::fmt::Arguments<'_>,
+) {
     context.log(Fmi3Error::Error.into(), LogCategory::StatusError, message);
 }
 

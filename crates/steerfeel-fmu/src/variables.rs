@@ -66,6 +66,10 @@ pub enum Role {
     CarInput(crate::car::CarInput),
     /// An output of the SBW car.
     CarOutput(crate::car::CarOutput),
+    /// An input of the HWA controller.
+    ControllerInput(crate::controller::ControllerInput),
+    /// An output of the HWA controller.
+    ControllerOutput(crate::controller::ControllerOutput),
 }
 
 /// The FMI type of a variable.
@@ -118,11 +122,12 @@ pub const DEFAULT_METHOD: &str = "dopri5";
 impl Layout {
     /// The layout of `subject`'s FMU, built once.
     pub fn of(subject: Subject) -> &'static Layout {
-        static LAYOUTS: [OnceLock<Layout>; 4] = [OnceLock::new(), OnceLock::new(), OnceLock::new(), OnceLock::new()];
+        static LAYOUTS: [OnceLock<Layout>; 5] = [const { OnceLock::new() }; 5];
         let index = Subject::ALL.iter().position(|s| *s == subject).unwrap_or(0);
         LAYOUTS[index].get_or_init(|| match subject {
             Subject::Model(kind) => Layout::build(kind),
             Subject::SbwCar => crate::car::layout(),
+            Subject::HwaController => crate::controller::layout(),
         })
     }
 

@@ -40,7 +40,9 @@ solver.atol parameters) and asks for 1e-8: the independent integrators then agre
 equations to a few 1e-9.
 
 The SBW car, sbw_car.fmu and fmi2/sbw_car.fmu (co-simulation): its description, its parameters
-(both files' keys), and the weave against `steerfeel feel`'s SBW history: see check_sbw_car.
+(both files' keys), and the weave against `steerfeel feel`'s SBW history: see check_sbw_car. The
+HWA's controller, hwa_controller.fmu (both versions), beside hwa.fmu in a master loop against the
+car's HWA half: see check_hwa_controller.
 
 Usage: fmpy_check.py --fmus DIR [--fmus2 DIR] --steerfeel PATH/TO/steerfeel [--work DIR]
 (--fmus2 defaults to DIR/fmi2.)
@@ -609,7 +611,11 @@ def check_sbw_car(fmu, version, documented, feel_rows):
     slave = Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.coSimulation.modelIdentifier,
                   instanceName="car")
     if v2:
-        slave.instantiate(callbacks=None)
+        # FMI 2.0's logger is variadic: FMPy's native proxy formats the FMU's "%s" and message.
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(lambda env, name, status, category, message: None)
+        addLoggerProxy(byref(callbacks))
+        slave.instantiate(callbacks=callbacks)
         slave.setupExperiment(startTime=0.0)
         slave.enterInitializationMode()
     else:
@@ -661,6 +667,110 @@ def check_sbw_car(fmu, version, documented, feel_rows):
     slave.freeInstance()
 
 
+CONTROLLER_INPUTS = ["steering_wheel_angle", "steering_wheel_rate", "column_angle", "column_rate", "motor_angle",
+                     "motor_rate", "rack_force_estimate", "rack_force_counter", "speed"]
+# The HWA's states the controller's sensors read, as hwa.fmu names them (in CONTROLLER_INPUTS' order).
+HWA_SENSED = ["theta_sw", "omega_sw", "theta_ww", "omega_ww", "theta_em", "omega_em"]
+CONTROLLER_STEPS = 5000
+
+
+def check_hwa_controller(fmus, version, documented):
+    """hwa_controller.fmu beside hwa.fmu, in a master loop at the controller's 1 ms, against the
+    SBW car's HWA half (sbw_car.fmu under the same driver's torque).
+
+    The car runs a torque-driven driver (driver.stiffness and driver.damping 0; T_dr = 2 N m
+    sin(pi t), held over each step, the same for hwa.fmu) so the HWA's inputs are the master's.
+    At each tick t_k: the controller reads hwa.fmu's states (the HWA's sensors, ideal as in the
+    car) and the RWA's frame of tick k-1 (the car's rack_force_estimate after its step to t_k-1,
+    counter k-1: at zero latency the HWA's tick k takes the frame the RWA sent at t_k-1; tick 0
+    none, -1); its torque is hwa.fmu's T_em over [t_k, t_k+1). With the same fixed step in both
+    plants (RK4, 1e-5 s) the HWA's steering wheel angle and the motor torque equal the car's
+    within 1e-9 of their largest (the HWA's rows are the same in both; 1e-14 and 4e-12 measured);
+    with each FMU's own Dopri5 (rtol 1e-6: the car's steps are chosen for all 19 states, the
+    HWA's for its 8) the angle within 1e-6 (3.2e-7 over the 5 s) and the torque within 1e-3
+    (8.0e-4: the motor PD's stiffness on the motor angles' difference, of the tolerance's size).
+    """
+    label = f"hwa_controller FMI {version}"
+    v2 = version == "2.0"
+    path = fmus / "hwa_controller.fmu"
+    problems = validate_fmu(str(path))
+    check(f"{label}: validate_fmu", problems == [], "; ".join(problems) or "no problem")
+    md = read_model_description(str(path))
+    check(f"{label}: co-simulation only", md.coSimulation is not None and md.modelExchange is None)
+    variables = {v.name: v for v in md.modelVariables}
+    params = {n for n, v in variables.items() if v.causality == "parameter"}
+    absent = ("hwa.rack.", "rwa.")
+    expected = {n for n in documented if not n.startswith(absent)} | {"sbw.strategy"}
+    check(f"{label}: parameters are the EPS's, the HWA's, the car file's and the strategy", params == expected,
+          f"{len(params)} parameters; extra {sorted(params - expected)[:3]}, missing {sorted(expected - params)[:3]}")
+    inputs = [v.name for v in md.modelVariables if v.causality == "input"]
+    check(f"{label}: inputs are the HWA's sensors, the RWA's frame and the speed", inputs == CONTROLLER_INPUTS,
+          ", ".join(inputs))
+
+    def slave_of(name):
+        fmu = str(fmus / f"{name}.fmu")
+        m = read_model_description(fmu)
+        slave = (FMU2Slave if v2 else FMU3Slave)(guid=m.guid, unzipDirectory=extract(fmu),
+                                                 modelIdentifier=m.coSimulation.modelIdentifier, instanceName=name)
+        return slave, {v.name: v.valueReference for v in m.modelVariables}
+
+    def set_real(slave, vrs, values):
+        return slave.setReal(vrs, values) if v2 else slave.setFloat64(vrs, values)
+
+    def get_real(slave, vrs):
+        return slave.getReal(vrs) if v2 else slave.getFloat64(vrs)
+
+    def master(rk4):
+        fmu = {name: slave_of(name) for name in ["sbw_car", "hwa", "hwa_controller"]}
+        for name, (slave, vr) in fmu.items():
+            slave.instantiate()
+            if v2:
+                slave.setupExperiment(startTime=0.0)
+                slave.enterInitializationMode()
+            else:
+                slave.enterInitializationMode(startTime=0.0)
+            if name == "sbw_car":
+                set_real(slave, [vr["driver.stiffness"], vr["driver.damping"]], [0.0, 0.0])
+            if rk4 and name != "hwa_controller":
+                (slave.setInteger if v2 else slave.setInt32)([vr["solver.method"]], [0])
+            slave.exitInitializationMode()
+        (car, cv), (hwa, hv), (ctl, kv) = fmu["sbw_car"], fmu["hwa"], fmu["hwa_controller"]
+        estimates = {0: 0.0}  # the RWA's estimate of tick j (at rest at tick 0)
+        car_torque = 0.0
+        worst, peak = {"angle": 0.0, "torque": 0.0}, {"angle": 0.0, "torque": 0.0}
+        for k in range(CONTROLLER_STEPS):
+            t = k * INTERVAL
+            t_dr = 2.0 * math.sin(math.pi * t)
+            frame = (estimates[k - 1], float(k - 1)) if k >= 1 else (0.0, -1.0)
+            sensed = list(get_real(hwa, [hv[n] for n in HWA_SENSED]))
+            set_real(ctl, [kv[n] for n in CONTROLLER_INPUTS[:8]], sensed + list(frame))
+            ctl.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+            torque = get_real(ctl, [kv["hwa_motor_torque"]])[0]
+            if k >= 1:  # the car's tick k command, shown after its step to t_k
+                worst["torque"] = max(worst["torque"], abs(torque - car_torque))
+                peak["torque"] = max(peak["torque"], abs(car_torque))
+            set_real(hwa, [hv["T_em"], hv["T_dr"]], [torque, t_dr])
+            hwa.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+            set_real(car, [cv["T_dr"]], [t_dr])
+            car.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+            estimates[k + 1] = get_real(car, [cv["rack_force_estimate"]])[0]
+            car_torque = get_real(car, [cv["hwa_motor_torque"]])[0]
+            angle, car_angle = get_real(hwa, [hv["theta_sw"]])[0], get_real(car, [cv["steering_wheel_angle"]])[0]
+            worst["angle"] = max(worst["angle"], abs(angle - car_angle))
+            peak["angle"] = max(peak["angle"], abs(car_angle))
+        for slave, _ in fmu.values():
+            slave.terminate()
+            slave.freeInstance()
+        return {name: worst[name] / peak[name] for name in worst}
+
+    for rk4, tolerances in [(True, {"angle": 1e-9, "torque": 1e-9}), (False, {"angle": 1e-6, "torque": 1e-3})]:
+        errors = master(rk4)
+        solver = "RK4 1e-5 s" if rk4 else "Dopri5"
+        for name, tolerance in tolerances.items():
+            check(f"{label}: beside hwa.fmu ({solver}), the HWA's {name} = the SBW car's within {tolerance:g} of its"
+                  " largest", errors[name] <= tolerance, f"{errors[name]:.2e} over {CONTROLLER_STEPS} ticks")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmus", type=Path, required=True, help="folder with eps.fmu, hwa.fmu, rwa.fmu")
@@ -702,6 +812,9 @@ def main():
     car_documented = documented_car_parameters(args.steerfeel)
     check_sbw_car(args.fmus / "sbw_car.fmu", "3.0", car_documented, feel_rows)
     check_sbw_car((args.fmus2 or args.fmus / "fmi2") / "sbw_car.fmu", "2.0", car_documented, feel_rows)
+    # The HWA's controller beside hwa.fmu, against the car's HWA half.
+    check_hwa_controller(args.fmus, "3.0", car_documented)
+    check_hwa_controller(args.fmus2 or args.fmus / "fmi2", "2.0", car_documented)
     failed = results.count(False)
     print(f"{len(results) - failed} passed, {failed} failed")
     return 1 if failed else 0

@@ -88,5 +88,5 @@ pub use predictor::RackForcePredictor;
 pub use road::{
     EndStop, RackEndStop, Road, RoadMode, RoadOutputs, RoadParams, ScrubContact, SingleTrack, Standstill, Vehicle,
 };
-pub use sbw_loop::{AnySbwPlant, LoopSample, SbwLoop};
+pub use sbw_loop::{bus_angle, AnySbwPlant, LoopSample, SbwLoop};
 pub use sbw_plant::{SbwOutputs, SbwPlant};

@@ -81,8 +81,9 @@ pub(crate) fn rwa_measurement(x: &[f64], out: &SbwOutputs) -> RwaMeasurement {
     }
 }
 
-/// The angle the HWA sends, of the bus's source.
-pub(crate) fn bus_angle(source: AngleSource, m: &HwaMeasurement) -> f64 {
+/// The angle the HWA sends, of the bus's source (an HWA controller beside a real HWA, or its
+/// FMU, sends the same).
+pub fn bus_angle(source: AngleSource, m: &HwaMeasurement) -> f64 {
     match source {
         AngleSource::Column => m.column_angle,
         AngleSource::SteeringWheel => m.steering_wheel_angle,

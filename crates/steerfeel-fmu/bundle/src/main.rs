@@ -1,5 +1,6 @@
-//! `steerfeel-fmu --system eps|hwa|rwa|sbw-car [--fmi-version 3|2] --out FILE.fmu`: builds the FMU
-//! of one steering model or of the SBW car, FMI 3.0 (the default) or FMI 2.0.
+//! `steerfeel-fmu --system eps|hwa|rwa|sbw-car|hwa-controller [--fmi-version 3|2] --out FILE.fmu`:
+//! builds the FMU of one steering model, of the SBW car or of the HWA's controller, FMI 3.0 (the
+//! default) or FMI 2.0.
 //!
 //! cargo-fmi's `bundle` (run in-process, release profile) builds the model's shared library
 //! (`fmus/<system>`) and packs it with the modelDescription.xml it derives from the library's
@@ -39,6 +40,8 @@ enum System {
     Rwa,
     /// The SBW car's closed loop (HWA, RWA, bus, controllers, road), co-simulation.
     SbwCar,
+    /// The SBW HWA's controller alone (beside a real HWA), co-simulation.
+    HwaController,
 }
 
 impl System {
@@ -48,6 +51,7 @@ impl System {
             System::Hwa => Subject::Model(SystemKind::Hwa),
             System::Rwa => Subject::Model(SystemKind::Rwa),
             System::SbwCar => Subject::SbwCar,
+            System::HwaController => Subject::HwaController,
         }
     }
 }

@@ -18,6 +18,7 @@ use std::fmt::Write;
 use steerfeel_core::SystemKind;
 
 use crate::car::SbwCarFmu;
+use crate::controller::HwaControllerFmu;
 use crate::log::LogCategory;
 use crate::model::{EpsKind, FmuKind, FmuModel, HwaKind, RwaKind, Subject};
 use crate::units::{unit_definition, UNITS};
@@ -68,6 +69,10 @@ impl Description2 {
                 <SbwCarFmu as fmi_export::fmi3::Model>::MODEL_NAME,
                 <SbwCarFmu as FmuModel>::TOKEN,
             ),
+            Subject::HwaController => (
+                <HwaControllerFmu as fmi_export::fmi3::Model>::MODEL_NAME,
+                <HwaControllerFmu as FmuModel>::TOKEN,
+            ),
         };
         // The models' FMU states serialize and their Jacobian gives directional derivatives;
         // the car's state is got and set only, and it has no derivatives.
@@ -93,7 +98,9 @@ impl Description2 {
                 "steerfeel's {} steering model as an FMI 2.0 FMU (co-simulation and model exchange)",
                 kind.title()
             ),
-            Subject::SbwCar => format!("steerfeel's {} as an FMI 2.0 FMU (co-simulation)", self.subject.title()),
+            Subject::SbwCar | Subject::HwaController => {
+                format!("steerfeel's {} as an FMI 2.0 FMU (co-simulation)", self.subject.title())
+            }
         };
         let tool = format!("steerfeel-fmu {}", env!("CARGO_PKG_VERSION"));
         x.push_str("<fmiModelDescription");
@@ -183,10 +190,12 @@ impl Description2 {
 fn kind_of(v: &Variable) -> (&'static str, &'static str, Option<&'static str>) {
     match v.role {
         Role::Parameter { .. } | Role::CarParameter { .. } | Role::Solver(_) => ("parameter", "fixed", Some("exact")),
-        Role::Input(_) | Role::CarInput(_) => ("input", "continuous", None),
+        Role::Input(_) | Role::CarInput(_) | Role::ControllerInput(_) => ("input", "continuous", None),
         Role::State(_) => ("output", "continuous", Some("exact")),
         Role::Derivative(_) => ("local", "continuous", Some("calculated")),
-        Role::Output(_) | Role::CarOutput(_) => ("output", "continuous", Some("calculated")),
+        Role::Output(_) | Role::CarOutput(_) | Role::ControllerOutput(_) => {
+            ("output", "continuous", Some("calculated"))
+        }
     }
 }
 

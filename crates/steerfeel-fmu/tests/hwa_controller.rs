@@ -1,0 +1,127 @@
+//! The HWA controller FMU through its FMI 3.0 C API: each step runs the controller's ticks due in
+//! it, each `HwaControl::tick` on the measurements and frame set at the step's start, bit for
+//! bit (a step of three periods runs three ticks, one shorter than a period none until the next
+//! tick is due); model exchange and serialization are refused, and so is a bad frame counter.
+
+mod common;
+
+use common::{Fmu, ERROR, OK};
+use steerfeel_core::{CarParams, EpsParams, HwaControl, HwaMeasurement, HwaParams, HwaStrategy, Received, Road};
+use steerfeel_fmu::HwaControllerFmu;
+
+steerfeel_fmu::export_fmi3!(steerfeel_fmu::HwaControllerFmu);
+
+type Controller = Fmu<HwaControllerFmu>;
+
+/// A made-up motion of the HWA at tick `k` (a turn with the drive following) and the RWA's
+/// frame answering tick k - 1.
+fn inputs(k: u64) -> (HwaMeasurement, Received) {
+    let t = k as f64 * 1e-3;
+    let angle = 0.2 * (3.0 * t).sin();
+    let m = HwaMeasurement {
+        steering_wheel_angle: angle,
+        steering_wheel_rate: 0.6 * (3.0 * t).cos(),
+        column_angle: 0.98 * angle,
+        column_rate: 0.588 * (3.0 * t).cos(),
+        motor_angle: 20.0 * angle,
+        motor_rate: 12.0 * (3.0 * t).cos(),
+    };
+    let frame = Received {
+        value: 800.0 * angle,
+        counter: k.checked_sub(1),
+    };
+    (m, frame)
+}
+
+fn set_inputs(fmu: &mut Controller, m: &HwaMeasurement, frame: &Received) {
+    for (name, value) in [
+        ("steering_wheel_angle", m.steering_wheel_angle),
+        ("steering_wheel_rate", m.steering_wheel_rate),
+        ("column_angle", m.column_angle),
+        ("column_rate", m.column_rate),
+        ("motor_angle", m.motor_angle),
+        ("motor_rate", m.motor_rate),
+        ("rack_force_estimate", frame.value),
+        ("rack_force_counter", frame.counter.map_or(-1.0, |c| c as f64)),
+    ] {
+        assert_eq!(fmu.set(name, value), OK, "{name}");
+    }
+}
+
+#[test]
+fn each_step_runs_the_ticks_due_in_it_bit_for_bit() {
+    let (eps, hwa, car) = (EpsParams::default(), HwaParams::default(), CarParams::default());
+    let speed = 100.0 / 3.6;
+    let mut reference = HwaControl::new(
+        &eps,
+        &hwa,
+        &car,
+        HwaStrategy::DEFAULT,
+        Road::new(&car.road(), speed).unwrap(),
+    );
+    let mut fmu = Controller::co_simulation(api!());
+    fmu.initialize(0.0);
+    for k in 0..300u64 {
+        let (m, frame) = inputs(k);
+        set_inputs(&mut fmu, &m, &frame);
+        assert_eq!(fmu.do_step(k as f64 * 1e-3, 1e-3), OK, "{:?}", fmu.messages());
+        let torque = reference.tick(&m, &frame);
+        assert_eq!(fmu.get("hwa_motor_torque").to_bits(), torque.to_bits(), "tick {k}");
+        assert_eq!(fmu.get("sent_counter"), k as f64);
+        assert_eq!(
+            fmu.get("sent_angle"),
+            m.column_angle,
+            "the bus carries the column angle"
+        );
+    }
+    assert!(
+        fmu.get("hwa_motor_torque").abs() > 1e-3,
+        "the controller answered the motion"
+    );
+    // Three periods in one step: three ticks on the same inputs.
+    let (m, frame) = inputs(300);
+    set_inputs(&mut fmu, &m, &frame);
+    assert_eq!(fmu.do_step(0.3, 3e-3), OK);
+    let torque = (0..3).map(|_| reference.tick(&m, &frame)).last().unwrap();
+    assert_eq!(fmu.get("hwa_motor_torque").to_bits(), torque.to_bits());
+    assert_eq!(fmu.get("sent_counter"), 302.0);
+    // Half a period from 0.303 s runs tick 303 (due at its start); the next half none.
+    assert_eq!(fmu.do_step(0.303, 0.5e-3), OK);
+    assert_eq!(fmu.get("sent_counter"), 303.0);
+    assert_eq!(fmu.do_step(0.3035, 0.5e-3), OK);
+    assert_eq!(fmu.get("sent_counter"), 303.0, "no tick is due in [0.3035, 0.304)");
+}
+
+#[test]
+fn bad_calls_are_refused_with_the_reason() {
+    let log = match Controller::instantiate_model_exchange(api!()) {
+        Ok(_) => panic!("model exchange was instantiated"),
+        Err(log) => log,
+    };
+    assert!(log
+        .entries
+        .lock()
+        .unwrap()
+        .iter()
+        .any(|(_, _, m)| m.contains("co-simulation only")));
+    let mut fmu = Controller::co_simulation(api!());
+    assert_eq!(fmu.set("sbw.hwa_controller.period", 0.0), ERROR);
+    assert!(fmu.take_errors().join("\n").contains("sbw.hwa_controller.period"));
+    fmu.initialize(0.0);
+    for (name, value) in [
+        ("rack_force_counter", 1.5),
+        ("rack_force_counter", -2.0),
+        ("motor_angle", f64::NAN),
+        ("speed", -3.0),
+    ] {
+        assert_eq!(fmu.set(name, value), ERROR, "{name} = {value}");
+        assert!(fmu.take_errors().join("\n").contains(name));
+    }
+    assert_eq!(fmu.do_step(0.0, 1e-3), OK);
+    let state = fmu.save();
+    let mut size = 0usize;
+    let s = unsafe { (fmu.api.serialized_fmu_state_size.unwrap())(fmu.instance, state, &mut size) };
+    assert_eq!(s, ERROR);
+    assert!(fmu.take_errors().join("\n").contains("not serialized"));
+    fmu.free_state(state);
+}
