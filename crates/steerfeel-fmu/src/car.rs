@@ -34,7 +34,10 @@ use steerfeel_core::{
 };
 
 use crate::log::LogCategory;
-use crate::model::{log_error, FmuModel, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE};
+use crate::model::{
+    admitted, check_step, float64_access, log_error, lookup, FmuModel, SolverSettings, Subject,
+    COMMUNICATION_POINT_TOLERANCE,
+};
 use crate::variables::{solver_variables, Layout, Role, SolverSetting, Variable};
 
 /// The parameter set a car FMU parameter belongs to.
@@ -427,13 +430,6 @@ impl Default for SbwCarFmu {
 }
 
 impl SbwCarFmu {
-    fn variable(vr: binding::fmi3ValueReference, context: &dyn Context<Self>) -> Result<&'static Variable, Fmi3Error> {
-        Self::layout().get(vr).ok_or_else(|| {
-            log_error(context, format_args!("no variable has value reference {}", vr + 1));
-            Fmi3Error::Error
-        })
-    }
-
     /// The loop rebuilt at rest for the current parameters, solver and speed input (before
     /// initialization: the loop starts there).
     fn rebuilt(&self, sets: &CarSets, solver: SolverSettings) -> Result<SbwLoop, String> {
@@ -506,13 +502,7 @@ impl SbwCarFmu {
         };
         match v.role {
             Role::CarParameter { set, section, field } => {
-                if !field.constraint.admits(value) {
-                    return Err(refuse(format_args!(
-                        "expected {} ({})",
-                        field.constraint.expected(),
-                        field.unit
-                    )));
-                }
+                admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
                 let mut sets = self.sets;
                 sets.set(set, section, field.key, value).ok_or(Fmi3Error::Error)?;
                 self.sbw = self
@@ -521,17 +511,10 @@ impl SbwCarFmu {
                 self.sets = sets;
             }
             Role::Solver(setting) => {
-                let mut solver = self.solver;
-                match setting {
-                    SolverSetting::RelativeTolerance => solver.rtol = value,
-                    SolverSetting::AbsoluteTolerance => solver.atol = value,
-                    SolverSetting::Rk4Step => solver.rk4_step = value,
-                    SolverSetting::Method => return Err(refuse(format_args!("an Int32: set it with fmi3SetInt32"))),
-                }
-                let check_all = [0, 1, 2].map(|method| SolverSettings { method, ..solver }.config());
-                if let Some(Err(e)) = check_all.into_iter().find(Result::is_err) {
-                    return Err(refuse(format_args!("{e}")));
-                }
+                let solver = self
+                    .solver
+                    .with(setting, value)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
                 self.sbw = self
                     .rebuilt(&self.sets, solver)
                     .map_err(|e| refuse(format_args!("{e}")))?;
@@ -682,23 +665,7 @@ impl UserModel for SbwCarFmu {
         _no_set_fmu_state_prior_to_current_point: bool,
     ) -> Result<CSDoStepResult, Fmi3Error> {
         let (t, h) = (current_communication_point, communication_step_size);
-        let now = self.start_time + self.sbw.time();
-        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
-            log_error(
-                context,
-                format_args!("doStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
-            );
-            return Err(Fmi3Error::Error);
-        }
-        if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
-            log_error(
-                context,
-                format_args!(
-                    "doStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state first)"
-                ),
-            );
-            return Err(Fmi3Error::Error);
-        }
+        check_step(context, t, h, self.start_time + self.sbw.time())?;
         let speed = self.inputs[CarInput::Speed.index()];
         if speed != self.speed {
             if let Err(e) = self.sbw.set_speed(speed) {
@@ -721,29 +688,7 @@ impl UserModel for SbwCarFmu {
 impl ModelGetSet<Self> for SbwCarFmu {
     const FIELD_COUNT: usize = 0;
 
-    fn get_float64(
-        &self,
-        vr: binding::fmi3ValueReference,
-        values: &mut [f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
-        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
-        *slot = self.float64_value(v, context)?;
-        Ok(1)
-    }
-
-    fn set_float64(
-        &mut self,
-        vr: binding::fmi3ValueReference,
-        values: &[f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
-        let value = *values.first().ok_or(Fmi3Error::Error)?;
-        self.set_float64_value(v, value, context)?;
-        Ok(1)
-    }
+    float64_access!();
 
     fn get_int32(
         &self,
@@ -751,7 +696,7 @@ impl ModelGetSet<Self> for SbwCarFmu {
         values: &mut [i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
         match v.role {
             Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
@@ -772,7 +717,7 @@ impl ModelGetSet<Self> for SbwCarFmu {
         values: &[i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         let value = *values.first().ok_or(Fmi3Error::Error)?;
         if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
             log_error(

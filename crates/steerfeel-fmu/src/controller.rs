@@ -27,7 +27,9 @@ use steerfeel_core::{bus_angle, HwaControl, HwaMeasurement, Received, Road};
 
 use crate::car::{parameters, CarSet, CarSets, DEFAULT_SPEED};
 use crate::log::LogCategory;
-use crate::model::{log_error, FmuModel, Subject, COMMUNICATION_POINT_TOLERANCE};
+use crate::model::{
+    admitted, check_step, float64_access, log_error, lookup, FmuModel, Subject, COMMUNICATION_POINT_TOLERANCE,
+};
 use crate::variables::{Layout, Role, Variable};
 
 /// The HWA controller FMU's inputs.
@@ -204,13 +206,6 @@ fn controller(sets: &CarSets, speed: f64) -> Result<HwaControl, String> {
 }
 
 impl HwaControllerFmu {
-    fn variable(vr: binding::fmi3ValueReference, context: &dyn Context<Self>) -> Result<&'static Variable, Fmi3Error> {
-        Self::layout().get(vr).ok_or_else(|| {
-            log_error(context, format_args!("no variable has value reference {}", vr + 1));
-            Fmi3Error::Error
-        })
-    }
-
     fn input(&self, i: ControllerInput) -> f64 {
         self.inputs[i.index()]
     }
@@ -280,13 +275,7 @@ impl HwaControllerFmu {
         };
         match v.role {
             Role::CarParameter { set, section, field } => {
-                if !field.constraint.admits(value) {
-                    return Err(refuse(format_args!(
-                        "expected {} ({})",
-                        field.constraint.expected(),
-                        field.unit
-                    )));
-                }
+                admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
                 let mut sets = self.sets;
                 sets.set(set, section, field.key, value).ok_or(Fmi3Error::Error)?;
                 self.control =
@@ -401,23 +390,7 @@ impl UserModel for HwaControllerFmu {
         _no_set_fmu_state_prior_to_current_point: bool,
     ) -> Result<CSDoStepResult, Fmi3Error> {
         let (t, h) = (current_communication_point, communication_step_size);
-        let now = self.start_time + self.time;
-        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
-            log_error(
-                context,
-                format_args!("doStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
-            );
-            return Err(Fmi3Error::Error);
-        }
-        if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
-            log_error(
-                context,
-                format_args!(
-                    "doStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state first)"
-                ),
-            );
-            return Err(Fmi3Error::Error);
-        }
+        check_step(context, t, h, self.start_time + self.time)?;
         let speed = self.input(ControllerInput::Speed);
         if speed != self.speed {
             if let Err(e) = self.control.set_speed(speed) {
@@ -455,29 +428,7 @@ impl UserModel for HwaControllerFmu {
 impl ModelGetSet<Self> for HwaControllerFmu {
     const FIELD_COUNT: usize = 0;
 
-    fn get_float64(
-        &self,
-        vr: binding::fmi3ValueReference,
-        values: &mut [f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
-        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
-        *slot = self.float64_value(v, context)?;
-        Ok(1)
-    }
-
-    fn set_float64(
-        &mut self,
-        vr: binding::fmi3ValueReference,
-        values: &[f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
-        let value = *values.first().ok_or(Fmi3Error::Error)?;
-        self.set_float64_value(v, value, context)?;
-        Ok(1)
-    }
+    float64_access!();
 
     fn get_int32(
         &self,
@@ -485,7 +436,7 @@ impl ModelGetSet<Self> for HwaControllerFmu {
         _values: &mut [i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         log_error(
             context,
             format_args!("{} is a Float64: read it with GetFloat64 / GetReal", v.name),
@@ -499,7 +450,7 @@ impl ModelGetSet<Self> for HwaControllerFmu {
         _values: &[i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = Self::variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         log_error(
             context,
             format_args!("{} is a Float64: set it with SetFloat64 / SetReal", v.name),

@@ -17,7 +17,7 @@ use std::marker::PhantomData;
 use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
 use fmi_export::fmi3::{CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelState, UserModel};
 use steerfeel_core::{
-    AnySimulator, Dopri5, DynSimulator, Rk4, Rodas4, SolverConfig, SystemKind, Tolerances, SOLVER_NAMES,
+    AnySimulator, Dopri5, DynSimulator, FieldSpec, Rk4, Rodas4, SolverConfig, SystemKind, Tolerances, SOLVER_NAMES,
 };
 
 pub use crate::log::LogCategory;
@@ -249,6 +249,23 @@ impl Default for SolverSettings {
 }
 
 impl SolverSettings {
+    /// These settings with the Float64 setting `setting` at `value`, checked: the settings of a
+    /// solver not chosen are checked too (a bad rtol is refused even while rk4 is chosen), so
+    /// that switching the method cannot fail later.
+    pub fn with(self, setting: SolverSetting, value: f64) -> Result<Self, String> {
+        let mut solver = self;
+        match setting {
+            SolverSetting::RelativeTolerance => solver.rtol = value,
+            SolverSetting::AbsoluteTolerance => solver.atol = value,
+            SolverSetting::Rk4Step => solver.rk4_step = value,
+            SolverSetting::Method => return Err("an Int32: set it with SetInt32 / SetInteger".into()),
+        }
+        for method in 0..SOLVER_NAMES.len() as i32 {
+            SolverSettings { method, ..solver }.config()?;
+        }
+        Ok(solver)
+    }
+
     /// The solver these settings choose, checked.
     pub fn config(&self) -> Result<SolverConfig, String> {
         let tol = Tolerances {
@@ -334,18 +351,6 @@ impl<K: FmuKind> SteeringFmu<K> {
         &self.sim
     }
 
-    /// The variable behind index `vr` (value reference minus one), or the logged error.
-    fn variable(
-        &self,
-        vr: binding::fmi3ValueReference,
-        context: &dyn Context<Self>,
-    ) -> Result<&'static Variable, Fmi3Error> {
-        self.layout.get(vr).ok_or_else(|| {
-            log_error(context, format_args!("no variable has value reference {}", vr + 1));
-            Fmi3Error::Error
-        })
-    }
-
     /// A new simulator for the current parameters and solver, with the state, time and inputs
     /// of the old one.
     fn rebuild(&self, params: SystemParams, solver: SolverSettings) -> Result<AnySimulator, String> {
@@ -408,13 +413,7 @@ impl<K: FmuKind> SteeringFmu<K> {
         };
         match v.role {
             Role::Parameter { section, field } => {
-                if !field.constraint.admits(value) {
-                    return Err(refuse(format_args!(
-                        "expected {} ({})",
-                        field.constraint.expected(),
-                        field.unit
-                    )));
-                }
+                admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
                 let mut params = self.params;
                 let slot = params
                     .section_mut(section)
@@ -427,19 +426,10 @@ impl<K: FmuKind> SteeringFmu<K> {
                 self.params = params;
             }
             Role::Solver(setting) => {
-                let mut solver = self.solver;
-                match setting {
-                    SolverSetting::RelativeTolerance => solver.rtol = value,
-                    SolverSetting::AbsoluteTolerance => solver.atol = value,
-                    SolverSetting::Rk4Step => solver.rk4_step = value,
-                    SolverSetting::Method => return Err(refuse(format_args!("an Int32: set it with fmi3SetInt32"))),
-                }
-                // Settings of a solver not chosen are checked too (a bad rtol is refused even
-                // while rk4 is chosen) so that switching the method cannot fail later.
-                let check_all = [0, 1, 2].map(|method| SolverSettings { method, ..solver }.config());
-                if let Some(Err(e)) = check_all.into_iter().find(Result::is_err) {
-                    return Err(refuse(format_args!("{e}")));
-                }
+                let solver = self
+                    .solver
+                    .with(setting, value)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
                 self.sim = self
                     .rebuild(self.params, solver)
                     .map_err(|e| refuse(format_args!("{e}")))?;
@@ -809,26 +799,7 @@ impl<K: FmuKind> UserModel for SteeringFmu<K> {
         _no_set_fmu_state_prior_to_current_point: bool,
     ) -> Result<CSDoStepResult, Fmi3Error> {
         let (t, h) = (current_communication_point, communication_step_size);
-        let now = self.sim.time();
-        if !(h.is_finite() && h > 0.0 && t.is_finite()) {
-            log_error(
-                context,
-                format_args!("fmi3DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
-            );
-            return Err(Fmi3Error::Error);
-        }
-        // The importer's time and the FMU's may differ by rounding (t_k = k h against a sum of
-        // steps); anything more is a step from elsewhere, backwards included, which needs
-        // the state of that time set first (fmi3SetFMUState).
-        if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
-            log_error(
-                context,
-                format_args!(
-                    "fmi3DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state with fmi3SetFMUState first)"
-                ),
-            );
-            return Err(Fmi3Error::Error);
-        }
+        check_step(context, t, h, self.sim.time())?;
         // The run plan of one step: RK4 takes h / dt steps; more than the command line's default
         // limit would hold the importer for minutes to years (the adaptive solvers are bounded
         // by their step budget while they run).
@@ -861,32 +832,92 @@ impl<K: FmuKind> UserModel for SteeringFmu<K> {
 /// time: rounding of `t_k = t_0 + k h` against a sum of steps, nothing more.
 pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;
 
+/// Checks a `doStep(t, h)` of an FMU at time `now`: a finite time, a step > 0, and a start
+/// where the last step ended. The importer's time and the FMU's may differ by rounding
+/// (`t_k = k h` against a sum of steps); anything more is a step from elsewhere, backwards
+/// included, which needs the state of that time set first (`SetFMUState`). The messages name the
+/// FMI 3.0 functions; the FMI 2.0 layer puts them in its own terms.
+pub(crate) fn check_step<M: UserModel<LoggingCategory = LogCategory>>(
+    context: &dyn Context<M>,
+    t: f64,
+    h: f64,
+    now: f64,
+) -> Result<(), Fmi3Error> {
+    if !(h.is_finite() && h > 0.0 && t.is_finite()) {
+        log_error(
+            context,
+            format_args!("fmi3DoStep(currentCommunicationPoint = {t}, communicationStepSize = {h}): expected a finite time and a step > 0"),
+        );
+        return Err(Fmi3Error::Error);
+    }
+    if (t - now).abs() > COMMUNICATION_POINT_TOLERANCE * now.abs().max(1.0) {
+        log_error(
+            context,
+            format_args!(
+                "fmi3DoStep: currentCommunicationPoint = {t} s, but the FMU is at t = {now} s: each step must start where the last one ended (to go back, set a saved state with fmi3SetFMUState first)"
+            ),
+        );
+        return Err(Fmi3Error::Error);
+    }
+    Ok(())
+}
+
+/// The variable behind index `vr` (value reference minus one) of `M`'s layout, or the logged
+/// error.
+pub(crate) fn lookup<M: FmuModel>(
+    vr: binding::fmi3ValueReference,
+    context: &dyn Context<M>,
+) -> Result<&'static Variable, Fmi3Error> {
+    M::layout().get(vr).ok_or_else(|| {
+        log_error(context, format_args!("no variable has value reference {}", vr + 1));
+        Fmi3Error::Error
+    })
+}
+
+/// Whether `value` is one `field`'s schema admits; the message says what it expected.
+pub(crate) fn admitted(field: &FieldSpec, value: f64) -> Result<(), String> {
+    if field.constraint.admits(value) {
+        Ok(())
+    } else {
+        Err(format!("expected {} ({})", field.constraint.expected(), field.unit))
+    }
+}
+
+/// `ModelGetSet`'s `get_float64` and `set_float64` of a model with `float64_value(&self, v,
+/// context)` and `set_float64_value(&mut self, v, value, context)` (one value per variable).
+macro_rules! float64_access {
+    () => {
+        fn get_float64(
+            &self,
+            vr: fmi::fmi3::binding::fmi3ValueReference,
+            values: &mut [f64],
+            context: &dyn fmi_export::fmi3::Context<Self>,
+        ) -> Result<usize, fmi::fmi3::Fmi3Error> {
+            let v = $crate::model::lookup::<Self>(vr, context)?;
+            let slot = values.first_mut().ok_or(fmi::fmi3::Fmi3Error::Error)?;
+            *slot = self.float64_value(v, context)?;
+            Ok(1)
+        }
+
+        fn set_float64(
+            &mut self,
+            vr: fmi::fmi3::binding::fmi3ValueReference,
+            values: &[f64],
+            context: &dyn fmi_export::fmi3::Context<Self>,
+        ) -> Result<usize, fmi::fmi3::Fmi3Error> {
+            let v = $crate::model::lookup::<Self>(vr, context)?;
+            let value = *values.first().ok_or(fmi::fmi3::Fmi3Error::Error)?;
+            self.set_float64_value(v, value, context)?;
+            Ok(1)
+        }
+    };
+}
+pub(crate) use float64_access;
+
 impl<K: FmuKind> ModelGetSet<Self> for SteeringFmu<K> {
     const FIELD_COUNT: usize = 0;
 
-    fn get_float64(
-        &self,
-        vr: binding::fmi3ValueReference,
-        values: &mut [f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = self.variable(vr, context)?;
-        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
-        *slot = self.float64_value(v, context)?;
-        Ok(1)
-    }
-
-    fn set_float64(
-        &mut self,
-        vr: binding::fmi3ValueReference,
-        values: &[f64],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = self.variable(vr, context)?;
-        let value = *values.first().ok_or(Fmi3Error::Error)?;
-        self.set_float64_value(v, value, context)?;
-        Ok(1)
-    }
+    float64_access!();
 
     fn get_int32(
         &self,
@@ -894,7 +925,7 @@ impl<K: FmuKind> ModelGetSet<Self> for SteeringFmu<K> {
         values: &mut [i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = self.variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
         match v.role {
             Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
@@ -915,7 +946,7 @@ impl<K: FmuKind> ModelGetSet<Self> for SteeringFmu<K> {
         values: &[i32],
         context: &dyn Context<Self>,
     ) -> Result<usize, Fmi3Error> {
-        let v = self.variable(vr, context)?;
+        let v = lookup::<Self>(vr, context)?;
         let value = *values.first().ok_or(Fmi3Error::Error)?;
         if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
             log_error(
