@@ -24,10 +24,8 @@
 //! Its FMU state can be got and set (a copy of the loop); it cannot be serialized: the loop's
 //! controllers, bus frames and stepper are not written out as numbers.
 
-use std::sync::OnceLock;
-
 use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
-use fmi_export::fmi3::{CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelState, UserModel};
+use fmi_export::fmi3::{CSDoStepResult, Context, ModelGetSet, ModelState, UserModel};
 use steerfeel_core::{
     AnySbwPlant, CarParams, CarPorts, Constraint, ContactFriction, EpsParams, FieldSpec, HwaControl, HwaParams,
     HwaStrategy, InputSource, Port, Road, RwaControl, RwaParams, SbwLoop, SolverConfig,
@@ -35,8 +33,7 @@ use steerfeel_core::{
 
 use crate::log::LogCategory;
 use crate::model::{
-    admitted, check_step, float64_access, log_error, lookup, FmuModel, SolverSettings, Subject,
-    COMMUNICATION_POINT_TOLERANCE,
+    admitted, check_step, float64_access, log_error, lookup, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE,
 };
 use crate::variables::{solver_variables, Layout, Role, SolverSetting, Variable};
 
@@ -545,37 +542,106 @@ impl SbwCarFmu {
     }
 }
 
-impl FmuModel for SbwCarFmu {
-    const SUBJECT: Subject = Subject::SbwCar;
-    const TOKEN: &'static str = concat!("{steerfeel-sbw_car-", env!("CARGO_PKG_VERSION"), "}");
-    const STATES: usize = 0;
-    const SERIALIZABLE: bool = false;
+/// The FMU traits of a co-simulation FMU's model `$model` (the car's, the controller's) that do
+/// not depend on what it simulates: the `FmuModel` of a state got and set but not serialized,
+/// with no derivatives and no continuous states; fmi-export's `Model` (co-simulation only, the
+/// variables of its layout, the setting rules of [`validate_setting`]) and `ModelGetSetStates`.
+macro_rules! co_simulation_fmu {
+    ($model:ty, $subject:expr, $name:literal) => {
+        impl $crate::model::FmuModel for $model {
+            const SUBJECT: $crate::model::Subject = $subject;
+            const TOKEN: &'static str = concat!("{steerfeel-", $name, "-", env!("CARGO_PKG_VERSION"), "}");
+            const STATES: usize = 0;
+            const SERIALIZABLE: bool = false;
 
-    fn layout() -> &'static Layout {
-        static LAYOUT: OnceLock<&'static Layout> = OnceLock::new();
-        LAYOUT.get_or_init(|| Layout::of(Subject::SbwCar))
-    }
+            fn layout() -> &'static $crate::variables::Layout {
+                static LAYOUT: std::sync::OnceLock<&'static $crate::variables::Layout> = std::sync::OnceLock::new();
+                LAYOUT.get_or_init(|| $crate::variables::Layout::of($subject))
+            }
 
-    fn state_values(&self) -> Vec<f64> {
-        Vec::new()
-    }
+            fn state_values(&self) -> Vec<f64> {
+                Vec::new()
+            }
 
-    fn state_value_count() -> usize {
-        0
-    }
+            fn state_value_count() -> usize {
+                0
+            }
 
-    fn from_state_values(_values: &[f64]) -> Result<Self, String> {
-        Err(NOT_SERIALIZABLE.into())
-    }
+            fn from_state_values(_values: &[f64]) -> Result<Self, String> {
+                Err($crate::car::NOT_SERIALIZABLE.into())
+            }
 
-    fn directional_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
-        Err(NO_DERIVATIVES.into())
-    }
+            fn directional_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
+                Err($crate::car::NO_DERIVATIVES.into())
+            }
 
-    fn adjoint_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
-        Err(NO_DERIVATIVES.into())
-    }
+            fn adjoint_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
+                Err($crate::car::NO_DERIVATIVES.into())
+            }
+        }
+
+        impl fmi_export::fmi3::Model for $model {
+            const MODEL_NAME: &'static str = concat!("steerfeel_", $name);
+            const INSTANTIATION_TOKEN: &'static str = <Self as $crate::model::FmuModel>::TOKEN;
+            const MAX_EVENT_INDICATORS: usize = 0;
+            const SUPPORTS_MODEL_EXCHANGE: bool = false;
+            const SUPPORTS_CO_SIMULATION: bool = true;
+            const SUPPORTS_SCHEDULED_EXECUTION: bool = false;
+
+            fn build_metadata(
+                variables: &mut fmi::schema::fmi3::ModelVariables,
+                model_structure: &mut fmi::schema::fmi3::ModelStructure,
+                vr_offset: u32,
+                _prefix: Option<&str>,
+            ) -> u32 {
+                $crate::description::append_variables(
+                    <Self as $crate::model::FmuModel>::layout(),
+                    variables,
+                    model_structure,
+                    vr_offset,
+                )
+            }
+
+            fn set_start_values(&mut self) {
+                *self = Self::default();
+            }
+
+            fn validate_variable_setting(
+                vr: fmi::fmi3::binding::fmi3ValueReference,
+                state: &fmi_export::fmi3::ModelState,
+            ) -> Result<(), &'static str> {
+                $crate::car::validate_setting(
+                    <Self as $crate::model::FmuModel>::layout()
+                        .get(vr)
+                        .map(|v| v.role),
+                    state,
+                )
+            }
+        }
+
+        impl fmi_export::fmi3::ModelGetSetStates for $model {
+            const NUM_STATES: usize = 0;
+
+            fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), fmi::fmi3::Fmi3Error> {
+                $crate::car::no_states(states)
+            }
+
+            fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), fmi::fmi3::Fmi3Error> {
+                $crate::car::no_states(states)
+            }
+
+            fn get_continuous_state_derivatives(
+                &mut self,
+                derivatives: &mut [f64],
+            ) -> Result<(), fmi::fmi3::Fmi3Error> {
+                $crate::car::no_states(derivatives)
+            }
+        }
+    };
 }
+pub(crate) use co_simulation_fmu;
+
+co_simulation_fmu!(SbwCarFmu, Subject::SbwCar, "sbw_car");
 
 /// Why the car's and the controller's states cannot be serialized.
 pub const NOT_SERIALIZABLE: &str = "this FMU's state can be got and set but not serialized (canSerializeFMUstate = false): its controllers (and the car's bus frames and stepper) are not written out as numbers";
@@ -609,32 +675,6 @@ pub(crate) fn no_states(states: &[f64]) -> Result<(), Fmi3Error> {
         Ok(())
     } else {
         Err(Fmi3Error::Error)
-    }
-}
-
-impl Model for SbwCarFmu {
-    const MODEL_NAME: &'static str = "steerfeel_sbw_car";
-    const INSTANTIATION_TOKEN: &'static str = <Self as FmuModel>::TOKEN;
-    const MAX_EVENT_INDICATORS: usize = 0;
-    const SUPPORTS_MODEL_EXCHANGE: bool = false;
-    const SUPPORTS_CO_SIMULATION: bool = true;
-    const SUPPORTS_SCHEDULED_EXECUTION: bool = false;
-
-    fn build_metadata(
-        variables: &mut fmi::schema::fmi3::ModelVariables,
-        model_structure: &mut fmi::schema::fmi3::ModelStructure,
-        vr_offset: u32,
-        _prefix: Option<&str>,
-    ) -> u32 {
-        crate::description::append_variables(Self::layout(), variables, model_structure, vr_offset)
-    }
-
-    fn set_start_values(&mut self) {
-        *self = Self::default();
-    }
-
-    fn validate_variable_setting(vr: binding::fmi3ValueReference, state: &ModelState) -> Result<(), &'static str> {
-        validate_setting(Self::layout().get(vr).map(|v| v.role), state)
     }
 }
 
@@ -741,22 +781,6 @@ impl ModelGetSet<Self> for SbwCarFmu {
                 Err(Fmi3Error::Error)
             }
         }
-    }
-}
-
-impl ModelGetSetStates for SbwCarFmu {
-    const NUM_STATES: usize = 0;
-
-    fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), Fmi3Error> {
-        no_states(states)
-    }
-
-    fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), Fmi3Error> {
-        no_states(states)
-    }
-
-    fn get_continuous_state_derivatives(&mut self, derivatives: &mut [f64]) -> Result<(), Fmi3Error> {
-        no_states(derivatives)
     }
 }
 

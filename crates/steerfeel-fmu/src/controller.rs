@@ -19,17 +19,13 @@
 //! at each tick t_k, set the HWA's states as the measurements, step this FMU from t_k (its
 //! output is then the torque for [t_k, t_k+1)), set it as `hwa.fmu`'s `T_em` and step that.
 
-use std::sync::OnceLock;
-
 use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
-use fmi_export::fmi3::{CSDoStepResult, Context, Model, ModelGetSet, ModelGetSetStates, ModelState, UserModel};
+use fmi_export::fmi3::{CSDoStepResult, Context, ModelGetSet, UserModel};
 use steerfeel_core::{bus_angle, HwaControl, HwaMeasurement, Received, Road};
 
 use crate::car::{parameters, CarSet, CarSets, DEFAULT_SPEED};
 use crate::log::LogCategory;
-use crate::model::{
-    admitted, check_step, float64_access, log_error, lookup, FmuModel, Subject, COMMUNICATION_POINT_TOLERANCE,
-};
+use crate::model::{admitted, check_step, float64_access, log_error, lookup, Subject, COMMUNICATION_POINT_TOLERANCE};
 use crate::variables::{Layout, Role, Variable};
 
 /// The HWA controller FMU's inputs.
@@ -303,63 +299,7 @@ impl HwaControllerFmu {
     }
 }
 
-impl FmuModel for HwaControllerFmu {
-    const SUBJECT: Subject = Subject::HwaController;
-    const TOKEN: &'static str = concat!("{steerfeel-hwa_controller-", env!("CARGO_PKG_VERSION"), "}");
-    const STATES: usize = 0;
-    const SERIALIZABLE: bool = false;
-
-    fn layout() -> &'static Layout {
-        static LAYOUT: OnceLock<&'static Layout> = OnceLock::new();
-        LAYOUT.get_or_init(|| Layout::of(Subject::HwaController))
-    }
-
-    fn state_values(&self) -> Vec<f64> {
-        Vec::new()
-    }
-
-    fn state_value_count() -> usize {
-        0
-    }
-
-    fn from_state_values(_values: &[f64]) -> Result<Self, String> {
-        Err(crate::car::NOT_SERIALIZABLE.into())
-    }
-
-    fn directional_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
-        Err(crate::car::NO_DERIVATIVES.into())
-    }
-
-    fn adjoint_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
-        Err(crate::car::NO_DERIVATIVES.into())
-    }
-}
-
-impl Model for HwaControllerFmu {
-    const MODEL_NAME: &'static str = "steerfeel_hwa_controller";
-    const INSTANTIATION_TOKEN: &'static str = <Self as FmuModel>::TOKEN;
-    const MAX_EVENT_INDICATORS: usize = 0;
-    const SUPPORTS_MODEL_EXCHANGE: bool = false;
-    const SUPPORTS_CO_SIMULATION: bool = true;
-    const SUPPORTS_SCHEDULED_EXECUTION: bool = false;
-
-    fn build_metadata(
-        variables: &mut fmi::schema::fmi3::ModelVariables,
-        model_structure: &mut fmi::schema::fmi3::ModelStructure,
-        vr_offset: u32,
-        _prefix: Option<&str>,
-    ) -> u32 {
-        crate::description::append_variables(Self::layout(), variables, model_structure, vr_offset)
-    }
-
-    fn set_start_values(&mut self) {
-        *self = Self::default();
-    }
-
-    fn validate_variable_setting(vr: binding::fmi3ValueReference, state: &ModelState) -> Result<(), &'static str> {
-        crate::car::validate_setting(Self::layout().get(vr).map(|v| v.role), state)
-    }
-}
+crate::car::co_simulation_fmu!(HwaControllerFmu, Subject::HwaController, "hwa_controller");
 
 impl UserModel for HwaControllerFmu {
     type LoggingCategory = LogCategory;
@@ -456,22 +396,6 @@ impl ModelGetSet<Self> for HwaControllerFmu {
             format_args!("{} is a Float64: set it with SetFloat64 / SetReal", v.name),
         );
         Err(Fmi3Error::Error)
-    }
-}
-
-impl ModelGetSetStates for HwaControllerFmu {
-    const NUM_STATES: usize = 0;
-
-    fn get_continuous_states(&self, states: &mut [f64]) -> Result<(), Fmi3Error> {
-        crate::car::no_states(states)
-    }
-
-    fn set_continuous_states(&mut self, states: &[f64]) -> Result<(), Fmi3Error> {
-        crate::car::no_states(states)
-    }
-
-    fn get_continuous_state_derivatives(&mut self, derivatives: &mut [f64]) -> Result<(), Fmi3Error> {
-        crate::car::no_states(derivatives)
     }
 }
 
