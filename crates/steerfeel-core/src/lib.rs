@@ -74,7 +74,7 @@ mod system;
 pub use car::{
     driver_torque, AngleSource, AnySbwPlant, Assist, Bus, BusLink, CarOutputs, CarParams, CarParamsError, Driver,
     EmulatedEps, EmulatedInputs, EndStop, EndStopped, EpsCar, EpsController, EpsEcu, EpsMeasurement, HwaControl,
-    HwaController, HwaMeasurement, HwaStrategy, LinearPoint, LoopSample, PeriodJacobian, RackEndStop,
+    HwaController, HwaMeasurement, HwaStrategy, LatencySlope, LinearPoint, LoopSample, PeriodJacobian, RackEndStop,
     RackForceFeedback, RackForcePredictor, Ratio, Received, Road, RoadMode, RoadOutputs, RoadParams, RwaCommand,
     RwaControl, RwaController, RwaMeasurement, SbwLoop, SbwOutputs, SbwPlant, ScrubContact, SingleTrack, Standstill,
     Vehicle, LINEAR_PORTS, LINEAR_STATES, MAX_LATENCY,

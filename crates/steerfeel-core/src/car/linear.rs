@@ -158,6 +158,50 @@ impl LinearPoint<'_> {
         (next, [angle, command.rack_force_estimate, model_force])
     }
 
+    /// The map's central difference between the points `up` and `down`, `2 h` apart: of the
+    /// state and of the values sent.
+    fn difference(
+        &self,
+        up: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
+        down: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
+        h: f64,
+    ) -> ([f64; LINEAR_STATES], [f64; LINEAR_PORTS]) {
+        let ((zu, yu), (zd, yd)) = (self.map(up.0, up.1), self.map(down.0, down.1));
+        let dz = core::array::from_fn(|k| (zu[k] - zd[k]) / (2.0 * h));
+        let dy = core::array::from_fn(|k| (yu[k] - yd[k]) / (2.0 * h));
+        (dz, dy)
+    }
+
+    /// Column `i` of `[A; C]` at the operating point `(z0, u0)`: the state `i` moved by
+    /// [`difference_step`].
+    fn state_column(
+        &self,
+        z0: &[f64; LINEAR_STATES],
+        u0: &[f64; LINEAR_PORTS],
+        i: usize,
+    ) -> ([f64; LINEAR_STATES], [f64; LINEAR_PORTS]) {
+        let h = difference_step(z0[i]);
+        let (mut up, mut down) = (*z0, *z0);
+        up[i] += h;
+        down[i] -= h;
+        self.difference((&up, u0), (&down, u0), h)
+    }
+
+    /// Column `i` of `[B; D]` at the operating point `(z0, u0)`: the input `i` moved by
+    /// [`difference_step`].
+    fn input_column(
+        &self,
+        z0: &[f64; LINEAR_STATES],
+        u0: &[f64; LINEAR_PORTS],
+        i: usize,
+    ) -> ([f64; LINEAR_STATES], [f64; LINEAR_PORTS]) {
+        let h = difference_step(u0[i]);
+        let (mut up, mut down) = (*u0, *u0);
+        up[i] += h;
+        down[i] -= h;
+        self.difference((z0, &up), (z0, &down), h)
+    }
+
     /// The Jacobian blocks at the operating point, by central differences (each state and input
     /// moved by 1e-6 of its size, at least 1e-9).
     pub fn jacobian(&self) -> PeriodJacobian {
@@ -170,23 +214,8 @@ impl LinearPoint<'_> {
             c: [[0.0; LINEAR_STATES]; LINEAR_PORTS],
             d: [[0.0; LINEAR_PORTS]; LINEAR_PORTS],
         };
-        let step = |v: f64| 1e-6 * v.abs().max(1e-3);
-        // The map's central difference between two points `2 h` apart: of the state and of the
-        // values sent.
-        let difference = |up: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
-                          down: (&[f64; LINEAR_STATES], &[f64; LINEAR_PORTS]),
-                          h: f64| {
-            let ((zu, yu), (zd, yd)) = (self.map(up.0, up.1), self.map(down.0, down.1));
-            let dz: [f64; LINEAR_STATES] = core::array::from_fn(|k| (zu[k] - zd[k]) / (2.0 * h));
-            let dy: [f64; LINEAR_PORTS] = core::array::from_fn(|k| (yu[k] - yd[k]) / (2.0 * h));
-            (dz, dy)
-        };
         for i in 0..states {
-            let h = step(z0[i]);
-            let (mut up, mut down) = (z0, z0);
-            up[i] += h;
-            down[i] -= h;
-            let (dz, dy) = difference((&up, &u0), (&down, &u0), h);
+            let (dz, dy) = self.state_column(&z0, &u0, i);
             for (row, d) in j.a.iter_mut().zip(&dz).take(states) {
                 row[i] = *d;
             }
@@ -195,11 +224,7 @@ impl LinearPoint<'_> {
             }
         }
         for i in 0..LINEAR_PORTS {
-            let h = step(u0[i]);
-            let (mut up, mut down) = (u0, u0);
-            up[i] += h;
-            down[i] -= h;
-            let (dz, dy) = difference((&z0, &up), (&z0, &down), h);
+            let (dz, dy) = self.input_column(&z0, &u0, i);
             for (row, d) in j.b.iter_mut().zip(&dz).take(states) {
                 row[i] = *d;
             }
@@ -209,4 +234,52 @@ impl LinearPoint<'_> {
         }
         j
     }
+
+    /// How the Jacobian moves with the latency, per period of it: the columns of the RWA's last
+    /// angle (in `A`) and of the angle input (in `B`) at `latency + 1` less at `latency`, by
+    /// the central differences of [`LinearPoint::jacobian`].
+    ///
+    /// The latency enters the map only where the RWA bridges the frame's age (`bridged_angle`:
+    /// with the age `L` periods and the last frame one tick before, the rack is steered to
+    /// `u_0 + k_L L (u_0 - v_3)`, `u_0` the angle received and `v_3` the last frame's); the
+    /// history delay only says at which tick the history value is written, not its value. So
+    /// `A` and `B` are affine in `L` in these two columns and constant elsewhere, and `C`, `D`
+    /// do not depend on it (the estimate and the angle are read before the target enters):
+    /// `J(L) = J(L_0) + (L - L_0) S` to the differences' own error, whatever `L_0` (a test
+    /// holds `J(20)` against `J(0) + 20 S`). One Jacobian and this slope give the period map
+    /// at every latency, as the Floquet analysis needs along a whole weave period.
+    pub fn latency_slope(&self) -> LatencySlope {
+        let (z0, u0) = self.operating_point();
+        let next = LinearPoint {
+            latency: self.latency + 1,
+            ..self.clone()
+        };
+        let last_angle = self.states() - 1;
+        let (a1, _) = next.state_column(&z0, &u0, last_angle);
+        let (a0, _) = self.state_column(&z0, &u0, last_angle);
+        let (b1, _) = next.input_column(&z0, &u0, 0);
+        let (b0, _) = self.input_column(&z0, &u0, 0);
+        LatencySlope {
+            last_angle,
+            a: core::array::from_fn(|k| a1[k] - a0[k]),
+            b: core::array::from_fn(|k| b1[k] - b0[k]),
+        }
+    }
+}
+
+/// The central differences' step for a value of size `v`: 1e-6 of it, at least 1e-9.
+fn difference_step(v: f64) -> f64 {
+    1e-6 * v.abs().max(1e-3)
+}
+
+/// The period map's Jacobian per period of latency ([`LinearPoint::latency_slope`]): only the
+/// column `last_angle` of `A` and the column of the angle input (port 0) of `B` move.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LatencySlope {
+    /// The state of the RWA's last angle frame (the last of the map's states).
+    pub last_angle: usize,
+    /// d A[.][last_angle] / d L [1/period].
+    pub a: [f64; LINEAR_STATES],
+    /// d B[.][0] / d L [1/period].
+    pub b: [f64; LINEAR_STATES],
 }

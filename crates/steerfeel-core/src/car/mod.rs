@@ -79,7 +79,7 @@ pub use control::{
 };
 pub use end_stopped::EndStopped;
 pub use eps_car::{CarOutputs, EpsCar};
-pub use linear::{LinearPoint, PeriodJacobian, LINEAR_PORTS, LINEAR_STATES};
+pub use linear::{LatencySlope, LinearPoint, PeriodJacobian, LINEAR_PORTS, LINEAR_STATES};
 pub use params::{
     AngleSource, Assist, Bus, CarParams, CarParamsError, Driver, EpsController, HwaController, RackForceFeedback,
     Ratio, RwaController, MAX_LATENCY,
