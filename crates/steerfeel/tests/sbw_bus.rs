@@ -2,7 +2,7 @@
 //! latencies and frame losses in every manoeuvre, keeps the weave's figures within the
 //! transparency bounds, and answers a mirror-image input with the mirror image under loss; the
 //! emulation strategy, which closes its loop through the bus, loses stability on the same grid,
-//! where its computed delay margin (the loop linearised about the weave's centre) says.
+//! where its computed delay margin (the loop linearised along the weave's period) says.
 
 use steerfeel::feel::{
     delay_margin, latency_sweep, run_feel, run_sbw_car, stability_map, Differences, FeelConfig, LoopOutcome, Manoeuvre,
@@ -150,9 +150,10 @@ fn the_steering_wheel_angle_on_the_bus_steers_more_than_the_column_angle() {
 
 #[test]
 fn the_computed_delay_margin_of_the_emulation_agrees_with_the_simulated_sweep() {
-    // The loop linearised about the weave's centre and closed through the bus's delay lines:
-    // its first eigenvalue outside the unit circle (a 12.4 Hz mode of the emulated column) comes
-    // at the latency where the simulated weave first loses stability, within one period (1 ms).
+    // The loop linearised along the weave's period and closed through the bus's delay lines:
+    // its first Floquet multiplier outside the unit circle (a 12.4 Hz mode of the emulated
+    // column) comes at the latency where the simulated weave first loses stability, within one
+    // period (1 ms); the centre alone says the same here (`floquet.rs` holds every strategy).
     let p = Parameters::embedded();
     let car = embedded_car_params();
     let config = FeelConfig {
@@ -178,9 +179,9 @@ fn the_computed_delay_margin_of_the_emulation_agrees_with_the_simulated_sweep() 
 
 #[test]
 fn the_predictor_has_no_computed_delay_margin_up_to_100_ms() {
-    // Every eigenvalue of the linearised loop stays inside the unit circle at every latency: the
-    // slowest (about 0.9988 per period) is the correction's 0.5 s low-pass and the vehicle's own
-    // modes, which the bus does not move.
+    // Every Floquet multiplier of the linearised loop stays inside the unit circle at every
+    // latency, as every eigenvalue at the centre: the slowest (about 0.9988 per period) is the
+    // correction's 0.5 s low-pass and the vehicle's own modes, which the bus does not move.
     let p = Parameters::embedded();
     let car = embedded_car_params();
     let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();

@@ -209,8 +209,9 @@ fn map_table(out: &mut String, map: &StabilityMap) {
     }
 }
 
-/// Per strategy: the computed delay margin and its mode beside the simulated sweep's first
-/// unstable latency.
+/// Per strategy: the computed delay margin (Floquet, along the weave's period) and its mode,
+/// the margin and mode of the loop linearised at the centre alone, and the simulated sweep's
+/// first unstable latency.
 fn stability_table(out: &mut String, rows: &[StrategyStability]) {
     let last = rows
         .first()
@@ -218,23 +219,27 @@ fn stability_table(out: &mut String, rows: &[StrategyStability]) {
         .map_or(0.0, |l| l.0);
     let _ = writeln!(
         out,
-        "\nStability over 0 to {} ms (the weave's loop linearised about its centre; the sweep simulated):\n{:<12} {:>18} {:>10} {:>24}",
+        "\nStability over 0 to {} ms (the weave's loop linearised along its period: Floquet multipliers; at its centre alone beside; the sweep simulated):\n{:<12} {:>14} {:>10} {:>14} {:>10} {:>24}",
         Num(last * 1e3),
         "strategy",
         "delay margin",
         "mode",
+        "at centre",
+        "mode",
         "first unstable (sweep)"
     );
     let ms = |l: Option<f64>| l.map_or("none".to_string(), |l| format!("{} ms", Num(l * 1e3)));
+    let hz = |f: Option<f64>| f.map_or("-".to_string(), |f| format!("{} Hz", sig(f)));
     for r in rows {
+        let c = &r.computed;
         let _ = writeln!(
             out,
-            "{:<12} {:>18} {:>10} {:>24}",
-            r.computed.strategy,
-            ms(r.computed.margin),
-            r.computed
-                .frequency
-                .map_or("-".to_string(), |f| format!("{} Hz", sig(f))),
+            "{:<12} {:>14} {:>10} {:>14} {:>10} {:>24}",
+            c.strategy,
+            ms(c.margin),
+            hz(c.frequency),
+            ms(c.centre_margin),
+            hz(c.centre_frequency),
             ms(r.simulated)
         );
     }

@@ -4,6 +4,7 @@
 //! reports read, and the published passenger-car values beside them ([`PUBLISHED_VALUES`]).
 
 mod compare;
+mod floquet;
 mod manoeuvre;
 mod map;
 mod metrics;
@@ -16,6 +17,7 @@ pub use compare::{
     latency_periods, latency_sweep, run_feel, sized_plan, Differences, FeelConfig, FeelReport, Figures, RackTracking,
     ReleaseDifferences, ReleaseFigures, SbwComparison, Stability, SweepDifferences, SweepFigures,
 };
+pub use floquet::{FloquetMultiplier, Orbit};
 pub use manoeuvre::{AngleTarget, Manoeuvre, ManoeuvrePlan, ON_CENTRE_SPEED};
 pub use map::{stability_map, MapCell, MapGrid, StabilityMap};
 pub use metrics::{
@@ -24,7 +26,7 @@ pub use metrics::{
 };
 pub use report_json::report_json;
 pub use run::{run_eps_car, run_sbw_car, sbw_loop, CarHistory, LoopOutcome, SbwOptions, OSCILLATION_LIMIT};
-pub use stability::{delay_margin, delay_margins, stability_analysis, DelayMargin, StrategyStability};
+pub use stability::{delay_margin, delay_margins, line_delays, stability_analysis, DelayMargin, StrategyStability};
 pub use table::{
     comparison_rows, figure_rows, largest_difference, published_value, FieldUnit, FigureRow, FigureSpec, Published,
     PublishedValue, MARKED_DIFFERENCE_PCT, PUBLISHED_VALUES, SWEEP_FIGURES, WEAVE_FIGURES,

@@ -1,8 +1,14 @@
-//! The SBW loop's stability computed, not only simulated: the sampled loop linearised about the
-//! weave's centre ([`LinearPoint`]: one controller period of the plant and both controllers, by
-//! central differences of their own code), closed through the bus's delay lines for each
-//! latency, and its eigenvalues. The delay margin is the first latency at which an eigenvalue
-//! leaves the unit circle; the mode that leaves has the frequency of its angle.
+//! The SBW loop's stability computed, not only simulated: the sampled loop linearised
+//! ([`LinearPoint`]: one controller period of the plant and both controllers, by central
+//! differences of their own code) and closed through the bus's delay lines for each latency.
+//! The delay margin reported is the Floquet analysis's ([`Orbit`]): the loop linearised at every
+//! controller period of one weave period, the first latency at which a multiplier of the
+//! monodromy matrix leaves the unit circle. Beside it, the loop linearised at the weave's centre
+//! alone and its eigenvalues (the first latency at which one leaves the unit circle, the mode's
+//! frequency from its angle): it freezes the orbit where the rack's friction slides, and on the
+//! default car it calls `scale` unstable a period early and `rack-force` unstable from 29 ms,
+//! where the simulated sweep and the Floquet multipliers find it stable to 100 ms (its 4.6 Hz
+//! mode grows at the centre and is damped by the friction stuck at each reversal).
 //!
 //! The linear loop per period: the map's state z (plant, HWA and RWA controllers, less the states
 //! no other state sees and that hold still, e.g. the tyres' patch twist while driving) with the
@@ -15,27 +21,46 @@ use faer::Mat;
 use serde::Serialize;
 use steerfeel_core::{CarParams, HwaStrategy, LinearPoint, PeriodJacobian, LINEAR_PORTS};
 
+use rayon::prelude::*;
+
 use crate::error::{Error, Result};
+use crate::study::feel::floquet::{FloquetMultiplier, Orbit};
 use crate::study::feel::manoeuvre::{AngleTarget, ManoeuvrePlan};
 use crate::study::feel::run::{sbw_loop, SbwOptions};
 use crate::Parameters;
 
 /// A spectral radius above 1 by more than this is unstable [-]: the central differences' error
 /// (about 1e-8 relative) with a wide margin, far below a mode that grows by 0.1 % per period.
-const RADIUS_TOLERANCE: f64 = 1e-6;
+/// The Floquet multiplier's mean per period is held to the same: a growth by more than
+/// `exp(N 1e-6)` (0.5 % at N = 5000) per weave period, where the product of 5000 maps' errors
+/// (each about 1e-8) is some 1e-4 at most; the subspace iteration's own error on the centre
+/// frozen (the eigenvalues known) is 1e-6 of the radius.
+pub const RADIUS_TOLERANCE: f64 = 1e-6;
 
-/// The computed stability of one strategy over latencies.
+/// The computed stability of one strategy over latencies: the delay margin reported, the
+/// Floquet analysis along the weave's period ([`Orbit`]), and beside it the loop linearised at
+/// the weave's centre alone.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct DelayMargin {
     /// The HWA strategy's name.
     pub strategy: &'static str,
-    /// The first latency analysed at which the linearised loop has an eigenvalue outside the unit
-    /// circle [s] (`None`: none up to the last latency analysed).
+    /// The delay margin: the first latency analysed at which the loop linearised along the
+    /// weave's period has a Floquet multiplier outside the unit circle (its mean per period
+    /// above 1 + [`RADIUS_TOLERANCE`]) [s] (`None`: none up to the last latency analysed).
     pub margin: Option<f64>,
-    /// The frequency of the mode that leaves the unit circle there [Hz].
+    /// The frequency of the mode whose multiplier leaves the unit circle there [Hz] (its Ritz
+    /// vector's trajectory over the period, by zero crossings: [`Orbit::floquet`]).
     pub frequency: Option<f64>,
-    /// Each latency analysed [s] with the loop's spectral radius there [-].
+    /// Each latency analysed [s] with the largest Floquet multiplier's mean per controller
+    /// period, `|mu|^(1/N)` [-] (the figure comparable with the centre's spectral radius).
     pub spectral_radius: Vec<(f64, f64)>,
+    /// The first latency analysed at which the loop linearised at the weave's centre alone has
+    /// an eigenvalue outside the unit circle [s].
+    pub centre_margin: Option<f64>,
+    /// The frequency of the centre's mode that leaves the unit circle there [Hz].
+    pub centre_frequency: Option<f64>,
+    /// Each latency analysed [s] with the spectral radius of the loop at the centre [-].
+    pub centre_spectral_radius: Vec<(f64, f64)>,
 }
 
 /// The loop's state at the weave's centre: the run of the plan (its latency the car file's) up to
@@ -157,14 +182,11 @@ pub fn delay_margin(
     sbw.advance_to(&plan.target, centre)?;
     let plant = sbw.plant();
     let driver = sbw.plant_input(&plan.target);
-    let k_l = car.rwa_controller.latency_compensation;
     let mut radii = Vec::with_capacity(latencies.len());
     let mut crossing = None;
     for &latency in latencies {
-        let l = crate::feel::latency_periods(car, latency)?;
-        let bridged = (k_l * l as f64 + 0.5).floor() as u64;
-        let force_delay = l.max(1);
-        let history_delay = (force_delay + l).saturating_sub(bridged).max(1);
+        let (l, delays) = line_delays(car, latency)?;
+        let history_delay = delays[2] as u64;
         let point = LinearPoint {
             plant: &plant,
             state: sbw.state(),
@@ -177,7 +199,6 @@ pub fn delay_margin(
             history_delay,
         };
         let j = point.jacobian();
-        let delays = [l as usize, force_delay as usize, history_delay as usize];
         let (radius, frequency) =
             radius_and_frequency(closed_loop(&j, delays), period).ok_or_else(|| Error::Analysis {
                 what: "the delay margin".into(),
@@ -191,12 +212,44 @@ pub fn delay_margin(
         }
         radii.push((latency, radius));
     }
+    let orbit = Orbit::along_weave(params, car, plan, options)?;
+    let floquet: Vec<(f64, FloquetMultiplier)> = latencies
+        .par_iter()
+        .map(|&latency| {
+            let (l, delays) = line_delays(car, latency)?;
+            let f = orbit.floquet(delays, l).ok_or_else(|| Error::Analysis {
+                what: "the Floquet multipliers".into(),
+                reason: format!(
+                    "the eigenvalues of the Ritz matrix at {} ms did not converge",
+                    crate::Num(latency * 1e3)
+                ),
+            })?;
+            Ok((latency, f))
+        })
+        .collect::<Result<_>>()?;
+    let floquet_crossing = floquet.iter().find(|(_, f)| f.radius > 1.0 + RADIUS_TOLERANCE);
     Ok(DelayMargin {
         strategy: options.strategy.name(),
-        margin: crossing.map(|c| c.0),
-        frequency: crossing.map(|c| c.1),
-        spectral_radius: radii,
+        margin: floquet_crossing.map(|c| c.0),
+        frequency: floquet_crossing.and_then(|c| c.1.frequency),
+        spectral_radius: floquet.iter().map(|(l, f)| (*l, f.radius)).collect(),
+        centre_margin: crossing.map(|c| c.0),
+        centre_frequency: crossing.map(|c| c.1),
+        centre_spectral_radius: radii,
     })
+}
+
+/// The latency `latency` [s] in periods and the delays [periods] of the three lines around the
+/// period map: the angle the RWA takes in (L), the rack force estimate the HWA takes in (L, at
+/// least one: the RWA ticks after the HWA), and the predictor's model force at the tick that
+/// estimate answers (the estimate's delay plus L less the ticks the RWA bridges, at least one).
+pub fn line_delays(car: &CarParams, latency: f64) -> Result<(u64, [usize; LINEAR_PORTS])> {
+    let l = crate::feel::latency_periods(car, latency)?;
+    let k_l = car.rwa_controller.latency_compensation;
+    let bridged = (k_l * l as f64 + 0.5).floor() as u64;
+    let force_delay = l.max(1);
+    let history_delay = (force_delay + l).saturating_sub(bridged).max(1);
+    Ok((l, [l as usize, force_delay as usize, history_delay as usize]))
 }
 
 /// [`delay_margin`] of every strategy.
@@ -207,7 +260,6 @@ pub fn delay_margins(
     solver: steerfeel_core::SolverConfig,
     latencies: &[f64],
 ) -> Result<Vec<DelayMargin>> {
-    use rayon::prelude::*;
     HwaStrategy::ALL
         .par_iter()
         .map(|&strategy| delay_margin(params, car, plan, &SbwOptions { strategy, solver }, latencies))
