@@ -579,3 +579,40 @@ fn simulate_with_end_stops_holds_the_rack() {
         stderr(&o)
     );
 }
+
+/// `--stability`: per strategy the Floquet delay margin (`margin`, `frequency`,
+/// `spectral_radius`), the centre's beside it (`centre_*`) and the sweep's `simulated`, in the
+/// JSON and the table. Over 18 to 20 ms the emulation's Floquet margin and its sweep's first
+/// unstable latency are both 19 ms (the list starts at 18, so "first" is within it).
+#[test]
+fn the_stability_analysis_reports_the_floquet_margin_beside_the_centres_and_the_sweep() {
+    let args = ["feel", "--manoeuvre", "weave", "--stability", "--latency", "18,19,20"];
+    let v = json(&steerfeel(&[&args[..], &["--json"]].concat()));
+    let rows = v["stability_analysis"].as_array().expect("stability_analysis");
+    assert_eq!(rows.len(), 4);
+    for r in rows {
+        for key in [
+            "strategy",
+            "margin",
+            "frequency",
+            "spectral_radius",
+            "centre_margin",
+            "centre_frequency",
+            "centre_spectral_radius",
+            "simulated",
+        ] {
+            assert!(r.get(key).is_some(), "{key} missing from {r}");
+        }
+        assert_eq!(r["spectral_radius"].as_array().unwrap().len(), 3);
+    }
+    let emulation = rows.iter().find(|r| r["strategy"] == "emulation").unwrap();
+    assert_eq!(emulation["margin"], 0.019);
+    assert_eq!(emulation["simulated"], 0.019);
+    let text = steerfeel(&args);
+    assert_eq!(text.status.code(), Some(0), "{}", stderr(&text));
+    let text = String::from_utf8(text.stdout).unwrap();
+    assert!(
+        text.contains("delay margin") && text.contains("at centre") && text.contains("first unstable (sweep)"),
+        "{text}"
+    );
+}

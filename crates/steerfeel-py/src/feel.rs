@@ -61,8 +61,9 @@ fn strategy_arg(name: &str) -> PyResult<HwaStrategy> {
 /// (100 km/h for the weave).
 ///
 /// ``stability=True`` (``--stability``, the weave only) adds ``stability_analysis``: per HWA
-/// strategy the SBW loop linearised about the weave's centre and its delay margin, over the
-/// latency list (or 0 to 100 ms in 1 ms steps). ``map=True`` (``--map``, the weave only) adds
+/// strategy the delay margin of the SBW loop linearised along the weave's period (its Floquet
+/// multipliers), the margin of the loop at the weave's centre alone beside it, and the sweep's
+/// first unstable latency, over the latency list (or 0 to 100 ms in 1 ms steps). ``map=True`` (``--map``, the weave only) adds
 /// ``stability_map``: one SBW run per cell of bus latency ``map_latency`` [ms] (default: the
 /// ``latency`` list, else 0, 2, 5, 10, 20, 50, 100) x frame loss ``map_loss`` (probabilities in
 /// [0, 1); default 0, 0.1, 0.2) x vehicle speed ``map_speed`` [km/h] (default 30, 60, 100,

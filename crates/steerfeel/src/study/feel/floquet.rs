@@ -27,7 +27,7 @@
 //! logarithm: after [`WARM_UP_PERIODS`] weave periods the vectors span the dominant Floquet
 //! subspace, and over one more period `Phi Q_0 = Q_N R` gives the Rayleigh-Ritz matrix
 //! `H = Q_0^T Q_N R` whose eigenvalues are the largest multipliers (subspace iteration: Golub &
-//! Van Loan, *Matrix Computations*, 4th ed., sec. 7.3.2 and 8.2.4). The largest modulus `|mu|`
+//! Van Loan, *Matrix Computations*, 4th ed., sec. 7.3.2). The largest modulus `|mu|`
 //! is the growth per weave period; `|mu|^(1/N)` its mean per controller period, the figure the
 //! centre's spectral radius is compared with.
 //!
@@ -51,21 +51,22 @@ use crate::Parameters;
 /// two weave periods.
 const SUBSPACE: usize = 6;
 
-/// Ticks between re-orthonormalisations: at the fastest growth seen (1.005 per period at
-/// 100 ms) the columns grow by 5 % in 10 ticks, and the subspace's own spread of growth over 10
-/// ticks stays many orders of magnitude inside the 16 digits of a double.
+/// Ticks between re-orthonormalisations: at the fastest growth seen (1.0045 per period, the
+/// emulation near 80 ms) the columns grow by under 5 % in 10 ticks, and the spread of growth
+/// between them over 10 ticks stays far inside the 16 digits of a double (10 and 25 give the
+/// same multipliers to seven digits).
 const ORTHONORMALISE_EVERY: usize = 10;
 
 /// Weave periods run before the one measured (the subspace iteration's settling): one is
-/// enough; on the default and the boost-curve cars the multipliers after one, two and four
-/// agree to all seven digits printed (the next modes are far smaller over a whole period),
-/// none leaves them off by orders of magnitude.
+/// enough, the next modes being far smaller over a whole period; the multipliers after one,
+/// two and four (the default car's emulation) and one, three and six (the boost-curve car's
+/// scale) agree to seven digits. None is not: the multiplier is then off by orders of magnitude.
 const WARM_UP_PERIODS: usize = 1;
 
 /// The port whose signal gives the mode's frequency: the rack force estimate on the bus.
 const FREQUENCY_PORT: usize = 1;
 
-/// One tick's period map: its Jacobian at zero latency and the slope with the latency.
+/// One tick's period map: its Jacobian at the orbit's latency and the slope with the latency.
 #[derive(Debug, Clone)]
 struct TickMap {
     j: PeriodJacobian,
@@ -108,7 +109,8 @@ impl Orbit {
     /// The loop of `options.strategy` on the SBW car of `params` and `car` (at zero latency
     /// and no loss), linearised at each controller period of the weave `plan`'s second period
     /// (from its centre, the first zero crossing of the target after its first period, over one
-    /// period of the target).
+    /// period of the target): at each tick the loop's state just after its controllers ticked,
+    /// as the centre's analysis takes it ([`super::stability`]).
     pub fn along_weave(
         params: &Parameters,
         car: &CarParams,
@@ -120,7 +122,9 @@ impl Orbit {
 
     /// [`Orbit::along_weave`] on the orbit the loop runs at the bus latency `latency`
     /// [periods] (no loss), linearised there: the analysis at other latencies then moves the
-    /// Jacobians from this one by their slope.
+    /// Jacobians from this one by their slope. The check of how much the orbit's own latency
+    /// matters (on the boost-curve car the 8 ms multiplier is 0.43 on the zero-latency orbit and
+    /// 0.28 on the 7 ms one, where the simulated 8 ms loop's transient shrinks by 0.26 a period).
     pub fn along_weave_at(
         params: &Parameters,
         car: &CarParams,
