@@ -586,8 +586,21 @@ fn simulate_with_end_stops_holds_the_rack() {
 /// unstable latency are both 19 ms (the list starts at 18, so "first" is within it).
 #[test]
 fn the_stability_analysis_reports_the_floquet_margin_beside_the_centres_and_the_sweep() {
-    let args = ["feel", "--manoeuvre", "weave", "--stability", "--latency", "18,19,20"];
-    let v = json(&steerfeel(&[&args[..], &["--json"]].concat()));
+    // One run: the table on stdout, the same analysis in `--out`'s feel.json.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let run = steerfeel(&[
+        "feel",
+        "--manoeuvre",
+        "weave",
+        "--stability",
+        "--latency",
+        "18,19,20",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let v: Value = serde_json::from_str(&read(&out.join("feel.json"))).unwrap();
     let rows = v["stability_analysis"].as_array().expect("stability_analysis");
     assert_eq!(rows.len(), 4);
     for r in rows {
@@ -608,9 +621,7 @@ fn the_stability_analysis_reports_the_floquet_margin_beside_the_centres_and_the_
     let emulation = rows.iter().find(|r| r["strategy"] == "emulation").unwrap();
     assert_eq!(emulation["margin"], 0.019);
     assert_eq!(emulation["simulated"], 0.019);
-    let text = steerfeel(&args);
-    assert_eq!(text.status.code(), Some(0), "{}", stderr(&text));
-    let text = String::from_utf8(text.stdout).unwrap();
+    let text = String::from_utf8(run.stdout).unwrap();
     assert!(
         text.contains("delay margin") && text.contains("at centre") && text.contains("first unstable (sweep)"),
         "{text}"
