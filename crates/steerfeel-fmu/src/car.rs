@@ -548,6 +548,9 @@ impl SbwCarFmu {
 /// variables of its layout, the setting rules of [`validate_setting`]) and `ModelGetSetStates`.
 macro_rules! co_simulation_fmu {
     ($model:ty, $subject:expr, $name:literal) => {
+        $crate::car::co_simulation_fmu!($model, $subject, $name, |_| None);
+    };
+    ($model:ty, $subject:expr, $name:literal, $rate_input:expr) => {
         impl $crate::model::FmuModel for $model {
             const SUBJECT: $crate::model::Subject = $subject;
             const TOKEN: &'static str = concat!("{steerfeel-", $name, "-", env!("CARGO_PKG_VERSION"), "}");
@@ -569,6 +572,11 @@ macro_rules! co_simulation_fmu {
 
             fn from_state_values(_values: &[f64]) -> Result<Self, String> {
                 Err($crate::car::NOT_SERIALIZABLE.into())
+            }
+
+            fn rate_input(index: u32) -> Option<u32> {
+                let rate: fn(u32) -> Option<u32> = $rate_input;
+                rate(index)
             }
 
             fn directional_derivative(&self, _: &[u32], _: &[u32], _: &[f64], _: &mut [f64]) -> Result<(), String> {
@@ -641,7 +649,16 @@ macro_rules! co_simulation_fmu {
 }
 pub(crate) use co_simulation_fmu;
 
-co_simulation_fmu!(SbwCarFmu, Subject::SbwCar, "sbw_car");
+co_simulation_fmu!(SbwCarFmu, Subject::SbwCar, "sbw_car", rate_input);
+
+/// `theta_target`'s rate is `theta_target_rate` (its first-order hold); the other inputs are held.
+fn rate_input(index: u32) -> Option<u32> {
+    let layout = Layout::of(Subject::SbwCar);
+    let at = |input: CarInput| layout.index_of(input.describe().0);
+    (Some(index) == at(CarInput::Target))
+        .then(|| at(CarInput::TargetRate))
+        .flatten()
+}
 
 /// Why the car's and the controller's states cannot be serialized.
 pub const NOT_SERIALIZABLE: &str = "this FMU's state can be got and set but not serialized (canSerializeFMUstate = false): its controllers (and the car's bus frames and stepper) are not written out as numbers";

@@ -101,6 +101,13 @@ pub trait FmuModel:
     /// set (a copy of the model).
     const SERIALIZABLE: bool = true;
 
+    /// The index of the input that carries the first derivative of the input at `index` over a
+    /// step (FMI 2.0's `fmi2SetRealInputDerivatives` of order 1 sets it), if the model
+    /// interpolates that input; none by default: the inputs are held.
+    fn rate_input(_index: u32) -> Option<u32> {
+        None
+    }
+
     /// Its variables, in value-reference order.
     fn layout() -> &'static Layout;
 

@@ -657,6 +657,26 @@ def check_sbw_car(fmu, version, documented, feel_rows):
             return
         check(f"{label}: {name} is refused", False, "the call succeeded")
 
+    if v2:
+        # canInterpolateInputs: fmi2SetRealInputDerivatives of order 1 on theta_target is its rate.
+        slave.setFMUState(state)
+
+        def run_derivatives(k0, k1):
+            seen = []
+            for k in range(k0, k1):
+                t = k * INTERVAL
+                set_real([vr["theta_target"]], [amplitude * math.sin(w * t)])
+                slave.setRealInputDerivatives([vr["theta_target"]], [1], [amplitude * w * math.cos(w * t)])
+                slave.doStep(currentCommunicationPoint=t, communicationStepSize=INTERVAL)
+                seen.append(tuple(get_real(outputs)))
+            return seen
+
+        check(f"{label}: fmi2SetRealInputDerivatives (order 1) of theta_target is theta_target_rate, bit for bit",
+              run_derivatives(500, 1000) == first)
+        refused("an input derivative of order 2", lambda: slave.setRealInputDerivatives([vr["theta_target"]], [2], [0.0]))
+        refused("a derivative of a held input (speed)", lambda: slave.setRealInputDerivatives([vr["speed"]], [1], [0.0]))
+        check(f"{label}: the description says canInterpolateInputs", cs.get("canInterpolateInputs") == "true")
+
     refused("serializing the state", lambda: slave.serializeFMUState(state))
     slave.freeFMUState(state)
     refused("theta_target = NaN", lambda: set_real([vr["theta_target"]], [float("nan")]))

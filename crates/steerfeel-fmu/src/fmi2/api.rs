@@ -703,6 +703,30 @@ pub unsafe fn no_io_derivatives<K: FmuModel>(
     }
 }
 
+/// `fmi2SetRealInputDerivatives` (canInterpolateInputs: the SBW car's target, to order 1).
+///
+/// # Safety
+/// As for `instance_mut`; the arrays hold `nvr` elements.
+pub unsafe fn set_real_input_derivatives<K: FmuModel>(
+    c: b::fmi2Component,
+    vr: *const u32,
+    nvr: usize,
+    order: *const i32,
+    value: *const f64,
+) -> b::fmi2Status {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    // SAFETY: forwarded contract.
+    unsafe {
+        guarded::<K>(F, c, |inst| {
+            inst.require_interface(F, InterfaceType::CoSimulation)?;
+            let vrs = slice(inst, F, "vr", vr, nvr)?;
+            let orders = slice(inst, F, "order", order, nvr)?;
+            let values = slice(inst, F, "value", value, nvr)?;
+            inst.set_real_input_derivatives(vrs, orders, values)
+        })
+    }
+}
+
 /// `fmi2SetTime`.
 ///
 /// # Safety

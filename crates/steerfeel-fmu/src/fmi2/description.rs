@@ -121,6 +121,11 @@ impl Description2 {
         let state = bool_str(self.fmu_state);
         let serializable = bool_str(self.serializable);
         let derivatives = bool_str(self.directional_derivatives);
+        // The SBW car interpolates its target to order 1 (theta_target_rate).
+        let interpolates = layout
+            .variables
+            .iter()
+            .any(|v| matches!(v.role, Role::CarInput(crate::car::CarInput::TargetRate)));
         if self.subject.model_exchange() {
             x.push_str("  <ModelExchange");
             for (name, value) in [
@@ -139,7 +144,7 @@ impl Description2 {
         for (name, value) in [
             ("modelIdentifier", self.model_identifier),
             ("canHandleVariableCommunicationStepSize", "true"),
-            ("canInterpolateInputs", "false"),
+            ("canInterpolateInputs", bool_str(interpolates)),
             ("maxOutputDerivativeOrder", "0"),
             ("canRunAsynchronuously", "false"),
             ("canNotUseMemoryManagementFunctions", "true"),

@@ -562,6 +562,39 @@ impl<K: FmuModel> Instance2<K> {
         Ok(Fmi3Res::OK)
     }
 
+    /// `fmi2SetRealInputDerivatives`: the first derivative of an input the model interpolates
+    /// ([`FmuModel::rate_input`]) sets the input that carries it; anything else is refused with
+    /// the reason.
+    pub fn set_real_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> CallResult {
+        const F: &str = "fmi2SetRealInputDerivatives";
+        self.require(F, WRITABLE)?;
+        for ((vr, order), value) in vrs.iter().zip(orders).zip(values) {
+            let rate = vr.checked_sub(1).and_then(K::rate_input);
+            match (rate, *order) {
+                (Some(rate), 1) => {
+                    self.settable(F, rate + 1)?;
+                    self.model
+                        .set_float64(rate, std::slice::from_ref(value), &self.context)?;
+                }
+                (Some(_), order) => {
+                    self.log_error(format_args!(
+                        "{F}: order {order} of {}: the FMU interpolates it to order 1 (its rate)",
+                        self.name_of(*vr)
+                    ));
+                    return Err(Fmi3Error::Error);
+                }
+                (None, _) => {
+                    self.log_error(format_args!(
+                        "{F}: {} is held over a step, it takes no derivative",
+                        self.name_of(*vr)
+                    ));
+                    return Err(Fmi3Error::Error);
+                }
+            }
+        }
+        Ok(Fmi3Res::OK)
+    }
+
     /// `fmi2SetInteger` (`ModelGetSet::set_int32`).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         self.require("fmi2SetInteger", WRITABLE)?;

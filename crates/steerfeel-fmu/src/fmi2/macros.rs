@@ -132,8 +132,8 @@ macro_rules! export_fmi2 {
                 unsafe { x::get_nominals_of_continuous_states::<K>(c, nominals, nx) }
             });
 
-            $crate::fmi2_function!(fmi2SetRealInputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, nvr: usize, _order: *const fmi2Integer, _value: *const fmi2Real) -> fmi2Status {
-                unsafe { x::no_io_derivatives::<K>(c, "fmi2SetRealInputDerivatives", nvr, "the FMU holds its inputs over a step (canInterpolateInputs = false)") }
+            $crate::fmi2_function!(fmi2SetRealInputDerivatives(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, order: *const fmi2Integer, value: *const fmi2Real) -> fmi2Status {
+                unsafe { x::set_real_input_derivatives::<K>(c, vr, nvr, order, value) }
             });
             $crate::fmi2_function!(fmi2GetRealOutputDerivatives(c: fmi2Component, _vr: *const fmi2ValueReference, nvr: usize, _order: *const fmi2Integer, _value: *mut fmi2Real) -> fmi2Status {
                 unsafe { x::no_io_derivatives::<K>(c, "fmi2GetRealOutputDerivatives", nvr, "the FMU provides no output derivatives (maxOutputDerivativeOrder = 0)") }
