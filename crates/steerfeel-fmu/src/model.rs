@@ -141,48 +141,6 @@ pub trait FmuModel:
     ) -> Result<(), String>;
 }
 
-impl<K: FmuKind> FmuModel for SteeringFmu<K> {
-    const SUBJECT: Subject = Subject::Model(K::KIND);
-    const TOKEN: &'static str = K::TOKEN;
-    const STATES: usize = K::STATES;
-
-    fn layout() -> &'static Layout {
-        Layout::of(Self::SUBJECT)
-    }
-
-    fn state_values(&self) -> Vec<f64> {
-        SteeringFmu::state_values(self)
-    }
-
-    fn state_value_count() -> usize {
-        SteeringFmu::<K>::state_value_count()
-    }
-
-    fn from_state_values(values: &[f64]) -> Result<Self, String> {
-        SteeringFmu::from_state_values(values)
-    }
-
-    fn directional_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        sensitivity: &mut [f64],
-    ) -> Result<(), String> {
-        SteeringFmu::directional_derivative(self, unknowns, knowns, seed, sensitivity)
-    }
-
-    fn adjoint_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        sensitivity: &mut [f64],
-    ) -> Result<(), String> {
-        SteeringFmu::adjoint_derivative(self, unknowns, knowns, seed, sensitivity)
-    }
-}
-
 /// Which of the three models an FMU type holds, at the type level (fmi-export's `Model` needs
 /// `Default` and constants per type).
 pub trait FmuKind: 'static {
@@ -472,16 +430,24 @@ impl<K: FmuKind> SteeringFmu<K> {
     }
 }
 
-/// The FMU's complete state as numbers, and its partial derivatives: what FMI's FMU-state and
-/// directional-derivative functions of both versions are built on.
-impl<K: FmuKind> SteeringFmu<K> {
+/// The FMU's complete state as numbers, and its directional and adjoint derivatives: what FMI's
+/// FMU-state and directional-derivative functions of both versions are built on.
+impl<K: FmuKind> FmuModel for SteeringFmu<K> {
+    const SUBJECT: Subject = Subject::Model(K::KIND);
+    const TOKEN: &'static str = K::TOKEN;
+    const STATES: usize = K::STATES;
+
+    fn layout() -> &'static Layout {
+        Layout::of(Self::SUBJECT)
+    }
+
     /// Everything that determines the FMU's future, as numbers in a fixed order: the solver
     /// settings, the importer's time, the simulator's time and state, the held inputs (in
     /// [`DynSimulator::ports`] order) and every parameter (in the [`Layout`]'s order). The
     /// steppers carry nothing else from one communication step to the next (each `advance`
     /// starts from the time, state and inputs alone), so an FMU rebuilt from these values by
-    /// [`SteeringFmu::from_state_values`] continues bit for bit as this one.
-    pub fn state_values(&self) -> Vec<f64> {
+    /// [`FmuModel::from_state_values`] continues bit for bit as this one.
+    fn state_values(&self) -> Vec<f64> {
         let mut values = vec![
             f64::from(self.solver.method),
             self.solver.rtol,
@@ -500,7 +466,7 @@ impl<K: FmuKind> SteeringFmu<K> {
     }
 
     /// The number of values [`SteeringFmu::state_values`] gives for this kind.
-    pub fn state_value_count() -> usize {
+    fn state_value_count() -> usize {
         let layout = Layout::of(Subject::Model(K::KIND));
         let parameters = layout
             .variables
@@ -518,7 +484,7 @@ impl<K: FmuKind> SteeringFmu<K> {
     /// The FMU [`SteeringFmu::state_values`] describe, every value checked as the setters check
     /// it (a parameter against its schema constraint, the solver settings, finite states and
     /// inputs); the error says which value is wrong.
-    pub fn from_state_values(values: &[f64]) -> Result<Self, String> {
+    fn from_state_values(values: &[f64]) -> Result<Self, String> {
         let expected = Self::state_value_count();
         if values.len() != expected {
             return Err(format!(
@@ -582,6 +548,47 @@ impl<K: FmuKind> SteeringFmu<K> {
         Ok(fmu)
     }
 
+    /// `sensitivity = J seed`: the directional derivative of the unknowns along `seed` (one
+    /// value per known), with `J` of [`SteeringFmu::partial_derivatives`].
+    fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        check_lengths(seed.len(), knowns.len(), sensitivity.len(), unknowns.len())?;
+        let jac = self.partial_derivatives(unknowns, knowns)?;
+        for (s, row) in sensitivity.iter_mut().zip(jac.chunks(knowns.len().max(1))) {
+            *s = row.iter().zip(seed).map(|(a, b)| a * b).sum();
+        }
+        Ok(())
+    }
+
+    /// `sensitivity = seed^T J`: the adjoint derivative (one seed value per unknown, one
+    /// sensitivity per known), with `J` of [`SteeringFmu::partial_derivatives`].
+    fn adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), String> {
+        check_lengths(seed.len(), unknowns.len(), sensitivity.len(), knowns.len())?;
+        let jac = self.partial_derivatives(unknowns, knowns)?;
+        for (j, s) in sensitivity.iter_mut().enumerate() {
+            *s = seed
+                .iter()
+                .enumerate()
+                .map(|(i, w)| w * jac[i * knowns.len() + j])
+                .sum();
+        }
+        Ok(())
+    }
+}
+
+/// The partial derivatives the FMU's directional and adjoint derivatives are built on.
+impl<K: FmuKind> SteeringFmu<K> {
     /// The partial derivatives `d unknown_i / d known_j` at the held state and inputs, row by
     /// row (`unknowns.len()` rows of `knowns.len()`), for value references (as the importer
     /// gives them). Unknowns: the state derivatives (the model's analytic Jacobian,
@@ -666,44 +673,6 @@ impl<K: FmuKind> SteeringFmu<K> {
             }
         }
         Ok(out)
-    }
-
-    /// `sensitivity = J seed`: the directional derivative of the unknowns along `seed` (one
-    /// value per known), with `J` of [`SteeringFmu::partial_derivatives`].
-    pub fn directional_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        sensitivity: &mut [f64],
-    ) -> Result<(), String> {
-        check_lengths(seed.len(), knowns.len(), sensitivity.len(), unknowns.len())?;
-        let jac = self.partial_derivatives(unknowns, knowns)?;
-        for (s, row) in sensitivity.iter_mut().zip(jac.chunks(knowns.len().max(1))) {
-            *s = row.iter().zip(seed).map(|(a, b)| a * b).sum();
-        }
-        Ok(())
-    }
-
-    /// `sensitivity = seed^T J`: the adjoint derivative (one seed value per unknown, one
-    /// sensitivity per known), with `J` of [`SteeringFmu::partial_derivatives`].
-    pub fn adjoint_derivative(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        seed: &[f64],
-        sensitivity: &mut [f64],
-    ) -> Result<(), String> {
-        check_lengths(seed.len(), unknowns.len(), sensitivity.len(), knowns.len())?;
-        let jac = self.partial_derivatives(unknowns, knowns)?;
-        for (j, s) in sensitivity.iter_mut().enumerate() {
-            *s = seed
-                .iter()
-                .enumerate()
-                .map(|(i, w)| w * jac[i * knowns.len() + j])
-                .sum();
-        }
-        Ok(())
     }
 }
 
