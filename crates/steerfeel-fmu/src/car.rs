@@ -24,7 +24,7 @@
 //! Its FMU state can be got and set (a copy of the loop); it cannot be serialized: the loop's
 //! controllers, bus frames and stepper are not written out as numbers.
 
-use fmi::fmi3::{binding, Fmi3Error, Fmi3Res};
+use fmi::fmi3::{Fmi3Error, Fmi3Res};
 use fmi_export::fmi3::{CSDoStepResult, Context, ModelGetSet, ModelState, UserModel};
 use steerfeel_core::{
     AnySbwPlant, CarParams, CarPorts, Constraint, ContactFriction, EpsParams, FieldSpec, HwaControl, HwaParams,
@@ -33,7 +33,8 @@ use steerfeel_core::{
 
 use crate::log::LogCategory;
 use crate::model::{
-    admitted, check_step, float64_access, log_error, lookup, SolverSettings, Subject, COMMUNICATION_POINT_TOLERANCE,
+    admitted, check_step, float64_access, log_error, refused, solver_method_access, SolverSettings, Subject,
+    COMMUNICATION_POINT_TOLERANCE,
 };
 use crate::variables::{solver_variables, Layout, Role, SolverSetting, Variable};
 
@@ -328,6 +329,15 @@ impl CarSets {
         target?.set(key, value)
     }
 
+    /// These sets with the parameter `set`'s `section.key` (its schema entry `field`) at
+    /// `value`, checked against the schema; the error says what was expected.
+    pub(crate) fn with(mut self, set: CarSet, section: &str, field: &FieldSpec, value: f64) -> Result<Self, String> {
+        admitted(field, value)?;
+        self.set(set, section, field.key, value)
+            .ok_or_else(|| format!("{section}.{}: not a parameter of the set", field.key))?;
+        Ok(self)
+    }
+
     pub(crate) fn strategy(&self) -> HwaStrategy {
         HwaStrategy::ALL
             .get(self.strategy)
@@ -447,6 +457,14 @@ impl SbwCarFmu {
             .unwrap_or(t)
     }
 
+    /// Steps the plant with `solver` from now on (the loop rebuilt at rest: parameters and the
+    /// solver are set before initialization).
+    fn use_solver(&mut self, solver: SolverSettings) -> Result<(), String> {
+        self.sbw = self.rebuilt(&self.sets, solver)?;
+        self.solver = solver;
+        Ok(())
+    }
+
     fn driver(&self) -> HeldDriver {
         HeldDriver {
             inputs: self.inputs,
@@ -490,18 +508,13 @@ impl SbwCarFmu {
     }
 
     fn set_float64_value(&mut self, v: &Variable, value: f64, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
-        let refuse = |why: core::fmt::Arguments<'_>| {
-            log_error(
-                context,
-                format_args!("{} = {value}: {why}; the value is unchanged", v.name),
-            );
-            Fmi3Error::Error
-        };
+        let refuse = |why: core::fmt::Arguments<'_>| refused(context, v, value, why);
         match v.role {
             Role::CarParameter { set, section, field } => {
-                admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
-                let mut sets = self.sets;
-                sets.set(set, section, field.key, value).ok_or(Fmi3Error::Error)?;
+                let sets = self
+                    .sets
+                    .with(set, section, field, value)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
                 self.sbw = self
                     .rebuilt(&sets, self.solver)
                     .map_err(|e| refuse(format_args!("{e}")))?;
@@ -512,10 +525,7 @@ impl SbwCarFmu {
                     .solver
                     .with(setting, value)
                     .map_err(|e| refuse(format_args!("{e}")))?;
-                self.sbw = self
-                    .rebuilt(&self.sets, solver)
-                    .map_err(|e| refuse(format_args!("{e}")))?;
-                self.solver = solver;
+                self.use_solver(solver).map_err(|e| refuse(format_args!("{e}")))?;
             }
             Role::CarInput(input) => {
                 let admissible = match input {
@@ -747,58 +757,7 @@ impl ModelGetSet<Self> for SbwCarFmu {
 
     float64_access!();
 
-    fn get_int32(
-        &self,
-        vr: binding::fmi3ValueReference,
-        values: &mut [i32],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = lookup::<Self>(vr, context)?;
-        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
-        match v.role {
-            Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
-            _ => {
-                log_error(
-                    context,
-                    format_args!("{} is a Float64: read it with GetFloat64 / GetReal", v.name),
-                );
-                return Err(Fmi3Error::Error);
-            }
-        }
-        Ok(1)
-    }
-
-    fn set_int32(
-        &mut self,
-        vr: binding::fmi3ValueReference,
-        values: &[i32],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = lookup::<Self>(vr, context)?;
-        let value = *values.first().ok_or(Fmi3Error::Error)?;
-        if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
-            log_error(
-                context,
-                format_args!("{} is a Float64: set it with SetFloat64 / SetReal", v.name),
-            );
-            return Err(Fmi3Error::Error);
-        }
-        let solver = SolverSettings {
-            method: value,
-            ..self.solver
-        };
-        match self.rebuilt(&self.sets, solver) {
-            Ok(sbw) => {
-                self.sbw = sbw;
-                self.solver = solver;
-                Ok(1)
-            }
-            Err(e) => {
-                log_error(context, format_args!("{e}; the value is unchanged"));
-                Err(Fmi3Error::Error)
-            }
-        }
-    }
+    solver_method_access!();
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ use steerfeel_core::{bus_angle, HwaControl, HwaMeasurement, Received, Road};
 
 use crate::car::{parameters, CarSet, CarSets, DEFAULT_SPEED};
 use crate::log::LogCategory;
-use crate::model::{admitted, check_step, float64_access, log_error, lookup, Subject, COMMUNICATION_POINT_TOLERANCE};
+use crate::model::{check_step, float64_access, log_error, lookup, refused, Subject, COMMUNICATION_POINT_TOLERANCE};
 use crate::variables::{Layout, Role, Variable};
 
 /// The HWA controller FMU's inputs.
@@ -262,18 +262,13 @@ impl HwaControllerFmu {
     }
 
     fn set_float64_value(&mut self, v: &Variable, value: f64, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
-        let refuse = |why: core::fmt::Arguments<'_>| {
-            log_error(
-                context,
-                format_args!("{} = {value}: {why}; the value is unchanged", v.name),
-            );
-            Fmi3Error::Error
-        };
+        let refuse = |why: core::fmt::Arguments<'_>| refused(context, v, value, why);
         match v.role {
             Role::CarParameter { set, section, field } => {
-                admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
-                let mut sets = self.sets;
-                sets.set(set, section, field.key, value).ok_or(Fmi3Error::Error)?;
+                let sets = self
+                    .sets
+                    .with(set, section, field, value)
+                    .map_err(|e| refuse(format_args!("{e}")))?;
                 self.control =
                     controller(&sets, self.input(ControllerInput::Speed)).map_err(|e| refuse(format_args!("{e}")))?;
                 self.sets = sets;

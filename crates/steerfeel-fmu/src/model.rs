@@ -287,7 +287,7 @@ impl<K: FmuKind> Clone for SteeringFmu<K> {
     }
 }
 
-/// The fixed part of [`SteeringFmu::state_values`] before the states: the solver's method,
+/// The fixed part of [`FmuModel::state_values`] before the states: the solver's method,
 /// relative and absolute tolerances and RK4 step, the importer's time and the simulator's.
 const STATE_VALUES_HEAD: usize = 6;
 
@@ -327,6 +327,14 @@ impl<K: FmuKind> SteeringFmu<K> {
             sim.set_input(port, value).map_err(|e| e.to_string())?;
         }
         Ok(sim)
+    }
+
+    /// Steps with `solver` from now on (the simulator rebuilt with the state, time and inputs
+    /// kept).
+    fn use_solver(&mut self, solver: SolverSettings) -> Result<(), String> {
+        self.sim = self.rebuild(self.params, solver)?;
+        self.solver = solver;
+        Ok(())
     }
 
     /// The state derivatives at the held state and inputs (Eqs. 3.1-3.5, 3.6-3.9, 3.10-3.13 via
@@ -369,13 +377,7 @@ impl<K: FmuKind> SteeringFmu<K> {
     }
 
     fn set_float64_value(&mut self, v: &Variable, value: f64, context: &dyn Context<Self>) -> Result<(), Fmi3Error> {
-        let refuse = |why: core::fmt::Arguments<'_>| {
-            log_error(
-                context,
-                format_args!("{} = {value}: {why}; the value is unchanged", v.name),
-            );
-            Fmi3Error::Error
-        };
+        let refuse = |why: core::fmt::Arguments<'_>| refused(context, v, value, why);
         match v.role {
             Role::Parameter { section, field } => {
                 admitted(field, value).map_err(|e| refuse(format_args!("{e}")))?;
@@ -395,10 +397,7 @@ impl<K: FmuKind> SteeringFmu<K> {
                     .solver
                     .with(setting, value)
                     .map_err(|e| refuse(format_args!("{e}")))?;
-                self.sim = self
-                    .rebuild(self.params, solver)
-                    .map_err(|e| refuse(format_args!("{e}")))?;
-                self.solver = solver;
+                self.use_solver(solver).map_err(|e| refuse(format_args!("{e}")))?;
             }
             Role::Input(port) => {
                 if !value.is_finite() {
@@ -465,7 +464,7 @@ impl<K: FmuKind> FmuModel for SteeringFmu<K> {
         values
     }
 
-    /// The number of values [`SteeringFmu::state_values`] gives for this kind.
+    /// The number of values [`FmuModel::state_values`] gives for this kind.
     fn state_value_count() -> usize {
         let layout = Layout::of(Subject::Model(K::KIND));
         let parameters = layout
@@ -481,7 +480,7 @@ impl<K: FmuKind> FmuModel for SteeringFmu<K> {
         STATE_VALUES_HEAD + K::STATES + inputs + parameters
     }
 
-    /// The FMU [`SteeringFmu::state_values`] describe, every value checked as the setters check
+    /// The FMU [`FmuModel::state_values`] describe, every value checked as the setters check
     /// it (a parameter against its schema constraint, the solver settings, finite states and
     /// inputs); the error says which value is wrong.
     fn from_state_values(values: &[f64]) -> Result<Self, String> {
@@ -890,64 +889,88 @@ macro_rules! float64_access {
 }
 pub(crate) use float64_access;
 
+/// `ModelGetSet`'s `get_int32` and `set_int32` of a model whose one Int32 is `solver.method`
+/// (its `solver: SolverSettings` field), the new method taken by its `use_solver(solver) ->
+/// Result<(), String>` (which rebuilds what steps with it and keeps the settings).
+macro_rules! solver_method_access {
+    () => {
+        fn get_int32(
+            &self,
+            vr: fmi::fmi3::binding::fmi3ValueReference,
+            values: &mut [i32],
+            context: &dyn fmi_export::fmi3::Context<Self>,
+        ) -> Result<usize, fmi::fmi3::Fmi3Error> {
+            let v = $crate::model::lookup::<Self>(vr, context)?;
+            let slot = values.first_mut().ok_or(fmi::fmi3::Fmi3Error::Error)?;
+            if !matches!(
+                v.role,
+                $crate::variables::Role::Solver($crate::variables::SolverSetting::Method)
+            ) {
+                $crate::model::log_error(
+                    context,
+                    format_args!("{} is a Float64: read it with fmi3GetFloat64", v.name),
+                );
+                return Err(fmi::fmi3::Fmi3Error::Error);
+            }
+            *slot = self.solver.method;
+            Ok(1)
+        }
+
+        fn set_int32(
+            &mut self,
+            vr: fmi::fmi3::binding::fmi3ValueReference,
+            values: &[i32],
+            context: &dyn fmi_export::fmi3::Context<Self>,
+        ) -> Result<usize, fmi::fmi3::Fmi3Error> {
+            let v = $crate::model::lookup::<Self>(vr, context)?;
+            let value = *values.first().ok_or(fmi::fmi3::Fmi3Error::Error)?;
+            if !matches!(
+                v.role,
+                $crate::variables::Role::Solver($crate::variables::SolverSetting::Method)
+            ) {
+                $crate::model::log_error(
+                    context,
+                    format_args!("{} is a Float64: set it with fmi3SetFloat64", v.name),
+                );
+                return Err(fmi::fmi3::Fmi3Error::Error);
+            }
+            let solver = $crate::model::SolverSettings {
+                method: value,
+                ..self.solver
+            };
+            match solver.config().and_then(|_| self.use_solver(solver)) {
+                Ok(()) => Ok(1),
+                Err(e) => {
+                    $crate::model::log_error(context, format_args!("{e}; the value is unchanged"));
+                    Err(fmi::fmi3::Fmi3Error::Error)
+                }
+            }
+        }
+    };
+}
+pub(crate) use solver_method_access;
+
+/// Logs why setting `v` to `value` was refused (the FMU keeps its former value) and returns the
+/// error.
+pub(crate) fn refused<M: UserModel<LoggingCategory = LogCategory>>(
+    context: &dyn Context<M>,
+    v: &Variable,
+    value: f64,
+    why: core::fmt::Arguments<'_>,
+) -> Fmi3Error {
+    log_error(
+        context,
+        format_args!("{} = {value}: {why}; the value is unchanged", v.name),
+    );
+    Fmi3Error::Error
+}
+
 impl<K: FmuKind> ModelGetSet<Self> for SteeringFmu<K> {
     const FIELD_COUNT: usize = 0;
 
     float64_access!();
 
-    fn get_int32(
-        &self,
-        vr: binding::fmi3ValueReference,
-        values: &mut [i32],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = lookup::<Self>(vr, context)?;
-        let slot = values.first_mut().ok_or(Fmi3Error::Error)?;
-        match v.role {
-            Role::Solver(SolverSetting::Method) => *slot = self.solver.method,
-            _ => {
-                log_error(
-                    context,
-                    format_args!("{} is a Float64: read it with fmi3GetFloat64", v.name),
-                );
-                return Err(Fmi3Error::Error);
-            }
-        }
-        Ok(1)
-    }
-
-    fn set_int32(
-        &mut self,
-        vr: binding::fmi3ValueReference,
-        values: &[i32],
-        context: &dyn Context<Self>,
-    ) -> Result<usize, Fmi3Error> {
-        let v = lookup::<Self>(vr, context)?;
-        let value = *values.first().ok_or(Fmi3Error::Error)?;
-        if !matches!(v.role, Role::Solver(SolverSetting::Method)) {
-            log_error(
-                context,
-                format_args!("{} is a Float64: set it with fmi3SetFloat64", v.name),
-            );
-            return Err(Fmi3Error::Error);
-        }
-        let solver = SolverSettings {
-            method: value,
-            ..self.solver
-        };
-        let sim = solver.config().and_then(|_| self.rebuild(self.params, solver));
-        match sim {
-            Ok(sim) => {
-                self.sim = sim;
-                self.solver = solver;
-                Ok(1)
-            }
-            Err(e) => {
-                log_error(context, format_args!("{e}; the value is unchanged"));
-                Err(Fmi3Error::Error)
-            }
-        }
-    }
+    solver_method_access!();
 }
 
 impl<K: FmuKind> ModelGetSetStates for SteeringFmu<K> {

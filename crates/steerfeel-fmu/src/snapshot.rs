@@ -2,7 +2,7 @@
 //! back (rollback, iterative coupling), its serialized form, and the check that a state handed
 //! in is one this library made for this model.
 //!
-//! A saved state is the model ([`SteeringFmu::state_values`] determine its future) with the
+//! A saved state is the model ([`FmuModel::state_values`] determine its future) with the
 //! instance's mode, interface and importer time. The serialized form is a self-describing byte
 //! string: a magic line, the format's version, the FMI version, the FMU's instantiation token
 //! (model and crate version), the interface, the mode, then the values as little-endian f64.

@@ -4,14 +4,16 @@
 //! in the weave, and a latency that destabilises the loop (of the boost curve alone) reported
 //! rather than written as NaN.
 
+mod common;
+
+use common::boost_curve_alone;
 use steerfeel::feel::{
     run_eps_car, run_feel, run_sbw_car, AngleTarget, FeelConfig, Figures, LoopOutcome, Manoeuvre, ManoeuvrePlan,
     SbwOptions,
 };
 use steerfeel::{
-    embedded_car_params, simulate, Assist, CarParams, CarPorts, Driver, EndStop, Eps, EpsCar, EpsEcu, EpsPorts, FromFn,
-    Hwa, HwaPorts, HwaStrategy, Parameters, Rk4, Road, RoadMode, Rwa, RwaController, RwaPorts, Sampling, SbwPlant,
-    SbwPorts, SolverConfig,
+    embedded_car_params, simulate, Assist, CarParams, CarPorts, Driver, EndStop, Eps, EpsCar, EpsPorts, FromFn, Hwa,
+    HwaPorts, HwaStrategy, Parameters, Rk4, Road, RoadMode, Rwa, RwaPorts, Sampling, SbwPlant, SbwPorts, SolverConfig,
 };
 
 /// Half a second sampled every millisecond, under RK4 at the paper's step: every model sees the
@@ -112,25 +114,6 @@ fn weave() -> (Parameters, CarParams, ManoeuvrePlan) {
     let car = embedded_car_params();
     let plan = ManoeuvrePlan::new(Manoeuvre::Weave, p.eps(), &car).unwrap();
     (p, car, plan)
-}
-
-/// The car of the boost curve alone, as it was before `[eps.controller]`: a 0.3 N m dead band,
-/// v_half 10 m/s and no controller, so its column mode (about 7.4 Hz) is lightly damped.
-fn boost_curve_alone(car: CarParams) -> CarParams {
-    CarParams {
-        assist: Assist {
-            dead_band: 0.3,
-            gain_half_speed: 10.0,
-            ..car.assist
-        },
-        eps_controller: EpsEcu::from(car.assist).controller,
-        // The RWA steering to each angle frame as it says (no latency bridged), as before.
-        rwa_controller: RwaController {
-            latency_compensation: 0.0,
-            ..car.rwa_controller
-        },
-        ..car
-    }
 }
 
 #[test]

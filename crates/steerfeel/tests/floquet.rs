@@ -5,36 +5,20 @@
 //! its renormalisation against the eigenvalues of a frozen map). Meant for release mode (the
 //! default car's analysis and sweep over 0 to 100 ms take about a minute on two cores).
 
+mod common;
+
+use common::boost_curve_alone;
 use steerfeel::feel::{
     delay_margin, latency_sweep, line_delays, run_feel, run_sbw_car, sbw_loop, stability_analysis, FeelConfig,
     LoopOutcome, Orbit, SbwOptions,
 };
-use steerfeel::{embedded_car_params, Assist, CarParams, EpsEcu, HwaStrategy, Parameters, RwaController, SolverConfig};
+use steerfeel::{embedded_car_params, HwaStrategy, Parameters, SolverConfig};
 use steerfeel_core::LinearPoint;
 
 /// One controller period of the default car [s]: the tolerance between the computed
 /// and the simulated limit (the latency list steps by one period, so agreement within one is
 /// the nearest the two can be told apart short of equal), plus rounding.
 const ONE_PERIOD: f64 = 1e-3 + 1e-12;
-
-/// The car of the boost curve alone, as `car.rs` has it (the car before `[eps.controller]`):
-/// a 0.3 N m dead band, v_half 10 m/s, no damping, return, friction or inertia compensation,
-/// and the RWA steering to each angle frame as it says (no latency bridged).
-fn boost_curve_alone(car: CarParams) -> CarParams {
-    CarParams {
-        assist: Assist {
-            dead_band: 0.3,
-            gain_half_speed: 10.0,
-            ..car.assist
-        },
-        eps_controller: EpsEcu::from(car.assist).controller,
-        rwa_controller: RwaController {
-            latency_compensation: 0.0,
-            ..car.rwa_controller
-        },
-        ..car
-    }
-}
 
 /// Latencies from 0 to `last` ms by one [s].
 fn by_ms(last: u32) -> Vec<f64> {

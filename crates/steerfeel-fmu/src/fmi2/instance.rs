@@ -755,7 +755,7 @@ impl<K: FmuModel> Instance2<K> {
 
     /// `fmi2GetDirectionalDerivative`: `dv_unknown = J dv_known`, J the partial derivatives of
     /// the unknowns (state derivatives, states, calculated torques) by the knowns (states,
-    /// inputs) from the model's analytic Jacobian (`SteeringFmu::directional_derivative`). The
+    /// inputs) from the model's analytic Jacobian (`FmuModel::directional_derivative` of `SteeringFmu`). The
     /// caller checks the mode ([`READABLE`]).
     pub fn directional_derivative(
         &mut self,

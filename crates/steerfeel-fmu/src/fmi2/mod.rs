@@ -33,5 +33,5 @@ mod macros;
 pub const FMU_STATE: bool = true;
 
 /// Whether the FMI 2.0 FMUs provide directional derivatives (providesDirectionalDerivative): yes,
-/// from the model's analytic Jacobian (`SteeringFmu::directional_derivative`).
+/// from the model's analytic Jacobian (`FmuModel::directional_derivative` of `SteeringFmu`).
 pub const DIRECTIONAL_DERIVATIVES: bool = true;

@@ -221,3 +221,23 @@ pub fn other_references() -> Vec<(&'static str, steerfeel::Signal)> {
         ("random piecewise-linear", random_piecewise_linear()),
     ]
 }
+
+/// The car of the boost curve alone, as it was before `[eps.controller]`: a 0.3 N m dead band,
+/// v_half 10 m/s and no damping, return, friction or inertia compensation, so its column mode
+/// (about 7.4 Hz) is lightly damped; the RWA steers to each angle frame as it says (no latency
+/// bridged), as before.
+pub fn boost_curve_alone(car: steerfeel::CarParams) -> steerfeel::CarParams {
+    steerfeel::CarParams {
+        assist: steerfeel::Assist {
+            dead_band: 0.3,
+            gain_half_speed: 10.0,
+            ..car.assist
+        },
+        eps_controller: steerfeel::EpsEcu::from(car.assist).controller,
+        rwa_controller: steerfeel::RwaController {
+            latency_compensation: 0.0,
+            ..car.rwa_controller
+        },
+        ..car
+    }
+}
